@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(granstudy VERSION 0.1.0 LANGUAGES CXX)
+
+# Optimized build unless the user asks otherwise.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GRANSTUDY_NATIVE "Compile for this CPU only (-march=native)" OFF)
+option(GRANSTUDY_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GRANSTUDY_BUILD_BENCH "Build the benchmark executable" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Warnings and options as INTERFACE targets, linked by every target of ours.
+add_library(granstudy_warnings INTERFACE)
+target_compile_options(granstudy_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion-null)
+add_library(granstudy::warnings ALIAS granstudy_warnings)
+
+add_library(granstudy_options INTERFACE)
+# Bit-identical results need IEEE semantics: no -ffast-math, no FMA contraction
+# that would differ between call sites.
+target_compile_options(granstudy_options INTERFACE -ffp-contract=off)
+if(GRANSTUDY_NATIVE)
+  target_compile_options(granstudy_options INTERFACE -march=native)
+endif()
+add_library(granstudy::options ALIAS granstudy_options)
+
+# Version and git revision, recorded with every result.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  OUTPUT_VARIABLE GRANSTUDY_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GRANSTUDY_GIT_REV)
+  set(GRANSTUDY_GIT_REV "unknown")
+endif()
+
+find_package(nlohmann_json 3 REQUIRED)
+
+add_subdirectory(engine)
+add_subdirectory(cli)
+
+if(GRANSTUDY_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+if(GRANSTUDY_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

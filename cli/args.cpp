@@ -1,0 +1,91 @@
+#include "cli/args.hpp"
+
+namespace granstudy::cli {
+
+Args::Args(int argc, char** argv, int first) {
+  for (int i = first; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.rfind("--", 0) == 0 && a.size() > 2) {
+      Item it;
+      auto eq = a.find('=');
+      if (eq != std::string::npos) {
+        it.name = a.substr(2, eq - 2);
+        it.value = a.substr(eq + 1);
+        it.has_value = true;
+      } else {
+        it.name = a.substr(2);
+        // A following token that is not an option is this option's value; flags
+        // are resolved when asked for (see flag()).
+        if (i + 1 < argc && std::string(argv[i + 1]).rfind("--", 0) != 0) {
+          it.value = argv[++i];
+          it.has_value = true;
+          it.from_next = true;
+        }
+      }
+      items_.push_back(it);
+    } else {
+      items_.push_back({"", a, true, false, false});
+    }
+  }
+}
+
+std::vector<std::string> Args::values(const std::string& name) {
+  std::vector<std::string> out;
+  for (auto& it : items_)
+    if (!it.used && it.name == name) {
+      if (!it.has_value) throw UsageError("option --" + name + " needs a value");
+      it.used = true;
+      out.push_back(it.value);
+    }
+  return out;
+}
+
+std::string Args::value(const std::string& name, const std::string& fallback) {
+  auto v = values(name);
+  if (v.empty()) return fallback;
+  if (v.size() > 1) throw UsageError("option --" + name + " given more than once");
+  return v.front();
+}
+
+bool Args::has_value(const std::string& name) const {
+  for (const auto& it : items_)
+    if (!it.used && it.name == name) return true;
+  return false;
+}
+
+bool Args::flag(const std::string& name) {
+  bool found = false;
+  for (std::size_t k = 0; k < items_.size(); ++k) {
+    auto& it = items_[k];
+    if (it.used || it.name != name) continue;
+    it.used = true;
+    found = true;
+    // A flag has no value: give a token we took as its value back as a positional.
+    if (it.has_value && it.from_next) {
+      items_.insert(items_.begin() + static_cast<std::ptrdiff_t>(k) + 1, Item{"", it.value, true, false, false});
+      it.has_value = false;
+      it.from_next = false;
+    }
+  }
+  return found;
+}
+
+std::vector<std::string> Args::positionals() {
+  std::vector<std::string> out;
+  for (auto& it : items_)
+    if (!it.used && it.name.empty()) {
+      it.used = true;
+      out.push_back(it.value);
+    }
+  return out;
+}
+
+void Args::finish() const {
+  for (const auto& it : items_)
+    if (!it.used) {
+      if (it.name.empty()) throw UsageError("unexpected argument '" + it.value + "'");
+      throw UsageError("unknown option --" + it.name);
+    }
+}
+
+}  // namespace granstudy::cli

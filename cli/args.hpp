@@ -1,0 +1,32 @@
+// A small argument reader for the subcommands: "--name VALUE", "--name=VALUE",
+// flags, repeated options, positionals. Errors name the argument.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace granstudy::cli {
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Args {
+ public:
+  Args(int argc, char** argv, int first);
+  // Options taking a value; each call consumes all occurrences.
+  std::vector<std::string> values(const std::string& name);
+  std::string value(const std::string& name, const std::string& fallback = {});
+  bool has_value(const std::string& name) const;
+  bool flag(const std::string& name);
+  std::vector<std::string> positionals();
+  // Throw for anything not consumed.
+  void finish() const;
+
+ private:
+  struct Item { std::string name, value; bool has_value = false; bool used = false; bool from_next = false; };
+  std::vector<Item> items_;
+};
+
+}  // namespace granstudy::cli

@@ -1,0 +1,43 @@
+// granstudy: a thin driver over the engine, runner and db libraries.
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "cli/commands.hpp"
+
+namespace {
+
+void usage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: granstudy COMMAND [options]\n"
+               "\n"
+               "commands:\n"
+               "  simulate   run one pour-and-settle simulation and print its measurements\n"
+               "  scene      write the generated start of a simulation as a LAMMPS data file\n"
+               "  params     list every parameter key with its meaning and default\n"
+               "\n"
+               "granstudy COMMAND --help shows the options of a command.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+    usage(stdout);
+    return 0;
+  }
+  if (cmd == "--version") {
+    std::printf("granstudy %s (%s)\n", GRANSTUDY_VERSION, GRANSTUDY_GIT_REV);
+    return 0;
+  }
+  if (cmd == "simulate") return granstudy::cli::cmd_simulate(argc, argv);
+  if (cmd == "scene") return granstudy::cli::cmd_scene(argc, argv);
+  if (cmd == "params") return granstudy::cli::cmd_params(argc, argv);
+  std::fprintf(stderr, "granstudy: error: unknown command '%s' (try granstudy --help)\n", cmd.c_str());
+  return 2;
+}

@@ -1,0 +1,204 @@
+// granstudy simulate / scene / params.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "cli/progress.hpp"
+#include "engine/measure.hpp"
+#include "engine/output.hpp"
+#include "engine/scene.hpp"
+#include "engine/simulation.hpp"
+
+namespace granstudy::cli {
+
+namespace {
+
+constexpr const char* kSimulateHelp =
+    "usage: granstudy simulate [--start FILE.data] [--set KEY=VALUE]... [--dump FILE] [--json FILE] [--quiet]\n"
+    "\n"
+    "Runs one simulation of the paper's protocol (pour onto a rough bed, settle until the\n"
+    "kinetic energy per grain is below ke_stop) and prints the measurements of the packing.\n"
+    "\n"
+    "  --start FILE   start from a LAMMPS data file (atom_style sphere, type 2 = bed);\n"
+    "                 N and the box come from the file\n"
+    "  --set K=V      set a parameter (repeatable); `granstudy params` lists every key.\n"
+    "                 Given both eps and gamma_n, gamma_n wins.\n"
+    "  --dump FILE    write the final configuration as a LAMMPS dump (%.17g)\n"
+    "  --json FILE    write parameters, run statistics and measurements as JSON\n"
+    "  --quiet        no progress line\n"
+    "\n"
+    "Exit status: 0 converged, 1 not converged (max_steps) or failed, 2 bad input.\n";
+
+[[noreturn]] void bad(const std::string& why) { throw UsageError(why); }
+
+SimParams params_from(Args& a) {
+  SimParams p;
+  for (const auto& kv : a.values("set")) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) bad("--set expects KEY=VALUE, got '" + kv + "'");
+    set_param(p, kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  if (auto start = a.value("start"); !start.empty()) p.start = start;
+  if (!p.start.empty() && !std::filesystem::exists(p.start))
+    throw ParamError("start", p.start, "start file does not exist");
+  validate(p);
+  return p;
+}
+
+// Fail before a long run, not after it, if an output cannot be written.
+void check_writable(const std::string& path) {
+  if (path.empty()) return;
+  const std::string probe = path + ".tmp";
+  std::ofstream out(probe);
+  if (!out) bad("cannot write output file '" + path + "'");
+  out.close();
+  std::filesystem::remove(probe);
+}
+
+// Write via a temporary and a rename: a reader never sees half a file.
+void write_atomically(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << content;
+    if (!out) throw std::runtime_error("write failed: " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::string fmt(const char* f, double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+
+int report_error(const std::exception& e) {
+  std::fprintf(stderr, "granstudy: error: %s\n", e.what());
+  return 2;
+}
+
+}  // namespace
+
+int cmd_simulate(int argc, char** argv) {
+  try {
+    Args a(argc, argv, 2);
+    if (a.flag("help")) {
+      std::fputs(kSimulateHelp, stdout);
+      return 0;
+    }
+    SimParams p = params_from(a);
+    const std::string dump = a.value("dump"), json_out = a.value("json");
+    const bool quiet = a.flag("quiet");
+    a.finish();
+    check_writable(dump);
+    check_writable(json_out);
+
+    Simulation sim(p);
+    ProgressLine progress;
+    RunControl control;
+    if (!quiet)
+      control.on_check = [&](const RunProgress& pr) {
+        progress.update("step " + std::to_string(pr.step) + "  KE/grain " + fmt("%.3e", pr.ke_per_grain) +
+                        " (stop < " + fmt("%.1e", pr.ke_stop) + ")  " + fmt("%.0f", pr.steps_per_second) +
+                        " steps/s");
+        return true;
+      };
+    const RunResult r = sim.run(control);
+    progress.done();
+    const Measurements m = measure(sim);
+
+    nlohmann::json j;
+    j["params"] = params_to_json(p);
+    j["run"] = {{"status", std::string(to_string(r.status))},
+                {"reason", r.reason},
+                {"steps", r.steps},
+                {"ke_per_grain", r.ke_per_grain},
+                {"wall_s", r.wall_s},
+                {"particle_steps_per_s", r.particle_steps_per_s},
+                {"n_mobile", sim.state().n_mobile},
+                {"n_bed", sim.state().n_bed()},
+                {"dt", sim.dt()},
+                {"gamma_n", p.gamma_n_effective()},
+                {"frictional", sim.frictional()}};
+    j["measurements"] = measurements_to_json(m);
+
+    std::printf("status               %s%s%s\n", std::string(to_string(r.status)).c_str(),
+                r.reason.empty() ? "" : ": ", r.reason.c_str());
+    std::printf("grains               %zu mobile, %zu bed, box %g x %g\n", sim.state().n_mobile,
+                sim.state().n_bed(), sim.state().Lx, sim.state().Ly);
+    std::printf("steps                %lld (dt %.4g, gamma_n %.4g)\n", static_cast<long long>(r.steps), sim.dt(),
+                p.gamma_n_effective());
+    std::printf("wall time            %.2f s, %.3g particle-steps/s\n", r.wall_s, r.particle_steps_per_s);
+    std::printf("surface height       %.3f d; bulk %.3f .. %.3f d, %lld grains\n", m.surface_height, m.bulk_lo,
+                m.bulk_hi, static_cast<long long>(m.n_bulk));
+    std::printf("coordination z       %.4f\n", m.coordination_number);
+    std::printf("packing fraction     %.4f\n", m.phi_final);
+    std::printf("contacts             %lld, mean overlap %.3g d, max %.3g d\n", static_cast<long long>(m.contacts),
+                m.mean_overlap, m.max_overlap);
+    if (p.mu > 0) std::printf("sliding contacts     %.4f of bulk contacts (zeta > 0.999)\n", m.sliding_fraction);
+
+    if (!dump.empty()) {
+      std::ostringstream os;
+      write_dump(os, sim.state(), r.steps);
+      write_atomically(dump, os.str());
+    }
+    if (!json_out.empty()) write_atomically(json_out, j.dump(1) + "\n");
+    return r.status == RunStatus::converged ? 0 : 1;
+  } catch (const std::exception& e) {
+    return report_error(e);
+  }
+}
+
+int cmd_scene(int argc, char** argv) {
+  try {
+    Args a(argc, argv, 2);
+    if (a.flag("help")) {
+      std::fputs("usage: granstudy scene [--set KEY=VALUE]... --out FILE.data\n\n"
+                 "Writes the generated start (bed, poured grains, initial velocities) as a LAMMPS data\n"
+                 "file, so that granstudy and LAMMPS can run from the very same start.\n",
+                 stdout);
+      return 0;
+    }
+    SimParams p = params_from(a);
+    const std::string out = a.value("out");
+    a.finish();
+    if (out.empty()) bad("scene needs --out FILE.data");
+    if (!p.start.empty()) bad("scene generates a start; it takes no --start");
+    check_writable(out);
+    const GrainState s = build_scene(p);
+    write_lammps_data(out + ".tmp", s);
+    std::filesystem::rename(out + ".tmp", out);
+    std::printf("wrote %s: %zu grains, %zu bed spheres, box %g x %g\n", out.c_str(), s.n_mobile, s.n_bed(), s.Lx,
+                s.Ly);
+    return 0;
+  } catch (const std::exception& e) {
+    return report_error(e);
+  }
+}
+
+int cmd_params(int argc, char** argv) {
+  try {
+    Args a(argc, argv, 2);
+    const bool as_json = a.flag("json");
+    a.finish();
+    if (as_json) {
+      std::printf("%s\n", params_to_json(SimParams{}).dump(1).c_str());
+      return 0;
+    }
+    const auto defaults = params_to_json(SimParams{});
+    for (const auto& info : param_table())
+      std::printf("%-15s %-7s %s\n", std::string(info.name).c_str(), std::string(info.type).c_str(),
+                  std::string(info.help).c_str());
+    (void)defaults;
+    return 0;
+  } catch (const std::exception& e) {
+    return report_error(e);
+  }
+}
+
+}  // namespace granstudy::cli

@@ -1,0 +1,162 @@
+#include "engine/checkpoint.hpp"
+
+#include <cstring>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "engine/simulation.hpp"
+
+namespace granstudy {
+
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+namespace {
+
+constexpr char kMagic[8] = {'G', 'R', 'A', 'N', 'S', 'T', 'C', 'K'};
+
+class Writer {
+ public:
+  template <class T>
+  void pod(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    out_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  template <class T>
+  void vec(const std::vector<T>& v) {
+    pod<std::uint64_t>(v.size());
+    if (!v.empty()) out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  void str(const std::string& s) {
+    pod<std::uint64_t>(s.size());
+    out_.append(s);
+  }
+  std::string& bytes() { return out_; }
+
+ private:
+  std::string out_;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::string_view in) : in_(in) {}
+  template <class T>
+  T pod() {
+    T v;
+    need(sizeof(T));
+    std::memcpy(&v, in_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  template <class T>
+  void vec(std::vector<T>& v) {
+    const auto n = pod<std::uint64_t>();
+    if (n > (in_.size() - pos_) / sizeof(T)) throw CheckpointError("checkpoint truncated (array)");
+    v.resize(n);
+    if (n) std::memcpy(v.data(), in_.data() + pos_, n * sizeof(T));
+    pos_ += n * sizeof(T);
+  }
+  std::string str() {
+    const auto n = pod<std::uint64_t>();
+    need(n);
+    std::string s(in_.substr(pos_, n));
+    pos_ += n;
+    return s;
+  }
+  bool done() const { return pos_ == in_.size(); }
+
+ private:
+  void need(std::size_t n) const {
+    if (in_.size() - pos_ < n) throw CheckpointError("checkpoint truncated");
+  }
+  std::string_view in_;
+  std::size_t pos_ = 0;
+};
+
+}  // namespace
+
+struct CheckpointAccess {
+  static void write(const Simulation& sim, Writer& w) {
+    w.str(params_to_json(sim.params_).dump());
+    w.pod(sim.step_);
+    w.pod(sim.wall_s_);
+    w.pod(sim.rng_.state());
+    const GrainState& s = sim.state_;
+    w.pod<std::uint64_t>(s.n_mobile);
+    w.pod(s.Lx);
+    w.pod(s.Ly);
+    w.vec(s.x); w.vec(s.v); w.vec(s.omega); w.vec(s.f); w.vec(s.torque);
+    w.vec(s.radius); w.vec(s.mass); w.vec(s.tag);
+    const NeighborList& nl = sim.nl_;
+    w.vec(nl.offset); w.vec(nl.partner); w.vec(nl.image_x); w.vec(nl.image_y);
+    w.vec(nl.shear); w.vec(nl.x_at_build);
+    w.pod(nl.builds);
+  }
+  static void read(Simulation& sim, Reader& r) {
+    sim.step_ = r.pod<std::int64_t>();
+    sim.wall_s_ = r.pod<double>();
+    sim.rng_.set_state(r.pod<std::array<std::uint64_t, 4>>());
+    GrainState& s = sim.state_;
+    s.n_mobile = r.pod<std::uint64_t>();
+    s.Lx = r.pod<double>();
+    s.Ly = r.pod<double>();
+    r.vec(s.x); r.vec(s.v); r.vec(s.omega); r.vec(s.f); r.vec(s.torque);
+    r.vec(s.radius); r.vec(s.mass); r.vec(s.tag);
+    NeighborList& nl = sim.nl_;
+    r.vec(nl.offset); r.vec(nl.partner); r.vec(nl.image_x); r.vec(nl.image_y);
+    r.vec(nl.shear); r.vec(nl.x_at_build);
+    nl.builds = r.pod<std::int64_t>();
+    const std::size_t n = s.x.size();
+    if (s.v.size() != n || s.omega.size() != n || s.f.size() != n || s.torque.size() != n ||
+        s.radius.size() != n || s.mass.size() != n || s.tag.size() != n || s.n_mobile > n ||
+        nl.offset.size() != s.n_mobile + 1 || nl.image_x.size() != nl.partner.size() ||
+        nl.image_y.size() != nl.partner.size())
+      throw CheckpointError("checkpoint arrays are inconsistent");
+  }
+};
+
+std::string Simulation::checkpoint() const {
+  Writer body;
+  CheckpointAccess::write(*this, body);
+  Writer all;
+  all.bytes().append(kMagic, sizeof kMagic);
+  all.pod(kCheckpointVersion);
+  all.pod<std::uint64_t>(body.bytes().size());
+  all.bytes().append(body.bytes());
+  const std::uint64_t sum = fnv1a64(all.bytes());
+  all.pod(sum);
+  return std::move(all.bytes());
+}
+
+Simulation Simulation::restore(const SimParams& p, std::string_view blob) {
+  constexpr std::size_t head = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
+  if (blob.size() < head + sizeof(std::uint64_t) || std::memcmp(blob.data(), kMagic, sizeof kMagic) != 0)
+    throw CheckpointError("not a granstudy checkpoint");
+  Reader hdr(blob.substr(sizeof kMagic));
+  const auto version = hdr.pod<std::uint32_t>();
+  if (version != kCheckpointVersion)
+    throw CheckpointError("checkpoint version " + std::to_string(version) + ", this build reads " +
+                          std::to_string(kCheckpointVersion));
+  const auto len = hdr.pod<std::uint64_t>();
+  if (len != blob.size() - head - sizeof(std::uint64_t)) throw CheckpointError("checkpoint truncated");
+  std::uint64_t sum;
+  std::memcpy(&sum, blob.data() + head + len, sizeof sum);
+  if (sum != fnv1a64(blob.substr(0, head + len))) throw CheckpointError("checkpoint checksum mismatch");
+  Reader r(blob.substr(head, len));
+  const std::string stored = r.str();
+  if (stored != params_to_json(p).dump())
+    throw CheckpointError("checkpoint was written for other parameters");
+  Simulation sim(p, GrainState{}, false);
+  CheckpointAccess::read(sim, r);
+  if (!r.done()) throw CheckpointError("checkpoint has trailing bytes");
+  return sim;
+}
+
+}  // namespace granstudy

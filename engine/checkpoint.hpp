@@ -1,0 +1,23 @@
+// Checkpoint format (version 1), little-endian:
+//   "GRANSTCK"  u32 version  u64 payload_bytes  payload  u64 fnv1a64(everything before)
+// The payload holds the parameters (as canonical JSON, checked on restore),
+// the step, the RNG state, every per-grain array, the neighbor list with its
+// tangential history, and the wall time so far: restoring and continuing is
+// bit-identical to never having stopped.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string_view>
+
+namespace granstudy {
+
+inline constexpr std::uint32_t kCheckpointVersion = 1;
+
+struct CheckpointError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::uint64_t fnv1a64(std::string_view bytes);
+
+}  // namespace granstudy

@@ -1,0 +1,99 @@
+// The contact force law of MODEL.md ("Contact law"): a pure function of one
+// pair's geometry and velocities plus its stored tangential displacement.
+// The spring-dashpot algebra is written once here; the Hooke and Hertz
+// evaluators (contact_hooke.hpp, contact_hertz.hpp) differ only in the factor
+// that multiplies every stiffness and damping term.
+#pragma once
+
+#include <cmath>
+
+#include "engine/vec3.hpp"
+
+namespace granstudy {
+
+struct ContactParams {
+  double kn = 0, kt = 0;            // stiffnesses
+  double gamma_n = 0, gamma_t = 0;  // damping rates
+  double mu = 0;                    // Coulomb coefficient
+  double dt = 0;                    // time step, for s += v_t dt
+};
+
+// One touching pair, as seen from grain i.
+struct ContactInput {
+  Vec3 del;           // r_ij = x_i - x_j (minimum image)
+  double rsq;         // |r_ij|^2, < (Ri + Rj)^2
+  double radi, radj;  // Ri, Rj
+  double meff;        // m_i m_j / (m_i + m_j), or m_i against a bed sphere
+  Vec3 dv;            // v_i - v_j
+  Vec3 wi, wj;        // omega_i, omega_j (unused when Friction is false)
+};
+
+struct ContactForce {
+  Vec3 force;         // on i; j gets the opposite
+  Vec3 n_cross_ft;    // n x F_t: torque_i -= Ri (n x F_t), torque_j -= Rj (n x F_t)
+  double fn_mag;      // |F_n|
+  double ft_mag;      // |F_t| after the Coulomb limit
+};
+
+// Spring-dashpot with stiffness/damping factor `scale` (1 for Hooke,
+// sqrt(delta R_eff) for Hertz). With Friction = false there is no tangential
+// force at all: the frictionless fast path (MODEL.md: "no tangential force,
+// no torque, no rotation"). The arithmetic of the normal part is identical
+// in both instantiations, so the fast path reproduces the general one at
+// mu = 0 bit for bit.
+template <bool Friction>
+inline ContactForce spring_dashpot(const ContactParams& p, const ContactInput& c, double scale, Vec3* shear,
+                                   bool update_history) {
+  ContactForce out{};
+  const double r = std::sqrt(c.rsq);
+  const double rinv = 1.0 / r;
+  const double rsqinv = 1.0 / c.rsq;
+  const double radsum = c.radi + c.radj;
+
+  // Normal: F_n = scale (k_n delta n - m_eff gamma_n v_n).
+  const double vnnr = dot(c.dv, c.del);
+  const double damp = c.meff * p.gamma_n * vnnr * rsqinv;
+  const double ccel = scale * (p.kn * (radsum - r) * rinv - damp);  // F_n = ccel * r_ij
+  out.fn_mag = std::fabs(ccel * r);
+  if constexpr (!Friction) {
+    out.force = ccel * c.del;
+    return out;
+  } else {
+    // Tangential contact velocity v_t = v - v_n - (Ri w_i + Rj w_j) x n.
+    const Vec3 vn = (vnnr * rsqinv) * c.del;
+    const Vec3 vt = c.dv - vn;
+    const Vec3 wr = rinv * (c.radi * c.wi + c.radj * c.wj);
+    const Vec3 vtr = vt - cross(wr, c.del);
+
+    Vec3& s = *shear;
+    if (update_history) s += p.dt * vtr;
+    const double shrmag = norm(s);
+    if (update_history) {
+      // Project s onto the tangent plane: s <- s - (s.n) n.
+      const double rsht = dot(s, c.del) * rsqinv;
+      s -= rsht * c.del;
+    }
+    const double kt = scale * p.kt, gt = scale * c.meff * p.gamma_t;
+    Vec3 ft = -1.0 * (kt * s + gt * vtr);
+    const double fs = norm(ft);
+    const double fn_limit = p.mu * out.fn_mag;
+    if (fs > fn_limit) {
+      // Coulomb yield: scale F_t onto the cone and reset s so that
+      // -k_t s - m_eff gamma_t v_t equals the scaled force.
+      if (shrmag != 0.0) {
+        const double ratio = fn_limit / fs;
+        const double g_over_k = p.kt > 0.0 ? c.meff * p.gamma_t / p.kt : 0.0;
+        if (update_history) s = ratio * (s + g_over_k * vtr) - g_over_k * vtr;
+        ft = ratio * ft;
+      } else {
+        ft = Vec3{};
+      }
+    }
+    out.force = ccel * c.del + ft;
+    out.n_cross_ft = rinv * cross(c.del, ft);
+    out.ft_mag = norm(ft);
+    return out;
+  }
+}
+
+}  // namespace granstudy

@@ -1,0 +1,16 @@
+// Hookean (linear) spring-dashpot evaluator: LAMMPS gran/hooke/history.
+#pragma once
+
+#include "engine/contact.hpp"
+
+namespace granstudy {
+
+struct HookeContact {
+  static constexpr const char* name = "hooke";
+  template <bool Friction>
+  static ContactForce evaluate(const ContactParams& p, const ContactInput& c, Vec3* shear, bool update_history) {
+    return spring_dashpot<Friction>(p, c, 1.0, shear, update_history);
+  }
+};
+
+}  // namespace granstudy

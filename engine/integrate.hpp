@@ -1,0 +1,18 @@
+// Integrate stage: velocity Verlet for x, v and omega, split into the two
+// halves of a step (as LAMMPS fix nve/sphere). Bed spheres are never moved.
+//   initial_integrate: v += dt/2 F/m;  x += dt v;  w += dt/2 T/I
+//   (neighbor and force stages run in between)
+//   final_integrate:   v += dt/2 F/m;  w += dt/2 T/I
+#pragma once
+
+#include "engine/state.hpp"
+
+namespace granstudy {
+
+void initial_integrate(GrainState& s, double dt, bool rotation);
+void final_integrate(GrainState& s, double dt, bool rotation);
+
+// Kinetic energy per mobile grain, translational + rotational (MODEL.md "Stopping").
+double ke_per_grain(const GrainState& s, bool rotation);
+
+}  // namespace granstudy

@@ -1,0 +1,275 @@
+#include "engine/measure.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "engine/contact_hertz.hpp"
+#include "engine/contact_hooke.hpp"
+
+namespace granstudy {
+
+const Distribution* Measurements::find(const std::string& kind) const {
+  for (const auto& d : distributions)
+    if (d.kind == kind) return &d;
+  return nullptr;
+}
+
+double sphere_slab_volume(double zc, double R, double a, double b) {
+  const double lo = std::max(a, zc - R) - zc, hi = std::min(b, zc + R) - zc;
+  if (hi <= lo) return 0.0;
+  auto F = [R](double t) { return std::numbers::pi * (R * R * t - t * t * t / 3.0); };
+  return F(hi) - F(lo);
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+Distribution linear_bins(std::string kind, double lo, double hi, int n) {
+  Distribution d;
+  d.kind = std::move(kind);
+  for (int b = 0; b < n; ++b) {
+    d.lo.push_back(lo + (hi - lo) * b / n);
+    d.hi.push_back(lo + (hi - lo) * (b + 1) / n);
+    d.value.push_back(0.0);
+  }
+  return d;
+}
+
+// Per-contact data at the final state, from the same evaluator as the run,
+// without advancing the history.
+struct ContactRecord {
+  std::size_t i, j;
+  double r, radsum;
+  double fn, ft;
+};
+
+template <class Evaluator, bool Friction>
+void collect(const Simulation& sim, std::vector<ContactRecord>& out) {
+  GrainState s = sim.state();
+  NeighborList nl = sim.neighbors();
+  for_each_contact<Evaluator, Friction>(
+      s, nl, sim.force_settings().contact, false,
+      [&](std::size_t i, std::size_t j, std::size_t, const ContactInput& c, const ContactForce& cf) {
+        out.push_back({i, j, std::sqrt(c.rsq), c.radi + c.radj, cf.fn_mag, cf.ft_mag});
+      });
+}
+
+std::vector<ContactRecord> contacts_of(const Simulation& sim) {
+  std::vector<ContactRecord> out;
+  const auto& fs = sim.force_settings();
+  if (fs.law == ContactLaw::hooke) {
+    if (fs.friction) collect<HookeContact, true>(sim, out);
+    else collect<HookeContact, false>(sim, out);
+  } else {
+    if (fs.friction) collect<HertzContact, true>(sim, out);
+    else collect<HertzContact, false>(sim, out);
+  }
+  return out;
+}
+
+double min_image(double d, double L) { return d - L * std::nearbyint(d / L); }
+
+}  // namespace
+
+Measurements measure(const Simulation& sim) {
+  const GrainState& s = sim.state();
+  const SimParams& p = sim.params();
+  Measurements m;
+  const std::size_t n = s.n_mobile;
+
+  // Free surface and bulk.
+  std::vector<double> heights(n);
+  for (std::size_t i = 0; i < n; ++i) heights[i] = s.x[i].z;
+  std::sort(heights.begin(), heights.end());
+  const auto top_layer = static_cast<std::size_t>(std::floor(s.Lx * s.Ly));
+  const std::size_t rank = n > top_layer ? n - 1 - top_layer : n - 1;
+  m.surface_height = n ? heights[rank] : 0.0;
+  m.bulk_lo = p.bulk_bottom;
+  m.bulk_hi = m.surface_height - p.bulk_top;
+  auto in_bulk = [&](std::size_t i) { return i < n && s.x[i].z >= m.bulk_lo && s.x[i].z <= m.bulk_hi; };
+
+  // Contacts.
+  const auto records = contacts_of(sim);
+  std::vector<int> ncontact(s.size(), 0);
+  double overlap_sum = 0.0;
+  for (const auto& c : records) {
+    ++ncontact[c.i];
+    ++ncontact[c.j];
+    const double delta = c.radsum - c.r;
+    overlap_sum += delta;
+    m.max_overlap = std::max(m.max_overlap, delta);
+  }
+  m.contacts = static_cast<std::int64_t>(records.size());
+  m.mean_overlap = records.empty() ? 0.0 : overlap_sum / static_cast<double>(records.size());
+
+  // z and P(z).
+  std::int64_t zsum = 0;
+  int zmax = 12;
+  for (std::size_t i = 0; i < n; ++i)
+    if (in_bulk(i)) {
+      ++m.n_bulk;
+      zsum += ncontact[i];
+      zmax = std::max(zmax, ncontact[i]);
+    }
+  Distribution pz = linear_bins("P_z", -0.5, zmax + 0.5, zmax + 1);
+  for (std::size_t i = 0; i < n; ++i)
+    if (in_bulk(i)) pz.value[static_cast<std::size_t>(ncontact[i])] += 1.0;
+  for (auto& v : pz.value) v = m.n_bulk ? v / static_cast<double>(m.n_bulk) : 0.0;
+  m.coordination_number = m.n_bulk ? static_cast<double>(zsum) / static_cast<double>(m.n_bulk) : kNaN;
+
+  // phi_f: exact sphere volume inside the bulk slab.
+  const double slab = m.bulk_hi - m.bulk_lo;
+  if (slab > 0.0 && m.n_bulk > 0) {
+    double vol = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i) vol += sphere_slab_volume(s.x[i].z, s.radius[i], m.bulk_lo, m.bulk_hi);
+    m.phi_final = vol / (s.Lx * s.Ly * slab);
+  } else {
+    m.phi_final = kNaN;
+  }
+
+  // Profiles z(height) and phi(height), 1 d bins from the bed plane.
+  const int nlayers = std::max(1, static_cast<int>(std::ceil(n ? heights.back() + 0.5 : 1.0)));
+  Distribution zprof = linear_bins("z_profile", 0.0, nlayers, nlayers);
+  Distribution phiprof = linear_bins("phi_profile", 0.0, nlayers, nlayers);
+  std::vector<double> layer_count(static_cast<std::size_t>(nlayers), 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int b = static_cast<int>(std::floor(s.x[i].z));
+    if (b < 0 || b >= nlayers) continue;
+    zprof.value[static_cast<std::size_t>(b)] += ncontact[i];
+    layer_count[static_cast<std::size_t>(b)] += 1.0;
+  }
+  for (std::size_t b = 0; b < zprof.value.size(); ++b) {
+    zprof.value[b] = layer_count[b] > 0 ? zprof.value[b] / layer_count[b] : 0.0;
+    double vol = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (std::fabs(s.x[i].z - (phiprof.lo[b] + 0.5)) < 0.5 + s.radius[i])
+        vol += sphere_slab_volume(s.x[i].z, s.radius[i], phiprof.lo[b], phiprof.hi[b]);
+    phiprof.value[b] = vol / (s.Lx * s.Ly);
+  }
+
+  // g(r) of bulk grains against all grains (bed included), minimum image in x, y.
+  constexpr double rmax = 3.0;
+  constexpr int nbins = 300;
+  Distribution gr = linear_bins("g_r", 0.0, rmax, nbins);
+  Distribution gnear;
+  gnear.kind = "g_near_contact";  // g against h = r/(Ri+Rj) - 1, 10 log bins per decade, 1e-5 .. 1e-1
+  constexpr int near_bins = 40;
+  for (int b = 0; b < near_bins; ++b) {
+    gnear.lo.push_back(std::pow(10.0, -5.0 + 0.1 * b));
+    gnear.hi.push_back(std::pow(10.0, -5.0 + 0.1 * (b + 1)));
+    gnear.value.push_back(0.0);
+  }
+  if (m.n_bulk > 0 && slab > 0.0) {
+    // Cell grid of width >= rmax over all grains.
+    const int nx = std::max(1, static_cast<int>(std::floor(s.Lx / rmax)));
+    const int ny = std::max(1, static_cast<int>(std::floor(s.Ly / rmax)));
+    double zlo = s.x.empty() ? 0.0 : s.x[0].z, zhi = zlo;
+    for (const auto& q : s.x) { zlo = std::min(zlo, q.z); zhi = std::max(zhi, q.z); }
+    const int nz = std::max(1, static_cast<int>(std::floor((zhi - zlo) / rmax)) + 1);
+    std::vector<std::vector<std::int32_t>> cells(static_cast<std::size_t>(nx) * ny * nz);
+    auto cell = [&](const Vec3& q, int& ix, int& iy, int& iz) {
+      const double wx = q.x - s.Lx * std::floor(q.x / s.Lx), wy = q.y - s.Ly * std::floor(q.y / s.Ly);
+      ix = std::clamp(static_cast<int>(wx / s.Lx * nx), 0, nx - 1);
+      iy = std::clamp(static_cast<int>(wy / s.Ly * ny), 0, ny - 1);
+      iz = std::clamp(static_cast<int>((q.z - zlo) / rmax), 0, nz - 1);
+    };
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      int ix, iy, iz;
+      cell(s.x[i], ix, iy, iz);
+      cells[(static_cast<std::size_t>(iz) * ny + iy) * nx + ix].push_back(static_cast<std::int32_t>(i));
+    }
+    std::vector<double> counts(nbins, 0.0), near_counts(near_bins, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!in_bulk(i)) continue;
+      int ix, iy, iz;
+      cell(s.x[i], ix, iy, iz);
+      // Visit each distinct neighbouring cell once (few cells per direction in small boxes).
+      std::vector<std::size_t> seen;
+      for (int oz = -1; oz <= 1; ++oz) {
+        const int jz = iz + oz;
+        if (jz < 0 || jz >= nz) continue;
+        for (int oy = -1; oy <= 1; ++oy)
+          for (int ox = -1; ox <= 1; ++ox) {
+            const int jx = ((ix + ox) % nx + nx) % nx, jy = ((iy + oy) % ny + ny) % ny;
+            const std::size_t c = (static_cast<std::size_t>(jz) * ny + jy) * nx + jx;
+            if (std::find(seen.begin(), seen.end(), c) != seen.end()) continue;
+            seen.push_back(c);
+            for (auto jj : cells[c]) {
+              const auto j = static_cast<std::size_t>(jj);
+              if (j == i) continue;
+              const double dx = min_image(s.x[i].x - s.x[j].x, s.Lx), dy = min_image(s.x[i].y - s.x[j].y, s.Ly);
+              const double dz = s.x[i].z - s.x[j].z;
+              const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+              if (r < rmax) counts[static_cast<std::size_t>(r / rmax * nbins)] += 1.0;
+              const double h = r / (s.radius[i] + s.radius[j]) - 1.0;
+              if (h >= 1e-5 && h < 1e-1) {
+                const int b = std::clamp(static_cast<int>(std::floor((std::log10(h) + 5.0) * 10.0)), 0, near_bins - 1);
+                near_counts[static_cast<std::size_t>(b)] += 1.0;
+              }
+            }
+          }
+      }
+    }
+    // Normalise by the bulk number density rho = n_bulk / V_bulk.
+    const double rho = static_cast<double>(m.n_bulk) / (s.Lx * s.Ly * slab);
+    const double norm = static_cast<double>(m.n_bulk) * rho * 4.0 / 3.0 * std::numbers::pi;
+    for (int b = 0; b < nbins; ++b) {
+      const double a = gr.lo[static_cast<std::size_t>(b)], c = gr.hi[static_cast<std::size_t>(b)];
+      gr.value[static_cast<std::size_t>(b)] = counts[static_cast<std::size_t>(b)] / (norm * (c * c * c - a * a * a));
+    }
+    // Near contact: r = d (1 + h) with d = 1 for the monodisperse grains.
+    for (int b = 0; b < near_bins; ++b) {
+      const double a = 1.0 + gnear.lo[static_cast<std::size_t>(b)], c = 1.0 + gnear.hi[static_cast<std::size_t>(b)];
+      gnear.value[static_cast<std::size_t>(b)] = near_counts[static_cast<std::size_t>(b)] / (norm * (c * c * c - a * a * a));
+    }
+  }
+
+  // Contact forces of bulk contacts: zeta = F_t/(mu F_n) and F_t/F_n.
+  Distribution zeta = linear_bins("zeta", 0.0, 1.0, 50);
+  Distribution ratio = linear_bins("ft_over_fn", 0.0, 2.0, 50);
+  std::int64_t sliding = 0;
+  for (const auto& c : records) {
+    if (!in_bulk(c.i) && !in_bulk(c.j)) continue;
+    ++m.bulk_contacts;
+    if (c.fn <= 0.0) continue;
+    const double q = c.ft / c.fn;
+    ratio.value[static_cast<std::size_t>(std::clamp(static_cast<int>(q / 2.0 * 50), 0, 49))] += 1.0;
+    if (p.mu > 0.0) {
+      const double z = q / p.mu;
+      if (z > 0.999) ++sliding;
+      zeta.value[static_cast<std::size_t>(std::clamp(static_cast<int>(z * 50), 0, 49))] += 1.0;
+    }
+  }
+  for (auto* d : {&zeta, &ratio})
+    for (auto& v : d->value) v = m.bulk_contacts ? v / static_cast<double>(m.bulk_contacts) : 0.0;
+  m.sliding_fraction = m.bulk_contacts ? static_cast<double>(sliding) / static_cast<double>(m.bulk_contacts) : 0.0;
+
+  m.distributions = {std::move(pz), std::move(gr), std::move(gnear), std::move(zeta), std::move(ratio),
+                     std::move(zprof), std::move(phiprof)};
+  return m;
+}
+
+nlohmann::json measurements_to_json(const Measurements& m) {
+  auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  nlohmann::json j;
+  j["surface_height"] = m.surface_height;
+  j["bulk_lo"] = m.bulk_lo;
+  j["bulk_hi"] = m.bulk_hi;
+  j["n_bulk"] = m.n_bulk;
+  j["coordination_number"] = num(m.coordination_number);
+  j["phi_final"] = num(m.phi_final);
+  j["contacts"] = m.contacts;
+  j["bulk_contacts"] = m.bulk_contacts;
+  j["mean_overlap"] = m.mean_overlap;
+  j["max_overlap"] = m.max_overlap;
+  j["sliding_fraction"] = m.sliding_fraction;
+  nlohmann::json d = nlohmann::json::object();
+  for (const auto& dist : m.distributions) d[dist.kind] = {{"lo", dist.lo}, {"hi", dist.hi}, {"value", dist.value}};
+  j["distributions"] = d;
+  return j;
+}
+
+}  // namespace granstudy

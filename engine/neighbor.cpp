@@ -1,0 +1,199 @@
+#include "engine/neighbor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace granstudy {
+
+bool needs_rebuild(const GrainState& s, const NeighborList& nl) {
+  if (nl.x_at_build.size() != s.n_mobile || nl.offset.size() != s.n_mobile + 1) return true;
+  const double limit2 = 0.25 * nl.skin * nl.skin;
+  for (std::size_t i = 0; i < s.n_mobile; ++i)
+    if (norm2(s.x[i] - nl.x_at_build[i]) > limit2) return true;
+  return false;
+}
+
+namespace {
+
+struct CellGrid {
+  int nx = 1, ny = 1, nz = 1;
+  double hx = 1, hy = 1, hz = 1, zmin = 0;
+  int index(const Vec3& q) const {
+    const int ix = std::clamp(static_cast<int>(q.x / hx), 0, nx - 1);
+    const int iy = std::clamp(static_cast<int>(q.y / hy), 0, ny - 1);
+    // Clamping in z is safe: everything above the top lands in the top cell,
+    // which still neighbours the cell below it.
+    const int iz = std::clamp(static_cast<int>((q.z - zmin) / hz), 0, nz - 1);
+    return (iz * ny + iy) * nx + ix;
+  }
+};
+
+CellGrid make_grid(const GrainState& s, double cutoff) {
+  CellGrid g;
+  g.nx = static_cast<int>(std::floor(s.Lx / cutoff));
+  g.ny = static_cast<int>(std::floor(s.Ly / cutoff));
+  if (g.nx < 3 || g.ny < 3) throw std::runtime_error("box too small for the neighbor grid: need L >= 3 (d + skin)");
+  g.hx = s.Lx / g.nx;
+  g.hy = s.Ly / g.ny;
+  double zmin = s.x.empty() ? 0.0 : s.x[0].z, zmax = zmin;
+  for (const auto& q : s.x) {
+    zmin = std::min(zmin, q.z);
+    zmax = std::max(zmax, q.z);
+  }
+  if (!std::isfinite(zmin) || !std::isfinite(zmax)) throw std::runtime_error("non-finite grain position");
+  g.zmin = zmin;
+  g.hz = cutoff;
+  // Cap the number of z layers so that a few grains far away cannot blow up memory.
+  const double layers = std::floor((zmax - zmin) / cutoff) + 1.0;
+  const double cap = 4.0 * static_cast<double>(s.size()) / (g.nx * g.ny) + 8.0;
+  g.nz = static_cast<int>(std::min(layers, cap));
+  return g;
+}
+
+// Counting sort of particles [0, n) into cells.
+void bin(const GrainState& s, std::size_t n, const CellGrid& g, NeighborScratch& w) {
+  const std::size_t ncell = static_cast<std::size_t>(g.nx) * g.ny * g.nz;
+  w.cell_count.assign(ncell + 1, 0);
+  w.cell_of.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    w.cell_of[i] = g.index(s.x[i]);
+    ++w.cell_count[static_cast<std::size_t>(w.cell_of[i]) + 1];
+  }
+  w.cell_start.resize(ncell + 1);
+  w.cell_start[0] = 0;
+  for (std::size_t c = 0; c < ncell; ++c) w.cell_start[c + 1] = w.cell_start[c] + w.cell_count[c + 1];
+  w.binned.resize(n);
+  std::fill(w.cell_count.begin(), w.cell_count.end(), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<std::size_t>(w.cell_of[i]);
+    w.binned[static_cast<std::size_t>(w.cell_start[c] + w.cell_count[c]++)] = static_cast<std::int32_t>(i);
+  }
+}
+
+template <class T>
+void permute(std::vector<T>& a, const std::vector<std::int32_t>& perm, std::vector<T>& tmp) {
+  const std::size_t n = perm.size();
+  tmp.resize(n);
+  for (std::size_t k = 0; k < n; ++k) tmp[k] = a[static_cast<std::size_t>(perm[k])];
+  std::copy(tmp.begin(), tmp.end(), a.begin());
+}
+
+// Reorder the mobile grains in cell order; the bed keeps its place at the end.
+void sort_mobile(GrainState& s, const CellGrid& g, NeighborScratch& w) {
+  bin(s, s.n_mobile, g, w);
+  w.perm.assign(w.binned.begin(), w.binned.end());
+  permute(s.x, w.perm, w.tmp_vec);
+  permute(s.v, w.perm, w.tmp_vec);
+  permute(s.omega, w.perm, w.tmp_vec);
+  permute(s.f, w.perm, w.tmp_vec);
+  permute(s.torque, w.perm, w.tmp_vec);
+  permute(s.radius, w.perm, w.tmp_double);
+  permute(s.mass, w.perm, w.tmp_double);
+  permute(s.tag, w.perm, w.tmp_int);
+}
+
+// Old history keyed by the lower tag of each pair, stored as seen from that
+// lower tag (s_ji = -s_ij, MODEL.md: the tangential displacement is antisymmetric).
+void gather_history(const GrainState& s, const NeighborList& nl, NeighborScratch& w) {
+  const std::size_t ntag = s.size();
+  w.hist_start.assign(ntag + 1, 0);
+  const std::size_t owners = nl.offset.empty() ? 0 : nl.offset.size() - 1;
+  auto each = [&](auto&& fn) {
+    for (std::size_t i = 0; i < owners; ++i)
+      for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+        const Vec3& sh = nl.shear[static_cast<std::size_t>(k)];
+        if (sh.x == 0.0 && sh.y == 0.0 && sh.z == 0.0) continue;
+        const auto ti = s.tag[i], tj = s.tag[static_cast<std::size_t>(nl.partner[static_cast<std::size_t>(k)])];
+        fn(ti, tj, sh);
+      }
+  };
+  each([&](std::int32_t ti, std::int32_t tj, const Vec3&) { ++w.hist_start[static_cast<std::size_t>(std::min(ti, tj)) + 1]; });
+  for (std::size_t t = 0; t < ntag; ++t) w.hist_start[t + 1] += w.hist_start[t];
+  const auto total = static_cast<std::size_t>(w.hist_start[ntag]);
+  w.hist_partner.resize(total);
+  w.hist_shear.resize(total);
+  w.tmp_int.assign(ntag, 0);
+  each([&](std::int32_t ti, std::int32_t tj, const Vec3& sh) {
+    const auto lo = static_cast<std::size_t>(std::min(ti, tj));
+    const auto slot = static_cast<std::size_t>(w.hist_start[lo] + w.tmp_int[lo]++);
+    w.hist_partner[slot] = std::max(ti, tj);
+    w.hist_shear[slot] = ti < tj ? sh : -sh;
+  });
+}
+
+Vec3 find_history(const NeighborScratch& w, std::int32_t ti, std::int32_t tj) {
+  const std::int32_t lo = std::min(ti, tj), hi = std::max(ti, tj);
+  for (auto k = w.hist_start[static_cast<std::size_t>(lo)]; k < w.hist_start[static_cast<std::size_t>(lo) + 1]; ++k)
+    if (w.hist_partner[static_cast<std::size_t>(k)] == hi) {
+      const Vec3& sh = w.hist_shear[static_cast<std::size_t>(k)];
+      return ti < tj ? sh : -sh;
+    }
+  return {};
+}
+
+}  // namespace
+
+void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
+  // Wrap mobile grains into the periodic box. Positions are wrapped only here,
+  // so the images stored in the list stay valid until the next build.
+  for (std::size_t i = 0; i < s.n_mobile; ++i) {
+    Vec3& q = s.x[i];
+    q.x -= s.Lx * std::floor(q.x / s.Lx);
+    q.y -= s.Ly * std::floor(q.y / s.Ly);
+    if (q.x >= s.Lx) q.x = 0.0;  // floor rounding at the upper edge
+    if (q.y >= s.Ly) q.y = 0.0;
+  }
+  const bool have_history = nl.keep_history && !nl.shear.empty();
+  if (have_history) gather_history(s, nl, w);
+
+  double rmax = 0.0;
+  for (double r : s.radius) rmax = std::max(rmax, r);
+  const double cutoff = 2.0 * rmax + nl.skin;
+  const CellGrid g = make_grid(s, cutoff);
+  if (sort) sort_mobile(s, g, w);
+  bin(s, s.size(), g, w);
+
+  nl.offset.assign(s.n_mobile + 1, 0);
+  nl.partner.clear();
+  nl.image_x.clear();
+  nl.image_y.clear();
+  nl.shear.clear();
+  const double halfx = 0.5 * s.Lx, halfy = 0.5 * s.Ly;
+  for (std::size_t i = 0; i < s.n_mobile; ++i) {
+    const Vec3 xi = s.x[i];
+    const int c = w.cell_of[i];
+    const int ix = c % g.nx, iy = (c / g.nx) % g.ny, iz = c / (g.nx * g.ny);
+    for (int oz = -1; oz <= 1; ++oz) {
+      const int jz = iz + oz;
+      if (jz < 0 || jz >= g.nz) continue;
+      for (int oy = -1; oy <= 1; ++oy) {
+        const int jy = (iy + oy + g.ny) % g.ny;
+        for (int ox = -1; ox <= 1; ++ox) {
+          const int jx = (ix + ox + g.nx) % g.nx;
+          const auto cell = static_cast<std::size_t>((jz * g.ny + jy) * g.nx + jx);
+          for (auto m = w.cell_start[cell]; m < w.cell_start[cell + 1]; ++m) {
+            const auto j = static_cast<std::size_t>(w.binned[static_cast<std::size_t>(m)]);
+            if (j <= i) continue;  // each pair once; bed-bed never (bed indices follow every mobile one)
+            double dx = xi.x - s.x[j].x, dy = xi.y - s.x[j].y;
+            std::int8_t sx = 0, sy = 0;
+            if (dx > halfx) { sx = 1; dx -= s.Lx; } else if (dx < -halfx) { sx = -1; dx += s.Lx; }
+            if (dy > halfy) { sy = 1; dy -= s.Ly; } else if (dy < -halfy) { sy = -1; dy += s.Ly; }
+            const double dz = xi.z - s.x[j].z;
+            const double rc = s.radius[i] + s.radius[j] + nl.skin;
+            if (dx * dx + dy * dy + dz * dz >= rc * rc) continue;
+            nl.partner.push_back(static_cast<std::int32_t>(j));
+            nl.image_x.push_back(sx);
+            nl.image_y.push_back(sy);
+            if (nl.keep_history) nl.shear.push_back(have_history ? find_history(w, s.tag[i], s.tag[j]) : Vec3{});
+          }
+        }
+      }
+    }
+    nl.offset[i + 1] = static_cast<std::int32_t>(nl.partner.size());
+  }
+  nl.x_at_build.assign(s.x.begin(), s.x.begin() + static_cast<std::ptrdiff_t>(s.n_mobile));
+  ++nl.builds;
+}
+
+}  // namespace granstudy

@@ -1,0 +1,50 @@
+// Neighbor stage: cell binning plus a Verlet list with a skin (MODEL.md
+// conventions as LAMMPS "neighbor SKIN bin"). A half list: each pair appears
+// once, owned by its mobile grain of lower index; bed-bed pairs are never built.
+// Per-contact tangential history lives in a flat array aligned with the list
+// and is carried across rebuilds by grain tags, across periodic images too.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/state.hpp"
+
+namespace granstudy {
+
+struct NeighborList {
+  double skin = 0.1;
+  bool keep_history = true;  // false on the frictionless fast path
+
+  // CSR: pairs of owner i are k in [offset[i], offset[i+1]).
+  std::vector<std::int32_t> offset;
+  std::vector<std::int32_t> partner;
+  // Periodic image of the partner: separation = x[i] - (x[j] + image * L).
+  std::vector<std::int8_t> image_x, image_y;
+  std::vector<Vec3> shear;  // tangential elastic displacement s (MODEL.md), per pair
+
+  std::vector<Vec3> x_at_build;  // mobile positions when the list was built
+  std::int64_t builds = 0;
+
+  std::size_t pairs() const { return partner.size(); }
+};
+
+// Scratch memory of the builder, reused between builds (no allocation in steady state).
+struct NeighborScratch {
+  std::vector<std::int32_t> cell_count, cell_start, binned, cell_of;
+  std::vector<std::int32_t> perm;
+  std::vector<std::int32_t> hist_start, hist_partner;
+  std::vector<Vec3> hist_shear;
+  std::vector<Vec3> tmp_vec;
+  std::vector<double> tmp_double;
+  std::vector<std::int32_t> tmp_int;
+};
+
+// True once any mobile grain has moved more than skin/2 since the last build.
+bool needs_rebuild(const GrainState& s, const NeighborList& nl);
+
+// Wrap positions into the box, optionally sort the mobile grains along the
+// cell grid (better cache use), and rebuild the list, keeping history.
+void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& scratch, bool sort);
+
+}  // namespace granstudy

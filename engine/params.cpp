@@ -1,0 +1,257 @@
+#include "engine/params.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numbers>
+
+namespace granstudy {
+
+ParamError::ParamError(std::string key_, std::string value_, std::string why_)
+    : std::runtime_error("parameter " + key_ + "=" + value_ + ": " + why_),
+      key(std::move(key_)), value(std::move(value_)), why(std::move(why_)) {}
+
+double gamma_n_from_eps(double kn, double eps, double m) {
+  const double l = std::log(eps);
+  return 2.0 * std::sqrt(2.0 * kn / m) * (-l) / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
+}
+
+double collision_time(double kn, double gamma_n, double m) {
+  return std::numbers::pi / std::sqrt(2.0 * kn / m - gamma_n * gamma_n / 4.0);
+}
+
+double eps_from_gamma_n(double kn, double gamma_n, double m) {
+  return std::exp(-gamma_n * collision_time(kn, gamma_n, m) / 2.0);
+}
+
+double SimParams::gamma_n_effective() const {
+  return gamma_n >= 0.0 ? gamma_n : gamma_n_from_eps(kn, eps);
+}
+
+double SimParams::dt() const { return dt_factor * std::sqrt(1.0 / kn); }
+
+std::string_view to_string(ContactLaw law) { return law == ContactLaw::hooke ? "hooke" : "hertz"; }
+
+namespace {
+
+// A parsed value, from text or JSON, before it is range-checked.
+struct RawValue {
+  std::string text;       // for error messages
+  const nlohmann::json* json = nullptr;
+};
+
+double as_number(std::string_view key, const RawValue& v) {
+  if (v.json) {
+    if (!v.json->is_number()) throw ParamError(std::string(key), v.text, "expected a number");
+    return v.json->get<double>();
+  }
+  double x = 0.0;
+  const char* b = v.text.data();
+  const char* e = b + v.text.size();
+  auto [ptr, ec] = std::from_chars(b, e, x);
+  if (ec != std::errc() || ptr != e) throw ParamError(std::string(key), v.text, "expected a number");
+  if (!std::isfinite(x)) throw ParamError(std::string(key), v.text, "must be finite");
+  return x;
+}
+
+std::int64_t as_int(std::string_view key, const RawValue& v) {
+  if (v.json && v.json->is_number_integer()) return v.json->get<std::int64_t>();
+  const double x = as_number(key, v);
+  if (x != std::floor(x) || std::fabs(x) > 9.0e15)
+    throw ParamError(std::string(key), v.text, "expected an integer");
+  return static_cast<std::int64_t>(x);
+}
+
+std::string as_string(std::string_view key, const RawValue& v) {
+  if (v.json) {
+    if (!v.json->is_string()) throw ParamError(std::string(key), v.text, "expected a string");
+    return v.json->get<std::string>();
+  }
+  return v.text;
+}
+
+bool as_bool(std::string_view key, const RawValue& v) {
+  if (v.json && v.json->is_boolean()) return v.json->get<bool>();
+  if (v.json && v.json->is_number_integer()) {
+    auto i = v.json->get<std::int64_t>();
+    if (i == 0 || i == 1) return i == 1;
+  }
+  if (!v.json) {
+    if (v.text == "1" || v.text == "true") return true;
+    if (v.text == "0" || v.text == "false") return false;
+  }
+  throw ParamError(std::string(key), v.text, "expected true/false or 1/0");
+}
+
+void require(bool ok, std::string_view key, const RawValue& v, const char* why) {
+  if (!ok) throw ParamError(std::string(key), v.text, why);
+}
+
+using Setter = std::function<void(SimParams&, std::string_view, const RawValue&)>;
+
+struct Entry {
+  ParamInfo info;
+  Setter set;
+};
+
+const std::vector<Entry>& entries() {
+  // Built once and never modified: immutable, so safe to share between engines.
+  static const std::vector<Entry> table = [] {
+    std::vector<Entry> t;
+    auto number = [&](std::string_view name, std::string_view help, double SimParams::*field,
+                      std::function<bool(double)> ok, const char* why) {
+      t.push_back({{name, "number", help}, [=](SimParams& p, std::string_view k, const RawValue& v) {
+                     const double x = as_number(k, v);
+                     require(ok(x), k, v, why);
+                     p.*field = x;
+                   }});
+    };
+    auto integer = [&](std::string_view name, std::string_view help, std::int64_t SimParams::*field,
+                       std::int64_t lo, std::int64_t hi, const char* why) {
+      t.push_back({{name, "int", help}, [=](SimParams& p, std::string_view k, const RawValue& v) {
+                     const std::int64_t x = as_int(k, v);
+                     require(x >= lo && x <= hi, k, v, why);
+                     p.*field = x;
+                   }});
+    };
+    integer("N", "number of mobile grains (default 5000; from the file with a start file)", &SimParams::N, 1,
+            10'000'000, "must be between 1 and 10^7");
+    number("Lx", "periodic box length in x, d (default 10)", &SimParams::Lx, [](double x) { return x > 0; },
+           "must be > 0");
+    number("Ly", "periodic box length in y, d (default 10)", &SimParams::Ly, [](double x) { return x > 0; },
+           "must be > 0");
+    number("phi_i", "initial packing fraction of the poured slab (default 0.13), 0 < phi_i < 0.35",
+           &SimParams::phi_i, [](double x) { return x > 0 && x < 0.35; },
+           "must satisfy 0 < phi_i < 0.35 (random sequential addition jams near 0.38)");
+    t.push_back({{"seed", "int", "random seed of bed, grains and initial velocities (default 1)"},
+                 [](SimParams& p, std::string_view k, const RawValue& v) {
+                   const std::int64_t x = as_int(k, v);
+                   require(x >= 0, k, v, "must be >= 0");
+                   p.seed = static_cast<std::uint64_t>(x);
+                 }});
+    number("init_ke", "mean initial kinetic energy per grain, mgd (default 0)", &SimParams::init_ke,
+           [](double x) { return x >= 0; }, "must be >= 0");
+    t.push_back({{"bed", "bool", "rough bed of fixed spheres at z = 0 (default true)"},
+                 [](SimParams& p, std::string_view k, const RawValue& v) { p.bed = as_bool(k, v); }});
+    number("gravity", "gravitational acceleration, g (default 1)", &SimParams::gravity,
+           [](double x) { return x >= 0; }, "must be >= 0");
+    t.push_back({{"start", "string", "LAMMPS data file to start from (atom_style sphere; type 2 = bed)"},
+                 [](SimParams& p, std::string_view k, const RawValue& v) { p.start = as_string(k, v); }});
+    t.push_back({{"contact", "string", "contact law: hooke or hertz (default hooke)"},
+                 [](SimParams& p, std::string_view k, const RawValue& v) {
+                   const std::string s = as_string(k, v);
+                   if (s == "hooke") p.contact = ContactLaw::hooke;
+                   else if (s == "hertz") p.contact = ContactLaw::hertz;
+                   else throw ParamError(std::string(k), v.text, "must be hooke or hertz");
+                 }});
+    number("kn", "normal stiffness k_n, mg/d (default 2e5)", &SimParams::kn, [](double x) { return x > 0; },
+           "must be > 0");
+    number("kt_ratio", "k_t / k_n (default 2/7)", &SimParams::kt_ratio, [](double x) { return x >= 0; },
+           "must be >= 0");
+    number("eps", "coefficient of restitution (default 0.88); gamma_n, if given, wins", &SimParams::eps,
+           [](double x) { return x > 0 && x <= 1; }, "must be in (0, 1]");
+    t.push_back({{"gamma_n", "number", "normal damping gamma_n (default: derived from eps); wins over eps"},
+                 [](SimParams& p, std::string_view k, const RawValue& v) {
+                   if (v.json && v.json->is_null()) { p.gamma_n = -1.0; return; }
+                   const double x = as_number(k, v);
+                   require(x >= 0, k, v, "must be >= 0");
+                   p.gamma_n = x;
+                 }});
+    number("gamma_t", "tangential damping gamma_t (default 0)", &SimParams::gamma_t,
+           [](double x) { return x >= 0; }, "must be >= 0");
+    number("mu", "Coulomb friction coefficient (default 0.5); 0 selects the frictionless fast path",
+           &SimParams::mu, [](double x) { return x >= 0; }, "must be >= 0");
+    number("dt_factor", "time step dt = dt_factor * sqrt(m/k_n) (default 0.05)", &SimParams::dt_factor,
+           [](double x) { return x > 0 && x <= 0.5; }, "must be in (0, 0.5]");
+    number("ke_stop", "stop when kinetic energy per grain < ke_stop, mgd (default 1e-8)",
+           &SimParams::ke_stop, [](double x) { return x > 0; }, "must be > 0");
+    integer("max_steps", "give up (not converged) after this many steps (default 1e8)", &SimParams::max_steps,
+            1, std::numeric_limits<std::int64_t>::max() / 2, "must be >= 1");
+    integer("ke_check_every", "steps between kinetic-energy checks (default 1000)",
+            &SimParams::ke_check_every, 1, 100'000'000, "must be >= 1");
+    number("skin", "Verlet list skin, d (default 0.1)", &SimParams::skin,
+           [](double x) { return x > 0 && x <= 1; }, "must be in (0, 1]");
+    number("bulk_bottom", "bulk region starts this far above the bed plane, d (default 4)",
+           &SimParams::bulk_bottom, [](double x) { return x >= 0; }, "must be >= 0");
+    number("bulk_top", "bulk region ends this far below the free surface, d (default 4)",
+           &SimParams::bulk_top, [](double x) { return x >= 0; }, "must be >= 0");
+    return t;
+  }();
+  return table;
+}
+
+const Entry* find_entry(std::string_view key) {
+  for (const auto& e : entries())
+    if (e.info.name == key) return &e;
+  return nullptr;
+}
+
+}  // namespace
+
+const std::vector<ParamInfo>& param_table() {
+  static const std::vector<ParamInfo> infos = [] {
+    std::vector<ParamInfo> v;
+    for (const auto& e : entries()) v.push_back(e.info);
+    return v;
+  }();
+  return infos;
+}
+
+bool is_param_key(std::string_view key) { return find_entry(key) != nullptr; }
+
+void set_param(SimParams& p, std::string_view key, std::string_view value) {
+  const Entry* e = find_entry(key);
+  if (!e) throw ParamError(std::string(key), std::string(value), "unknown parameter");
+  e->set(p, key, RawValue{std::string(value), nullptr});
+}
+
+void set_param_json(SimParams& p, std::string_view key, const nlohmann::json& value) {
+  const Entry* e = find_entry(key);
+  if (!e) throw ParamError(std::string(key), value.dump(), "unknown parameter");
+  e->set(p, key, RawValue{value.dump(), &value});
+}
+
+void validate(const SimParams& p) {
+  // The cell grid needs at least three cells per periodic direction so that
+  // each pair is found once; a cell is one diameter plus the skin.
+  if (p.start.empty()) {
+    const double min_box = 3.0 * (1.0 + p.skin);
+    if (p.Lx < min_box)
+      throw ParamError("Lx", std::to_string(p.Lx), "box too small: need Lx >= 3 (d + skin) = " + std::to_string(min_box));
+    if (p.Ly < min_box)
+      throw ParamError("Ly", std::to_string(p.Ly), "box too small: need Ly >= 3 (d + skin) = " + std::to_string(min_box));
+  }
+  if (p.gamma_n >= 0.0 && p.gamma_n * p.gamma_n / 4.0 >= 2.0 * p.kn)
+    throw ParamError("gamma_n", std::to_string(p.gamma_n), "overdamped: need gamma_n^2/4 < 2 k_n/m");
+}
+
+nlohmann::json params_to_json(const SimParams& p) {
+  nlohmann::json j;
+  j["N"] = p.N;
+  j["Lx"] = p.Lx;
+  j["Ly"] = p.Ly;
+  j["phi_i"] = p.phi_i;
+  j["seed"] = p.seed;
+  j["init_ke"] = p.init_ke;
+  j["bed"] = p.bed;
+  j["gravity"] = p.gravity;
+  j["start"] = p.start;
+  j["contact"] = std::string(to_string(p.contact));
+  j["kn"] = p.kn;
+  j["kt_ratio"] = p.kt_ratio;
+  j["eps"] = p.eps;
+  j["gamma_n"] = p.gamma_n >= 0.0 ? nlohmann::json(p.gamma_n) : nlohmann::json(nullptr);
+  j["gamma_t"] = p.gamma_t;
+  j["mu"] = p.mu;
+  j["dt_factor"] = p.dt_factor;
+  j["ke_stop"] = p.ke_stop;
+  j["max_steps"] = p.max_steps;
+  j["ke_check_every"] = p.ke_check_every;
+  j["skin"] = p.skin;
+  j["bulk_bottom"] = p.bulk_bottom;
+  j["bulk_top"] = p.bulk_top;
+  return j;
+}
+
+}  // namespace granstudy

@@ -1,0 +1,87 @@
+// Every parameter of one simulation, with the paper's defaults (MODEL.md),
+// set by name from "KEY=VALUE" strings or JSON, validated in one place.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace granstudy {
+
+enum class ContactLaw { hooke, hertz };
+
+struct SimParams {
+  // Scene (MODEL.md "Scene").
+  std::int64_t N = 5000;       // mobile grains (ignored with a start file)
+  double Lx = 10.0, Ly = 10.0; // periodic box, in d (ignored with a start file)
+  double phi_i = 0.13;         // initial packing fraction of the slab
+  std::uint64_t seed = 1;      // bed and grain placement, initial velocities
+  double init_ke = 0.0;        // mean initial kinetic energy per grain, mgd
+  bool bed = true;             // rough bed at z = 0
+  double gravity = 1.0;        // g, in units of g
+  std::string start;           // LAMMPS data file to start from ("" = generate)
+
+  // Contact law (MODEL.md "Contact law").
+  ContactLaw contact = ContactLaw::hooke;
+  double kn = 2e5;             // normal stiffness, mg/d
+  double kt_ratio = 2.0 / 7.0; // k_t / k_n
+  double eps = 0.88;           // restitution; used only when gamma_n is not given
+  double gamma_n = -1.0;       // normal damping; < 0 means "derive from eps"
+  double gamma_t = 0.0;        // tangential damping
+  double mu = 0.5;             // Coulomb friction coefficient
+
+  // Integration and stopping (MODEL.md "Restitution..." and "Stopping").
+  double dt_factor = 0.05;     // dt = dt_factor * sqrt(m / k_n)
+  double ke_stop = 1e-8;       // stop when KE per grain < ke_stop, mgd
+  std::int64_t max_steps = 100'000'000;
+  std::int64_t ke_check_every = 1000;  // steps between KE checks
+  double skin = 0.1;           // Verlet skin, d
+
+  // Measurement (MODEL.md "What is measured").
+  double bulk_bottom = 4.0;    // bulk starts this far above the bed plane z = 0
+  double bulk_top = 4.0;       // bulk ends this far below the free surface
+
+  // Derived quantities.
+  double kt() const { return kt_ratio * kn; }
+  double gamma_n_effective() const;  // gamma_n if given, else from eps (MODEL.md)
+  double dt() const;                 // dt_factor * sqrt(m/k_n), m = 1
+};
+
+// A bad parameter: which key, which value, and why.
+struct ParamError : std::runtime_error {
+  ParamError(std::string key_, std::string value_, std::string why_);
+  std::string key, value, why;
+};
+
+// gamma_n = 2 sqrt(2 k_n / m) (-ln eps) / sqrt(pi^2 + ln^2 eps)   (MODEL.md)
+double gamma_n_from_eps(double kn, double eps, double m = 1.0);
+// eps = exp(-gamma_n t_col / 2), t_col = pi (2 k_n/m - gamma_n^2/4)^(-1/2)
+double eps_from_gamma_n(double kn, double gamma_n, double m = 1.0);
+double collision_time(double kn, double gamma_n, double m = 1.0);
+
+// One known key.
+struct ParamInfo {
+  std::string_view name;
+  std::string_view type;  // "int", "number", "string", "bool"
+  std::string_view help;
+};
+const std::vector<ParamInfo>& param_table();
+bool is_param_key(std::string_view key);
+
+// Set one key from text ("KEY=VALUE" from the command line). Throws ParamError.
+void set_param(SimParams& p, std::string_view key, std::string_view value);
+// Set one key from a JSON value (study files). Throws ParamError.
+void set_param_json(SimParams& p, std::string_view key, const nlohmann::json& value);
+// Cross-key checks (box large enough, etc.). Throws ParamError.
+void validate(const SimParams& p);
+
+// Every key with its value; gamma_n is null when derived from eps.
+nlohmann::json params_to_json(const SimParams& p);
+
+std::string_view to_string(ContactLaw law);
+
+}  // namespace granstudy

@@ -1,0 +1,341 @@
+#include "engine/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/rng.hpp"
+
+namespace granstudy {
+
+namespace {
+
+constexpr double kDiameter = 1.0;
+constexpr double kRadius = 0.5;
+// m = 1 for d = 1 (MODEL.md "Units"): density 6/pi.
+constexpr double kGrainMass = 1.0;
+
+// Periodic minimum image of a separation.
+double min_image(double dx, double L) {
+  if (dx > 0.5 * L) return dx - L;
+  if (dx < -0.5 * L) return dx + L;
+  return dx;
+}
+
+// A 2D periodic cell grid of cells at least one diameter wide, holding
+// indices into a list of disc centres.
+struct DiscGrid {
+  int nx, ny;
+  double Lx, Ly;
+  std::vector<std::vector<int>> cells;
+  DiscGrid(double lx, double ly) : Lx(lx), Ly(ly) {
+    nx = std::max(1, static_cast<int>(std::floor(lx / kDiameter)));
+    ny = std::max(1, static_cast<int>(std::floor(ly / kDiameter)));
+    cells.resize(static_cast<std::size_t>(nx * ny));
+  }
+  int cx(double x) const { return std::clamp(static_cast<int>(x / Lx * nx), 0, nx - 1); }
+  int cy(double y) const { return std::clamp(static_cast<int>(y / Ly * ny), 0, ny - 1); }
+  bool fits(double x, double y, const std::vector<Vec3>& c) const {
+    const int ix = cx(x), iy = cy(y);
+    for (int ox = -1; ox <= 1; ++ox)
+      for (int oy = -1; oy <= 1; ++oy) {
+        const int jx = (ix + ox + nx) % nx, jy = (iy + oy + ny) % ny;
+        for (int k : cells[static_cast<std::size_t>(jx * ny + jy)]) {
+          const double dx = min_image(x - c[static_cast<std::size_t>(k)].x, Lx);
+          const double dy = min_image(y - c[static_cast<std::size_t>(k)].y, Ly);
+          if (dx * dx + dy * dy < kDiameter * kDiameter) return false;
+        }
+      }
+    return true;
+  }
+  void add(double x, double y, std::vector<Vec3>& c) {
+    cells[static_cast<std::size_t>(cx(x) * ny + cy(y))].push_back(static_cast<int>(c.size()));
+    c.push_back({x, y, 0.0});
+  }
+};
+
+}  // namespace
+
+void place_bed(GrainState& s, std::uint64_t seed) {
+  Rng rng(seed * 3 + 1);
+  DiscGrid grid(s.Lx, s.Ly);
+  std::vector<Vec3> centres;
+  // Random sequential addition: attempts in proportion to the area.
+  const auto attempts = static_cast<std::int64_t>(200.0 * s.Lx * s.Ly) + 100;
+  for (std::int64_t a = 0; a < attempts; ++a) {
+    const double x = rng.uniform(0.0, s.Lx), y = rng.uniform(0.0, s.Ly);
+    if (grid.fits(x, y, centres)) grid.add(x, y, centres);
+  }
+  // Saturate: wherever a disc still fits on a grid of spacing h, add one.
+  // Afterwards any remaining hole is narrower than about d + h/2: no grain
+  // of diameter d can pass through the bed plane.
+  const double h = 0.05;
+  const int gx = static_cast<int>(std::ceil(s.Lx / h)), gy = static_cast<int>(std::ceil(s.Ly / h));
+  for (int i = 0; i < gx; ++i)
+    for (int j = 0; j < gy; ++j) {
+      const double x = (i + 0.5) * s.Lx / gx, y = (j + 0.5) * s.Ly / gy;
+      if (grid.fits(x, y, centres)) grid.add(x, y, centres);
+    }
+  const std::size_t first = s.size();
+  s.resize(first + centres.size());
+  for (std::size_t k = 0; k < centres.size(); ++k) {
+    const std::size_t i = first + k;
+    s.x[i] = centres[k];
+    s.radius[i] = kRadius;
+    s.mass[i] = kGrainMass;
+    s.tag[i] = static_cast<std::int32_t>(i);
+  }
+}
+
+void place_grains(GrainState& s, const SimParams& p) {
+  const auto n = static_cast<std::size_t>(p.N);
+  // Slab of height H = N (pi/6) / (phi_i Lx Ly) above the bed top (z = 0.5);
+  // centres lie inside it, at least a radius from its faces.
+  const double H = static_cast<double>(p.N) * (std::numbers::pi / 6.0) / (p.phi_i * p.Lx * p.Ly);
+  const double z0 = p.bed ? 0.5 : 0.0;
+  const double zlo = z0 + kRadius, zhi = std::max(zlo, z0 + H - kRadius);
+  const int nx = std::max(1, static_cast<int>(std::floor(p.Lx / kDiameter)));
+  const int ny = std::max(1, static_cast<int>(std::floor(p.Ly / kDiameter)));
+  const int nz = std::max(1, static_cast<int>(std::floor((zhi - zlo + kDiameter) / kDiameter)));
+  const double hz = (zhi - zlo + kDiameter) / nz;
+  std::vector<std::vector<int>> cells(static_cast<std::size_t>(nx) * ny * nz);
+  auto cell_of = [&](const Vec3& q, int& ix, int& iy, int& iz) {
+    ix = std::clamp(static_cast<int>(q.x / p.Lx * nx), 0, nx - 1);
+    iy = std::clamp(static_cast<int>(q.y / p.Ly * ny), 0, ny - 1);
+    iz = std::clamp(static_cast<int>((q.z - zlo + 0.5 * kDiameter) / hz), 0, nz - 1);
+  };
+  std::vector<Vec3> placed;
+  placed.reserve(n);
+  Rng rng(p.seed * 3 + 2);
+  const std::int64_t max_attempts = 1000 * p.N + 1'000'000;
+  std::int64_t attempts = 0;
+  while (placed.size() < n) {
+    if (++attempts > max_attempts)
+      throw ParamError("phi_i", std::to_string(p.phi_i),
+                       "could place only " + std::to_string(placed.size()) + " of " + std::to_string(n) +
+                           " grains without overlap (random sequential addition jams near 0.38)");
+    const Vec3 q{rng.uniform(0.0, p.Lx), rng.uniform(0.0, p.Ly), rng.uniform(zlo, zhi)};
+    int ix, iy, iz;
+    cell_of(q, ix, iy, iz);
+    bool ok = true;
+    for (int ox = -1; ox <= 1 && ok; ++ox)
+      for (int oy = -1; oy <= 1 && ok; ++oy)
+        for (int oz = -1; oz <= 1 && ok; ++oz) {
+          const int jz = iz + oz;
+          if (jz < 0 || jz >= nz) continue;
+          const int jx = (ix + ox + nx) % nx, jy = (iy + oy + ny) % ny;
+          for (int k : cells[(static_cast<std::size_t>(jx) * ny + jy) * nz + jz]) {
+            const Vec3& o = placed[static_cast<std::size_t>(k)];
+            const double dx = min_image(q.x - o.x, p.Lx), dy = min_image(q.y - o.y, p.Ly), dz = q.z - o.z;
+            if (dx * dx + dy * dy + dz * dz < kDiameter * kDiameter) { ok = false; break; }
+          }
+        }
+    if (!ok) continue;
+    cells[(static_cast<std::size_t>(ix) * ny + iy) * nz + iz].push_back(static_cast<int>(placed.size()));
+    placed.push_back(q);
+  }
+  const std::size_t first = s.size();
+  s.resize(first + n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = first + k;
+    s.x[i] = placed[k];
+    s.radius[i] = kRadius;
+    s.mass[i] = kGrainMass;
+    s.tag[i] = static_cast<std::int32_t>(i);
+  }
+}
+
+void set_initial_velocities(GrainState& s, double init_ke, std::uint64_t seed) {
+  if (init_ke <= 0.0 || s.n_mobile == 0) return;
+  Rng rng(seed * 3 + 3);
+  Vec3 momentum{};
+  double mass = 0.0;
+  for (std::size_t i = 0; i < s.n_mobile; ++i) {
+    s.v[i] = {rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)};
+    momentum += s.mass[i] * s.v[i];
+    mass += s.mass[i];
+  }
+  const Vec3 vcm = (1.0 / mass) * momentum;
+  double ke = 0.0;
+  for (std::size_t i = 0; i < s.n_mobile; ++i) {
+    if (s.n_mobile > 1) s.v[i] -= vcm;
+    ke += 0.5 * s.mass[i] * norm2(s.v[i]);
+  }
+  const double scale = std::sqrt(init_ke * static_cast<double>(s.n_mobile) / ke);
+  for (std::size_t i = 0; i < s.n_mobile; ++i) s.v[i] = scale * s.v[i];
+}
+
+GrainState build_scene(const SimParams& p) {
+  validate(p);
+  GrainState s;
+  s.Lx = p.Lx;
+  s.Ly = p.Ly;
+  // Mobile grains first, then the bed, so that tags follow the index layout.
+  GrainState bed;
+  bed.Lx = p.Lx;
+  bed.Ly = p.Ly;
+  if (p.bed) place_bed(bed, p.seed);
+  place_grains(s, p);
+  s.n_mobile = s.size();
+  const std::size_t nb = bed.size();
+  s.resize(s.n_mobile + nb);
+  for (std::size_t k = 0; k < nb; ++k) {
+    const std::size_t i = s.n_mobile + k;
+    s.x[i] = bed.x[k];
+    s.radius[i] = bed.radius[k];
+    s.mass[i] = bed.mass[k];
+    s.tag[i] = static_cast<std::int32_t>(i);
+  }
+  set_initial_velocities(s, p.init_ke, p.seed);
+  return s;
+}
+
+// ---------------------------------------------------------------- LAMMPS data
+
+namespace {
+
+std::string strip_comment(const std::string& line) {
+  auto pos = line.find('#');
+  std::string s = pos == std::string::npos ? line : line.substr(0, pos);
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+[[noreturn]] void fail(const std::string& path, int line, const std::string& why) {
+  throw StartFileError(path + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + why);
+}
+
+}  // namespace
+
+GrainState read_lammps_data(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) fail(path, 0, "cannot open start file");
+  std::string line;
+  int lineno = 0;
+  long long natoms = -1;
+  double xlo = 0, xhi = 0, ylo = 0, yhi = 0, zlo = 0, zhi = 0;
+  bool have_x = false, have_y = false;
+  std::getline(in, line);  // the first line is a title
+  ++lineno;
+  struct Row { long long id; int type; double d, rho; Vec3 x; Vec3 v{}; Vec3 w{}; bool has_v = false; };
+  std::vector<Row> rows;
+  std::vector<long long> index_of_id;
+  std::string section;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const std::string s = strip_comment(line);
+    if (s.empty()) continue;
+    std::istringstream ls(s);
+    if (section.empty() || std::isalpha(static_cast<unsigned char>(s[0]))) {
+      if (s.rfind("Atoms", 0) == 0) { section = "Atoms"; continue; }
+      if (s.rfind("Velocities", 0) == 0) { section = "Velocities"; continue; }
+      if (std::isalpha(static_cast<unsigned char>(s[0]))) {
+        fail(path, lineno, "unsupported section '" + s + "' (expected Atoms or Velocities)");
+      }
+      // Header keywords.
+      if (s.find("atom types") != std::string::npos) continue;
+      if (s.find(" atoms") != std::string::npos) {
+        if (!(ls >> natoms) || natoms < 1) fail(path, lineno, "bad atom count");
+        continue;
+      }
+      double a, b;
+      std::string k1, k2;
+      if (ls >> a >> b >> k1 >> k2) {
+        if (k1 == "xlo") { xlo = a; xhi = b; have_x = true; continue; }
+        if (k1 == "ylo") { ylo = a; yhi = b; have_y = true; continue; }
+        if (k1 == "zlo") { zlo = a; zhi = b; continue; }
+      }
+      if (s.find("xy xz yz") != std::string::npos) fail(path, lineno, "triclinic boxes are not supported");
+      fail(path, lineno, "unrecognised header line '" + s + "'");
+    }
+    if (section == "Atoms") {
+      Row r{};
+      if (!(ls >> r.id >> r.type >> r.d >> r.rho >> r.x.x >> r.x.y >> r.x.z))
+        fail(path, lineno, "expected 'id type diameter density x y z' (atom_style sphere)");
+      if (r.d <= 0 || r.rho <= 0) fail(path, lineno, "diameter and density must be > 0");
+      if (r.id < 1 || r.id > natoms) fail(path, lineno, "atom id out of range 1.." + std::to_string(natoms));
+      rows.push_back(r);
+    } else {
+      long long id;
+      Vec3 vv, ww;
+      if (!(ls >> id >> vv.x >> vv.y >> vv.z >> ww.x >> ww.y >> ww.z))
+        fail(path, lineno, "expected 'id vx vy vz wx wy wz' in Velocities");
+      if (index_of_id.empty()) {
+        index_of_id.assign(static_cast<std::size_t>(natoms) + 1, -1);
+        for (std::size_t k = 0; k < rows.size(); ++k) index_of_id[static_cast<std::size_t>(rows[k].id)] = static_cast<long long>(k);
+      }
+      if (id < 1 || id > natoms || index_of_id[static_cast<std::size_t>(id)] < 0)
+        fail(path, lineno, "velocity for unknown atom id " + std::to_string(id));
+      Row& r = rows[static_cast<std::size_t>(index_of_id[static_cast<std::size_t>(id)])];
+      r.v = vv;
+      r.w = ww;
+      r.has_v = true;
+    }
+  }
+  (void)zlo;
+  (void)zhi;
+  if (natoms < 0) fail(path, 0, "no 'atoms' line in the header");
+  if (!have_x || !have_y) fail(path, 0, "missing xlo xhi or ylo yhi in the header");
+  if (static_cast<long long>(rows.size()) != natoms)
+    fail(path, 0, "header says " + std::to_string(natoms) + " atoms, Atoms section has " + std::to_string(rows.size()));
+  GrainState s;
+  s.Lx = xhi - xlo;
+  s.Ly = yhi - ylo;
+  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
+    const bool abed = a.type == 2, bbed = b.type == 2;
+    if (abed != bbed) return !abed;
+    return a.id < b.id;
+  });
+  s.resize(rows.size());
+  double dmax = 0.0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    if (r.type != 2) s.n_mobile = i + 1;
+    s.x[i] = {r.x.x - xlo, r.x.y - ylo, r.x.z};
+    s.x[i].x -= s.Lx * std::floor(s.x[i].x / s.Lx);
+    s.x[i].y -= s.Ly * std::floor(s.x[i].y / s.Ly);
+    s.v[i] = r.type == 2 ? Vec3{} : r.v;
+    s.omega[i] = r.type == 2 ? Vec3{} : r.w;
+    s.radius[i] = 0.5 * r.d;
+    s.mass[i] = r.rho * std::numbers::pi / 6.0 * r.d * r.d * r.d;
+    s.tag[i] = static_cast<std::int32_t>(i);
+    dmax = std::max(dmax, r.d);
+  }
+  if (s.n_mobile == 0) fail(path, 0, "no mobile grains (every atom is type 2, the bed)");
+  if (s.Lx < 3.0 * dmax || s.Ly < 3.0 * dmax) fail(path, 0, "box too small: need Lx, Ly >= 3 diameters");
+  return s;
+}
+
+void write_lammps_data(const std::string& path, const GrainState& s) {
+  std::FILE* out = std::fopen(path.c_str(), "w");
+  if (!out) throw StartFileError(path + ": cannot write");
+  double zmin = 0.0, zmax = 1.0;
+  for (const auto& q : s.x) { zmin = std::min(zmin, q.z); zmax = std::max(zmax, q.z); }
+  std::fprintf(out, "granstudy start configuration (atom_style sphere; type 2 = fixed bed)\n\n");
+  std::fprintf(out, "%zu atoms\n2 atom types\n\n", s.size());
+  std::fprintf(out, "0 %.17g xlo xhi\n0 %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n", s.Lx, s.Ly, zmin - 1.0,
+               zmax + 1.0);
+  std::fprintf(out, "Atoms # sphere\n\n");
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double d = 2.0 * s.radius[i];
+    const double rho = s.mass[i] / (std::numbers::pi / 6.0 * d * d * d);
+    double x = s.x[i].x - s.Lx * std::floor(s.x[i].x / s.Lx);
+    double y = s.x[i].y - s.Ly * std::floor(s.x[i].y / s.Ly);
+    std::fprintf(out, "%d %d %.17g %.17g %.17g %.17g %.17g\n", s.tag[i] + 1, s.is_bed(i) ? 2 : 1, d, rho, x, y,
+                 s.x[i].z);
+  }
+  std::fprintf(out, "\nVelocities\n\n");
+  for (std::size_t i = 0; i < s.size(); ++i)
+    std::fprintf(out, "%d %.17g %.17g %.17g %.17g %.17g %.17g\n", s.tag[i] + 1, s.v[i].x, s.v[i].y, s.v[i].z,
+                 s.omega[i].x, s.omega[i].y, s.omega[i].z);
+  if (std::fclose(out) != 0) throw StartFileError(path + ": write failed");
+}
+
+}  // namespace granstudy

@@ -1,0 +1,38 @@
+// The start of a run (MODEL.md "Scene"): rough bed, grains poured at phi_i,
+// optional initial velocities; or the whole start read from a LAMMPS data file.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "engine/params.hpp"
+#include "engine/state.hpp"
+
+namespace granstudy {
+
+// Bed spheres (diameter d = 1) centred in z = 0 by 2D random sequential
+// addition, then a sweep over a fine grid that adds a sphere wherever one
+// still fits, so that no grain can fall through.
+void place_bed(GrainState& s, std::uint64_t seed);
+
+// N grains uniform in the slab above the bed, no overlaps, O(N) with a cell grid.
+void place_grains(GrainState& s, const SimParams& p);
+
+// Random velocities with mean kinetic energy per grain exactly init_ke, zero momentum.
+void set_initial_velocities(GrainState& s, double init_ke, std::uint64_t seed);
+
+// The generated scene of MODEL.md for these parameters.
+GrainState build_scene(const SimParams& p);
+
+// A problem with a start file: which file, which line, and why.
+struct StartFileError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// LAMMPS data file, atom_style sphere: "id type diameter density x y z".
+// Type 2 is the fixed bed. The box comes from the header; x, y are shifted so
+// that the box starts at 0. An optional Velocities section is honoured.
+GrainState read_lammps_data(const std::string& path);
+void write_lammps_data(const std::string& path, const GrainState& s);
+
+}  // namespace granstudy

@@ -1,0 +1,121 @@
+#include "engine/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "engine/integrate.hpp"
+#include "engine/scene.hpp"
+
+namespace granstudy {
+
+std::string_view to_string(RunStatus s) {
+  switch (s) {
+    case RunStatus::converged: return "converged";
+    case RunStatus::not_converged: return "not_converged";
+    case RunStatus::failed: return "failed";
+    case RunStatus::interrupted: return "interrupted";
+  }
+  return "?";
+}
+
+namespace {
+GrainState initial_state(const SimParams& p) {
+  if (!p.start.empty()) return read_lammps_data(p.start);
+  return build_scene(p);
+}
+}  // namespace
+
+Simulation::Simulation(const SimParams& p) : Simulation(p, initial_state(p), true) {}
+
+Simulation::Simulation(const SimParams& p, GrainState initial) : Simulation(p, std::move(initial), true) {}
+
+Simulation::Simulation(const SimParams& p, GrainState initial, bool build_list)
+    : params_(p), state_(std::move(initial)), rng_(p.seed) {
+  setup(build_list);
+}
+
+void Simulation::setup(bool build_list) {
+  validate(params_);
+  // Model only what the scene needs: mu = 0 means no tangential history,
+  // no torque and no rotation (MODEL.md "Frictionless").
+  force_.friction = params_.mu > 0.0;
+  force_.law = params_.contact;
+  force_.gravity = params_.gravity;
+  force_.contact.kn = params_.kn;
+  force_.contact.kt = params_.kt();
+  force_.contact.gamma_n = params_.gamma_n_effective();
+  force_.contact.gamma_t = params_.gamma_t;
+  force_.contact.mu = params_.mu;
+  force_.contact.dt = params_.dt();
+  nl_.skin = params_.skin;
+  nl_.keep_history = force_.friction;
+  if (build_list) {
+    rebuild(state_, nl_, scratch_, true);
+    compute_forces(state_, nl_, force_);
+  }
+}
+
+void Simulation::step() {
+  const double dt = force_.contact.dt;
+  initial_integrate(state_, dt, force_.friction);
+  if (needs_rebuild(state_, nl_)) rebuild(state_, nl_, scratch_, true);
+  compute_forces(state_, nl_, force_);
+  final_integrate(state_, dt, force_.friction);
+  ++step_;
+}
+
+double Simulation::ke_per_grain() const { return granstudy::ke_per_grain(state_, force_.friction); }
+
+std::string Simulation::failure_reason() const {
+  for (std::size_t i = 0; i < state_.n_mobile; ++i) {
+    const Vec3& q = state_.x[i];
+    if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) || !std::isfinite(state_.v[i].z))
+      return "non-finite position or velocity (NaN): the time step is too large for this stiffness";
+    if (params_.bed && state_.n_bed() > 0 && q.z < -1.0) return "a grain was lost through the bed";
+  }
+  return {};
+}
+
+RunResult Simulation::run(const RunControl& control) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const std::int64_t step0 = step_;
+  RunResult result;
+  auto finish = [&](RunStatus st, std::string why) {
+    const double elapsed = std::chrono::duration<double>(clock::now() - t0).count();
+    wall_s_ += elapsed;
+    result.status = st;
+    result.reason = std::move(why);
+    result.steps = step_;
+    result.ke_per_grain = ke_per_grain();
+    result.wall_s = wall_s_;
+    result.particle_steps_per_s =
+        elapsed > 0 ? static_cast<double>(step_ - step0) * static_cast<double>(state_.n_mobile) / elapsed : 0.0;
+    return result;
+  };
+  const std::int64_t every = params_.ke_check_every;
+  while (true) {
+    // Run to the next check point on the global step grid, so a restored run
+    // checks at exactly the same steps as an uninterrupted one.
+    const std::int64_t next = std::min((step_ / every + 1) * every, params_.max_steps);
+    while (step_ < next) step();
+    const double ke = ke_per_grain();
+    if (!std::isfinite(ke)) return finish(RunStatus::failed, "non-finite kinetic energy (NaN)");
+    if (std::string why = failure_reason(); !why.empty()) return finish(RunStatus::failed, why);
+    if (ke < params_.ke_stop) return finish(RunStatus::converged, {});
+    if (step_ >= params_.max_steps)
+      return finish(RunStatus::not_converged, "max_steps reached before ke_stop (KE per grain " +
+                                                  std::to_string(ke) + ")");
+    if (control.on_check) {
+      RunProgress pr;
+      pr.step = step_;
+      pr.ke_per_grain = ke;
+      pr.ke_stop = params_.ke_stop;
+      pr.elapsed_s = std::chrono::duration<double>(clock::now() - t0).count();
+      pr.steps_per_second = pr.elapsed_s > 0 ? static_cast<double>(step_ - step0) / pr.elapsed_s : 0.0;
+      if (!control.on_check(pr)) return finish(RunStatus::interrupted, "paused");
+    }
+  }
+}
+
+}  // namespace granstudy

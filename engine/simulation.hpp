@@ -1,0 +1,93 @@
+// One simulation of the paper's protocol: pour, settle, stop at ke_stop.
+// A Simulation owns all of its state (no globals), so many can run at once
+// in one process, each on its own thread. One step, top to bottom:
+//   integrate.cpp  initial_integrate   half kick, drift
+//   neighbor.cpp   needs_rebuild / rebuild (wrap, sort, list, history)
+//   force.cpp      compute_forces      pair loop + gravity
+//   integrate.cpp  final_integrate     half kick
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+
+#include "engine/force.hpp"
+#include "engine/neighbor.hpp"
+#include "engine/params.hpp"
+#include "engine/rng.hpp"
+#include "engine/state.hpp"
+
+namespace granstudy {
+
+enum class RunStatus { converged, not_converged, failed, interrupted };
+std::string_view to_string(RunStatus s);
+
+struct RunProgress {
+  std::int64_t step = 0;
+  double ke_per_grain = 0.0;
+  double ke_stop = 0.0;
+  double steps_per_second = 0.0;  // over this call of run()
+  double elapsed_s = 0.0;         // over this call of run()
+};
+
+struct RunControl {
+  // Called at every KE check; return false to pause (status interrupted).
+  std::function<bool(const RunProgress&)> on_check;
+};
+
+struct RunResult {
+  RunStatus status = RunStatus::not_converged;
+  std::string reason;       // why, for anything but converged
+  std::int64_t steps = 0;   // total steps of the simulation so far
+  double ke_per_grain = 0.0;
+  double wall_s = 0.0;      // all run() calls together, restored runs included
+  double particle_steps_per_s = 0.0;
+};
+
+class Simulation {
+ public:
+  // The generated scene, or the start file named by p.start.
+  explicit Simulation(const SimParams& p);
+  // A given initial state (tests, imports).
+  Simulation(const SimParams& p, GrainState initial);
+
+  // One velocity-Verlet step.
+  void step();
+  // Step until KE per grain < ke_stop (checked every ke_check_every steps),
+  // max_steps, a failure, or on_check asks to pause.
+  RunResult run(const RunControl& control = {});
+
+  const SimParams& params() const { return params_; }
+  const GrainState& state() const { return state_; }
+  GrainState& mutable_state() { return state_; }
+  const NeighborList& neighbors() const { return nl_; }
+  const ForceSettings& force_settings() const { return force_; }
+  std::int64_t steps() const { return step_; }
+  double dt() const { return force_.contact.dt; }
+  bool frictional() const { return force_.friction; }
+  double ke_per_grain() const;
+  double wall_seconds() const { return wall_s_; }
+
+  // The complete state as a versioned, checksummed binary blob, and back.
+  std::string checkpoint() const;
+  static Simulation restore(const SimParams& p, std::string_view blob);
+
+ private:
+  Simulation(const SimParams& p, GrainState initial, bool build_list);
+  void setup(bool build_list);
+  std::string failure_reason() const;
+
+  SimParams params_;
+  GrainState state_;
+  NeighborList nl_;
+  NeighborScratch scratch_;
+  ForceSettings force_;
+  Rng rng_;
+  std::int64_t step_ = 0;
+  double wall_s_ = 0.0;
+
+  friend struct CheckpointAccess;
+};
+
+}  // namespace granstudy
