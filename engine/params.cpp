@@ -172,6 +172,8 @@ const std::vector<Entry>& entries() {
             &SimParams::ke_check_every, 1, 100'000'000, "must be >= 1");
     number("skin", "Verlet list skin, d (default 0.1)", &SimParams::skin,
            [](double x) { return x > 0 && x <= 1; }, "must be in (0, 1]");
+    t.push_back({{"fast_path", "bool", "with mu = 0, skip history, torque and rotation (default true)"},
+                 [](SimParams& p, std::string_view k, const RawValue& v) { p.fast_path = as_bool(k, v); }});
     number("bulk_bottom", "bulk region starts this far above the bed plane, d (default 4)",
            &SimParams::bulk_bottom, [](double x) { return x >= 0; }, "must be >= 0");
     number("bulk_top", "bulk region ends this far below the free surface, d (default 4)",
@@ -249,6 +251,7 @@ nlohmann::json params_to_json(const SimParams& p) {
   j["max_steps"] = p.max_steps;
   j["ke_check_every"] = p.ke_check_every;
   j["skin"] = p.skin;
+  j["fast_path"] = p.fast_path;
   j["bulk_bottom"] = p.bulk_bottom;
   j["bulk_top"] = p.bulk_top;
   return j;

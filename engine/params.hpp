@@ -40,6 +40,7 @@ struct SimParams {
   std::int64_t max_steps = 100'000'000;
   std::int64_t ke_check_every = 1000;  // steps between KE checks
   double skin = 0.1;           // Verlet skin, d
+  bool fast_path = true;       // mu = 0 uses the frictionless fast path; false forces the general path
 
   // Measurement (MODEL.md "What is measured").
   double bulk_bottom = 4.0;    // bulk starts this far above the bed plane z = 0

@@ -40,7 +40,7 @@ struct DiscGrid {
   }
   int cx(double x) const { return std::clamp(static_cast<int>(x / Lx * nx), 0, nx - 1); }
   int cy(double y) const { return std::clamp(static_cast<int>(y / Ly * ny), 0, ny - 1); }
-  bool fits(double x, double y, const std::vector<Vec3>& c) const {
+  bool fits(double x, double y, const std::vector<Vec3>& c, double dmin = kDiameter) const {
     const int ix = cx(x), iy = cy(y);
     for (int ox = -1; ox <= 1; ++ox)
       for (int oy = -1; oy <= 1; ++oy) {
@@ -48,7 +48,7 @@ struct DiscGrid {
         for (int k : cells[static_cast<std::size_t>(jx * ny + jy)]) {
           const double dx = min_image(x - c[static_cast<std::size_t>(k)].x, Lx);
           const double dy = min_image(y - c[static_cast<std::size_t>(k)].y, Ly);
-          if (dx * dx + dy * dy < kDiameter * kDiameter) return false;
+          if (dx * dx + dy * dy < dmin * dmin) return false;
         }
       }
     return true;
@@ -72,15 +72,24 @@ void place_bed(GrainState& s, std::uint64_t seed) {
     if (grid.fits(x, y, centres)) grid.add(x, y, centres);
   }
   // Saturate: wherever a disc still fits on a grid of spacing h, add one.
-  // Afterwards any remaining hole is narrower than about d + h/2: no grain
-  // of diameter d can pass through the bed plane.
-  const double h = 0.05;
-  const int gx = static_cast<int>(std::ceil(s.Lx / h)), gy = static_cast<int>(std::ceil(s.Ly / h));
-  for (int i = 0; i < gx; ++i)
-    for (int j = 0; j < gy; ++j) {
-      const double x = (i + 0.5) * s.Lx / gx, y = (j + 0.5) * s.Ly / gy;
-      if (grid.fits(x, y, centres)) grid.add(x, y, centres);
-    }
+  const auto sweep = [&](double h, double dmin) {
+    const int gx = static_cast<int>(std::ceil(s.Lx / h)), gy = static_cast<int>(std::ceil(s.Ly / h));
+    for (int i = 0; i < gx; ++i)
+      for (int j = 0; j < gy; ++j) {
+        const double x = (i + 0.5) * s.Lx / gx, y = (j + 0.5) * s.Ly / gy;
+        if (grid.fits(x, y, centres, dmin)) grid.add(x, y, centres);
+      }
+  };
+  sweep(0.05, kDiameter);
+  // A saturated random packing still has holes whose inscribed circle is only
+  // just below d: a grain pressed by the pile above would squeeze through
+  // them with a tiny overlap. Cover the plane instead: every point ends up
+  // within kCover (+ h/sqrt 2) of a bed centre, so passing the bed needs an
+  // overlap of ~0.09 d, a force of ~2e4 mg at k_n = 2e5. The few spheres this
+  // adds may overlap their neighbours by up to 0.1 d, which is harmless:
+  // bed-bed pairs are never computed.
+  constexpr double kCover = 0.9;
+  sweep(0.02, kCover);
   const std::size_t first = s.size();
   s.resize(first + centres.size());
   for (std::size_t k = 0; k < centres.size(); ++k) {

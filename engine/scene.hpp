@@ -11,8 +11,9 @@
 namespace granstudy {
 
 // Bed spheres (diameter d = 1) centred in z = 0 by 2D random sequential
-// addition, then a sweep over a fine grid that adds a sphere wherever one
-// still fits, so that no grain can fall through.
+// addition, then sweeps over fine grids that add a sphere wherever one still
+// fits and wherever a point is farther than 0.9 d from every bed centre, so
+// that no grain can be pushed through.
 void place_bed(GrainState& s, std::uint64_t seed);
 
 // N grains uniform in the slab above the bed, no overlaps, O(N) with a cell grid.

@@ -38,7 +38,7 @@ void Simulation::setup(bool build_list) {
   validate(params_);
   // Model only what the scene needs: mu = 0 means no tangential history,
   // no torque and no rotation (MODEL.md "Frictionless").
-  force_.friction = params_.mu > 0.0;
+  force_.friction = params_.mu > 0.0 || !params_.fast_path;
   force_.law = params_.contact;
   force_.gravity = params_.gravity;
   force_.contact.kn = params_.kn;

@@ -1,1 +1,35 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_executable(granstudy_tests
+  test_collision.cpp
+  test_friction.cpp
+  test_conservation.cpp
+  test_neighbor.cpp
+  test_fastpath_checkpoint.cpp
+  test_settle.cpp
+  test_params_scene.cpp)
+target_link_libraries(granstudy_tests PRIVATE granstudy::engine granstudy::warnings GTest::gtest_main)
+gtest_discover_tests(granstudy_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# CLI smoke tests: what a user types.
+set(GS $<TARGET_FILE:granstudy>)
+add_test(NAME cli.help COMMAND ${GS} --help)
+add_test(NAME cli.simulate_help COMMAND ${GS} simulate --help)
+add_test(NAME cli.params COMMAND ${GS} params)
+add_test(NAME cli.bad_key COMMAND ${GS} simulate --set nonsense=1)
+add_test(NAME cli.bad_value COMMAND ${GS} simulate --set kn=-5)
+add_test(NAME cli.missing_start COMMAND ${GS} simulate --start /nonexistent/start.data)
+set_tests_properties(cli.bad_key PROPERTIES PASS_REGULAR_EXPRESSION "parameter nonsense=1: unknown parameter")
+set_tests_properties(cli.bad_value PROPERTIES PASS_REGULAR_EXPRESSION "parameter kn=-5: must be > 0")
+set_tests_properties(cli.missing_start PROPERTIES PASS_REGULAR_EXPRESSION "start file does not exist")
+# Exit status 2 for bad input, checked by a wrapper.
+add_test(NAME cli.bad_input_exit_status
+  COMMAND ${CMAKE_COMMAND} -DGS=${GS} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit2.cmake)
+add_test(NAME cli.tiny_simulation
+  COMMAND ${GS} simulate --set N=60 --set Lx=4 --set Ly=4 --set phi_i=0.3 --set ke_stop=1e-6
+          --set bulk_bottom=1 --set bulk_top=1 --quiet
+          --dump ${CMAKE_CURRENT_BINARY_DIR}/tiny.dump --json ${CMAKE_CURRENT_BINARY_DIR}/tiny.json)
+set_tests_properties(cli.tiny_simulation PROPERTIES PASS_REGULAR_EXPRESSION "status +converged")
+add_test(NAME cli.start_file_roundtrip
+  COMMAND ${CMAKE_COMMAND} -DGS=${GS} -DDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/start_file.cmake)

@@ -1,0 +1,96 @@
+// The mu = 0 fast path against the general path, and checkpoint/restore
+// against an uninterrupted run: both must agree bit for bit.
+#include <gtest/gtest.h>
+
+#include "engine/checkpoint.hpp"
+#include "engine/scene.hpp"
+#include "helpers.hpp"
+
+namespace granstudy {
+namespace {
+
+SimParams pour(double mu) {
+  SimParams p;
+  p.N = 300;
+  p.Lx = p.Ly = 5.0;
+  p.phi_i = 0.3;
+  p.mu = mu;
+  p.init_ke = 5.0;
+  p.ke_stop = 1e-300;
+  return p;
+}
+
+void expect_identical(const GrainState& a, const GrainState& b) {
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.tag, b.tag);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.x[i], b.x[i]) << "grain " << i;
+    ASSERT_EQ(a.v[i], b.v[i]) << "grain " << i;
+    ASSERT_EQ(a.omega[i], b.omega[i]) << "grain " << i;
+  }
+}
+
+TEST(FastPath, FrictionlessFastPathEqualsGeneralPathAtMuZero) {
+  SimParams fast = pour(0.0), general = pour(0.0);
+  general.fast_path = false;
+  Simulation a(fast), b(general);
+  EXPECT_FALSE(a.frictional());
+  EXPECT_TRUE(b.frictional());
+  for (int k = 0; k < 60000; ++k) {
+    a.step();
+    b.step();
+  }
+  expect_identical(a.state(), b.state());
+  EXPECT_EQ(a.ke_per_grain(), b.ke_per_grain());
+  EXPECT_GT(a.neighbors().builds, 10);
+}
+
+TEST(Determinism, SameSeedSameBits) {
+  Simulation a(pour(0.5)), b(pour(0.5));
+  for (int k = 0; k < 20000; ++k) {
+    a.step();
+    b.step();
+  }
+  expect_identical(a.state(), b.state());
+}
+
+TEST(Checkpoint, RestoreAndContinueIsBitIdentical) {
+  for (double mu : {0.0, 0.5}) {
+    SimParams p = pour(mu);
+    p.max_steps = 50000;
+    Simulation straight(p);
+    Simulation interrupted(p);
+    for (int k = 0; k < 23456; ++k) interrupted.step();
+    const std::string blob = interrupted.checkpoint();
+    Simulation resumed = Simulation::restore(p, blob);
+    EXPECT_EQ(resumed.steps(), 23456);
+    const RunResult r1 = straight.run();
+    const RunResult r2 = resumed.run();
+    EXPECT_EQ(r1.status, RunStatus::not_converged);
+    EXPECT_EQ(r2.status, RunStatus::not_converged);
+    EXPECT_EQ(r1.steps, r2.steps);
+    expect_identical(straight.state(), resumed.state());
+    EXPECT_EQ(straight.neighbors().shear.size(), resumed.neighbors().shear.size());
+    for (std::size_t k = 0; k < straight.neighbors().shear.size(); ++k)
+      ASSERT_EQ(straight.neighbors().shear[k], resumed.neighbors().shear[k]);
+  }
+}
+
+TEST(Checkpoint, CorruptTruncatedOrForeignBlobsAreRejected) {
+  SimParams p = pour(0.5);
+  Simulation sim(p);
+  for (int k = 0; k < 100; ++k) sim.step();
+  const std::string blob = sim.checkpoint();
+  std::string flipped = blob;
+  flipped[blob.size() / 2] ^= 0x01;
+  EXPECT_THROW(Simulation::restore(p, flipped), CheckpointError);
+  EXPECT_THROW(Simulation::restore(p, blob.substr(0, blob.size() - 9)), CheckpointError);
+  EXPECT_THROW(Simulation::restore(p, "not a checkpoint"), CheckpointError);
+  SimParams other = p;
+  other.mu = 0.6;
+  EXPECT_THROW(Simulation::restore(other, blob), CheckpointError);
+  EXPECT_NO_THROW(Simulation::restore(p, blob));
+}
+
+}  // namespace
+}  // namespace granstudy

@@ -1,0 +1,98 @@
+// The Verlet list against brute-force O(N^2) contacts, at every step of a
+// short, violent settle in a small periodic box (many image pairs), and the
+// tangential history across rebuilds.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "engine/scene.hpp"
+#include "helpers.hpp"
+
+namespace granstudy {
+namespace {
+
+SimParams small_violent() {
+  SimParams p;
+  p.N = 250;
+  p.Lx = p.Ly = 4.0;
+  p.phi_i = 0.3;
+  p.init_ke = 30.0;
+  p.ke_stop = 1e-300;
+  return p;
+}
+
+TEST(Neighbor, ListContactsEqualBruteForceAtEveryStep) {
+  Simulation sim(small_violent());
+  std::size_t max_contacts = 0;
+  bool saw_image_pair = false;
+  for (int k = 0; k < 8000; ++k) {
+    // The violent start, then (skipping ahead) the dense pile on the bed.
+    if (k == 4000)
+      for (int q = 0; q < 60000; ++q) sim.step();
+    sim.step();
+    const auto brute = test::brute_force_contacts(sim.state());
+    const auto listed = test::list_contacts(sim.state(), sim.neighbors());
+    ASSERT_EQ(brute, listed) << "at step " << sim.steps();
+    max_contacts = std::max(max_contacts, brute.size());
+    if (!saw_image_pair)
+      for (auto sx : sim.neighbors().image_x) saw_image_pair |= sx != 0;
+  }
+  EXPECT_GT(max_contacts, 100u);
+  EXPECT_TRUE(saw_image_pair);
+  EXPECT_GT(sim.neighbors().builds, 20);
+}
+
+TEST(Neighbor, EachPairOnceAndNoBedBedPairs) {
+  Simulation sim(small_violent());
+  for (int k = 0; k < 500; ++k) sim.step();
+  const auto& s = sim.state();
+  const auto& nl = sim.neighbors();
+  std::set<std::pair<int, int>> seen;
+  for (std::size_t i = 0; i < s.n_mobile; ++i)
+    for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const auto j = static_cast<std::size_t>(nl.partner[static_cast<std::size_t>(k)]);
+      EXPECT_FALSE(s.is_bed(i) && s.is_bed(j));
+      EXPECT_TRUE(seen.insert({std::min(s.tag[i], s.tag[j]), std::max(s.tag[i], s.tag[j])}).second);
+    }
+}
+
+TEST(Neighbor, HistorySurvivesARebuildWithSorting) {
+  SimParams p = small_violent();
+  p.init_ke = 0.0;
+  p.phi_i = 0.3;
+  Simulation sim(p);
+  // Settle a while so that many contacts carry history, some across images.
+  for (int k = 0; k < 60000; ++k) sim.step();
+  GrainState s = sim.state();
+  NeighborList nl = sim.neighbors();
+  std::map<std::pair<int, int>, Vec3> before;  // shear as seen from the lower tag
+  for (std::size_t i = 0; i < s.n_mobile; ++i)
+    for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const Vec3 sh = nl.shear[static_cast<std::size_t>(k)];
+      if (sh == Vec3{}) continue;
+      const int ti = s.tag[i], tj = s.tag[static_cast<std::size_t>(nl.partner[static_cast<std::size_t>(k)])];
+      before[{std::min(ti, tj), std::max(ti, tj)}] = ti < tj ? sh : -sh;
+    }
+  ASSERT_GT(before.size(), 200u);
+  // Translate everything by half a box in x (a symmetry of the periodic scene):
+  // cells, images and the sorted order all change, the contacts do not.
+  const std::vector<std::int32_t> tags_before = s.tag;
+  for (auto& q : s.x) q.x = std::fmod(q.x + 0.5 * s.Lx, s.Lx);
+  NeighborScratch scratch;
+  rebuild(s, nl, scratch, true);
+  EXPECT_NE(s.tag, tags_before);  // the indices really were reshuffled
+  std::size_t found = 0;
+  for (std::size_t i = 0; i < s.n_mobile; ++i)
+    for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const int ti = s.tag[i], tj = s.tag[static_cast<std::size_t>(nl.partner[static_cast<std::size_t>(k)])];
+      auto it = before.find({std::min(ti, tj), std::max(ti, tj)});
+      if (it == before.end()) continue;
+      const Vec3 expect = ti < tj ? it->second : -it->second;
+      EXPECT_EQ(nl.shear[static_cast<std::size_t>(k)], expect);
+      ++found;
+    }
+  EXPECT_EQ(found, before.size());
+}
+
+}  // namespace
+}  // namespace granstudy
