@@ -37,6 +37,9 @@ if(NOT GRANSTUDY_GIT_REV)
   set(GRANSTUDY_GIT_REV "unknown")
 endif()
 
+# Executables land in build/ itself: build/granstudy, build/granstudy-bench.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
 find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(engine)

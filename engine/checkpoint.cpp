@@ -113,6 +113,7 @@ struct CheckpointAccess {
     r.vec(nl.offset); r.vec(nl.partner); r.vec(nl.image_x); r.vec(nl.image_y);
     r.vec(nl.shear); r.vec(nl.x_at_build);
     nl.builds = r.pod<std::int64_t>();
+    s.refresh_derived();
     const std::size_t n = s.x.size();
     if (s.v.size() != n || s.omega.size() != n || s.f.size() != n || s.torque.size() != n ||
         s.radius.size() != n || s.mass.size() != n || s.tag.size() != n || s.n_mobile > n ||

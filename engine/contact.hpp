@@ -47,7 +47,7 @@ inline ContactForce spring_dashpot(const ContactParams& p, const ContactInput& c
   ContactForce out{};
   const double r = std::sqrt(c.rsq);
   const double rinv = 1.0 / r;
-  const double rsqinv = 1.0 / c.rsq;
+  const double rsqinv = rinv * rinv;
   const double radsum = c.radi + c.radj;
 
   // Normal: F_n = scale (k_n delta n - m_eff gamma_n v_n).

@@ -5,21 +5,18 @@ namespace granstudy {
 void initial_integrate(GrainState& s, double dt, bool rotation) {
   const double dtf = 0.5 * dt;
   for (std::size_t i = 0; i < s.n_mobile; ++i) {
-    const double dtfm = dtf / s.mass[i];
-    s.v[i] += dtfm * s.f[i];
+    s.v[i] += (dtf * s.inv_mass[i]) * s.f[i];
     s.x[i] += dt * s.v[i];
   }
   if (rotation)
-    for (std::size_t i = 0; i < s.n_mobile; ++i)
-      s.omega[i] += (dtf / sphere_inertia(s.mass[i], s.radius[i])) * s.torque[i];
+    for (std::size_t i = 0; i < s.n_mobile; ++i) s.omega[i] += (dtf * s.inv_inertia[i]) * s.torque[i];
 }
 
 void final_integrate(GrainState& s, double dt, bool rotation) {
   const double dtf = 0.5 * dt;
-  for (std::size_t i = 0; i < s.n_mobile; ++i) s.v[i] += (dtf / s.mass[i]) * s.f[i];
+  for (std::size_t i = 0; i < s.n_mobile; ++i) s.v[i] += (dtf * s.inv_mass[i]) * s.f[i];
   if (rotation)
-    for (std::size_t i = 0; i < s.n_mobile; ++i)
-      s.omega[i] += (dtf / sphere_inertia(s.mass[i], s.radius[i])) * s.torque[i];
+    for (std::size_t i = 0; i < s.n_mobile; ++i) s.omega[i] += (dtf * s.inv_inertia[i]) * s.torque[i];
 }
 
 double ke_per_grain(const GrainState& s, bool rotation) {

@@ -91,6 +91,8 @@ void sort_mobile(GrainState& s, const CellGrid& g, NeighborScratch& w) {
   permute(s.radius, w.perm, w.tmp_double);
   permute(s.mass, w.perm, w.tmp_double);
   permute(s.tag, w.perm, w.tmp_int);
+  permute(s.inv_mass, w.perm, w.tmp_double);
+  permute(s.inv_inertia, w.perm, w.tmp_double);
 }
 
 // Old history keyed by the lower tag of each pair, stored as seen from that

@@ -49,6 +49,7 @@ void Simulation::setup(bool build_list) {
   force_.contact.dt = params_.dt();
   nl_.skin = params_.skin;
   nl_.keep_history = force_.friction;
+  state_.refresh_derived();
   if (build_list) {
     rebuild(state_, nl_, scratch_, true);
     compute_forces(state_, nl_, force_);

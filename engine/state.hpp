@@ -24,6 +24,9 @@ struct GrainState {
   std::vector<double> radius;
   std::vector<double> mass;
   std::vector<std::int32_t> tag;
+  // Derived from mass and radius (refresh_derived), kept so that the
+  // integrator multiplies instead of divides.
+  std::vector<double> inv_mass, inv_inertia;
 
   std::size_t size() const { return x.size(); }
   std::size_t n_bed() const { return x.size() - n_mobile; }
@@ -31,11 +34,21 @@ struct GrainState {
 
   void resize(std::size_t n) {
     x.resize(n); v.resize(n); omega.resize(n); f.resize(n); torque.resize(n);
-    radius.resize(n); mass.resize(n); tag.resize(n);
+    radius.resize(n); mass.resize(n); tag.resize(n); inv_mass.resize(n); inv_inertia.resize(n);
   }
+  void refresh_derived();
 };
 
 // Moment of inertia of a solid sphere: I = (2/5) m R^2 (MODEL.md "Units").
 inline double sphere_inertia(double m, double r) { return 0.4 * m * r * r; }
+
+inline void GrainState::refresh_derived() {
+  inv_mass.resize(size());
+  inv_inertia.resize(size());
+  for (std::size_t i = 0; i < size(); ++i) {
+    inv_mass[i] = 1.0 / mass[i];
+    inv_inertia[i] = 1.0 / sphere_inertia(mass[i], radius[i]);
+  }
+}
 
 }  // namespace granstudy

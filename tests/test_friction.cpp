@@ -76,6 +76,7 @@ TEST(Coulomb, SlidingContactSitsOnTheCone) {
   p.ke_stop = 1e-300;
   GrainState s = test::grains({{Vec3{5, 5, 1.0 - 5e-6}, Vec3{0.5, 0, 0}}, {Vec3{5, 5, 0}, Vec3{}}});
   s.n_mobile = 1;
+  s.refresh_derived();
   Simulation sim(p, s);
   NeighborList nl;
   nl.skin = p.skin;

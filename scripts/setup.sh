@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Set up granstudy on Debian 12: install the Debian packages it needs (as root,
+# only those missing), then configure and build an optimized build in build/.
+#   scripts/setup.sh               core packages + build
+#   scripts/setup.sh --with-lammps also LAMMPS, for granstudy-bench's comparison
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(g++ cmake make git libtbb-dev libeigen3-dev libsqlite3-dev sqlite3 nlohmann-json3-dev libgtest-dev
+          gnuplot-nox)
+if [[ "${1:-}" == "--with-lammps" ]]; then packages+=(lammps); fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}" >&2
+  SUDO=""
+  [[ $(id -u) -ne 0 ]] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$jobs" >/dev/null
+echo "setup: built build/granstudy" >&2
