@@ -23,7 +23,9 @@ add_library(granstudy::warnings ALIAS granstudy_warnings)
 add_library(granstudy_options INTERFACE)
 # Bit-identical results need IEEE semantics: no -ffast-math, no FMA contraction
 # that would differ between call sites.
-target_compile_options(granstudy_options INTERFACE -ffp-contract=off)
+# -fno-math-errno only drops the errno bookkeeping around sqrt (no change to
+# any result) and lets sqrt be a single instruction.
+target_compile_options(granstudy_options INTERFACE -ffp-contract=off -fno-math-errno)
 if(GRANSTUDY_NATIVE)
   target_compile_options(granstudy_options INTERFACE -march=native)
 endif()

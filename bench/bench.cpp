@@ -35,7 +35,7 @@ void usage() {
   std::puts(
       "usage: granstudy-bench [--set KEY=VALUE]... [--dense-steps N] [--no-lammps] [--lmp PATH] [--workdir DIR]\n"
       "\n"
-      "Default scene: N = 1000 grains in 10 d x 10 d, phi_i = 0.13, mu = 0.5, eps = 0.88, k_n = 2e5,\n"
+      "Default scene: N = 2000 grains in 10 d x 10 d, phi_i = 0.13, mu = 0.5, eps = 0.88, k_n = 2e5,\n"
       "settled to ke_stop = 1e-8 (checked every 1000 steps), by granstudy and by LAMMPS from the same\n"
       "start file. Prints particle-steps per second (mobile grains x steps / loop seconds).");
 }
@@ -107,7 +107,7 @@ void print_row(const char* what, std::size_t n, const Timing& t) {
 
 int main(int argc, char** argv) {
   Options o;
-  o.p.N = 1000;
+  o.p.N = 2000;
   o.p.max_steps = 20'000'000;
   try {
     for (int i = 1; i < argc; ++i) {

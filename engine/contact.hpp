@@ -67,7 +67,7 @@ inline ContactForce spring_dashpot(const ContactParams& p, const ContactInput& c
 
     Vec3& s = *shear;
     if (update_history) s += p.dt * vtr;
-    const double shrmag = norm(s);
+    const double shrmag2 = norm2(s);  // only compared with 0: no sqrt needed
     if (update_history) {
       // Project s onto the tangent plane: s <- s - (s.n) n.
       const double rsht = dot(s, c.del) * rsqinv;
@@ -75,23 +75,28 @@ inline ContactForce spring_dashpot(const ContactParams& p, const ContactInput& c
     }
     const double kt = scale * p.kt, gt = scale * c.meff * p.gamma_t;
     Vec3 ft = -1.0 * (kt * s + gt * vtr);
-    const double fs = norm(ft);
+    // Compare squares: the sqrt is taken only on the yield branch (and for
+    // ft_mag, which the force accumulation never reads, so it is optimized away).
+    const double fs2 = norm2(ft);
     const double fn_limit = p.mu * out.fn_mag;
-    if (fs > fn_limit) {
+    if (fs2 > fn_limit * fn_limit) {
       // Coulomb yield: scale F_t onto the cone and reset s so that
       // -k_t s - m_eff gamma_t v_t equals the scaled force.
-      if (shrmag != 0.0) {
-        const double ratio = fn_limit / fs;
+      if (shrmag2 != 0.0) {
+        const double ratio = fn_limit / std::sqrt(fs2);
         const double g_over_k = p.kt > 0.0 ? c.meff * p.gamma_t / p.kt : 0.0;
         if (update_history) s = ratio * (s + g_over_k * vtr) - g_over_k * vtr;
         ft = ratio * ft;
+        out.ft_mag = fn_limit;
       } else {
         ft = Vec3{};
+        out.ft_mag = 0.0;
       }
+    } else {
+      out.ft_mag = std::sqrt(fs2);
     }
     out.force = ccel * c.del + ft;
     out.n_cross_ft = rinv * cross(c.del, ft);
-    out.ft_mag = norm(ft);
     return out;
   }
 }
