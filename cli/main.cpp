@@ -12,6 +12,10 @@ void usage(std::FILE* out) {
                "usage: granstudy COMMAND [options]\n"
                "\n"
                "commands:\n"
+               "  run        run a study (a grid of simulations) into the SQLite database, resumably\n"
+               "  status     jobs by state, per study\n"
+               "  query      run SQL on the database (read-only), as csv, tsv, json or a table\n"
+               "  export     a job's final configuration as a LAMMPS dump or CSV\n"
                "  simulate   run one pour-and-settle simulation and print its measurements\n"
                "  scene      write the generated start of a simulation as a LAMMPS data file\n"
                "  params     list every parameter key with its meaning and default\n"
@@ -38,6 +42,10 @@ int main(int argc, char** argv) {
   if (cmd == "simulate") return granstudy::cli::cmd_simulate(argc, argv);
   if (cmd == "scene") return granstudy::cli::cmd_scene(argc, argv);
   if (cmd == "params") return granstudy::cli::cmd_params(argc, argv);
+  if (cmd == "run") return granstudy::cli::cmd_run(argc, argv);
+  if (cmd == "status") return granstudy::cli::cmd_status(argc, argv);
+  if (cmd == "query") return granstudy::cli::cmd_query(argc, argv);
+  if (cmd == "export") return granstudy::cli::cmd_export(argc, argv);
   std::fprintf(stderr, "granstudy: error: unknown command '%s' (try granstudy --help)\n", cmd.c_str());
   return 2;
 }

@@ -1,5 +1,6 @@
 #include "engine/checkpoint.hpp"
 
+#include <chrono>
 #include <cstring>
 #include <string>
 #include <type_traits>
@@ -86,7 +87,10 @@ struct CheckpointAccess {
   static void write(const Simulation& sim, Writer& w) {
     w.str(params_to_json(sim.params_).dump());
     w.pod(sim.step_);
-    w.pod(sim.wall_s_);
+    const double wall = sim.wall_s_ + (sim.in_run_ ? std::chrono::duration<double>(
+                                                       std::chrono::steady_clock::now() - sim.run_start_).count()
+                                                 : 0.0);
+    w.pod(wall);
     w.pod(sim.rng_.state());
     const GrainState& s = sim.state_;
     w.pod<std::uint64_t>(s.n_mobile);

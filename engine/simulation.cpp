@@ -80,11 +80,14 @@ std::string Simulation::failure_reason() const {
 RunResult Simulation::run(const RunControl& control) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
+  run_start_ = t0;
+  in_run_ = true;
   const std::int64_t step0 = step_;
   RunResult result;
   auto finish = [&](RunStatus st, std::string why) {
     const double elapsed = std::chrono::duration<double>(clock::now() - t0).count();
     wall_s_ += elapsed;
+    in_run_ = false;
     result.status = st;
     result.reason = std::move(why);
     result.steps = step_;

@@ -7,6 +7,7 @@
 //   integrate.cpp  final_integrate     half kick
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -85,7 +86,9 @@ class Simulation {
   ForceSettings force_;
   Rng rng_;
   std::int64_t step_ = 0;
-  double wall_s_ = 0.0;
+  double wall_s_ = 0.0;  // finished run() calls; checkpoint() adds the one in progress
+  std::chrono::steady_clock::time_point run_start_{};
+  bool in_run_ = false;
 
   friend struct CheckpointAccess;
 };

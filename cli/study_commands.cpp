@@ -1,0 +1,295 @@
+// granstudy run / status / query / export: the sweep and its database.
+#include <sqlite3.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "db/database.hpp"
+#include "db/store.hpp"
+#include "runner/runner.hpp"
+#include "runner/study.hpp"
+
+namespace granstudy::cli {
+
+namespace {
+
+constexpr const char* kRunHelp =
+    "usage: granstudy run STUDY.json [--db FILE] [--jobs N] [--dry-run] [--retry-failed]\n"
+    "                     [--checkpoint-every SECONDS] [--quiet]\n"
+    "\n"
+    "Expands the study into jobs and runs those not done yet, up to --jobs at once (default: the\n"
+    "hardware threads), each on its own single-threaded engine. Results go to the SQLite database\n"
+    "(default $GRANSTUDY_DB, else ./granstudy.db). Interrupted jobs resume from their last\n"
+    "checkpoint (every --checkpoint-every seconds, default 60); failed jobs run again only with\n"
+    "--retry-failed. SIGINT/SIGTERM checkpoint the running jobs and exit (130/143).\n"
+    "\n"
+    "Exit status: 0 every job done, 1 some failed or unfinished, 2 bad input, 130/143 stopped.\n";
+
+int error(const std::exception& e) {
+  std::fprintf(stderr, "granstudy: error: %s\n", e.what());
+  return 2;
+}
+
+double parse_number(const std::string& opt, const std::string& v, double lo) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !std::isfinite(x) || x < lo)
+    throw UsageError("option --" + opt + " = " + v + ": expected a number >= " + std::to_string(lo));
+  return x;
+}
+
+}  // namespace
+
+int cmd_run(int argc, char** argv) {
+  try {
+    Args a(argc, argv, 2);
+    if (a.flag("help")) {
+      std::fputs(kRunHelp, stdout);
+      return 0;
+    }
+    runner::RunOptions opt;
+    opt.db_path = a.value("db", runner::default_db_path());
+    if (auto j = a.value("jobs"); !j.empty()) opt.jobs = static_cast<int>(parse_number("jobs", j, 1));
+    if (auto c = a.value("checkpoint-every"); !c.empty()) opt.checkpoint_every = parse_number("checkpoint-every", c, 0);
+    opt.dry_run = a.flag("dry-run");
+    opt.retry_failed = a.flag("retry-failed");
+    opt.quiet = a.flag("quiet");
+    const auto pos = a.positionals();
+    a.finish();
+    if (pos.size() != 1) throw UsageError("run needs exactly one STUDY.json");
+    // Everything is checked before anything is written.
+    const runner::Study study = runner::load_study(pos[0]);
+    if (!opt.dry_run) db::check_database_path(opt.db_path);
+    return runner::run_study(study, opt);
+  } catch (const std::exception& e) {
+    return error(e);
+  }
+}
+
+int cmd_status(int argc, char** argv) {
+  try {
+    Args a(argc, argv, 2);
+    if (a.flag("help")) {
+      std::puts("usage: granstudy status [--db FILE] [STUDY.json]\n\nJobs by state, per study.");
+      return 0;
+    }
+    const std::string path = a.value("db", runner::default_db_path());
+    const auto pos = a.positionals();
+    a.finish();
+    std::optional<std::string> name;
+    if (pos.size() > 1) throw UsageError("status takes at most one STUDY.json");
+    if (pos.size() == 1) name = runner::load_study(pos[0]).name;
+    db::Database d(path, db::OpenMode::read_only);
+    const auto rows = db::job_states(d, name);
+    if (rows.empty()) {
+      std::printf(name ? "study %s has no jobs in %s\n" : "%s%s: no studies\n", name ? name->c_str() : "",
+                  path.c_str());
+      return 0;
+    }
+    std::string current;
+    for (const auto& r : rows) {
+      if (r.study != current) {
+        std::printf("%s%s\n", current.empty() ? "" : "\n", r.study.c_str());
+        current = r.study;
+      }
+      std::printf("  %-10s %lld\n", r.state.c_str(), static_cast<long long>(r.count));
+    }
+    db::Stmt failed = d.prepare(
+        "SELECT j.job_id, j.reason FROM jobs j WHERE j.state = 'failed' AND (?1 IS NULL OR j.job_id IN "
+        "(SELECT job_id FROM study_jobs sj JOIN studies s ON s.study_id = sj.study_id WHERE s.name = ?1)) "
+        "ORDER BY j.job_id");
+    if (name) failed.bind(1, *name);
+    else failed.bind_null(1);
+    bool header = false;
+    while (failed.step()) {
+      if (!header) std::printf("\nfailed jobs:\n");
+      header = true;
+      std::printf("  %s  %s\n", failed.text(0).c_str(), failed.text(1).c_str());
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    return error(e);
+  }
+}
+
+namespace {
+
+std::string cell_text(db::Stmt& st, int c) {
+  switch (st.type(c)) {
+    case SQLITE_NULL: return "";
+    case SQLITE_INTEGER: return std::to_string(st.int64(c));
+    case SQLITE_FLOAT: {
+      // Shortest text that reads back to the same double.
+      return nlohmann::json(st.real(c)).dump();
+    }
+    case SQLITE_BLOB: return "<blob " + std::to_string(st.blob(c).size()) + " bytes>";
+    default: return st.text(c);
+  }
+}
+
+std::string csv_quote(const std::string& s, char sep) {
+  if (s.find_first_of(std::string(1, sep) + "\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+}  // namespace
+
+int cmd_query(int argc, char** argv) {
+  try {
+    Args a(argc, argv, 2);
+    if (a.flag("help")) {
+      std::puts("usage: granstudy query [--db FILE] \"SQL\" [--format csv|tsv|json|table]\n\n"
+                "Runs SQL on the database opened read-only (default format: table on a terminal, csv otherwise).");
+      return 0;
+    }
+    const std::string path = a.value("db", runner::default_db_path());
+    std::string format = a.value("format");
+    const auto pos = a.positionals();
+    a.finish();
+    if (pos.size() != 1) throw UsageError("query needs exactly one SQL string");
+    if (format.empty()) format = isatty(fileno(stdout)) ? "table" : "csv";
+    if (format != "csv" && format != "tsv" && format != "json" && format != "table")
+      throw UsageError("--format " + format + ": expected csv, tsv, json or table");
+    db::Database d(path, db::OpenMode::read_only);
+    db::Stmt st = d.prepare(pos[0]);
+    const int nc = st.columns();
+    std::vector<std::string> names;
+    for (int c = 0; c < nc; ++c) names.push_back(st.name(c));
+    std::vector<std::vector<std::string>> rows;
+    nlohmann::ordered_json jrows = nlohmann::ordered_json::array();
+    while (st.step()) {
+      if (format == "json") {
+        nlohmann::ordered_json row;
+        for (int c = 0; c < nc; ++c) {
+          switch (st.type(c)) {
+            case SQLITE_NULL: row[names[static_cast<std::size_t>(c)]] = nullptr; break;
+            case SQLITE_INTEGER: row[names[static_cast<std::size_t>(c)]] = st.int64(c); break;
+            case SQLITE_FLOAT: row[names[static_cast<std::size_t>(c)]] = st.real(c); break;
+            default: row[names[static_cast<std::size_t>(c)]] = cell_text(st, c);
+          }
+        }
+        jrows.push_back(row);
+      } else {
+        std::vector<std::string> row;
+        for (int c = 0; c < nc; ++c) row.push_back(cell_text(st, c));
+        rows.push_back(std::move(row));
+      }
+    }
+    if (format == "json") {
+      std::printf("%s\n", jrows.dump(1).c_str());
+    } else if (format == "table") {
+      std::vector<std::size_t> w(names.size());
+      for (std::size_t c = 0; c < names.size(); ++c) w[c] = names[c].size();
+      for (const auto& r : rows)
+        for (std::size_t c = 0; c < r.size(); ++c) w[c] = std::max(w[c], r[c].size());
+      auto line = [&](const std::vector<std::string>& r) {
+        for (std::size_t c = 0; c < r.size(); ++c) std::printf("%s%-*s", c ? "  " : "", static_cast<int>(w[c]), r[c].c_str());
+        std::printf("\n");
+      };
+      line(names);
+      std::vector<std::string> rule;
+      for (auto x : w) rule.push_back(std::string(x, '-'));
+      line(rule);
+      for (const auto& r : rows) line(r);
+    } else {
+      const char sep = format == "csv" ? ',' : '\t';
+      auto line = [&](const std::vector<std::string>& r) {
+        for (std::size_t c = 0; c < r.size(); ++c)
+          std::printf("%s%s", c ? std::string(1, sep).c_str() : "", csv_quote(r[c], sep).c_str());
+        std::printf("\n");
+      };
+      line(names);
+      for (const auto& r : rows) line(r);
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    return error(e);
+  }
+}
+
+int cmd_export(int argc, char** argv) {
+  try {
+    Args a(argc, argv, 2);
+    if (a.flag("help")) {
+      std::puts("usage: granstudy export JOB [--db FILE] [--format lammps-dump|csv] [--out FILE]\n\n"
+                "Writes a job's final configuration. JOB is its identity hash or a unique prefix of it.\n"
+                "The LAMMPS dump (ITEM: ATOMS id type x y z radius vx vy vz, %.17g) opens in OVITO.");
+      return 0;
+    }
+    const std::string path = a.value("db", runner::default_db_path());
+    const std::string format = a.value("format", "lammps-dump");
+    const std::string out_path = a.value("out");
+    const auto pos = a.positionals();
+    a.finish();
+    if (pos.size() != 1) throw UsageError("export needs exactly one JOB (hash or prefix)");
+    if (format != "lammps-dump" && format != "csv") throw UsageError("--format " + format + ": expected lammps-dump or csv");
+    db::Database d(path, db::OpenMode::read_only);
+    std::vector<std::string> matches;
+    {
+      db::Stmt st = d.prepare("SELECT job_id FROM jobs WHERE substr(job_id, 1, length(?1)) = ?1 ORDER BY job_id");
+      st.bind(1, pos[0]);
+      while (st.step()) matches.push_back(st.text(0));
+    }
+    if (matches.empty()) throw UsageError("no job " + pos[0] + " in " + path);
+    if (matches.size() > 1)
+      throw UsageError("job prefix " + pos[0] + " is ambiguous: " + std::to_string(matches.size()) + " jobs match");
+    const std::string job = matches.front();
+    db::Stmt box = d.prepare("SELECT box_x, box_y, steps FROM results WHERE job_id = ?1");
+    box.bind(1, job);
+    if (!box.step()) throw UsageError("job " + job + " has no final configuration (not done)");
+    const double Lx = box.real(0), Ly = box.real(1);
+    const auto steps = box.int64(2);
+    db::Stmt g = d.prepare("SELECT id, type, x, y, z, radius, vx, vy, vz FROM final_grains WHERE job_id = ?1 ORDER BY id");
+    g.bind(1, job);
+    std::ostringstream os;
+    std::vector<std::string> lines;
+    double zmin = 0, zmax = 1;
+    char buf[512];
+    while (g.step()) {
+      zmin = std::min(zmin, g.real(4) - g.real(5));
+      zmax = std::max(zmax, g.real(4) + g.real(5));
+      std::snprintf(buf, sizeof buf, format == "csv" ? "%lld,%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n"
+                                                     : "%lld %lld %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+                    static_cast<long long>(g.int64(0)), static_cast<long long>(g.int64(1)), g.real(2), g.real(3),
+                    g.real(4), g.real(5), g.real(6), g.real(7), g.real(8));
+      lines.emplace_back(buf);
+    }
+    if (format == "csv") {
+      os << "id,type,x,y,z,radius,vx,vy,vz\n";
+    } else {
+      os << "ITEM: TIMESTEP\n" << steps << "\nITEM: NUMBER OF ATOMS\n" << lines.size() << "\n";
+      std::snprintf(buf, sizeof buf, "ITEM: BOX BOUNDS pp pp fm\n0 %.17g\n0 %.17g\n%.17g %.17g\n", Lx, Ly, zmin, zmax);
+      os << buf << "ITEM: ATOMS id type x y z radius vx vy vz\n";
+    }
+    for (const auto& l : lines) os << l;
+    if (out_path.empty()) {
+      std::fputs(os.str().c_str(), stdout);
+    } else {
+      const std::string tmp = out_path + ".tmp";
+      {
+        std::ofstream f(tmp);
+        if (!f) throw UsageError("cannot write " + out_path);
+        f << os.str();
+        if (!f) throw UsageError("write failed: " + out_path);
+      }
+      std::filesystem::rename(tmp, out_path);
+      std::fprintf(stderr, "wrote %s (%zu grains of job %s)\n", out_path.c_str(), lines.size(), job.c_str());
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    return error(e);
+  }
+}
+
+}  // namespace granstudy::cli

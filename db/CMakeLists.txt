@@ -1,0 +1,13 @@
+# granstudy::db — the SQLite results database: schema, migrations, transactions.
+find_package(SQLite3 REQUIRED)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/schema.sql GRANSTUDY_SCHEMA_SQL)
+configure_file(schema_sql.hpp.in ${PROJECT_BINARY_DIR}/generated/db/schema_sql.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS schema.sql)
+
+add_library(granstudy_db database.cpp store.cpp)
+add_library(granstudy::db ALIAS granstudy_db)
+target_include_directories(granstudy_db PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(granstudy_db PUBLIC granstudy::engine SQLite::SQLite3 PRIVATE granstudy::warnings)
+target_compile_definitions(granstudy_db PRIVATE
+  GRANSTUDY_VERSION="${PROJECT_VERSION}" GRANSTUDY_GIT_REV="${GRANSTUDY_GIT_REV}"
+  GRANSTUDY_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

@@ -1,0 +1,176 @@
+#include "db/database.hpp"
+
+#include <sqlite3.h>
+
+#include <chrono>
+#include <ctime>
+#include <cstdio>
+#include <filesystem>
+#include <unistd.h>
+
+#include "db/schema_sql.hpp"
+
+namespace granstudy::db {
+
+namespace {
+[[noreturn]] void fail(sqlite3* db, const std::string& what) {
+  throw DbError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
+}
+}  // namespace
+
+Stmt::Stmt(sqlite3* db, std::string_view sql) : db_(db) {
+  if (sqlite3_prepare_v2(db, sql.data(), static_cast<int>(sql.size()), &st_, nullptr) != SQLITE_OK)
+    fail(db, "SQL error in '" + std::string(sql.substr(0, 80)) + "'");
+}
+Stmt::~Stmt() { sqlite3_finalize(st_); }
+
+Stmt& Stmt::bind(int i, std::int64_t v) {
+  if (sqlite3_bind_int64(st_, i, v) != SQLITE_OK) fail(db_, "bind");
+  return *this;
+}
+Stmt& Stmt::bind(int i, double v) {
+  if (sqlite3_bind_double(st_, i, v) != SQLITE_OK) fail(db_, "bind");
+  return *this;
+}
+Stmt& Stmt::bind(int i, const std::string& v) {
+  if (sqlite3_bind_text(st_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT) != SQLITE_OK)
+    fail(db_, "bind");
+  return *this;
+}
+Stmt& Stmt::bind_blob(int i, std::string_view bytes) {
+  if (sqlite3_bind_blob64(st_, i, bytes.data(), bytes.size(), SQLITE_TRANSIENT) != SQLITE_OK) fail(db_, "bind");
+  return *this;
+}
+Stmt& Stmt::bind_null(int i) {
+  if (sqlite3_bind_null(st_, i) != SQLITE_OK) fail(db_, "bind");
+  return *this;
+}
+
+bool Stmt::step() {
+  const int rc = sqlite3_step(st_);
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  fail(db_, "SQL step");
+}
+void Stmt::run() {
+  while (step()) {
+  }
+}
+void Stmt::reset() {
+  sqlite3_reset(st_);
+  sqlite3_clear_bindings(st_);
+}
+int Stmt::columns() const { return sqlite3_column_count(st_); }
+bool Stmt::is_null(int c) const { return sqlite3_column_type(st_, c) == SQLITE_NULL; }
+std::int64_t Stmt::int64(int c) const { return sqlite3_column_int64(st_, c); }
+double Stmt::real(int c) const { return sqlite3_column_double(st_, c); }
+std::string Stmt::text(int c) const {
+  const auto* p = sqlite3_column_text(st_, c);
+  return p ? std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(st_, c)))
+           : std::string();
+}
+std::string Stmt::blob(int c) const {
+  const void* p = sqlite3_column_blob(st_, c);
+  return p ? std::string(static_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(st_, c)))
+           : std::string();
+}
+int Stmt::type(int c) const { return sqlite3_column_type(st_, c); }
+std::string Stmt::name(int c) const { return sqlite3_column_name(st_, c); }
+
+Database::Database(const std::string& path, OpenMode mode) : path_(path) {
+  const int flags = mode == OpenMode::read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  if (mode == OpenMode::read_only && !std::filesystem::exists(path))
+    throw DbError(path + ": no such database");
+  if (sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_FULLMUTEX, nullptr) != SQLITE_OK) {
+    std::string msg = path + ": cannot open database: " + (db_ ? sqlite3_errmsg(db_) : "out of memory");
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw DbError(msg);
+  }
+  sqlite3_busy_timeout(db_, 30000);
+  exec("PRAGMA foreign_keys = ON");
+  if (mode == OpenMode::read_write) {
+    exec("PRAGMA journal_mode = WAL");
+    exec("PRAGMA synchronous = NORMAL");
+    migrate();
+  } else {
+    Stmt v(db_, "PRAGMA user_version");
+    v.step();
+    const auto version = v.int64(0);
+    if (version > kSchemaVersion)
+      throw DbError(path + ": database schema version " + std::to_string(version) +
+                    " is newer than this granstudy's (" + std::to_string(kSchemaVersion) + "); upgrade granstudy");
+    if (version < 1) throw DbError(path + ": not a granstudy database (schema version 0)");
+  }
+}
+
+Database::~Database() { sqlite3_close(db_); }
+
+void Database::exec(std::string_view sql) {
+  char* err = nullptr;
+  const std::string s(sql);
+  if (sqlite3_exec(db_, s.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+    std::string msg = err ? err : sqlite3_errmsg(db_);
+    sqlite3_free(err);
+    throw DbError(path_ + ": " + msg + " (in: " + s.substr(0, 60) + ")");
+  }
+}
+
+std::int64_t Database::last_insert_rowid() const { return sqlite3_last_insert_rowid(db_); }
+int Database::changes() const { return sqlite3_changes(db_); }
+
+// Migrations: migrations[v] takes a database from version v to v + 1.
+// Version 0 is an empty file; version 1 is db/schema.sql.
+void Database::migrate() {
+  static constexpr const char* migrations[] = {kSchemaSql};
+  transaction([&] {
+    Stmt v(db_, "PRAGMA user_version");
+    v.step();
+    auto version = v.int64(0);
+    if (version > kSchemaVersion)
+      throw DbError(path_ + ": database schema version " + std::to_string(version) +
+                    " is newer than this granstudy's (" + std::to_string(kSchemaVersion) + "); upgrade granstudy");
+    if (version == 0) {
+      // Refuse to take over a database that holds someone else's tables.
+      Stmt t(db_, "SELECT count(*) FROM sqlite_master WHERE type = 'table'");
+      t.step();
+      if (t.int64(0) > 0) throw DbError(path_ + ": not a granstudy database (it has tables but no schema version)");
+    }
+    for (; version < kSchemaVersion; ++version) {
+      exec(migrations[version]);
+      exec("PRAGMA user_version = " + std::to_string(version + 1));
+    }
+  });
+}
+
+void check_database_path(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  if (fs::exists(p)) {
+    if (fs::is_directory(p)) throw DbError(path + ": is a directory, not a database file");
+    Database probe(path, OpenMode::read_only);  // throws for newer schema or foreign files
+    return;
+  }
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir)) throw DbError(path + ": directory " + dir.string() + " does not exist");
+  const fs::path probe = dir / (".granstudy-probe-" + std::to_string(::getpid()));
+  std::FILE* f = std::fopen(probe.c_str(), "w");
+  if (!f) throw DbError(path + ": directory " + dir.string() + " is not writable");
+  std::fclose(f);
+  fs::remove(probe);
+}
+
+std::string now_iso8601() {
+  const auto t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+double now_unix() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace granstudy::db

@@ -1,0 +1,101 @@
+// A thin RAII layer over the SQLite C API, plus opening and migrating a
+// granstudy database. Everything that writes SQL text lives in db/.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace granstudy::db {
+
+inline constexpr int kSchemaVersion = 1;
+
+struct DbError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Stmt {
+ public:
+  Stmt(sqlite3* db, std::string_view sql);
+  ~Stmt();
+  Stmt(const Stmt&) = delete;
+  Stmt& operator=(const Stmt&) = delete;
+
+  Stmt& bind(int i, std::int64_t v);
+  Stmt& bind(int i, int v) { return bind(i, static_cast<std::int64_t>(v)); }
+  Stmt& bind(int i, double v);
+  Stmt& bind(int i, const std::string& v);
+  Stmt& bind(int i, const char* v) { return bind(i, std::string(v)); }
+  Stmt& bind_blob(int i, std::string_view bytes);
+  Stmt& bind_null(int i);
+  Stmt& bind_optional(int i, std::optional<double> v) { return v ? bind(i, *v) : bind_null(i); }
+
+  bool step();  // true while a row is available
+  void run();   // step to completion
+  void reset();
+
+  int columns() const;
+  bool is_null(int c) const;
+  std::int64_t int64(int c) const;
+  double real(int c) const;
+  std::string text(int c) const;
+  std::string blob(int c) const;
+  int type(int c) const;          // SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB, SQLITE_NULL
+  std::string name(int c) const;
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* st_ = nullptr;
+};
+
+enum class OpenMode { read_write, read_only };
+
+class Database {
+ public:
+  // Opens (creating if needed, for read_write) and migrates to kSchemaVersion.
+  // A database of a newer schema version is refused.
+  Database(const std::string& path, OpenMode mode);
+  ~Database();
+  Database(const Database&) = delete;
+  Database& operator=(const Database&) = delete;
+
+  void exec(std::string_view sql);
+  Stmt prepare(std::string_view sql) { return Stmt(db_, sql); }
+  sqlite3* handle() { return db_; }
+  const std::string& path() const { return path_; }
+  std::int64_t last_insert_rowid() const;
+  int changes() const;
+
+  // BEGIN IMMEDIATE ... COMMIT, rolled back if fn throws.
+  template <class F>
+  void transaction(F&& fn) {
+    exec("BEGIN IMMEDIATE");
+    try {
+      fn();
+      exec("COMMIT");
+    } catch (...) {
+      exec("ROLLBACK");
+      throw;
+    }
+  }
+
+ private:
+  void migrate();
+  sqlite3* db_ = nullptr;
+  std::string path_;
+};
+
+// Check before anything runs: the database path can be created or opened for
+// writing, and is not of a newer schema. Throws DbError naming the path.
+void check_database_path(const std::string& path);
+
+std::string now_iso8601();
+double now_unix();
+
+}  // namespace granstudy::db

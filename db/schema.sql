@@ -1,0 +1,114 @@
+-- granstudy results database, schema version 1 (PRAGMA user_version = 1).
+-- One row per job (a complete parameter set, identified by the hash of its
+-- canonical parameters); studies name sets of jobs; runs record every attempt;
+-- results, distributions and final_grains hold what a finished job measured.
+
+CREATE TABLE meta (
+  key   TEXT PRIMARY KEY,
+  value TEXT NOT NULL
+);
+
+CREATE TABLE studies (
+  study_id   INTEGER PRIMARY KEY,
+  name       TEXT NOT NULL UNIQUE,
+  title      TEXT,
+  spec_json  TEXT NOT NULL,          -- the study file as last run
+  created_at TEXT NOT NULL,
+  updated_at TEXT NOT NULL
+);
+
+CREATE TABLE jobs (
+  job_id         TEXT PRIMARY KEY,   -- 16 hex digits: FNV-1a 64 of the canonical parameters
+  params_json    TEXT NOT NULL,      -- every parameter, defaults filled in
+  -- one column per parameter, for plain SQL
+  N INTEGER, Lx REAL, Ly REAL, phi_i REAL, seed INTEGER, init_ke REAL, bed INTEGER, gravity REAL,
+  start TEXT, contact TEXT, kn REAL, kt_ratio REAL, eps REAL, gamma_n REAL, gamma_t REAL, mu REAL,
+  dt_factor REAL, ke_stop REAL, max_steps INTEGER, ke_check_every INTEGER, skin REAL, fast_path INTEGER,
+  bulk_bottom REAL, bulk_top REAL,
+  state          TEXT NOT NULL DEFAULT 'pending'
+                 CHECK (state IN ('pending', 'running', 'done', 'failed')),
+  reason         TEXT,               -- why a job failed
+  claimed_by     TEXT,               -- owner while running: host:pid:nonce
+  lease_expires  REAL,               -- unix seconds; a running job whose lease passed is free again
+  created_at     TEXT NOT NULL
+);
+CREATE INDEX jobs_state ON jobs(state);
+
+CREATE TABLE study_jobs (
+  study_id INTEGER NOT NULL REFERENCES studies(study_id) ON DELETE CASCADE,
+  job_id   TEXT NOT NULL REFERENCES jobs(job_id),
+  PRIMARY KEY (study_id, job_id)
+);
+CREATE INDEX study_jobs_job ON study_jobs(job_id);
+
+CREATE TABLE runs (
+  run_id               INTEGER PRIMARY KEY,
+  job_id               TEXT NOT NULL REFERENCES jobs(job_id),
+  status               TEXT NOT NULL
+                       CHECK (status IN ('running', 'converged', 'not_converged', 'failed', 'interrupted')),
+  reason               TEXT,
+  started_at           TEXT NOT NULL,
+  ended_at             TEXT,
+  start_step           INTEGER NOT NULL DEFAULT 0,  -- > 0 when resumed from a checkpoint
+  steps                INTEGER,                     -- steps of the job when this attempt ended
+  wall_s               REAL,                        -- wall seconds of this attempt
+  particle_steps_per_s REAL,
+  host                 TEXT NOT NULL,
+  granstudy_version    TEXT NOT NULL,
+  git_rev              TEXT NOT NULL,
+  compiler             TEXT NOT NULL,
+  build_type           TEXT NOT NULL
+);
+CREATE INDEX runs_job ON runs(job_id);
+
+CREATE TABLE results (
+  job_id               TEXT PRIMARY KEY REFERENCES jobs(job_id),
+  coordination_number  REAL,   -- z of the bulk, bed contacts included
+  phi_final            REAL,   -- packing fraction of the bulk slab
+  n_bulk               INTEGER,
+  surface_height       REAL,
+  bulk_lo              REAL,
+  bulk_hi              REAL,
+  contacts             INTEGER,
+  bulk_contacts        INTEGER,
+  mean_overlap         REAL,
+  max_overlap          REAL,
+  sliding_fraction     REAL,
+  steps                INTEGER,
+  ke_per_grain         REAL,
+  wall_s               REAL,   -- all attempts together
+  n_mobile             INTEGER,
+  n_bed                INTEGER,
+  box_x                REAL,   -- periodic box (from the start file when there is one)
+  box_y                REAL,
+  dt                   REAL,
+  gamma_n              REAL    -- the damping actually used (derived from eps unless given)
+);
+
+CREATE TABLE distributions (
+  job_id TEXT NOT NULL REFERENCES jobs(job_id),
+  kind   TEXT NOT NULL,   -- P_z, g_r, g_near_contact, zeta, ft_over_fn, z_profile, phi_profile
+  bin    INTEGER NOT NULL,
+  lo     REAL NOT NULL,
+  hi     REAL NOT NULL,
+  value  REAL NOT NULL,
+  PRIMARY KEY (job_id, kind, bin)
+);
+
+CREATE TABLE checkpoints (
+  job_id   TEXT PRIMARY KEY REFERENCES jobs(job_id),
+  step     INTEGER NOT NULL,
+  final    INTEGER NOT NULL DEFAULT 0,   -- 1: the state at the end of the job
+  blob     BLOB NOT NULL,                -- engine/checkpoint.hpp format
+  saved_at TEXT NOT NULL
+);
+
+CREATE TABLE final_grains (
+  job_id TEXT NOT NULL REFERENCES jobs(job_id),
+  id     INTEGER NOT NULL,   -- 1-based, as in the LAMMPS dump
+  type   INTEGER NOT NULL,   -- 1 mobile grain, 2 bed sphere
+  x REAL NOT NULL, y REAL NOT NULL, z REAL NOT NULL,
+  radius REAL NOT NULL,
+  vx REAL NOT NULL, vy REAL NOT NULL, vz REAL NOT NULL,
+  PRIMARY KEY (job_id, id)
+);

@@ -1,0 +1,306 @@
+#include "db/store.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+namespace granstudy::db {
+
+namespace {
+
+std::string hostname() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+// Column order of the per-parameter columns in `jobs`.
+const char* const kParamColumns[] = {"N", "Lx", "Ly", "phi_i", "seed", "init_ke", "bed", "gravity",
+                                     "start", "contact", "kn", "kt_ratio", "eps", "gamma_n", "gamma_t", "mu",
+                                     "dt_factor", "ke_stop", "max_steps", "ke_check_every", "skin", "fast_path",
+                                     "bulk_bottom", "bulk_top"};
+
+void bind_json(Stmt& st, int i, const nlohmann::json& v) {
+  if (v.is_null()) st.bind_null(i);
+  else if (v.is_boolean()) st.bind(i, static_cast<std::int64_t>(v.get<bool>()));
+  else if (v.is_number_integer()) st.bind(i, v.get<std::int64_t>());
+  else if (v.is_number()) st.bind(i, v.get<double>());
+  else if (v.is_string()) st.bind(i, v.get<std::string>());
+  else st.bind(i, v.dump());
+}
+
+}  // namespace
+
+BuildInfo this_build() {
+  BuildInfo b;
+  b.host = hostname();
+#ifdef GRANSTUDY_VERSION
+  b.version = GRANSTUDY_VERSION;
+#endif
+#ifdef GRANSTUDY_GIT_REV
+  b.git_rev = GRANSTUDY_GIT_REV;
+#endif
+#ifdef GRANSTUDY_BUILD_TYPE
+  b.build_type = GRANSTUDY_BUILD_TYPE;
+#endif
+  b.compiler = std::string("g++ ") + __VERSION__;
+  return b;
+}
+
+std::string make_owner_id() {
+  std::random_device rd;
+  return hostname() + ":" + std::to_string(::getpid()) + ":" + std::to_string(rd());
+}
+
+bool owner_is_dead(const std::string& owner) {
+  const auto a = owner.find(':');
+  const auto b = owner.find(':', a == std::string::npos ? a : a + 1);
+  if (a == std::string::npos || b == std::string::npos) return false;
+  if (owner.substr(0, a) != hostname()) return false;  // another host: trust the lease
+  const long pid = std::strtol(owner.substr(a + 1, b - a - 1).c_str(), nullptr, 10);
+  if (pid <= 0) return false;
+  if (pid == ::getpid()) return false;  // ourselves (an earlier claim of this process)
+  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
+std::int64_t register_study(Database& db, const StudyRecord& study, const std::vector<JobRecord>& jobs) {
+  std::int64_t study_id = 0;
+  db.transaction([&] {
+    const std::string now = now_iso8601();
+    {
+      Stmt st = db.prepare(
+          "INSERT INTO studies(name, title, spec_json, created_at, updated_at) VALUES (?1, ?2, ?3, ?4, ?4) "
+          "ON CONFLICT(name) DO UPDATE SET title = excluded.title, spec_json = excluded.spec_json, "
+          "updated_at = excluded.updated_at");
+      st.bind(1, study.name).bind(2, study.title).bind(3, study.spec.dump()).bind(4, now).run();
+    }
+    {
+      Stmt st = db.prepare("SELECT study_id FROM studies WHERE name = ?1");
+      st.bind(1, study.name);
+      st.step();
+      study_id = st.int64(0);
+    }
+    std::string sql = "INSERT OR IGNORE INTO jobs(job_id, params_json, created_at";
+    for (const char* c : kParamColumns) sql += std::string(", ") + c;
+    sql += ") VALUES (?1, ?2, ?3";
+    for (std::size_t k = 0; k < std::size(kParamColumns); ++k) sql += ", ?" + std::to_string(k + 4);
+    sql += ")";
+    Stmt ins = db.prepare(sql);
+    Stmt link = db.prepare("INSERT OR IGNORE INTO study_jobs(study_id, job_id) VALUES (?1, ?2)");
+    for (const auto& j : jobs) {
+      ins.reset();
+      ins.bind(1, j.job_id).bind(2, j.params.dump()).bind(3, now);
+      for (std::size_t k = 0; k < std::size(kParamColumns); ++k)
+        bind_json(ins, static_cast<int>(k + 4), j.params.at(kParamColumns[k]));
+      ins.run();
+      link.reset();
+      link.bind(1, study_id).bind(2, j.job_id).run();
+    }
+  });
+  return study_id;
+}
+
+std::optional<Claim> claim_next(Database& db, std::int64_t study_id, const std::string& owner, double lease_s,
+                                bool retry_failed, const BuildInfo& build) {
+  std::optional<Claim> claim;
+  db.transaction([&] {
+    const double now = now_unix();
+    Stmt pick = db.prepare(
+        "SELECT j.job_id, j.params_json, j.state, j.claimed_by, j.lease_expires FROM study_jobs s "
+        "JOIN jobs j ON j.job_id = s.job_id WHERE s.study_id = ?1 AND "
+        "(j.state = 'pending' OR j.state = 'running' OR (?2 AND j.state = 'failed')) ORDER BY s.rowid");
+    pick.bind(1, study_id).bind(2, static_cast<std::int64_t>(retry_failed));
+    while (pick.step()) {
+      const std::string state = pick.text(2);
+      if (state == "running") {
+        const std::string holder = pick.text(3);
+        const bool expired = pick.is_null(4) || pick.real(4) < now;
+        if (holder == owner || !(expired || owner_is_dead(holder))) continue;
+      }
+      Claim c;
+      c.job_id = pick.text(0);
+      c.params = nlohmann::json::parse(pick.text(1));
+      if (state == "failed") {
+        // A retried job starts afresh.
+        Stmt del = db.prepare("DELETE FROM checkpoints WHERE job_id = ?1");
+        del.bind(1, c.job_id).run();
+      }
+      claim = std::move(c);
+      break;
+    }
+    if (!claim) return;
+    {
+      Stmt cp = db.prepare("SELECT step, blob FROM checkpoints WHERE job_id = ?1 AND final = 0");
+      cp.bind(1, claim->job_id);
+      if (cp.step()) {
+        claim->start_step = cp.int64(0);
+        claim->checkpoint = cp.blob(1);
+      }
+    }
+    {
+      // A job that died while running left its run row open: close it.
+      Stmt close = db.prepare(
+          "UPDATE runs SET status = 'interrupted', reason = 'owner died or lease expired', ended_at = ?2 "
+          "WHERE job_id = ?1 AND status = 'running'");
+      close.bind(1, claim->job_id).bind(2, now_iso8601()).run();
+    }
+    Stmt up = db.prepare(
+        "UPDATE jobs SET state = 'running', reason = NULL, claimed_by = ?2, lease_expires = ?3 WHERE job_id = ?1");
+    up.bind(1, claim->job_id).bind(2, owner).bind(3, now + lease_s).run();
+    Stmt run = db.prepare(
+        "INSERT INTO runs(job_id, status, started_at, start_step, host, granstudy_version, git_rev, compiler, "
+        "build_type) VALUES (?1, 'running', ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+    run.bind(1, claim->job_id).bind(2, now_iso8601()).bind(3, claim->start_step).bind(4, build.host);
+    run.bind(5, build.version).bind(6, build.git_rev).bind(7, build.compiler).bind(8, build.build_type).run();
+    claim->run_id = db.last_insert_rowid();
+  });
+  return claim;
+}
+
+bool save_checkpoint(Database& db, const std::string& job_id, const std::string& owner, std::int64_t step,
+                     const std::string& blob, double lease_s) {
+  bool ours = false;
+  db.transaction([&] {
+    Stmt who = db.prepare("SELECT claimed_by FROM jobs WHERE job_id = ?1 AND state = 'running'");
+    who.bind(1, job_id);
+    ours = who.step() && who.text(0) == owner;
+    if (!ours) return;
+    Stmt st = db.prepare(
+        "INSERT INTO checkpoints(job_id, step, final, blob, saved_at) VALUES (?1, ?2, 0, ?3, ?4) "
+        "ON CONFLICT(job_id) DO UPDATE SET step = excluded.step, final = 0, blob = excluded.blob, "
+        "saved_at = excluded.saved_at");
+    st.bind(1, job_id).bind(2, step).bind_blob(3, blob).bind(4, now_iso8601()).run();
+    Stmt lease = db.prepare("UPDATE jobs SET lease_expires = ?2 WHERE job_id = ?1");
+    lease.bind(1, job_id).bind(2, now_unix() + lease_s).run();
+  });
+  return ours;
+}
+
+namespace {
+void close_run(Database& db, std::int64_t run_id, const Attempt& a) {
+  Stmt st = db.prepare(
+      "UPDATE runs SET status = ?2, reason = ?3, ended_at = ?4, steps = ?5, wall_s = ?6, "
+      "particle_steps_per_s = ?7 WHERE run_id = ?1");
+  st.bind(1, run_id).bind(2, a.status);
+  if (a.reason.empty()) st.bind_null(3);
+  else st.bind(3, a.reason);
+  st.bind(4, now_iso8601()).bind(5, a.steps).bind(6, a.wall_s).bind(7, a.particle_steps_per_s).run();
+}
+}  // namespace
+
+void release_job(Database& db, const Claim& claim, const std::string& owner, const Attempt& attempt) {
+  db.transaction([&] {
+    close_run(db, claim.run_id, attempt);
+    Stmt st = db.prepare(
+        "UPDATE jobs SET state = 'pending', claimed_by = NULL, lease_expires = NULL "
+        "WHERE job_id = ?1 AND claimed_by = ?2");
+    st.bind(1, claim.job_id).bind(2, owner).run();
+  });
+}
+
+void finish_job(Database& db, const Claim& claim, const std::string& owner, const Finished& f) {
+  db.transaction([&] {
+    close_run(db, claim.run_id, f.attempt);
+    const bool ok = f.attempt.status == "converged";
+    {
+      Stmt st = db.prepare(
+          "UPDATE jobs SET state = ?3, reason = ?4, claimed_by = NULL, lease_expires = NULL "
+          "WHERE job_id = ?1 AND claimed_by = ?2");
+      st.bind(1, claim.job_id).bind(2, owner).bind(3, ok ? "done" : "failed");
+      if (ok) st.bind_null(4);
+      else st.bind(4, f.attempt.status + ": " + f.attempt.reason);
+      st.run();
+    }
+    for (const char* t : {"results", "distributions", "final_grains"}) {
+      Stmt del = db.prepare(std::string("DELETE FROM ") + t + " WHERE job_id = ?1");
+      del.bind(1, claim.job_id).run();
+    }
+    if (!f.final_checkpoint.empty()) {
+      Stmt st = db.prepare(
+          "INSERT INTO checkpoints(job_id, step, final, blob, saved_at) VALUES (?1, ?2, 1, ?3, ?4) "
+          "ON CONFLICT(job_id) DO UPDATE SET step = excluded.step, final = 1, blob = excluded.blob, "
+          "saved_at = excluded.saved_at");
+      st.bind(1, claim.job_id).bind(2, f.attempt.steps).bind_blob(3, f.final_checkpoint).bind(4, now_iso8601()).run();
+    }
+    if (f.measurements) {
+      const Measurements& m = *f.measurements;
+      auto opt = [](double x) { return std::isfinite(x) ? std::optional<double>(x) : std::nullopt; };
+      Stmt st = db.prepare(
+          "INSERT INTO results(job_id, coordination_number, phi_final, n_bulk, surface_height, bulk_lo, bulk_hi, "
+          "contacts, bulk_contacts, mean_overlap, max_overlap, sliding_fraction, steps, ke_per_grain, wall_s, "
+          "n_mobile, n_bed, box_x, box_y, dt, gamma_n) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, "
+          "?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21)");
+      st.bind(1, claim.job_id).bind_optional(2, opt(m.coordination_number)).bind_optional(3, opt(m.phi_final));
+      st.bind(4, m.n_bulk).bind(5, m.surface_height).bind(6, m.bulk_lo).bind(7, m.bulk_hi);
+      st.bind(8, m.contacts).bind(9, m.bulk_contacts).bind(10, m.mean_overlap).bind(11, m.max_overlap);
+      st.bind(12, m.sliding_fraction).bind(13, f.attempt.steps).bind(14, f.ke_per_grain).bind(15, f.total_wall_s);
+      const auto nm = f.final_state ? static_cast<std::int64_t>(f.final_state->n_mobile) : 0;
+      const auto nb = f.final_state ? static_cast<std::int64_t>(f.final_state->n_bed()) : 0;
+      st.bind(16, nm).bind(17, nb);
+      st.bind(18, f.final_state ? f.final_state->Lx : 0.0).bind(19, f.final_state ? f.final_state->Ly : 0.0);
+      st.bind(20, f.dt).bind(21, f.gamma_n).run();
+      Stmt d = db.prepare("INSERT INTO distributions(job_id, kind, bin, lo, hi, value) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+      for (const auto& dist : m.distributions)
+        for (std::size_t b = 0; b < dist.value.size(); ++b) {
+          d.reset();
+          d.bind(1, claim.job_id).bind(2, dist.kind).bind(3, static_cast<std::int64_t>(b));
+          d.bind(4, dist.lo[b]).bind(5, dist.hi[b]).bind(6, dist.value[b]).run();
+        }
+    }
+    if (f.final_state) {
+      const GrainState& s = *f.final_state;
+      Stmt g = db.prepare(
+          "INSERT INTO final_grains(job_id, id, type, x, y, z, radius, vx, vy, vz) "
+          "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        g.reset();
+        const double x = s.x[i].x - s.Lx * std::floor(s.x[i].x / s.Lx);
+        const double y = s.x[i].y - s.Ly * std::floor(s.x[i].y / s.Ly);
+        g.bind(1, claim.job_id).bind(2, static_cast<std::int64_t>(s.tag[i]) + 1).bind(3, s.is_bed(i) ? 2 : 1);
+        g.bind(4, x).bind(5, y).bind(6, s.x[i].z).bind(7, s.radius[i]);
+        g.bind(8, s.v[i].x).bind(9, s.v[i].y).bind(10, s.v[i].z).run();
+      }
+    }
+  });
+}
+
+void renew_leases(Database& db, const std::string& owner, double lease_s) {
+  db.transaction([&] {
+    Stmt st = db.prepare("UPDATE jobs SET lease_expires = ?2 WHERE claimed_by = ?1 AND state = 'running'");
+    st.bind(1, owner).bind(2, now_unix() + lease_s).run();
+  });
+}
+
+std::vector<StateCount> job_states(Database& db, const std::optional<std::string>& study) {
+  std::vector<StateCount> out;
+  Stmt st = db.prepare(
+      "SELECT s.name, j.state, count(*) FROM studies s JOIN study_jobs sj ON sj.study_id = s.study_id "
+      "JOIN jobs j ON j.job_id = sj.job_id WHERE ?1 IS NULL OR s.name = ?1 GROUP BY s.name, j.state "
+      "ORDER BY s.name, j.state");
+  if (study) st.bind(1, *study);
+  else st.bind_null(1);
+  while (st.step()) out.push_back({st.text(0), st.text(1), st.int64(2)});
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> states_of(Database& db, const std::vector<std::string>& job_ids) {
+  std::vector<std::pair<std::string, std::string>> out;
+  Stmt st = db.prepare("SELECT state, claimed_by, lease_expires FROM jobs WHERE job_id = ?1");
+  for (const auto& id : job_ids) {
+    st.reset();
+    st.bind(1, id);
+    if (st.step()) {
+      std::string state = st.text(0);
+      if (state == "running" && (st.is_null(2) || st.real(2) < now_unix() || owner_is_dead(st.text(1))))
+        state = "interrupted";
+      out.emplace_back(id, state);
+    }
+  }
+  return out;
+}
+
+}  // namespace granstudy::db

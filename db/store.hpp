@@ -1,0 +1,94 @@
+// What the runner stores and reads, as transactions over the schema
+// (db/schema.sql). Every state change of a job is one transaction.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "db/database.hpp"
+#include "engine/measure.hpp"
+#include "engine/state.hpp"
+
+namespace granstudy::db {
+
+struct JobRecord {
+  std::string job_id;
+  nlohmann::json params;  // params_to_json: every key, defaults filled
+};
+
+struct StudyRecord {
+  std::string name, title;
+  nlohmann::json spec;
+};
+
+// Where and by what a run happened.
+struct BuildInfo {
+  std::string host, version, git_rev, compiler, build_type;
+};
+BuildInfo this_build();
+
+struct Claim {
+  std::string job_id;
+  nlohmann::json params;
+  std::optional<std::string> checkpoint;  // resume from here when set
+  std::int64_t start_step = 0;
+  std::int64_t run_id = 0;
+};
+
+struct Attempt {
+  std::string status;  // converged, not_converged, failed, interrupted
+  std::string reason;
+  std::int64_t steps = 0;
+  double wall_s = 0.0;  // this attempt
+  double particle_steps_per_s = 0.0;
+};
+
+struct Finished {
+  Attempt attempt;
+  double total_wall_s = 0.0;
+  double ke_per_grain = 0.0, dt = 0.0, gamma_n = 0.0;
+  std::optional<Measurements> measurements;  // for converged jobs
+  const GrainState* final_state = nullptr;   // stored in final_grains when set
+  std::string final_checkpoint;              // the end state, kept for re-analysis
+};
+
+// Insert the study (or update its title and spec) and its jobs; returns study_id.
+std::int64_t register_study(Database& db, const StudyRecord& study, const std::vector<JobRecord>& jobs);
+
+// Claim the next runnable job of a study for `owner`: pending ones, running
+// ones whose lease expired or whose owner process on this host is gone, and
+// failed ones when retry_failed. Opens a run row. Empty when nothing is left.
+std::optional<Claim> claim_next(Database& db, std::int64_t study_id, const std::string& owner, double lease_s,
+                                bool retry_failed, const BuildInfo& build);
+
+// Store a checkpoint and renew the lease; false if the job is no longer ours.
+bool save_checkpoint(Database& db, const std::string& job_id, const std::string& owner, std::int64_t step,
+                     const std::string& blob, double lease_s);
+
+// Give a paused job back (pending), closing its run row as interrupted.
+void release_job(Database& db, const Claim& claim, const std::string& owner, const Attempt& attempt);
+
+// Record the end of a job: run row, job state, results, distributions, final grains.
+void finish_job(Database& db, const Claim& claim, const std::string& owner, const Finished& f);
+
+void renew_leases(Database& db, const std::string& owner, double lease_s);
+
+struct StateCount {
+  std::string study, state;
+  std::int64_t count = 0;
+};
+std::vector<StateCount> job_states(Database& db, const std::optional<std::string>& study);
+
+// The state of each of these jobs (absent ones are not listed).
+std::vector<std::pair<std::string, std::string>> states_of(Database& db, const std::vector<std::string>& job_ids);
+
+// A process identity for leases: host:pid:nonce.
+std::string make_owner_id();
+// True if owner names a process on this host that no longer exists.
+bool owner_is_dead(const std::string& owner);
+
+}  // namespace granstudy::db

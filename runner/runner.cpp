@@ -1,0 +1,396 @@
+#include "runner/runner.hpp"
+
+#include <unistd.h>
+
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/task_arena.h>
+#include <oneapi/tbb/task_group.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "db/store.hpp"
+#include "engine/measure.hpp"
+#include "engine/simulation.hpp"
+#include "runner/signals.hpp"
+#include "runner/writer.hpp"
+
+namespace granstudy::runner {
+
+using clock_type = std::chrono::steady_clock;
+
+std::string default_db_path() {
+  if (const char* env = std::getenv("GRANSTUDY_DB"); env && *env) return env;
+  return "granstudy.db";
+}
+
+SimParams params_from_json(const nlohmann::json& j) {
+  SimParams p;
+  for (const auto& [k, v] : j.items()) set_param_json(p, k, v);
+  return p;
+}
+
+namespace {
+
+std::string describe(const nlohmann::json& varying) {
+  std::string s;
+  for (const auto& [k, v] : varying.items()) {
+    if (!s.empty()) s += " ";
+    s += k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
+  }
+  return s.empty() ? "(base parameters)" : s;
+}
+
+std::string duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  char buf[32];
+  if (s < 90) std::snprintf(buf, sizeof buf, "%.0fs", s);
+  else if (s < 5400) std::snprintf(buf, sizeof buf, "%.0fm", s / 60);
+  else std::snprintf(buf, sizeof buf, "%.1fh", s / 3600);
+  return buf;
+}
+
+// What a worker shows about its job.
+struct Slot {
+  bool active = false;
+  std::string job_id, label;
+  std::int64_t step = 0;
+  double ke = 0, ke_stop = 0, steps_per_s = 0;
+  double eta_s = NAN;
+  std::deque<std::pair<double, double>> history;  // (step, log KE) of recent checks
+};
+
+// ETA guess: extrapolate log KE linearly in steps to log ke_stop over the
+// recent checks. KE falls roughly exponentially once the pile is dense.
+double eta_guess(const Slot& s) {
+  if (s.history.size() < 5 || s.steps_per_s <= 0) return NAN;
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (const auto& [x, y] : s.history) {
+    n += 1; sx += x; sy += y; sxx += x * x; sxy += x * y;
+  }
+  const double den = n * sxx - sx * sx;
+  if (den <= 0) return NAN;
+  const double slope = (n * sxy - sx * sy) / den;
+  if (slope >= 0) return NAN;
+  const double steps = (std::log(s.ke) - std::log(s.ke_stop)) / -slope;
+  return steps / s.steps_per_s;
+}
+
+class Board {
+ public:
+  Board(std::size_t slots, std::FILE* out, bool quiet)
+      : slots_(slots), out_(out), quiet_(quiet), tty_(isatty(fileno(out)) != 0) {}
+  Slot& slot(std::size_t i) { return slots_[i]; }
+  std::mutex& mutex() { return mu_; }
+  void set_totals(std::size_t total, std::size_t done, std::size_t failed) {
+    std::lock_guard<std::mutex> l(mu_);
+    total_ = total; done_ = done; failed_ = failed;
+  }
+  void job_ended(bool ok, double wall) {
+    std::lock_guard<std::mutex> l(mu_);
+    (ok ? done_ : failed_) += 1;
+    finished_wall_ += wall;
+    ++finished_here_;
+  }
+  void message(const std::string& line) {
+    std::lock_guard<std::mutex> l(mu_);
+    if (quiet_) return;
+    clear_locked();
+    std::fprintf(out_, "%s\n", line.c_str());
+    std::fflush(out_);
+  }
+  // Redraw (terminal) or print a plain status block (log) at a modest cadence.
+  void tick(std::size_t concurrency, bool force = false) {
+    std::lock_guard<std::mutex> l(mu_);
+    if (quiet_) return;
+    const auto now = clock_type::now();
+    const double every = tty_ ? 0.5 : 30.0;
+    if (!force && std::chrono::duration<double>(now - last_).count() < every) return;
+    last_ = now;
+    std::vector<std::string> lines;
+    for (const auto& s : slots_)
+      if (s.active) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf, "  %s  %-34s step %-9lld KE/grain %.2e -> %.0e  %6.0f steps/s  ETA ~%s",
+                      s.job_id.substr(0, 8).c_str(), s.label.substr(0, 34).c_str(), static_cast<long long>(s.step),
+                      s.ke, s.ke_stop, s.steps_per_s, duration(s.eta_s).c_str());
+        lines.push_back(buf);
+      }
+    const std::size_t remaining = total_ > done_ + failed_ ? total_ - done_ - failed_ : 0;
+    double eta_all = NAN;
+    if (finished_here_ > 0 && concurrency > 0)
+      eta_all = finished_wall_ / static_cast<double>(finished_here_) * static_cast<double>(remaining) /
+                static_cast<double>(std::min(concurrency, std::max<std::size_t>(remaining, 1)));
+    char head[200];
+    std::snprintf(head, sizeof head, "jobs: %zu done, %zu failed, %zu to go of %zu  (ETA ~%s)", done_, failed_,
+                  remaining, total_, duration(eta_all).c_str());
+    clear_locked();
+    std::fprintf(out_, "%s\n", head);
+    for (const auto& line : lines) std::fprintf(out_, "%s\n", line.c_str());
+    std::fflush(out_);
+    drawn_ = tty_ ? lines.size() + 1 : 0;
+  }
+  void finish() {
+    std::lock_guard<std::mutex> l(mu_);
+    drawn_ = 0;
+  }
+
+ private:
+  void clear_locked() {
+    if (!tty_ || drawn_ == 0) return;
+    for (std::size_t i = 0; i < drawn_; ++i) std::fprintf(out_, "\033[1A\033[2K");
+    drawn_ = 0;
+  }
+  std::vector<Slot> slots_;
+  std::FILE* out_;
+  bool quiet_, tty_;
+  std::mutex mu_;
+  clock_type::time_point last_{};
+  std::size_t drawn_ = 0;
+  std::size_t total_ = 0, done_ = 0, failed_ = 0, finished_here_ = 0;
+  double finished_wall_ = 0.0;
+};
+
+struct Context {
+  const Study& study;
+  const RunOptions& opt;
+  Writer& writer;
+  Board& board;
+  std::int64_t study_id;
+  std::string owner;
+  double lease_s;
+  db::BuildInfo build;
+  std::map<std::string, const Job*> by_id;
+};
+
+void run_one(Context& cx, std::size_t slot_index, const db::Claim& claim) {
+  const auto t0 = clock_type::now();
+  auto it = cx.by_id.find(claim.job_id);
+  const std::string label = it != cx.by_id.end() ? describe(it->second->varying) : claim.job_id;
+  {
+    std::lock_guard<std::mutex> l(cx.board.mutex());
+    Slot& s = cx.board.slot(slot_index);
+    s = Slot{};
+    s.active = true;
+    s.job_id = claim.job_id;
+    s.label = label;
+  }
+  cx.board.message("start  " + claim.job_id + "  " + label +
+                   (claim.checkpoint ? "  (resuming at step " + std::to_string(claim.start_step) + ")" : ""));
+  auto elapsed = [&] { return std::chrono::duration<double>(clock_type::now() - t0).count(); };
+  db::Finished f;
+  bool released = false, lost = false;
+  try {
+    const SimParams p = params_from_json(claim.params);
+    Simulation sim = claim.checkpoint ? Simulation::restore(p, *claim.checkpoint) : Simulation(p);
+    auto last_ckpt = clock_type::now();
+    RunControl control;
+    control.on_check = [&](const RunProgress& pr) {
+      {
+        std::lock_guard<std::mutex> l(cx.board.mutex());
+        Slot& s = cx.board.slot(slot_index);
+        s.step = pr.step;
+        s.ke = pr.ke_per_grain;
+        s.ke_stop = pr.ke_stop;
+        s.steps_per_s = pr.steps_per_second;
+        if (pr.ke_per_grain > 0) s.history.emplace_back(static_cast<double>(pr.step), std::log(pr.ke_per_grain));
+        while (s.history.size() > 50) s.history.pop_front();
+        s.eta_s = eta_guess(s);
+      }
+      if (stop_signal() != 0) return false;
+      if (std::chrono::duration<double>(clock_type::now() - last_ckpt).count() >= cx.opt.checkpoint_every) {
+        const std::string blob = sim.checkpoint();
+        const bool ours = cx.writer
+                              .call([&](db::Database& d) {
+                                return db::save_checkpoint(d, claim.job_id, cx.owner, sim.steps(), blob, cx.lease_s);
+                              })
+                              .get();
+        last_ckpt = clock_type::now();
+        if (!ours) {
+          lost = true;
+          return false;
+        }
+      }
+      return true;
+    };
+    const RunResult r = sim.run(control);
+    f.attempt.status = std::string(to_string(r.status));
+    f.attempt.reason = r.reason;
+    f.attempt.steps = r.steps;
+    f.attempt.wall_s = elapsed();
+    f.attempt.particle_steps_per_s =
+        f.attempt.wall_s > 0
+            ? static_cast<double>(r.steps - claim.start_step) * static_cast<double>(sim.state().n_mobile) / f.attempt.wall_s
+            : 0.0;
+    if (r.status == RunStatus::interrupted) {
+      if (!lost) {
+        // Stopped by a signal: keep the work, give the job back.
+        const std::string blob = sim.checkpoint();
+        cx.writer
+            .call([&](db::Database& d) {
+              db::save_checkpoint(d, claim.job_id, cx.owner, sim.steps(), blob, cx.lease_s);
+              f.attempt.reason = "stopped by signal " + std::to_string(stop_signal());
+              db::release_job(d, claim, cx.owner, f.attempt);
+            })
+            .get();
+        cx.board.message("paused " + claim.job_id + " at step " + std::to_string(sim.steps()) + " (checkpointed)");
+      } else {
+        cx.board.message("lost   " + claim.job_id + ": another process holds it now");
+      }
+      released = true;
+    } else {
+      f.total_wall_s = r.wall_s;
+      f.ke_per_grain = r.ke_per_grain;
+      f.dt = sim.dt();
+      f.gamma_n = p.gamma_n_effective();
+      if (r.status == RunStatus::converged) {
+        f.measurements = measure(sim);
+        f.final_state = &sim.state();
+      }
+      f.final_checkpoint = sim.checkpoint();
+      cx.writer.call([&](db::Database& d) { db::finish_job(d, claim, cx.owner, f); }).get();
+    }
+  } catch (const std::exception& e) {
+    f = db::Finished{};
+    f.attempt.status = "failed";
+    f.attempt.reason = e.what();
+    f.attempt.wall_s = elapsed();
+    f.attempt.steps = claim.start_step;
+    cx.writer.call([&](db::Database& d) { db::finish_job(d, claim, cx.owner, f); }).get();
+  }
+  {
+    std::lock_guard<std::mutex> l(cx.board.mutex());
+    cx.board.slot(slot_index).active = false;
+  }
+  if (!released) {
+    const bool ok = f.attempt.status == "converged";
+    cx.board.job_ended(ok, f.attempt.wall_s);
+    cx.board.message(std::string(ok ? "done   " : "FAILED ") + claim.job_id + "  " + label + "  " +
+                     (ok ? std::to_string(f.attempt.steps) + " steps, " + duration(f.attempt.wall_s)
+                         : f.attempt.status + ": " + f.attempt.reason));
+  }
+}
+
+void worker(Context& cx, std::size_t slot_index) {
+  while (stop_signal() == 0) {
+    std::optional<db::Claim> claim = cx.writer
+                                         .call([&](db::Database& d) {
+                                           return db::claim_next(d, cx.study_id, cx.owner, cx.lease_s,
+                                                                 cx.opt.retry_failed, cx.build);
+                                         })
+                                         .get();
+    if (!claim) return;
+    run_one(cx, slot_index, *claim);
+  }
+}
+
+int dry_run(const Study& study, const RunOptions& opt) {
+  std::map<std::string, std::string> state;
+  if (std::filesystem::exists(opt.db_path)) {
+    db::Database d(opt.db_path, db::OpenMode::read_only);
+    std::vector<std::string> ids;
+    for (const auto& j : study.jobs) ids.push_back(j.id);
+    for (auto& [id, s] : db::states_of(d, ids)) state[id] = s;
+  }
+  std::size_t would = 0;
+  std::fprintf(opt.out, "study %s: %zu jobs (database %s)\n", study.name.c_str(), study.jobs.size(),
+               opt.db_path.c_str());
+  for (const auto& j : study.jobs) {
+    const auto it = state.find(j.id);
+    const std::string s = it == state.end() ? "new" : it->second;
+    const bool runs = s == "new" || s == "pending" || s == "interrupted" || (s == "failed" && opt.retry_failed);
+    would += runs;
+    std::fprintf(opt.out, "  %s  %-11s %-9s %s\n", j.id.c_str(), s.c_str(), runs ? "would run" : "skip",
+                 describe(j.varying).c_str());
+  }
+  std::fprintf(opt.out, "%zu of %zu jobs would run\n", would, study.jobs.size());
+  return 0;
+}
+
+}  // namespace
+
+int run_study(const Study& study, const RunOptions& opt) {
+  if (opt.dry_run) return dry_run(study, opt);
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = std::max(1, opt.jobs > 0 ? opt.jobs : hw);
+
+  Writer writer(opt.db_path);
+  std::vector<db::JobRecord> records;
+  records.reserve(study.jobs.size());
+  for (const auto& j : study.jobs) records.push_back({j.id, j.params_json});
+  const std::int64_t study_id =
+      writer.call([&](db::Database& d) { return db::register_study(d, {study.name, study.title, study.spec}, records); })
+          .get();
+
+  Board board(static_cast<std::size_t>(jobs), opt.progress, opt.quiet);
+  Context cx{study, opt, writer, board, study_id, db::make_owner_id(),
+             std::max(30.0, 2.0 * opt.checkpoint_every + 30.0), db::this_build(), {}};
+  for (const auto& j : study.jobs) cx.by_id[j.id] = &j;
+
+  std::vector<std::string> ids;
+  for (const auto& j : study.jobs) ids.push_back(j.id);
+  auto count_states = [&] {
+    std::size_t done = 0, failed = 0;
+    const auto states = writer.call([&](db::Database& d) { return db::states_of(d, ids); }).get();
+    for (const auto& [id, s] : states) {
+      done += s == "done";
+      failed += s == "failed";
+    }
+    return std::pair{done, failed};
+  };
+  {
+    auto [done, failed] = count_states();
+    board.set_totals(study.jobs.size(), done, opt.retry_failed ? 0 : failed);
+    if (!opt.quiet)
+      std::fprintf(opt.progress, "study %s: %zu jobs, %zu done, %zu failed; running up to %d at once (database %s)\n",
+                   study.name.c_str(), study.jobs.size(), done, failed, jobs, opt.db_path.c_str());
+  }
+
+  install_stop_handlers();
+  std::atomic<bool> finished{false};
+  std::thread pool([&] {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(jobs) + 1);
+    tbb::task_arena arena(jobs);
+    arena.execute([&] {
+      tbb::task_group g;
+      for (int w = 0; w < jobs; ++w) g.run([&cx, w] { worker(cx, static_cast<std::size_t>(w)); });
+      g.wait();
+    });
+    finished = true;
+  });
+  // The main thread shows progress and keeps the leases of running jobs alive.
+  auto last_renew = clock_type::now();
+  while (!finished) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    board.tick(static_cast<std::size_t>(jobs));
+    if (std::chrono::duration<double>(clock_type::now() - last_renew).count() > cx.lease_s / 3) {
+      writer.call([&](db::Database& d) { db::renew_leases(d, cx.owner, cx.lease_s); }).get();
+      last_renew = clock_type::now();
+    }
+  }
+  pool.join();
+  board.finish();
+  restore_default_handlers();
+
+  const int sig = stop_signal();
+  auto [done, failed] = count_states();
+  const std::size_t other = study.jobs.size() - done - failed;
+  std::fprintf(opt.out, "study %s: %zu jobs: %zu done, %zu failed, %zu not finished\n", study.name.c_str(),
+               study.jobs.size(), done, failed, other);
+  if (sig != 0) {
+    std::fprintf(opt.out, "stopped by signal %d: running jobs were checkpointed; run again to resume\n", sig);
+    return 128 + sig;
+  }
+  if (failed > 0) std::fprintf(opt.out, "failed jobs run again with --retry-failed; `granstudy status` lists them\n");
+  return done == study.jobs.size() ? 0 : 1;
+}
+
+}  // namespace granstudy::runner

@@ -1,0 +1,179 @@
+#include "runner/study.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "runner/identity.hpp"
+
+namespace granstudy::runner {
+
+namespace fs = std::filesystem;
+using ordered = nlohmann::ordered_json;
+
+StudyError::StudyError(const std::string& file, const std::string& where, const std::string& value,
+                       const std::string& why)
+    : std::runtime_error(file + ": " + where + (value.empty() ? "" : " = " + value) + ": " + why) {}
+
+namespace {
+
+std::string short_value(const ordered& v) {
+  std::string s = v.dump();
+  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+}
+
+void apply(SimParams& p, const std::string& file, const std::string& where, const std::string& key,
+           const ordered& value, const std::string& base_dir) {
+  nlohmann::json v = nlohmann::json::parse(value.dump());
+  if (key == "start" && v.is_string() && !v.get<std::string>().empty()) {
+    fs::path sp(v.get<std::string>());
+    if (sp.is_relative()) sp = fs::path(base_dir) / sp;
+    if (!fs::exists(sp)) throw StudyError(file, where, short_value(value), "start file " + sp.string() + " does not exist");
+    v = fs::weakly_canonical(sp).string();
+  }
+  try {
+    set_param_json(p, key, v);
+  } catch (const ParamError& e) {
+    throw StudyError(file, where, short_value(value), e.why);
+  }
+}
+
+}  // namespace
+
+Study parse_study(const nlohmann::json& spec_in, const std::string& file, const std::string& base_dir) {
+  const ordered spec = ordered::parse(spec_in.dump());
+  Study st;
+  st.file = file;
+  st.spec = spec_in;
+  if (!spec.is_object()) throw StudyError(file, "top level", "", "a study is a JSON object");
+  const std::set<std::string> allowed = {"name", "title", "description", "params", "grid", "cases"};
+  for (const auto& [k, v] : spec.items())
+    if (!allowed.count(k))
+      throw StudyError(file, k, short_value(v),
+                       "unknown key (a study has name, title, description, params, grid, cases)");
+  if (!spec.contains("name") || !spec["name"].is_string() || spec["name"].get<std::string>().empty())
+    throw StudyError(file, "name", spec.contains("name") ? short_value(spec["name"]) : "", "a non-empty string is required");
+  st.name = spec["name"].get<std::string>();
+  for (char c : st.name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
+      throw StudyError(file, "name", short_value(spec["name"]), "use letters, digits, '_', '-' and '.' only");
+  if (spec.contains("title")) {
+    if (!spec["title"].is_string()) throw StudyError(file, "title", short_value(spec["title"]), "must be a string");
+    st.title = spec["title"].get<std::string>();
+  }
+  if (spec.contains("description") && !spec["description"].is_string())
+    throw StudyError(file, "description", short_value(spec["description"]), "must be a string");
+
+  SimParams base;
+  if (spec.contains("params")) {
+    if (!spec["params"].is_object()) throw StudyError(file, "params", short_value(spec["params"]), "must be an object");
+    for (const auto& [k, v] : spec["params"].items()) apply(base, file, "params." + k, k, v, base_dir);
+  }
+
+  // Grid axes, in file order.
+  std::vector<std::pair<std::string, std::vector<ordered>>> axes;
+  std::size_t total = 1;
+  if (spec.contains("grid")) {
+    if (!spec["grid"].is_object()) throw StudyError(file, "grid", short_value(spec["grid"]), "must be an object");
+    for (const auto& [k, v] : spec["grid"].items()) {
+      if (!is_param_key(k)) throw StudyError(file, "grid." + k, "", "unknown parameter");
+      if (!v.is_array()) throw StudyError(file, "grid." + k, short_value(v), "a grid axis is a list of values");
+      if (v.empty()) throw StudyError(file, "grid." + k, "[]", "empty grid axis: the study would have no jobs");
+      std::vector<ordered> vals(v.begin(), v.end());
+      SimParams probe = base;
+      for (std::size_t i = 0; i < vals.size(); ++i)
+        apply(probe, file, "grid." + k + "[" + std::to_string(i) + "]", k, vals[i], base_dir);
+      total *= vals.size();
+      if (total > kMaxJobsPerStudy)
+        throw StudyError(file, "grid", "", "more than " + std::to_string(kMaxJobsPerStudy) + " jobs: split the study");
+      axes.emplace_back(k, std::move(vals));
+    }
+  }
+  std::vector<ordered> cases;
+  if (spec.contains("cases")) {
+    const auto& c = spec["cases"];
+    if (!c.is_array()) throw StudyError(file, "cases", short_value(c), "must be a list of parameter objects");
+    if (c.empty()) throw StudyError(file, "cases", "[]", "empty cases list: the study would have no jobs");
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (!c[i].is_object()) throw StudyError(file, "cases[" + std::to_string(i) + "]", short_value(c[i]), "must be an object");
+      for (const auto& [k, v] : c[i].items()) {
+        for (const auto& ax : axes)
+          if (ax.first == k)
+            throw StudyError(file, "cases[" + std::to_string(i) + "]." + k, short_value(v), "key is also a grid axis");
+        SimParams probe = base;
+        apply(probe, file, "cases[" + std::to_string(i) + "]." + k, k, v, base_dir);
+      }
+      cases.push_back(c[i]);
+    }
+    total *= cases.size();
+    if (total > kMaxJobsPerStudy)
+      throw StudyError(file, "cases", "", "more than " + std::to_string(kMaxJobsPerStudy) + " jobs: split the study");
+  } else {
+    cases.push_back(ordered::object());
+  }
+
+  std::set<std::string> seen;
+  std::vector<std::size_t> idx(axes.size(), 0);
+  for (std::size_t ci = 0; ci < cases.size(); ++ci) {
+    std::fill(idx.begin(), idx.end(), 0);
+    while (true) {
+      Job job;
+      job.params = base;
+      job.varying = nlohmann::json::object();
+      std::string where = "job";
+      for (std::size_t a = 0; a < axes.size(); ++a) {
+        const auto& v = axes[a].second[idx[a]];
+        apply(job.params, file, "grid." + axes[a].first, axes[a].first, v, base_dir);
+        job.varying[axes[a].first] = nlohmann::json::parse(v.dump());
+        where += " " + axes[a].first + "=" + v.dump();
+      }
+      for (const auto& [k, v] : cases[ci].items()) {
+        apply(job.params, file, "cases[" + std::to_string(ci) + "]." + k, k, v, base_dir);
+        job.varying[k] = nlohmann::json::parse(v.dump());
+        where += " " + k + "=" + v.dump();
+      }
+      try {
+        validate(job.params);
+      } catch (const ParamError& e) {
+        throw StudyError(file, where + " (" + e.key + ")", e.value, e.why);
+      }
+      job.id = job_identity(job.params);
+      job.params_json = params_to_json(job.params);
+      if (seen.insert(job.id).second) st.jobs.push_back(std::move(job));
+      // Next grid point (odometer, last axis fastest).
+      std::size_t a = axes.size();
+      while (a > 0) {
+        --a;
+        if (++idx[a] < axes[a].second.size()) break;
+        idx[a] = 0;
+        if (a == 0) { a = static_cast<std::size_t>(-1); break; }
+      }
+      if (axes.empty() || a == static_cast<std::size_t>(-1)) break;
+    }
+  }
+  return st;
+}
+
+Study load_study(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw StudyError(path, "file", "", "cannot open study file");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  nlohmann::json spec;
+  try {
+    spec = nlohmann::json::parse(buf.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    // e.byte is the offset; report it as a line number.
+    const std::string text = buf.str();
+    const std::size_t upto = std::min<std::size_t>(e.byte, text.size());
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n');
+    throw StudyError(path, "line " + std::to_string(line), "", "malformed JSON");
+  }
+  const std::string base_dir = fs::path(path).has_parent_path() ? fs::path(path).parent_path().string() : ".";
+  return parse_study(spec, path, base_dir);
+}
+
+}  // namespace granstudy::runner

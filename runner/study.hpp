@@ -1,0 +1,44 @@
+// Study files (studies/*.json) and their expansion into jobs.
+//
+//   params: base parameters (any engine key, the names of `simulate --set`)
+//   grid:   {key: [values...]}, a Cartesian product over the keys
+//   cases:  optional list of linked parameter sets, crossed with the grid
+// A job is one complete parameter set; its identity is a hash of its
+// canonical parameters (identity.hpp), so grids that share jobs share work.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/params.hpp"
+
+namespace granstudy::runner {
+
+// A bad study: the file, where in it, the value, and why.
+struct StudyError : std::runtime_error {
+  StudyError(const std::string& file, const std::string& where, const std::string& value, const std::string& why);
+};
+
+struct Job {
+  std::string id;          // identity hash, 16 hex digits
+  SimParams params;
+  nlohmann::json params_json;  // params_to_json(params)
+  nlohmann::json varying;      // the grid and case keys of this job, for display
+};
+
+struct Study {
+  std::string file, name, title;
+  nlohmann::json spec;     // the file's JSON
+  std::vector<Job> jobs;   // in expansion order, duplicates removed
+};
+
+inline constexpr std::size_t kMaxJobsPerStudy = 100000;
+
+Study load_study(const std::string& path);
+Study parse_study(const nlohmann::json& spec, const std::string& file, const std::string& base_dir);
+
+}  // namespace granstudy::runner
