@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <ctime>
+#include <thread>
 #include <cstdio>
 #include <filesystem>
 #include <unistd.h>
@@ -90,7 +91,19 @@ Database::Database(const std::string& path, OpenMode mode) : path_(path) {
   sqlite3_busy_timeout(db_, 30000);
   exec("PRAGMA foreign_keys = ON");
   if (mode == OpenMode::read_write) {
-    exec("PRAGMA journal_mode = WAL");
+    // Switching to WAL needs a moment of exclusive access; a second process
+    // creating the same database at the same instant gets SQLITE_BUSY without
+    // the busy handler, so retry for a while.
+    for (int attempt = 0;; ++attempt) {
+      try {
+        Stmt mode(db_, "PRAGMA journal_mode = WAL");
+        if (mode.step() && mode.text(0) == "wal") break;
+      } catch (const DbError&) {
+        if (attempt > 300) throw;
+      }
+      if (attempt > 300) throw DbError(path_ + ": cannot switch the database to WAL mode");
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
     exec("PRAGMA synchronous = NORMAL");
     migrate();
   } else {
@@ -148,7 +161,27 @@ void check_database_path(const std::string& path) {
   const fs::path p(path);
   if (fs::exists(p)) {
     if (fs::is_directory(p)) throw DbError(path + ": is a directory, not a database file");
-    Database probe(path, OpenMode::read_only);  // throws for newer schema or foreign files
+    sqlite3* raw = nullptr;
+    if (sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
+      const std::string msg = raw ? sqlite3_errmsg(raw) : "out of memory";
+      sqlite3_close(raw);
+      throw DbError(path + ": cannot open database for writing: " + msg);
+    }
+    sqlite3_busy_timeout(raw, 30000);
+    std::int64_t version = -1, tables = -1;
+    {
+      Stmt v(raw, "PRAGMA user_version");
+      if (v.step()) version = v.int64(0);
+      Stmt t(raw, "SELECT count(*) FROM sqlite_master WHERE type = 'table'");
+      if (t.step()) tables = t.int64(0);
+    }
+    sqlite3_close(raw);
+    if (version > kSchemaVersion)
+      throw DbError(path + ": database schema version " + std::to_string(version) +
+                    " is newer than this granstudy's (" + std::to_string(kSchemaVersion) + "); upgrade granstudy");
+    // Version 0 with no tables is a database another process is just creating.
+    if (version == 0 && tables > 0)
+      throw DbError(path + ": not a granstudy database (it has tables but no schema version)");
     return;
   }
   const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");

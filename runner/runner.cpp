@@ -337,12 +337,15 @@ int run_study(const Study& study, const RunOptions& opt) {
 
   std::vector<std::string> ids;
   for (const auto& j : study.jobs) ids.push_back(j.id);
+  std::size_t elsewhere = 0;
   auto count_states = [&] {
     std::size_t done = 0, failed = 0;
+    elsewhere = 0;
     const auto states = writer.call([&](db::Database& d) { return db::states_of(d, ids); }).get();
     for (const auto& [id, s] : states) {
       done += s == "done";
       failed += s == "failed";
+      elsewhere += s == "running";
     }
     return std::pair{done, failed};
   };
@@ -383,8 +386,10 @@ int run_study(const Study& study, const RunOptions& opt) {
   const int sig = stop_signal();
   auto [done, failed] = count_states();
   const std::size_t other = study.jobs.size() - done - failed;
-  std::fprintf(opt.out, "study %s: %zu jobs: %zu done, %zu failed, %zu not finished\n", study.name.c_str(),
+  std::fprintf(opt.out, "study %s: %zu jobs: %zu done, %zu failed, %zu not finished", study.name.c_str(),
                study.jobs.size(), done, failed, other);
+  if (elsewhere > 0) std::fprintf(opt.out, " (%zu running in another process)", elsewhere);
+  std::fprintf(opt.out, "\n");
   if (sig != 0) {
     std::fprintf(opt.out, "stopped by signal %d: running jobs were checkpointed; run again to resume\n", sig);
     return 128 + sig;

@@ -8,8 +8,11 @@ add_executable(granstudy_tests
   test_neighbor.cpp
   test_fastpath_checkpoint.cpp
   test_settle.cpp
-  test_params_scene.cpp)
-target_link_libraries(granstudy_tests PRIVATE granstudy::engine granstudy::warnings GTest::gtest_main)
+  test_params_scene.cpp
+  test_study.cpp
+  test_db.cpp)
+target_link_libraries(granstudy_tests PRIVATE granstudy::engine granstudy::db granstudy::runner granstudy::warnings
+  GTest::gtest_main)
 gtest_discover_tests(granstudy_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # CLI smoke tests: what a user types.
@@ -33,3 +36,13 @@ add_test(NAME cli.tiny_simulation
 set_tests_properties(cli.tiny_simulation PROPERTIES PASS_REGULAR_EXPRESSION "status +converged")
 add_test(NAME cli.start_file_roundtrip
   COMMAND ${CMAKE_COMMAND} -DGS=${GS} -DDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/start_file.cmake)
+
+# The sweep, end to end.
+add_test(NAME run.resume_after_sigkill
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_resume.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_resume)
+add_test(NAME run.two_processes_one_database
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_concurrent.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_concurrent)
+add_test(NAME run.bad_input
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_input.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_bad_input)
+set_tests_properties(run.resume_after_sigkill run.two_processes_one_database PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+add_test(NAME cli.run_help COMMAND ${GS} run --help)

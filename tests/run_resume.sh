@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Kill a sweep with SIGKILL mid-run (twice), stop it with SIGTERM once, resume,
+# and check that the results equal an uninterrupted run's bit for bit and that
+# the database is intact.
+set -euo pipefail
+GS=$1
+DIR=$2
+rm -rf "$DIR" && mkdir -p "$DIR" && cd "$DIR"
+cat > tiny.json <<'JSON'
+{"name": "tiny", "params": {"N": 250, "Lx": 5, "Ly": 5, "phi_i": 0.3, "bulk_bottom": 1.5, "bulk_top": 1.5},
+ "grid": {"mu": [0, 0.5], "seed": [1, 2]}}
+JSON
+q() { "$GS" query --db "$1" "$2" --format csv; }
+fingerprint() {
+  q "$1" "SELECT job_id, coordination_number, phi_final, n_bulk, steps, contacts, mean_overlap FROM results ORDER BY job_id"
+  q "$1" "SELECT job_id, id, x, y, z, vx, vy, vz FROM final_grains ORDER BY job_id, id"
+  q "$1" "SELECT job_id, kind, bin, value FROM distributions ORDER BY job_id, kind, bin"
+}
+
+"$GS" run tiny.json --db straight.db --jobs 2 --quiet > /dev/null
+
+# SIGKILL twice while jobs are running, with checkpoints every 0.2 s.
+for attempt in 1 2; do
+  "$GS" run tiny.json --db killed.db --jobs 2 --checkpoint-every 0.2 --quiet > /dev/null 2>&1 &
+  pid=$!
+  sleep 1.2
+  kill -9 "$pid"
+  wait "$pid" 2>/dev/null || true
+done
+ckpts=$(q killed.db "SELECT count(*) FROM checkpoints WHERE final = 0" | tail -1)
+[[ "$ckpts" -ge 1 ]] || { echo "no mid-run checkpoint was written before SIGKILL"; exit 1; }
+
+# SIGTERM: checkpoint and exit 143 within seconds, everything committed.
+"$GS" run tiny.json --db killed.db --jobs 2 --checkpoint-every 0.2 --quiet > /dev/null 2>&1 &
+pid=$!
+sleep 1.0
+t0=$(date +%s.%N)
+kill -TERM "$pid"
+set +e
+wait "$pid"
+rc=$?
+set -e
+t1=$(date +%s.%N)
+[[ $rc -eq 143 ]] || { echo "SIGTERM: exit $rc, expected 143"; exit 1; }
+awk -v a="$t0" -v b="$t1" 'BEGIN { exit !(b - a < 5) }' || { echo "SIGTERM took more than 5 s"; exit 1; }
+running=$(q killed.db "SELECT count(*) FROM jobs WHERE state = 'running'" | tail -1)
+[[ "$running" -eq 0 ]] || { echo "jobs left running after SIGTERM"; exit 1; }
+
+"$GS" run tiny.json --db killed.db --jobs 2 --quiet > /dev/null
+resumed=$(q killed.db "SELECT count(*) FROM runs WHERE start_step > 0" | tail -1)
+[[ "$resumed" -ge 1 ]] || { echo "no job was resumed from a checkpoint"; exit 1; }
+
+fingerprint straight.db > straight.txt
+fingerprint killed.db > killed.txt
+cmp straight.txt killed.txt || { echo "resumed results differ from the uninterrupted run"; diff straight.txt killed.txt | head; exit 1; }
+[[ $(q killed.db "PRAGMA integrity_check" | tail -1) == ok ]] || { echo "integrity_check failed"; exit 1; }
+echo "resume after SIGKILL x2 and SIGTERM: $(wc -l < killed.txt) rows identical, $resumed resumed attempts"

@@ -1,0 +1,188 @@
+// Database round trips: schema and migrations, claims and leases,
+// checkpoints, results, and refusal of newer schemas.
+#include <gtest/gtest.h>
+
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "db/database.hpp"
+#include "db/store.hpp"
+#include "engine/measure.hpp"
+#include "engine/simulation.hpp"
+#include "runner/identity.hpp"
+
+namespace granstudy::db {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TempDb {
+  std::string path;
+  TempDb() {
+    path = (fs::temp_directory_path() / ("granstudy_test_" + std::to_string(::getpid()) + "_" +
+                                          std::to_string(reinterpret_cast<std::uintptr_t>(this)) + ".db"))
+               .string();
+    clean();
+  }
+  ~TempDb() { clean(); }
+  void clean() {
+    for (const char* s : {"", "-wal", "-shm"}) fs::remove(path + s);
+  }
+};
+
+std::vector<JobRecord> jobs_for(std::initializer_list<double> mus) {
+  std::vector<JobRecord> out;
+  for (double mu : mus) {
+    SimParams p;
+    p.mu = mu;
+    out.push_back({runner::job_identity(p), params_to_json(p)});
+  }
+  return out;
+}
+
+TEST(Database, CreatesSchemaWithVersionAndWal) {
+  TempDb t;
+  Database d(t.path, OpenMode::read_write);
+  Stmt v = d.prepare("PRAGMA user_version");
+  v.step();
+  EXPECT_EQ(v.int64(0), kSchemaVersion);
+  Stmt j = d.prepare("PRAGMA journal_mode");
+  j.step();
+  EXPECT_EQ(j.text(0), "wal");
+  // Reopening is a no-op migration.
+  Database again(t.path, OpenMode::read_write);
+}
+
+TEST(Database, NewerSchemaAndForeignFilesAreRefused) {
+  TempDb t;
+  {
+    Database d(t.path, OpenMode::read_write);
+    d.exec("PRAGMA user_version = 99");
+  }
+  EXPECT_THROW(Database(t.path, OpenMode::read_write), DbError);
+  EXPECT_THROW(Database(t.path, OpenMode::read_only), DbError);
+  EXPECT_THROW(check_database_path(t.path), DbError);
+  TempDb foreign;
+  {
+    sqlite3* raw = nullptr;
+    sqlite3_open(foreign.path.c_str(), &raw);
+    sqlite3_exec(raw, "CREATE TABLE other(x)", nullptr, nullptr, nullptr);
+    sqlite3_close(raw);
+  }
+  EXPECT_THROW(Database(foreign.path, OpenMode::read_write), DbError);
+  EXPECT_THROW(check_database_path("/nonexistent-dir/x.db"), DbError);
+  EXPECT_FALSE(fs::exists("/nonexistent-dir/x.db"));
+}
+
+TEST(Store, RegisterIsIdempotentAndSharesJobsBetweenStudies) {
+  TempDb t;
+  Database d(t.path, OpenMode::read_write);
+  const auto a = register_study(d, {"a", "A", nlohmann::json::object()}, jobs_for({0.0, 0.5}));
+  const auto b = register_study(d, {"b", "B", nlohmann::json::object()}, jobs_for({0.5, 1.0}));
+  register_study(d, {"a", "A again", nlohmann::json::object()}, jobs_for({0.0, 0.5}));
+  EXPECT_NE(a, b);
+  Stmt n = d.prepare("SELECT count(*) FROM jobs");
+  n.step();
+  EXPECT_EQ(n.int64(0), 3);
+  Stmt mu = d.prepare("SELECT mu, kn, contact, gamma_n FROM jobs ORDER BY mu");
+  ASSERT_TRUE(mu.step());
+  EXPECT_EQ(mu.real(0), 0.0);
+  EXPECT_EQ(mu.real(1), 2e5);
+  EXPECT_EQ(mu.text(2), "hooke");
+  EXPECT_TRUE(mu.is_null(3));  // derived from eps
+}
+
+TEST(Store, ClaimsAreExclusiveAndLeasesExpire) {
+  TempDb t;
+  Database d(t.path, OpenMode::read_write);
+  const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, jobs_for({0.0, 0.5}));
+  const BuildInfo b = this_build();
+  const auto c1 = claim_next(d, sid, "host:1:a", 60, false, b);
+  const auto c2 = claim_next(d, sid, "host:1:b", 60, false, b);
+  ASSERT_TRUE(c1 && c2);
+  EXPECT_NE(c1->job_id, c2->job_id);
+  EXPECT_FALSE(claim_next(d, sid, "host:1:c", 60, false, b));
+  // A checkpoint from the owner is stored; from anyone else it is refused.
+  EXPECT_TRUE(save_checkpoint(d, c1->job_id, "host:1:a", 1234, "blob", 60));
+  EXPECT_FALSE(save_checkpoint(d, c1->job_id, "host:1:z", 1, "x", 60));
+  // Let c1's lease expire: another owner takes it, with its checkpoint.
+  d.exec("UPDATE jobs SET lease_expires = 0 WHERE job_id = '" + c1->job_id + "'");
+  const auto c3 = claim_next(d, sid, "host:1:c", 60, false, b);
+  ASSERT_TRUE(c3);
+  EXPECT_EQ(c3->job_id, c1->job_id);
+  ASSERT_TRUE(c3->checkpoint);
+  EXPECT_EQ(*c3->checkpoint, "blob");
+  EXPECT_EQ(c3->start_step, 1234);
+  EXPECT_FALSE(save_checkpoint(d, c1->job_id, "host:1:a", 1, "late", 60));  // the old owner lost it
+  // The old run row was closed as interrupted.
+  Stmt r = d.prepare("SELECT count(*) FROM runs WHERE job_id = ?1 AND status = 'interrupted'");
+  r.bind(1, c1->job_id);
+  r.step();
+  EXPECT_EQ(r.int64(0), 1);
+}
+
+TEST(Store, DeadOwnerOnThisHostIsDetected) {
+  BuildInfo b = this_build();
+  EXPECT_FALSE(owner_is_dead(b.host + ":" + std::to_string(::getpid()) + ":1"));
+  EXPECT_TRUE(owner_is_dead(b.host + ":999999999:1"));  // no such pid
+  EXPECT_FALSE(owner_is_dead("some-other-host:999999999:1"));
+}
+
+TEST(Store, FinishedJobRoundTrip) {
+  TempDb t;
+  Database d(t.path, OpenMode::read_write);
+  SimParams p;
+  p.N = 120;
+  p.Lx = p.Ly = 5;
+  p.phi_i = 0.3;
+  p.ke_stop = 1e-5;
+  p.bulk_bottom = 1;
+  p.bulk_top = 1;
+  const std::vector<JobRecord> jobs{{runner::job_identity(p), params_to_json(p)}};
+  const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, jobs);
+  const auto claim = claim_next(d, sid, "me:1:x", 60, false, this_build());
+  ASSERT_TRUE(claim);
+  Simulation sim(p);
+  const RunResult r = sim.run();
+  ASSERT_EQ(r.status, RunStatus::converged);
+  Finished f;
+  f.attempt = {"converged", "", r.steps, r.wall_s, r.particle_steps_per_s};
+  f.total_wall_s = r.wall_s;
+  f.measurements = measure(sim);
+  f.final_state = &sim.state();
+  f.final_checkpoint = sim.checkpoint();
+  finish_job(d, *claim, "me:1:x", f);
+
+  Stmt st = d.prepare("SELECT j.state, r.coordination_number, r.phi_final, r.steps, r.box_x FROM jobs j "
+                      "JOIN results r USING(job_id)");
+  ASSERT_TRUE(st.step());
+  EXPECT_EQ(st.text(0), "done");
+  EXPECT_EQ(st.real(1), f.measurements->coordination_number);
+  EXPECT_EQ(st.real(2), f.measurements->phi_final);
+  EXPECT_EQ(st.int64(3), r.steps);
+  EXPECT_EQ(st.real(4), 5.0);
+  Stmt g = d.prepare("SELECT count(*), sum(type = 2) FROM final_grains");
+  g.step();
+  EXPECT_EQ(g.int64(0), static_cast<std::int64_t>(sim.state().size()));
+  EXPECT_EQ(g.int64(1), static_cast<std::int64_t>(sim.state().n_bed()));
+  Stmt pz = d.prepare("SELECT sum(value) FROM distributions WHERE kind = 'P_z'");
+  pz.step();
+  EXPECT_NEAR(pz.real(0), 1.0, 1e-12);
+  // The stored final state restores to the same simulation.
+  Stmt cp = d.prepare("SELECT blob, final FROM checkpoints");
+  ASSERT_TRUE(cp.step());
+  EXPECT_EQ(cp.int64(1), 1);
+  const Simulation back = Simulation::restore(p, cp.blob(0));
+  EXPECT_EQ(back.state().x, sim.state().x);
+  // A done job is not claimed again.
+  EXPECT_FALSE(claim_next(d, sid, "other:1:y", 60, true, this_build()));
+  // Integrity.
+  Stmt ic = d.prepare("PRAGMA integrity_check");
+  ic.step();
+  EXPECT_EQ(ic.text(0), "ok");
+}
+
+}  // namespace
+}  // namespace granstudy::db
