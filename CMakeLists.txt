@@ -47,6 +47,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_subdirectory(engine)
 add_subdirectory(db)
 add_subdirectory(runner)
+add_subdirectory(figures)
 add_subdirectory(cli)
 
 if(GRANSTUDY_BUILD_BENCH)

@@ -11,5 +11,6 @@ int cmd_run(int argc, char** argv);
 int cmd_status(int argc, char** argv);
 int cmd_query(int argc, char** argv);
 int cmd_export(int argc, char** argv);
+int cmd_figure(int argc, char** argv);
 
 }  // namespace granstudy::cli

@@ -16,6 +16,7 @@ void usage(std::FILE* out) {
                "  status     jobs by state, per study\n"
                "  query      run SQL on the database (read-only), as csv, tsv, json or a table\n"
                "  export     a job's final configuration as a LAMMPS dump or CSV\n"
+               "  figure     regenerate a figure of the paper (CSV, PNG, SVG) from the database\n"
                "  simulate   run one pour-and-settle simulation and print its measurements\n"
                "  scene      write the generated start of a simulation as a LAMMPS data file\n"
                "  params     list every parameter key with its meaning and default\n"
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
   if (cmd == "status") return granstudy::cli::cmd_status(argc, argv);
   if (cmd == "query") return granstudy::cli::cmd_query(argc, argv);
   if (cmd == "export") return granstudy::cli::cmd_export(argc, argv);
+  if (cmd == "figure") return granstudy::cli::cmd_figure(argc, argv);
   std::fprintf(stderr, "granstudy: error: unknown command '%s' (try granstudy --help)\n", cmd.c_str());
   return 2;
 }

@@ -47,6 +47,11 @@ Stmt& Stmt::bind_null(int i) {
   return *this;
 }
 
+Stmt& Stmt::bind_named(const char* name, const std::string& v) {
+  const int i = sqlite3_bind_parameter_index(st_, name);
+  return i > 0 ? bind(i, v) : *this;
+}
+
 bool Stmt::step() {
   const int rc = sqlite3_step(st_);
   if (rc == SQLITE_ROW) return true;
@@ -96,8 +101,8 @@ Database::Database(const std::string& path, OpenMode mode) : path_(path) {
     // the busy handler, so retry for a while.
     for (int attempt = 0;; ++attempt) {
       try {
-        Stmt mode(db_, "PRAGMA journal_mode = WAL");
-        if (mode.step() && mode.text(0) == "wal") break;
+        Stmt wal(db_, "PRAGMA journal_mode = WAL");
+        if (wal.step() && wal.text(0) == "wal") break;
       } catch (const DbError&) {
         if (attempt > 300) throw;
       }

@@ -34,6 +34,8 @@ class Stmt {
   Stmt& bind(int i, const char* v) { return bind(i, std::string(v)); }
   Stmt& bind_blob(int i, std::string_view bytes);
   Stmt& bind_null(int i);
+  // Bind a named parameter (":name") if the statement has it.
+  Stmt& bind_named(const char* name, const std::string& v);
   Stmt& bind_optional(int i, std::optional<double> v) { return v ? bind(i, *v) : bind_null(i); }
 
   bool step();  // true while a row is available

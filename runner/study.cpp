@@ -43,11 +43,10 @@ void apply(SimParams& p, const std::string& file, const std::string& where, cons
 
 }  // namespace
 
-Study parse_study(const nlohmann::json& spec_in, const std::string& file, const std::string& base_dir) {
-  const ordered spec = ordered::parse(spec_in.dump());
+Study parse_study(const ordered& spec, const std::string& file, const std::string& base_dir) {
   Study st;
   st.file = file;
-  st.spec = spec_in;
+  st.spec = nlohmann::json::parse(spec.dump());
   if (!spec.is_object()) throw StudyError(file, "top level", "", "a study is a JSON object");
   const std::set<std::string> allowed = {"name", "title", "description", "params", "grid", "cases"};
   for (const auto& [k, v] : spec.items())
@@ -162,10 +161,10 @@ Study load_study(const std::string& path) {
   if (!in) throw StudyError(path, "file", "", "cannot open study file");
   std::stringstream buf;
   buf << in.rdbuf();
-  nlohmann::json spec;
+  ordered spec;
   try {
-    spec = nlohmann::json::parse(buf.str());
-  } catch (const nlohmann::json::parse_error& e) {
+    spec = ordered::parse(buf.str());
+  } catch (const ordered::parse_error& e) {
     // e.byte is the offset; report it as a line number.
     const std::string text = buf.str();
     const std::size_t upto = std::min<std::size_t>(e.byte, text.size());

@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ cmake make git libtbb-dev libeigen3-dev libsqlite3-dev sqlite3 nlohmann-json3-dev libgtest-dev
-          gnuplot-nox)
+          gnuplot-nox fonts-dejavu-core)
 if [[ "${1:-}" == "--with-lammps" ]]; then packages+=(lammps); fi
 
 missing=()

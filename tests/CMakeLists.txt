@@ -10,9 +10,10 @@ add_executable(granstudy_tests
   test_settle.cpp
   test_params_scene.cpp
   test_study.cpp
-  test_db.cpp)
-target_link_libraries(granstudy_tests PRIVATE granstudy::engine granstudy::db granstudy::runner granstudy::warnings
-  GTest::gtest_main)
+  test_db.cpp
+  test_figures.cpp)
+target_link_libraries(granstudy_tests PRIVATE granstudy::engine granstudy::db granstudy::runner granstudy::figures
+  granstudy::warnings GTest::gtest_main)
 gtest_discover_tests(granstudy_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # CLI smoke tests: what a user types.
@@ -46,3 +47,8 @@ add_test(NAME run.bad_input
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_input.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_bad_input)
 set_tests_properties(run.resume_after_sigkill run.two_processes_one_database PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 add_test(NAME cli.run_help COMMAND ${GS} run --help)
+
+# granstudy figure on a tiny study writes non-empty CSVs and PNGs.
+add_test(NAME figure.on_a_tiny_study
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figure_smoke.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/figure_smoke)
+set_tests_properties(figure.on_a_tiny_study PROPERTIES TIMEOUT 600)

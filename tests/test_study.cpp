@@ -12,7 +12,7 @@ namespace {
 
 using nlohmann::json;
 
-Study parse(const std::string& text) { return parse_study(json::parse(text), "test.json", "."); }
+Study parse(const std::string& text) { return parse_study(nlohmann::ordered_json::parse(text), "test.json", "."); }
 
 std::string error_of(const std::string& text) {
   try {
@@ -31,6 +31,10 @@ TEST(Study, GridTimesCasesExpansion) {
     "cases": [{"kn": 2e5, "ke_stop": 1e-8}, {"kn": 2e9, "ke_stop": 1e-11}]})");
   ASSERT_EQ(s.jobs.size(), 3u * 2 * 2 * 2);
   EXPECT_EQ(s.name, "fig2");
+  // Grid axes expand in file order, the last one fastest.
+  EXPECT_EQ(s.jobs[0].params.mu, 0.0);
+  EXPECT_EQ(s.jobs[1].params.seed, 2u);
+  EXPECT_EQ(s.jobs[2].params.eps, 0.26);
   // The last job is the last grid point of the last case.
   const Job& last = s.jobs.back();
   EXPECT_EQ(last.params.mu, 0.5);

@@ -1,0 +1,14 @@
+-- Figure 2: bulk coordination number z against friction mu, one curve per
+-- restitution eps (k_n = 2e5, phi_i = 0.13). Mean and standard error over seeds.
+SELECT j.eps, j.mu, count(*) AS seeds,
+       avg(r.coordination_number) AS z,
+       sqrt(max(avg(r.coordination_number * r.coordination_number)
+                - avg(r.coordination_number) * avg(r.coordination_number), 0.0)
+            / nullif(count(*) - 1, 0)) AS z_stderr,
+       sum(r.n_bulk) AS bulk_grains,
+       avg(r.surface_height) AS pile_height,
+       sum(r.wall_s) AS cpu_s
+FROM jobs j JOIN results r USING (job_id)
+WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
+GROUP BY j.eps, j.mu
+ORDER BY j.eps DESC, j.mu;

@@ -1,0 +1,11 @@
+-- Figure 3: bulk packing fraction phi_f against mu, one curve per eps
+-- (the same jobs as figure 2). Mean and standard error over seeds.
+SELECT j.eps, j.mu, count(*) AS seeds,
+       avg(r.phi_final) AS phi_f,
+       sqrt(max(avg(r.phi_final * r.phi_final) - avg(r.phi_final) * avg(r.phi_final), 0.0)
+            / nullif(count(*) - 1, 0)) AS phi_f_stderr,
+       avg(r.surface_height) AS pile_height
+FROM jobs j JOIN results r USING (job_id)
+WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
+GROUP BY j.eps, j.mu
+ORDER BY j.eps DESC, j.mu;

@@ -1,0 +1,11 @@
+-- Figure 6: g against the gap h = r/d - 1 near contact, log bins (10 per
+-- decade), for each (mu, k_n) with eps = 0.88 in studies fig2 and fig7.
+-- Bins with no pair in any seed are left out (log axes).
+SELECT j.mu, j.kn, sqrt(d.lo * d.hi) AS h, count(*) AS seeds, avg(d.value) AS g,
+       sqrt(max(avg(d.value * d.value) - avg(d.value) * avg(d.value), 0.0) / nullif(count(*) - 1, 0)) AS g_stderr
+FROM jobs j JOIN distributions d USING (job_id)
+WHERE d.kind = 'g_near_contact' AND j.eps = 0.88
+  AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name IN (:study, 'fig7'))
+GROUP BY j.mu, j.kn, d.bin
+HAVING avg(d.value) > 0
+ORDER BY j.mu, j.kn, d.bin;

@@ -1,0 +1,13 @@
+-- Figure 7: z against k_n (the approach to the hard-sphere limit), one set per
+-- (mu, eps) of study fig7. Mean and standard error over seeds.
+SELECT j.mu, j.eps, j.kn, count(*) AS seeds,
+       avg(r.coordination_number) AS z,
+       sqrt(max(avg(r.coordination_number * r.coordination_number)
+                - avg(r.coordination_number) * avg(r.coordination_number), 0.0)
+            / nullif(count(*) - 1, 0)) AS z_stderr,
+       avg(r.mean_overlap) AS mean_overlap,
+       sum(r.wall_s) AS cpu_s
+FROM jobs j JOIN results r USING (job_id)
+WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
+GROUP BY j.mu, j.eps, j.kn
+ORDER BY j.mu, j.eps DESC, j.kn;

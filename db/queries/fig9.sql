@@ -1,0 +1,14 @@
+-- Figure 9: phi_f and z against the initial packing fraction phi_i
+-- (k_n = 2e5, eps = 0.88, mu = 0.5, study fig9). Mean and standard error over seeds.
+SELECT j.phi_i, count(*) AS seeds,
+       avg(r.phi_final) AS phi_f,
+       sqrt(max(avg(r.phi_final * r.phi_final) - avg(r.phi_final) * avg(r.phi_final), 0.0)
+            / nullif(count(*) - 1, 0)) AS phi_f_stderr,
+       avg(r.coordination_number) AS z,
+       sqrt(max(avg(r.coordination_number * r.coordination_number)
+                - avg(r.coordination_number) * avg(r.coordination_number), 0.0)
+            / nullif(count(*) - 1, 0)) AS z_stderr
+FROM jobs j JOIN results r USING (job_id)
+WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
+GROUP BY j.phi_i
+ORDER BY j.phi_i;

@@ -1,0 +1,18 @@
+# granstudy::figures — figure queries, fits (Eigen) and gnuplot plots.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+set(GRANSTUDY_QUERY_ENTRIES "")
+file(GLOB query_files ${PROJECT_SOURCE_DIR}/db/queries/*.sql)
+list(SORT query_files)
+foreach(q ${query_files})
+  get_filename_component(qname ${q} NAME_WE)
+  file(READ ${q} qsql)
+  string(APPEND GRANSTUDY_QUERY_ENTRIES "  {\"${qname}\", R\"granstudy_sql(${qsql})granstudy_sql\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${q})
+endforeach()
+configure_file(queries_sql.hpp.in ${PROJECT_BINARY_DIR}/generated/figures/queries_sql.hpp @ONLY)
+
+add_library(granstudy_figures fit.cpp figures.cpp)
+add_library(granstudy::figures ALIAS granstudy_figures)
+target_include_directories(granstudy_figures PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(granstudy_figures PUBLIC granstudy::engine granstudy::db granstudy::runner Eigen3::Eigen
+  PRIVATE granstudy::warnings)

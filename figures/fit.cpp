@@ -1,0 +1,177 @@
+#include "figures/fit.hpp"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace granstudy::figures {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::vector<double> weights(const std::vector<double>& sigma, std::size_t n) {
+  std::vector<double> w(n, 1.0);
+  if (sigma.size() == n)
+    for (std::size_t i = 0; i < n; ++i) w[i] = sigma[i] > 0 && std::isfinite(sigma[i]) ? 1.0 / (sigma[i] * sigma[i]) : 1.0;
+  return w;
+}
+
+void set_errors(Fit& fit, const Eigen::MatrixXd& JtWJ) {
+  const auto np = static_cast<std::size_t>(JtWJ.rows());
+  fit.error.assign(np, kNaN);
+  if (fit.dof <= 0) return;
+  const Eigen::MatrixXd cov = JtWJ.inverse() * (fit.chi2 / fit.dof);
+  for (std::size_t k = 0; k < np; ++k) {
+    const double v = cov(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
+    fit.error[k] = v >= 0 ? std::sqrt(v) : kNaN;
+  }
+}
+
+}  // namespace
+
+Fit fit_power_law(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma) {
+  if (x.size() != y.size() || x.size() < 2) throw std::invalid_argument("power-law fit needs >= 2 points");
+  const std::size_t n = x.size();
+  const auto w = weights(sigma, n);
+  // ln y = ln A - alpha ln x; the error of ln y is sigma_y / y.
+  Eigen::MatrixXd J(static_cast<Eigen::Index>(n), 2);
+  Eigen::VectorXd b(static_cast<Eigen::Index>(n)), W(static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (x[i] <= 0 || y[i] <= 0) throw std::invalid_argument("power-law fit needs positive x and y");
+    const auto r = static_cast<Eigen::Index>(i);
+    J(r, 0) = -std::log(x[i]);
+    J(r, 1) = 1.0;
+    b(r) = std::log(y[i]);
+    W(r) = sigma.size() == n ? w[i] * y[i] * y[i] : 1.0;
+  }
+  const Eigen::MatrixXd JtWJ = J.transpose() * W.asDiagonal() * J;
+  const Eigen::VectorXd p = JtWJ.ldlt().solve(J.transpose() * W.asDiagonal() * b);
+  Fit fit;
+  fit.value = {p(0), std::exp(p(1))};
+  const Eigen::VectorXd res = b - J * p;
+  fit.chi2 = res.dot(W.asDiagonal() * res);
+  fit.dof = static_cast<int>(n) - 2;
+  set_errors(fit, JtWJ);
+  if (fit.error.size() == 2) fit.error[1] *= fit.value[1];  // d A = A d(ln A)
+  fit.converged = true;
+  return fit;
+}
+
+Fit levenberg_marquardt(const Model& f, const Gradient& grad, const std::vector<double>& x,
+                        const std::vector<double>& y, const std::vector<double>& sigma, std::vector<double> p) {
+  const std::size_t n = x.size(), np = p.size();
+  if (y.size() != n || n < np) throw std::invalid_argument("fit needs at least as many points as parameters");
+  const auto w = weights(sigma, n);
+  auto chi2_of = [&](const std::vector<double>& q) {
+    double c = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = y[i] - f(x[i], q);
+      c += w[i] * r * r;
+    }
+    return c;
+  };
+  auto normal = [&](const std::vector<double>& q, Eigen::MatrixXd& A, Eigen::VectorXd& g) {
+    A = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(np), static_cast<Eigen::Index>(np));
+    g = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(np));
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto gi = grad(x[i], q);
+      const double r = y[i] - f(x[i], q);
+      for (std::size_t a = 0; a < np; ++a) {
+        g(static_cast<Eigen::Index>(a)) += w[i] * r * gi[a];
+        for (std::size_t b = 0; b < np; ++b)
+          A(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) += w[i] * gi[a] * gi[b];
+      }
+    }
+  };
+  Fit fit;
+  double lambda = 1e-3, chi2 = chi2_of(p);
+  Eigen::MatrixXd A;
+  Eigen::VectorXd g;
+  for (int it = 0; it < 500; ++it) {
+    normal(p, A, g);
+    Eigen::MatrixXd Ad = A;
+    for (Eigen::Index k = 0; k < Ad.rows(); ++k) Ad(k, k) *= 1.0 + lambda;
+    const Eigen::VectorXd step = Ad.ldlt().solve(g);
+    std::vector<double> q = p;
+    for (std::size_t k = 0; k < np; ++k) q[k] += step(static_cast<Eigen::Index>(k));
+    const double c = chi2_of(q);
+    if (std::isfinite(c) && c < chi2) {
+      const bool small = chi2 - c < 1e-14 * (1 + chi2) && step.norm() < 1e-10 * (1 + Eigen::Map<Eigen::VectorXd>(p.data(), static_cast<Eigen::Index>(np)).norm());
+      p = q;
+      chi2 = c;
+      lambda = std::max(lambda / 10, 1e-12);
+      if (small) { fit.converged = true; break; }
+    } else {
+      lambda *= 10;
+      if (lambda > 1e12) { fit.converged = true; break; }  // no downhill step left: a minimum
+    }
+  }
+  normal(p, A, g);
+  fit.value = p;
+  fit.chi2 = chi2;
+  fit.dof = static_cast<int>(n) - static_cast<int>(np);
+  set_errors(fit, A);
+  return fit;
+}
+
+Fit fit_hard_sphere_approach(const std::vector<double>& k, const std::vector<double>& z,
+                             const std::vector<double>& sigma) {
+  // Fit in u = ln k to keep the problem well scaled: z = z_inf + a exp(-alpha u).
+  std::vector<double> u(k.size());
+  for (std::size_t i = 0; i < k.size(); ++i) u[i] = std::log(k[i]);
+  auto f = [](double x, const std::vector<double>& p) { return p[0] + p[1] * std::exp(-p[2] * x); };
+  auto g = [](double x, const std::vector<double>& p) {
+    const double e = std::exp(-p[2] * x);
+    return std::vector<double>{1.0, e, -p[1] * x * e};
+  };
+  // Start: alpha = 0.5, z_inf = last value minus a little, a from the first point.
+  const double z_last = z.back();
+  double best_chi = std::numeric_limits<double>::infinity();
+  Fit best;
+  for (double a0 : {0.25, 0.5, 1.0}) {
+    std::vector<double> p0{z_last - 0.01, 0.0, a0};
+    p0[1] = (z.front() - p0[0]) / std::exp(-a0 * u.front());
+    Fit fit = levenberg_marquardt(f, g, u, z, sigma, p0);
+    if (fit.chi2 < best_chi) {
+      best_chi = fit.chi2;
+      best = fit;
+    }
+  }
+  return best;
+}
+
+Fit fit_exp_decay(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma) {
+  auto f = [](double t, const std::vector<double>& p) { return p[0] + p[1] * std::exp(-p[2] * t); };
+  auto g = [](double t, const std::vector<double>& p) {
+    const double e = std::exp(-p[2] * t);
+    return std::vector<double>{1.0, e, -p[1] * t * e};
+  };
+  double best_chi = std::numeric_limits<double>::infinity();
+  Fit best;
+  for (double c0 : {1.0, 4.0, 10.0}) {
+    std::vector<double> p0{y.back(), y.front() - y.back(), c0};
+    Fit fit = levenberg_marquardt(f, g, x, y, sigma, p0);
+    if (fit.chi2 < best_chi) {
+      best_chi = fit.chi2;
+      best = fit;
+    }
+  }
+  return best;
+}
+
+std::string describe(const Fit& f, const std::vector<std::string>& names) {
+  std::string s;
+  char buf[128];
+  for (std::size_t k = 0; k < f.value.size() && k < names.size(); ++k) {
+    std::snprintf(buf, sizeof buf, "%s%s = %.4g +- %.2g", k ? ", " : "", names[k].c_str(), f.value[k], f.error[k]);
+    s += buf;
+  }
+  std::snprintf(buf, sizeof buf, " (chi2/dof = %.3g/%d)", f.chi2, f.dof);
+  return s + buf;
+}
+
+}  // namespace granstudy::figures

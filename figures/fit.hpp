@@ -1,0 +1,42 @@
+// Least-squares fits used by the figures (Eigen), each returning its
+// parameters with standard errors.
+//
+// Uncertainties: the covariance is (J^T W J)^-1 scaled by the reduced
+// chi-square chi^2/dof (as scipy's curve_fit with absolute_sigma = False),
+// so they reflect the actual scatter of the points about the model; with
+// dof = 0 the errors are reported as NaN.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace granstudy::figures {
+
+struct Fit {
+  std::vector<double> value, error;  // parameters and standard errors
+  double chi2 = 0.0;
+  int dof = 0;
+  bool converged = false;
+};
+
+// y = A x^(-alpha) by weighted linear least squares on (ln x, ln y); sigma
+// are the errors of y (empty: equal weights). Parameters {alpha, A}.
+Fit fit_power_law(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma = {});
+
+// z = z_inf + a k^(-alpha) (MODEL.md figure 7). Parameters {z_inf, a, alpha}.
+Fit fit_hard_sphere_approach(const std::vector<double>& k, const std::vector<double>& z,
+                             const std::vector<double>& sigma = {});
+
+// phi = A + B exp(-C x) (MODEL.md figure 9). Parameters {A, B, C}.
+Fit fit_exp_decay(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma = {});
+
+// Levenberg-Marquardt for y = f(x; p) with an analytic gradient df/dp.
+using Model = std::function<double(double x, const std::vector<double>& p)>;
+using Gradient = std::function<std::vector<double>(double x, const std::vector<double>& p)>;
+Fit levenberg_marquardt(const Model& f, const Gradient& grad, const std::vector<double>& x,
+                        const std::vector<double>& y, const std::vector<double>& sigma, std::vector<double> p0);
+
+std::string describe(const Fit& f, const std::vector<std::string>& names);
+
+}  // namespace granstudy::figures
