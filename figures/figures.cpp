@@ -234,7 +234,7 @@ bool figure_vs_mu(Context& cx, const std::string& name, const std::string& col, 
   write_dat(cx.dir / (name + ".dat"), curves);
   std::ostringstream b;
   b << "set datafile missing 'nan'\nset logscale x\nset xrange [0.05:20]\n"
-    << "set xlabel '{/Symbol m}'\nset ylabel '" << ylabel << "'\nset key top right\nset grid\n"
+    << "set xlabel '{/Symbol m}'\nset ylabel '" << ylabel << "'\nset key outside bottom center vertical maxrows 4\nset grid\n"
     << "$paper << EOD\n0.5 " << paper_mu05 << "\nEOD\n"
     << "plot " << plot_series(name + ".dat", curves, "yerrorlines", true) << mu0_lines << ", \\\n     "
     << paper_mu0 << " with lines dt 3 lw 2 lc 'black' title " << quote(paper_mu0_label) << ", \\\n     "
@@ -474,7 +474,7 @@ bool fig1(Context& cx) {
     << "set title '(a) initial, {/Symbol f}^i = " << fmt(p.phi_i, "%g") << " (lower portion)'\n"
     << "plot 'fig1.dat' index 0 using 1:2:3 with circles lc rgb '#4a90d9' notitle, "
        "'' index 1 using 1:2:3 with circles lc rgb 'black' notitle\n"
-    << "set title '(c) settled, job " << job.substr(0, 8) << "'\n"
+    << "set title '(c) final, static, job " << job.substr(0, 8) << "'\n"
     << "plot 'fig1.dat' index 2 using 1:2:3 with circles lc rgb '#d9a04a' notitle, "
        "'' index 3 using 1:2:3 with circles lc rgb 'black' notitle\nunset multiplot";
   write_and_plot(cx.opt, "fig1", b.str(), "900,1000");

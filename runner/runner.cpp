@@ -182,6 +182,8 @@ void run_one(Context& cx, std::size_t slot_index, const db::Claim& claim) {
     s.active = true;
     s.job_id = claim.job_id;
     s.label = label;
+    s.step = claim.start_step;
+    s.ke_stop = claim.params.value("ke_stop", 0.0);
   }
   cx.board.message("start  " + claim.job_id + "  " + label +
                    (claim.checkpoint ? "  (resuming at step " + std::to_string(claim.start_step) + ")" : ""));
