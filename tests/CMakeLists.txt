@@ -48,7 +48,8 @@ add_test(NAME run.bad_input
 set_tests_properties(run.resume_after_sigkill run.two_processes_one_database PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 add_test(NAME cli.run_help COMMAND ${GS} run --help)
 
-# granstudy figure on a tiny study writes non-empty CSVs and PNGs.
-add_test(NAME figure.on_a_tiny_study
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figure_smoke.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/figure_smoke)
-set_tests_properties(figure.on_a_tiny_study PROPERTIES TIMEOUT 600)
+# granstudy figure on the quick study writes non-empty CSVs and PNGs.
+add_test(NAME figure.on_the_quick_study
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figure_smoke.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/figure_smoke
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(figure.on_the_quick_study PROPERTIES TIMEOUT 900)
