@@ -552,6 +552,8 @@ bool accuracy(Context& cx) {
       collision[0].pts.push_back({w, t.at(r, "collision_eps_err"), NAN});
       collision[1].pts.push_back({w, t.at(r, "collision_tcol_err"), NAN});
     }
+    // The finest setting is the reference itself: no deviation to show on log axes.
+    if (t.at(r, "dz") == 0.0 && t.at(r, "dphi_f") == 0.0) continue;
     packing[0].pts.push_back({w, std::fabs(t.at(r, "dz")), t.at(r, "z_stderr")});
     packing[1].pts.push_back({w, 10 * std::fabs(t.at(r, "dphi_f")), 10 * t.at(r, "phi_f_stderr")});
     std::string lab = dt_row ? "dt " + fmt(t.at(r, "dt_factor"), "%g")
@@ -567,8 +569,12 @@ bool accuracy(Context& cx) {
     << "set ylabel 'relative error'\nset key top right\nset title 'binary collision vs dt\\_factor (0.01 ... 0.2)'\n"
     << "plot " << plot_series("accuracy_collision.dat", collision, "linespoints", false) << "\n"
     << "set ylabel 'deviation from the finest setting'\nset title 'pile: error bars = seed standard error'\n"
-    << labels.str() << "plot " << plot_series("accuracy_packing.dat", packing, "yerrorbars", true)
-    << "\nunset multiplot";
+    << labels.str();
+  if (packing[0].pts.empty())
+    b << "unset logscale\nset xrange [0:1]\nset yrange [0:1]\nset label 'only the finest setting is done' at 0.3, 0.5\nplot -1 notitle";
+  else
+    b << "plot " << plot_series("accuracy_packing.dat", packing, "yerrorbars", true);
+  b << "\nunset multiplot";
   write_and_plot(cx.opt, "accuracy", b.str(), "1300,600");
   return true;
 }
