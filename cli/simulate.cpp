@@ -8,6 +8,7 @@
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "cli/files.hpp"
 #include "cli/progress.hpp"
 #include "engine/measure.hpp"
 #include "engine/output.hpp"
@@ -58,17 +59,6 @@ void check_writable(const std::string& path) {
   if (!out) bad("cannot write output file '" + path + "'");
   out.close();
   std::filesystem::remove(probe);
-}
-
-// Write via a temporary and a rename: a reader never sees half a file.
-void write_atomically(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << content;
-    if (!out) throw std::runtime_error("write failed: " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
 }
 
 std::string fmt(const char* f, double x) {

@@ -13,6 +13,7 @@
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "cli/files.hpp"
 #include "db/database.hpp"
 #include "db/store.hpp"
 #include "runner/runner.hpp"
@@ -276,14 +277,7 @@ int cmd_export(int argc, char** argv) {
     if (out_path.empty()) {
       std::fputs(os.str().c_str(), stdout);
     } else {
-      const std::string tmp = out_path + ".tmp";
-      {
-        std::ofstream f(tmp);
-        if (!f) throw UsageError("cannot write " + out_path);
-        f << os.str();
-        if (!f) throw UsageError("write failed: " + out_path);
-      }
-      std::filesystem::rename(tmp, out_path);
+      write_atomically(out_path, os.str());
       std::fprintf(stderr, "wrote %s (%zu grains of job %s)\n", out_path.c_str(), lines.size(), job.c_str());
     }
     return 0;
