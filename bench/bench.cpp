@@ -46,8 +46,7 @@ struct Timing {
   double ps_per_s(std::size_t n) const { return seconds > 0 ? static_cast<double>(steps) * n / seconds : 0.0; }
 };
 
-Timing lammps_settle(const Options& o, const fs::path& dir, const std::string& start, std::size_t n_mobile,
-                     std::string& final_data) {
+Timing lammps_settle(const Options& o, const fs::path& dir, const std::string& start, std::string& final_data) {
   const SimParams& p = o.p;
   const fs::path in = dir / "in.settle";
   final_data = (dir / "lammps_final.data").string();
@@ -94,7 +93,6 @@ Timing lammps_settle(const Options& o, const fs::path& dir, const std::string& s
       t.steps = std::stoll(m[2]);
     }
   if (t.steps == 0) throw std::runtime_error("no 'Loop time' line in " + log);
-  (void)n_mobile;
   return t;
 }
 
@@ -167,7 +165,7 @@ int main(int argc, char** argv) {
                 static_cast<long long>(m.n_bulk));
     if (o.lammps) {
       std::string final_data;
-      const Timing lt = lammps_settle(o, dir, start, n, final_data);
+      const Timing lt = lammps_settle(o, dir, start, final_data);
       print_row("(c) LAMMPS gran/hooke/history, full settle", n, lt);
       SimParams lp = p;
       lp.start = final_data;

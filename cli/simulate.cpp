@@ -180,11 +180,9 @@ int cmd_params(int argc, char** argv) {
       std::printf("%s\n", params_to_json(SimParams{}).dump(1).c_str());
       return 0;
     }
-    const auto defaults = params_to_json(SimParams{});
     for (const auto& info : param_table())
       std::printf("%-15s %-7s %s\n", std::string(info.name).c_str(), std::string(info.type).c_str(),
                   std::string(info.help).c_str());
-    (void)defaults;
     return 0;
   } catch (const std::exception& e) {
     return report_error(e);

@@ -229,7 +229,7 @@ GrainState read_lammps_data(const std::string& path) {
   std::string line;
   int lineno = 0;
   long long natoms = -1;
-  double xlo = 0, xhi = 0, ylo = 0, yhi = 0, zlo = 0, zhi = 0;
+  double xlo = 0, xhi = 0, ylo = 0, yhi = 0;
   bool have_x = false, have_y = false;
   std::getline(in, line);  // the first line is a title
   ++lineno;
@@ -259,7 +259,7 @@ GrainState read_lammps_data(const std::string& path) {
       if (ls >> a >> b >> k1 >> k2) {
         if (k1 == "xlo") { xlo = a; xhi = b; have_x = true; continue; }
         if (k1 == "ylo") { ylo = a; yhi = b; have_y = true; continue; }
-        if (k1 == "zlo") { zlo = a; zhi = b; continue; }
+        if (k1 == "zlo") continue;  // z is open: the data file's z bounds do not matter
       }
       if (s.find("xy xz yz") != std::string::npos) fail(path, lineno, "triclinic boxes are not supported");
       fail(path, lineno, "unrecognised header line '" + s + "'");
@@ -288,8 +288,6 @@ GrainState read_lammps_data(const std::string& path) {
       r.has_v = true;
     }
   }
-  (void)zlo;
-  (void)zhi;
   if (natoms < 0) fail(path, 0, "no 'atoms' line in the header");
   if (!have_x || !have_y) fail(path, 0, "missing xlo xhi or ylo yhi in the header");
   if (static_cast<long long>(rows.size()) != natoms)
