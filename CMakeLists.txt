@@ -23,9 +23,10 @@ add_library(granstudy::warnings ALIAS granstudy_warnings)
 add_library(granstudy_options INTERFACE)
 # Bit-identical results need IEEE semantics: no -ffast-math, no FMA contraction
 # that would differ between call sites.
+# -fopenmp-simd enables `#pragma omp simd` only (no OpenMP runtime, no threads).
 # -fno-math-errno only drops the errno bookkeeping around sqrt (no change to
 # any result) and lets sqrt be a single instruction.
-target_compile_options(granstudy_options INTERFACE -ffp-contract=off -fno-math-errno)
+target_compile_options(granstudy_options INTERFACE -ffp-contract=off -fno-math-errno -fopenmp-simd)
 if(GRANSTUDY_NATIVE)
   target_compile_options(granstudy_options INTERFACE -march=native)
 endif()

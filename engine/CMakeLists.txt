@@ -4,6 +4,8 @@ add_library(granstudy_engine
   scene.cpp
   neighbor.cpp
   force.cpp
+  contact_kernels.cpp
+  simd.cpp
   integrate.cpp
   simulation.cpp
   checkpoint.cpp
@@ -14,3 +16,13 @@ target_include_directories(granstudy_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(granstudy_engine
   PUBLIC nlohmann_json::nlohmann_json granstudy::options
   PRIVATE granstudy::warnings)
+
+# The force-law kernels (contact_kernels.cpp) are one SIMD loop each, compiled
+# for SSE2, AVX2 and AVX-512 in one portable binary (function target
+# attributes, chosen at run time: simd.cpp). -fopenmp-simd enables only
+# `#pragma omp simd` (no OpenMP runtime, no threads). -fno-trapping-math lets
+# GCC if-convert the Coulomb selection: it only assumes that no floating-point
+# operation traps (none does: exceptions are masked), and changes no value;
+# the bit-identity of every path with the scalar reference is tested
+# (tests/test_simd_paths.cpp).
+set_source_files_properties(contact_kernels.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

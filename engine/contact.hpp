@@ -25,7 +25,7 @@ struct ContactInput {
   double radi, radj;  // Ri, Rj
   double meff;        // m_i m_j / (m_i + m_j), or m_i against a bed sphere
   Vec3 dv;            // v_i - v_j
-  Vec3 wi, wj;        // omega_i, omega_j (unused when Friction is false)
+  Vec3 rw;            // R_i omega_i + R_j omega_j (unused when Friction is false)
 };
 
 struct ContactForce {
@@ -42,7 +42,7 @@ struct ContactForce {
 // in both instantiations, so the fast path reproduces the general one at
 // mu = 0 bit for bit.
 template <bool Friction>
-inline ContactForce spring_dashpot(const ContactParams& p, const ContactInput& c, double scale, Vec3* shear,
+[[gnu::always_inline]] inline ContactForce spring_dashpot(const ContactParams& p, const ContactInput& c, double scale, Vec3* shear,
                                    bool update_history) {
   ContactForce out{};
   const double r = std::sqrt(c.rsq);
@@ -62,7 +62,7 @@ inline ContactForce spring_dashpot(const ContactParams& p, const ContactInput& c
     // Tangential contact velocity v_t = v - v_n - (Ri w_i + Rj w_j) x n.
     const Vec3 vn = (vnnr * rsqinv) * c.del;
     const Vec3 vt = c.dv - vn;
-    const Vec3 wr = rinv * (c.radi * c.wi + c.radj * c.wj);
+    const Vec3 wr = rinv * c.rw;
     const Vec3 vtr = vt - cross(wr, c.del);
 
     Vec3& s = *shear;
@@ -74,27 +74,32 @@ inline ContactForce spring_dashpot(const ContactParams& p, const ContactInput& c
       s -= rsht * c.del;
     }
     const double kt = scale * p.kt, gt = scale * c.meff * p.gamma_t;
-    Vec3 ft = -1.0 * (kt * s + gt * vtr);
-    // Compare squares: the sqrt is taken only on the yield branch (and for
-    // ft_mag, which the force accumulation never reads, so it is optimized away).
-    const double fs2 = norm2(ft);
+    const Vec3 ft_elastic = -1.0 * (kt * s + gt * vtr);
+    // Coulomb limit, compared in squares. Written without branches (every
+    // term computed, the result selected) so that a batch of contacts runs
+    // as one SIMD loop (contact_batch.hpp); the selected values are the same
+    // IEEE operations as the branchy form, so every path gives the same bits.
+    const double fs2 = norm2(ft_elastic);
     const double fn_limit = p.mu * out.fn_mag;
-    if (fs2 > fn_limit * fn_limit) {
-      // Coulomb yield: scale F_t onto the cone and reset s so that
-      // -k_t s - m_eff gamma_t v_t equals the scaled force.
-      if (shrmag2 != 0.0) {
-        const double ratio = fn_limit / std::sqrt(fs2);
-        const double g_over_k = p.kt > 0.0 ? c.meff * p.gamma_t / p.kt : 0.0;
-        if (update_history) s = ratio * (s + g_over_k * vtr) - g_over_k * vtr;
-        ft = ratio * ft;
-        out.ft_mag = fn_limit;
-      } else {
-        ft = Vec3{};
-        out.ft_mag = 0.0;
-      }
-    } else {
-      out.ft_mag = std::sqrt(fs2);
+    const bool sliding = fs2 > fn_limit * fn_limit;  // then fs2 > 0
+    const bool stretched = shrmag2 != 0.0;
+    const double ratio = fn_limit / std::sqrt(sliding ? fs2 : 1.0);
+    // Reset s on the cone so that -k_t s - m_eff gamma_t v_t equals the scaled force.
+    // (The quotient is formed unconditionally, then selected: a division
+    // under a branch would keep the loop from vectorizing.)
+    const double g_over_k_any = c.meff * p.gamma_t / (p.kt > 0.0 ? p.kt : 1.0);
+    const double g_over_k = p.kt > 0.0 ? g_over_k_any : 0.0;
+    if (update_history) {
+      const Vec3 s_on_cone = ratio * (s + g_over_k * vtr) - g_over_k * vtr;
+      const bool reset = sliding & stretched;
+      s = Vec3{reset ? s_on_cone.x : s.x, reset ? s_on_cone.y : s.y, reset ? s_on_cone.z : s.z};
     }
+    // Sliding without a stored displacement (s = 0, only damping): no force.
+    const Vec3 ft_on_cone = ratio * ft_elastic;
+    const auto pick = [&](double elastic, double on_cone) { return sliding ? (stretched ? on_cone : 0.0) : elastic; };
+    const Vec3 ft{pick(ft_elastic.x, ft_on_cone.x), pick(ft_elastic.y, ft_on_cone.y), pick(ft_elastic.z, ft_on_cone.z)};
+    const double ft_elastic_mag = std::sqrt(fs2);
+    out.ft_mag = sliding ? (stretched ? fn_limit : 0.0) : ft_elastic_mag;
     out.force = ccel * c.del + ft;
     out.n_cross_ft = rinv * cross(c.del, ft);
     return out;

@@ -12,7 +12,7 @@ namespace granstudy {
 struct HertzContact {
   static constexpr const char* name = "hertz";
   template <bool Friction>
-  static ContactForce evaluate(const ContactParams& p, const ContactInput& c, Vec3* shear, bool update_history) {
+  [[gnu::always_inline]] static ContactForce evaluate(const ContactParams& p, const ContactInput& c, Vec3* shear, bool update_history) {
     const double radsum = c.radi + c.radj;
     const double delta = radsum - std::sqrt(c.rsq);
     const double reff = c.radi * c.radj / radsum;

@@ -8,7 +8,7 @@ namespace granstudy {
 struct HookeContact {
   static constexpr const char* name = "hooke";
   template <bool Friction>
-  static ContactForce evaluate(const ContactParams& p, const ContactInput& c, Vec3* shear, bool update_history) {
+  [[gnu::always_inline]] static ContactForce evaluate(const ContactParams& p, const ContactInput& c, Vec3* shear, bool update_history) {
     return spring_dashpot<Friction>(p, c, 1.0, shear, update_history);
   }
 };

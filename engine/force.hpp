@@ -1,10 +1,12 @@
 // Force stage: zero the accumulators, run the pair loop once over the
-// neighbor list with a contact evaluator, add gravity.
+// neighbor list with the contact law's kernel, add gravity.
 #pragma once
 
 #include "engine/contact.hpp"
 #include "engine/neighbor.hpp"
 #include "engine/params.hpp"
+#include "engine/profile.hpp"
+#include "engine/simd.hpp"
 #include "engine/state.hpp"
 
 namespace granstudy {
@@ -12,20 +14,16 @@ namespace granstudy {
 struct ForceSettings {
   ContactParams contact;
   ContactLaw law = ContactLaw::hooke;
-  bool friction = true;  // false: frictionless fast path (no history, torque, rotation)
+  // Tangential forces on: the general path (history, torque, rotation). Off
+  // only on the frictionless fast path (mu = 0 with fast_path).
+  bool tangential = true;
   double gravity = 1.0;
+  SimdPath simd = SimdPath::sse2;  // which compiled force-law kernel runs (same bits on every path)
 };
 
 // Forces and torques on every mobile grain for the current positions and
-// velocities; updates the tangential history in the list.
-void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs);
-
-// The pair loop, written once for any evaluator. Visitor sees every touching
-// pair (i, j, k, force) after its force is computed.
-template <class Evaluator, bool Friction, class Visitor>
-void for_each_contact(GrainState& s, NeighborList& nl, const ContactParams& cp, bool update_history,
-                      Visitor&& visit);
+// velocities; advances the tangential history in the list. With a profile,
+// charges its time to the detection, force-law and scatter stages.
+void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, StageProfile* profile = nullptr);
 
 }  // namespace granstudy
-
-#include "engine/pair_loop.hpp"

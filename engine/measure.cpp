@@ -5,8 +5,8 @@
 #include <limits>
 #include <numbers>
 
-#include "engine/contact_hertz.hpp"
-#include "engine/contact_hooke.hpp"
+#include "engine/fpenv.hpp"
+#include "engine/pair_loop.hpp"
 
 namespace granstudy {
 
@@ -46,27 +46,13 @@ struct ContactRecord {
   double fn, ft;
 };
 
-template <class Evaluator, bool Friction>
-void collect(const Simulation& sim, std::vector<ContactRecord>& out) {
-  GrainState s = sim.state();
-  NeighborList nl = sim.neighbors();
-  for_each_contact<Evaluator, Friction>(
-      s, nl, sim.force_settings().contact, false,
-      [&](std::size_t i, std::size_t j, std::size_t, const ContactInput& c, const ContactForce& cf) {
-        out.push_back({i, j, std::sqrt(c.rsq), c.radi + c.radj, cf.fn_mag, cf.ft_mag});
-      });
-}
-
 std::vector<ContactRecord> contacts_of(const Simulation& sim) {
   std::vector<ContactRecord> out;
-  const auto& fs = sim.force_settings();
-  if (fs.law == ContactLaw::hooke) {
-    if (fs.friction) collect<HookeContact, true>(sim, out);
-    else collect<HookeContact, false>(sim, out);
-  } else {
-    if (fs.friction) collect<HertzContact, true>(sim, out);
-    else collect<HertzContact, false>(sim, out);
-  }
+  const FlushSubnormals fp;  // as while stepping (fpenv.hpp)
+  for_each_contact(sim.state(), sim.neighbors(), sim.force_settings(),
+                   [&](std::size_t i, std::size_t j, std::size_t, const ContactInput& c, const ContactForce& cf) {
+                     out.push_back({i, j, std::sqrt(c.rsq), c.radi + c.radj, cf.fn_mag, cf.ft_mag});
+                   });
   return out;
 }
 

@@ -1,14 +1,39 @@
-// The one pair loop (HOOMD's evaluator pattern): geometry, effective mass and
-// image handling here; the force law in the Evaluator.
+// The one pair loop (HOOMD's evaluator pattern): geometry, effective mass,
+// periodic images and the tangential history here; the force law in the
+// evaluator (contact_hooke.hpp, contact_hertz.hpp), run over batches of
+// touching pairs by a SIMD kernel (contact_batch.hpp, contact_kernels.cpp).
+//
+// For each batch of up to ContactBatch::capacity touching pairs, in list order:
+//   1. contact detection: separation of each listed pair; a touching one is
+//      gathered into the batch (an open one forgets its history);
+//   2. force law: the kernel over the whole batch;
+//   3. scatter: `visit` sees each contact, in list order (the force stage adds
+//      forces and torques; measurements record them); the new history goes
+//      back into the list.
+// The order of every floating-point operation is the order of a plain loop
+// over the list, so batching changes no bit of any result.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
+
+#include "engine/contact_kernels.hpp"
 #include "engine/force.hpp"
+#include "engine/profile.hpp"
 
 namespace granstudy {
 
-template <class Evaluator, bool Friction, class Visitor>
-void for_each_contact(GrainState& s, NeighborList& nl, const ContactParams& cp, bool update_history,
-                      Visitor&& visit) {
+struct PairLoopOptions {
+  bool update_history = true;      // false: read-only, the list's history is left as it is
+  bool magnitudes = false;         // fill ContactForce::fn_mag and ft_mag
+  StageProfile* profile = nullptr; // charge detection, force law and scatter to their stages
+};
+
+namespace detail {
+
+template <bool Tangential, bool UpdateHistory, class Visitor>
+void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, ContactKernel kernel,
+               const ContactParams& cp, StageProfile* profile, Visitor& visit) {
   const std::size_t n_mobile = s.n_mobile;
   const double Lx = s.Lx, Ly = s.Ly;
   const Vec3* __restrict x = s.x.data();
@@ -20,7 +45,22 @@ void for_each_contact(GrainState& s, NeighborList& nl, const ContactParams& cp, 
   const std::int32_t* __restrict partner = nl.partner.data();
   const std::int8_t* __restrict imx = nl.image_x.data();
   const std::int8_t* __restrict imy = nl.image_y.data();
-  Vec3* shear = Friction ? nl.shear.data() : nullptr;
+  const Vec3* history = Tangential ? nl.shear.data() : nullptr;
+
+  StageClock clock(profile);
+  ContactBatch b;
+  const auto flush = [&]() {
+    clock.lap(Stage::contact_detection);
+    kernel(cp, b);
+    clock.lap(Stage::force_law);
+    for (std::size_t t = 0; t < b.n; ++t) {
+      const auto k = static_cast<std::size_t>(b.pair[t]);
+      if constexpr (Tangential && UpdateHistory) shear[k] = b.shear(t);
+      visit(static_cast<std::size_t>(b.i[t]), static_cast<std::size_t>(b.j[t]), k, b.input(t), b.force(t));
+    }
+    b.n = 0;
+    clock.lap(Stage::force_scatter);
+  };
 
   for (std::size_t i = 0; i < n_mobile; ++i) {
     const Vec3 xi = x[i];
@@ -32,26 +72,77 @@ void for_each_contact(GrainState& s, NeighborList& nl, const ContactParams& cp, 
       const double rsq = norm2(del);
       const double radsum = ri + rad[j];
       if (rsq >= radsum * radsum) {
-        if constexpr (Friction) shear[kk] = Vec3{};  // the contact opened: forget s
+        if constexpr (Tangential && UpdateHistory) shear[kk] = Vec3{};  // the contact opened: forget s
         continue;
       }
-      ContactInput c;
-      c.del = del;
-      c.rsq = rsq;
-      c.radi = ri;
-      c.radj = rad[j];
+      const std::size_t t = b.n++;
+      b.pair[t] = k;
+      b.i[t] = static_cast<std::int32_t>(i);
+      b.j[t] = static_cast<std::int32_t>(j);
+      b.dx[t] = del.x;
+      b.dy[t] = del.y;
+      b.dz[t] = del.z;
+      b.rsq[t] = rsq;
+      b.radi[t] = ri;
+      b.radj[t] = rad[j];
       // m_eff = m_i m_j/(m_i+m_j); against a fixed bed sphere m_eff = m_i (MODEL.md).
-      c.meff = j >= n_mobile ? mi : mi * mass[j] / (mi + mass[j]);
-      c.dv = v[i] - v[j];
-      if constexpr (Friction) {
-        c.wi = w[i];
-        c.wj = w[j];
+      b.meff[t] = j >= n_mobile ? mi : mi * mass[j] / (mi + mass[j]);
+      const Vec3 dv = v[i] - v[j];
+      b.dvx[t] = dv.x;
+      b.dvy[t] = dv.y;
+      b.dvz[t] = dv.z;
+      if constexpr (Tangential) {
+        const Vec3 rw = ri * w[i] + rad[j] * w[j];
+        b.rwx[t] = rw.x;
+        b.rwy[t] = rw.y;
+        b.rwz[t] = rw.z;
+        const Vec3 sh = history[kk];
+        b.sx[t] = sh.x;
+        b.sy[t] = sh.y;
+        b.sz[t] = sh.z;
       }
-      const ContactForce cf =
-          Evaluator::template evaluate<Friction>(cp, c, Friction ? &shear[kk] : nullptr, update_history);
-      visit(i, j, kk, c, cf);
+      if (b.full()) flush();
     }
   }
+  if (b.n > 0) flush();
+}
+
+}  // namespace detail
+
+// Every touching pair of the list, with its force, shown to
+// visit(i, j, k, const ContactInput&, const ContactForce&) in list order.
+// With update_history the tangential history in `nl` advances one step (the
+// force stage); without, `nl` is only read (measurements, tests).
+template <class Visitor>
+void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings& fs, const PairLoopOptions& opt,
+                      Visitor&& visit) {
+  KernelChoice choice;
+  choice.law = fs.law;
+  choice.tangential = fs.tangential;
+  choice.update_history = opt.update_history;
+  choice.magnitudes = opt.magnitudes;
+  choice.simd = fs.simd;
+  const ContactKernel kernel = contact_kernel(choice);
+  Vec3* shear = nl.shear.data();
+  if (fs.tangential) {
+    if (opt.update_history) detail::pair_loop<true, true>(s, nl, shear, kernel, fs.contact, opt.profile, visit);
+    else detail::pair_loop<true, false>(s, nl, shear, kernel, fs.contact, opt.profile, visit);
+  } else {
+    detail::pair_loop<false, false>(s, nl, shear, kernel, fs.contact, opt.profile, visit);
+  }
+}
+
+// Read-only: the contacts of the current state, the list left untouched.
+template <class Visitor>
+void for_each_contact(const GrainState& s, const NeighborList& nl, const ForceSettings& fs, Visitor&& visit) {
+  KernelChoice choice;
+  choice.law = fs.law;
+  choice.tangential = fs.tangential;
+  choice.update_history = false;
+  choice.magnitudes = true;
+  const ContactKernel kernel = contact_kernel(choice);
+  if (fs.tangential) detail::pair_loop<true, false>(s, nl, nullptr, kernel, fs.contact, nullptr, visit);
+  else detail::pair_loop<false, false>(s, nl, nullptr, kernel, fs.contact, nullptr, visit);
 }
 
 }  // namespace granstudy

@@ -2,7 +2,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
+#include "engine/fpenv.hpp"
 #include "engine/integrate.hpp"
 #include "engine/scene.hpp"
 
@@ -38,7 +41,7 @@ void Simulation::setup(bool build_list) {
   validate(params_);
   // Model only what the scene needs: mu = 0 means no tangential history,
   // no torque and no rotation (MODEL.md "Frictionless").
-  force_.friction = params_.mu > 0.0 || !params_.fast_path;
+  force_.tangential = params_.mu > 0.0 || !params_.fast_path;
   force_.law = params_.contact;
   force_.gravity = params_.gravity;
   force_.contact.kn = params_.kn;
@@ -48,24 +51,46 @@ void Simulation::setup(bool build_list) {
   force_.contact.mu = params_.mu;
   force_.contact.dt = params_.dt();
   nl_.skin = params_.skin;
-  nl_.keep_history = force_.friction;
+  force_.simd = default_simd_path();
+  nl_.keep_history = force_.tangential;
   state_.refresh_derived();
   if (build_list) {
+    const FlushSubnormals fp;
     rebuild(state_, nl_, scratch_, true);
     compute_forces(state_, nl_, force_);
   }
 }
 
+void Simulation::set_simd_path(SimdPath path) {
+  if (!cpu_supports(path)) throw std::invalid_argument("this CPU does not support " + std::string(to_string(path)));
+  force_.simd = path;
+}
+
 void Simulation::step() {
+  const FlushSubnormals fp;
+  advance();
+}
+
+void Simulation::advance() {
   const double dt = force_.contact.dt;
-  initial_integrate(state_, dt, force_.friction);
-  if (needs_rebuild(state_, nl_)) rebuild(state_, nl_, scratch_, true);
-  compute_forces(state_, nl_, force_);
-  final_integrate(state_, dt, force_.friction);
+  const bool rotation = force_.tangential;
+  StageClock clock(profile_);
+  initial_integrate(state_, dt, rotation);
+  clock.lap(Stage::integration);
+  const bool rebuild_now = needs_rebuild(state_, nl_);
+  clock.lap(Stage::neighbor_check);
+  if (rebuild_now) {
+    rebuild(state_, nl_, scratch_, true);
+    clock.lap(Stage::neighbor_rebuild);
+  }
+  compute_forces(state_, nl_, force_, profile_);
+  clock = StageClock(profile_);
+  final_integrate(state_, dt, rotation);
+  clock.lap(Stage::integration);
   ++step_;
 }
 
-double Simulation::ke_per_grain() const { return granstudy::ke_per_grain(state_, force_.friction); }
+double Simulation::ke_per_grain() const { return granstudy::ke_per_grain(state_, force_.tangential); }
 
 std::string Simulation::failure_reason() const {
   for (std::size_t i = 0; i < state_.n_mobile; ++i) {
@@ -98,14 +123,17 @@ RunResult Simulation::run(const RunControl& control) {
     return result;
   };
   const std::int64_t every = params_.ke_check_every;
+  const FlushSubnormals fp;
   while (true) {
     // Run to the next check point on the global step grid, so a restored run
     // checks at exactly the same steps as an uninterrupted one.
     const std::int64_t next = std::min((step_ / every + 1) * every, params_.max_steps);
-    while (step_ < next) step();
+    while (step_ < next) advance();
+    StageClock check_clock(profile_);
     const double ke = ke_per_grain();
     if (!std::isfinite(ke)) return finish(RunStatus::failed, "non-finite kinetic energy (NaN)");
     if (std::string why = failure_reason(); !why.empty()) return finish(RunStatus::failed, why);
+    check_clock.lap(Stage::ke_check);
     if (ke < params_.ke_stop) return finish(RunStatus::converged, {});
     if (step_ >= params_.max_steps)
       return finish(RunStatus::not_converged, "max_steps reached before ke_stop (KE per grain " +

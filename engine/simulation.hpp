@@ -16,7 +16,9 @@
 #include "engine/force.hpp"
 #include "engine/neighbor.hpp"
 #include "engine/params.hpp"
+#include "engine/profile.hpp"
 #include "engine/rng.hpp"
+#include "engine/simd.hpp"
 #include "engine/state.hpp"
 
 namespace granstudy {
@@ -53,7 +55,7 @@ class Simulation {
   // A given initial state (tests, imports).
   Simulation(const SimParams& p, GrainState initial);
 
-  // One velocity-Verlet step.
+  // One velocity-Verlet step (subnormals flushed to zero meanwhile: fpenv.hpp).
   void step();
   // Step until KE per grain < ke_stop (checked every ke_check_every steps),
   // max_steps, a failure, or on_check asks to pause.
@@ -66,7 +68,15 @@ class Simulation {
   const ForceSettings& force_settings() const { return force_; }
   std::int64_t steps() const { return step_; }
   double dt() const { return force_.contact.dt; }
-  bool frictional() const { return force_.friction; }
+  // Tangential forces, torques and rotation on (the general path); off on the
+  // frictionless fast path.
+  bool tangential_forces() const { return force_.tangential; }
+  // Which compiled force-law kernel runs: the widest the CPU has unless
+  // GRANSTUDY_SIMD says otherwise. Every path gives the same bits.
+  SimdPath simd_path() const { return force_.simd; }
+  void set_simd_path(SimdPath path);
+  // Charge each stage's time to `profile` from now on (nullptr: stop; the default).
+  void set_profile(StageProfile* profile) { profile_ = profile; }
   double ke_per_grain() const;
   double wall_seconds() const { return wall_s_; }
 
@@ -77,6 +87,7 @@ class Simulation {
  private:
   Simulation(const SimParams& p, GrainState initial, bool build_list);
   void setup(bool build_list);
+  void advance();  // one step, without the floating-point guard
   std::string failure_reason() const;
 
   SimParams params_;
@@ -89,6 +100,7 @@ class Simulation {
   double wall_s_ = 0.0;  // finished run() calls; checkpoint() adds the one in progress
   std::chrono::steady_clock::time_point run_start_{};
   bool in_run_ = false;
+  StageProfile* profile_ = nullptr;
 
   friend struct CheckpointAccess;
 };

@@ -8,6 +8,7 @@
 
 #include "engine/contact_hooke.hpp"
 #include "engine/force.hpp"
+#include "engine/pair_loop.hpp"
 #include "engine/integrate.hpp"
 #include "engine/simulation.hpp"
 
@@ -79,8 +80,10 @@ void step_observed(GrainState& s, NeighborList& nl, NeighborScratch& scratch, co
   if (needs_rebuild(s, nl)) rebuild(s, nl, scratch, true);
   std::fill(s.f.begin(), s.f.end(), Vec3{});
   std::fill(s.torque.begin(), s.torque.end(), Vec3{});
-  for_each_contact<HookeContact, true>(
-      s, nl, fs.contact, true,
+  PairLoopOptions opt;
+  opt.magnitudes = true;
+  for_each_contact(
+      s, nl, fs, opt,
       [&](std::size_t i, std::size_t j, std::size_t, const ContactInput&, const ContactForce& cf) {
         visit(cf);
         s.f[i] += cf.force;

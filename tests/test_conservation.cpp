@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "engine/contact_hooke.hpp"
+#include "engine/pair_loop.hpp"
 #include "engine/scene.hpp"
 #include "helpers.hpp"
 
@@ -14,10 +14,8 @@ namespace granstudy {
 namespace {
 
 double elastic_energy(const Simulation& sim) {
-  GrainState s = sim.state();
-  NeighborList nl = sim.neighbors();
   double pe = 0.0;
-  for_each_contact<HookeContact, false>(s, nl, sim.force_settings().contact, false,
+  for_each_contact(sim.state(), sim.neighbors(), sim.force_settings(),
                                         [&](std::size_t, std::size_t, std::size_t, const ContactInput& c,
                                             const ContactForce&) {
                                           const double delta = c.radi + c.radj - std::sqrt(c.rsq);

@@ -34,8 +34,8 @@ TEST(FastPath, FrictionlessFastPathEqualsGeneralPathAtMuZero) {
   SimParams fast = pour(0.0), general = pour(0.0);
   general.fast_path = false;
   Simulation a(fast), b(general);
-  EXPECT_FALSE(a.frictional());
-  EXPECT_TRUE(b.frictional());
+  EXPECT_FALSE(a.tangential_forces());
+  EXPECT_TRUE(b.tangential_forces());
   for (int k = 0; k < 60000; ++k) {
     a.step();
     b.step();

@@ -1,0 +1,50 @@
+#include "engine/contact_kernels.hpp"
+
+#include "engine/contact_hertz.hpp"
+#include "engine/contact_hooke.hpp"
+
+namespace granstudy {
+
+namespace {
+
+// The same template body, compiled for three instruction sets. GCC inlines
+// evaluate_batch (default target) into each; -ffp-contract=off keeps FMA out
+// even where the target has it, so the three give the same bits.
+template <class Evaluator, bool Friction, bool UpdateHistory, bool Magnitudes>
+void kernel_sse2(const ContactParams& p, ContactBatch& b) {
+  evaluate_batch<Evaluator, Friction, UpdateHistory, Magnitudes>(p, b);
+}
+
+template <class Evaluator, bool Friction>
+__attribute__((target("avx2"))) void kernel_avx2(const ContactParams& p, ContactBatch& b) {
+  evaluate_batch<Evaluator, Friction, true, false>(p, b);
+}
+
+template <class Evaluator, bool Friction>
+__attribute__((target("avx512f,prefer-vector-width=512"))) void kernel_avx512(const ContactParams& p,
+                                                                              ContactBatch& b) {
+  evaluate_batch<Evaluator, Friction, true, false>(p, b);
+}
+
+template <class Evaluator, bool Friction>
+ContactKernel pick(const KernelChoice& c) {
+  if (c.update_history && !c.magnitudes) {
+    switch (c.simd) {
+      case SimdPath::avx512: return &kernel_avx512<Evaluator, Friction>;
+      case SimdPath::avx2: return &kernel_avx2<Evaluator, Friction>;
+      case SimdPath::sse2: return &kernel_sse2<Evaluator, Friction, true, false>;
+    }
+  }
+  if (c.update_history) return &kernel_sse2<Evaluator, Friction, true, true>;
+  if (c.magnitudes) return &kernel_sse2<Evaluator, Friction, false, true>;
+  return &kernel_sse2<Evaluator, Friction, false, false>;
+}
+
+}  // namespace
+
+ContactKernel contact_kernel(const KernelChoice& c) {
+  if (c.law == ContactLaw::hooke) return c.tangential ? pick<HookeContact, true>(c) : pick<HookeContact, false>(c);
+  return c.tangential ? pick<HertzContact, true>(c) : pick<HertzContact, false>(c);
+}
+
+}  // namespace granstudy
