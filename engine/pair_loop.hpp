@@ -25,7 +25,7 @@ namespace granstudy {
 
 struct PairLoopOptions {
   bool update_history = true;      // false: read-only, the list's history is left as it is
-  bool magnitudes = false;         // fill ContactForce::fn_mag and ft_mag
+  bool magnitudes = false;  // fill ContactForce::fn_mag and ft_mag
   StageProfile* profile = nullptr; // charge detection, force law and scatter to their stages
 };
 
