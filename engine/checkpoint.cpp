@@ -124,6 +124,7 @@ struct CheckpointAccess {
         nl.offset.size() != s.n_mobile + 1 || nl.image_x.size() != nl.partner.size() ||
         nl.image_y.size() != nl.partner.size())
       throw CheckpointError("checkpoint arrays are inconsistent");
+    sim.force_.uniform = uniform_grains(s);
   }
 };
 

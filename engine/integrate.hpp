@@ -5,12 +5,14 @@
 //   final_integrate:   v += dt/2 F/m;  w += dt/2 T/I
 #pragma once
 
+#include "engine/simd.hpp"
 #include "engine/state.hpp"
 
 namespace granstudy {
 
-void initial_integrate(GrainState& s, double dt, bool rotation);
-void final_integrate(GrainState& s, double dt, bool rotation);
+// `path`: the instruction set the loops run on (every path gives the same bits).
+void initial_integrate(GrainState& s, double dt, bool rotation, SimdPath path = SimdPath::sse2);
+void final_integrate(GrainState& s, double dt, bool rotation, SimdPath path = SimdPath::sse2);
 
 // Kinetic energy per mobile grain, translational + rotational (MODEL.md "Stopping").
 double ke_per_grain(const GrainState& s, bool rotation);

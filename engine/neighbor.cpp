@@ -6,12 +6,46 @@
 
 namespace granstudy {
 
-bool needs_rebuild(const GrainState& s, const NeighborList& nl) {
-  if (nl.x_at_build.size() != s.n_mobile || nl.offset.size() != s.n_mobile + 1) return true;
+namespace {
+
+// Every grain is checked (no early exit) so that the loop is SIMD: a max of
+// squared displacements is exact in any order.
+[[gnu::always_inline]] inline bool moved_past_half_skin(const GrainState& s, const NeighborList& nl) {
   const double limit2 = 0.25 * nl.skin * nl.skin;
-  for (std::size_t i = 0; i < s.n_mobile; ++i)
-    if (norm2(s.x[i] - nl.x_at_build[i]) > limit2) return true;
-  return false;
+  const Vec3* __restrict x = s.x.data();
+  const Vec3* __restrict x0 = nl.x_at_build.data();
+  const std::size_t n = s.n_mobile;
+  double worst = 0.0;
+#pragma omp simd reduction(max : worst)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = x[i].x - x0[i].x, dy = x[i].y - x0[i].y, dz = x[i].z - x0[i].z;
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    worst = d2 > worst ? d2 : worst;
+  }
+  // A NaN position never compares greater: a NaN grain is caught by the
+  // run's failure check, and forces a rebuild through make_grid's check.
+  return worst > limit2;
+}
+
+bool moved_sse2(const GrainState& s, const NeighborList& nl) { return moved_past_half_skin(s, nl); }
+__attribute__((target("avx2"))) bool moved_avx2(const GrainState& s, const NeighborList& nl) {
+  return moved_past_half_skin(s, nl);
+}
+__attribute__((target("avx512f,prefer-vector-width=512"))) bool moved_avx512(const GrainState& s,
+                                                                             const NeighborList& nl) {
+  return moved_past_half_skin(s, nl);
+}
+
+}  // namespace
+
+bool needs_rebuild(const GrainState& s, const NeighborList& nl, SimdPath path) {
+  if (nl.x_at_build.size() != s.n_mobile || nl.offset.size() != s.n_mobile + 1) return true;
+  switch (path) {
+    case SimdPath::avx512: return moved_avx512(s, nl);
+    case SimdPath::avx2: return moved_avx2(s, nl);
+    case SimdPath::sse2: break;
+  }
+  return moved_sse2(s, nl);
 }
 
 namespace {

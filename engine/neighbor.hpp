@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/simd.hpp"
 #include "engine/state.hpp"
 
 namespace granstudy {
@@ -40,8 +41,9 @@ struct NeighborScratch {
   std::vector<std::int32_t> tmp_int;
 };
 
-// True once any mobile grain has moved more than skin/2 since the last build.
-bool needs_rebuild(const GrainState& s, const NeighborList& nl);
+// True once any mobile grain has moved more than skin/2 since the last build
+// (`path`: the instruction set of the check; the answer is the same on every path).
+bool needs_rebuild(const GrainState& s, const NeighborList& nl, SimdPath path = SimdPath::sse2);
 
 // Wrap positions into the box, optionally sort the mobile grains along the
 // cell grid (better cache use), and rebuild the list, keeping history.

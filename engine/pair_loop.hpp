@@ -31,9 +31,9 @@ struct PairLoopOptions {
 
 namespace detail {
 
-template <bool Tangential, bool UpdateHistory, class Visitor>
+template <bool Tangential, bool UpdateHistory, bool Uniform, class Visitor>
 void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, ContactKernel kernel,
-               const ContactParams& cp, StageProfile* profile, Visitor& visit) {
+               const ContactParams& cp, const UniformGrains& u, StageProfile* profile, Visitor& visit) {
   const std::size_t n_mobile = s.n_mobile;
   const double Lx = s.Lx, Ly = s.Ly;
   const Vec3* __restrict x = s.x.data();
@@ -49,7 +49,9 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
 
   StageClock clock(profile);
   ContactBatch b;
+  std::size_t nb = 0;  // contacts in the batch so far (a register; b.n is set at the flush)
   const auto flush = [&]() {
+    b.n = nb;
     clock.lap(Stage::contact_detection);
     kernel(cp, b);
     clock.lap(Stage::force_law);
@@ -58,24 +60,26 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
       if constexpr (Tangential && UpdateHistory) shear[k] = b.shear(t);
       visit(static_cast<std::size_t>(b.i[t]), static_cast<std::size_t>(b.j[t]), k, b.input(t), b.force(t));
     }
-    b.n = 0;
+    nb = 0;
     clock.lap(Stage::force_scatter);
   };
 
   for (std::size_t i = 0; i < n_mobile; ++i) {
     const Vec3 xi = x[i];
-    const double ri = rad[i], mi = mass[i];
+    const double ri = Uniform ? u.radius : rad[i], mi = Uniform ? u.mass : mass[i];
     for (auto k = offset[i]; k < offset[i + 1]; ++k) {
       const auto kk = static_cast<std::size_t>(k);
       const auto j = static_cast<std::size_t>(partner[kk]);
+      const bool bed = j >= n_mobile;
       const Vec3 del{xi.x - x[j].x - imx[kk] * Lx, xi.y - x[j].y - imy[kk] * Ly, xi.z - x[j].z};
       const double rsq = norm2(del);
-      const double radsum = ri + rad[j];
+      const double rj = Uniform ? (bed ? u.bed_radius : u.radius) : rad[j];
+      const double radsum = ri + rj;
       if (rsq >= radsum * radsum) {
         if constexpr (Tangential && UpdateHistory) shear[kk] = Vec3{};  // the contact opened: forget s
         continue;
       }
-      const std::size_t t = b.n++;
+      const std::size_t t = nb++;
       b.pair[t] = k;
       b.i[t] = static_cast<std::int32_t>(i);
       b.j[t] = static_cast<std::int32_t>(j);
@@ -84,15 +88,16 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
       b.dz[t] = del.z;
       b.rsq[t] = rsq;
       b.radi[t] = ri;
-      b.radj[t] = rad[j];
+      b.radj[t] = rj;
       // m_eff = m_i m_j/(m_i+m_j); against a fixed bed sphere m_eff = m_i (MODEL.md).
-      b.meff[t] = j >= n_mobile ? mi : mi * mass[j] / (mi + mass[j]);
+      if constexpr (Uniform) b.meff[t] = bed ? mi : u.meff_pair;
+      else b.meff[t] = bed ? mi : mi * mass[j] / (mi + mass[j]);
       const Vec3 dv = v[i] - v[j];
       b.dvx[t] = dv.x;
       b.dvy[t] = dv.y;
       b.dvz[t] = dv.z;
       if constexpr (Tangential) {
-        const Vec3 rw = ri * w[i] + rad[j] * w[j];
+        const Vec3 rw = ri * w[i] + rj * w[j];
         b.rwx[t] = rw.x;
         b.rwy[t] = rw.y;
         b.rwz[t] = rw.z;
@@ -101,10 +106,10 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
         b.sy[t] = sh.y;
         b.sz[t] = sh.z;
       }
-      if (b.full()) flush();
+      if (nb == ContactBatch::capacity) flush();
     }
   }
-  if (b.n > 0) flush();
+  if (nb > 0) flush();
 }
 
 }  // namespace detail
@@ -124,11 +129,17 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
   choice.simd = fs.simd;
   const ContactKernel kernel = contact_kernel(choice);
   Vec3* shear = nl.shear.data();
+  const UniformGrains& u = fs.uniform;
+  const ContactParams& cp = fs.contact;
+  // The force stage of the paper's monodisperse scenes takes the constant
+  // radii and masses; everything else the per-grain arrays.
   if (fs.tangential) {
-    if (opt.update_history) detail::pair_loop<true, true>(s, nl, shear, kernel, fs.contact, opt.profile, visit);
-    else detail::pair_loop<true, false>(s, nl, shear, kernel, fs.contact, opt.profile, visit);
+    if (!opt.update_history) detail::pair_loop<true, false, false>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+    else if (u.on) detail::pair_loop<true, true, true>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+    else detail::pair_loop<true, true, false>(s, nl, shear, kernel, cp, u, opt.profile, visit);
   } else {
-    detail::pair_loop<false, false>(s, nl, shear, kernel, fs.contact, opt.profile, visit);
+    if (u.on) detail::pair_loop<false, false, true>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+    else detail::pair_loop<false, false, false>(s, nl, shear, kernel, cp, u, opt.profile, visit);
   }
 }
 
@@ -141,8 +152,9 @@ void for_each_contact(const GrainState& s, const NeighborList& nl, const ForceSe
   choice.update_history = false;
   choice.magnitudes = true;
   const ContactKernel kernel = contact_kernel(choice);
-  if (fs.tangential) detail::pair_loop<true, false>(s, nl, nullptr, kernel, fs.contact, nullptr, visit);
-  else detail::pair_loop<false, false>(s, nl, nullptr, kernel, fs.contact, nullptr, visit);
+  const UniformGrains u{};
+  if (fs.tangential) detail::pair_loop<true, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
+  else detail::pair_loop<false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
 }
 
 }  // namespace granstudy

@@ -54,6 +54,7 @@ void Simulation::setup(bool build_list) {
   force_.simd = default_simd_path();
   nl_.keep_history = force_.tangential;
   state_.refresh_derived();
+  force_.uniform = uniform_grains(state_);
   if (build_list) {
     const FlushSubnormals fp;
     rebuild(state_, nl_, scratch_, true);
@@ -75,9 +76,9 @@ void Simulation::advance() {
   const double dt = force_.contact.dt;
   const bool rotation = force_.tangential;
   StageClock clock(profile_);
-  initial_integrate(state_, dt, rotation);
+  initial_integrate(state_, dt, rotation, force_.simd);
   clock.lap(Stage::integration);
-  const bool rebuild_now = needs_rebuild(state_, nl_);
+  const bool rebuild_now = needs_rebuild(state_, nl_, force_.simd);
   clock.lap(Stage::neighbor_check);
   if (rebuild_now) {
     rebuild(state_, nl_, scratch_, true);
@@ -85,7 +86,7 @@ void Simulation::advance() {
   }
   compute_forces(state_, nl_, force_, profile_);
   clock = StageClock(profile_);
-  final_integrate(state_, dt, rotation);
+  final_integrate(state_, dt, rotation, force_.simd);
   clock.lap(Stage::integration);
   ++step_;
 }
