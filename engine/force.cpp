@@ -6,22 +6,6 @@
 
 namespace granstudy {
 
-UniformGrains uniform_grains(const GrainState& s) {
-  UniformGrains u;
-  if (s.n_mobile == 0) return u;
-  u.radius = s.radius[0];
-  u.mass = s.mass[0];
-  u.bed_radius = s.n_bed() > 0 ? s.radius[s.n_mobile] : u.radius;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const bool bed = s.is_bed(i);
-    if (s.radius[i] != (bed ? u.bed_radius : u.radius)) return UniformGrains{};
-    if (!bed && s.mass[i] != u.mass) return UniformGrains{};
-  }
-  u.meff_pair = u.mass * u.mass / (u.mass + u.mass);
-  u.on = true;
-  return u;
-}
-
 void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, StageProfile* profile) {
   StageClock clock(profile);
   std::fill(s.f.begin(), s.f.end(), Vec3{});

@@ -11,18 +11,6 @@
 
 namespace granstudy {
 
-// Monodisperse grains, as in the paper: every mobile grain has one radius and
-// one mass, every bed sphere one radius. The pair loop then uses these
-// constants instead of per-pair loads and divisions; they are the same
-// numbers, so the results are the same bits (tests/test_simd_paths.cpp).
-struct UniformGrains {
-  bool on = false;
-  double radius = 0.0, bed_radius = 0.0, mass = 0.0;
-  double meff_pair = 0.0;  // mass * mass / (mass + mass), formed as the pair loop would
-};
-// Whether `s` is monodisperse, and its constants.
-UniformGrains uniform_grains(const GrainState& s);
-
 struct ForceSettings {
   ContactParams contact;
   ContactLaw law = ContactLaw::hooke;

@@ -67,42 +67,70 @@ template <bool Rotation>
   }
 }
 
+// Monodisperse grains: dt/2 / m and dt/2 / I are the same for every grain, so
+// the arrays are flat runs of 3n doubles and the loops need no shuffles.
+// (dtf * inv_mass is the product the per-grain loops form, so the bits agree.)
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are read as flat double arrays");
+
+[[gnu::always_inline]] inline void kick(double* __restrict v, const double* __restrict f, double a, std::size_t n3) {
+#pragma omp simd
+  for (std::size_t k = 0; k < n3; ++k) v[k] = v[k] + a * f[k];
+}
+
+template <bool First, bool Rotation>
+[[gnu::always_inline]] inline void uniform_half(GrainState& s, double dt, const UniformGrains& u) {
+  const double dtf = 0.5 * dt;
+  const std::size_t n3 = 3 * s.n_mobile;
+  double* __restrict v = &s.v.data()->x;
+  kick(v, &s.f.data()->x, dtf * u.inv_mass, n3);
+  if constexpr (First) {
+    double* __restrict x = &s.x.data()->x;
+#pragma omp simd
+    for (std::size_t k = 0; k < n3; ++k) x[k] = x[k] + dt * v[k];
+  }
+  if constexpr (Rotation) kick(&s.omega.data()->x, &s.torque.data()->x, dtf * u.inv_inertia, n3);
+}
+
 // The same bodies for each instruction set (as contact_kernels.cpp).
 template <bool First, bool Rotation>
-void half_sse2(GrainState& s, double dt) {
-  if constexpr (First) first_half<Rotation>(s, dt);
+void half_sse2(GrainState& s, double dt, const UniformGrains* u) {
+  if (u) uniform_half<First, Rotation>(s, dt, *u);
+  else if constexpr (First) first_half<Rotation>(s, dt);
   else second_half<Rotation>(s, dt);
 }
 template <bool First, bool Rotation>
-__attribute__((target("avx2"))) void half_avx2(GrainState& s, double dt) {
-  if constexpr (First) first_half<Rotation>(s, dt);
+__attribute__((target("avx2"))) void half_avx2(GrainState& s, double dt, const UniformGrains* u) {
+  if (u) uniform_half<First, Rotation>(s, dt, *u);
+  else if constexpr (First) first_half<Rotation>(s, dt);
   else second_half<Rotation>(s, dt);
 }
 template <bool First, bool Rotation>
-__attribute__((target("avx512f,prefer-vector-width=512"))) void half_avx512(GrainState& s, double dt) {
-  if constexpr (First) first_half<Rotation>(s, dt);
+__attribute__((target("avx512f,prefer-vector-width=512"))) void half_avx512(GrainState& s, double dt, const UniformGrains* u) {
+  if (u) uniform_half<First, Rotation>(s, dt, *u);
+  else if constexpr (First) first_half<Rotation>(s, dt);
   else second_half<Rotation>(s, dt);
 }
 
 template <bool First, bool Rotation>
-void half(GrainState& s, double dt, SimdPath path) {
+void half(GrainState& s, double dt, SimdPath path, const UniformGrains& uniform) {
+  const UniformGrains* u = uniform.on ? &uniform : nullptr;
   switch (path) {
-    case SimdPath::avx512: half_avx512<First, Rotation>(s, dt); return;
-    case SimdPath::avx2: half_avx2<First, Rotation>(s, dt); return;
-    case SimdPath::sse2: half_sse2<First, Rotation>(s, dt); return;
+    case SimdPath::avx512: half_avx512<First, Rotation>(s, dt, u); return;
+    case SimdPath::avx2: half_avx2<First, Rotation>(s, dt, u); return;
+    case SimdPath::sse2: half_sse2<First, Rotation>(s, dt, u); return;
   }
 }
 
 }  // namespace
 
-void initial_integrate(GrainState& s, double dt, bool rotation, SimdPath path) {
-  if (rotation) half<true, true>(s, dt, path);
-  else half<true, false>(s, dt, path);
+void initial_integrate(GrainState& s, double dt, bool rotation, SimdPath path, const UniformGrains& u) {
+  if (rotation) half<true, true>(s, dt, path, u);
+  else half<true, false>(s, dt, path, u);
 }
 
-void final_integrate(GrainState& s, double dt, bool rotation, SimdPath path) {
-  if (rotation) half<false, true>(s, dt, path);
-  else half<false, false>(s, dt, path);
+void final_integrate(GrainState& s, double dt, bool rotation, SimdPath path, const UniformGrains& u) {
+  if (rotation) half<false, true>(s, dt, path, u);
+  else half<false, false>(s, dt, path, u);
 }
 
 double ke_per_grain(const GrainState& s, bool rotation) {

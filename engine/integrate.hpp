@@ -10,9 +10,12 @@
 
 namespace granstudy {
 
-// `path`: the instruction set the loops run on (every path gives the same bits).
-void initial_integrate(GrainState& s, double dt, bool rotation, SimdPath path = SimdPath::sse2);
-void final_integrate(GrainState& s, double dt, bool rotation, SimdPath path = SimdPath::sse2);
+// `path`: the instruction set the loops run on; `uniform` (when on): the
+// monodisperse constants, for flat loops. Every choice gives the same bits.
+void initial_integrate(GrainState& s, double dt, bool rotation, SimdPath path = SimdPath::sse2,
+                       const UniformGrains& uniform = {});
+void final_integrate(GrainState& s, double dt, bool rotation, SimdPath path = SimdPath::sse2,
+                     const UniformGrains& uniform = {});
 
 // Kinetic energy per mobile grain, translational + rotational (MODEL.md "Stopping").
 double ke_per_grain(const GrainState& s, bool rotation);

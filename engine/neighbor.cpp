@@ -158,6 +158,9 @@ void gather_history(const GrainState& s, const NeighborList& nl, NeighborScratch
   });
 }
 
+// (c + n) % n for c in [-1, n]: periodic neighbour cell, without a division.
+inline int wrap_cell(int c, int n) { return c < 0 ? c + n : (c >= n ? c - n : c); }
+
 Vec3 find_history(const NeighborScratch& w, std::int32_t ti, std::int32_t tj) {
   const std::int32_t lo = std::min(ti, tj), hi = std::max(ti, tj);
   for (auto k = w.hist_start[static_cast<std::size_t>(lo)]; k < w.hist_start[static_cast<std::size_t>(lo) + 1]; ++k)
@@ -204,9 +207,9 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
       const int jz = iz + oz;
       if (jz < 0 || jz >= g.nz) continue;
       for (int oy = -1; oy <= 1; ++oy) {
-        const int jy = (iy + oy + g.ny) % g.ny;
+        const int jy = wrap_cell(iy + oy, g.ny);
         for (int ox = -1; ox <= 1; ++ox) {
-          const int jx = (ix + ox + g.nx) % g.nx;
+          const int jx = wrap_cell(ix + ox, g.nx);
           const auto cell = static_cast<std::size_t>((jz * g.ny + jy) * g.nx + jx);
           for (auto m = w.cell_start[cell]; m < w.cell_start[cell + 1]; ++m) {
             const auto j = static_cast<std::size_t>(w.binned[static_cast<std::size_t>(m)]);

@@ -76,7 +76,7 @@ void Simulation::advance() {
   const double dt = force_.contact.dt;
   const bool rotation = force_.tangential;
   StageClock clock(profile_);
-  initial_integrate(state_, dt, rotation, force_.simd);
+  initial_integrate(state_, dt, rotation, force_.simd, force_.uniform);
   clock.lap(Stage::integration);
   const bool rebuild_now = needs_rebuild(state_, nl_, force_.simd);
   clock.lap(Stage::neighbor_check);
@@ -86,7 +86,7 @@ void Simulation::advance() {
   }
   compute_forces(state_, nl_, force_, profile_);
   clock = StageClock(profile_);
-  final_integrate(state_, dt, rotation, force_.simd);
+  final_integrate(state_, dt, rotation, force_.simd, force_.uniform);
   clock.lap(Stage::integration);
   ++step_;
 }

@@ -39,6 +39,20 @@ struct GrainState {
   void refresh_derived();
 };
 
+// Monodisperse grains, as in the paper: every mobile grain has one radius and
+// one mass, every bed sphere one radius. The pair loop and the integrator then
+// use these constants instead of per-grain loads; they are the same numbers,
+// so the results are the same bits (tests/test_simd_paths.cpp).
+struct UniformGrains {
+  bool on = false;
+  double radius = 0.0, bed_radius = 0.0, mass = 0.0;
+  double meff_pair = 0.0;    // mass * mass / (mass + mass), formed as the pair loop would
+  double inv_mass = 0.0;     // inv_mass[i] of every mobile grain
+  double inv_inertia = 0.0;  // inv_inertia[i] of every mobile grain
+};
+// Whether `s` is monodisperse, and its constants (needs refresh_derived first).
+UniformGrains uniform_grains(const GrainState& s);
+
 // Moment of inertia of a solid sphere: I = (2/5) m R^2 (MODEL.md "Units").
 inline double sphere_inertia(double m, double r) { return 0.4 * m * r * r; }
 
@@ -49,6 +63,27 @@ inline void GrainState::refresh_derived() {
     inv_mass[i] = 1.0 / mass[i];
     inv_inertia[i] = 1.0 / sphere_inertia(mass[i], radius[i]);
   }
+}
+
+inline UniformGrains uniform_grains(const GrainState& s) {
+  UniformGrains u;
+  if (s.n_mobile == 0 || s.inv_mass.size() != s.size()) return u;
+  u.radius = s.radius[0];
+  u.mass = s.mass[0];
+  u.inv_mass = s.inv_mass[0];
+  u.inv_inertia = s.inv_inertia[0];
+  u.bed_radius = s.n_bed() > 0 ? s.radius[s.n_mobile] : u.radius;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s.is_bed(i)) {
+      if (s.radius[i] != u.bed_radius) return UniformGrains{};
+    } else if (s.radius[i] != u.radius || s.mass[i] != u.mass || s.inv_mass[i] != u.inv_mass ||
+               s.inv_inertia[i] != u.inv_inertia) {
+      return UniformGrains{};
+    }
+  }
+  u.meff_pair = u.mass * u.mass / (u.mass + u.mass);
+  u.on = true;
+  return u;
 }
 
 }  // namespace granstudy
