@@ -158,6 +158,7 @@ void print_profile(const StageProfile& prof, std::int64_t steps, std::size_t n, 
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each line as it is printed, also into a file
   Options o;
   o.p.N = 2000;
   o.p.max_steps = 20'000'000;
@@ -253,10 +254,19 @@ int main(int argc, char** argv) {
     Simulation dense(dp);
     if (!o.simd.empty()) dense.set_simd_path(simd_path_from_string(o.simd));
     Simulation dense_profiled = dense;
-    const Timing dt = run_fixed(dense, o.dense_steps, nullptr);
+    // Best of three (from the same state each time): a shared machine's noise
+    // only ever adds time.
+    Timing dt;
+    for (int rep = 0; rep < 3; ++rep) {
+      Simulation copy = dense;
+      const Timing t = run_fixed(copy, o.dense_steps, nullptr);
+      if (rep == 0 || t.seconds < dt.seconds) dt = t;
+      if (rep == 2) dense = std::move(copy);
+    }
     StageProfile prof;
     const Timing dtp = run_fixed(dense_profiled, o.dense_steps, &prof);
-    std::printf("\ndense phase: the settled pile kicked (KE 1e-3 per grain), %lld steps from one data file\n",
+    std::printf("\ndense phase: the settled pile kicked (KE 1e-3 per grain), %lld steps from one data file, "
+                "best of 3\n",
                 static_cast<long long>(o.dense_steps));
     print_row("granstudy", n, dt);
     std::size_t touching = 0;
@@ -270,7 +280,11 @@ int main(int argc, char** argv) {
                 100.0 * (dtp.seconds - dt.seconds) / dt.seconds);
     if (o.lammps) {
       std::string final_data;
-      const Timing ld = lammps_run(o, dir, "dense", dense_data, false, o.dense_steps, final_data);
+      Timing ld;
+      for (int rep = 0; rep < 3; ++rep) {
+        const Timing t = lammps_run(o, dir, "dense", dense_data, false, o.dense_steps, final_data);
+        if (rep == 0 || t.seconds < ld.seconds) ld = t;
+      }
       print_row("LAMMPS gran/hooke/history", n, ld);
       std::printf("  ratio granstudy / LAMMPS, particle-steps per second: %.2f\n", dt.ps_per_s(n) / ld.ps_per_s(n));
     }

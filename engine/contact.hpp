@@ -1,4 +1,4 @@
-// The contact force law of MODEL.md ("Contact law"): a pure function of one
+// The contact force law of docs/model.md ("Contact law"): a pure function of one
 // pair's geometry and velocities plus its stored tangential displacement.
 // The spring-dashpot algebra is written once here; the Hooke and Hertz
 // evaluators (contact_hooke.hpp, contact_hertz.hpp) differ only in the factor
@@ -37,7 +37,7 @@ struct ContactForce {
 
 // Spring-dashpot with stiffness/damping factor `scale` (1 for Hooke,
 // sqrt(delta R_eff) for Hertz). With Friction = false there is no tangential
-// force at all: the frictionless fast path (MODEL.md: "no tangential force,
+// force at all: the frictionless fast path (docs/model.md: "no tangential force,
 // no torque, no rotation"). The arithmetic of the normal part is identical
 // in both instantiations, so the fast path reproduces the general one at
 // mu = 0 bit for bit.

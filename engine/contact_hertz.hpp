@@ -1,5 +1,5 @@
 // Hertzian evaluator: every stiffness and damping term of the Hooke law
-// multiplied by sqrt(delta R_eff), R_eff = Ri Rj / (Ri + Rj) (MODEL.md;
+// multiplied by sqrt(delta R_eff), R_eff = Ri Rj / (Ri + Rj) (docs/model.md;
 // LAMMPS gran/hertz/history).
 #pragma once
 

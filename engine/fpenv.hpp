@@ -1,4 +1,4 @@
-// Subnormal numbers flushed to zero while an engine runs (MODEL.md-level
+// Subnormal numbers flushed to zero while an engine runs (docs/model.md-level
 // convention, docs in engine/README.md "Subnormals"): a settling pile's
 // velocities and relative motions decay exponentially for millions of steps
 // and end up below 2.2e-308, where every operation on them takes a slow

@@ -17,7 +17,7 @@ void initial_integrate(GrainState& s, double dt, bool rotation, SimdPath path = 
 void final_integrate(GrainState& s, double dt, bool rotation, SimdPath path = SimdPath::sse2,
                      const UniformGrains& uniform = {});
 
-// Kinetic energy per mobile grain, translational + rotational (MODEL.md "Stopping").
+// Kinetic energy per mobile grain, translational + rotational (docs/model.md "Stopping").
 double ke_per_grain(const GrainState& s, bool rotation);
 
 }  // namespace granstudy

@@ -1,4 +1,4 @@
-// Measurements of the final static packing (MODEL.md "What is measured").
+// Measurements of the final static packing (docs/model.md "What is measured").
 //
 // Bulk region (the paper does not define it): the free surface height h_s is
 // the centre height of the grain with rank n - floor(Lx Ly) in height order,

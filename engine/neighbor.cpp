@@ -130,7 +130,7 @@ void sort_mobile(GrainState& s, const CellGrid& g, NeighborScratch& w) {
 }
 
 // Old history keyed by the lower tag of each pair, stored as seen from that
-// lower tag (s_ji = -s_ij, MODEL.md: the tangential displacement is antisymmetric).
+// lower tag (s_ji = -s_ij, docs/model.md: the tangential displacement is antisymmetric).
 void gather_history(const GrainState& s, const NeighborList& nl, NeighborScratch& w) {
   const std::size_t ntag = s.size();
   w.hist_start.assign(ntag + 1, 0);

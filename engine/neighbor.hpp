@@ -1,4 +1,4 @@
-// Neighbor stage: cell binning plus a Verlet list with a skin (MODEL.md
+// Neighbor stage: cell binning plus a Verlet list with a skin (docs/model.md
 // conventions as LAMMPS "neighbor SKIN bin"). A half list: each pair appears
 // once, owned by its mobile grain of lower index; bed-bed pairs are never built.
 // Per-contact tangential history lives in a flat array aligned with the list
@@ -22,7 +22,7 @@ struct NeighborList {
   std::vector<std::int32_t> partner;
   // Periodic image of the partner: separation = x[i] - (x[j] + image * L).
   std::vector<std::int8_t> image_x, image_y;
-  std::vector<Vec3> shear;  // tangential elastic displacement s (MODEL.md), per pair
+  std::vector<Vec3> shear;  // tangential elastic displacement s (docs/model.md), per pair
 
   std::vector<Vec3> x_at_build;  // mobile positions when the list was built
   std::int64_t builds = 0;

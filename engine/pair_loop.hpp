@@ -89,7 +89,7 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
       b.rsq[t] = rsq;
       b.radi[t] = ri;
       b.radj[t] = rj;
-      // m_eff = m_i m_j/(m_i+m_j); against a fixed bed sphere m_eff = m_i (MODEL.md).
+      // m_eff = m_i m_j/(m_i+m_j); against a fixed bed sphere m_eff = m_i (docs/model.md).
       if constexpr (Uniform) b.meff[t] = bed ? mi : u.meff_pair;
       else b.meff[t] = bed ? mi : mi * mass[j] / (mi + mass[j]);
       const Vec3 dv = v[i] - v[j];

@@ -1,4 +1,4 @@
-// Every parameter of one simulation, with the paper's defaults (MODEL.md),
+// Every parameter of one simulation, with the paper's defaults (docs/model.md),
 // set by name from "KEY=VALUE" strings or JSON, validated in one place.
 #pragma once
 
@@ -15,7 +15,7 @@ namespace granstudy {
 enum class ContactLaw { hooke, hertz };
 
 struct SimParams {
-  // Scene (MODEL.md "Scene").
+  // Scene (docs/model.md "Scene").
   std::int64_t N = 5000;       // mobile grains (ignored with a start file)
   double Lx = 10.0, Ly = 10.0; // periodic box, in d (ignored with a start file)
   double phi_i = 0.13;         // initial packing fraction of the slab
@@ -25,7 +25,7 @@ struct SimParams {
   double gravity = 1.0;        // g, in units of g
   std::string start;           // LAMMPS data file to start from ("" = generate)
 
-  // Contact law (MODEL.md "Contact law").
+  // Contact law (docs/model.md "Contact law").
   ContactLaw contact = ContactLaw::hooke;
   double kn = 2e5;             // normal stiffness, mg/d
   double kt_ratio = 2.0 / 7.0; // k_t / k_n
@@ -34,7 +34,7 @@ struct SimParams {
   double gamma_t = 0.0;        // tangential damping
   double mu = 0.5;             // Coulomb friction coefficient
 
-  // Integration and stopping (MODEL.md "Restitution..." and "Stopping").
+  // Integration and stopping (docs/model.md "Restitution..." and "Stopping").
   double dt_factor = 0.05;     // dt = dt_factor * sqrt(m / k_n)
   double ke_stop = 1e-8;       // stop when KE per grain < ke_stop, mgd
   std::int64_t max_steps = 100'000'000;
@@ -42,13 +42,13 @@ struct SimParams {
   double skin = 0.1;           // Verlet skin, d
   bool fast_path = true;       // mu = 0 uses the frictionless fast path; false forces the general path
 
-  // Measurement (MODEL.md "What is measured").
+  // Measurement (docs/model.md "What is measured").
   double bulk_bottom = 4.0;    // bulk starts this far above the bed plane z = 0
   double bulk_top = 4.0;       // bulk ends this far below the free surface
 
   // Derived quantities.
   double kt() const { return kt_ratio * kn; }
-  double gamma_n_effective() const;  // gamma_n if given, else from eps (MODEL.md)
+  double gamma_n_effective() const;  // gamma_n if given, else from eps (docs/model.md)
   double dt() const;                 // dt_factor * sqrt(m/k_n), m = 1
 };
 
@@ -58,7 +58,7 @@ struct ParamError : std::runtime_error {
   std::string key, value, why;
 };
 
-// gamma_n = 2 sqrt(2 k_n / m) (-ln eps) / sqrt(pi^2 + ln^2 eps)   (MODEL.md)
+// gamma_n = 2 sqrt(2 k_n / m) (-ln eps) / sqrt(pi^2 + ln^2 eps)   (docs/model.md)
 double gamma_n_from_eps(double kn, double eps, double m = 1.0);
 // eps = exp(-gamma_n t_col / 2), t_col = pi (2 k_n/m - gamma_n^2/4)^(-1/2)
 double eps_from_gamma_n(double kn, double gamma_n, double m = 1.0);

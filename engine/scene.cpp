@@ -17,7 +17,7 @@ namespace {
 
 constexpr double kDiameter = 1.0;
 constexpr double kRadius = 0.5;
-// m = 1 for d = 1 (MODEL.md "Units"): density 6/pi.
+// m = 1 for d = 1 (docs/model.md "Units"): density 6/pi.
 constexpr double kGrainMass = 1.0;
 
 // Periodic minimum image of a separation.

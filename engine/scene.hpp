@@ -1,4 +1,4 @@
-// The start of a run (MODEL.md "Scene"): rough bed, grains poured at phi_i,
+// The start of a run (docs/model.md "Scene"): rough bed, grains poured at phi_i,
 // optional initial velocities; or the whole start read from a LAMMPS data file.
 #pragma once
 
@@ -22,7 +22,7 @@ void place_grains(GrainState& s, const SimParams& p);
 // Random velocities with mean kinetic energy per grain exactly init_ke, zero momentum.
 void set_initial_velocities(GrainState& s, double init_ke, std::uint64_t seed);
 
-// The generated scene of MODEL.md for these parameters.
+// The generated scene of docs/model.md for these parameters.
 GrainState build_scene(const SimParams& p);
 
 // A problem with a start file: which file, which line, and why.

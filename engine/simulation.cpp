@@ -40,7 +40,7 @@ Simulation::Simulation(const SimParams& p, GrainState initial, bool build_list)
 void Simulation::setup(bool build_list) {
   validate(params_);
   // Model only what the scene needs: mu = 0 means no tangential history,
-  // no torque and no rotation (MODEL.md "Frictionless").
+  // no torque and no rotation (docs/model.md "Frictionless").
   force_.tangential = params_.mu > 0.0 || !params_.fast_path;
   force_.law = params_.contact;
   force_.gravity = params_.gravity;

@@ -53,7 +53,7 @@ struct UniformGrains {
 // Whether `s` is monodisperse, and its constants (needs refresh_derived first).
 UniformGrains uniform_grains(const GrainState& s);
 
-// Moment of inertia of a solid sphere: I = (2/5) m R^2 (MODEL.md "Units").
+// Moment of inertia of a solid sphere: I = (2/5) m R^2 (docs/model.md "Units").
 inline double sphere_inertia(double m, double r) { return 0.4 * m * r * r; }
 
 inline void GrainState::refresh_derived() {

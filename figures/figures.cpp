@@ -483,7 +483,7 @@ bool fig1(Context& cx) {
 }
 
 // A head-on grain-grain collision at this dt_factor: relative errors of eps
-// and t_col against MODEL.md, averaged over 8 phases of the time step.
+// and t_col against docs/model.md, averaged over 8 phases of the time step.
 std::pair<double, double> collision_errors(double dt_factor, double eps, double kn) {
   SimParams p;
   p.bed = false;

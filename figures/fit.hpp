@@ -24,11 +24,11 @@ struct Fit {
 // are the errors of y (empty: equal weights). Parameters {alpha, A}.
 Fit fit_power_law(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma = {});
 
-// z = z_inf + a k^(-alpha) (MODEL.md figure 7). Parameters {z_inf, a, alpha}.
+// z = z_inf + a k^(-alpha) (docs/model.md figure 7). Parameters {z_inf, a, alpha}.
 Fit fit_hard_sphere_approach(const std::vector<double>& k, const std::vector<double>& z,
                              const std::vector<double>& sigma = {});
 
-// phi = A + B exp(-C x) (MODEL.md figure 9). Parameters {A, B, C}.
+// phi = A + B exp(-C x) (docs/model.md figure 9). Parameters {A, B, C}.
 Fit fit_exp_decay(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma = {});
 
 // Levenberg-Marquardt for y = f(x; p) with an analytic gradient df/dp.

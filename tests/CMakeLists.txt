@@ -53,3 +53,7 @@ add_test(NAME figure.on_the_quick_study
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figure_smoke.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/figure_smoke
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(figure.on_the_quick_study PROPERTIES TIMEOUT 900)
+
+# Every SIMD path this CPU has gives the scalar engine's bits (golden MD5s).
+add_test(NAME engine.simd_paths_same_bits
+  COMMAND ${CMAKE_COMMAND} -DGS=${GS} -DDIR=${CMAKE_CURRENT_BINARY_DIR}/simd_paths -P ${CMAKE_CURRENT_SOURCE_DIR}/simd_paths_same_bits.cmake)

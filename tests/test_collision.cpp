@@ -1,4 +1,4 @@
-// Binary collisions against the analytic spring-dashpot solution (MODEL.md
+// Binary collisions against the analytic spring-dashpot solution (docs/model.md
 // "Restitution, collision time, timestep").
 #include <gtest/gtest.h>
 
@@ -140,7 +140,7 @@ TEST(Restitution, GammaFromEpsInvertsEpsFromGamma) {
   for (double kn : {2e5, 2e7, 2e9})
     for (double eps : {0.1, 0.26, 0.5, 0.88, 0.99})
       EXPECT_NEAR(eps_from_gamma_n(kn, gamma_n_from_eps(kn, eps)), eps, 1e-12);
-  // MODEL.md: gamma_n = 50 gives eps ~ 0.883 at k_n = 2e5.
+  // docs/model.md: gamma_n = 50 gives eps ~ 0.883 at k_n = 2e5.
   EXPECT_NEAR(eps_from_gamma_n(2e5, 50.0), 0.883, 5e-4);
 }
 

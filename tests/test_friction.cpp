@@ -1,4 +1,4 @@
-// Coulomb friction (MODEL.md "Contact law"): |F_t| <= mu |F_n| always, and a
+// Coulomb friction (docs/model.md "Contact law"): |F_t| <= mu |F_n| always, and a
 // sliding contact sits exactly on the cone.
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Small settles to a static packing (a few hundred grains, 6d x 6d).
 //
 // Accepted ranges, and where they come from: frictionless spheres settle to
-// random close packing, phi ~ 0.64 with z ~ 6 (MODEL.md figure 2/3 row:
+// random close packing, phi ~ 0.64 with z ~ 6 (docs/model.md figure 2/3 row:
 // 0.64 and 6.144 at k_n = 2e5); frictional (mu = 0.5) ones to phi ~ 0.61 and
 // z ~ 4.9 in the paper's 50d pile. This pile is only ~12d tall, so the
 // pressure and its density are lower, and the bulk is only a few layers; the

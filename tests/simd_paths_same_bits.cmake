@@ -1,0 +1,46 @@
+# Every SIMD path of the one binary gives the same bits, and the same bits as
+# the engine before the force law was batched and vectorized (the scalar
+# pair-at-a-time loop of commit 8da53a6): each case's final dump (%.17g, every
+# position and velocity) has the MD5 that engine wrote. Paths this CPU lacks
+# are reported and left out; sse2 always runs.
+#   cmake -DGS=path/to/granstudy -DDIR=scratch -P simd_paths_same_bits.cmake
+set(common --set N=400 --set Lx=6 --set Ly=6 --set phi_i=0.2 --set ke_stop=1e-30 --set max_steps=60000
+           --set bulk_bottom=1 --set bulk_top=1 --quiet)
+# name | extra parameters (,-separated) | MD5 of the pre-SIMD engine's dump
+set(cases
+  "hooke_mu05|--set,mu=0.5|dc097e789e9f49107ed3fdbbe1467674"
+  "hooke_mu0_fast_path|--set,mu=0|16ac32290f0fede09c745b04b4a7b6da"
+  "hooke_mu0_general_path|--set,mu=0,--set,fast_path=false|16ac32290f0fede09c745b04b4a7b6da"
+  "hertz_mu05|--set,mu=0.5,--set,contact=hertz|e18f4dd477b666708861be0e879e3024"
+  "hooke_gamma_t|--set,mu=0.3,--set,gamma_t=20,--set,kn=2e6|c44a66b318b5b602fa000fbc8f4bf500")
+file(MAKE_DIRECTORY ${DIR})
+set(ran 0)
+foreach(path sse2 avx2 avx512)
+  foreach(c IN LISTS cases)
+    string(REPLACE "|" ";" parts "${c}")
+    list(GET parts 0 name)
+    list(GET parts -1 golden)
+    list(GET parts 1 extra)
+    string(REPLACE "," ";" extra "${extra}")
+    set(dump ${DIR}/${name}_${path}.dump)
+    file(REMOVE ${dump})
+    execute_process(COMMAND ${CMAKE_COMMAND} -E env GRANSTUDY_SIMD=${path} ${GS} simulate ${common} ${extra} --dump ${dump}
+                    RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+    if(err MATCHES "does not support")
+      message(STATUS "${path}: not on this CPU, left out")
+      break()
+    endif()
+    if(NOT EXISTS ${dump})
+      message(FATAL_ERROR "${name} on ${path}: no dump written (exit ${rc}): ${err}")
+    endif()
+    file(MD5 ${dump} md5)
+    if(NOT md5 STREQUAL golden)
+      message(FATAL_ERROR "${name} on ${path}: final state differs from the scalar engine's (MD5 ${md5}, expected ${golden})")
+    endif()
+    message(STATUS "${name} on ${path}: same bits")
+    math(EXPR ran "${ran} + 1")
+  endforeach()
+endforeach()
+if(ran LESS 5)
+  message(FATAL_ERROR "only ${ran} cases ran")
+endif()
