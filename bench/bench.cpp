@@ -10,6 +10,7 @@
 //           file (for particle-steps per second against N, where a settle is
 //           too long to wait for).
 // Not part of ctest: run it on purpose.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -40,17 +41,20 @@ struct Options {
   std::string lmp = "lmp";
   std::string simd;  // empty: the default path
   double checkpoint_every = 60.0;  // the runner's default, to amortize one checkpoint
+  bool keep_subnormals = false;
 };
 
 void usage() {
   std::puts(
       "usage: granstudy-bench [--set KEY=VALUE]... [--dense-steps N] [--pour-steps S] [--simd sse2|avx2|avx512]\n"
-      "                       [--no-lammps] [--lmp PATH] [--workdir DIR]\n"
+      "                       [--keep-subnormals] [--no-lammps] [--lmp PATH] [--workdir DIR]\n"
       "\n"
       "Default scene: N = 2000 grains in 10 d x 10 d, phi_i = 0.13, mu = 0.5, eps = 0.88, k_n = 2e5,\n"
       "settled to ke_stop = 1e-8 (checked every 1000 steps) by granstudy and by LAMMPS from the same\n"
       "start file, then the settled pile continued by both for --dense-steps (default 20000).\n"
-      "--pour-steps S: instead, both codes run S steps from the start file (no settle).\n"
+      "--pour-steps S: instead, both codes run S steps from the start file (no settle); granstudy prints\n"
+      "its rate and the subnormal doubles in its state every S/10 steps.\n"
+      "--keep-subnormals: granstudy without the flush-to-zero of subnormals (to measure what it saves).\n"
       "Prints the CPU, the SIMD path, wall seconds, particle-steps per second (mobile grains x steps /\n"
       "loop seconds), granstudy's time per grain-step by stage, and the ratios to LAMMPS.");
 }
@@ -136,6 +140,17 @@ void print_measure(const char* who, const Measurements& m) {
               static_cast<long long>(m.n_bulk));
 }
 
+std::size_t count_subnormals(const Simulation& sim) {
+  std::size_t n = 0;
+  auto scan = [&](const std::vector<Vec3>& a) {
+    for (const Vec3& q : a)
+      for (double d : {q.x, q.y, q.z}) n += std::fpclassify(d) == FP_SUBNORMAL ? 1 : 0;
+  };
+  const GrainState& s = sim.state();
+  scan(s.x); scan(s.v); scan(s.omega); scan(s.f); scan(s.torque); scan(sim.neighbors().shear);
+  return n;
+}
+
 // Steps a simulation for a fixed number of steps (no ke_stop), optionally profiled.
 Timing run_fixed(Simulation& sim, std::int64_t steps, StageProfile* prof) {
   sim.set_profile(prof);
@@ -178,6 +193,7 @@ int main(int argc, char** argv) {
       } else if (a == "--dense-steps") o.dense_steps = std::stoll(next());
       else if (a == "--pour-steps") o.pour_steps = std::stoll(next());
       else if (a == "--simd") o.simd = next();
+      else if (a == "--keep-subnormals") o.keep_subnormals = true;
       else if (a == "--no-lammps") o.lammps = false;
       else if (a == "--lmp") o.lmp = next();
       else if (a == "--workdir") o.workdir = next();
@@ -193,6 +209,7 @@ int main(int argc, char** argv) {
 
     Simulation sim(p);
     if (!o.simd.empty()) sim.set_simd_path(simd_path_from_string(o.simd));
+    sim.set_flush_subnormals(!o.keep_subnormals);
     const std::size_t n = sim.state().n_mobile;
     std::string paths;
     for (SimdPath s : supported_simd_paths()) paths += std::string(paths.empty() ? "" : " ") + std::string(to_string(s));
@@ -205,8 +222,20 @@ int main(int argc, char** argv) {
 
     if (o.pour_steps > 0) {
       StageProfile prof;
-      const Timing ours = run_fixed(sim, o.pour_steps, &prof);
-      std::printf("\npour: %lld steps from the start file\n", static_cast<long long>(o.pour_steps));
+      std::printf("\npour: %lld steps from the start file%s\n", static_cast<long long>(o.pour_steps),
+                  o.keep_subnormals ? ", subnormals kept" : "");
+      Timing ours;
+      const std::int64_t window = std::max<std::int64_t>(1, o.pour_steps / 10);
+      for (std::int64_t done = 0; done < o.pour_steps;) {
+        const std::int64_t k = std::min(window, o.pour_steps - done);
+        const Timing t = run_fixed(sim, k, &prof);
+        done += k;
+        ours.steps += t.steps;
+        ours.seconds += t.seconds;
+        std::printf("    step %-9lld %9.0f steps/s  KE/grain %.3g  subnormal doubles in the state: %zu\n",
+                    static_cast<long long>(done), t.seconds > 0 ? k / t.seconds : 0.0, sim.ke_per_grain(),
+                    count_subnormals(sim));
+      }
       print_row("granstudy", n, ours);
       print_profile(prof, ours.steps, n, 0.0);
       if (o.lammps) {
@@ -253,6 +282,7 @@ int main(int argc, char** argv) {
     dp.start = dense_data;
     Simulation dense(dp);
     if (!o.simd.empty()) dense.set_simd_path(simd_path_from_string(o.simd));
+    dense.set_flush_subnormals(!o.keep_subnormals);
     Simulation dense_profiled = dense;
     // Best of three (from the same state each time): a shared machine's noise
     // only ever adds time.

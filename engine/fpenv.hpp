@@ -19,13 +19,15 @@ class FlushSubnormals {
 #if defined(__SSE2__)
   // MXCSR bit 15: flush-to-zero (results); bit 6: denormals-are-zero (inputs).
   static constexpr unsigned kBits = 0x8040u;
-  FlushSubnormals() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | kBits); }
+  explicit FlushSubnormals(bool enable = true) : saved_(_mm_getcsr()) {
+    if (enable) _mm_setcsr(saved_ | kBits);
+  }
   ~FlushSubnormals() { _mm_setcsr(saved_); }
 
  private:
   unsigned saved_;
 #else
-  FlushSubnormals() = default;
+  explicit FlushSubnormals(bool = true) {}
 #endif
  public:
   FlushSubnormals(const FlushSubnormals&) = delete;

@@ -203,28 +203,38 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
     const Vec3 xi = s.x[i];
     const int c = w.cell_of[i];
     const int ix = c % g.nx, iy = (c / g.nx) % g.ny, iz = c / (g.nx * g.ny);
+    // Candidates in the binned order of cells [lo, hi) of one row of the grid.
+    const auto candidates = [&](std::size_t lo, std::size_t hi) {
+      for (auto m = w.cell_start[lo]; m < w.cell_start[hi]; ++m) {
+        const auto j = static_cast<std::size_t>(w.binned[static_cast<std::size_t>(m)]);
+        if (j <= i) continue;  // each pair once; bed-bed never (bed indices follow every mobile one)
+        double dx = xi.x - s.x[j].x, dy = xi.y - s.x[j].y;
+        std::int8_t sx = 0, sy = 0;
+        if (dx > halfx) { sx = 1; dx -= s.Lx; } else if (dx < -halfx) { sx = -1; dx += s.Lx; }
+        if (dy > halfy) { sy = 1; dy -= s.Ly; } else if (dy < -halfy) { sy = -1; dy += s.Ly; }
+        const double dz = xi.z - s.x[j].z;
+        const double rc = s.radius[i] + s.radius[j] + nl.skin;
+        if (dx * dx + dy * dy + dz * dz >= rc * rc) continue;
+        nl.partner.push_back(static_cast<std::int32_t>(j));
+        nl.image_x.push_back(sx);
+        nl.image_y.push_back(sy);
+        if (nl.keep_history) nl.shear.push_back(have_history ? find_history(w, s.tag[i], s.tag[j]) : Vec3{});
+      }
+    };
     for (int oz = -1; oz <= 1; ++oz) {
       const int jz = iz + oz;
       if (jz < 0 || jz >= g.nz) continue;
       for (int oy = -1; oy <= 1; ++oy) {
         const int jy = wrap_cell(iy + oy, g.ny);
-        for (int ox = -1; ox <= 1; ++ox) {
-          const int jx = wrap_cell(ix + ox, g.nx);
-          const auto cell = static_cast<std::size_t>((jz * g.ny + jy) * g.nx + jx);
-          for (auto m = w.cell_start[cell]; m < w.cell_start[cell + 1]; ++m) {
-            const auto j = static_cast<std::size_t>(w.binned[static_cast<std::size_t>(m)]);
-            if (j <= i) continue;  // each pair once; bed-bed never (bed indices follow every mobile one)
-            double dx = xi.x - s.x[j].x, dy = xi.y - s.x[j].y;
-            std::int8_t sx = 0, sy = 0;
-            if (dx > halfx) { sx = 1; dx -= s.Lx; } else if (dx < -halfx) { sx = -1; dx += s.Lx; }
-            if (dy > halfy) { sy = 1; dy -= s.Ly; } else if (dy < -halfy) { sy = -1; dy += s.Ly; }
-            const double dz = xi.z - s.x[j].z;
-            const double rc = s.radius[i] + s.radius[j] + nl.skin;
-            if (dx * dx + dy * dy + dz * dz >= rc * rc) continue;
-            nl.partner.push_back(static_cast<std::int32_t>(j));
-            nl.image_x.push_back(sx);
-            nl.image_y.push_back(sy);
-            if (nl.keep_history) nl.shear.push_back(have_history ? find_history(w, s.tag[i], s.tag[j]) : Vec3{});
+        const auto row = static_cast<std::size_t>((jz * g.ny + jy) * g.nx);
+        if (ix >= 1 && ix + 1 < g.nx) {
+          // Cells ix-1, ix, ix+1 are adjacent in the binned order: one range,
+          // the same candidates in the same order as three.
+          candidates(row + static_cast<std::size_t>(ix - 1), row + static_cast<std::size_t>(ix + 2));
+        } else {
+          for (int ox = -1; ox <= 1; ++ox) {
+            const auto jx = static_cast<std::size_t>(wrap_cell(ix + ox, g.nx));
+            candidates(row + jx, row + jx + 1);
           }
         }
       }

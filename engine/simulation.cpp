@@ -56,7 +56,7 @@ void Simulation::setup(bool build_list) {
   state_.refresh_derived();
   force_.uniform = uniform_grains(state_);
   if (build_list) {
-    const FlushSubnormals fp;
+    const FlushSubnormals fp(flush_subnormals_);
     rebuild(state_, nl_, scratch_, true);
     compute_forces(state_, nl_, force_);
   }
@@ -68,7 +68,7 @@ void Simulation::set_simd_path(SimdPath path) {
 }
 
 void Simulation::step() {
-  const FlushSubnormals fp;
+  const FlushSubnormals fp(flush_subnormals_);
   advance();
 }
 
@@ -124,7 +124,7 @@ RunResult Simulation::run(const RunControl& control) {
     return result;
   };
   const std::int64_t every = params_.ke_check_every;
-  const FlushSubnormals fp;
+  const FlushSubnormals fp(flush_subnormals_);
   while (true) {
     // Run to the next check point on the global step grid, so a restored run
     // checks at exactly the same steps as an uninterrupted one.

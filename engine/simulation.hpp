@@ -75,6 +75,10 @@ class Simulation {
   // GRANSTUDY_SIMD says otherwise. Every path gives the same bits.
   SimdPath simd_path() const { return force_.simd; }
   void set_simd_path(SimdPath path);
+  // Flush subnormals to zero while stepping (the default; docs/model.md
+  // "Subnormal numbers"). Off only to measure what the flush saves: the
+  // results are then no longer those of the default engine.
+  void set_flush_subnormals(bool on) { flush_subnormals_ = on; }
   // Charge each stage's time to `profile` from now on (nullptr: stop; the default).
   void set_profile(StageProfile* profile) { profile_ = profile; }
   double ke_per_grain() const;
@@ -101,6 +105,7 @@ class Simulation {
   std::chrono::steady_clock::time_point run_start_{};
   bool in_run_ = false;
   StageProfile* profile_ = nullptr;
+  bool flush_subnormals_ = true;
 
   friend struct CheckpointAccess;
 };
