@@ -20,6 +20,9 @@ namespace granstudy {
 struct ContactBatch {
   static constexpr std::size_t capacity = 128;
   std::size_t n = 0;
+  // Monodisperse grains and bed (UniformGrains): every radius is this one,
+  // and radi/radj are not filled.
+  double radius = 0.0;
 
   // Which pair: index in the neighbor list, and its two grains.
   alignas(64) std::int32_t pair[capacity];
@@ -42,15 +45,8 @@ struct ContactBatch {
   bool full() const { return n == capacity; }
 
   ContactInput input(std::size_t t) const {
-    ContactInput c;
-    c.del = {dx[t], dy[t], dz[t]};
-    c.rsq = rsq[t];
-    c.radi = radi[t];
-    c.radj = radj[t];
-    c.meff = meff[t];
-    c.dv = {dvx[t], dvy[t], dvz[t]};
-    c.rw = {rwx[t], rwy[t], rwz[t]};
-    return c;
+    return ContactInput{Vec3{dx[t], dy[t], dz[t]}, rsq[t],     radi[t], radj[t], meff[t],
+                        Vec3{dvx[t], dvy[t], dvz[t]}, Vec3{rwx[t], rwy[t], rwz[t]}};
   }
   ContactForce force(std::size_t t) const {
     ContactForce cf;
@@ -69,12 +65,18 @@ struct ContactBatch {
 // the instruction set holds. With -ffp-contract=off every lane performs the
 // scalar code's IEEE operations in the scalar code's order, so the SSE2, AVX2
 // and AVX-512 instantiations give the same bits (tests/test_simd_paths.cpp).
-template <class Evaluator, bool Friction, bool UpdateHistory, bool Magnitudes>
+template <class Evaluator, bool Friction, bool UpdateHistory, bool Magnitudes, bool Uniform = false>
 [[gnu::always_inline]] inline void evaluate_batch(const ContactParams& p, ContactBatch& b) {
   const std::size_t n = b.n;
 #pragma omp simd
   for (std::size_t t = 0; t < n; ++t) {
-    const ContactInput c = b.input(t);
+    // (Uniform: one radius for grains and bed alike; m_eff still per pair,
+    // since it tells a bed contact from a grain contact.)
+    const double radi = Uniform ? b.radius : b.radi[t];
+    const double radj = Uniform ? b.radius : b.radj[t];
+    const double meff = b.meff[t];
+    const ContactInput c{Vec3{b.dx[t], b.dy[t], b.dz[t]},    b.rsq[t], radi, radj, meff,
+                         Vec3{b.dvx[t], b.dvy[t], b.dvz[t]}, Vec3{b.rwx[t], b.rwy[t], b.rwz[t]}};
     Vec3 s{b.sx[t], b.sy[t], b.sz[t]};
     const ContactForce cf = Evaluator::template evaluate<Friction>(p, c, &s, UpdateHistory);
     b.fx[t] = cf.force.x;

@@ -15,26 +15,36 @@ void kernel_sse2(const ContactParams& p, ContactBatch& b) {
   evaluate_batch<Evaluator, Friction, UpdateHistory, Magnitudes>(p, b);
 }
 
-template <class Evaluator, bool Friction>
-__attribute__((target("avx2"))) void kernel_avx2(const ContactParams& p, ContactBatch& b) {
-  evaluate_batch<Evaluator, Friction, true, false>(p, b);
+template <class Evaluator, bool Friction, bool Uniform>
+void kernel_step_sse2(const ContactParams& p, ContactBatch& b) {
+  evaluate_batch<Evaluator, Friction, true, false, Uniform>(p, b);
 }
 
-template <class Evaluator, bool Friction>
+template <class Evaluator, bool Friction, bool Uniform>
+__attribute__((target("avx2"))) void kernel_avx2(const ContactParams& p, ContactBatch& b) {
+  evaluate_batch<Evaluator, Friction, true, false, Uniform>(p, b);
+}
+
+template <class Evaluator, bool Friction, bool Uniform>
 __attribute__((target("avx512f,prefer-vector-width=512"))) void kernel_avx512(const ContactParams& p,
                                                                               ContactBatch& b) {
-  evaluate_batch<Evaluator, Friction, true, false>(p, b);
+  evaluate_batch<Evaluator, Friction, true, false, Uniform>(p, b);
+}
+
+template <class Evaluator, bool Friction, bool Uniform>
+ContactKernel pick_step(SimdPath simd) {
+  switch (simd) {
+    case SimdPath::avx512: return &kernel_avx512<Evaluator, Friction, Uniform>;
+    case SimdPath::avx2: return &kernel_avx2<Evaluator, Friction, Uniform>;
+    case SimdPath::sse2: break;
+  }
+  return &kernel_step_sse2<Evaluator, Friction, Uniform>;
 }
 
 template <class Evaluator, bool Friction>
 ContactKernel pick(const KernelChoice& c) {
-  if (c.update_history && !c.magnitudes) {
-    switch (c.simd) {
-      case SimdPath::avx512: return &kernel_avx512<Evaluator, Friction>;
-      case SimdPath::avx2: return &kernel_avx2<Evaluator, Friction>;
-      case SimdPath::sse2: return &kernel_sse2<Evaluator, Friction, true, false>;
-    }
-  }
+  if (c.update_history && !c.magnitudes)
+    return c.uniform ? pick_step<Evaluator, Friction, true>(c.simd) : pick_step<Evaluator, Friction, false>(c.simd);
   if (c.update_history) return &kernel_sse2<Evaluator, Friction, true, true>;
   if (c.magnitudes) return &kernel_sse2<Evaluator, Friction, false, true>;
   return &kernel_sse2<Evaluator, Friction, false, false>;

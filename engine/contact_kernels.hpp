@@ -15,11 +15,13 @@ struct KernelChoice {
   bool tangential = true;      // false: the frictionless fast path (no history, no torque)
   bool update_history = true;  // false: read-only (measurements at the final state)
   bool magnitudes = false;     // also |F_n| and |F_t| (measurements, tests)
+  bool uniform = false;        // radii and m_eff from the batch's monodisperse constants (stepping only)
   SimdPath simd = SimdPath::sse2;
 };
 
-// The read-only and magnitude kernels exist only as SSE2 code (they run once
-// per measurement); the stepping kernels exist for every SimdPath.
+// The read-only and magnitude kernels exist only as SSE2 code with per-pair
+// radii and masses (they run once per measurement); the stepping kernels
+// exist for every SimdPath, with and without the monodisperse constants.
 ContactKernel contact_kernel(const KernelChoice& choice);
 
 }  // namespace granstudy

@@ -49,6 +49,7 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
 
   StageClock clock(profile);
   ContactBatch b;
+  b.radius = u.radius;
   std::size_t nb = 0;  // contacts in the batch so far (a register; b.n is set at the flush)
   const auto flush = [&]() {
     b.n = nb;
@@ -73,7 +74,7 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
       const bool bed = j >= n_mobile;
       const Vec3 del{xi.x - x[j].x - imx[kk] * Lx, xi.y - x[j].y - imy[kk] * Ly, xi.z - x[j].z};
       const double rsq = norm2(del);
-      const double rj = Uniform ? (bed ? u.bed_radius : u.radius) : rad[j];
+      const double rj = Uniform ? u.radius : rad[j];
       const double radsum = ri + rj;
       if (rsq >= radsum * radsum) {
         if constexpr (Tangential && UpdateHistory) shear[kk] = Vec3{};  // the contact opened: forget s
@@ -87,8 +88,10 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
       b.dy[t] = del.y;
       b.dz[t] = del.z;
       b.rsq[t] = rsq;
-      b.radi[t] = ri;
-      b.radj[t] = rj;
+      if constexpr (!Uniform) {  // (with Uniform, the kernel takes the one radius)
+        b.radi[t] = ri;
+        b.radj[t] = rj;
+      }
       // m_eff = m_i m_j/(m_i+m_j); against a fixed bed sphere m_eff = m_i (docs/model.md).
       if constexpr (Uniform) b.meff[t] = bed ? mi : u.meff_pair;
       else b.meff[t] = bed ? mi : mi * mass[j] / (mi + mass[j]);
@@ -127,6 +130,7 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
   choice.update_history = opt.update_history;
   choice.magnitudes = opt.magnitudes;
   choice.simd = fs.simd;
+  choice.uniform = fs.uniform.on && opt.update_history && !opt.magnitudes;
   const ContactKernel kernel = contact_kernel(choice);
   Vec3* shear = nl.shear.data();
   const UniformGrains& u = fs.uniform;
@@ -135,10 +139,10 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
   // radii and masses; everything else the per-grain arrays.
   if (fs.tangential) {
     if (!opt.update_history) detail::pair_loop<true, false, false>(s, nl, shear, kernel, cp, u, opt.profile, visit);
-    else if (u.on) detail::pair_loop<true, true, true>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+    else if (choice.uniform) detail::pair_loop<true, true, true>(s, nl, shear, kernel, cp, u, opt.profile, visit);
     else detail::pair_loop<true, true, false>(s, nl, shear, kernel, cp, u, opt.profile, visit);
   } else {
-    if (u.on) detail::pair_loop<false, false, true>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+    if (choice.uniform) detail::pair_loop<false, false, true>(s, nl, shear, kernel, cp, u, opt.profile, visit);
     else detail::pair_loop<false, false, false>(s, nl, shear, kernel, cp, u, opt.profile, visit);
   }
 }

@@ -39,13 +39,13 @@ struct GrainState {
   void refresh_derived();
 };
 
-// Monodisperse grains, as in the paper: every mobile grain has one radius and
-// one mass, every bed sphere one radius. The pair loop and the integrator then
+// Monodisperse grains, as in the paper: every mobile grain and every bed
+// sphere has one radius, every mobile grain one mass. The pair loop and the integrator then
 // use these constants instead of per-grain loads; they are the same numbers,
 // so the results are the same bits (tests/test_simd_paths.cpp).
 struct UniformGrains {
   bool on = false;
-  double radius = 0.0, bed_radius = 0.0, mass = 0.0;
+  double radius = 0.0, mass = 0.0;
   double meff_pair = 0.0;    // mass * mass / (mass + mass), formed as the pair loop would
   double inv_mass = 0.0;     // inv_mass[i] of every mobile grain
   double inv_inertia = 0.0;  // inv_inertia[i] of every mobile grain
@@ -72,14 +72,10 @@ inline UniformGrains uniform_grains(const GrainState& s) {
   u.mass = s.mass[0];
   u.inv_mass = s.inv_mass[0];
   u.inv_inertia = s.inv_inertia[0];
-  u.bed_radius = s.n_bed() > 0 ? s.radius[s.n_mobile] : u.radius;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s.is_bed(i)) {
-      if (s.radius[i] != u.bed_radius) return UniformGrains{};
-    } else if (s.radius[i] != u.radius || s.mass[i] != u.mass || s.inv_mass[i] != u.inv_mass ||
-               s.inv_inertia[i] != u.inv_inertia) {
+    if (s.radius[i] != u.radius) return UniformGrains{};
+    if (!s.is_bed(i) && (s.mass[i] != u.mass || s.inv_mass[i] != u.inv_mass || s.inv_inertia[i] != u.inv_inertia))
       return UniformGrains{};
-    }
   }
   u.meff_pair = u.mass * u.mass / (u.mass + u.mass);
   u.on = true;

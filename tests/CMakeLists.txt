@@ -7,6 +7,7 @@ add_executable(granstudy_tests
   test_conservation.cpp
   test_neighbor.cpp
   test_fastpath_checkpoint.cpp
+  test_simd_paths.cpp
   test_settle.cpp
   test_params_scene.cpp
   test_study.cpp

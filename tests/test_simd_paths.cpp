@@ -1,0 +1,129 @@
+// The shortcuts of the fast engine against its plain forms, bit for bit: the
+// monodisperse constants (UniformGrains) against per-grain radii and masses,
+// and every SIMD path of the force law, integrator and neighbor check against
+// SSE2. (Against the scalar engine before any of this: simd_paths_same_bits.cmake.)
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "engine/fpenv.hpp"
+#include "engine/integrate.hpp"
+#include "engine/pair_loop.hpp"
+#include "engine/scene.hpp"
+#include "engine/simulation.hpp"
+
+namespace granstudy {
+namespace {
+
+bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0);
+}
+
+struct Engine {
+  GrainState s;
+  NeighborList nl;
+  NeighborScratch scratch;
+  ForceSettings fs;
+  // The stages of Simulation::step, with the shortcuts chosen by the test.
+  void step(bool rotation) {
+    const FlushSubnormals fp;
+    const double dt = fs.contact.dt;
+    initial_integrate(s, dt, rotation, fs.simd, fs.uniform);
+    if (needs_rebuild(s, nl, fs.simd)) rebuild(s, nl, scratch, true);
+    compute_forces(s, nl, fs);
+    final_integrate(s, dt, rotation, fs.simd, fs.uniform);
+  }
+};
+
+// A violent frictional (or frictionless) pour after 3000 steps: many contacts, sliding ones too.
+Engine poured(double mu, ContactLaw law, double gamma_t) {
+  SimParams p;
+  p.N = 300;
+  p.Lx = p.Ly = 5.0;
+  p.phi_i = 0.3;
+  p.mu = mu;
+  p.contact = law;
+  p.gamma_t = gamma_t;
+  p.init_ke = 5.0;
+  p.ke_stop = 1e-300;
+  Simulation sim(p);
+  for (int k = 0; k < 3000; ++k) sim.step();
+  Engine e{sim.state(), sim.neighbors(), NeighborScratch{}, sim.force_settings()};
+  e.nl.skin = p.skin;
+  return e;
+}
+
+void expect_same(const Engine& a, const Engine& b, const char* what) {
+  EXPECT_TRUE(same_bits(a.s.x, b.s.x)) << what;
+  EXPECT_TRUE(same_bits(a.s.v, b.s.v)) << what;
+  EXPECT_TRUE(same_bits(a.s.omega, b.s.omega)) << what;
+  EXPECT_TRUE(same_bits(a.s.f, b.s.f)) << what;
+  EXPECT_TRUE(same_bits(a.s.torque, b.s.torque)) << what;
+  EXPECT_TRUE(same_bits(a.nl.shear, b.nl.shear)) << what;
+}
+
+struct Case {
+  const char* name;
+  double mu;
+  ContactLaw law;
+  double gamma_t;
+};
+const Case kCases[] = {{"hooke mu 0.5", 0.5, ContactLaw::hooke, 0.0},
+                       {"hooke mu 0", 0.0, ContactLaw::hooke, 0.0},
+                       {"hertz mu 0.5", 0.5, ContactLaw::hertz, 0.0},
+                       {"hooke mu 0.3 gamma_t 20", 0.3, ContactLaw::hooke, 20.0}};
+
+TEST(Shortcuts, MonodisperseConstantsGiveThePerGrainBits) {
+  for (const Case& c : kCases) {
+    Engine with = poured(c.mu, c.law, c.gamma_t);
+    ASSERT_TRUE(with.fs.uniform.on) << "the generated scene is monodisperse";
+    Engine without = with;
+    without.fs.uniform = UniformGrains{};
+    const bool rotation = with.fs.tangential;
+    std::int64_t builds = with.nl.builds;
+    for (int k = 0; k < 2000; ++k) {
+      with.step(rotation);
+      without.step(rotation);
+    }
+    EXPECT_GT(with.nl.builds, builds) << "rebuilds were exercised";
+    expect_same(with, without, c.name);
+  }
+}
+
+TEST(Shortcuts, EverySimdPathGivesTheSse2Bits) {
+  const std::vector<SimdPath> paths = supported_simd_paths();
+  ASSERT_EQ(paths.front(), SimdPath::sse2);
+  for (const Case& c : kCases) {
+    const Engine start = poured(c.mu, c.law, c.gamma_t);
+    Engine reference = start;
+    reference.fs.simd = SimdPath::sse2;
+    for (int k = 0; k < 2000; ++k) reference.step(start.fs.tangential);
+    for (SimdPath path : paths) {
+      Engine e = start;
+      e.fs.simd = path;
+      for (int k = 0; k < 2000; ++k) e.step(start.fs.tangential);
+      expect_same(e, reference, (std::string(c.name) + " on " + std::string(to_string(path))).c_str());
+    }
+  }
+}
+
+TEST(Shortcuts, PolydisperseGrainsAreNotTakenForMonodisperse) {
+  GrainState s = build_scene(SimParams{});
+  EXPECT_TRUE(uniform_grains(s).on);
+  s.radius[7] = 0.55;
+  s.refresh_derived();
+  EXPECT_FALSE(uniform_grains(s).on);
+  s = build_scene(SimParams{});
+  s.mass[3] = 2.0;
+  s.refresh_derived();
+  EXPECT_FALSE(uniform_grains(s).on);
+}
+
+TEST(Shortcuts, SimdPathNamesRoundTrip) {
+  EXPECT_EQ(simd_path_from_string("avx2"), SimdPath::avx2);
+  EXPECT_THROW(simd_path_from_string("neon"), std::invalid_argument);
+  EXPECT_TRUE(cpu_supports(SimdPath::sse2));
+}
+
+}  // namespace
+}  // namespace granstudy
