@@ -42,18 +42,26 @@ struct Options {
   std::string simd;  // empty: the default path
   double checkpoint_every = 60.0;  // the runner's default, to amortize one checkpoint
   bool keep_subnormals = false;
+  int repeat = 1;  // settles per code; the fastest counts (noise only adds time)
+  int tile = 1;    // the dense phase on the settled pile repeated tile x tile times in x and y
+  bool lammps_settle = true;
 };
 
 void usage() {
   std::puts(
       "usage: granstudy-bench [--set KEY=VALUE]... [--dense-steps N] [--pour-steps S] [--simd sse2|avx2|avx512]\n"
-      "                       [--keep-subnormals] [--no-lammps] [--lmp PATH] [--workdir DIR]\n"
+      "                       [--repeat R] [--tile K] [--no-lammps-settle] [--keep-subnormals] [--no-lammps]\n"
+      "                       [--lmp PATH] [--workdir DIR]\n"
       "\n"
       "Default scene: N = 2000 grains in 10 d x 10 d, phi_i = 0.13, mu = 0.5, eps = 0.88, k_n = 2e5,\n"
       "settled to ke_stop = 1e-8 (checked every 1000 steps) by granstudy and by LAMMPS from the same\n"
       "start file, then the settled pile continued by both for --dense-steps (default 20000).\n"
       "--pour-steps S: instead, both codes run S steps from the start file (no settle); granstudy prints\n"
       "its rate and the subnormal doubles in its state every S/10 steps.\n"
+      "--repeat R: settle R times with each code and report the fastest of each (default 1).\n"
+      "--tile K: the dense phase runs on the settled pile repeated K x K times in x and y (a periodic\n"
+      "pile stays static when tiled): e.g. N=5000 in 10 d x 10 d with --tile 2 is the paper's 20,000\n"
+      "grains in 20 d x 20 d. --no-lammps-settle: LAMMPS runs the dense phase only.\n"
       "--keep-subnormals: granstudy without the flush-to-zero of subnormals (to measure what it saves).\n"
       "Prints the CPU, the SIMD path, wall seconds, particle-steps per second (mobile grains x steps /\n"
       "loop seconds), granstudy's time per grain-step by stage, and the ratios to LAMMPS.");
@@ -140,6 +148,32 @@ void print_measure(const char* who, const Measurements& m) {
               static_cast<long long>(m.n_bulk));
 }
 
+// The pile repeated k x k times in x and y: mobile grains first, then the bed
+// (the engine's order), tags renumbered.
+GrainState tiled(const GrainState& s, int k) {
+  if (k == 1) return s;
+  GrainState t;
+  const std::size_t copies = static_cast<std::size_t>(k) * static_cast<std::size_t>(k);
+  t.resize(s.size() * copies);
+  t.n_mobile = s.n_mobile * copies;
+  t.Lx = s.Lx * k;
+  t.Ly = s.Ly * k;
+  std::size_t mobile = 0, bed = t.n_mobile;
+  for (int a = 0; a < k; ++a)
+    for (int b = 0; b < k; ++b)
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        const std::size_t to = s.is_bed(i) ? bed++ : mobile++;
+        t.x[to] = Vec3{s.x[i].x + a * s.Lx, s.x[i].y + b * s.Ly, s.x[i].z};
+        t.v[to] = s.v[i];
+        t.omega[to] = s.omega[i];
+        t.radius[to] = s.radius[i];
+        t.mass[to] = s.mass[i];
+        t.tag[to] = static_cast<std::int32_t>(to);
+      }
+  t.refresh_derived();
+  return t;
+}
+
 std::size_t count_subnormals(const Simulation& sim) {
   std::size_t n = 0;
   auto scan = [&](const std::vector<Vec3>& a) {
@@ -194,6 +228,9 @@ int main(int argc, char** argv) {
       else if (a == "--pour-steps") o.pour_steps = std::stoll(next());
       else if (a == "--simd") o.simd = next();
       else if (a == "--keep-subnormals") o.keep_subnormals = true;
+      else if (a == "--repeat") o.repeat = std::max(1, std::stoi(next()));
+      else if (a == "--tile") o.tile = std::max(1, std::stoi(next()));
+      else if (a == "--no-lammps-settle") o.lammps_settle = false;
       else if (a == "--no-lammps") o.lammps = false;
       else if (a == "--lmp") o.lmp = next();
       else if (a == "--workdir") o.workdir = next();
@@ -247,16 +284,28 @@ int main(int argc, char** argv) {
       return 0;
     }
 
-    // The settle.
-    const RunResult r = sim.run();
+    // The settle (the fastest of --repeat runs from the same start; all end
+    // in the same state, bit for bit).
+    const Simulation fresh = sim;
+    RunResult r = sim.run();
+    for (int rep = 1; rep < o.repeat; ++rep) {
+      Simulation again = fresh;
+      const RunResult ra = again.run();
+      if (ra.wall_s < r.wall_s) r = ra;
+    }
     const Timing ours{r.steps, r.wall_s};
-    std::printf("\nsettle to ke_stop (status %s)\n", std::string(to_string(r.status)).c_str());
+    std::printf("\nsettle to ke_stop (status %s%s)\n", std::string(to_string(r.status)).c_str(),
+                o.repeat > 1 ? (", fastest of " + std::to_string(o.repeat) + " runs per code").c_str() : "");
     print_row("granstudy", n, ours);
     print_measure("  granstudy's final state", measure(sim));
     Timing lt;
-    if (o.lammps) {
+    if (o.lammps && o.lammps_settle) {
       std::string final_data;
       lt = lammps_run(o, dir, "settle", start, true, p.max_steps, final_data);
+      for (int rep = 1; rep < o.repeat; ++rep) {
+        const Timing t = lammps_run(o, dir, "settle", start, true, p.max_steps, final_data);
+        if (t.seconds < lt.seconds) lt = t;
+      }
       print_row("LAMMPS gran/hooke/history", n, lt);
       SimParams lp = p;
       lp.start = final_data;
@@ -274,7 +323,7 @@ int main(int argc, char** argv) {
 
     // The dense phase: the settled pile, kicked so that every contact is active,
     // continued by both codes from one data file.
-    GrainState kicked = sim.state();
+    GrainState kicked = tiled(sim.state(), o.tile);
     set_initial_velocities(kicked, 1e-3, 99);
     const std::string dense_data = (dir / "dense.data").string();
     write_lammps_data(dense_data, kicked);
@@ -295,17 +344,19 @@ int main(int argc, char** argv) {
     }
     StageProfile prof;
     const Timing dtp = run_fixed(dense_profiled, o.dense_steps, &prof);
-    std::printf("\ndense phase: the settled pile kicked (KE 1e-3 per grain), %lld steps from one data file, "
+    std::printf("\ndense phase: the settled pile%s kicked (KE 1e-3 per grain), %lld steps from one data file, "
                 "best of 3\n",
+                o.tile > 1 ? (" tiled " + std::to_string(o.tile) + " x " + std::to_string(o.tile)).c_str() : "",
                 static_cast<long long>(o.dense_steps));
-    print_row("granstudy", n, dt);
+    const std::size_t nd = dense.state().n_mobile;
+    print_row("granstudy", nd, dt);
     std::size_t touching = 0;
     for_each_contact(dense.state(), dense.neighbors(), dense.force_settings(),
                      [&](std::size_t, std::size_t, std::size_t, const ContactInput&, const ContactForce&) { ++touching; });
-    std::printf("  (listed pairs per grain %.2f, touching %.2f; ", static_cast<double>(dense.neighbors().pairs()) / n,
-                static_cast<double>(touching) / n);
+    std::printf("  (listed pairs per grain %.2f, touching %.2f; ", static_cast<double>(dense.neighbors().pairs()) / nd,
+                static_cast<double>(touching) / nd);
     std::printf("checkpoint: %zu bytes in %.1f ms)\n", blob.size(), cp_s * 1e3);
-    print_profile(prof, dtp.steps, n, checkpoint_ns);
+    print_profile(prof, dtp.steps, nd, checkpoint_ns);
     std::printf("    (profiled run %.2f s: the clock reads cost %.0f%%)\n", dtp.seconds,
                 100.0 * (dtp.seconds - dt.seconds) / dt.seconds);
     if (o.lammps) {
@@ -315,8 +366,8 @@ int main(int argc, char** argv) {
         const Timing t = lammps_run(o, dir, "dense", dense_data, false, o.dense_steps, final_data);
         if (rep == 0 || t.seconds < ld.seconds) ld = t;
       }
-      print_row("LAMMPS gran/hooke/history", n, ld);
-      std::printf("  ratio granstudy / LAMMPS, particle-steps per second: %.2f\n", dt.ps_per_s(n) / ld.ps_per_s(n));
+      print_row("LAMMPS gran/hooke/history", nd, ld);
+      std::printf("  ratio granstudy / LAMMPS, particle-steps per second: %.2f\n", dt.ps_per_s(nd) / ld.ps_per_s(nd));
     }
     return 0;
   } catch (const std::exception& e) {

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -51,9 +53,40 @@ BuildInfo this_build() {
   return b;
 }
 
+
+namespace {
+
+// Field 3 (state) and field 22 (start time, clock ticks since boot) of
+// /proc/PID/stat; false if the process does not exist (or there is no /proc).
+// The command name (field 2) may hold spaces and parentheses: fields are
+// counted from the last ')'.
+bool proc_stat(long pid, char& state, unsigned long long& start_ticks) {
+  std::FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/stat").c_str(), "r");
+  if (!f) return false;
+  char buf[1024];
+  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+  std::fclose(f);
+  buf[n] = '\0';
+  const char* p = std::strrchr(buf, ')');
+  if (!p) return false;
+  if (std::sscanf(p + 1, " %c", &state) != 1) return false;
+  // After ") S" come fields 4..: skip 18 of them to reach field 22.
+  const char* q = p + 1;
+  for (int field = 2; field < 22 && *q; ++q)
+    if (*q == ' ') ++field;
+  return std::sscanf(q, "%llu", &start_ticks) == 1;
+}
+
+}  // namespace
+
 std::string make_owner_id() {
   std::random_device rd;
-  return hostname() + ":" + std::to_string(::getpid()) + ":" + std::to_string(rd());
+  char state = 0;
+  unsigned long long start = 0;
+  const long pid = ::getpid();
+  if (!proc_stat(pid, state, start)) start = 0;
+  // host:pid:start:nonce — the start time tells a reused PID from the owner.
+  return hostname() + ":" + std::to_string(pid) + ":" + std::to_string(start) + ":" + std::to_string(rd());
 }
 
 bool owner_is_dead(const std::string& owner) {
@@ -64,6 +97,18 @@ bool owner_is_dead(const std::string& owner) {
   const long pid = std::strtol(owner.substr(a + 1, b - a - 1).c_str(), nullptr, 10);
   if (pid <= 0) return false;
   if (pid == ::getpid()) return false;  // ourselves (an earlier claim of this process)
+  char state = 0;
+  unsigned long long start = 0;
+  if (proc_stat(pid, state, start)) {
+    if (state == 'Z' || state == 'X') return true;  // killed, not yet reaped: it will never renew its lease
+    // host:pid:start:nonce (older ids are host:pid:nonce, without a start time).
+    const auto c = owner.find(':', b + 1);
+    if (c != std::string::npos) {
+      const unsigned long long owner_start = std::strtoull(owner.substr(b + 1, c - b - 1).c_str(), nullptr, 10);
+      if (owner_start != 0 && owner_start != start) return true;  // the PID now belongs to another process
+    }
+    return false;
+  }
   return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
 }
 
@@ -184,11 +229,14 @@ namespace {
 void close_run(Database& db, std::int64_t run_id, const Attempt& a) {
   Stmt st = db.prepare(
       "UPDATE runs SET status = ?2, reason = ?3, ended_at = ?4, steps = ?5, wall_s = ?6, "
-      "particle_steps_per_s = ?7 WHERE run_id = ?1");
+      "particle_steps_per_s = ?7, start_step = coalesce(?8, start_step) WHERE run_id = ?1");
   st.bind(1, run_id).bind(2, a.status);
   if (a.reason.empty()) st.bind_null(3);
   else st.bind(3, a.reason);
-  st.bind(4, now_iso8601()).bind(5, a.steps).bind(6, a.wall_s).bind(7, a.particle_steps_per_s).run();
+  st.bind(4, now_iso8601()).bind(5, a.steps).bind(6, a.wall_s).bind(7, a.particle_steps_per_s);
+  if (a.start_step) st.bind(8, *a.start_step);
+  else st.bind_null(8);
+  st.run();
 }
 }  // namespace
 

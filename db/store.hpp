@@ -45,6 +45,9 @@ struct Attempt {
   std::int64_t steps = 0;
   double wall_s = 0.0;  // this attempt
   double particle_steps_per_s = 0.0;
+  // The step this attempt really started from, when it differs from the
+  // claim's (a rejected checkpoint: the job started over from step 0).
+  std::optional<std::int64_t> start_step;
 };
 
 struct Finished {
@@ -86,9 +89,12 @@ std::vector<StateCount> job_states(Database& db, const std::optional<std::string
 // The state of each of these jobs (absent ones are not listed).
 std::vector<std::pair<std::string, std::string>> states_of(Database& db, const std::vector<std::string>& job_ids);
 
-// A process identity for leases: host:pid:nonce.
+// A process identity for leases: host:pid:start:nonce (start: the process's
+// start time from /proc, so that a reused PID is not taken for the owner).
 std::string make_owner_id();
-// True if owner names a process on this host that no longer exists.
+// True if owner names a process on this host that no longer exists, is a
+// zombie (killed, not yet reaped), or whose PID now belongs to a process
+// started at another time.
 bool owner_is_dead(const std::string& owner);
 
 }  // namespace granstudy::db

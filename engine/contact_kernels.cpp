@@ -21,12 +21,12 @@ void kernel_step_sse2(const ContactParams& p, ContactBatch& b) {
 }
 
 template <class Evaluator, bool Friction, bool Uniform>
-__attribute__((target("avx2"))) void kernel_avx2(const ContactParams& p, ContactBatch& b) {
+GRANSTUDY_TARGET_AVX2 void kernel_avx2(const ContactParams& p, ContactBatch& b) {
   evaluate_batch<Evaluator, Friction, true, false, Uniform>(p, b);
 }
 
 template <class Evaluator, bool Friction, bool Uniform>
-__attribute__((target("avx512f,prefer-vector-width=512"))) void kernel_avx512(const ContactParams& p,
+GRANSTUDY_TARGET_AVX512 void kernel_avx512(const ContactParams& p,
                                                                               ContactBatch& b) {
   evaluate_batch<Evaluator, Friction, true, false, Uniform>(p, b);
 }

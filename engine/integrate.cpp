@@ -99,13 +99,13 @@ void half_sse2(GrainState& s, double dt, const UniformGrains* u) {
   else second_half<Rotation>(s, dt);
 }
 template <bool First, bool Rotation>
-__attribute__((target("avx2"))) void half_avx2(GrainState& s, double dt, const UniformGrains* u) {
+GRANSTUDY_TARGET_AVX2 void half_avx2(GrainState& s, double dt, const UniformGrains* u) {
   if (u) uniform_half<First, Rotation>(s, dt, *u);
   else if constexpr (First) first_half<Rotation>(s, dt);
   else second_half<Rotation>(s, dt);
 }
 template <bool First, bool Rotation>
-__attribute__((target("avx512f,prefer-vector-width=512"))) void half_avx512(GrainState& s, double dt, const UniformGrains* u) {
+GRANSTUDY_TARGET_AVX512 void half_avx512(GrainState& s, double dt, const UniformGrains* u) {
   if (u) uniform_half<First, Rotation>(s, dt, *u);
   else if constexpr (First) first_half<Rotation>(s, dt);
   else second_half<Rotation>(s, dt);

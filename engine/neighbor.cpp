@@ -28,10 +28,10 @@ namespace {
 }
 
 bool moved_sse2(const GrainState& s, const NeighborList& nl) { return moved_past_half_skin(s, nl); }
-__attribute__((target("avx2"))) bool moved_avx2(const GrainState& s, const NeighborList& nl) {
+GRANSTUDY_TARGET_AVX2 bool moved_avx2(const GrainState& s, const NeighborList& nl) {
   return moved_past_half_skin(s, nl);
 }
-__attribute__((target("avx512f,prefer-vector-width=512"))) bool moved_avx512(const GrainState& s,
+GRANSTUDY_TARGET_AVX512 bool moved_avx512(const GrainState& s,
                                                                              const NeighborList& nl) {
   return moved_past_half_skin(s, nl);
 }

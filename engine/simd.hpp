@@ -6,6 +6,16 @@
 #include <string_view>
 #include <vector>
 
+// The function target attribute of the AVX-512 code: 512-bit vectors (GCC
+// would otherwise prefer 256-bit ones; Clang has no such attribute option
+// and uses 512-bit vectors for avx512f anyway).
+#if defined(__clang__)
+#define GRANSTUDY_TARGET_AVX512 __attribute__((target("avx512f")))
+#else
+#define GRANSTUDY_TARGET_AVX512 __attribute__((target("avx512f,prefer-vector-width=512")))
+#endif
+#define GRANSTUDY_TARGET_AVX2 __attribute__((target("avx2")))
+
 namespace granstudy {
 
 enum class SimdPath { sse2, avx2, avx512 };

@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "db/store.hpp"
+#include "engine/checkpoint.hpp"
 #include "engine/measure.hpp"
 #include "engine/simulation.hpp"
 #include "runner/signals.hpp"
@@ -192,7 +193,24 @@ void run_one(Context& cx, std::size_t slot_index, const db::Claim& claim) {
   bool released = false, lost = false;
   try {
     const SimParams p = params_from_json(claim.params);
-    Simulation sim = claim.checkpoint ? Simulation::restore(p, *claim.checkpoint) : Simulation(p);
+    // A checkpoint that does not restore (corrupt, truncated, another
+    // version) costs the work since step 0, not the job: start over, and say so.
+    std::string restarted;
+    std::int64_t start_step = claim.start_step;
+    const auto start = [&]() -> Simulation {
+      if (claim.checkpoint) {
+        try {
+          return Simulation::restore(p, *claim.checkpoint);
+        } catch (const CheckpointError& e) {
+          restarted = std::string("checkpoint rejected (") + e.what() + "): restarted from step 0";
+          start_step = 0;
+          f.attempt.start_step = 0;
+          cx.board.message("restart " + claim.job_id + ": " + restarted);
+        }
+      }
+      return Simulation(p);
+    };
+    Simulation sim = start();
     auto last_ckpt = clock_type::now();
     RunControl control;
     control.on_check = [&](const RunProgress& pr) {
@@ -225,12 +243,12 @@ void run_one(Context& cx, std::size_t slot_index, const db::Claim& claim) {
     };
     const RunResult r = sim.run(control);
     f.attempt.status = std::string(to_string(r.status));
-    f.attempt.reason = r.reason;
+    f.attempt.reason = restarted.empty() ? r.reason : r.reason.empty() ? restarted : restarted + "; " + r.reason;
     f.attempt.steps = r.steps;
     f.attempt.wall_s = elapsed();
     f.attempt.particle_steps_per_s =
         f.attempt.wall_s > 0
-            ? static_cast<double>(r.steps - claim.start_step) * static_cast<double>(sim.state().n_mobile) / f.attempt.wall_s
+            ? static_cast<double>(r.steps - start_step) * static_cast<double>(sim.state().n_mobile) / f.attempt.wall_s
             : 0.0;
     if (r.status == RunStatus::interrupted) {
       if (!lost) {

@@ -58,3 +58,8 @@ set_tests_properties(figure.on_the_quick_study PROPERTIES TIMEOUT 900)
 # Every SIMD path this CPU has gives the scalar engine's bits (golden MD5s).
 add_test(NAME engine.simd_paths_same_bits
   COMMAND ${CMAKE_COMMAND} -DGS=${GS} -DDIR=${CMAKE_CURRENT_BINARY_DIR}/simd_paths -P ${CMAKE_CURRENT_SOURCE_DIR}/simd_paths_same_bits.cmake)
+
+# A corrupted checkpoint restarts its job from step 0 (not a failure).
+add_test(NAME run.bad_checkpoint_restarts
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_checkpoint.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_bad_checkpoint)
+set_tests_properties(run.bad_checkpoint_restarts PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

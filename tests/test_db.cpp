@@ -1,11 +1,16 @@
 // Database round trips: schema and migrations, claims and leases,
 // checkpoints, results, and refusal of newer schemas.
 #include <gtest/gtest.h>
-
 #include <sqlite3.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <thread>
 
 #include "db/database.hpp"
 #include "db/store.hpp"
@@ -128,6 +133,43 @@ TEST(Store, DeadOwnerOnThisHostIsDetected) {
   EXPECT_FALSE(owner_is_dead(b.host + ":" + std::to_string(::getpid()) + ":1"));
   EXPECT_TRUE(owner_is_dead(b.host + ":999999999:1"));  // no such pid
   EXPECT_FALSE(owner_is_dead("some-other-host:999999999:1"));
+  EXPECT_FALSE(owner_is_dead(make_owner_id()));  // this process, in the current id format
+}
+
+// A killed owner its parent has not reaped yet (a zombie) is dead, and so is a
+// PID that now belongs to a process started at another time.
+TEST(Store, ZombieAndReusedPidAreNotLiveOwners) {
+  const BuildInfo b = this_build();
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) ::_exit(0);
+  // Wait (without reaping) until the child is a zombie.
+  bool zombie = false;
+  for (int k = 0; k < 500 && !zombie; ++k) {
+    std::ifstream st("/proc/" + std::to_string(child) + "/stat");
+    std::string all((std::istreambuf_iterator<char>(st)), std::istreambuf_iterator<char>());
+    const auto paren = all.rfind(')');
+    zombie = paren != std::string::npos && all.size() > paren + 2 && all[paren + 2] == 'Z';
+    if (!zombie) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(zombie);
+  EXPECT_TRUE(owner_is_dead(b.host + ":" + std::to_string(child) + ":0:1"));
+  ::waitpid(child, nullptr, 0);
+
+  // The parent process is alive; with a wrong start time it is "another process".
+  const std::string self = make_owner_id();  // host:pid:start:nonce
+  const auto p1 = self.find(':'), p2 = self.find(':', p1 + 1), p3 = self.find(':', p2 + 1);
+  const std::string start = self.substr(p2 + 1, p3 - p2 - 1);
+  ASSERT_NE(start, "0") << "no /proc start time";
+  std::ifstream pst("/proc/" + std::to_string(::getppid()) + "/stat");
+  std::string all((std::istreambuf_iterator<char>(pst)), std::istreambuf_iterator<char>());
+  std::istringstream rest(all.substr(all.rfind(')') + 2));
+  std::string field;
+  for (int f = 3; f <= 22; ++f) rest >> field;  // field 22: start time
+  const std::string parent = b.host + ":" + std::to_string(::getppid()) + ":";
+  EXPECT_FALSE(owner_is_dead(parent + field + ":1"));
+  EXPECT_TRUE(owner_is_dead(parent + std::to_string(std::stoull(field) + 1) + ":1"));
+  EXPECT_FALSE(owner_is_dead(parent + "1"));  // the older id format: only existence is known
 }
 
 TEST(Store, FinishedJobRoundTrip) {
@@ -148,7 +190,7 @@ TEST(Store, FinishedJobRoundTrip) {
   const RunResult r = sim.run();
   ASSERT_EQ(r.status, RunStatus::converged);
   Finished f;
-  f.attempt = {"converged", "", r.steps, r.wall_s, r.particle_steps_per_s};
+  f.attempt = {"converged", "", r.steps, r.wall_s, r.particle_steps_per_s, std::nullopt};
   f.total_wall_s = r.wall_s;
   f.measurements = measure(sim);
   f.final_state = &sim.state();
