@@ -26,9 +26,9 @@ wait "$pid" 2>/dev/null || true
 n=$(q broken.db "SELECT count(*) FROM checkpoints WHERE final = 0" | tail -1)
 [[ "$n" -ge 1 ]] || { echo "no checkpoint was written"; exit 1; }
 
-# Flip one byte in the middle of every mid-run checkpoint.
+# Change one byte in the middle of every mid-run checkpoint.
 sqlite3 broken.db "UPDATE checkpoints SET blob = substr(blob, 1, length(blob) / 2) ||
-  CAST(char((unicode(substr(CAST(substr(blob, length(blob) / 2 + 1, 1) AS TEXT), 1, 1)) + 1) % 128) AS BLOB) ||
+  CASE WHEN substr(blob, length(blob) / 2 + 1, 1) = X'00' THEN X'01' ELSE X'00' END ||
   substr(blob, length(blob) / 2 + 2) WHERE final = 0"
 
 "$GS" run tiny.json --db broken.db --jobs 2 --quiet > /dev/null
