@@ -6,72 +6,39 @@ namespace {
 
 // Each loop is element-wise (no reduction), so its SIMD forms perform the
 // scalar code's operations on every grain: the same bits on every path.
-template <bool Rotation>
-[[gnu::always_inline]] inline void first_half(GrainState& s, double dt) {
-  const double dtf = 0.5 * dt;
-  const std::size_t n = s.n_mobile;
-  Vec3* __restrict x = s.x.data();
-  Vec3* __restrict v = s.v.data();
-  Vec3* __restrict w = s.omega.data();
-  const Vec3* __restrict f = s.f.data();
-  const Vec3* __restrict tq = s.torque.data();
-  const double* __restrict im = s.inv_mass.data();
-  const double* __restrict ii = s.inv_inertia.data();
-#pragma omp simd
-  for (std::size_t i = 0; i < n; ++i) {
-    const double a = dtf * im[i];
-    const double vx = v[i].x + a * f[i].x, vy = v[i].y + a * f[i].y, vz = v[i].z + a * f[i].z;
-    v[i].x = vx;
-    v[i].y = vy;
-    v[i].z = vz;
-    x[i].x = x[i].x + dt * vx;
-    x[i].y = x[i].y + dt * vy;
-    x[i].z = x[i].z + dt * vz;
-  }
-  if constexpr (Rotation) {
-#pragma omp simd
-    for (std::size_t i = 0; i < n; ++i) {
-      const double a = dtf * ii[i];
-      w[i].x = w[i].x + a * tq[i].x;
-      w[i].y = w[i].y + a * tq[i].y;
-      w[i].z = w[i].z + a * tq[i].z;
-    }
-  }
-}
 
-template <bool Rotation>
-[[gnu::always_inline]] inline void second_half(GrainState& s, double dt) {
-  const double dtf = 0.5 * dt;
-  const std::size_t n = s.n_mobile;
-  Vec3* __restrict v = s.v.data();
-  Vec3* __restrict w = s.omega.data();
-  const Vec3* __restrict f = s.f.data();
-  const Vec3* __restrict tq = s.torque.data();
-  const double* __restrict im = s.inv_mass.data();
-  const double* __restrict ii = s.inv_inertia.data();
+// v_i += (dt/2 / m_i) F_i  (or w_i += (dt/2 / I_i) T_i).
+[[gnu::always_inline]] inline void kick_per_grain(Vec3* __restrict v, const Vec3* __restrict f,
+                                                  const double* __restrict inv, double dtf, std::size_t n) {
 #pragma omp simd
   for (std::size_t i = 0; i < n; ++i) {
-    const double a = dtf * im[i];
+    const double a = dtf * inv[i];
     v[i].x = v[i].x + a * f[i].x;
     v[i].y = v[i].y + a * f[i].y;
     v[i].z = v[i].z + a * f[i].z;
   }
-  if constexpr (Rotation) {
+}
+
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are read as flat double arrays");
+
+// x += dt v, over flat arrays of 3n doubles.
+[[gnu::always_inline]] inline void drift(double* __restrict x, const double* __restrict v, double dt, std::size_t n3) {
 #pragma omp simd
-    for (std::size_t i = 0; i < n; ++i) {
-      const double a = dtf * ii[i];
-      w[i].x = w[i].x + a * tq[i].x;
-      w[i].y = w[i].y + a * tq[i].y;
-      w[i].z = w[i].z + a * tq[i].z;
-    }
-  }
+  for (std::size_t k = 0; k < n3; ++k) x[k] = x[k] + dt * v[k];
+}
+
+template <bool First, bool Rotation>
+[[gnu::always_inline]] inline void per_grain_half(GrainState& s, double dt) {
+  const double dtf = 0.5 * dt;
+  const std::size_t n = s.n_mobile;
+  kick_per_grain(s.v.data(), s.f.data(), s.inv_mass.data(), dtf, n);
+  if constexpr (First) drift(&s.x.data()->x, &s.v.data()->x, dt, 3 * n);
+  if constexpr (Rotation) kick_per_grain(s.omega.data(), s.torque.data(), s.inv_inertia.data(), dtf, n);
 }
 
 // Monodisperse grains: dt/2 / m and dt/2 / I are the same for every grain, so
 // the arrays are flat runs of 3n doubles and the loops need no shuffles.
 // (dtf * inv_mass is the product the per-grain loops form, so the bits agree.)
-static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are read as flat double arrays");
-
 [[gnu::always_inline]] inline void kick(double* __restrict v, const double* __restrict f, double a, std::size_t n3) {
 #pragma omp simd
   for (std::size_t k = 0; k < n3; ++k) v[k] = v[k] + a * f[k];
@@ -83,11 +50,7 @@ template <bool First, bool Rotation>
   const std::size_t n3 = 3 * s.n_mobile;
   double* __restrict v = &s.v.data()->x;
   kick(v, &s.f.data()->x, dtf * u.inv_mass, n3);
-  if constexpr (First) {
-    double* __restrict x = &s.x.data()->x;
-#pragma omp simd
-    for (std::size_t k = 0; k < n3; ++k) x[k] = x[k] + dt * v[k];
-  }
+  if constexpr (First) drift(&s.x.data()->x, v, dt, n3);
   if constexpr (Rotation) kick(&s.omega.data()->x, &s.torque.data()->x, dtf * u.inv_inertia, n3);
 }
 
@@ -95,20 +58,17 @@ template <bool First, bool Rotation>
 template <bool First, bool Rotation>
 void half_sse2(GrainState& s, double dt, const UniformGrains* u) {
   if (u) uniform_half<First, Rotation>(s, dt, *u);
-  else if constexpr (First) first_half<Rotation>(s, dt);
-  else second_half<Rotation>(s, dt);
+  else per_grain_half<First, Rotation>(s, dt);
 }
 template <bool First, bool Rotation>
 GRANSTUDY_TARGET_AVX2 void half_avx2(GrainState& s, double dt, const UniformGrains* u) {
   if (u) uniform_half<First, Rotation>(s, dt, *u);
-  else if constexpr (First) first_half<Rotation>(s, dt);
-  else second_half<Rotation>(s, dt);
+  else per_grain_half<First, Rotation>(s, dt);
 }
 template <bool First, bool Rotation>
 GRANSTUDY_TARGET_AVX512 void half_avx512(GrainState& s, double dt, const UniformGrains* u) {
   if (u) uniform_half<First, Rotation>(s, dt, *u);
-  else if constexpr (First) first_half<Rotation>(s, dt);
-  else second_half<Rotation>(s, dt);
+  else per_grain_half<First, Rotation>(s, dt);
 }
 
 template <bool First, bool Rotation>
