@@ -49,7 +49,14 @@ BuildInfo this_build() {
 #ifdef GRANSTUDY_BUILD_TYPE
   b.build_type = GRANSTUDY_BUILD_TYPE;
 #endif
+  // The compiler that built this binary, as it names itself.
+#if defined(__clang__)
+  b.compiler = std::string("clang++ ") + __clang_version__;
+#elif defined(__GNUC__)
   b.compiler = std::string("g++ ") + __VERSION__;
+#else
+  b.compiler = "unknown compiler";
+#endif
   return b;
 }
 

@@ -1,23 +1,20 @@
 #include "engine/checkpoint.hpp"
 
+#include <bit>
 #include <chrono>
 #include <cstring>
 #include <string>
 #include <type_traits>
 #include <vector>
 
+#include "engine/hash.hpp"
 #include "engine/simulation.hpp"
 
 namespace granstudy {
 
-std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
+// The blob is the machine's own bytes, written as they lie in memory: the
+// format says little-endian, so only a little-endian machine may write it.
+static_assert(std::endian::native == std::endian::little, "checkpoints are little-endian: port Writer/Reader first");
 
 namespace {
 

@@ -1,4 +1,5 @@
-// Checkpoint format (version 1), little-endian:
+// Checkpoint format (version 1), little-endian (the machine's own byte order,
+// which a static_assert in checkpoint.cpp requires to be little-endian):
 //   "GRANSTCK"  u32 version  u64 payload_bytes  payload  u64 fnv1a64(everything before)
 // The payload holds the parameters (as canonical JSON, checked on restore),
 // the step, the RNG state, every per-grain array, the neighbor list with its
@@ -18,6 +19,5 @@ struct CheckpointError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-std::uint64_t fnv1a64(std::string_view bytes);
 
 }  // namespace granstudy

@@ -10,7 +10,6 @@
 namespace granstudy {
 
 struct HertzContact {
-  static constexpr const char* name = "hertz";
   template <bool Friction>
   [[gnu::always_inline]] static ContactForce evaluate(const ContactParams& p, const ContactInput& c, Vec3* shear, bool update_history) {
     const double radsum = c.radi + c.radj;

@@ -6,7 +6,6 @@
 namespace granstudy {
 
 struct HookeContact {
-  static constexpr const char* name = "hooke";
   template <bool Friction>
   [[gnu::always_inline]] static ContactForce evaluate(const ContactParams& p, const ContactInput& c, Vec3* shear, bool update_history) {
     return spring_dashpot<Friction>(p, c, 1.0, shear, update_history);

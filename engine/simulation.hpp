@@ -63,7 +63,6 @@ class Simulation {
 
   const SimParams& params() const { return params_; }
   const GrainState& state() const { return state_; }
-  GrainState& mutable_state() { return state_; }
   const NeighborList& neighbors() const { return nl_; }
   const ForceSettings& force_settings() const { return force_; }
   std::int64_t steps() const { return step_; }

@@ -1,7 +1,7 @@
 # granstudy::figures — figure queries, fits (Eigen) and gnuplot plots.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 set(GRANSTUDY_QUERY_ENTRIES "")
-file(GLOB query_files ${PROJECT_SOURCE_DIR}/db/queries/*.sql)
+file(GLOB query_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/db/queries/*.sql)
 list(SORT query_files)
 foreach(q ${query_files})
   get_filename_component(qname ${q} NAME_WE)

@@ -4,7 +4,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/checkpoint.hpp"
+#include "engine/hash.hpp"
 
 namespace granstudy::runner {
 
