@@ -199,6 +199,13 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
   nl.image_y.clear();
   nl.shear.clear();
   const double halfx = 0.5 * s.Lx, halfy = 0.5 * s.Ly;
+  // The highest cell layer holding a bed sphere. Mobile grains are in cell
+  // order here (sorted above), so a row of cells that lies wholly before i's
+  // cell and above every bed sphere holds only partners j < i, which the
+  // half list skips anyway: such rows are not scanned at all (same list).
+  int bed_top_layer = -1;
+  for (std::size_t k = s.n_mobile; k < s.size(); ++k)
+    bed_top_layer = std::max(bed_top_layer, w.cell_of[k] / (g.nx * g.ny));
   for (std::size_t i = 0; i < s.n_mobile; ++i) {
     const Vec3 xi = s.x[i];
     const int c = w.cell_of[i];
@@ -227,6 +234,7 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
       for (int oy = -1; oy <= 1; ++oy) {
         const int jy = wrap_cell(iy + oy, g.ny);
         const auto row = static_cast<std::size_t>((jz * g.ny + jy) * g.nx);
+        if (sort && jz > bed_top_layer && static_cast<int>(row) + g.nx <= c) continue;
         if (ix >= 1 && ix + 1 < g.nx) {
           // Cells ix-1, ix, ix+1 are adjacent in the binned order: one range,
           // the same candidates in the same order as three.
