@@ -42,8 +42,6 @@ struct ContactBatch {
   alignas(64) double tx[capacity], ty[capacity], tz[capacity];  // n x F_t
   alignas(64) double fn_mag[capacity], ft_mag[capacity];         // only with Magnitudes
 
-  bool full() const { return n == capacity; }
-
   ContactInput input(std::size_t t) const {
     return ContactInput{Vec3{dx[t], dy[t], dz[t]}, rsq[t],     radi[t], radj[t], meff[t],
                         Vec3{dvx[t], dvy[t], dvz[t]}, Vec3{rwx[t], rwy[t], rwz[t]}};
