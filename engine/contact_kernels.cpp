@@ -10,14 +10,9 @@ namespace {
 // The same template body, compiled for three instruction sets. GCC inlines
 // evaluate_batch (default target) into each; -ffp-contract=off keeps FMA out
 // even where the target has it, so the three give the same bits.
-template <class Evaluator, bool Friction, bool UpdateHistory, bool Magnitudes>
+template <class Evaluator, bool Friction, bool UpdateHistory, bool Magnitudes, bool Uniform = false>
 void kernel_sse2(const ContactParams& p, ContactBatch& b) {
-  evaluate_batch<Evaluator, Friction, UpdateHistory, Magnitudes>(p, b);
-}
-
-template <class Evaluator, bool Friction, bool Uniform>
-void kernel_step_sse2(const ContactParams& p, ContactBatch& b) {
-  evaluate_batch<Evaluator, Friction, true, false, Uniform>(p, b);
+  evaluate_batch<Evaluator, Friction, UpdateHistory, Magnitudes, Uniform>(p, b);
 }
 
 template <class Evaluator, bool Friction, bool Uniform>
@@ -26,8 +21,7 @@ GRANSTUDY_TARGET_AVX2 void kernel_avx2(const ContactParams& p, ContactBatch& b) 
 }
 
 template <class Evaluator, bool Friction, bool Uniform>
-GRANSTUDY_TARGET_AVX512 void kernel_avx512(const ContactParams& p,
-                                                                              ContactBatch& b) {
+GRANSTUDY_TARGET_AVX512 void kernel_avx512(const ContactParams& p, ContactBatch& b) {
   evaluate_batch<Evaluator, Friction, true, false, Uniform>(p, b);
 }
 
@@ -38,7 +32,7 @@ ContactKernel pick_step(SimdPath simd) {
     case SimdPath::avx2: return &kernel_avx2<Evaluator, Friction, Uniform>;
     case SimdPath::sse2: break;
   }
-  return &kernel_step_sse2<Evaluator, Friction, Uniform>;
+  return &kernel_sse2<Evaluator, Friction, true, false, Uniform>;
 }
 
 template <class Evaluator, bool Friction>

@@ -24,9 +24,12 @@
 namespace granstudy {
 
 struct PairLoopOptions {
-  bool update_history = true;      // false: read-only, the list's history is left as it is
-  bool magnitudes = false;  // fill ContactForce::fn_mag and ft_mag
-  StageProfile* profile = nullptr; // charge detection, force law and scatter to their stages
+  bool update_history = true;       // false: read-only, the list's history is left as it is
+  // Fill ContactForce::fn_mag and ft_mag. Without it (the force stage of a
+  // monodisperse scene) ContactInput's radii are not filled in either: such a
+  // visitor may use only i, j, k, del, rsq, m_eff, dv and the force terms.
+  bool magnitudes = false;
+  StageProfile* profile = nullptr;  // charge detection, force law and scatter to their stages
 };
 
 namespace detail {
