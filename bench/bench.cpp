@@ -20,6 +20,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "engine/checkpoint.hpp"
 #include "engine/measure.hpp"
@@ -45,13 +46,14 @@ struct Options {
   int repeat = 1;  // settles per code; the fastest counts (noise only adds time)
   int tile = 1;    // the dense phase on the settled pile repeated tile x tile times in x and y
   bool lammps_settle = true;
+  std::vector<std::uint64_t> seeds;  // --seeds: settle from one start per seed (default: the one of --set seed)
 };
 
 void usage() {
   std::puts(
       "usage: granstudy-bench [--set KEY=VALUE]... [--dense-steps N] [--pour-steps S] [--simd sse2|avx2|avx512]\n"
       "                       [--repeat R] [--tile K] [--no-lammps-settle] [--keep-subnormals] [--no-lammps]\n"
-      "                       [--lmp PATH] [--workdir DIR]\n"
+      "                       [--seeds S1,S2,...] [--lmp PATH] [--workdir DIR]\n"
       "\n"
       "Default scene: N = 2000 grains in 10 d x 10 d, phi_i = 0.13, mu = 0.5, eps = 0.88, k_n = 2e5,\n"
       "settled to ke_stop = 1e-8 (checked every 1000 steps) by granstudy and by LAMMPS from the same\n"
@@ -59,6 +61,9 @@ void usage() {
       "--pour-steps S: instead, both codes run S steps from the start file (no settle); granstudy prints\n"
       "its rate and the subnormal doubles in its state every S/10 steps.\n"
       "--repeat R: settle R times with each code and report the fastest of each (default 1).\n"
+      "--seeds S1,S2,...: settle from one start file per seed (steps to ke_stop are chaotic: one start\n"
+      "can take either code 25% more steps) and report the ratio of the summed wall times too; the\n"
+      "dense phase continues the first seed's pile.\n"
       "--tile K: the dense phase runs on the settled pile repeated K x K times in x and y (a periodic\n"
       "pile stays static when tiled): e.g. N=5000 in 10 d x 10 d with --tile 2 is the paper's 20,000\n"
       "grains in 20 d x 20 d. --no-lammps-settle: LAMMPS runs the dense phase only.\n"
@@ -233,6 +238,10 @@ int main(int argc, char** argv) {
       else if (a == "--no-lammps-settle") o.lammps_settle = false;
       else if (a == "--no-lammps") o.lammps = false;
       else if (a == "--lmp") o.lmp = next();
+      else if (a == "--seeds") {
+        std::stringstream list(next());
+        for (std::string item; std::getline(list, item, ',');) o.seeds.push_back(std::stoull(item));
+      }
       else if (a == "--workdir") o.workdir = next();
       else throw std::runtime_error("unknown option " + a);
     }
@@ -285,33 +294,91 @@ int main(int argc, char** argv) {
     }
 
     // The settle (the fastest of --repeat runs from the same start; all end
-    // in the same state, bit for bit).
-    const Simulation fresh = sim;
-    RunResult r = sim.run();
-    for (int rep = 1; rep < o.repeat; ++rep) {
-      Simulation again = fresh;
-      const RunResult ra = again.run();
-      if (ra.wall_s < r.wall_s) r = ra;
-    }
-    const Timing ours{r.steps, r.wall_s};
-    std::printf("\nsettle to ke_stop (status %s%s)\n", std::string(to_string(r.status)).c_str(),
-                o.repeat > 1 ? (", fastest of " + std::to_string(o.repeat) + " runs per code").c_str() : "");
-    print_row("granstudy", n, ours);
-    print_measure("  granstudy's final state", measure(sim));
-    Timing lt;
-    if (o.lammps && o.lammps_settle) {
-      std::string final_data;
-      lt = lammps_run(o, dir, "settle", start, true, p.max_steps, final_data);
+    // in the same state, bit for bit), from one start per seed.
+    const auto settle = [&](Simulation& s, const fs::path& sdir, const std::string& sstart, const SimParams& sp,
+                            std::uint64_t seed, Timing& lt, Measurements& m_ours, Measurements& m_lmp) {
+      const Simulation fresh = s;
+      RunResult r = s.run();
       for (int rep = 1; rep < o.repeat; ++rep) {
-        const Timing t = lammps_run(o, dir, "settle", start, true, p.max_steps, final_data);
-        if (t.seconds < lt.seconds) lt = t;
+        Simulation again = fresh;
+        const RunResult ra = again.run();
+        if (ra.wall_s < r.wall_s) r = ra;
       }
-      print_row("LAMMPS gran/hooke/history", n, lt);
-      SimParams lp = p;
-      lp.start = final_data;
-      print_measure("  LAMMPS' final state (our measure)", measure(Simulation(lp)));
-      std::printf("  ratio LAMMPS / granstudy, wall time to ke_stop: %.2f\n", lt.seconds / ours.seconds);
-      std::printf("  ratio granstudy / LAMMPS, particle-steps per second: %.2f\n", ours.ps_per_s(n) / lt.ps_per_s(n));
+      const Timing ours{r.steps, r.wall_s};
+      std::printf("\nsettle to ke_stop, seed %llu (status %s%s)\n", static_cast<unsigned long long>(seed),
+                  std::string(to_string(r.status)).c_str(),
+                  o.repeat > 1 ? (", fastest of " + std::to_string(o.repeat) + " runs per code").c_str() : "");
+      print_row("granstudy", n, ours);
+      m_ours = measure(s);
+      print_measure("  granstudy's final state", m_ours);
+      if (o.lammps && o.lammps_settle) {
+        std::string final_data;
+        lt = lammps_run(o, sdir, "settle", sstart, true, sp.max_steps, final_data);
+        for (int rep = 1; rep < o.repeat; ++rep) {
+          const Timing t = lammps_run(o, sdir, "settle", sstart, true, sp.max_steps, final_data);
+          if (t.seconds < lt.seconds) lt = t;
+        }
+        print_row("LAMMPS gran/hooke/history", n, lt);
+        SimParams lp = sp;
+        lp.start = final_data;
+        m_lmp = measure(Simulation(lp));
+        print_measure("  LAMMPS' final state (our measure)", m_lmp);
+        std::printf("  ratio LAMMPS / granstudy, wall time to ke_stop: %.2f\n", lt.seconds / ours.seconds);
+        std::printf("  ratio granstudy / LAMMPS, particle-steps per second: %.2f\n",
+                    ours.ps_per_s(n) / lt.ps_per_s(n));
+      }
+      return ours;
+    };
+    Timing lt;
+    Measurements m_ours, m_lmp;
+    const Timing ours = settle(sim, dir, start, p, p.seed, lt, m_ours, m_lmp);
+    if (o.seeds.size() > 1 || (o.seeds.size() == 1 && o.seeds[0] != p.seed)) {
+      // More starts: the first is the one above when it is --set seed's.
+      Timing sum_ours = ours, sum_lmp = lt;
+      double dz = std::abs(m_ours.coordination_number - m_lmp.coordination_number);
+      double dphi = std::abs(m_ours.phi_final - m_lmp.phi_final);
+      double lo = lt.seconds / ours.seconds, hi = lo;
+      std::size_t k = 1;
+      std::string list = std::to_string(p.seed);
+      for (const std::uint64_t seed : o.seeds) {
+        if (seed == p.seed) continue;
+        SimParams sp = o.p;
+        sp.seed = seed;
+        const fs::path sdir = dir / ("seed-" + std::to_string(seed));
+        fs::create_directories(sdir);
+        const std::string sstart = (sdir / "start.data").string();
+        write_lammps_data(sstart, build_scene(sp));
+        sp.start = sstart;
+        Simulation s(sp);
+        if (!o.simd.empty()) s.set_simd_path(simd_path_from_string(o.simd));
+        s.set_flush_subnormals(!o.keep_subnormals);
+        Timing l;
+        Measurements mo, ml;
+        const Timing t = settle(s, sdir, sstart, sp, seed, l, mo, ml);
+        sum_ours.steps += t.steps;
+        sum_ours.seconds += t.seconds;
+        sum_lmp.steps += l.steps;
+        sum_lmp.seconds += l.seconds;
+        if (l.seconds > 0) {
+          dz = std::max(dz, std::abs(mo.coordination_number - ml.coordination_number));
+          dphi = std::max(dphi, std::abs(mo.phi_final - ml.phi_final));
+          lo = std::min(lo, l.seconds / t.seconds);
+          hi = std::max(hi, l.seconds / t.seconds);
+        }
+        ++k;
+        list += "," + std::to_string(seed);
+      }
+      std::printf("\nsettle over %zu starts (seeds %s)\n", k, list.c_str());
+      std::printf("  granstudy  %lld steps in all, %.2f s\n", static_cast<long long>(sum_ours.steps), sum_ours.seconds);
+      if (sum_lmp.seconds > 0) {
+        std::printf("  LAMMPS     %lld steps in all, %.2f s\n", static_cast<long long>(sum_lmp.steps),
+                    sum_lmp.seconds);
+        std::printf("  ratio LAMMPS / granstudy, summed wall time to ke_stop: %.2f (per start %.2f to %.2f)\n",
+                    sum_lmp.seconds / sum_ours.seconds, lo, hi);
+        std::printf("  ratio of summed steps LAMMPS / granstudy: %.3f; largest |z difference| %.4f, |phi_f "
+                    "difference| %.4f\n",
+                    static_cast<double>(sum_lmp.steps) / static_cast<double>(sum_ours.steps), dz, dphi);
+      }
     }
 
     // One checkpoint of the settled pile, amortized over the runner's default interval.

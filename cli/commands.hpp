@@ -12,5 +12,7 @@ int cmd_status(int argc, char** argv);
 int cmd_query(int argc, char** argv);
 int cmd_export(int argc, char** argv);
 int cmd_figure(int argc, char** argv);
+int cmd_slurm(int argc, char** argv);
+int cmd_merge(int argc, char** argv);
 
 }  // namespace granstudy::cli

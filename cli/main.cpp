@@ -16,6 +16,8 @@ void usage(std::FILE* out) {
                "  status     jobs by state, per study\n"
                "  query      run SQL on the database (read-only), as csv, tsv, json or a table\n"
                "  export     a job's final configuration as a LAMMPS dump or CSV\n"
+               "  slurm      run a study on a Slurm cluster as a job array: submit, status, resubmit\n"
+               "  merge      merge databases (a Slurm array's shard files) into one, by job identity\n"
                "  figure     regenerate a figure of the paper (CSV, PNG, SVG) from the database\n"
                "  simulate   run one pour-and-settle simulation and print its measurements\n"
                "  scene      write the generated start of a simulation as a LAMMPS data file\n"
@@ -48,6 +50,8 @@ int main(int argc, char** argv) {
   if (cmd == "query") return granstudy::cli::cmd_query(argc, argv);
   if (cmd == "export") return granstudy::cli::cmd_export(argc, argv);
   if (cmd == "figure") return granstudy::cli::cmd_figure(argc, argv);
+  if (cmd == "slurm") return granstudy::cli::cmd_slurm(argc, argv);
+  if (cmd == "merge") return granstudy::cli::cmd_merge(argc, argv);
   std::fprintf(stderr, "granstudy: error: unknown command '%s' (try granstudy --help)\n", cmd.c_str());
   return 2;
 }

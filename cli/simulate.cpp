@@ -8,7 +8,7 @@
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
-#include "cli/files.hpp"
+#include "runner/files.hpp"
 #include "cli/progress.hpp"
 #include "engine/measure.hpp"
 #include "engine/output.hpp"
@@ -135,9 +135,9 @@ int cmd_simulate(int argc, char** argv) {
     if (!dump.empty()) {
       std::ostringstream os;
       write_dump(os, sim.state(), r.steps);
-      write_atomically(dump, os.str());
+      runner::write_atomically(dump, os.str());
     }
-    if (!json_out.empty()) write_atomically(json_out, j.dump(1) + "\n");
+    if (!json_out.empty()) runner::write_atomically(json_out, j.dump(1) + "\n");
     return r.status == RunStatus::converged ? 0 : 1;
   } catch (const std::exception& e) {
     return report_error(e);

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,10 +15,11 @@
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
-#include "cli/files.hpp"
+#include "runner/files.hpp"
 #include "db/database.hpp"
 #include "db/store.hpp"
 #include "runner/runner.hpp"
+#include "runner/slurm.hpp"
 #include "runner/study.hpp"
 
 namespace granstudy::cli {
@@ -25,15 +28,25 @@ namespace {
 
 constexpr const char* kRunHelp =
     "usage: granstudy run STUDY.json [--db FILE] [--jobs N] [--dry-run] [--retry-failed]\n"
-    "                     [--checkpoint-every SECONDS] [--quiet]\n"
+    "                     [--checkpoint-every SECONDS] [--quiet] [--shard I/N]\n"
+    "                     [--manifest FILE] [--slurm-requeue MAX]\n"
     "\n"
     "Expands the study into jobs and runs those not done yet, up to --jobs at once (default: the\n"
     "hardware threads), each on its own single-threaded engine. Results go to the SQLite database\n"
     "(default $GRANSTUDY_DB, else ./granstudy.db). Interrupted jobs resume from their last\n"
     "checkpoint (every --checkpoint-every seconds, default 60); failed jobs run again only with\n"
-    "--retry-failed. SIGINT/SIGTERM checkpoint the running jobs and exit (130/143).\n"
+    "--retry-failed. SIGINT/SIGTERM/SIGUSR1 checkpoint the running jobs and exit (130/143/138).\n"
     "\n"
-    "Exit status: 0 every job done, 1 some failed or unfinished, 2 bad input, 130/143 stopped.\n";
+    "--shard I/N (0 <= I < N): only the jobs of shard I of N, split by estimated cost\n"
+    "(N_grains sqrt(k_n), twice for mu = 0), the same split whatever has run; the database gets a\n"
+    "rollback journal, safe on a network filesystem. With --dry-run it lists the shard's jobs.\n"
+    "--manifest FILE: refuse to run if the study's jobs differ from those `slurm submit` recorded.\n"
+    "--slurm-requeue MAX (what `granstudy slurm submit` writes into its array script): on SIGUSR1,\n"
+    "Slurm's time-limit warning, checkpoint, requeue this array task (scontrol requeue) unless it\n"
+    "was requeued MAX times already, and exit 0; any running job in the file is this task's own.\n"
+    "\n"
+    "Exit status: 0 every job done (or requeued), 1 some failed or unfinished, 2 bad input,\n"
+    "130/143/138 stopped by SIGINT/SIGTERM/SIGUSR1.\n";
 
 int error(const std::exception& e) {
   std::fprintf(stderr, "granstudy: error: %s\n", e.what());
@@ -64,13 +77,33 @@ int cmd_run(int argc, char** argv) {
     opt.dry_run = a.flag("dry-run");
     opt.retry_failed = a.flag("retry-failed");
     opt.quiet = a.flag("quiet");
+    if (auto sh = a.value("shard"); !sh.empty()) {
+      try {
+        opt.shard = runner::parse_shard(sh);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+      }
+      opt.journal = db::Journal::rollback;
+    }
+    const std::string manifest = a.value("manifest");
+    std::optional<int> max_requeues;
+    if (auto r = a.value("slurm-requeue"); !r.empty()) {
+      max_requeues = static_cast<int>(parse_number("slurm-requeue", r, 0));
+      opt.take_over_running = true;
+    }
     const auto pos = a.positionals();
     a.finish();
     if (pos.size() != 1) throw UsageError("run needs exactly one STUDY.json");
     // Everything is checked before anything is written.
     const runner::Study study = runner::load_study(pos[0]);
+    if (!manifest.empty()) runner::check_study_matches_manifest(study, runner::read_manifest(manifest), manifest);
     if (!opt.dry_run) db::check_database_path(opt.db_path);
-    return runner::run_study(study, opt);
+    const int status = runner::run_study(study, opt);
+    if (status == 128 + SIGUSR1 && max_requeues) {
+      std::fflush(stdout);  // the summary before what the requeue says, in the task's log
+      return runner::requeue_this_task(*max_requeues, stderr);
+    }
+    return status;
   } catch (const std::exception& e) {
     return error(e);
   }
@@ -277,7 +310,7 @@ int cmd_export(int argc, char** argv) {
     if (out_path.empty()) {
       std::fputs(os.str().c_str(), stdout);
     } else {
-      write_atomically(out_path, os.str());
+      runner::write_atomically(out_path, os.str());
       std::fprintf(stderr, "wrote %s (%zu grains of job %s)\n", out_path.c_str(), lines.size(), job.c_str());
     }
     return 0;

@@ -4,7 +4,7 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/schema.sql GRANSTUDY_SCHEMA_SQL)
 configure_file(schema_sql.hpp.in ${PROJECT_BINARY_DIR}/generated/db/schema_sql.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS schema.sql)
 
-add_library(granstudy_db database.cpp store.cpp)
+add_library(granstudy_db database.cpp store.cpp merge.cpp)
 add_library(granstudy::db ALIAS granstudy_db)
 target_include_directories(granstudy_db PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(granstudy_db PUBLIC granstudy::engine SQLite::SQLite3 PRIVATE granstudy::warnings)

@@ -83,7 +83,7 @@ std::string Stmt::blob(int c) const {
 int Stmt::type(int c) const { return sqlite3_column_type(st_, c); }
 std::string Stmt::name(int c) const { return sqlite3_column_name(st_, c); }
 
-Database::Database(const std::string& path, OpenMode mode) : path_(path) {
+Database::Database(const std::string& path, OpenMode mode, Journal journal) : path_(path) {
   const int flags = mode == OpenMode::read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
   if (mode == OpenMode::read_only && !std::filesystem::exists(path))
     throw DbError(path + ": no such database");
@@ -96,20 +96,22 @@ Database::Database(const std::string& path, OpenMode mode) : path_(path) {
   sqlite3_busy_timeout(db_, 30000);
   exec("PRAGMA foreign_keys = ON");
   if (mode == OpenMode::read_write) {
-    // Switching to WAL needs a moment of exclusive access; a second process
-    // creating the same database at the same instant gets SQLITE_BUSY without
-    // the busy handler, so retry for a while.
+    // Switching the journal mode needs a moment of exclusive access; a second
+    // process creating the same database at the same instant gets SQLITE_BUSY
+    // without the busy handler, so retry for a while.
+    const char* want = journal == Journal::wal ? "wal" : "delete";
     for (int attempt = 0;; ++attempt) {
       try {
-        Stmt wal(db_, "PRAGMA journal_mode = WAL");
-        if (wal.step() && wal.text(0) == "wal") break;
+        Stmt jm(db_, std::string("PRAGMA journal_mode = ") + want);
+        if (jm.step() && jm.text(0) == want) break;
       } catch (const DbError&) {
         if (attempt > 300) throw;
       }
-      if (attempt > 300) throw DbError(path_ + ": cannot switch the database to WAL mode");
+      if (attempt > 300) throw DbError(path_ + ": cannot switch the database to journal mode " + want);
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
-    exec("PRAGMA synchronous = NORMAL");
+    // NORMAL is safe with WAL; a rollback journal needs FULL to survive a crash of the node.
+    exec(journal == Journal::wal ? "PRAGMA synchronous = NORMAL" : "PRAGMA synchronous = FULL");
     migrate();
   } else {
     Stmt v(db_, "PRAGMA user_version");

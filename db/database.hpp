@@ -58,11 +58,18 @@ class Stmt {
 
 enum class OpenMode { read_write, read_only };
 
+// How a read-write database keeps its journal. WAL (the default) lets readers
+// run beside the writer on one host; its shared-memory index does not work
+// across hosts on a network filesystem, so a file that a cluster task writes
+// there (a shard of a Slurm array) uses a rollback journal (SQLite's "WAL" and
+// "SQLite over a network" pages).
+enum class Journal { wal, rollback };
+
 class Database {
  public:
   // Opens (creating if needed, for read_write) and migrates to kSchemaVersion.
   // A database of a newer schema version is refused.
-  Database(const std::string& path, OpenMode mode);
+  Database(const std::string& path, OpenMode mode, Journal journal = Journal::wal);
   ~Database();
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;

@@ -157,7 +157,7 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
 }
 
 std::optional<Claim> claim_next(Database& db, std::int64_t study_id, const std::string& owner, double lease_s,
-                                bool retry_failed, const BuildInfo& build) {
+                                bool retry_failed, const BuildInfo& build, bool take_over_running) {
   std::optional<Claim> claim;
   db.transaction([&] {
     const double now = now_unix();
@@ -171,7 +171,7 @@ std::optional<Claim> claim_next(Database& db, std::int64_t study_id, const std::
       if (state == "running") {
         const std::string holder = pick.text(3);
         const bool expired = pick.is_null(4) || pick.real(4) < now;
-        if (holder == owner || !(expired || owner_is_dead(holder))) continue;
+        if (holder == owner || !(take_over_running || expired || owner_is_dead(holder))) continue;
       }
       Claim c;
       c.job_id = pick.text(0);

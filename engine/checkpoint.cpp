@@ -69,6 +69,7 @@ class Reader {
     return s;
   }
   bool done() const { return pos_ == in_.size(); }
+  std::size_t remaining() const { return in_.size() - pos_; }
 
  private:
   void need(std::size_t n) const {
@@ -136,6 +137,25 @@ std::string Simulation::checkpoint() const {
   const std::uint64_t sum = fnv1a64(all.bytes());
   all.pod(sum);
   return std::move(all.bytes());
+}
+
+std::string checkpoint_state_bytes(std::string_view blob) {
+  constexpr std::size_t head = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
+  if (blob.size() < head + sizeof(std::uint64_t) || std::memcmp(blob.data(), kMagic, sizeof kMagic) != 0)
+    throw CheckpointError("not a granstudy checkpoint");
+  Reader hdr(blob.substr(sizeof kMagic));
+  if (hdr.pod<std::uint32_t>() != kCheckpointVersion) throw CheckpointError("checkpoint of another version");
+  const auto len = hdr.pod<std::uint64_t>();
+  if (len != blob.size() - head - sizeof(std::uint64_t)) throw CheckpointError("checkpoint truncated");
+  // Payload: params (u64 length + JSON), step (u64), wall time (double), then the state.
+  Reader r(blob.substr(head, len));
+  r.str();
+  r.pod<std::int64_t>();
+  const std::size_t wall_at = head + (len - r.remaining());
+  r.pod<double>();
+  std::string out(blob.substr(0, wall_at));
+  out.append(blob.substr(wall_at + sizeof(double), head + len - wall_at - sizeof(double)));
+  return out;
 }
 
 Simulation Simulation::restore(const SimParams& p, std::string_view blob) {

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <string_view>
 
 namespace granstudy {
@@ -18,6 +19,12 @@ inline constexpr std::uint32_t kCheckpointVersion = 1;
 struct CheckpointError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// A checkpoint's physics: every byte but the wall time so far and the
+// checksum over it. Two runs of one job give the same state bytes however
+// fast they ran (the merge of shard databases compares them). Throws
+// CheckpointError for a blob that is not a checkpoint of this version.
+std::string checkpoint_state_bytes(std::string_view blob);
 
 
 }  // namespace granstudy

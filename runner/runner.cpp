@@ -14,6 +14,7 @@
 #include <deque>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -304,12 +305,18 @@ void worker(Context& cx, std::size_t slot_index) {
     std::optional<db::Claim> claim = cx.writer
                                          .call([&](db::Database& d) {
                                            return db::claim_next(d, cx.study_id, cx.owner, cx.lease_s,
-                                                                 cx.opt.retry_failed, cx.build);
+                                                                 cx.opt.retry_failed, cx.build,
+                                                                 cx.opt.take_over_running);
                                          })
                                          .get();
     if (!claim) return;
     run_one(cx, slot_index, *claim);
   }
+}
+
+std::string shard_label(const RunOptions& opt) {
+  if (!opt.shard) return "";
+  return " shard " + std::to_string(opt.shard->index) + "/" + std::to_string(opt.shard->count);
 }
 
 int dry_run(const Study& study, const RunOptions& opt) {
@@ -321,8 +328,8 @@ int dry_run(const Study& study, const RunOptions& opt) {
     for (auto& [id, s] : db::states_of(d, ids)) state[id] = s;
   }
   std::size_t would = 0;
-  std::fprintf(opt.out, "study %s: %zu jobs (database %s)\n", study.name.c_str(), study.jobs.size(),
-               opt.db_path.c_str());
+  std::fprintf(opt.out, "study %s%s: %zu jobs (database %s)\n", study.name.c_str(), shard_label(opt).c_str(),
+               study.jobs.size(), opt.db_path.c_str());
   for (const auto& j : study.jobs) {
     const auto it = state.find(j.id);
     const std::string s = it == state.end() ? "new" : it->second;
@@ -337,12 +344,14 @@ int dry_run(const Study& study, const RunOptions& opt) {
 
 }  // namespace
 
-int run_study(const Study& study, const RunOptions& opt) {
+int run_study(const Study& whole_study, const RunOptions& opt) {
+  const Study study = opt.shard ? select_shard(whole_study, *opt.shard) : whole_study;
   if (opt.dry_run) return dry_run(study, opt);
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int jobs = std::max(1, opt.jobs > 0 ? opt.jobs : hw);
 
-  Writer writer(opt.db_path);
+  auto writer_ptr = std::make_unique<Writer>(opt.db_path, opt.journal);
+  Writer& writer = *writer_ptr;
   std::vector<db::JobRecord> records;
   records.reserve(study.jobs.size());
   for (const auto& j : study.jobs) records.push_back({j.id, j.params_json});
@@ -373,8 +382,9 @@ int run_study(const Study& study, const RunOptions& opt) {
     auto [done, failed] = count_states();
     board.set_totals(study.jobs.size(), done, opt.retry_failed ? 0 : failed);
     if (!opt.quiet)
-      std::fprintf(opt.progress, "study %s: %zu jobs, %zu done, %zu failed; running up to %d at once (database %s)\n",
-                   study.name.c_str(), study.jobs.size(), done, failed, jobs, opt.db_path.c_str());
+      std::fprintf(opt.progress, "study %s%s: %zu jobs, %zu done, %zu failed; running up to %d at once (database %s)\n",
+                   study.name.c_str(), shard_label(opt).c_str(), study.jobs.size(), done, failed, jobs,
+                   opt.db_path.c_str());
   }
 
   install_stop_handlers();
@@ -405,12 +415,13 @@ int run_study(const Study& study, const RunOptions& opt) {
 
   const int sig = stop_signal();
   auto [done, failed] = count_states();
+  writer_ptr.reset();  // every transaction committed and the file closed before the caller acts (e.g. requeues)
   const std::size_t other = study.jobs.size() - done - failed;
-  std::fprintf(opt.out, "study %s: %zu jobs: %zu done, %zu failed, %zu not finished", study.name.c_str(),
-               study.jobs.size(), done, failed, other);
+  std::fprintf(opt.out, "study %s%s: %zu jobs: %zu done, %zu failed, %zu not finished", study.name.c_str(),
+               shard_label(opt).c_str(), study.jobs.size(), done, failed, other);
   if (elsewhere > 0) std::fprintf(opt.out, " (%zu running in another process)", elsewhere);
   std::fprintf(opt.out, "\n");
-  if (sig != 0) {
+  if (sig != 0 && done + failed < study.jobs.size()) {
     std::fprintf(opt.out, "stopped by signal %d: running jobs were checkpointed; run again to resume\n", sig);
     return 128 + sig;
   }

@@ -2,7 +2,7 @@
 
 namespace granstudy::runner {
 
-Writer::Writer(const std::string& db_path) : path_(db_path) {
+Writer::Writer(const std::string& db_path, db::Journal journal) : path_(db_path), journal_(journal) {
   std::promise<void> opened;
   auto ready = opened.get_future();
   thread_ = std::thread([this, &opened] { loop(opened); });
@@ -34,7 +34,7 @@ void Writer::push(std::function<void(db::Database&)> fn) {
 void Writer::loop(std::promise<void>& opened) {
   std::unique_ptr<db::Database> db;
   try {
-    db = std::make_unique<db::Database>(path_, db::OpenMode::read_write);
+    db = std::make_unique<db::Database>(path_, db::OpenMode::read_write, journal_);
     opened.set_value();
   } catch (...) {
     opened.set_exception(std::current_exception());

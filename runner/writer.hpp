@@ -16,7 +16,7 @@ namespace granstudy::runner {
 
 class Writer {
  public:
-  explicit Writer(const std::string& db_path);
+  explicit Writer(const std::string& db_path, db::Journal journal = db::Journal::wal);
   ~Writer();
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
@@ -36,6 +36,7 @@ class Writer {
   void loop(std::promise<void>& opened);
 
   std::string path_;
+  db::Journal journal_;
   std::mutex mu_;
   std::condition_variable cv_;
   std::deque<std::function<void(db::Database&)>> queue_;

@@ -12,7 +12,8 @@ add_executable(granstudy_tests
   test_params_scene.cpp
   test_study.cpp
   test_db.cpp
-  test_figures.cpp)
+  test_figures.cpp
+  test_shard.cpp)
 target_link_libraries(granstudy_tests PRIVATE granstudy::engine granstudy::db granstudy::runner granstudy::figures
   granstudy::warnings GTest::gtest_main)
 gtest_discover_tests(granstudy_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -63,3 +64,17 @@ add_test(NAME engine.simd_paths_same_bits
 add_test(NAME run.bad_checkpoint_restarts
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_checkpoint.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_bad_checkpoint)
 set_tests_properties(run.bad_checkpoint_restarts PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
+# Shards and merge on one machine; then a real single-node Slurm started by the
+# test itself (Debian's slurm-wlm, installed by scripts/setup.sh): a job array,
+# one task requeued at USR1, merged, equal to a one-process run.
+add_test(NAME run.shards_merge
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_shards_merge.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_shards_merge
+          ${PROJECT_SOURCE_DIR})
+add_test(NAME slurm.array_requeue_merge
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/slurm_array
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(run.shards_merge PROPERTIES TIMEOUT 300)
+set_tests_properties(slurm.array_requeue_merge PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+add_test(NAME cli.slurm_help COMMAND ${GS} slurm --help)
+add_test(NAME cli.merge_help COMMAND ${GS} merge --help)

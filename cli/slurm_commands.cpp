@@ -1,0 +1,245 @@
+// granstudy slurm submit|status|resubmit and granstudy merge: a study on a
+// Slurm cluster, and its shard files back into one database.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "db/database.hpp"
+#include "db/merge.hpp"
+#include "runner/slurm.hpp"
+#include "runner/study.hpp"
+
+namespace granstudy::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kSlurmHelp =
+    "usage: granstudy slurm submit STUDY.json --dir D --shards N [--partition P] [--time HH:MM:SS]\n"
+    "                      [--cpus-per-task C] [--max-running M] [--signal-lead S]\n"
+    "                      [--checkpoint-every SECONDS] [--max-requeues R] [--dry-run]\n"
+    "       granstudy slurm status D\n"
+    "       granstudy slurm resubmit D [--dry-run]\n"
+    "\n"
+    "submit: splits the study into N shards balanced by estimated cost, writes D/manifest.json (the\n"
+    "shard of every job) and D/array.sbatch (a job array, one task per shard: granstudy run --shard\n"
+    "on C cores into D/shards/shard-I.db, at most M tasks at once, USR1 S seconds (default 300)\n"
+    "before the time limit), submits it with sbatch and prints the array job id. At USR1 a task\n"
+    "checkpoints and requeues itself, at most R times (default 100). --dry-run prints the split and\n"
+    "the script and writes nothing.\n"
+    "status: per shard, jobs done / running / pending / failed (from the shard files) and the task's\n"
+    "Slurm state (squeue; sacct where the cluster keeps accounting).\n"
+    "resubmit: submits again the shards that are not finished and not in the queue.\n"
+    "Then: granstudy merge D/shards/shard-*.db --into study.db\n"
+    "\n"
+    "Exit status: 0 done, 1 sbatch failed, 2 bad input or no Slurm commands on PATH.\n";
+
+constexpr const char* kMergeHelp =
+    "usage: granstudy merge SHARD.db... --into OUT.db [--manifest FILE]\n"
+    "\n"
+    "Merges granstudy databases (the shard files of `granstudy slurm submit`, or any) into OUT.db by\n"
+    "job identity: studies, jobs, runs, results, distributions, final grains and checkpoints. Each\n"
+    "input must pass integrity_check and have this granstudy's schema version. A job done in two\n"
+    "inputs with different results is an error naming it; identical rows merge once, so merging\n"
+    "twice changes nothing. OUT.db is written whole or not at all (a temporary, then a rename).\n"
+    "--manifest (found by itself beside a shards/ directory): list the jobs of the submitted study\n"
+    "that are done in no input.\n"
+    "\n"
+    "Exit status: 0 merged (and every manifest job done), 1 merged but manifest jobs missing,\n"
+    "2 bad input or a conflict (OUT.db unchanged).\n";
+
+int fail(const std::exception& e) {
+  std::fprintf(stderr, "granstudy: error: %s\n", e.what());
+  return 2;
+}
+
+int parse_int(const std::string& opt, const std::string& v, int lo) {
+  char* end = nullptr;
+  const long x = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || x < lo || x > 1000000)
+    throw UsageError("option --" + opt + " = " + v + ": expected a whole number >= " + std::to_string(lo));
+  return static_cast<int>(x);
+}
+
+// HH:MM:SS, MM:SS, D-HH:MM:SS or minutes, as sbatch --time takes them.
+void check_time(const std::string& t) {
+  if (t.empty()) return;
+  if (t.find_first_not_of("0123456789:-") != std::string::npos || t.front() == ':' || t.back() == ':')
+    throw UsageError("option --time = " + t + ": expected HH:MM:SS (or D-HH:MM:SS, as sbatch takes it)");
+}
+
+std::string this_executable() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("granstudy") : p.string();
+}
+
+int slurm_submit_cmd(Args& a) {
+  runner::SlurmSubmitOptions opt;
+  opt.dir = a.value("dir");
+  const std::string shards = a.value("shards");
+  opt.partition = a.value("partition");
+  opt.time = a.value("time");
+  if (auto c = a.value("cpus-per-task"); !c.empty()) opt.cpus_per_task = parse_int("cpus-per-task", c, 1);
+  if (auto m = a.value("max-running"); !m.empty()) opt.max_running = parse_int("max-running", m, 1);
+  if (auto s = a.value("signal-lead"); !s.empty()) opt.signal_lead_s = parse_int("signal-lead", s, 10);
+  if (auto r = a.value("max-requeues"); !r.empty()) opt.max_requeues = parse_int("max-requeues", r, 0);
+  if (auto c = a.value("checkpoint-every"); !c.empty()) {
+    char* end = nullptr;
+    opt.checkpoint_every = std::strtod(c.c_str(), &end);
+    if (*end != '\0' || !std::isfinite(opt.checkpoint_every) || opt.checkpoint_every < 0)
+      throw UsageError("option --checkpoint-every = " + c + ": expected seconds >= 0");
+  }
+  opt.dry_run = a.flag("dry-run");
+  const auto pos = a.positionals();
+  a.finish();
+  if (pos.size() != 2) throw UsageError("slurm submit needs exactly one STUDY.json");
+  if (opt.dir.empty()) throw UsageError("slurm submit needs --dir D (a directory on the cluster's shared filesystem)");
+  if (shards.empty()) throw UsageError("slurm submit needs --shards N");
+  opt.shards = parse_int("shards", shards, 1);
+  check_time(opt.time);
+  const runner::Study study = runner::load_study(pos[1]);
+  opt.study_path = pos[1];
+  opt.granstudy = this_executable();
+  if (opt.shards > static_cast<int>(study.jobs.size()))
+    throw UsageError("--shards " + shards + ": the study has only " + std::to_string(study.jobs.size()) + " jobs");
+  return runner::slurm_submit(study, opt, stdout);
+}
+
+}  // namespace
+
+int cmd_slurm(int argc, char** argv) {
+  try {
+    Args a(argc, argv, 2);
+    if (a.flag("help")) {
+      std::fputs(kSlurmHelp, stdout);
+      return 0;
+    }
+    const auto peek = argc > 2 ? std::string(argv[2]) : std::string();
+    if (peek == "submit") return slurm_submit_cmd(a);
+    if (peek == "status" || peek == "resubmit") {
+      const bool dry = peek == "resubmit" && a.flag("dry-run");
+      const auto pos = a.positionals();
+      a.finish();
+      if (pos.size() != 2) throw UsageError("slurm " + peek + " needs exactly one directory D");
+      if (!fs::is_directory(pos[1])) throw UsageError(pos[1] + ": no such directory");
+      return peek == "status" ? runner::slurm_status(pos[1], stdout) : runner::slurm_resubmit(pos[1], dry, stdout);
+    }
+    throw UsageError(peek.empty() ? "slurm needs a subcommand: submit, status or resubmit"
+                                  : "unknown slurm subcommand '" + peek + "' (submit, status or resubmit)");
+  } catch (const runner::SlurmMissing& e) {
+    return fail(e);
+  } catch (const runner::SlurmError& e) {
+    std::fprintf(stderr, "granstudy: error: %s\n", e.what());
+    return std::string(e.what()).rfind("sbatch ", 0) == 0 ? 1 : 2;
+  } catch (const std::exception& e) {
+    return fail(e);
+  }
+}
+
+int cmd_merge(int argc, char** argv) {
+  std::string tmp;
+  try {
+    Args a(argc, argv, 2);
+    if (a.flag("help")) {
+      std::fputs(kMergeHelp, stdout);
+      return 0;
+    }
+    const std::string into = a.value("into");
+    std::string manifest = a.value("manifest");
+    const auto inputs = a.positionals();
+    a.finish();
+    if (into.empty()) throw UsageError("merge needs --into OUT.db");
+    if (inputs.empty()) throw UsageError("merge needs at least one input database");
+    // Everything is checked before anything is written.
+    std::set<std::string> seen;
+    const std::string out_abs = fs::weakly_canonical(fs::absolute(into)).string();
+    for (const auto& in : inputs) {
+      const std::string abs = fs::weakly_canonical(fs::absolute(in)).string();
+      if (abs == out_abs) throw UsageError(in + " is both an input and --into");
+      if (!seen.insert(abs).second) throw UsageError(in + " is given twice");
+      db::check_merge_input(in);
+    }
+    if (manifest.empty()) {
+      // D/shards/shard-I.db: D/manifest.json, when every input has the same one.
+      std::set<std::string> found;
+      for (const auto& in : inputs) {
+        const fs::path dir = fs::absolute(in).parent_path();
+        const fs::path m = dir.parent_path() / "manifest.json";
+        found.insert(dir.filename() == "shards" && fs::exists(m) ? m.string() : std::string());
+      }
+      if (found.size() == 1 && !found.begin()->empty()) manifest = *found.begin();
+    }
+    std::vector<std::string> manifest_jobs;
+    if (!manifest.empty()) {
+      const auto m = runner::read_manifest(manifest);
+      for (const auto& j : m.at("jobs")) manifest_jobs.push_back(j.at("job_id").get<std::string>());
+    }
+    if (fs::exists(into)) {
+      if (fs::exists(into + "-wal") && fs::file_size(into + "-wal") > 0)
+        throw UsageError(into + " is open in another process (or was not closed cleanly: it has a -wal file); "
+                         "close it, or open it once with `granstudy status --db " + into + "`");
+      db::check_merge_input(into);
+    }
+    tmp = into + ".merging";
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    fs::remove(tmp + "-journal", ec);
+    if (fs::exists(into)) {
+      db::Database src(into, db::OpenMode::read_only);
+      db::Stmt v = src.prepare("VACUUM INTO ?1");
+      v.bind(1, tmp).run();
+    }
+    db::MergeStats total;
+    {
+      db::Database out(tmp, db::OpenMode::read_write, db::Journal::rollback);
+      for (const auto& in : inputs) {
+        const db::MergeStats s = db::merge_database(out, in, into);
+        std::fprintf(stderr, "merged %s: %zu jobs new, %zu replaced, %zu identical, %zu kept, %zu runs added\n",
+                     in.c_str(), s.jobs_added, s.jobs_replaced, s.jobs_same, s.jobs_kept, s.runs_added);
+        total.jobs_added += s.jobs_added;
+        total.jobs_replaced += s.jobs_replaced;
+        total.jobs_same += s.jobs_same;
+        total.runs_added += s.runs_added;
+      }
+      db::Stmt ic = out.prepare("PRAGMA integrity_check");
+      ic.step();
+      if (ic.text(0) != "ok") throw db::DbError(tmp + ": merged file fails integrity_check: " + ic.text(0));
+    }
+    fs::remove(into + "-wal", ec);
+    fs::remove(into + "-shm", ec);
+    fs::rename(tmp, into);
+    tmp.clear();
+    std::printf("merged %zu inputs into %s: %zu jobs new, %zu replaced, %zu already there\n", inputs.size(),
+                into.c_str(), total.jobs_added, total.jobs_replaced, total.jobs_same);
+    if (!manifest_jobs.empty()) {
+      db::Database out(into, db::OpenMode::read_only);
+      const auto missing = db::jobs_not_done(out, manifest_jobs);
+      if (!missing.empty()) {
+        std::printf("%zu of the %zu jobs in %s are done in no input:\n", missing.size(), manifest_jobs.size(),
+                    manifest.c_str());
+        for (const auto& id : missing) std::printf("  %s\n", id.c_str());
+        return 1;
+      }
+      std::printf("all %zu jobs of %s are done\n", manifest_jobs.size(), manifest.c_str());
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    if (!tmp.empty()) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      fs::remove(tmp + "-journal", ec);
+    }
+    return fail(e);
+  }
+}
+
+}  // namespace granstudy::cli

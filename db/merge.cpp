@@ -1,0 +1,207 @@
+#include "db/merge.hpp"
+
+#include <optional>
+
+#include "engine/checkpoint.hpp"
+
+namespace granstudy::db {
+
+namespace {
+
+// Higher is further along: a done job beats a failed one beats one still to run.
+int progress_rank(const std::string& state) {
+  if (state == "done") return 3;
+  if (state == "failed") return 2;
+  return 1;  // pending, running (a stale lease in a copied file)
+}
+
+// The science tables of a job, besides its row in `jobs`.
+constexpr const char* kJobTables[] = {"results", "distributions", "final_grains", "checkpoints"};
+
+// Columns of a table, in schema order, but those that are provenance, not science.
+std::string science_columns(Database& db, const std::string& table) {
+  Stmt st = db.prepare("SELECT name FROM pragma_table_info(?1)");
+  st.bind(1, table);
+  std::string cols;
+  while (st.step()) {
+    const std::string c = st.text(0);
+    if (table == "results" && c == "wall_s") continue;
+    cols += (cols.empty() ? "" : ", ") + c;
+  }
+  return cols;
+}
+
+// Rows of `table` for job ?1 that are in one schema and not the other.
+bool same_rows(Database& db, const std::string& table, const std::string& cols, const std::string& job_id) {
+  for (const auto& [a, b] : {std::pair{"main", "src"}, std::pair{"src", "main"}}) {
+    Stmt st = db.prepare("SELECT count(*) FROM (SELECT " + cols + " FROM " + a + "." + table +
+                         " WHERE job_id = ?1 EXCEPT SELECT " + cols + " FROM " + b + "." + table + " WHERE job_id = ?1)");
+    st.bind(1, job_id);
+    st.step();
+    if (st.int64(0) != 0) return false;
+  }
+  return true;
+}
+
+// The final states of job ?1 in both files agree but for the wall time in them.
+bool same_final_state(Database& db, const std::string& job_id, const std::string& out_name) {
+  std::optional<std::string> blobs[2];
+  const char* schemas[2] = {"main", "src"};
+  for (int k = 0; k < 2; ++k) {
+    Stmt st = db.prepare(std::string("SELECT step, blob FROM ") + schemas[k] +
+                         ".checkpoints WHERE job_id = ?1 AND final = 1");
+    st.bind(1, job_id);
+    if (!st.step()) continue;
+    try {
+      blobs[k] = std::to_string(st.int64(0)) + ":" + checkpoint_state_bytes(st.blob(1));
+    } catch (const CheckpointError& e) {
+      throw MergeConflict("job " + job_id + ": its final state in " + (k == 0 ? out_name : std::string("the input")) +
+                          " does not read: " + e.what());
+    }
+  }
+  return blobs[0] == blobs[1];
+}
+
+void copy_job_rows(Database& db, const std::string& job_id) {
+  for (const char* t : kJobTables) {
+    Stmt del = db.prepare(std::string("DELETE FROM main.") + t + " WHERE job_id = ?1");
+    del.bind(1, job_id).run();
+    Stmt ins = db.prepare(std::string("INSERT INTO main.") + t + " SELECT * FROM src." + t + " WHERE job_id = ?1");
+    ins.bind(1, job_id).run();
+  }
+}
+
+}  // namespace
+
+void check_merge_input(const std::string& path) {
+  Database in(path, OpenMode::read_only);  // refuses a missing file, schema 0 or a newer schema
+  {
+    Stmt v = in.prepare("PRAGMA user_version");
+    v.step();
+    if (v.int64(0) != kSchemaVersion)
+      throw DbError(path + ": schema version " + std::to_string(v.int64(0)) + ", this granstudy merges version " +
+                    std::to_string(kSchemaVersion) + " (open it once with `granstudy run` to migrate it)");
+  }
+  Stmt ic = in.prepare("PRAGMA integrity_check");
+  std::string report;
+  while (ic.step()) report += (report.empty() ? "" : "; ") + ic.text(0);
+  if (report != "ok") throw DbError(path + ": fails integrity_check: " + report.substr(0, 300));
+}
+
+MergeStats merge_database(Database& out, const std::string& input_path, const std::string& out_name) {
+  MergeStats stats;
+  {
+    Stmt at = out.prepare("ATTACH DATABASE ?1 AS src");
+    at.bind(1, input_path).run();
+  }
+  try {
+    out.transaction([&] {
+      // Studies by name: the input's title and spec when it ran the study later.
+      out.exec(
+          "INSERT INTO main.studies(name, title, spec_json, created_at, updated_at) "
+          "SELECT name, title, spec_json, created_at, updated_at FROM src.studies WHERE true "
+          "ON CONFLICT(name) DO UPDATE SET title = excluded.title, spec_json = excluded.spec_json, "
+          "updated_at = excluded.updated_at WHERE excluded.updated_at > main.studies.updated_at");
+
+      const std::string result_cols = science_columns(out, "results");
+      const std::string dist_cols = science_columns(out, "distributions");
+      const std::string grain_cols = science_columns(out, "final_grains");
+      Stmt jobs = out.prepare("SELECT job_id, params_json, state FROM src.jobs ORDER BY job_id");
+      Stmt mine = out.prepare("SELECT params_json, state FROM main.jobs WHERE job_id = ?1");
+      Stmt step_of = out.prepare(
+          "SELECT (SELECT coalesce(max(step), -1) FROM src.checkpoints WHERE job_id = ?1) > "
+          "(SELECT coalesce(max(step), -1) FROM main.checkpoints WHERE job_id = ?1)");
+      while (jobs.step()) {
+        const std::string id = jobs.text(0), params = jobs.text(1), state = jobs.text(2);
+        mine.reset();
+        mine.bind(1, id);
+        bool take = false;
+        if (!mine.step()) {
+          Stmt ins = out.prepare("INSERT INTO main.jobs SELECT * FROM src.jobs WHERE job_id = ?1");
+          ins.bind(1, id).run();
+          take = true;
+          ++stats.jobs_added;
+        } else {
+          if (mine.text(0) != params)
+            throw MergeConflict("job " + id + ": different parameters in " + input_path + " and in " + out_name);
+          const std::string have = mine.text(1);
+          const int r_in = progress_rank(state), r_out = progress_rank(have);
+          if (r_in > r_out) {
+            take = true;
+            ++stats.jobs_replaced;
+          } else if (r_in == 3 && r_out == 3) {
+            const bool same = same_rows(out, "results", result_cols, id) &&
+                              same_rows(out, "distributions", dist_cols, id) &&
+                              same_rows(out, "final_grains", grain_cols, id) &&
+                              same_final_state(out, id, out_name);
+            if (!same)
+              throw MergeConflict("job " + id + " is done in both " + input_path + " and " + out_name +
+                                  " with different results");
+            ++stats.jobs_same;
+          } else if (r_in == r_out && r_in == 1) {
+            // Both still to run: keep the checkpoint that got further.
+            step_of.reset();
+            step_of.bind(1, id);
+            step_of.step();
+            take = step_of.int64(0) != 0;
+            ++(take ? stats.jobs_replaced : stats.jobs_same);
+          } else {
+            ++(r_in == r_out ? stats.jobs_same : stats.jobs_kept);
+          }
+          if (take) {
+            Stmt up = out.prepare(
+                "UPDATE main.jobs SET state = (SELECT state FROM src.jobs WHERE job_id = ?1), "
+                "reason = (SELECT reason FROM src.jobs WHERE job_id = ?1) WHERE job_id = ?1");
+            up.bind(1, id).run();
+          }
+        }
+        if (take) {
+          copy_job_rows(out, id);
+          // No process owns a job of the merged file.
+          Stmt free = out.prepare(
+              "UPDATE main.jobs SET state = CASE state WHEN 'running' THEN 'pending' ELSE state END, "
+              "claimed_by = NULL, lease_expires = NULL WHERE job_id = ?1");
+          free.bind(1, id).run();
+        }
+      }
+      // Study membership by study name.
+      out.exec(
+          "INSERT OR IGNORE INTO main.study_jobs(study_id, job_id) SELECT m.study_id, sj.job_id "
+          "FROM src.study_jobs sj JOIN src.studies s ON s.study_id = sj.study_id "
+          "JOIN main.studies m ON m.name = s.name");
+      // Every attempt, once.
+      Stmt runs = out.prepare(
+          "INSERT INTO main.runs(job_id, status, reason, started_at, ended_at, start_step, steps, wall_s, "
+          "particle_steps_per_s, host, granstudy_version, git_rev, compiler, build_type) "
+          "SELECT r.job_id, CASE r.status WHEN 'running' THEN 'interrupted' ELSE r.status END, r.reason, "
+          "r.started_at, r.ended_at, r.start_step, r.steps, r.wall_s, r.particle_steps_per_s, r.host, "
+          "r.granstudy_version, r.git_rev, r.compiler, r.build_type FROM src.runs r WHERE NOT EXISTS ("
+          "SELECT 1 FROM main.runs m WHERE m.job_id = r.job_id AND m.started_at = r.started_at AND "
+          "m.host = r.host AND m.start_step = r.start_step AND m.steps IS r.steps AND m.ended_at IS r.ended_at) "
+          "ORDER BY r.run_id");
+      runs.run();
+      stats.runs_added = static_cast<std::size_t>(out.changes());
+    });
+  } catch (...) {
+    try {
+      out.exec("DETACH DATABASE src");
+    } catch (...) {
+    }
+    throw;
+  }
+  out.exec("DETACH DATABASE src");
+  return stats;
+}
+
+std::vector<std::string> jobs_not_done(Database& db, const std::vector<std::string>& job_ids) {
+  std::vector<std::string> out;
+  Stmt st = db.prepare("SELECT state FROM jobs WHERE job_id = ?1");
+  for (const auto& id : job_ids) {
+    st.reset();
+    st.bind(1, id);
+    if (!st.step() || st.text(0) != "done") out.push_back(id);
+  }
+  return out;
+}
+
+}  // namespace granstudy::db

@@ -1,0 +1,43 @@
+// Merging databases by job identity: the shard files of a Slurm array (or any
+// granstudy databases) into one. A job's science rows (its results,
+// distributions, final grains and checkpoint) travel together; its runs are
+// appended without duplicates; merging the same input twice changes nothing.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "db/database.hpp"
+
+namespace granstudy::db {
+
+// A job that two inputs computed differently (or, impossibly, whose identity
+// names two parameter sets).
+struct MergeConflict : DbError {
+  using DbError::DbError;
+};
+
+struct MergeStats {
+  std::size_t jobs_added = 0;     // new in the output
+  std::size_t jobs_replaced = 0;  // the input had gone further (done where the output was not)
+  std::size_t jobs_same = 0;      // already there, identical
+  std::size_t jobs_kept = 0;      // the output had gone further
+  std::size_t runs_added = 0;
+};
+
+// An input is fit to merge: it exists, passes PRAGMA integrity_check and has
+// this granstudy's schema version. Throws DbError naming the file and why.
+void check_merge_input(const std::string& path);
+
+// Merge one input into `out` in one transaction (all or nothing). A job done
+// in both with different science rows (results but their wall time,
+// distributions, final grains, the final state but its wall time) throws MergeConflict naming
+// the job and both files.
+// `out_name` is how messages name the output (it may be written under a temporary name).
+MergeStats merge_database(Database& out, const std::string& input_path, const std::string& out_name);
+
+// Of these job ids, those that are not done in `db` (absent ones included).
+std::vector<std::string> jobs_not_done(Database& db, const std::vector<std::string>& job_ids);
+
+}  // namespace granstudy::db
