@@ -9,13 +9,28 @@
 #include <filesystem>
 #include <unistd.h>
 
+#include <cstring>
+
 #include "db/schema_sql.hpp"
 
 namespace granstudy::db {
 
 namespace {
+// SQLite's message, and for a storage error the operating system's cause
+// ("disk I/O error (File too large)", "database or disk is full (No space left on device)").
+std::string error_text(sqlite3* db) {
+  if (!db) return "out of memory";
+  std::string msg = sqlite3_errmsg(db);
+  const int code = sqlite3_errcode(db) & 0xff;
+  const int sys = sqlite3_system_errno(db);
+  if (sys != 0 && (code == SQLITE_IOERR || code == SQLITE_FULL || code == SQLITE_CANTOPEN || code == SQLITE_READONLY))
+    msg += std::string(" (") + std::strerror(sys) + ")";
+  return msg;
+}
+
 [[noreturn]] void fail(sqlite3* db, const std::string& what) {
-  throw DbError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
+  const char* file = db ? sqlite3_db_filename(db, "main") : nullptr;
+  throw DbError((file && *file ? std::string(file) + ": " : std::string()) + what + ": " + error_text(db));
 }
 }  // namespace
 
@@ -132,9 +147,15 @@ void Database::exec(std::string_view sql) {
   if (sqlite3_exec(db_, s.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
     std::string msg = err ? err : sqlite3_errmsg(db_);
     sqlite3_free(err);
+    const int code = sqlite3_errcode(db_) & 0xff;
+    if (sqlite3_system_errno(db_) != 0 &&
+        (code == SQLITE_IOERR || code == SQLITE_FULL || code == SQLITE_CANTOPEN || code == SQLITE_READONLY))
+      msg += std::string(" (") + std::strerror(sqlite3_system_errno(db_)) + ")";
     throw DbError(path_ + ": " + msg + " (in: " + s.substr(0, 60) + ")");
   }
 }
+
+bool Database::in_transaction() const { return sqlite3_get_autocommit(db_) == 0; }
 
 std::int64_t Database::last_insert_rowid() const { return sqlite3_last_insert_rowid(db_); }
 int Database::changes() const { return sqlite3_changes(db_); }

@@ -81,7 +81,10 @@ class Database {
   std::int64_t last_insert_rowid() const;
   int changes() const;
 
-  // BEGIN IMMEDIATE ... COMMIT, rolled back if fn throws.
+  // BEGIN IMMEDIATE ... COMMIT, rolled back if fn throws. A full disk or an
+  // I/O error may have rolled the transaction back already (SQLite does so
+  // for SQLITE_FULL, SQLITE_IOERR): then there is nothing to roll back, and
+  // the error that says why is the one that propagates.
   template <class F>
   void transaction(F&& fn) {
     exec("BEGIN IMMEDIATE");
@@ -89,10 +92,16 @@ class Database {
       fn();
       exec("COMMIT");
     } catch (...) {
-      exec("ROLLBACK");
+      if (in_transaction()) {
+        try {
+          exec("ROLLBACK");
+        } catch (...) {
+        }
+      }
       throw;
     }
   }
+  bool in_transaction() const;
 
  private:
   void migrate();

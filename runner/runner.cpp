@@ -10,6 +10,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <deque>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <tuple>
 
 #include "db/store.hpp"
 #include "engine/checkpoint.hpp"
@@ -161,6 +163,14 @@ class Board {
   double finished_wall_ = 0.0;
 };
 
+// The first storage error (disk full, I/O error, read-only file): every
+// worker stops, no job is marked failed for it, the process exits 1.
+struct StorageHealth {
+  std::atomic<bool> failed{false};
+  std::mutex mu;
+  std::string error;
+};
+
 struct Context {
   const Study& study;
   const RunOptions& opt;
@@ -171,7 +181,28 @@ struct Context {
   double lease_s;
   db::BuildInfo build;
   std::map<std::string, const Job*> by_id;
+  StorageHealth& storage;
 };
+
+// A database write that did not happen for a reason of the storage, not of the job.
+struct StorageFault : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Run fn on the writer; a DbError stops the sweep as a storage fault.
+template <class F>
+auto store(Context& cx, F&& fn) {
+  try {
+    return cx.writer.call(std::forward<F>(fn)).get();
+  } catch (const db::DbError& e) {
+    {
+      std::lock_guard<std::mutex> l(cx.storage.mu);
+      if (cx.storage.error.empty()) cx.storage.error = e.what();
+    }
+    cx.storage.failed = true;
+    throw StorageFault(e.what());
+  }
+}
 
 void run_one(Context& cx, std::size_t slot_index, const db::Claim& claim) {
   const auto t0 = clock_type::now();
@@ -226,14 +257,12 @@ void run_one(Context& cx, std::size_t slot_index, const db::Claim& claim) {
         while (s.history.size() > 50) s.history.pop_front();
         s.eta_s = eta_guess(s);
       }
-      if (stop_signal() != 0) return false;
+      if (stop_signal() != 0 || cx.storage.failed) return false;
       if (std::chrono::duration<double>(clock_type::now() - last_ckpt).count() >= cx.opt.checkpoint_every) {
         const std::string blob = sim.checkpoint();
-        const bool ours = cx.writer
-                              .call([&](db::Database& d) {
-                                return db::save_checkpoint(d, claim.job_id, cx.owner, sim.steps(), blob, cx.lease_s);
-                              })
-                              .get();
+        const bool ours = store(cx, [&](db::Database& d) {
+          return db::save_checkpoint(d, claim.job_id, cx.owner, sim.steps(), blob, cx.lease_s);
+        });
         last_ckpt = clock_type::now();
         if (!ours) {
           lost = true;
@@ -251,17 +280,20 @@ void run_one(Context& cx, std::size_t slot_index, const db::Claim& claim) {
         f.attempt.wall_s > 0
             ? static_cast<double>(r.steps - start_step) * static_cast<double>(sim.state().n_mobile) / f.attempt.wall_s
             : 0.0;
-    if (r.status == RunStatus::interrupted) {
+    if (r.status == RunStatus::interrupted && cx.storage.failed) {
+      // The storage failed elsewhere: write nothing more. The job stays as
+      // the database has it (running, for an owner that is about to exit),
+      // and the next run resumes it from its last checkpoint.
+      released = true;
+    } else if (r.status == RunStatus::interrupted) {
       if (!lost) {
         // Stopped by a signal: keep the work, give the job back.
         const std::string blob = sim.checkpoint();
-        cx.writer
-            .call([&](db::Database& d) {
-              db::save_checkpoint(d, claim.job_id, cx.owner, sim.steps(), blob, cx.lease_s);
-              f.attempt.reason = "stopped by signal " + std::to_string(stop_signal());
-              db::release_job(d, claim, cx.owner, f.attempt);
-            })
-            .get();
+        store(cx, [&](db::Database& d) {
+          db::save_checkpoint(d, claim.job_id, cx.owner, sim.steps(), blob, cx.lease_s);
+          f.attempt.reason = "stopped by signal " + std::to_string(stop_signal());
+          db::release_job(d, claim, cx.owner, f.attempt);
+        });
         cx.board.message("paused " + claim.job_id + " at step " + std::to_string(sim.steps()) + " (checkpointed)");
       } else {
         cx.board.message("lost   " + claim.job_id + ": another process holds it now");
@@ -277,15 +309,21 @@ void run_one(Context& cx, std::size_t slot_index, const db::Claim& claim) {
         f.final_state = &sim.state();
       }
       f.final_checkpoint = sim.checkpoint();
-      cx.writer.call([&](db::Database& d) { db::finish_job(d, claim, cx.owner, f); }).get();
+      store(cx, [&](db::Database& d) { db::finish_job(d, claim, cx.owner, f); });
     }
+  } catch (const StorageFault&) {
+    released = true;  // not the job's fault: it stays resumable (see above)
   } catch (const std::exception& e) {
     f = db::Finished{};
     f.attempt.status = "failed";
     f.attempt.reason = e.what();
     f.attempt.wall_s = elapsed();
     f.attempt.steps = claim.start_step;
-    cx.writer.call([&](db::Database& d) { db::finish_job(d, claim, cx.owner, f); }).get();
+    try {
+      store(cx, [&](db::Database& d) { db::finish_job(d, claim, cx.owner, f); });
+    } catch (const StorageFault&) {
+      released = true;
+    }
   }
   {
     std::lock_guard<std::mutex> l(cx.board.mutex());
@@ -301,14 +339,16 @@ void run_one(Context& cx, std::size_t slot_index, const db::Claim& claim) {
 }
 
 void worker(Context& cx, std::size_t slot_index) {
-  while (stop_signal() == 0) {
-    std::optional<db::Claim> claim = cx.writer
-                                         .call([&](db::Database& d) {
-                                           return db::claim_next(d, cx.study_id, cx.owner, cx.lease_s,
-                                                                 cx.opt.retry_failed, cx.build,
-                                                                 cx.opt.take_over_running);
-                                         })
-                                         .get();
+  while (stop_signal() == 0 && !cx.storage.failed) {
+    std::optional<db::Claim> claim;
+    try {
+      claim = store(cx, [&](db::Database& d) {
+        return db::claim_next(d, cx.study_id, cx.owner, cx.lease_s, cx.opt.retry_failed, cx.build,
+                              cx.opt.take_over_running);
+      });
+    } catch (const StorageFault&) {
+      return;
+    }
     if (!claim) return;
     run_one(cx, slot_index, *claim);
   }
@@ -355,13 +395,25 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
   std::vector<db::JobRecord> records;
   records.reserve(study.jobs.size());
   for (const auto& j : study.jobs) records.push_back({j.id, j.params_json});
-  const std::int64_t study_id =
-      writer.call([&](db::Database& d) { return db::register_study(d, {study.name, study.title, study.spec}, records); })
-          .get();
+  // A file-size limit (ulimit -f) is a storage fault like a full disk: the
+  // write fails (EFBIG) instead of the process dying of SIGXFSZ.
+  std::signal(SIGXFSZ, SIG_IGN);
+  std::int64_t study_id = 0;
+  try {
+    study_id = writer
+                   .call([&](db::Database& d) {
+                     return db::register_study(d, {study.name, study.title, study.spec}, records);
+                   })
+                   .get();
+  } catch (const db::DbError& e) {
+    std::fprintf(stderr, "granstudy: error: %s (nothing was run)\n", e.what());
+    return 1;
+  }
 
   Board board(static_cast<std::size_t>(jobs), opt.progress, opt.quiet);
+  StorageHealth storage;
   Context cx{study, opt, writer, board, study_id, db::make_owner_id(),
-             std::max(30.0, 2.0 * opt.checkpoint_every + 30.0), db::this_build(), {}};
+             std::max(30.0, 2.0 * opt.checkpoint_every + 30.0), db::this_build(), {}, storage};
   for (const auto& j : study.jobs) cx.by_id[j.id] = &j;
 
   std::vector<std::string> ids;
@@ -370,7 +422,7 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
   auto count_states = [&] {
     std::size_t done = 0, failed = 0;
     elsewhere = 0;
-    const auto states = writer.call([&](db::Database& d) { return db::states_of(d, ids); }).get();
+    const auto states = store(cx, [&](db::Database& d) { return db::states_of(d, ids); });
     for (const auto& [id, s] : states) {
       done += s == "done";
       failed += s == "failed";
@@ -378,13 +430,16 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
     }
     return std::pair{done, failed};
   };
-  {
+  try {
     auto [done, failed] = count_states();
     board.set_totals(study.jobs.size(), done, opt.retry_failed ? 0 : failed);
     if (!opt.quiet)
       std::fprintf(opt.progress, "study %s%s: %zu jobs, %zu done, %zu failed; running up to %d at once (database %s)\n",
                    study.name.c_str(), shard_label(opt).c_str(), study.jobs.size(), done, failed, jobs,
                    opt.db_path.c_str());
+  } catch (const StorageFault& e) {
+    std::fprintf(stderr, "granstudy: error: %s (nothing was run)\n", e.what());
+    return 1;
   }
 
   install_stop_handlers();
@@ -404,8 +459,12 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
   while (!finished) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     board.tick(static_cast<std::size_t>(jobs));
-    if (std::chrono::duration<double>(clock_type::now() - last_renew).count() > cx.lease_s / 3) {
-      writer.call([&](db::Database& d) { db::renew_leases(d, cx.owner, cx.lease_s); }).get();
+    if (!cx.storage.failed && std::chrono::duration<double>(clock_type::now() - last_renew).count() > cx.lease_s / 3) {
+      try {
+        store(cx, [&](db::Database& d) { db::renew_leases(d, cx.owner, cx.lease_s); });
+      } catch (const StorageFault&) {
+        // recorded in cx: the workers stop at their next check
+      }
       last_renew = clock_type::now();
     }
   }
@@ -414,8 +473,27 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
   restore_default_handlers();
 
   const int sig = stop_signal();
-  auto [done, failed] = count_states();
+  if (cx.storage.failed) {
+    // Nothing more is written: the jobs this process held stay running for
+    // an owner that is gone once it exits, so the next run (with space freed,
+    // or the file moved) resumes them from their last checkpoints.
+    writer_ptr.reset();
+    std::signal(SIGXFSZ, SIG_DFL);
+    std::fprintf(opt.out, "study %s%s: stopped: the database could not be written; no job was marked failed for it, "
+                          "run again once the storage is fixed to resume\n",
+                 study.name.c_str(), shard_label(opt).c_str());
+    std::fprintf(stderr, "granstudy: error: %s\n", cx.storage.error.c_str());
+    return 1;
+  }
+  std::size_t done = 0, failed = 0;
+  try {
+    std::tie(done, failed) = count_states();
+  } catch (const StorageFault& e) {
+    std::fprintf(stderr, "granstudy: error: %s\n", e.what());
+    return 1;
+  }
   writer_ptr.reset();  // every transaction committed and the file closed before the caller acts (e.g. requeues)
+  std::signal(SIGXFSZ, SIG_DFL);
   const std::size_t other = study.jobs.size() - done - failed;
   std::fprintf(opt.out, "study %s%s: %zu jobs: %zu done, %zu failed, %zu not finished", study.name.c_str(),
                shard_label(opt).c_str(), study.jobs.size(), done, failed, other);

@@ -78,3 +78,10 @@ set_tests_properties(run.shards_merge PROPERTIES TIMEOUT 300)
 set_tests_properties(slurm.array_requeue_merge PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 add_test(NAME cli.slurm_help COMMAND ${GS} slurm --help)
 add_test(NAME cli.merge_help COMMAND ${GS} merge --help)
+
+# A database that cannot grow (ulimit -f: writes fail as on a full disk):
+# exit 1 with one line, nothing marked failed, integrity ok, resumes to the same tables.
+add_test(NAME run.disk_full_loses_nothing
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_disk_full.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_disk_full
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(run.disk_full_loses_nothing PROPERTIES TIMEOUT 300)

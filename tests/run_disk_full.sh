@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# A sweep whose database cannot grow (a file-size limit, ulimit -f: writes
+# fail like on a full disk) stops cleanly: exit 1 with one line naming the
+# file and the cause, no abort, no job marked failed, the file passes
+# integrity_check; run again without the limit, it resumes and ends with the
+# science tables of an uninterrupted run. Then the same for a shard file
+# (rollback journal).
+#   tests/run_disk_full.sh GRANSTUDY WORKDIR SOURCE_DIR
+set -euo pipefail
+GS=$1
+DIR=$2
+SRC=$3
+rm -rf "$DIR" && mkdir -p "$DIR" && cd "$DIR"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+cat > tiny.json <<'JSON'
+{"name": "tiny", "params": {"N": 150, "Lx": 4, "Ly": 4, "phi_i": 0.3, "bulk_bottom": 1, "bulk_top": 1,
+ "ke_stop": 1e-6}, "grid": {"mu": [0, 0.5], "kn": [2e5, 2e6], "seed": [1, 2]}}
+JSON
+"$GS" run tiny.json --db straight.db --jobs 2 --quiet > /dev/null
+bash "$SRC/tests/science_tables.sh" straight.db > straight.txt
+
+for mode in wal shard; do
+  extra=()
+  [[ $mode == shard ]] && extra=(--shard 0/1)
+  set +e
+  (ulimit -f 300; "$GS" run tiny.json --db full.db --jobs 2 --checkpoint-every 0.2 --quiet "${extra[@]}" \
+     > out.txt 2> err.txt)
+  rc=$?
+  set -e
+  [[ $rc -eq 1 ]] || fail "$mode: a sweep on a full file exited $rc, not 1 ($(cat err.txt))"
+  [[ $(wc -l < err.txt) -eq 1 ]] || fail "$mode: more than one line of error: $(cat err.txt)"
+  grep -q "^granstudy: error: full.db: .*\(disk I/O error\|database or disk is full\)" err.txt ||
+    fail "$mode: the error does not name the file and the cause: $(cat err.txt)"
+  [[ $(sqlite3 full.db "PRAGMA integrity_check") == ok ]] || fail "$mode: integrity_check after the fault"
+  failed=$(sqlite3 full.db "SELECT count(*) FROM jobs WHERE state = 'failed'")
+  [[ $failed -eq 0 ]] || fail "$mode: $failed jobs were marked failed for a storage error"
+  done_before=$(sqlite3 full.db "SELECT count(*) FROM jobs WHERE state = 'done'")
+  [[ $done_before -lt 8 ]] || fail "$mode: the limit did not bite (all 8 jobs done)"
+  "$GS" run tiny.json --db full.db --jobs 2 --quiet "${extra[@]}" > /dev/null || fail "$mode: the resumed sweep failed"
+  bash "$SRC/tests/science_tables.sh" full.db > full.txt
+  cmp -s straight.txt full.txt || fail "$mode: the resumed sweep's science tables differ from an uninterrupted run"
+  echo "$mode: stopped with $done_before of 8 jobs done: $(cat err.txt); resumed to the same science tables"
+  rm -f full.db full.db-wal full.db-shm full.db-journal
+done
