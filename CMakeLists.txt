@@ -10,6 +10,19 @@ option(GRANSTUDY_NATIVE "Compile for this CPU only (-march=native)" OFF)
 option(GRANSTUDY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRANSTUDY_BUILD_BENCH "Build the benchmark executable" ON)
 
+# Sanitizer builds (scripts/sanitize.sh): "address" = AddressSanitizer +
+# UndefinedBehaviorSanitizer, "thread" = ThreadSanitizer; every target of ours.
+set(GRANSTUDY_SANITIZE "" CACHE STRING "Sanitizer build: address (ASan + UBSan), thread (TSan), or empty")
+if(GRANSTUDY_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+elseif(GRANSTUDY_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT GRANSTUDY_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "GRANSTUDY_SANITIZE=${GRANSTUDY_SANITIZE}: expected address, thread or empty")
+endif()
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

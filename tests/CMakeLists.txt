@@ -13,7 +13,8 @@ add_executable(granstudy_tests
   test_study.cpp
   test_db.cpp
   test_figures.cpp
-  test_shard.cpp)
+  test_shard.cpp
+  test_threads.cpp)
 target_link_libraries(granstudy_tests PRIVATE granstudy::engine granstudy::db granstudy::runner granstudy::figures
   granstudy::warnings GTest::gtest_main)
 gtest_discover_tests(granstudy_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
