@@ -12,15 +12,21 @@ option(GRANSTUDY_BUILD_BENCH "Build the benchmark executable" ON)
 
 # Sanitizer builds (scripts/sanitize.sh): "address" = AddressSanitizer +
 # UndefinedBehaviorSanitizer, "thread" = ThreadSanitizer; every target of ours.
-set(GRANSTUDY_SANITIZE "" CACHE STRING "Sanitizer build: address (ASan + UBSan), thread (TSan), or empty")
+set(GRANSTUDY_SANITIZE "" CACHE STRING "Sanitizer build: address (ASan + UBSan), thread (TSan), fuzzer (libFuzzer, clang), or empty")
 if(GRANSTUDY_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 elseif(GRANSTUDY_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+elseif(GRANSTUDY_SANITIZE STREQUAL "fuzzer")
+  # libFuzzer (clang): everything instrumented for coverage, ASan and UBSan;
+  # tests/fuzz/ links its targets with -fsanitize=fuzzer (scripts/fuzz.sh).
+  set(GRANSTUDY_FUZZ ON)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 elseif(NOT GRANSTUDY_SANITIZE STREQUAL "")
-  message(FATAL_ERROR "GRANSTUDY_SANITIZE=${GRANSTUDY_SANITIZE}: expected address, thread or empty")
+  message(FATAL_ERROR "GRANSTUDY_SANITIZE=${GRANSTUDY_SANITIZE}: expected address, thread, fuzzer or empty")
 endif()
 
 set(CMAKE_CXX_STANDARD 20)

@@ -3,6 +3,9 @@
 #include <bit>
 #include <chrono>
 #include <cstring>
+#include <algorithm>
+#include <limits>
+#include <cmath>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -81,6 +84,47 @@ class Reader {
 
 }  // namespace
 
+// A restored state must be safe to step: the checksum guards against
+// accidents, these checks against a blob that is well formed but not one
+// the engine wrote (found by fuzzing, tests/fuzz/fuzz_checkpoint.cpp).
+void validate_restored(const GrainState& s, const NeighborList& nl, bool tangential) {
+  const auto bad = [](const std::string& what) { throw CheckpointError("checkpoint holds an impossible state: " + what); };
+  const std::size_t n = s.x.size();
+  if (n == 0 || s.n_mobile == 0) bad("no grains");
+  if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) bad("too many grains");
+  if (!(std::isfinite(s.Lx) && std::isfinite(s.Ly) && s.Lx > 0 && s.Ly > 0)) bad("box size");
+  const auto finite = [](const Vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); };
+  double rmax = 0.0;
+  std::vector<char> seen(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!finite(s.x[i]) || !finite(s.v[i]) || !finite(s.omega[i]) || !finite(s.f[i]) || !finite(s.torque[i]))
+      bad("a non-finite position, velocity or force");
+    if (!(std::isfinite(s.radius[i]) && s.radius[i] > 0 && std::isfinite(s.mass[i]) && s.mass[i] > 0))
+      bad("a radius or mass that is not positive");
+    rmax = std::max(rmax, s.radius[i]);
+    const auto t = s.tag[i];
+    if (t < 0 || static_cast<std::size_t>(t) >= n || seen[static_cast<std::size_t>(t)]) bad("grain tags");
+    seen[static_cast<std::size_t>(t)] = 1;
+  }
+  // The neighbor grid's limits (neighbor.cpp make_grid): 3 to 1e5 cells of d + skin.
+  const double cell = 2.0 * rmax + nl.skin;
+  if (s.Lx < 3.0 * cell || s.Ly < 3.0 * cell || s.Lx > 1e5 * cell || s.Ly > 1e5 * cell) bad("the box size for the grains");
+  for (std::size_t i = 0; i < n; ++i)
+    if (s.x[i].x < -s.Lx || s.x[i].x > 2.0 * s.Lx || s.x[i].y < -s.Ly || s.x[i].y > 2.0 * s.Ly)
+      bad("a grain far outside the periodic box");
+  if (nl.offset.front() != 0 || static_cast<std::size_t>(nl.offset.back()) != nl.partner.size()) bad("list offsets");
+  for (std::size_t i = 0; i < s.n_mobile; ++i)
+    if (nl.offset[i + 1] < nl.offset[i]) bad("list offsets");
+  for (std::size_t k = 0; k < nl.partner.size(); ++k) {
+    const auto j = nl.partner[k];
+    if (j < 0 || static_cast<std::size_t>(j) >= n) bad("a neighbor index");
+    if (nl.image_x[k] < -1 || nl.image_x[k] > 1 || nl.image_y[k] < -1 || nl.image_y[k] > 1) bad("a periodic image");
+  }
+  if (tangential ? nl.shear.size() != nl.partner.size() : !(nl.shear.empty() || nl.shear.size() == nl.partner.size()))
+    bad("tangential history");
+  if (nl.x_at_build.size() != s.n_mobile) bad("list positions");
+}
+
 struct CheckpointAccess {
   static void write(const Simulation& sim, Writer& w) {
     w.str(params_to_json(sim.params_).dump());
@@ -122,6 +166,7 @@ struct CheckpointAccess {
         nl.offset.size() != s.n_mobile + 1 || nl.image_x.size() != nl.partner.size() ||
         nl.image_y.size() != nl.partner.size())
       throw CheckpointError("checkpoint arrays are inconsistent");
+    validate_restored(s, nl, sim.force_.tangential);
     sim.force_.uniform = uniform_grains(s);
   }
 };

@@ -54,17 +54,21 @@ struct CellGrid {
   int nx = 1, ny = 1, nz = 1;
   double hx = 1, hy = 1, hz = 1, zmin = 0;
   int index(const Vec3& q) const {
-    const int ix = std::clamp(static_cast<int>(q.x / hx), 0, nx - 1);
-    const int iy = std::clamp(static_cast<int>(q.y / hy), 0, ny - 1);
+    // Clamped before the conversion to int (a far-away grain would overflow
+    // it); in range the cell is that of the plain conversion.
+    const int ix = static_cast<int>(std::clamp(q.x / hx, 0.0, static_cast<double>(nx - 1)));
+    const int iy = static_cast<int>(std::clamp(q.y / hy, 0.0, static_cast<double>(ny - 1)));
     // Clamping in z is safe: everything above the top lands in the top cell,
     // which still neighbours the cell below it.
-    const int iz = std::clamp(static_cast<int>((q.z - zmin) / hz), 0, nz - 1);
+    const int iz = static_cast<int>(std::clamp((q.z - zmin) / hz, 0.0, static_cast<double>(nz - 1)));
     return (iz * ny + iy) * nx + ix;
   }
 };
 
 CellGrid make_grid(const GrainState& s, double cutoff) {
   CellGrid g;
+  if (!(s.Lx / cutoff <= 1e5 && s.Ly / cutoff <= 1e5))
+    throw std::runtime_error("box too large for the neighbor grid: at most 1e5 cells along x and y");
   g.nx = static_cast<int>(std::floor(s.Lx / cutoff));
   g.ny = static_cast<int>(std::floor(s.Ly / cutoff));
   if (g.nx < 3 || g.ny < 3) throw std::runtime_error("box too small for the neighbor grid: need L >= 3 (d + skin)");

@@ -226,6 +226,10 @@ std::string strip_comment(const std::string& line) {
 GrainState read_lammps_data(const std::string& path) {
   std::ifstream in(path);
   if (!in) fail(path, 0, "cannot open start file");
+  return read_lammps_data(in, path);
+}
+
+GrainState read_lammps_data(std::istream& in, const std::string& path) {
   std::string line;
   int lineno = 0;
   long long natoms = -1;

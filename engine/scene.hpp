@@ -3,6 +3,7 @@
 #pragma once
 
 #include <stdexcept>
+#include <istream>
 #include <string>
 
 #include "engine/params.hpp"
@@ -34,6 +35,8 @@ struct StartFileError : std::runtime_error {
 // Type 2 is the fixed bed. The box comes from the header; x, y are shifted so
 // that the box starts at 0. An optional Velocities section is honoured.
 GrainState read_lammps_data(const std::string& path);
+// The same from a stream; `path` names it in errors.
+GrainState read_lammps_data(std::istream& in, const std::string& path);
 void write_lammps_data(const std::string& path, const GrainState& s);
 
 }  // namespace granstudy

@@ -161,18 +161,21 @@ Study load_study(const std::string& path) {
   if (!in) throw StudyError(path, "file", "", "cannot open study file");
   std::stringstream buf;
   buf << in.rdbuf();
+  const std::string base_dir = fs::path(path).has_parent_path() ? fs::path(path).parent_path().string() : ".";
+  return study_from_text(buf.str(), path, base_dir);
+}
+
+Study study_from_text(const std::string& text, const std::string& file, const std::string& base_dir) {
   ordered spec;
   try {
-    spec = ordered::parse(buf.str());
+    spec = ordered::parse(text);
   } catch (const ordered::parse_error& e) {
     // e.byte is the offset; report it as a line number.
-    const std::string text = buf.str();
     const std::size_t upto = std::min<std::size_t>(e.byte, text.size());
     const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n');
-    throw StudyError(path, "line " + std::to_string(line), "", "malformed JSON");
+    throw StudyError(file, "line " + std::to_string(line), "", "malformed JSON");
   }
-  const std::string base_dir = fs::path(path).has_parent_path() ? fs::path(path).parent_path().string() : ".";
-  return parse_study(spec, path, base_dir);
+  return parse_study(spec, file, base_dir);
 }
 
 }  // namespace granstudy::runner

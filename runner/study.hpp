@@ -39,6 +39,8 @@ struct Study {
 inline constexpr std::size_t kMaxJobsPerStudy = 100000;
 
 Study load_study(const std::string& path);
+// A study file's text (`file` names it in errors; start files are relative to base_dir).
+Study study_from_text(const std::string& text, const std::string& file, const std::string& base_dir);
 // The spec is an ordered_json so that grid axes expand in file order (last axis fastest).
 Study parse_study(const nlohmann::ordered_json& spec, const std::string& file, const std::string& base_dir);
 

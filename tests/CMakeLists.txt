@@ -86,3 +86,4 @@ add_test(NAME run.disk_full_loses_nothing
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_disk_full.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_disk_full
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(run.disk_full_loses_nothing PROPERTIES TIMEOUT 300)
+add_subdirectory(fuzz)
