@@ -146,7 +146,6 @@ int cmd_slurm(int argc, char** argv) {
 }
 
 int cmd_merge(int argc, char** argv) {
-  std::string tmp;
   try {
     Args a(argc, argv, 2);
     if (a.flag("help")) {
@@ -166,7 +165,6 @@ int cmd_merge(int argc, char** argv) {
       const std::string abs = fs::weakly_canonical(fs::absolute(in)).string();
       if (abs == out_abs) throw UsageError(in + " is both an input and --into");
       if (!seen.insert(abs).second) throw UsageError(in + " is given twice");
-      db::check_merge_input(in);
     }
     if (manifest.empty()) {
       // D/shards/shard-I.db: D/manifest.json, when every input has the same one.
@@ -183,41 +181,7 @@ int cmd_merge(int argc, char** argv) {
       const auto m = runner::read_manifest(manifest);
       for (const auto& j : m.at("jobs")) manifest_jobs.push_back(j.at("job_id").get<std::string>());
     }
-    if (fs::exists(into)) {
-      if (fs::exists(into + "-wal") && fs::file_size(into + "-wal") > 0)
-        throw UsageError(into + " is open in another process (or was not closed cleanly: it has a -wal file); "
-                         "close it, or open it once with `granstudy status --db " + into + "`");
-      db::check_merge_input(into);
-    }
-    tmp = into + ".merging";
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    fs::remove(tmp + "-journal", ec);
-    if (fs::exists(into)) {
-      db::Database src(into, db::OpenMode::read_only);
-      db::Stmt v = src.prepare("VACUUM INTO ?1");
-      v.bind(1, tmp).run();
-    }
-    db::MergeStats total;
-    {
-      db::Database out(tmp, db::OpenMode::read_write, db::Journal::rollback);
-      for (const auto& in : inputs) {
-        const db::MergeStats s = db::merge_database(out, in, into);
-        std::fprintf(stderr, "merged %s: %zu jobs new, %zu replaced, %zu identical, %zu kept, %zu runs added\n",
-                     in.c_str(), s.jobs_added, s.jobs_replaced, s.jobs_same, s.jobs_kept, s.runs_added);
-        total.jobs_added += s.jobs_added;
-        total.jobs_replaced += s.jobs_replaced;
-        total.jobs_same += s.jobs_same;
-        total.runs_added += s.runs_added;
-      }
-      db::Stmt ic = out.prepare("PRAGMA integrity_check");
-      ic.step();
-      if (ic.text(0) != "ok") throw db::DbError(tmp + ": merged file fails integrity_check: " + ic.text(0));
-    }
-    fs::remove(into + "-wal", ec);
-    fs::remove(into + "-shm", ec);
-    fs::rename(tmp, into);
-    tmp.clear();
+    const db::MergeStats total = db::merge_files(inputs, into, stderr);
     std::printf("merged %zu inputs into %s: %zu jobs new, %zu replaced, %zu already there\n", inputs.size(),
                 into.c_str(), total.jobs_added, total.jobs_replaced, total.jobs_same);
     if (!manifest_jobs.empty()) {
@@ -233,11 +197,6 @@ int cmd_merge(int argc, char** argv) {
     }
     return 0;
   } catch (const std::exception& e) {
-    if (!tmp.empty()) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      fs::remove(tmp + "-journal", ec);
-    }
     return fail(e);
   }
 }

@@ -18,6 +18,7 @@
 #include "runner/files.hpp"
 #include "db/database.hpp"
 #include "db/store.hpp"
+#include "engine/output.hpp"
 #include "runner/runner.hpp"
 #include "runner/slurm.hpp"
 #include "runner/study.hpp"
@@ -137,17 +138,11 @@ int cmd_status(int argc, char** argv) {
       }
       std::printf("  %-10s %lld\n", r.state.c_str(), static_cast<long long>(r.count));
     }
-    db::Stmt failed = d.prepare(
-        "SELECT j.job_id, j.reason FROM jobs j WHERE j.state = 'failed' AND (?1 IS NULL OR j.job_id IN "
-        "(SELECT job_id FROM study_jobs sj JOIN studies s ON s.study_id = sj.study_id WHERE s.name = ?1)) "
-        "ORDER BY j.job_id");
-    if (name) failed.bind(1, *name);
-    else failed.bind_null(1);
     bool header = false;
-    while (failed.step()) {
+    for (const auto& f : db::failed_jobs(d, name)) {
       if (!header) std::printf("\nfailed jobs:\n");
       header = true;
-      std::printf("  %s  %s\n", failed.text(0).c_str(), failed.text(1).c_str());
+      std::printf("  %s  %s\n", f.job_id.c_str(), f.reason.c_str());
     }
     return 0;
   } catch (const std::exception& e) {
@@ -269,49 +264,32 @@ int cmd_export(int argc, char** argv) {
     if (pos.size() != 1) throw UsageError("export needs exactly one JOB (hash or prefix)");
     if (format != "lammps-dump" && format != "csv") throw UsageError("--format " + format + ": expected lammps-dump or csv");
     db::Database d(path, db::OpenMode::read_only);
-    std::vector<std::string> matches;
-    {
-      db::Stmt st = d.prepare("SELECT job_id FROM jobs WHERE substr(job_id, 1, length(?1)) = ?1 ORDER BY job_id");
-      st.bind(1, pos[0]);
-      while (st.step()) matches.push_back(st.text(0));
-    }
+    const std::vector<std::string> matches = db::jobs_with_prefix(d, pos[0]);
     if (matches.empty()) throw UsageError("no job " + pos[0] + " in " + path);
     if (matches.size() > 1)
       throw UsageError("job prefix " + pos[0] + " is ambiguous: " + std::to_string(matches.size()) + " jobs match");
     const std::string job = matches.front();
-    db::Stmt box = d.prepare("SELECT box_x, box_y, steps FROM results WHERE job_id = ?1");
-    box.bind(1, job);
-    if (!box.step()) throw UsageError("job " + job + " has no final configuration (not done)");
-    const double Lx = box.real(0), Ly = box.real(1);
-    const auto steps = box.int64(2);
-    db::Stmt g = d.prepare("SELECT id, type, x, y, z, radius, vx, vy, vz FROM final_grains WHERE job_id = ?1 ORDER BY id");
-    g.bind(1, job);
+    const auto fc = db::final_configuration(d, job);
+    if (!fc) throw UsageError("job " + job + " has no final configuration (not done)");
     std::ostringstream os;
-    std::vector<std::string> lines;
-    double zmin = 0, zmax = 1;
-    char buf[512];
-    while (g.step()) {
-      zmin = std::min(zmin, g.real(4) - g.real(5));
-      zmax = std::max(zmax, g.real(4) + g.real(5));
-      std::snprintf(buf, sizeof buf, format == "csv" ? "%lld,%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n"
-                                                     : "%lld %lld %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
-                    static_cast<long long>(g.int64(0)), static_cast<long long>(g.int64(1)), g.real(2), g.real(3),
-                    g.real(4), g.real(5), g.real(6), g.real(7), g.real(8));
-      lines.emplace_back(buf);
-    }
+    const GrainState& s = fc->state;
     if (format == "csv") {
+      // The dump's columns and order (engine/output.cpp), comma-separated.
       os << "id,type,x,y,z,radius,vx,vy,vz\n";
+      char buf[512];
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        std::snprintf(buf, sizeof buf, "%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s.tag[i] + 1,
+                      s.is_bed(i) ? 2 : 1, s.x[i].x, s.x[i].y, s.x[i].z, s.radius[i], s.v[i].x, s.v[i].y, s.v[i].z);
+        os << buf;
+      }
     } else {
-      os << "ITEM: TIMESTEP\n" << steps << "\nITEM: NUMBER OF ATOMS\n" << lines.size() << "\n";
-      std::snprintf(buf, sizeof buf, "ITEM: BOX BOUNDS pp pp fm\n0 %.17g\n0 %.17g\n%.17g %.17g\n", Lx, Ly, zmin, zmax);
-      os << buf << "ITEM: ATOMS id type x y z radius vx vy vz\n";
+      write_dump(os, s, fc->steps);
     }
-    for (const auto& l : lines) os << l;
     if (out_path.empty()) {
       std::fputs(os.str().c_str(), stdout);
     } else {
       runner::write_atomically(out_path, os.str());
-      std::fprintf(stderr, "wrote %s (%zu grains of job %s)\n", out_path.c_str(), lines.size(), job.c_str());
+      std::fprintf(stderr, "wrote %s (%zu grains of job %s)\n", out_path.c_str(), s.size(), job.c_str());
     }
     return 0;
   } catch (const std::exception& e) {

@@ -1,5 +1,6 @@
 #include "db/merge.hpp"
 
+#include <filesystem>
 #include <optional>
 
 #include "engine/checkpoint.hpp"
@@ -191,6 +192,58 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
   }
   out.exec("DETACH DATABASE src");
   return stats;
+}
+
+MergeStats merge_files(const std::vector<std::string>& inputs, const std::string& into, std::FILE* log) {
+  namespace fs = std::filesystem;
+  for (const auto& in : inputs) check_merge_input(in);
+  if (fs::exists(into)) {
+    std::error_code ec;
+    if (fs::exists(into + "-wal") && fs::file_size(into + "-wal", ec) > 0)
+      throw DbError(into + " is open in another process (or was not closed cleanly: it has a -wal file); close "
+                    "it, or open it once with `granstudy status --db " + into + "`");
+    check_merge_input(into);
+  }
+  const std::string tmp = into + ".merging";
+  const auto remove_tmp = [&] {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    fs::remove(tmp + "-journal", ec);
+  };
+  remove_tmp();
+  MergeStats total;
+  try {
+    if (fs::exists(into)) {
+      Database src(into, OpenMode::read_only);
+      Stmt v = src.prepare("VACUUM INTO ?1");
+      v.bind(1, tmp).run();
+    }
+    {
+      Database out(tmp, OpenMode::read_write, Journal::rollback);
+      for (const auto& in : inputs) {
+        const MergeStats s = merge_database(out, in, into);
+        if (log)
+          std::fprintf(log, "merged %s: %zu jobs new, %zu replaced, %zu identical, %zu kept, %zu runs added\n",
+                       in.c_str(), s.jobs_added, s.jobs_replaced, s.jobs_same, s.jobs_kept, s.runs_added);
+        total.jobs_added += s.jobs_added;
+        total.jobs_replaced += s.jobs_replaced;
+        total.jobs_same += s.jobs_same;
+        total.jobs_kept += s.jobs_kept;
+        total.runs_added += s.runs_added;
+      }
+      Stmt ic = out.prepare("PRAGMA integrity_check");
+      ic.step();
+      if (ic.text(0) != "ok") throw DbError(tmp + ": the merged file fails integrity_check: " + ic.text(0));
+    }
+    std::error_code ec;
+    fs::remove(into + "-wal", ec);
+    fs::remove(into + "-shm", ec);
+    fs::rename(tmp, into);
+  } catch (...) {
+    remove_tmp();
+    throw;
+  }
+  return total;
 }
 
 std::vector<std::string> jobs_not_done(Database& db, const std::vector<std::string>& job_ids) {

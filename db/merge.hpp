@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,14 @@ void check_merge_input(const std::string& path);
 // the job and both files.
 // `out_name` is how messages name the output (it may be written under a temporary name).
 MergeStats merge_database(Database& out, const std::string& input_path, const std::string& out_name);
+
+// Merge the input files into the file `into` (created if absent), all or
+// nothing: every input is checked first (check_merge_input, and `into` too if
+// it exists), the merge is written to `into`.merging (a copy of `into`, by
+// VACUUM INTO, with a rollback journal), checked, and renamed over `into`.
+// Refuses an `into` that another process has open (a non-empty -wal file).
+// Says what each input brought on `log`.
+MergeStats merge_files(const std::vector<std::string>& inputs, const std::string& into, std::FILE* log);
 
 // Of these job ids, those that are not done in `db` (absent ones included).
 std::vector<std::string> jobs_not_done(Database& db, const std::vector<std::string>& job_ids);

@@ -358,4 +358,53 @@ std::vector<std::pair<std::string, std::string>> states_of(Database& db, const s
   return out;
 }
 
+std::vector<std::string> jobs_with_prefix(Database& db, const std::string& prefix) {
+  std::vector<std::string> out;
+  Stmt st = db.prepare("SELECT job_id FROM jobs WHERE substr(job_id, 1, length(?1)) = ?1 ORDER BY job_id");
+  st.bind(1, prefix);
+  while (st.step()) out.push_back(st.text(0));
+  return out;
+}
+
+std::optional<FinalConfiguration> final_configuration(Database& db, const std::string& job_id) {
+  FinalConfiguration fc;
+  {
+    Stmt box = db.prepare("SELECT box_x, box_y, steps FROM results WHERE job_id = ?1");
+    box.bind(1, job_id);
+    if (!box.step()) return std::nullopt;
+    fc.state.Lx = box.real(0);
+    fc.state.Ly = box.real(1);
+    fc.steps = box.int64(2);
+  }
+  // Mobile grains (type 1) first, then the bed, each by id: the engine's order.
+  Stmt g = db.prepare(
+      "SELECT id, type, x, y, z, radius, vx, vy, vz FROM final_grains WHERE job_id = ?1 ORDER BY type, id");
+  g.bind(1, job_id);
+  GrainState& s = fc.state;
+  while (g.step()) {
+    const std::size_t i = s.x.size();
+    s.resize(i + 1);
+    s.tag[i] = static_cast<std::int32_t>(g.int64(0) - 1);
+    if (g.int64(1) == 1) s.n_mobile = i + 1;
+    s.x[i] = {g.real(2), g.real(3), g.real(4)};
+    s.radius[i] = g.real(5);
+    s.mass[i] = 8.0 * s.radius[i] * s.radius[i] * s.radius[i];  // density 6/pi: m = d^3 (docs/model.md units)
+    s.v[i] = {g.real(6), g.real(7), g.real(8)};
+  }
+  s.refresh_derived();
+  return fc;
+}
+
+std::vector<FailedJob> failed_jobs(Database& db, const std::optional<std::string>& study) {
+  std::vector<FailedJob> out;
+  Stmt st = db.prepare(
+      "SELECT j.job_id, j.reason FROM jobs j WHERE j.state = 'failed' AND (?1 IS NULL OR j.job_id IN "
+      "(SELECT job_id FROM study_jobs sj JOIN studies s ON s.study_id = sj.study_id WHERE s.name = ?1)) "
+      "ORDER BY j.job_id");
+  if (study) st.bind(1, *study);
+  else st.bind_null(1);
+  while (st.step()) out.push_back({st.text(0), st.text(1)});
+  return out;
+}
+
 }  // namespace granstudy::db

@@ -92,6 +92,23 @@ std::vector<StateCount> job_states(Database& db, const std::optional<std::string
 // The state of each of these jobs (absent ones are not listed).
 std::vector<std::pair<std::string, std::string>> states_of(Database& db, const std::vector<std::string>& job_ids);
 
+// The ids of the jobs whose id starts with `prefix`, in order.
+std::vector<std::string> jobs_with_prefix(Database& db, const std::string& prefix);
+
+// A done job's final configuration from final_grains (positions, radii,
+// velocities; mobile grains first, as the engine holds them), and its steps.
+struct FinalConfiguration {
+  GrainState state;
+  std::int64_t steps = 0;
+};
+std::optional<FinalConfiguration> final_configuration(Database& db, const std::string& job_id);
+
+struct FailedJob {
+  std::string job_id, reason;
+};
+// Failed jobs (of one study, if given), by id.
+std::vector<FailedJob> failed_jobs(Database& db, const std::optional<std::string>& study);
+
 // A process identity for leases: host:pid:start:nonce (start: the process's
 // start time from /proc, so that a reused PID is not taken for the owner).
 std::string make_owner_id();
