@@ -108,6 +108,17 @@ Database::Database(const std::string& path, OpenMode mode, Journal journal) : pa
     db_ = nullptr;
     throw DbError(msg);
   }
+  // A constructor that throws runs no destructor: close the connection here.
+  try {
+    configure(mode, journal);
+  } catch (...) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
+
+void Database::configure(OpenMode mode, Journal journal) {
   sqlite3_busy_timeout(db_, 30000);
   exec("PRAGMA foreign_keys = ON");
   if (mode == OpenMode::read_write) {
@@ -133,9 +144,9 @@ Database::Database(const std::string& path, OpenMode mode, Journal journal) : pa
     v.step();
     const auto version = v.int64(0);
     if (version > kSchemaVersion)
-      throw DbError(path + ": database schema version " + std::to_string(version) +
+      throw DbError(path_ + ": database schema version " + std::to_string(version) +
                     " is newer than this granstudy's (" + std::to_string(kSchemaVersion) + "); upgrade granstudy");
-    if (version < 1) throw DbError(path + ": not a granstudy database (schema version 0)");
+    if (version < 1) throw DbError(path_ + ": not a granstudy database (schema version 0)");
   }
 }
 

@@ -104,6 +104,7 @@ class Database {
   bool in_transaction() const;
 
  private:
+  void configure(OpenMode mode, Journal journal);
   void migrate();
   sqlite3* db_ = nullptr;
   std::string path_;
