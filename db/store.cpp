@@ -1,5 +1,7 @@
 #include "db/store.hpp"
 
+#include "engine/params.hpp"
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -20,11 +22,6 @@ std::string hostname() {
   return buf;
 }
 
-// Column order of the per-parameter columns in `jobs`.
-const char* const kParamColumns[] = {"N", "Lx", "Ly", "phi_i", "seed", "init_ke", "bed", "gravity",
-                                     "start", "contact", "kn", "kt_ratio", "eps", "gamma_n", "gamma_t", "mu",
-                                     "dt_factor", "ke_stop", "max_steps", "ke_check_every", "skin", "fast_path",
-                                     "bulk_bottom", "bulk_top"};
 
 void bind_json(Stmt& st, int i, const nlohmann::json& v) {
   if (v.is_null()) st.bind_null(i);
@@ -136,18 +133,21 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
       st.step();
       study_id = st.int64(0);
     }
+    // One column per parameter, named as in the parameter table (engine/params.cpp,
+    // the single list of keys; tests/test_db.cpp checks db/schema.sql against it).
+    const auto& table = param_table();
     std::string sql = "INSERT OR IGNORE INTO jobs(job_id, params_json, created_at";
-    for (const char* c : kParamColumns) sql += std::string(", ") + c;
+    for (const auto& info : table) sql += ", " + std::string(info.name);
     sql += ") VALUES (?1, ?2, ?3";
-    for (std::size_t k = 0; k < std::size(kParamColumns); ++k) sql += ", ?" + std::to_string(k + 4);
+    for (std::size_t k = 0; k < table.size(); ++k) sql += ", ?" + std::to_string(k + 4);
     sql += ")";
     Stmt ins = db.prepare(sql);
     Stmt link = db.prepare("INSERT OR IGNORE INTO study_jobs(study_id, job_id) VALUES (?1, ?2)");
     for (const auto& j : jobs) {
       ins.reset();
       ins.bind(1, j.job_id).bind(2, j.params.dump()).bind(3, now);
-      for (std::size_t k = 0; k < std::size(kParamColumns); ++k)
-        bind_json(ins, static_cast<int>(k + 4), j.params.at(kParamColumns[k]));
+      for (std::size_t k = 0; k < table.size(); ++k)
+        bind_json(ins, static_cast<int>(k + 4), j.params.at(std::string(table[k].name)));
       ins.run();
       link.reset();
       link.bind(1, study_id).bind(2, j.job_id).run();

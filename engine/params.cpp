@@ -257,4 +257,10 @@ nlohmann::json params_to_json(const SimParams& p) {
   return j;
 }
 
+SimParams params_from_json(const nlohmann::json& j) {
+  SimParams p;
+  for (const auto& [k, v] : j.items()) set_param_json(p, k, v);
+  return p;
+}
+
 }  // namespace granstudy

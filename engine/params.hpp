@@ -82,6 +82,8 @@ void validate(const SimParams& p);
 
 // Every key with its value; gamma_n is null when derived from eps.
 nlohmann::json params_to_json(const SimParams& p);
+// And back (a job's stored params_json); throws ParamError for a bad key or value.
+SimParams params_from_json(const nlohmann::json& j);
 
 std::string_view to_string(ContactLaw law);
 

@@ -20,7 +20,6 @@
 #include "engine/simulation.hpp"
 #include "figures/fit.hpp"
 #include "figures/queries_sql.hpp"
-#include "runner/runner.hpp"
 #include "runner/study.hpp"
 
 namespace granstudy::figures {
@@ -434,7 +433,7 @@ bool fig1(Context& cx) {
   pick.bind(1, cx.study);
   if (!pick.step()) return false;
   const std::string job = pick.text(0);
-  const SimParams p = runner::params_from_json(nlohmann::json::parse(pick.text(1)));
+  const SimParams p = params_from_json(nlohmann::json::parse(pick.text(1)));
   const double Ly = pick.real(2);
   const GrainState initial = p.start.empty() ? build_scene(p) : read_lammps_data(p.start);
   std::ofstream csv(cx.dir / "fig1.csv");

@@ -36,12 +36,6 @@ std::string default_db_path() {
   return "granstudy.db";
 }
 
-SimParams params_from_json(const nlohmann::json& j) {
-  SimParams p;
-  for (const auto& [k, v] : j.items()) set_param_json(p, k, v);
-  return p;
-}
-
 namespace {
 
 std::string describe(const nlohmann::json& varying) {

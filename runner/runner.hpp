@@ -37,7 +37,5 @@ int run_study(const Study& study, const RunOptions& opt);
 // The default database path: $GRANSTUDY_DB, else ./granstudy.db.
 std::string default_db_path();
 
-// SimParams from a job's stored params_json.
-SimParams params_from_json(const nlohmann::json& j);
 
 }  // namespace granstudy::runner

@@ -1,6 +1,8 @@
 // Database round trips: schema and migrations, claims and leases,
 // checkpoints, results, and refusal of newer schemas.
 #include <gtest/gtest.h>
+
+#include <set>
 #include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -58,6 +60,31 @@ TEST(Database, CreatesSchemaWithVersionAndWal) {
   EXPECT_EQ(j.text(0), "wal");
   // Reopening is a no-op migration.
   Database again(t.path, OpenMode::read_write);
+}
+
+// The parameter keys live in one table (engine/params.cpp): the schema's
+// per-parameter columns of `jobs`, `granstudy params` and params_to_json must
+// all be that table, no more, no less.
+TEST(Database, SchemaColumnsAreTheParameterTable) {
+  TempDb t;
+  Database d(t.path, OpenMode::read_write);
+  std::set<std::string> columns;
+  Stmt st = d.prepare("SELECT name FROM pragma_table_info('jobs')");
+  while (st.step()) columns.insert(st.text(0));
+  for (const char* bookkeeping : {"job_id", "params_json", "state", "reason", "claimed_by", "lease_expires", "created_at"})
+    EXPECT_EQ(columns.erase(bookkeeping), 1u) << bookkeeping;
+  std::set<std::string> keys;
+  for (const auto& info : param_table()) keys.insert(std::string(info.name));
+  EXPECT_EQ(columns, keys);
+  std::set<std::string> json_keys;
+  const nlohmann::json defaults = params_to_json(SimParams{});
+  for (const auto& [k, v] : defaults.items()) json_keys.insert(k);
+  EXPECT_EQ(json_keys, keys);
+  // And a stored job reads back to the same parameters.
+  SimParams p;
+  p.mu = 0.25;
+  p.contact = ContactLaw::hertz;
+  EXPECT_EQ(params_to_json(params_from_json(params_to_json(p))), params_to_json(p));
 }
 
 TEST(Database, NewerSchemaAndForeignFilesAreRefused) {
