@@ -26,3 +26,13 @@ target_link_libraries(granstudy_engine
 # the bit-identity of every path with the scalar reference is tested
 # (tests/test_simd_paths.cpp).
 set_source_files_properties(contact_kernels.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
+
+# Under ThreadSanitizer (scripts/sanitize.sh thread) the engine itself is not
+# instrumented: it is single-threaded by design and ~30x slower under TSan,
+# which would put the sweeps of the runner tests past their time limits. The
+# runner, its writer thread and the database layer, where the threads meet,
+# stay instrumented; the engine's reentrancy is tested bit for bit
+# (tests/test_threads.cpp).
+if(GRANSTUDY_SANITIZE STREQUAL "thread")
+  target_compile_options(granstudy_engine PRIVATE -fno-sanitize=thread)
+endif()
