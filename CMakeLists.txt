@@ -23,7 +23,8 @@ elseif(GRANSTUDY_SANITIZE STREQUAL "fuzzer")
   # libFuzzer (clang): everything instrumented for coverage, ASan and UBSan;
   # tests/fuzz/ links its targets with -fsanitize=fuzzer (scripts/fuzz.sh).
   set(GRANSTUDY_FUZZ ON)
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+    -Wno-pass-failed)  # (clang notes every `omp simd` loop it leaves scalar under the sanitizers)
   add_link_options(-fsanitize=address,undefined)
 elseif(NOT GRANSTUDY_SANITIZE STREQUAL "")
   message(FATAL_ERROR "GRANSTUDY_SANITIZE=${GRANSTUDY_SANITIZE}: expected address, thread, fuzzer or empty")

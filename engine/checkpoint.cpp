@@ -159,7 +159,6 @@ struct CheckpointAccess {
     r.vec(nl.offset); r.vec(nl.partner); r.vec(nl.image_x); r.vec(nl.image_y);
     r.vec(nl.shear); r.vec(nl.x_at_build);
     nl.builds = r.pod<std::int64_t>();
-    s.refresh_derived();
     const std::size_t n = s.x.size();
     if (s.v.size() != n || s.omega.size() != n || s.f.size() != n || s.torque.size() != n ||
         s.radius.size() != n || s.mass.size() != n || s.tag.size() != n || s.n_mobile > n ||
@@ -167,6 +166,7 @@ struct CheckpointAccess {
         nl.image_y.size() != nl.partner.size())
       throw CheckpointError("checkpoint arrays are inconsistent");
     validate_restored(s, nl, sim.force_.tangential);
+    s.refresh_derived();  // (after the checks: it reads mass and radius of every grain)
     sim.force_.uniform = uniform_grains(s);
   }
 };

@@ -53,14 +53,17 @@ namespace {
 struct CellGrid {
   int nx = 1, ny = 1, nz = 1;
   double hx = 1, hy = 1, hz = 1, zmin = 0;
+  // A coordinate in cell units to a cell in [0, n): clamped before the
+  // conversion to int, which a far-away grain would overflow and a NaN (a
+  // blown-up state, about to fail the job) would make undefined; in range
+  // it is the plain conversion.
+  static int cell(double v, int n) { return v >= 0.0 ? (v < n - 1 ? static_cast<int>(v) : n - 1) : 0; }
   int index(const Vec3& q) const {
-    // Clamped before the conversion to int (a far-away grain would overflow
-    // it); in range the cell is that of the plain conversion.
-    const int ix = static_cast<int>(std::clamp(q.x / hx, 0.0, static_cast<double>(nx - 1)));
-    const int iy = static_cast<int>(std::clamp(q.y / hy, 0.0, static_cast<double>(ny - 1)));
+    const int ix = cell(q.x / hx, nx);
+    const int iy = cell(q.y / hy, ny);
     // Clamping in z is safe: everything above the top lands in the top cell,
     // which still neighbours the cell below it.
-    const int iz = static_cast<int>(std::clamp((q.z - zmin) / hz, 0.0, static_cast<double>(nz - 1)));
+    const int iz = cell((q.z - zmin) / hz, nz);
     return (iz * ny + iy) * nx + ix;
   }
 };

@@ -174,6 +174,9 @@ Study study_from_text(const std::string& text, const std::string& file, const st
     const std::size_t upto = std::min<std::size_t>(e.byte, text.size());
     const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n');
     throw StudyError(file, "line " + std::to_string(line), "", "malformed JSON");
+  } catch (const ordered::exception& e) {
+    // A number too large for a double (1e400) and the like (found by fuzzing).
+    throw StudyError(file, "JSON", "", std::string("unreadable JSON: ") + e.what());
   }
   return parse_study(spec, file, base_dir);
 }

@@ -29,6 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto j = nlohmann::json::parse(payload.substr(8, len));
     if (!j.is_object()) return 0;
     for (const auto& [k, v] : j.items()) set_param_json(p, k, v);
+    validate(p);  // a job's parameters always pass it before anything runs
   } catch (const nlohmann::json::exception&) {
     return 0;
   } catch (const ParamError&) {
@@ -46,8 +47,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     Simulation sim = Simulation::restore(p, blob);
     (void)checkpoint_state_bytes(blob);
     if (sim.state().size() <= 20000) {
-      sim.step();
-      sim.step();
+      try {
+        sim.step();
+        sim.step();
+      } catch (const std::runtime_error&) {
+        // A state that restores but blows up (a NaN position: "non-finite
+        // grain position") fails its job cleanly; only a crash is a bug.
+      }
     }
   } catch (const CheckpointError&) {
   }
