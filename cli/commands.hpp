@@ -7,6 +7,7 @@ namespace granstudy::cli {
 int cmd_simulate(int argc, char** argv);
 int cmd_scene(int argc, char** argv);
 int cmd_params(int argc, char** argv);
+int cmd_measure(int argc, char** argv);
 int cmd_run(int argc, char** argv);
 int cmd_status(int argc, char** argv);
 int cmd_query(int argc, char** argv);

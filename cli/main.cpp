@@ -21,6 +21,7 @@ void usage(std::FILE* out) {
                "  figure     regenerate a figure of the paper (CSV, PNG, SVG) from the database\n"
                "  simulate   run one pour-and-settle simulation and print its measurements\n"
                "  scene      write the generated start of a simulation as a LAMMPS data file\n"
+               "  measure    measure a static packing from a LAMMPS dump or data file (any code's)\n"
                "  params     list every parameter key with its meaning and default\n"
                "\n"
                "granstudy COMMAND --help shows the options of a command.\n");
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
   if (cmd == "simulate") return granstudy::cli::cmd_simulate(argc, argv);
   if (cmd == "scene") return granstudy::cli::cmd_scene(argc, argv);
   if (cmd == "params") return granstudy::cli::cmd_params(argc, argv);
+  if (cmd == "measure") return granstudy::cli::cmd_measure(argc, argv);
   if (cmd == "run") return granstudy::cli::cmd_run(argc, argv);
   if (cmd == "status") return granstudy::cli::cmd_status(argc, argv);
   if (cmd == "query") return granstudy::cli::cmd_query(argc, argv);

@@ -171,6 +171,103 @@ int cmd_scene(int argc, char** argv) {
   }
 }
 
+namespace {
+
+constexpr const char* kMeasureHelp =
+    "usage: granstudy measure FILE [--box LX LY] [--set KEY=VALUE]... [--bed-type T] [--json F]\n"
+    "\n"
+    "Measures a static packing written by any code with granstudy's own measurement code: z, phi_f,\n"
+    "P(z), g(r), the near-contact g(h), z and phi profiles, contacts and overlaps (the same numbers\n"
+    "a study stores). FILE is a LAMMPS text dump (ITEM: ATOMS with id, type, x y z or xs ys zs, and\n"
+    "radius or diameter, in any order; vx vy vz optional; the last snapshot counts; the periodic box\n"
+    "from its header) or a LAMMPS data file (atom_style sphere). Atoms of --bed-type (default 2) are\n"
+    "the fixed bed, whose plane is z = 0. --box overrides the periodic box. --set gives the model\n"
+    "parameters the contact forces need (kn, mu, eps ...) and the bulk region (bulk_bottom,\n"
+    "bulk_top); force ratios need the tangential history, which a dump does not hold (they come\n"
+    "out as if every contact were unstretched).\n"
+    "\n"
+    "Exit status: 0 measured, 2 bad input (a one-line error naming the file and line).\n";
+
+}  // namespace
+
+int cmd_measure(int argc, char** argv) {
+  try {
+    Args a(argc, argv, 2);
+    if (a.flag("help")) {
+      std::fputs(kMeasureHelp, stdout);
+      return 0;
+    }
+    SimParams p;
+    for (const auto& kv : a.values("set")) {
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0) bad("--set expects KEY=VALUE, got '" + kv + "'");
+      set_param(p, kv.substr(0, eq), kv.substr(eq + 1));
+    }
+    const std::string json_out = a.value("json");
+    const std::string bed_type_text = a.value("bed-type", "2");
+    const auto box = a.values("box");
+    const auto pos = a.positionals();
+    a.finish();
+    // --box LX LY: LX comes with the option, LY is left among the positionals.
+    if (box.size() > 1) bad("--box given twice");
+    if (!((box.empty() && pos.size() == 1) || (box.size() == 1 && pos.size() == 2)))
+      bad("measure needs exactly one FILE (and --box takes two lengths: --box LX LY)");
+    std::size_t file_at = 0;
+    if (pos.size() == 2 && !std::filesystem::exists(pos[0]) && std::filesystem::exists(pos[1])) file_at = 1;
+    const std::string file = pos[file_at];
+    const std::string ly_text = pos.size() == 2 ? pos[1 - file_at] : std::string();
+    char* end = nullptr;
+    const long bed_type = std::strtol(bed_type_text.c_str(), &end, 10);
+    if (*end != '\0' || bed_type < 1) bad("--bed-type " + bed_type_text + ": expected a positive atom type");
+    if (!std::filesystem::exists(file)) bad(file + ": no such file");
+    check_writable(json_out);
+    // A dump starts with ITEM: TIMESTEP; anything else is read as a data file.
+    std::string first;
+    {
+      std::ifstream in(file);
+      std::getline(in, first);
+    }
+    GrainState s = first.rfind("ITEM: TIMESTEP", 0) == 0 ? read_lammps_dump(file, static_cast<int>(bed_type))
+                                                          : read_lammps_data(file);
+    if (box.size() == 1) {
+      // --box LX LY: the first value came with the option, the second is a positional.
+      const auto number = [&](const std::string& t) {
+        char* e = nullptr;
+        const double x = std::strtod(t.c_str(), &e);
+        if (*e != '\0' || !(x > 0) || !std::isfinite(x)) bad("--box " + t + ": expected a length > 0");
+        return x;
+      };
+      s.Lx = number(box[0]);
+      s.Ly = number(ly_text);
+    }
+    p.Lx = s.Lx;
+    p.Ly = s.Ly;
+    p.N = static_cast<std::int64_t>(s.n_mobile);
+    validate(p);
+    const Simulation sim(p, std::move(s));
+    const Measurements m = measure(sim);
+    std::printf("file                 %s\n", file.c_str());
+    std::printf("grains               %zu mobile, %zu bed, box %g x %g\n", sim.state().n_mobile, sim.state().n_bed(),
+                sim.state().Lx, sim.state().Ly);
+    std::printf("surface height       %.3f d; bulk %.3f .. %.3f d, %lld grains\n", m.surface_height, m.bulk_lo,
+                m.bulk_hi, static_cast<long long>(m.n_bulk));
+    std::printf("coordination z       %.4f\n", m.coordination_number);
+    std::printf("packing fraction     %.4f\n", m.phi_final);
+    std::printf("contacts             %lld, mean overlap %.3g d, max %.3g d\n", static_cast<long long>(m.contacts),
+                m.mean_overlap, m.max_overlap);
+    if (!json_out.empty()) {
+      nlohmann::json j;
+      j["file"] = file;
+      j["params"] = params_to_json(p);
+      j["measurements"] = measurements_to_json(m);
+      runner::write_atomically(json_out, j.dump(1) + "\n");
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    return report_error(e);
+  }
+}
+
 int cmd_params(int argc, char** argv) {
   try {
     Args a(argc, argv, 2);

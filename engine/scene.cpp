@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -347,6 +348,137 @@ void write_lammps_data(const std::string& path, const GrainState& s) {
     std::fprintf(out, "%d %.17g %.17g %.17g %.17g %.17g %.17g\n", s.tag[i] + 1, s.v[i].x, s.v[i].y, s.v[i].z,
                  s.omega[i].x, s.omega[i].y, s.omega[i].z);
   if (std::fclose(out) != 0) throw StartFileError(path + ": write failed");
+}
+
+GrainState read_lammps_dump(const std::string& path, int bed_type) {
+  std::ifstream in(path);
+  if (!in) fail(path, 0, "cannot open dump file");
+  return read_lammps_dump(in, path, bed_type);
+}
+
+GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_type) {
+  struct Atom { long long id; int type; Vec3 x, v, w; double r; };
+  std::vector<Atom> atoms;
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  bool any = false;
+  std::string line;
+  int lineno = 0;
+  const auto next = [&](const char* what) {
+    if (!std::getline(in, line)) fail(path, lineno, std::string("truncated: expected ") + what);
+    ++lineno;
+  };
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty()) continue;
+    if (line.rfind("ITEM: TIMESTEP", 0) != 0) fail(path, lineno, "expected 'ITEM: TIMESTEP' (a LAMMPS text dump)");
+    next("the timestep");
+    next("ITEM: NUMBER OF ATOMS");
+    if (line.rfind("ITEM: NUMBER OF ATOMS", 0) != 0) fail(path, lineno, "expected 'ITEM: NUMBER OF ATOMS'");
+    next("the number of atoms");
+    long long n = -1;
+    {
+      std::istringstream ls(line);
+      if (!(ls >> n) || n < 1 || n > 100'000'000) fail(path, lineno, "bad number of atoms (1 to 1e8)");
+    }
+    next("ITEM: BOX BOUNDS");
+    if (line.rfind("ITEM: BOX BOUNDS", 0) != 0) fail(path, lineno, "expected 'ITEM: BOX BOUNDS'");
+    if (line.find("xy") != std::string::npos) fail(path, lineno, "triclinic boxes are not supported");
+    for (int d = 0; d < 3; ++d) {
+      next("the box bounds");
+      std::istringstream ls(line);
+      if (!(ls >> lo[d] >> hi[d]) || !(hi[d] > lo[d]) || !std::isfinite(hi[d] - lo[d]))
+        fail(path, lineno, "bad box bounds (lo < hi, two numbers)");
+    }
+    next("ITEM: ATOMS");
+    if (line.rfind("ITEM: ATOMS", 0) != 0) fail(path, lineno, "expected 'ITEM: ATOMS ...'");
+    std::vector<std::string> cols;
+    {
+      std::istringstream ls(line.substr(11));
+      for (std::string c; ls >> c;) cols.push_back(c);
+    }
+    const auto col = [&](std::initializer_list<const char*> names) {
+      for (const char* nm : names)
+        for (std::size_t k = 0; k < cols.size(); ++k)
+          if (cols[k] == nm) return static_cast<int>(k);
+      return -1;
+    };
+    const int cid = col({"id"}), ctype = col({"type"});
+    int cx = col({"x", "xu"}), cy = col({"y", "yu"}), cz = col({"z", "zu"});
+    const bool scaled = cx < 0 && col({"xs"}) >= 0;
+    if (scaled) {
+      cx = col({"xs"});
+      cy = col({"ys"});
+      cz = col({"zs"});
+    }
+    const int cr = col({"radius"}), cd = col({"diameter"});
+    const int cvx = col({"vx"}), cvy = col({"vy"}), cvz = col({"vz"});
+    const int cwx = col({"omegax"}), cwy = col({"omegay"}), cwz = col({"omegaz"});
+    if (cid < 0 || ctype < 0 || cx < 0 || cy < 0 || cz < 0 || (cr < 0 && cd < 0))
+      fail(path, lineno, "the ATOMS columns need id, type, x y z (or xs ys zs) and radius (or diameter)");
+    atoms.assign(static_cast<std::size_t>(n), Atom{});
+    std::vector<char> seen(static_cast<std::size_t>(n) + 1, 0);
+    std::vector<std::string> f(cols.size());
+    for (long long k = 0; k < n; ++k) {
+      next("an atom line (fewer atoms than the header says)");
+      std::istringstream ls(line);
+      for (auto& v : f)
+        if (!(ls >> v)) fail(path, lineno, "expected " + std::to_string(cols.size()) + " columns");
+      const auto num = [&](int c) {
+        if (c < 0) return 0.0;
+        char* end = nullptr;
+        const double x = std::strtod(f[static_cast<std::size_t>(c)].c_str(), &end);
+        if (*end != '\0' || !std::isfinite(x)) fail(path, lineno, "not a finite number: " + f[static_cast<std::size_t>(c)]);
+        return x;
+      };
+      Atom a{};
+      const double id = num(cid), type = num(ctype);
+      if (id != std::floor(id) || id < 1 || id > static_cast<double>(n)) fail(path, lineno, "atom id out of range 1..N");
+      if (type != std::floor(type) || type < 1 || type > 1000) fail(path, lineno, "bad atom type");
+      a.id = static_cast<long long>(id);
+      a.type = static_cast<int>(type);
+      if (seen[static_cast<std::size_t>(a.id)]) fail(path, lineno, "atom id " + std::to_string(a.id) + " twice");
+      seen[static_cast<std::size_t>(a.id)] = 1;
+      a.x = {num(cx), num(cy), num(cz)};
+      if (scaled) {
+        a.x.x = lo[0] + a.x.x * (hi[0] - lo[0]);
+        a.x.y = lo[1] + a.x.y * (hi[1] - lo[1]);
+        a.x.z = lo[2] + a.x.z * (hi[2] - lo[2]);
+      }
+      a.r = cr >= 0 ? num(cr) : 0.5 * num(cd);
+      if (!(a.r > 0)) fail(path, lineno, "radius must be > 0");
+      a.v = {num(cvx), num(cvy), num(cvz)};
+      a.w = {num(cwx), num(cwy), num(cwz)};
+      atoms[static_cast<std::size_t>(k)] = a;
+    }
+    any = true;  // and on to the next snapshot, if any: the last one counts
+  }
+  if (!any) fail(path, 0, "empty dump file");
+  GrainState s;
+  s.Lx = hi[0] - lo[0];
+  s.Ly = hi[1] - lo[1];
+  std::stable_sort(atoms.begin(), atoms.end(), [&](const Atom& a, const Atom& b) {
+    const bool abed = a.type == bed_type, bbed = b.type == bed_type;
+    if (abed != bbed) return !abed;
+    return a.id < b.id;
+  });
+  s.resize(atoms.size());
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < atoms.size(); ++i) {
+    const Atom& a = atoms[i];
+    if (a.type != bed_type) s.n_mobile = i + 1;
+    s.x[i] = {a.x.x - lo[0], a.x.y - lo[1], a.x.z};
+    s.x[i].x -= s.Lx * std::floor(s.x[i].x / s.Lx);
+    s.x[i].y -= s.Ly * std::floor(s.x[i].y / s.Ly);
+    s.v[i] = a.type == bed_type ? Vec3{} : a.v;
+    s.omega[i] = a.type == bed_type ? Vec3{} : a.w;
+    s.radius[i] = a.r;
+    s.mass[i] = 8.0 * a.r * a.r * a.r;
+    s.tag[i] = static_cast<std::int32_t>(i);
+    rmax = std::max(rmax, a.r);
+  }
+  if (s.n_mobile == 0) fail(path, 0, "no mobile grains (every atom is of the bed type " + std::to_string(bed_type) + ")");
+  if (s.Lx < 6.0 * rmax || s.Ly < 6.0 * rmax) fail(path, 0, "box too small: need Lx, Ly >= 3 diameters");
+  return s;
 }
 
 }  // namespace granstudy

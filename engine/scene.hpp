@@ -39,4 +39,14 @@ GrainState read_lammps_data(const std::string& path);
 GrainState read_lammps_data(std::istream& in, const std::string& path);
 void write_lammps_data(const std::string& path, const GrainState& s);
 
+// The last snapshot of a LAMMPS text dump (ITEM: TIMESTEP / NUMBER OF ATOMS /
+// BOX BOUNDS / ATOMS), e.g. from LAMMPS or LIGGGHTS: columns in any order,
+// needing id, type, x y z (or xs ys zs, scaled, or xu yu zu) and radius (or
+// diameter); vx vy vz and omegax omegay omegaz when present. Atoms of
+// `bed_type` are the fixed bed; masses are those of density 6/pi (m = d^3,
+// docs/model.md units). The periodic box is the header's x and y bounds,
+// shifted to start at 0. Throws StartFileError naming the line and why.
+GrainState read_lammps_dump(const std::string& path, int bed_type = 2);
+GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_type = 2);
+
 }  // namespace granstudy

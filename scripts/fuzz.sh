@@ -17,9 +17,9 @@ if ! command -v "$CXX" > /dev/null; then
 fi
 cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER="$CXX" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRANSTUDY_SANITIZE=fuzzer \
   -DGRANSTUDY_BUILD_BENCH=OFF -DGRANSTUDY_BUILD_TESTS=ON > /dev/null
-cmake --build build-fuzz -j"$(nproc)" --target fuzz_study fuzz_lammps_data fuzz_checkpoint > /dev/null
+cmake --build build-fuzz -j"$(nproc)" --target fuzz_study fuzz_lammps_data fuzz_lammps_dump fuzz_checkpoint > /dev/null
 status=0
-for t in study lammps_data checkpoint; do
+for t in study lammps_data lammps_dump checkpoint; do
   mkdir -p "build-fuzz/corpus/$t" "build-fuzz/crashes/$t"
   cp tests/fuzz/corpus/$t/* "build-fuzz/corpus/$t/"
   echo "fuzz: $t for ${secs}s" >&2

@@ -87,3 +87,8 @@ add_test(NAME run.disk_full_loses_nothing
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(run.disk_full_loses_nothing PROPERTIES TIMEOUT 300)
 add_subdirectory(fuzz)
+
+# granstudy measure on dumps and data files: the study's own numbers, bad files refused.
+add_test(NAME cli.measure_dump_and_data
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/measure_files.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/measure_files)
+add_test(NAME cli.measure_help COMMAND ${GS} measure --help)

@@ -3,7 +3,7 @@
 # target is linked with replay_main.cpp and run by CTest over its corpus
 # (seed inputs and every input that once crashed it: regression tests). With
 # -DGRANSTUDY_FUZZ=ON and clang (scripts/fuzz.sh) they are libFuzzer binaries.
-set(FUZZ_TARGETS study lammps_data checkpoint)
+set(FUZZ_TARGETS study lammps_data lammps_dump checkpoint)
 foreach(t IN LISTS FUZZ_TARGETS)
   add_executable(granstudy_replay_${t} fuzz_${t}.cpp replay_main.cpp)
   target_link_libraries(granstudy_replay_${t} PRIVATE granstudy::engine granstudy::runner granstudy::warnings)

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# granstudy measure: a packing written as a LAMMPS dump (any column order) or
+# data file is measured like the study measured it: a job's exported final
+# configuration gives the z and phi_f in its results row, bit for bit; a
+# truncated or malformed file is one line of error and exit 2.
+#   tests/measure_files.sh GRANSTUDY WORKDIR
+set -euo pipefail
+GS=$1
+DIR=$2
+rm -rf "$DIR" && mkdir -p "$DIR" && cd "$DIR"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+cat > one.json <<'JSON'
+{"name": "one", "params": {"N": 300, "Lx": 5, "Ly": 5, "phi_i": 0.3, "bulk_bottom": 1.5, "bulk_top": 1.5, "mu": 0.5}}
+JSON
+"$GS" run one.json --db one.db --quiet > /dev/null
+job=$(sqlite3 one.db "SELECT job_id FROM results")
+want=$(python3 -c "import sqlite3; r=sqlite3.connect('one.db').execute('SELECT coordination_number, phi_final, n_bulk FROM results').fetchone(); print('%.17g %.17g %d' % r)")
+"$GS" export "$job" --db one.db --out final.dump 2> /dev/null
+got() { python3 -c "import json,sys; m=json.load(open(sys.argv[1]))['measurements']; print('%.17g %.17g %d' % (m['coordination_number'], m['phi_final'], m['n_bulk']))" "$1"; }
+"$GS" measure final.dump --set bulk_bottom=1.5 --set bulk_top=1.5 --set mu=0.5 --json m1.json > /dev/null
+[[ $(got m1.json) == "$want" ]] || fail "the exported dump measures $(got m1.json), the job measured $want"
+
+# The same atoms, columns shuffled and two extra ones, LIGGGHTS style.
+awk 'BEGIN{a=0} /^ITEM: ATOMS/{print "ITEM: ATOMS radius vz z mass y type x id vx vy"; a=1; next}
+     a==1{print $6, $9, $5, 1, $4, $2, $3, $1, $7, $8; next} {print}' final.dump > shuffled.dump
+"$GS" measure shuffled.dump --set bulk_bottom=1.5 --set bulk_top=1.5 --set mu=0.5 --json m2.json > /dev/null
+[[ $(got m2.json) == "$want" ]] || fail "the shuffled dump measures $(got m2.json), not $want"
+
+# Bad files: one line on stderr, exit 2.
+check_bad() {  # FILE PATTERN
+  set +e
+  "$GS" measure "$1" > out.txt 2> err.txt
+  local rc=$?
+  set -e
+  [[ $rc -eq 2 ]] || fail "$1: exit $rc, not 2"
+  [[ $(wc -l < err.txt) -eq 1 ]] || fail "$1: not one line of error: $(cat err.txt)"
+  grep -q "$2" err.txt || fail "$1: the error does not say '$2': $(cat err.txt)"
+}
+head -n 100 final.dump > truncated.dump
+check_bad truncated.dump "truncated.dump:.*truncated"
+sed 's/^ITEM: ATOMS id type x y z radius/ITEM: ATOMS id type x y z/' final.dump > noradius.dump
+check_bad noradius.dump "need id, type, x y z .* and radius"
+sed '12s/^\([0-9]*\) 1 [^ ]*/\1 1 nan/' final.dump > nan.dump
+check_bad nan.dump "nan.dump:12: not a finite number"
+printf 'not a packing\n' > junk.txt
+check_bad junk.txt "junk.txt"
+check_bad missing.dump "missing.dump: no such file"
+echo "measure: exported dump and shuffled columns give the job's z and phi_f bit for bit; bad files refused"
