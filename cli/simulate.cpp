@@ -67,6 +67,16 @@ std::string fmt(const char* f, double x) {
   return buf;
 }
 
+// The packing's numbers, as simulate and measure print them.
+void print_packing(const Measurements& m) {
+  std::printf("surface height       %.3f d; bulk %.3f .. %.3f d, %lld grains\n", m.surface_height, m.bulk_lo,
+              m.bulk_hi, static_cast<long long>(m.n_bulk));
+  std::printf("coordination z       %.4f\n", m.coordination_number);
+  std::printf("packing fraction     %.4f\n", m.phi_final);
+  std::printf("contacts             %lld, mean overlap %.3g d, max %.3g d\n", static_cast<long long>(m.contacts),
+              m.mean_overlap, m.max_overlap);
+}
+
 int report_error(const std::exception& e) {
   std::fprintf(stderr, "granstudy: error: %s\n", e.what());
   return 2;
@@ -124,12 +134,7 @@ int cmd_simulate(int argc, char** argv) {
     std::printf("steps                %lld (dt %.4g, gamma_n %.4g)\n", static_cast<long long>(r.steps), sim.dt(),
                 p.gamma_n_effective());
     std::printf("wall time            %.2f s, %.3g particle-steps/s\n", r.wall_s, r.particle_steps_per_s);
-    std::printf("surface height       %.3f d; bulk %.3f .. %.3f d, %lld grains\n", m.surface_height, m.bulk_lo,
-                m.bulk_hi, static_cast<long long>(m.n_bulk));
-    std::printf("coordination z       %.4f\n", m.coordination_number);
-    std::printf("packing fraction     %.4f\n", m.phi_final);
-    std::printf("contacts             %lld, mean overlap %.3g d, max %.3g d\n", static_cast<long long>(m.contacts),
-                m.mean_overlap, m.max_overlap);
+    print_packing(m);
     if (p.mu > 0) std::printf("sliding contacts     %.4f of bulk contacts (zeta > 0.999)\n", m.sliding_fraction);
 
     if (!dump.empty()) {
@@ -249,12 +254,7 @@ int cmd_measure(int argc, char** argv) {
     std::printf("file                 %s\n", file.c_str());
     std::printf("grains               %zu mobile, %zu bed, box %g x %g\n", sim.state().n_mobile, sim.state().n_bed(),
                 sim.state().Lx, sim.state().Ly);
-    std::printf("surface height       %.3f d; bulk %.3f .. %.3f d, %lld grains\n", m.surface_height, m.bulk_lo,
-                m.bulk_hi, static_cast<long long>(m.n_bulk));
-    std::printf("coordination z       %.4f\n", m.coordination_number);
-    std::printf("packing fraction     %.4f\n", m.phi_final);
-    std::printf("contacts             %lld, mean overlap %.3g d, max %.3g d\n", static_cast<long long>(m.contacts),
-                m.mean_overlap, m.max_overlap);
+    print_packing(m);
     if (!json_out.empty()) {
       nlohmann::json j;
       j["file"] = file;

@@ -256,7 +256,7 @@ GrainState read_lammps_data(std::istream& in, const std::string& path) {
       // Header keywords.
       if (s.find("atom types") != std::string::npos) continue;
       if (s.find(" atoms") != std::string::npos) {
-        if (!(ls >> natoms) || natoms < 1) fail(path, lineno, "bad atom count");
+        if (!(ls >> natoms) || natoms < 1 || natoms > 100'000'000) fail(path, lineno, "bad atom count (1 to 1e8)");
         continue;
       }
       double a, b;
@@ -281,13 +281,20 @@ GrainState read_lammps_data(std::istream& in, const std::string& path) {
       Vec3 vv, ww;
       if (!(ls >> id >> vv.x >> vv.y >> vv.z >> ww.x >> ww.y >> ww.z))
         fail(path, lineno, "expected 'id vx vy vz wx wy wz' in Velocities");
-      if (index_of_id.empty()) {
-        index_of_id.assign(static_cast<std::size_t>(natoms) + 1, -1);
-        for (std::size_t k = 0; k < rows.size(); ++k) index_of_id[static_cast<std::size_t>(rows[k].id)] = static_cast<long long>(k);
+      // Row of each id, sorted (built once the Atoms rows are in; its size is theirs).
+      if (index_of_id.size() != rows.size()) {
+        index_of_id.resize(rows.size());
+        for (std::size_t k = 0; k < rows.size(); ++k) index_of_id[k] = static_cast<long long>(k);
+        std::sort(index_of_id.begin(), index_of_id.end(), [&](long long a, long long b) {
+          return rows[static_cast<std::size_t>(a)].id < rows[static_cast<std::size_t>(b)].id;
+        });
       }
-      if (id < 1 || id > natoms || index_of_id[static_cast<std::size_t>(id)] < 0)
+      const auto at = std::lower_bound(index_of_id.begin(), index_of_id.end(), id, [&](long long k, long long want) {
+        return rows[static_cast<std::size_t>(k)].id < want;
+      });
+      if (at == index_of_id.end() || rows[static_cast<std::size_t>(*at)].id != id)
         fail(path, lineno, "velocity for unknown atom id " + std::to_string(id));
-      Row& r = rows[static_cast<std::size_t>(index_of_id[static_cast<std::size_t>(id)])];
+      Row& r = rows[static_cast<std::size_t>(*at)];
       r.v = vv;
       r.w = ww;
       r.has_v = true;
@@ -415,8 +422,9 @@ GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_t
     const int cwx = col({"omegax"}), cwy = col({"omegay"}), cwz = col({"omegaz"});
     if (cid < 0 || ctype < 0 || cx < 0 || cy < 0 || cz < 0 || (cr < 0 && cd < 0))
       fail(path, lineno, "the ATOMS columns need id, type, x y z (or xs ys zs) and radius (or diameter)");
-    atoms.assign(static_cast<std::size_t>(n), Atom{});
-    std::vector<char> seen(static_cast<std::size_t>(n) + 1, 0);
+    // Memory grows with the atoms read, not with the count the header claims.
+    atoms.clear();
+    atoms.reserve(static_cast<std::size_t>(std::min<long long>(n, 1'000'000)));
     std::vector<std::string> f(cols.size());
     for (long long k = 0; k < n; ++k) {
       next("an atom line (fewer atoms than the header says)");
@@ -436,8 +444,6 @@ GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_t
       if (type != std::floor(type) || type < 1 || type > 1000) fail(path, lineno, "bad atom type");
       a.id = static_cast<long long>(id);
       a.type = static_cast<int>(type);
-      if (seen[static_cast<std::size_t>(a.id)]) fail(path, lineno, "atom id " + std::to_string(a.id) + " twice");
-      seen[static_cast<std::size_t>(a.id)] = 1;
       a.x = {num(cx), num(cy), num(cz)};
       if (scaled) {
         a.x.x = lo[0] + a.x.x * (hi[0] - lo[0]);
@@ -448,8 +454,14 @@ GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_t
       if (!(a.r > 0)) fail(path, lineno, "radius must be > 0");
       a.v = {num(cvx), num(cvy), num(cvz)};
       a.w = {num(cwx), num(cwy), num(cwz)};
-      atoms[static_cast<std::size_t>(k)] = a;
+      atoms.push_back(a);
     }
+    std::vector<long long> ids;
+    ids.reserve(atoms.size());
+    for (const auto& a : atoms) ids.push_back(a.id);
+    std::sort(ids.begin(), ids.end());
+    if (const auto dup = std::adjacent_find(ids.begin(), ids.end()); dup != ids.end())
+      fail(path, lineno, "atom id " + std::to_string(*dup) + " twice in one snapshot");
     any = true;  // and on to the next snapshot, if any: the last one counts
   }
   if (!any) fail(path, 0, "empty dump file");
