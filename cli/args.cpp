@@ -1,5 +1,8 @@
 #include "cli/args.hpp"
 
+#include <cmath>
+#include <cstdlib>
+
 namespace granstudy::cli {
 
 Args::Args(int argc, char** argv, int first) {
@@ -86,6 +89,22 @@ void Args::finish() const {
       if (it.name.empty()) throw UsageError("unexpected argument '" + it.value + "'");
       throw UsageError("unknown option --" + it.name);
     }
+}
+
+double option_number(const std::string& opt, const std::string& v, double lo) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !std::isfinite(x) || x < lo)
+    throw UsageError("option --" + opt + " = " + v + ": expected a number >= " + std::to_string(lo));
+  return x;
+}
+
+int option_int(const std::string& opt, const std::string& v, int lo) {
+  char* end = nullptr;
+  const long x = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || x < lo || x > 1000000)
+    throw UsageError("option --" + opt + " = " + v + ": expected a whole number >= " + std::to_string(lo));
+  return static_cast<int>(x);
 }
 
 }  // namespace granstudy::cli

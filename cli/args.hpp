@@ -29,4 +29,9 @@ class Args {
   std::vector<Item> items_;
 };
 
+// An option's value as a number >= lo, or as a whole number >= lo (<= 1e6);
+// UsageError naming the option and value otherwise.
+double option_number(const std::string& opt, const std::string& v, double lo);
+int option_int(const std::string& opt, const std::string& v, int lo);
+
 }  // namespace granstudy::cli

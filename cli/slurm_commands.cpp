@@ -61,13 +61,6 @@ int fail(const std::exception& e) {
   return 2;
 }
 
-int parse_int(const std::string& opt, const std::string& v, int lo) {
-  char* end = nullptr;
-  const long x = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || x < lo || x > 1000000)
-    throw UsageError("option --" + opt + " = " + v + ": expected a whole number >= " + std::to_string(lo));
-  return static_cast<int>(x);
-}
 
 // HH:MM:SS, MM:SS, D-HH:MM:SS or minutes, as sbatch --time takes them.
 void check_time(const std::string& t) {
@@ -88,23 +81,18 @@ int slurm_submit_cmd(Args& a) {
   const std::string shards = a.value("shards");
   opt.partition = a.value("partition");
   opt.time = a.value("time");
-  if (auto c = a.value("cpus-per-task"); !c.empty()) opt.cpus_per_task = parse_int("cpus-per-task", c, 1);
-  if (auto m = a.value("max-running"); !m.empty()) opt.max_running = parse_int("max-running", m, 1);
-  if (auto s = a.value("signal-lead"); !s.empty()) opt.signal_lead_s = parse_int("signal-lead", s, 10);
-  if (auto r = a.value("max-requeues"); !r.empty()) opt.max_requeues = parse_int("max-requeues", r, 0);
-  if (auto c = a.value("checkpoint-every"); !c.empty()) {
-    char* end = nullptr;
-    opt.checkpoint_every = std::strtod(c.c_str(), &end);
-    if (*end != '\0' || !std::isfinite(opt.checkpoint_every) || opt.checkpoint_every < 0)
-      throw UsageError("option --checkpoint-every = " + c + ": expected seconds >= 0");
-  }
+  if (auto c = a.value("cpus-per-task"); !c.empty()) opt.cpus_per_task = option_int("cpus-per-task", c, 1);
+  if (auto m = a.value("max-running"); !m.empty()) opt.max_running = option_int("max-running", m, 1);
+  if (auto s = a.value("signal-lead"); !s.empty()) opt.signal_lead_s = option_int("signal-lead", s, 10);
+  if (auto r = a.value("max-requeues"); !r.empty()) opt.max_requeues = option_int("max-requeues", r, 0);
+  if (auto c = a.value("checkpoint-every"); !c.empty()) opt.checkpoint_every = option_number("checkpoint-every", c, 0);
   opt.dry_run = a.flag("dry-run");
   const auto pos = a.positionals();
   a.finish();
   if (pos.size() != 2) throw UsageError("slurm submit needs exactly one STUDY.json");
   if (opt.dir.empty()) throw UsageError("slurm submit needs --dir D (a directory on the cluster's shared filesystem)");
   if (shards.empty()) throw UsageError("slurm submit needs --shards N");
-  opt.shards = parse_int("shards", shards, 1);
+  opt.shards = option_int("shards", shards, 1);
   check_time(opt.time);
   const runner::Study study = runner::load_study(pos[1]);
   opt.study_path = pos[1];

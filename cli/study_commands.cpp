@@ -54,13 +54,6 @@ int error(const std::exception& e) {
   return 2;
 }
 
-double parse_number(const std::string& opt, const std::string& v, double lo) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !std::isfinite(x) || x < lo)
-    throw UsageError("option --" + opt + " = " + v + ": expected a number >= " + std::to_string(lo));
-  return x;
-}
 
 }  // namespace
 
@@ -73,8 +66,8 @@ int cmd_run(int argc, char** argv) {
     }
     runner::RunOptions opt;
     opt.db_path = a.value("db", runner::default_db_path());
-    if (auto j = a.value("jobs"); !j.empty()) opt.jobs = static_cast<int>(parse_number("jobs", j, 1));
-    if (auto c = a.value("checkpoint-every"); !c.empty()) opt.checkpoint_every = parse_number("checkpoint-every", c, 0);
+    if (auto j = a.value("jobs"); !j.empty()) opt.jobs = option_int("jobs", j, 1);
+    if (auto c = a.value("checkpoint-every"); !c.empty()) opt.checkpoint_every = option_number("checkpoint-every", c, 0);
     opt.dry_run = a.flag("dry-run");
     opt.retry_failed = a.flag("retry-failed");
     opt.quiet = a.flag("quiet");
@@ -89,7 +82,7 @@ int cmd_run(int argc, char** argv) {
     const std::string manifest = a.value("manifest");
     std::optional<int> max_requeues;
     if (auto r = a.value("slurm-requeue"); !r.empty()) {
-      max_requeues = static_cast<int>(parse_number("slurm-requeue", r, 0));
+      max_requeues = option_int("slurm-requeue", r, 0);
       opt.take_over_running = true;
     }
     const auto pos = a.positionals();
