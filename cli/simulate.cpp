@@ -37,13 +37,19 @@ constexpr const char* kSimulateHelp =
 
 [[noreturn]] void bad(const std::string& why) { throw UsageError(why); }
 
-SimParams params_from(Args& a) {
+// Every --set KEY=VALUE applied to the defaults.
+SimParams params_from_set(Args& a) {
   SimParams p;
   for (const auto& kv : a.values("set")) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) bad("--set expects KEY=VALUE, got '" + kv + "'");
     set_param(p, kv.substr(0, eq), kv.substr(eq + 1));
   }
+  return p;
+}
+
+SimParams params_from(Args& a) {
+  SimParams p = params_from_set(a);
   if (auto start = a.value("start"); !start.empty()) p.start = start;
   if (!p.start.empty() && !std::filesystem::exists(p.start))
     throw ParamError("start", p.start, "start file does not exist");
@@ -202,12 +208,7 @@ int cmd_measure(int argc, char** argv) {
       std::fputs(kMeasureHelp, stdout);
       return 0;
     }
-    SimParams p;
-    for (const auto& kv : a.values("set")) {
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0) bad("--set expects KEY=VALUE, got '" + kv + "'");
-      set_param(p, kv.substr(0, eq), kv.substr(eq + 1));
-    }
+    SimParams p = params_from_set(a);
     const std::string json_out = a.value("json");
     const std::string bed_type_text = a.value("bed-type", "2");
     const auto box = a.values("box");

@@ -388,7 +388,7 @@ std::optional<FinalConfiguration> final_configuration(Database& db, const std::s
     if (g.int64(1) == 1) s.n_mobile = i + 1;
     s.x[i] = {g.real(2), g.real(3), g.real(4)};
     s.radius[i] = g.real(5);
-    s.mass[i] = 8.0 * s.radius[i] * s.radius[i] * s.radius[i];  // density 6/pi: m = d^3 (docs/model.md units)
+    s.mass[i] = unit_density_mass(s.radius[i]);
     s.v[i] = {g.real(6), g.real(7), g.real(8)};
   }
   s.refresh_derived();

@@ -184,14 +184,25 @@ std::string Simulation::checkpoint() const {
   return std::move(all.bytes());
 }
 
-std::string checkpoint_state_bytes(std::string_view blob) {
-  constexpr std::size_t head = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
-  if (blob.size() < head + sizeof(std::uint64_t) || std::memcmp(blob.data(), kMagic, sizeof kMagic) != 0)
+// The header of a checkpoint (magic, version, payload length) checked; the
+// payload's offset and length. The checksum is checked by restore() only.
+constexpr std::size_t kHeadBytes = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
+std::size_t checked_payload_length(std::string_view blob) {
+  if (blob.size() < kHeadBytes + sizeof(std::uint64_t) || std::memcmp(blob.data(), kMagic, sizeof kMagic) != 0)
     throw CheckpointError("not a granstudy checkpoint");
   Reader hdr(blob.substr(sizeof kMagic));
-  if (hdr.pod<std::uint32_t>() != kCheckpointVersion) throw CheckpointError("checkpoint of another version");
+  const auto version = hdr.pod<std::uint32_t>();
+  if (version != kCheckpointVersion)
+    throw CheckpointError("checkpoint version " + std::to_string(version) + ", this build reads " +
+                          std::to_string(kCheckpointVersion));
   const auto len = hdr.pod<std::uint64_t>();
-  if (len != blob.size() - head - sizeof(std::uint64_t)) throw CheckpointError("checkpoint truncated");
+  if (len != blob.size() - kHeadBytes - sizeof(std::uint64_t)) throw CheckpointError("checkpoint truncated");
+  return len;
+}
+
+std::string checkpoint_state_bytes(std::string_view blob) {
+  constexpr std::size_t head = kHeadBytes;
+  const std::size_t len = checked_payload_length(blob);
   // Payload: params (u64 length + JSON), step (u64), wall time (double), then the state.
   Reader r(blob.substr(head, len));
   r.str();
@@ -204,16 +215,8 @@ std::string checkpoint_state_bytes(std::string_view blob) {
 }
 
 Simulation Simulation::restore(const SimParams& p, std::string_view blob) {
-  constexpr std::size_t head = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
-  if (blob.size() < head + sizeof(std::uint64_t) || std::memcmp(blob.data(), kMagic, sizeof kMagic) != 0)
-    throw CheckpointError("not a granstudy checkpoint");
-  Reader hdr(blob.substr(sizeof kMagic));
-  const auto version = hdr.pod<std::uint32_t>();
-  if (version != kCheckpointVersion)
-    throw CheckpointError("checkpoint version " + std::to_string(version) + ", this build reads " +
-                          std::to_string(kCheckpointVersion));
-  const auto len = hdr.pod<std::uint64_t>();
-  if (len != blob.size() - head - sizeof(std::uint64_t)) throw CheckpointError("checkpoint truncated");
+  constexpr std::size_t head = kHeadBytes;
+  const std::size_t len = checked_payload_length(blob);
   std::uint64_t sum;
   std::memcpy(&sum, blob.data() + head + len, sizeof sum);
   if (sum != fnv1a64(blob.substr(0, head + len))) throw CheckpointError("checkpoint checksum mismatch");

@@ -484,7 +484,7 @@ GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_t
     s.v[i] = a.type == bed_type ? Vec3{} : a.v;
     s.omega[i] = a.type == bed_type ? Vec3{} : a.w;
     s.radius[i] = a.r;
-    s.mass[i] = 8.0 * a.r * a.r * a.r;
+    s.mass[i] = unit_density_mass(a.r);
     s.tag[i] = static_cast<std::int32_t>(i);
     rmax = std::max(rmax, a.r);
   }

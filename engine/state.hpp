@@ -50,6 +50,10 @@ struct UniformGrains {
   double inv_mass = 0.0;     // inv_mass[i] of every mobile grain
   double inv_inertia = 0.0;  // inv_inertia[i] of every mobile grain
 };
+// The mass of a grain of the model's density 6/pi (m = d^3, docs/model.md
+// units), for packings read from files that hold no masses.
+inline double unit_density_mass(double radius) { return 8.0 * radius * radius * radius; }
+
 // Whether `s` is monodisperse, and its constants (needs refresh_derived first).
 UniformGrains uniform_grains(const GrainState& s);
 
