@@ -174,14 +174,14 @@ int cmd_merge(int argc, char** argv) {
                 into.c_str(), total.jobs_added, total.jobs_replaced, total.jobs_same);
     if (!manifest_jobs.empty()) {
       db::Database out(into, db::OpenMode::read_only);
-      const auto missing = db::jobs_not_done(out, manifest_jobs);
+      const auto missing = db::jobs_not_ended(out, manifest_jobs);
       if (!missing.empty()) {
-        std::printf("%zu of the %zu jobs in %s are done in no input:\n", missing.size(), manifest_jobs.size(),
+        std::printf("%zu of the %zu jobs in %s ended (done or stalled) in no input:\n", missing.size(), manifest_jobs.size(),
                     manifest.c_str());
         for (const auto& id : missing) std::printf("  %s\n", id.c_str());
         return 1;
       }
-      std::printf("all %zu jobs of %s are done\n", manifest_jobs.size(), manifest.c_str());
+      std::printf("all %zu jobs of %s ended (done or stalled)\n", manifest_jobs.size(), manifest.c_str());
     }
     return 0;
   } catch (const std::exception& e) {

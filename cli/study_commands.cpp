@@ -46,7 +46,7 @@ constexpr const char* kRunHelp =
     "Slurm's time-limit warning, checkpoint, requeue this array task (scontrol requeue) unless it\n"
     "was requeued MAX times already, and exit 0; any running job in the file is this task's own.\n"
     "\n"
-    "Exit status: 0 every job done (or requeued), 1 some failed or unfinished, 2 bad input,\n"
+    "Exit status: 0 every job ended done or stalled (or requeued), 1 some failed or unfinished, 2 bad input,\n"
     "130/143/138 stopped by SIGINT/SIGTERM/SIGUSR1.\n";
 
 int error(const std::exception& e) {
@@ -131,11 +131,13 @@ int cmd_status(int argc, char** argv) {
       }
       std::printf("  %-10s %lld\n", r.state.c_str(), static_cast<long long>(r.count));
     }
-    bool header = false;
-    for (const auto& f : db::failed_jobs(d, name)) {
-      if (!header) std::printf("\nfailed jobs:\n");
-      header = true;
-      std::printf("  %s  %s\n", f.job_id.c_str(), f.reason.c_str());
+    for (const char* ended : {"stalled", "failed"}) {
+      bool header = false;
+      for (const auto& f : db::jobs_ended_as(d, ended, name)) {
+        if (!header) std::printf("\n%s jobs:\n", ended);
+        header = true;
+        std::printf("  %s  %s\n", f.job_id.c_str(), f.reason.c_str());
+      }
     }
     return 0;
   } catch (const std::exception& e) {

@@ -1,8 +1,10 @@
 # granstudy::db — the SQLite results database: schema, migrations, transactions.
 find_package(SQLite3 REQUIRED)
+# The schema (a new database) and each migration (an older one), embedded.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/schema.sql GRANSTUDY_SCHEMA_SQL)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/migrations/2.sql GRANSTUDY_MIGRATION_2_SQL)
 configure_file(schema_sql.hpp.in ${PROJECT_BINARY_DIR}/generated/db/schema_sql.hpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS schema.sql)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS schema.sql migrations/2.sql)
 
 add_library(granstudy_db database.cpp store.cpp merge.cpp)
 add_library(granstudy::db ALIAS granstudy_db)

@@ -171,28 +171,42 @@ bool Database::in_transaction() const { return sqlite3_get_autocommit(db_) == 0;
 std::int64_t Database::last_insert_rowid() const { return sqlite3_last_insert_rowid(db_); }
 int Database::changes() const { return sqlite3_changes(db_); }
 
-// Migrations: migrations[v] takes a database from version v to v + 1.
-// Version 0 is an empty file; version 1 is db/schema.sql.
+// A new database (version 0: an empty file) is created from db/schema.sql at
+// the current version; an older one is migrated a version at a time:
+// migrations[v] takes version v to v + 1 (db/migrations/).
 void Database::migrate() {
-  static constexpr const char* migrations[] = {kSchemaSql};
-  transaction([&] {
-    Stmt v(db_, "PRAGMA user_version");
-    v.step();
-    auto version = v.int64(0);
-    if (version > kSchemaVersion)
-      throw DbError(path_ + ": database schema version " + std::to_string(version) +
-                    " is newer than this granstudy's (" + std::to_string(kSchemaVersion) + "); upgrade granstudy");
-    if (version == 0) {
-      // Refuse to take over a database that holds someone else's tables.
-      Stmt t(db_, "SELECT count(*) FROM sqlite_master WHERE type = 'table'");
-      t.step();
-      if (t.int64(0) > 0) throw DbError(path_ + ": not a granstudy database (it has tables but no schema version)");
-    }
-    for (; version < kSchemaVersion; ++version) {
-      exec(migrations[version]);
-      exec("PRAGMA user_version = " + std::to_string(version + 1));
-    }
-  });
+  static constexpr const char* migrations[kSchemaVersion] = {nullptr, kMigration2Sql};
+  // A migration rebuilds tables that others refer to: foreign keys are off
+  // meanwhile (a no-op inside a transaction, so set here) and checked at the end.
+  exec("PRAGMA foreign_keys = OFF");
+  try {
+    transaction([&] {
+      Stmt v(db_, "PRAGMA user_version");
+      v.step();
+      auto version = v.int64(0);
+      if (version > kSchemaVersion)
+        throw DbError(path_ + ": database schema version " + std::to_string(version) +
+                      " is newer than this granstudy's (" + std::to_string(kSchemaVersion) + "); upgrade granstudy");
+      if (version == kSchemaVersion) return;
+      if (version == 0) {
+        // Refuse to take over a database that holds someone else's tables.
+        Stmt t(db_, "SELECT count(*) FROM sqlite_master WHERE type = 'table'");
+        t.step();
+        if (t.int64(0) > 0)
+          throw DbError(path_ + ": not a granstudy database (it has tables but no schema version)");
+        exec(kSchemaSql);
+      } else {
+        for (; version < kSchemaVersion; ++version) exec(migrations[version]);
+        Stmt fk(db_, "PRAGMA foreign_key_check");
+        if (fk.step()) throw DbError(path_ + ": migration left a broken reference in table " + fk.text(0));
+      }
+      exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
+    });
+  } catch (...) {
+    exec("PRAGMA foreign_keys = ON");
+    throw;
+  }
+  exec("PRAGMA foreign_keys = ON");
 }
 
 void check_database_path(const std::string& path) {

@@ -9,9 +9,10 @@ namespace granstudy::db {
 
 namespace {
 
-// Higher is further along: a done job beats a failed one beats one still to run.
+// Higher is further along: a job that ended (done, or stalled: one job gives
+// one outcome) beats a failed one beats one still to run.
 int progress_rank(const std::string& state) {
-  if (state == "done") return 3;
+  if (state == "done" || state == "stalled") return 3;
   if (state == "failed") return 2;
   return 1;  // pending, running (a stale lease in a copied file)
 }
@@ -246,13 +247,13 @@ MergeStats merge_files(const std::vector<std::string>& inputs, const std::string
   return total;
 }
 
-std::vector<std::string> jobs_not_done(Database& db, const std::vector<std::string>& job_ids) {
+std::vector<std::string> jobs_not_ended(Database& db, const std::vector<std::string>& job_ids) {
   std::vector<std::string> out;
   Stmt st = db.prepare("SELECT state FROM jobs WHERE job_id = ?1");
   for (const auto& id : job_ids) {
     st.reset();
     st.bind(1, id);
-    if (!st.step() || st.text(0) != "done") out.push_back(id);
+    if (!st.step() || (st.text(0) != "done" && st.text(0) != "stalled")) out.push_back(id);
   }
   return out;
 }

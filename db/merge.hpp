@@ -46,7 +46,7 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
 // Says what each input brought on `log`.
 MergeStats merge_files(const std::vector<std::string>& inputs, const std::string& into, std::FILE* log);
 
-// Of these job ids, those that are not done in `db` (absent ones included).
-std::vector<std::string> jobs_not_done(Database& db, const std::vector<std::string>& job_ids);
+// Of these job ids, those that have not ended (done or stalled) in `db`, absent ones included.
+std::vector<std::string> jobs_not_ended(Database& db, const std::vector<std::string>& job_ids);
 
 }  // namespace granstudy::db

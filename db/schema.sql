@@ -1,4 +1,6 @@
--- granstudy results database, schema version 1 (PRAGMA user_version = 1).
+-- granstudy results database, schema version 2 (PRAGMA user_version = 2).
+-- A new database is created from this file; an older one is migrated by
+-- db/migrations/ (version 1 -> 2: the stall rule, db/migrations/2.sql).
 -- One row per job (a complete parameter set, identified by the hash of its
 -- canonical parameters); studies name sets of jobs; runs record every attempt;
 -- results, distributions and final_grains hold what a finished job measured.
@@ -23,11 +25,13 @@ CREATE TABLE jobs (
   -- one column per parameter, for plain SQL
   N INTEGER, Lx REAL, Ly REAL, phi_i REAL, seed INTEGER, init_ke REAL, bed INTEGER, gravity REAL,
   start TEXT, contact TEXT, kn REAL, kt_ratio REAL, eps REAL, gamma_n REAL, gamma_t REAL, mu REAL,
-  dt_factor REAL, ke_stop REAL, max_steps INTEGER, ke_check_every INTEGER, skin REAL, fast_path INTEGER,
-  bulk_bottom REAL, bulk_top REAL,
+  dt_factor REAL, ke_stop REAL, max_steps INTEGER, ke_check_every INTEGER, stall_time REAL, skin REAL,
+  fast_path INTEGER, bulk_bottom REAL, bulk_top REAL,
+  -- done: reached ke_stop; stalled: its KE stopped falling (engine/stall.hpp),
+  -- measured and kept, left out of the figures; failed: see reason
   state          TEXT NOT NULL DEFAULT 'pending'
-                 CHECK (state IN ('pending', 'running', 'done', 'failed')),
-  reason         TEXT,               -- why a job failed
+                 CHECK (state IN ('pending', 'running', 'done', 'stalled', 'failed')),
+  reason         TEXT,               -- why a job failed or stalled
   claimed_by     TEXT,               -- owner while running: host:pid:nonce
   lease_expires  REAL,               -- unix seconds; a running job whose lease passed is free again
   created_at     TEXT NOT NULL
@@ -45,7 +49,7 @@ CREATE TABLE runs (
   run_id               INTEGER PRIMARY KEY,
   job_id               TEXT NOT NULL REFERENCES jobs(job_id),
   status               TEXT NOT NULL
-                       CHECK (status IN ('running', 'converged', 'not_converged', 'failed', 'interrupted')),
+                       CHECK (status IN ('running', 'converged', 'stalled', 'not_converged', 'failed', 'interrupted')),
   reason               TEXT,
   started_at           TEXT NOT NULL,
   ended_at             TEXT,

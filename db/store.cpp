@@ -261,12 +261,14 @@ void finish_job(Database& db, const Claim& claim, const std::string& owner, cons
   db.transaction([&] {
     close_run(db, claim.run_id, f.attempt);
     const bool ok = f.attempt.status == "converged";
+    const bool stalled = f.attempt.status == "stalled";
     {
       Stmt st = db.prepare(
           "UPDATE jobs SET state = ?3, reason = ?4, claimed_by = NULL, lease_expires = NULL "
           "WHERE job_id = ?1 AND claimed_by = ?2");
-      st.bind(1, claim.job_id).bind(2, owner).bind(3, ok ? "done" : "failed");
+      st.bind(1, claim.job_id).bind(2, owner).bind(3, ok ? "done" : stalled ? "stalled" : "failed");
       if (ok) st.bind_null(4);
+      else if (stalled) st.bind(4, f.attempt.reason);
       else st.bind(4, f.attempt.status + ": " + f.attempt.reason);
       st.run();
     }
@@ -395,14 +397,15 @@ std::optional<FinalConfiguration> final_configuration(Database& db, const std::s
   return fc;
 }
 
-std::vector<FailedJob> failed_jobs(Database& db, const std::optional<std::string>& study) {
-  std::vector<FailedJob> out;
+std::vector<EndedJob> jobs_ended_as(Database& db, const std::string& state, const std::optional<std::string>& study) {
+  std::vector<EndedJob> out;
   Stmt st = db.prepare(
-      "SELECT j.job_id, j.reason FROM jobs j WHERE j.state = 'failed' AND (?1 IS NULL OR j.job_id IN "
+      "SELECT j.job_id, coalesce(j.reason, '') FROM jobs j WHERE j.state = ?2 AND (?1 IS NULL OR j.job_id IN "
       "(SELECT job_id FROM study_jobs sj JOIN studies s ON s.study_id = sj.study_id WHERE s.name = ?1)) "
       "ORDER BY j.job_id");
   if (study) st.bind(1, *study);
   else st.bind_null(1);
+  st.bind(2, state);
   while (st.step()) out.push_back({st.text(0), st.text(1)});
   return out;
 }

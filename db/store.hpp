@@ -103,11 +103,13 @@ struct FinalConfiguration {
 };
 std::optional<FinalConfiguration> final_configuration(Database& db, const std::string& job_id);
 
-struct FailedJob {
-  std::string job_id, reason;
+struct EndedJob {
+  std::string job_id;
+  std::string reason;
 };
-// Failed jobs (of one study, if given), by id.
-std::vector<FailedJob> failed_jobs(Database& db, const std::optional<std::string>& study);
+// The jobs that ended in `state` ("failed" or "stalled") with the reason
+// recorded, of one study or of all.
+std::vector<EndedJob> jobs_ended_as(Database& db, const std::string& state, const std::optional<std::string>& study);
 
 // A process identity for leases: host:pid:start:nonce (start: the process's
 // start time from /proc, so that a reused PID is not taken for the owner).

@@ -8,6 +8,7 @@ add_library(granstudy_engine
   simd.cpp
   integrate.cpp
   simulation.cpp
+  stall.cpp
   checkpoint.cpp
   measure.cpp
   output.cpp)

@@ -1,5 +1,6 @@
 #include "engine/checkpoint.hpp"
 
+#include <array>
 #include <bit>
 #include <chrono>
 #include <cstring>
@@ -133,7 +134,9 @@ struct CheckpointAccess {
                                                        std::chrono::steady_clock::now() - sim.run_start_).count()
                                                  : 0.0);
     w.pod(wall);
-    w.pod(sim.rng_.state());
+    w.pod(sim.stall_.ke_peak);
+    w.pod(sim.stall_.ke_min);
+    w.pod(sim.stall_.min_step);
     const GrainState& s = sim.state_;
     w.pod<std::uint64_t>(s.n_mobile);
     w.pod(s.Lx);
@@ -145,10 +148,23 @@ struct CheckpointAccess {
     w.vec(nl.shear); w.vec(nl.x_at_build);
     w.pod(nl.builds);
   }
-  static void read(Simulation& sim, Reader& r) {
+  static void read(Simulation& sim, Reader& r, std::uint32_t version) {
     sim.step_ = r.pod<std::int64_t>();
     sim.wall_s_ = r.pod<double>();
-    sim.rng_.set_state(r.pod<std::array<std::uint64_t, 4>>());
+    if (version == 1) {
+      // Version 1 held the state of a random generator that nothing drew
+      // from, and no stall watch: the watch starts afresh at this step.
+      r.pod<std::array<std::uint64_t, 4>>();
+      sim.stall_ = StallWatch{};
+      sim.stall_.min_step = sim.step_;
+    } else {
+      sim.stall_.ke_peak = r.pod<double>();
+      sim.stall_.ke_min = r.pod<double>();
+      sim.stall_.min_step = r.pod<std::int64_t>();
+      if (std::isnan(sim.stall_.ke_peak) || std::isnan(sim.stall_.ke_min) || sim.stall_.ke_peak < 0 ||
+          sim.stall_.min_step < 0 || sim.stall_.min_step > sim.step_)
+        throw CheckpointError("checkpoint holds an impossible state: the stall watch");
+    }
     GrainState& s = sim.state_;
     s.n_mobile = r.pod<std::uint64_t>();
     s.Lx = r.pod<double>();
@@ -185,24 +201,39 @@ std::string Simulation::checkpoint() const {
 }
 
 // The header of a checkpoint (magic, version, payload length) checked; the
-// payload's offset and length. The checksum is checked by restore() only.
+// payload's length and the format version. The checksum is checked by
+// restore() only. Version 1 (before the stall watch) is still read.
 constexpr std::size_t kHeadBytes = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
-std::size_t checked_payload_length(std::string_view blob) {
+struct Payload {
+  std::size_t length;
+  std::uint32_t version;
+};
+Payload checked_payload(std::string_view blob) {
   if (blob.size() < kHeadBytes + sizeof(std::uint64_t) || std::memcmp(blob.data(), kMagic, sizeof kMagic) != 0)
     throw CheckpointError("not a granstudy checkpoint");
   Reader hdr(blob.substr(sizeof kMagic));
   const auto version = hdr.pod<std::uint32_t>();
-  if (version != kCheckpointVersion)
-    throw CheckpointError("checkpoint version " + std::to_string(version) + ", this build reads " +
+  if (version < 1 || version > kCheckpointVersion)
+    throw CheckpointError("checkpoint version " + std::to_string(version) + ", this build reads 1 to " +
                           std::to_string(kCheckpointVersion));
   const auto len = hdr.pod<std::uint64_t>();
   if (len != blob.size() - kHeadBytes - sizeof(std::uint64_t)) throw CheckpointError("checkpoint truncated");
-  return len;
+  return {len, version};
+}
+
+// The parameters a checkpoint was written for, read back through the
+// parameter table: a key added since it was written takes its default.
+std::string stored_params_canonical(const std::string& stored) {
+  try {
+    return params_to_json(params_from_json(nlohmann::json::parse(stored))).dump();
+  } catch (const std::exception&) {
+    throw CheckpointError("checkpoint parameters are unreadable");
+  }
 }
 
 std::string checkpoint_state_bytes(std::string_view blob) {
   constexpr std::size_t head = kHeadBytes;
-  const std::size_t len = checked_payload_length(blob);
+  const std::size_t len = checked_payload(blob).length;
   // Payload: params (u64 length + JSON), step (u64), wall time (double), then the state.
   Reader r(blob.substr(head, len));
   r.str();
@@ -216,16 +247,16 @@ std::string checkpoint_state_bytes(std::string_view blob) {
 
 Simulation Simulation::restore(const SimParams& p, std::string_view blob) {
   constexpr std::size_t head = kHeadBytes;
-  const std::size_t len = checked_payload_length(blob);
+  const auto [len, version] = checked_payload(blob);
   std::uint64_t sum;
   std::memcpy(&sum, blob.data() + head + len, sizeof sum);
   if (sum != fnv1a64(blob.substr(0, head + len))) throw CheckpointError("checkpoint checksum mismatch");
   Reader r(blob.substr(head, len));
   const std::string stored = r.str();
-  if (stored != params_to_json(p).dump())
+  if (stored_params_canonical(stored) != params_to_json(p).dump())
     throw CheckpointError("checkpoint was written for other parameters");
   Simulation sim(p, GrainState{}, false);
-  CheckpointAccess::read(sim, r);
+  CheckpointAccess::read(sim, r, version);
   if (!r.done()) throw CheckpointError("checkpoint has trailing bytes");
   return sim;
 }

@@ -1,10 +1,11 @@
-// Checkpoint format (version 1), little-endian (the machine's own byte order,
+// Checkpoint format (version 2), little-endian (the machine's own byte order,
 // which a static_assert in checkpoint.cpp requires to be little-endian):
 //   "GRANSTCK"  u32 version  u64 payload_bytes  payload  u64 fnv1a64(everything before)
-// The payload holds the parameters (as canonical JSON, checked on restore),
-// the step, the RNG state, every per-grain array, the neighbor list with its
-// tangential history, and the wall time so far: restoring and continuing is
-// bit-identical to never having stopped.
+// The payload holds the parameters (as JSON, checked on restore), the step,
+// the wall time so far, the stall watch (stall.hpp), every per-grain array
+// and the neighbor list with its tangential history: restoring and
+// continuing is bit-identical to never having stopped. Version 1 (a random
+// generator's state where the stall watch is now) is still read.
 #pragma once
 
 #include <cstdint>
@@ -14,7 +15,7 @@
 
 namespace granstudy {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 
 struct CheckpointError : std::runtime_error {
   using std::runtime_error::runtime_error;

@@ -89,10 +89,14 @@ void require(bool ok, std::string_view key, const RawValue& v, const char* why) 
 }
 
 using Setter = std::function<void(SimParams&, std::string_view, const RawValue&)>;
+using Getter = std::function<nlohmann::json(const SimParams&)>;
 
+// One parameter: its name and help, how it is read (text or JSON, range-checked)
+// and how it is written back (params_to_json): the one place a key is defined.
 struct Entry {
   ParamInfo info;
   Setter set;
+  Getter get;
 };
 
 const std::vector<Entry>& entries() {
@@ -101,19 +105,23 @@ const std::vector<Entry>& entries() {
     std::vector<Entry> t;
     auto number = [&](std::string_view name, std::string_view help, double SimParams::*field,
                       std::function<bool(double)> ok, const char* why) {
-      t.push_back({{name, "number", help}, [=](SimParams& p, std::string_view k, const RawValue& v) {
+      t.push_back({{name, "number", help},
+                   [=](SimParams& p, std::string_view k, const RawValue& v) {
                      const double x = as_number(k, v);
                      require(ok(x), k, v, why);
                      p.*field = x;
-                   }});
+                   },
+                   [=](const SimParams& p) { return nlohmann::json(p.*field); }});
     };
     auto integer = [&](std::string_view name, std::string_view help, std::int64_t SimParams::*field,
                        std::int64_t lo, std::int64_t hi, const char* why) {
-      t.push_back({{name, "int", help}, [=](SimParams& p, std::string_view k, const RawValue& v) {
+      t.push_back({{name, "int", help},
+                   [=](SimParams& p, std::string_view k, const RawValue& v) {
                      const std::int64_t x = as_int(k, v);
                      require(x >= lo && x <= hi, k, v, why);
                      p.*field = x;
-                   }});
+                   },
+                   [=](const SimParams& p) { return nlohmann::json(p.*field); }});
     };
     integer("N", "number of mobile grains (default 5000; from the file with a start file)", &SimParams::N, 1,
             10'000'000, "must be between 1 and 10^7");
@@ -129,22 +137,26 @@ const std::vector<Entry>& entries() {
                    const std::int64_t x = as_int(k, v);
                    require(x >= 0, k, v, "must be >= 0");
                    p.seed = static_cast<std::uint64_t>(x);
-                 }});
+                 },
+                 [](const SimParams& p) { return nlohmann::json(p.seed); }});
     number("init_ke", "mean initial kinetic energy per grain, mgd (default 0)", &SimParams::init_ke,
            [](double x) { return x >= 0; }, "must be >= 0");
     t.push_back({{"bed", "bool", "rough bed of fixed spheres at z = 0 (default true)"},
-                 [](SimParams& p, std::string_view k, const RawValue& v) { p.bed = as_bool(k, v); }});
+                 [](SimParams& p, std::string_view k, const RawValue& v) { p.bed = as_bool(k, v); },
+                 [](const SimParams& p) { return nlohmann::json(p.bed); }});
     number("gravity", "gravitational acceleration, g (default 1)", &SimParams::gravity,
            [](double x) { return x >= 0; }, "must be >= 0");
     t.push_back({{"start", "string", "LAMMPS data file to start from (atom_style sphere; type 2 = bed)"},
-                 [](SimParams& p, std::string_view k, const RawValue& v) { p.start = as_string(k, v); }});
+                 [](SimParams& p, std::string_view k, const RawValue& v) { p.start = as_string(k, v); },
+                 [](const SimParams& p) { return nlohmann::json(p.start); }});
     t.push_back({{"contact", "string", "contact law: hooke or hertz (default hooke)"},
                  [](SimParams& p, std::string_view k, const RawValue& v) {
                    const std::string s = as_string(k, v);
                    if (s == "hooke") p.contact = ContactLaw::hooke;
                    else if (s == "hertz") p.contact = ContactLaw::hertz;
                    else throw ParamError(std::string(k), v.text, "must be hooke or hertz");
-                 }});
+                 },
+                 [](const SimParams& p) { return nlohmann::json(std::string(to_string(p.contact))); }});
     number("kn", "normal stiffness k_n, mg/d (default 2e5)", &SimParams::kn, [](double x) { return x > 0; },
            "must be > 0");
     number("kt_ratio", "k_t / k_n (default 2/7)", &SimParams::kt_ratio, [](double x) { return x >= 0; },
@@ -157,6 +169,9 @@ const std::vector<Entry>& entries() {
                    const double x = as_number(k, v);
                    require(x >= 0, k, v, "must be >= 0");
                    p.gamma_n = x;
+                 },
+                 [](const SimParams& p) {
+                   return p.gamma_n >= 0.0 ? nlohmann::json(p.gamma_n) : nlohmann::json(nullptr);
                  }});
     number("gamma_t", "tangential damping gamma_t (default 0)", &SimParams::gamma_t,
            [](double x) { return x >= 0; }, "must be >= 0");
@@ -170,10 +185,15 @@ const std::vector<Entry>& entries() {
             1, std::numeric_limits<std::int64_t>::max() / 2, "must be >= 1");
     integer("ke_check_every", "steps between kinetic-energy checks (default 1000)",
             &SimParams::ke_check_every, 1, 100'000'000, "must be >= 1");
+    number("stall_time",
+           "end a job as stalled when KE per grain has not fallen below 0.9 x its lowest value for this "
+           "long, sqrt(d/g) (default 100; 0: never)",
+           &SimParams::stall_time, [](double x) { return x >= 0; }, "must be >= 0");
     number("skin", "Verlet list skin, d (default 0.1)", &SimParams::skin,
            [](double x) { return x > 0 && x <= 1; }, "must be in (0, 1]");
     t.push_back({{"fast_path", "bool", "with mu = 0, skip history, torque and rotation (default true)"},
-                 [](SimParams& p, std::string_view k, const RawValue& v) { p.fast_path = as_bool(k, v); }});
+                 [](SimParams& p, std::string_view k, const RawValue& v) { p.fast_path = as_bool(k, v); },
+                 [](const SimParams& p) { return nlohmann::json(p.fast_path); }});
     number("bulk_bottom", "bulk region starts this far above the bed plane, d (default 4)",
            &SimParams::bulk_bottom, [](double x) { return x >= 0; }, "must be >= 0");
     number("bulk_top", "bulk region ends this far below the free surface, d (default 4)",
@@ -229,31 +249,8 @@ void validate(const SimParams& p) {
 }
 
 nlohmann::json params_to_json(const SimParams& p) {
-  nlohmann::json j;
-  j["N"] = p.N;
-  j["Lx"] = p.Lx;
-  j["Ly"] = p.Ly;
-  j["phi_i"] = p.phi_i;
-  j["seed"] = p.seed;
-  j["init_ke"] = p.init_ke;
-  j["bed"] = p.bed;
-  j["gravity"] = p.gravity;
-  j["start"] = p.start;
-  j["contact"] = std::string(to_string(p.contact));
-  j["kn"] = p.kn;
-  j["kt_ratio"] = p.kt_ratio;
-  j["eps"] = p.eps;
-  j["gamma_n"] = p.gamma_n >= 0.0 ? nlohmann::json(p.gamma_n) : nlohmann::json(nullptr);
-  j["gamma_t"] = p.gamma_t;
-  j["mu"] = p.mu;
-  j["dt_factor"] = p.dt_factor;
-  j["ke_stop"] = p.ke_stop;
-  j["max_steps"] = p.max_steps;
-  j["ke_check_every"] = p.ke_check_every;
-  j["skin"] = p.skin;
-  j["fast_path"] = p.fast_path;
-  j["bulk_bottom"] = p.bulk_bottom;
-  j["bulk_top"] = p.bulk_top;
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& e : entries()) j[std::string(e.info.name)] = e.get(p);
   return j;
 }
 

@@ -39,6 +39,7 @@ struct SimParams {
   double ke_stop = 1e-8;       // stop when KE per grain < ke_stop, mgd
   std::int64_t max_steps = 100'000'000;
   std::int64_t ke_check_every = 1000;  // steps between KE checks
+  double stall_time = 100.0;   // end as stalled after this long without a new KE minimum, sqrt(d/g); 0 = never
   double skin = 0.1;           // Verlet skin, d
   bool fast_path = true;       // mu = 0 uses the frictionless fast path; false forces the general path
 

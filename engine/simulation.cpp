@@ -14,6 +14,7 @@ namespace granstudy {
 std::string_view to_string(RunStatus s) {
   switch (s) {
     case RunStatus::converged: return "converged";
+    case RunStatus::stalled: return "stalled";
     case RunStatus::not_converged: return "not_converged";
     case RunStatus::failed: return "failed";
     case RunStatus::interrupted: return "interrupted";
@@ -33,7 +34,7 @@ Simulation::Simulation(const SimParams& p) : Simulation(p, initial_state(p), tru
 Simulation::Simulation(const SimParams& p, GrainState initial) : Simulation(p, std::move(initial), true) {}
 
 Simulation::Simulation(const SimParams& p, GrainState initial, bool build_list)
-    : params_(p), state_(std::move(initial)), rng_(p.seed) {
+    : params_(p), state_(std::move(initial)) {
   setup(build_list);
 }
 
@@ -124,6 +125,9 @@ RunResult Simulation::run(const RunControl& control) {
     return result;
   };
   const std::int64_t every = params_.ke_check_every;
+  // The stall window in steps (0: never; a window beyond any run is never too).
+  const double stall_window = std::ceil(params_.stall_time / force_.contact.dt);
+  const std::int64_t stall_steps = stall_window < 4e18 ? static_cast<std::int64_t>(stall_window) : 0;
   const FlushSubnormals fp(flush_subnormals_);
   while (true) {
     // Run to the next check point on the global step grid, so a restored run
@@ -136,6 +140,9 @@ RunResult Simulation::run(const RunControl& control) {
     if (std::string why = failure_reason(); !why.empty()) return finish(RunStatus::failed, why);
     check_clock.lap(Stage::ke_check);
     if (ke < params_.ke_stop) return finish(RunStatus::converged, {});
+    if (stall_.observe(ke, step_, stall_steps))
+      return finish(RunStatus::stalled,
+                    describe_stall(state_, force_.tangential, stall_, step_, ke, params_.stall_time));
     if (step_ >= params_.max_steps)
       return finish(RunStatus::not_converged, "max_steps reached before ke_stop (KE per grain " +
                                                   std::to_string(ke) + ")");

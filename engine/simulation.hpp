@@ -17,13 +17,13 @@
 #include "engine/neighbor.hpp"
 #include "engine/params.hpp"
 #include "engine/profile.hpp"
-#include "engine/rng.hpp"
 #include "engine/simd.hpp"
+#include "engine/stall.hpp"
 #include "engine/state.hpp"
 
 namespace granstudy {
 
-enum class RunStatus { converged, not_converged, failed, interrupted };
+enum class RunStatus { converged, stalled, not_converged, failed, interrupted };
 std::string_view to_string(RunStatus s);
 
 struct RunProgress {
@@ -58,7 +58,7 @@ class Simulation {
   // One velocity-Verlet step (subnormals flushed to zero meanwhile: fpenv.hpp).
   void step();
   // Step until KE per grain < ke_stop (checked every ke_check_every steps),
-  // max_steps, a failure, or on_check asks to pause.
+  // the KE stalls (stall.hpp), max_steps, a failure, or on_check asks to pause.
   RunResult run(const RunControl& control = {});
 
   const SimParams& params() const { return params_; }
@@ -98,7 +98,7 @@ class Simulation {
   NeighborList nl_;
   NeighborScratch scratch_;
   ForceSettings force_;
-  Rng rng_;
+  StallWatch stall_;
   std::int64_t step_ = 0;
   double wall_s_ = 0.0;  // finished run() calls; checkpoint() adds the one in progress
   std::chrono::steady_clock::time_point run_start_{};

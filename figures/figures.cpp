@@ -143,6 +143,7 @@ std::string plot_series(const std::string& dat, const std::vector<Series>& serie
 
 struct Completeness {
   std::size_t total = 0, done = 0;
+  std::size_t stalled = 0;  // ended without reaching ke_stop: left out of the figure
   std::vector<std::string> studies_missing;  // "fig7 (12 of 20 not done)"
 };
 
@@ -157,12 +158,16 @@ Completeness completeness(db::Database& d, const FigureOptions& opt, const std::
     const runner::Study st = runner::load_study(file.string());
     std::vector<std::string> ids;
     for (const auto& j : st.jobs) ids.push_back(j.id);
-    std::size_t done = 0;
-    for (const auto& [id, s] : db::states_of(d, ids)) done += s == "done";
+    std::size_t done = 0, stalled = 0;
+    for (const auto& [id, s] : db::states_of(d, ids)) {
+      done += s == "done";
+      stalled += s == "stalled";
+    }
     c.total += ids.size();
     c.done += done;
-    if (done < ids.size())
-      c.studies_missing.push_back(name + " (" + std::to_string(ids.size() - done) + " of " +
+    c.stalled += stalled;
+    if (done + stalled < ids.size())
+      c.studies_missing.push_back(name + " (" + std::to_string(ids.size() - done - stalled) + " of " +
                                   std::to_string(ids.size()) + " jobs not done: granstudy run " + file.string() + ")");
   }
   return c;
@@ -614,6 +619,14 @@ std::string query_text(const std::string& name) {
   throw std::invalid_argument("no query db/queries/" + name + ".sql");
 }
 
+namespace {
+void print_stalled(const FigureOptions& opt, const Completeness& c) {
+  if (c.stalled > 0)
+    std::fprintf(opt.out, " (%zu stalled job%s left out: granstudy status lists why)", c.stalled,
+                 c.stalled == 1 ? "" : "s");
+}
+}  // namespace
+
 int draw(const std::string& name, const FigureOptions& opt) {
   if (std::find(figure_names().begin(), figure_names().end(), name) == figure_names().end())
     throw std::invalid_argument("unknown figure '" + name + "' (fig1 ... fig9, accuracy, all)");
@@ -634,6 +647,7 @@ int draw(const std::string& name, const FigureOptions& opt) {
     std::fprintf(opt.out, " from %zu of %zu jobs; missing:", c.done, c.total);
     for (const auto& m : c.studies_missing) std::fprintf(opt.out, " %s", m.c_str());
   }
+  print_stalled(opt, c);
   std::fprintf(opt.out, "\n");
   return 0;
 }
@@ -654,7 +668,9 @@ int draw_all(const FigureOptions& opt) {
     Context cx{d, opt, fs::path(opt.out_dir), study};
     if (draw_one(cx, name)) {
       save_fits(cx, name);
-      std::fprintf(opt.out, "%s: wrote %s/%s.{csv,png,svg}\n", name.c_str(), opt.out_dir.c_str(), name.c_str());
+      std::fprintf(opt.out, "%s: wrote %s/%s.{csv,png,svg}", name.c_str(), opt.out_dir.c_str(), name.c_str());
+      print_stalled(opt, c);
+      std::fprintf(opt.out, "\n");
       ++drawn;
     }
   }

@@ -24,6 +24,10 @@ nlohmann::json canonical_params(const SimParams& p) {
   }
   // gamma_n given wins over eps: eps then has no effect.
   if (p.gamma_n >= 0.0) j.erase("eps");
+  // Keys added after the first schema enter the identity only when they differ
+  // from their default, so that every job of an older database keeps its
+  // identity (and resumes) under a newer granstudy.
+  if (p.stall_time == SimParams{}.stall_time) j.erase("stall_time");
   return j;  // nlohmann::json objects keep keys sorted: the dump is canonical
 }
 

@@ -88,13 +88,13 @@ class Board {
       : slots_(slots), out_(out), quiet_(quiet), tty_(isatty(fileno(out)) != 0) {}
   Slot& slot(std::size_t i) { return slots_[i]; }
   std::mutex& mutex() { return mu_; }
-  void set_totals(std::size_t total, std::size_t done, std::size_t failed) {
+  void set_totals(std::size_t total, std::size_t done, std::size_t stalled, std::size_t failed) {
     std::lock_guard<std::mutex> l(mu_);
-    total_ = total; done_ = done; failed_ = failed;
+    total_ = total; done_ = done; stalled_ = stalled; failed_ = failed;
   }
-  void job_ended(bool ok, double wall) {
+  void job_ended(const std::string& state, double wall) {
     std::lock_guard<std::mutex> l(mu_);
-    (ok ? done_ : failed_) += 1;
+    (state == "done" ? done_ : state == "stalled" ? stalled_ : failed_) += 1;
     finished_wall_ += wall;
     ++finished_here_;
   }
@@ -122,14 +122,17 @@ class Board {
                       s.ke, s.ke_stop, s.steps_per_s, duration(s.eta_s).c_str());
         lines.push_back(buf);
       }
-    const std::size_t remaining = total_ > done_ + failed_ ? total_ - done_ - failed_ : 0;
+    const std::size_t ended = done_ + stalled_ + failed_;
+    const std::size_t remaining = total_ > ended ? total_ - ended : 0;
     double eta_all = NAN;
     if (finished_here_ > 0 && concurrency > 0)
       eta_all = finished_wall_ / static_cast<double>(finished_here_) * static_cast<double>(remaining) /
                 static_cast<double>(std::min(concurrency, std::max<std::size_t>(remaining, 1)));
-    char head[200];
-    std::snprintf(head, sizeof head, "jobs: %zu done, %zu failed, %zu to go of %zu  (ETA ~%s)", done_, failed_,
-                  remaining, total_, duration(eta_all).c_str());
+    char stalled[40] = "";
+    if (stalled_ > 0) std::snprintf(stalled, sizeof stalled, "%zu stalled, ", stalled_);
+    char head[240];
+    std::snprintf(head, sizeof head, "jobs: %zu done, %s%zu failed, %zu to go of %zu  (ETA ~%s)", done_, stalled,
+                  failed_, remaining, total_, duration(eta_all).c_str());
     clear_locked();
     std::fprintf(out_, "%s\n", head);
     for (const auto& line : lines) std::fprintf(out_, "%s\n", line.c_str());
@@ -153,7 +156,7 @@ class Board {
   std::mutex mu_;
   clock_type::time_point last_{};
   std::size_t drawn_ = 0;
-  std::size_t total_ = 0, done_ = 0, failed_ = 0, finished_here_ = 0;
+  std::size_t total_ = 0, done_ = 0, stalled_ = 0, failed_ = 0, finished_here_ = 0;
   double finished_wall_ = 0.0;
 };
 
@@ -298,7 +301,8 @@ void run_one(Context& cx, std::size_t slot_index, const db::Claim& claim) {
       f.ke_per_grain = r.ke_per_grain;
       f.dt = sim.dt();
       f.gamma_n = p.gamma_n_effective();
-      if (r.status == RunStatus::converged) {
+      // A stalled job is measured and kept too: its final state is the finding.
+      if (r.status == RunStatus::converged || r.status == RunStatus::stalled) {
         f.measurements = measure(sim);
         f.final_state = &sim.state();
       }
@@ -325,10 +329,12 @@ void run_one(Context& cx, std::size_t slot_index, const db::Claim& claim) {
   }
   if (!released) {
     const bool ok = f.attempt.status == "converged";
-    cx.board.job_ended(ok, f.attempt.wall_s);
-    cx.board.message(std::string(ok ? "done   " : "FAILED ") + claim.job_id + "  " + label + "  " +
-                     (ok ? std::to_string(f.attempt.steps) + " steps, " + duration(f.attempt.wall_s)
-                         : f.attempt.status + ": " + f.attempt.reason));
+    const bool stalled = f.attempt.status == "stalled";
+    cx.board.job_ended(ok ? "done" : stalled ? "stalled" : "failed", f.attempt.wall_s);
+    const std::string took = std::to_string(f.attempt.steps) + " steps, " + duration(f.attempt.wall_s);
+    cx.board.message(std::string(ok ? "done   " : stalled ? "STALLED " : "FAILED ") + claim.job_id + "  " + label +
+                     "  " + (ok ? took : stalled ? took + ": " + f.attempt.reason
+                                                 : f.attempt.status + ": " + f.attempt.reason));
   }
 }
 
@@ -412,24 +418,27 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
 
   std::vector<std::string> ids;
   for (const auto& j : study.jobs) ids.push_back(j.id);
-  std::size_t elsewhere = 0;
+  struct Counts {
+    std::size_t done = 0, stalled = 0, failed = 0, elsewhere = 0;  // elsewhere: running in another process
+  };
   auto count_states = [&] {
-    std::size_t done = 0, failed = 0;
-    elsewhere = 0;
+    Counts c;
     const auto states = store(cx, [&](db::Database& d) { return db::states_of(d, ids); });
     for (const auto& [id, s] : states) {
-      done += s == "done";
-      failed += s == "failed";
-      elsewhere += s == "running";
+      c.done += s == "done";
+      c.stalled += s == "stalled";
+      c.failed += s == "failed";
+      c.elsewhere += s == "running";
     }
-    return std::pair{done, failed};
+    return c;
   };
   try {
-    auto [done, failed] = count_states();
-    board.set_totals(study.jobs.size(), done, opt.retry_failed ? 0 : failed);
+    const Counts c = count_states();
+    board.set_totals(study.jobs.size(), c.done, c.stalled, opt.retry_failed ? 0 : c.failed);
     if (!opt.quiet)
-      std::fprintf(opt.progress, "study %s%s: %zu jobs, %zu done, %zu failed; running up to %d at once (database %s)\n",
-                   study.name.c_str(), shard_label(opt).c_str(), study.jobs.size(), done, failed, jobs,
+      std::fprintf(opt.progress, "study %s%s: %zu jobs, %zu done, %s%zu failed; running up to %d at once (database %s)\n",
+                   study.name.c_str(), shard_label(opt).c_str(), study.jobs.size(), c.done,
+                   c.stalled ? (std::to_string(c.stalled) + " stalled, ").c_str() : "", c.failed, jobs,
                    opt.db_path.c_str());
   } catch (const StorageFault& e) {
     std::fprintf(stderr, "granstudy: error: %s (nothing was run)\n", e.what());
@@ -479,26 +488,32 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
     std::fprintf(stderr, "granstudy: error: %s\n", cx.storage.error.c_str());
     return 1;
   }
-  std::size_t done = 0, failed = 0;
+  Counts c;
   try {
-    std::tie(done, failed) = count_states();
+    c = count_states();
   } catch (const StorageFault& e) {
     std::fprintf(stderr, "granstudy: error: %s\n", e.what());
     return 1;
   }
   writer_ptr.reset();  // every transaction committed and the file closed before the caller acts (e.g. requeues)
   std::signal(SIGXFSZ, SIG_DFL);
-  const std::size_t other = study.jobs.size() - done - failed;
-  std::fprintf(opt.out, "study %s%s: %zu jobs: %zu done, %zu failed, %zu not finished", study.name.c_str(),
-               shard_label(opt).c_str(), study.jobs.size(), done, failed, other);
-  if (elsewhere > 0) std::fprintf(opt.out, " (%zu running in another process)", elsewhere);
+  const std::size_t ended = c.done + c.stalled + c.failed;
+  const std::size_t other = study.jobs.size() - ended;
+  std::fprintf(opt.out, "study %s%s: %zu jobs: %zu done, ", study.name.c_str(), shard_label(opt).c_str(),
+               study.jobs.size(), c.done);
+  if (c.stalled > 0) std::fprintf(opt.out, "%zu stalled, ", c.stalled);
+  std::fprintf(opt.out, "%zu failed, %zu not finished", c.failed, other);
+  if (c.elsewhere > 0) std::fprintf(opt.out, " (%zu running in another process)", c.elsewhere);
   std::fprintf(opt.out, "\n");
-  if (sig != 0 && done + failed < study.jobs.size()) {
+  if (sig != 0 && ended < study.jobs.size()) {
     std::fprintf(opt.out, "stopped by signal %d: running jobs were checkpointed; run again to resume\n", sig);
     return 128 + sig;
   }
-  if (failed > 0) std::fprintf(opt.out, "failed jobs run again with --retry-failed; `granstudy status` lists them\n");
-  return done == study.jobs.size() ? 0 : 1;
+  if (c.stalled > 0)
+    std::fprintf(opt.out, "stalled jobs ended without reaching ke_stop (their KE stopped falling): "
+                          "`granstudy status` says why; figures leave them out\n");
+  if (c.failed > 0) std::fprintf(opt.out, "failed jobs run again with --retry-failed; `granstudy status` lists them\n");
+  return c.done + c.stalled == study.jobs.size() ? 0 : 1;
 }
 
 }  // namespace granstudy::runner

@@ -117,9 +117,9 @@ std::map<int, std::vector<std::string>> jobs_by_shard(const nlohmann::json& m) {
 
 struct ShardState {
   bool file = false;
-  std::size_t done = 0, running = 0, pending = 0, failed = 0;
+  std::size_t done = 0, stalled = 0, running = 0, pending = 0, failed = 0;
   std::string error;  // the file could not be read
-  bool finished(std::size_t jobs) const { return file && error.empty() && done + failed == jobs; }
+  bool finished(std::size_t jobs) const { return file && error.empty() && done + stalled + failed == jobs; }
 };
 
 ShardState read_shard(const std::string& path, const std::vector<std::string>& ids) {
@@ -135,6 +135,7 @@ ShardState read_shard(const std::string& path, const std::vector<std::string>& i
     for (const auto& [id, state] : db::states_of(d, ids)) {
       seen.insert(id);
       if (state == "done") ++st.done;
+      else if (state == "stalled") ++st.stalled;
       else if (state == "failed") ++st.failed;
       else if (state == "running") ++st.running;
       else ++st.pending;  // pending, or interrupted (a stale lease)
@@ -322,7 +323,8 @@ int slurm_status(const std::string& dir, std::FILE* out) {
            s.at("tasks").get<std::string>() + ")";
   std::fprintf(out, "study %s: %zu jobs in %d shards, %s; array jobs: %s\n", m.at("study").get<std::string>().c_str(),
                m.at("jobs").size(), m.at("shards").get<int>(), dir.c_str(), ids.empty() ? "none" : ids.c_str());
-  std::fprintf(out, "%5s %5s %5s %8s %8s %7s  %s\n", "shard", "jobs", "done", "running", "pending", "failed", "slurm");
+  std::fprintf(out, "%5s %5s %5s %7s %8s %8s %7s  %s\n", "shard", "jobs", "done", "stalled", "running", "pending",
+               "failed", "slurm");
   ShardState total;
   std::size_t jobs_total = 0, finished = 0;
   std::vector<std::string> errors;
@@ -331,17 +333,18 @@ int slurm_status(const std::string& dir, std::FILE* out) {
     const auto it = q.state.find(shard);
     std::string slurm = it == q.state.end() ? "-" : it->second;
     if (!st.error.empty()) errors.push_back("shard " + std::to_string(shard) + ": " + st.error);
-    std::fprintf(out, "%5d %5zu %5zu %8zu %8zu %7zu  %s%s\n", shard, idlist.size(), st.done, st.running, st.pending,
-                 st.failed, slurm.c_str(), st.file ? "" : "  (no shard file yet)");
+    std::fprintf(out, "%5d %5zu %5zu %7zu %8zu %8zu %7zu  %s%s\n", shard, idlist.size(), st.done, st.stalled,
+                 st.running, st.pending, st.failed, slurm.c_str(), st.file ? "" : "  (no shard file yet)");
     total.done += st.done;
+    total.stalled += st.stalled;
     total.running += st.running;
     total.pending += st.pending;
     total.failed += st.failed;
     jobs_total += idlist.size();
     finished += st.finished(idlist.size());
   }
-  std::fprintf(out, "%5s %5zu %5zu %8zu %8zu %7zu  %zu of %zu shards finished\n", "total", jobs_total, total.done,
-               total.running, total.pending, total.failed, finished, by.size());
+  std::fprintf(out, "%5s %5zu %5zu %7zu %8zu %8zu %7zu  %zu of %zu shards finished\n", "total", jobs_total,
+               total.done, total.stalled, total.running, total.pending, total.failed, finished, by.size());
   for (const auto& e : errors) std::fprintf(out, "cannot read %s\n", e.c_str());
   if (!q.note.empty()) std::fprintf(out, "(%s)\n", q.note.c_str());
   if (finished == by.size())

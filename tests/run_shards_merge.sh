@@ -65,5 +65,5 @@ set +e
 out=$("$GS" merge D/shards/s0.db D/shards/s1.db --into part.db 2> /dev/null); rc=$?
 set -e
 [[ $rc -eq 1 ]] || fail "a merge missing manifest jobs exited $rc, not 1"
-grep -q "4 of the 8 jobs in .*manifest.json are done in no input" <<< "$out" || fail "missing jobs not reported: $out"
+grep -q "4 of the 8 jobs in .*manifest.json ended (done or stalled) in no input" <<< "$out" || fail "missing jobs not reported: $out"
 echo "shards and merge: 8 jobs in 3 shards, merged = one-process run, idempotent, conflicts and bad inputs refused"

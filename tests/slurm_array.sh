@@ -141,7 +141,7 @@ grep -q "3 of 3 shards finished" status.txt || fail "slurm status does not see e
 "$GS" slurm resubmit "$D" | grep -q "nothing to resubmit" || fail "resubmit of a finished array submitted something"
 
 "$GS" merge "$D"/shards/shard-*.db --into merged.db | tee merge.txt
-grep -q "all 6 jobs of .*manifest.json are done" merge.txt || fail "merge did not find every manifest job done"
+grep -q "all 6 jobs of .*manifest.json ended" merge.txt || fail "merge did not find every manifest job done"
 "$GS" run study.json --db single.db --jobs 2 --quiet > /dev/null
 bash "$SRC/tests/science_tables.sh" single.db > single.txt
 bash "$SRC/tests/science_tables.sh" merged.db > merged.txt

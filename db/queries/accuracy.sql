@@ -14,6 +14,7 @@ WITH per_setting AS (
               / nullif(count(*) - 1, 0)) AS phi_f_stderr
   FROM jobs j JOIN results r USING (job_id)
   WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
+    AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)
   GROUP BY j.dt_factor, j.skin, j.ke_check_every
 ),
 finest AS (

@@ -10,5 +10,6 @@ SELECT j.eps, j.mu, count(*) AS seeds,
        sum(r.wall_s) AS cpu_s
 FROM jobs j JOIN results r USING (job_id)
 WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
+  AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)
 GROUP BY j.eps, j.mu
 ORDER BY j.eps DESC, j.mu;

@@ -7,5 +7,6 @@ SELECT j.eps, j.mu, count(*) AS seeds,
        avg(r.surface_height) AS pile_height
 FROM jobs j JOIN results r USING (job_id)
 WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
+  AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)
 GROUP BY j.eps, j.mu
 ORDER BY j.eps DESC, j.mu;

@@ -6,5 +6,6 @@ SELECT j.mu, d.bin AS contacts, count(*) AS seeds,
 FROM jobs j JOIN distributions d USING (job_id)
 WHERE d.kind = 'P_z' AND j.eps = 0.88
   AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
+  AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)
 GROUP BY j.mu, d.bin
 ORDER BY j.mu, d.bin;

@@ -4,5 +4,6 @@ SELECT j.mu, (d.lo + d.hi) / 2 AS r, count(*) AS seeds, avg(d.value) AS g
 FROM jobs j JOIN distributions d USING (job_id)
 WHERE d.kind = 'g_r' AND j.eps = 0.88
   AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
+  AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)
 GROUP BY j.mu, d.bin
 ORDER BY j.mu, d.bin;

@@ -6,6 +6,7 @@ SELECT j.mu, j.kn, sqrt(d.lo * d.hi) AS h, count(*) AS seeds, avg(d.value) AS g,
 FROM jobs j JOIN distributions d USING (job_id)
 WHERE d.kind = 'g_near_contact' AND j.eps = 0.88
   AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name IN (:study, 'fig7'))
+  AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)
 GROUP BY j.mu, j.kn, d.bin
 HAVING avg(d.value) > 0
 ORDER BY j.mu, j.kn, d.bin;

@@ -6,6 +6,7 @@ WITH per_bin AS (
   FROM jobs j JOIN distributions d USING (job_id)
   WHERE d.kind IN ('zeta', 'ft_over_fn') AND j.eps = 0.88 AND j.mu > 0
     AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
+    AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)
   GROUP BY j.mu, d.kind, d.bin
 )
 SELECT mu, kind, x, p, p / nullif(max(p) OVER (PARTITION BY mu, kind), 0) AS p_over_max

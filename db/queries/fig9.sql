@@ -10,5 +10,6 @@ SELECT j.phi_i, count(*) AS seeds,
             / nullif(count(*) - 1, 0)) AS z_stderr
 FROM jobs j JOIN results r USING (job_id)
 WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
+  AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)
 GROUP BY j.phi_i
 ORDER BY j.phi_i;

@@ -1,0 +1,42 @@
+#include "engine/stall.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <numeric>
+#include <vector>
+
+namespace granstudy {
+
+std::string describe_stall(const GrainState& s, bool rotation, const StallWatch& w, std::int64_t step,
+                           double ke_per_grain, double window_time) {
+  const std::size_t n = s.n_mobile;
+  std::vector<double> ke(n);
+  double total = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    ke[i] = 0.5 * s.mass[i] * norm2(s.v[i]);
+    if (rotation) ke[i] += 0.5 * sphere_inertia(s.mass[i], s.radius[i]) * norm2(s.omega[i]);
+    total += ke[i];
+  }
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  const std::size_t top = std::min<std::size_t>(5, n);
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(top), order.end(),
+                    [&](std::size_t a, std::size_t b) { return ke[a] > ke[b] || (ke[a] == ke[b] && a < b); });
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "stalled at step %lld: KE per grain %.3g has not fallen below %.1f x its lowest, %.3g "
+                "(step %lld), for %g sqrt(d/g); most KE in grains",
+                static_cast<long long>(step), ke_per_grain, StallWatch::kProgress, w.ke_min,
+                static_cast<long long>(w.min_step), window_time);
+  std::string out = buf;
+  for (std::size_t k = 0; k < top; ++k) {
+    const std::size_t i = order[k];
+    // Ids as in the exported dump (granstudy export): tag + 1.
+    std::snprintf(buf, sizeof buf, "%s id %d at (%.2f, %.2f, %.2f) %.0f%%", k ? "," : "", s.tag[i] + 1, s.x[i].x,
+                  s.x[i].y, s.x[i].z, total > 0 ? 100.0 * ke[i] / total : 0.0);
+    out += buf;
+  }
+  return out;
+}
+
+}  // namespace granstudy

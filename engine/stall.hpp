@@ -1,0 +1,51 @@
+// The stall rule (docs/model.md "Stopping"): a job whose kinetic energy has
+// stopped falling ends as `stalled` instead of running to max_steps.
+//
+// KE per grain is read at every KE check. During the pour it rises (the
+// grains fall), so the watch follows the highest KE seen and starts again
+// from each new peak; after the peak, a check whose KE is below 0.9 x the
+// lowest KE so far is a new minimum. No new minimum for stall_time (in
+// sqrt(d/g)) is a stall. A settling pile's KE falls by orders of magnitude
+// in about 100 sqrt(d/g); the longest excursions measured before a pile
+// settled anyway lasted 20-35 sqrt(d/g) (docs/model.md), so the default
+// of 100 leaves a margin of three.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "engine/state.hpp"
+
+namespace granstudy {
+
+struct StallWatch {
+  // The fraction of the lowest KE a check must fall below to count as progress.
+  static constexpr double kProgress = 0.9;
+
+  double ke_peak = 0.0;                                     // highest KE per grain seen
+  double ke_min = std::numeric_limits<double>::infinity();  // lowest since the peak
+  std::int64_t min_step = 0;                                // the step of ke_min (or of the peak)
+
+  // Takes one KE check; true when the job has stalled: no new minimum within
+  // `window_steps` steps (window_steps <= 0: never).
+  bool observe(double ke, std::int64_t step, std::int64_t window_steps) {
+    if (ke > ke_peak) {
+      ke_peak = ke;
+      ke_min = ke;
+      min_step = step;
+    } else if (ke < kProgress * ke_min) {
+      ke_min = ke;
+      min_step = step;
+    }
+    return window_steps > 0 && step - min_step >= window_steps;
+  }
+};
+
+// Why a job stalled, in one line: the step, its KE per grain against the
+// lowest, and the grains that hold most of the kinetic energy (tag, position,
+// share), so that a rattler or a leak can be found in the final state.
+std::string describe_stall(const GrainState& s, bool rotation, const StallWatch& w, std::int64_t step,
+                           double ke_per_grain, double window_time);
+
+}  // namespace granstudy
