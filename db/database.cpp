@@ -181,19 +181,23 @@ void Database::migrate() {
   exec("PRAGMA foreign_keys = OFF");
   try {
     transaction([&] {
-      Stmt v(db_, "PRAGMA user_version");
-      v.step();
-      auto version = v.int64(0);
+      std::int64_t version = 0, tables = 0;
+      {
+        // (Statements finished before any table is dropped: an open one locks it.)
+        Stmt v(db_, "PRAGMA user_version");
+        v.step();
+        version = v.int64(0);
+        Stmt t(db_, "SELECT count(*) FROM sqlite_master WHERE type = 'table'");
+        t.step();
+        tables = t.int64(0);
+      }
       if (version > kSchemaVersion)
         throw DbError(path_ + ": database schema version " + std::to_string(version) +
                       " is newer than this granstudy's (" + std::to_string(kSchemaVersion) + "); upgrade granstudy");
       if (version == kSchemaVersion) return;
       if (version == 0) {
         // Refuse to take over a database that holds someone else's tables.
-        Stmt t(db_, "SELECT count(*) FROM sqlite_master WHERE type = 'table'");
-        t.step();
-        if (t.int64(0) > 0)
-          throw DbError(path_ + ": not a granstudy database (it has tables but no schema version)");
+        if (tables > 0) throw DbError(path_ + ": not a granstudy database (it has tables but no schema version)");
         exec(kSchemaSql);
       } else {
         for (; version < kSchemaVersion; ++version) exec(migrations[version]);

@@ -14,9 +14,11 @@ add_executable(granstudy_tests
   test_db.cpp
   test_figures.cpp
   test_shard.cpp
-  test_threads.cpp)
+  test_threads.cpp
+  test_stall.cpp)
 target_link_libraries(granstudy_tests PRIVATE granstudy::engine granstudy::db granstudy::runner granstudy::figures
   granstudy::warnings GTest::gtest_main)
+target_compile_definitions(granstudy_tests PRIVATE GRANSTUDY_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(granstudy_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # CLI smoke tests: what a user types.
@@ -46,6 +48,8 @@ add_test(NAME run.resume_after_sigkill
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_resume.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_resume)
 add_test(NAME run.two_processes_one_database
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_concurrent.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_concurrent)
+add_test(NAME run.stalled_job_ends
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_stalled.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_stalled)
 add_test(NAME run.bad_input
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_input.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_bad_input)
 set_tests_properties(run.resume_after_sigkill run.two_processes_one_database PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

@@ -87,6 +87,60 @@ TEST(Database, SchemaColumnsAreTheParameterTable) {
   EXPECT_EQ(params_to_json(params_from_json(params_to_json(p))), params_to_json(p));
 }
 
+// A database written by granstudy before schema version 2 (tests/data/
+// database_v1.sql) opens migrated: every row kept, stall_time at its default,
+// the new states allowed, references intact, and every job's identity the
+// same, so that its study resumes instead of running again.
+TEST(Database, MigratesAVersionOneDatabase) {
+  TempDb t;
+  {
+    std::ifstream in(std::string(GRANSTUDY_TEST_DATA_DIR) + "/database_v1.sql");
+    ASSERT_TRUE(in) << "tests/data/database_v1.sql";
+    const std::string sql((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(t.path.c_str(), &raw), SQLITE_OK);
+    char* err = nullptr;
+    ASSERT_EQ(sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
+    sqlite3_close(raw);
+  }
+  auto count = [](Database& d, const std::string& sql) {
+    Stmt st = d.prepare(sql);
+    st.step();
+    return st.int64(0);
+  };
+  {
+    Database v1(t.path, OpenMode::read_only);  // read-only opens leave the file as it is
+    EXPECT_EQ(count(v1, "PRAGMA user_version"), 1);
+  }
+  Database d(t.path, OpenMode::read_write);
+  EXPECT_EQ(count(d, "PRAGMA user_version"), 2);
+  EXPECT_EQ(count(d, "SELECT count(*) FROM jobs WHERE state = 'done' AND stall_time = 100"), 2);
+  EXPECT_EQ(count(d, "SELECT count(*) FROM runs WHERE status = 'converged'"), 2);
+  EXPECT_EQ(count(d, "SELECT count(*) FROM results"), 2);
+  EXPECT_EQ(count(d, "SELECT count(*) FROM study_jobs"), 2);
+  EXPECT_EQ(count(d, "SELECT count(*) FROM checkpoints"), 1);
+  EXPECT_EQ(count(d, "SELECT count(*) FROM pragma_foreign_key_check"), 0);
+  EXPECT_EQ(count(d, "PRAGMA foreign_keys"), 1);
+  {
+    Stmt ic = d.prepare("PRAGMA integrity_check");
+    ic.step();
+    EXPECT_EQ(ic.text(0), "ok");
+  }
+  // The same identities from the stored parameters (stall_time left out at its default).
+  Stmt jobs = d.prepare("SELECT job_id, params_json FROM jobs");
+  int n = 0;
+  while (jobs.step()) {
+    EXPECT_EQ(runner::job_identity(params_from_json(nlohmann::json::parse(jobs.text(1)))), jobs.text(0));
+    ++n;
+  }
+  EXPECT_EQ(n, 2);
+  // What version 2 adds is accepted, and references are enforced again.
+  d.exec("UPDATE jobs SET state = 'stalled' WHERE mu = 0");
+  d.exec("UPDATE runs SET status = 'stalled' WHERE job_id IN (SELECT job_id FROM jobs WHERE mu = 0)");
+  EXPECT_THROW(d.exec("INSERT INTO study_jobs(study_id, job_id) VALUES (1, 'no-such-job')"), DbError);
+  EXPECT_THROW(d.exec("UPDATE jobs SET state = 'lost'"), DbError);
+}
+
 TEST(Database, NewerSchemaAndForeignFilesAreRefused) {
   TempDb t;
   {

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# A job whose kinetic energy stops falling ends as `stalled` (engine/stall.hpp)
+# instead of running to max_steps: the sweep ends (exit 0), the job is
+# measured and its final state kept (export shows it), status says why, the
+# figures leave it out, and a second run leaves it alone.
+set -euo pipefail
+GS=$1
+DIR=$2
+rm -rf "$DIR" && mkdir -p "$DIR" && cd "$DIR"
+fail() { echo "FAIL: $*"; exit 1; }
+# Job 1 settles on the bed. Job 2 has no gravity and no bed: its grains fly
+# apart after a few collisions, and their kinetic energy then stays constant.
+cat > stall.json <<'JSON'
+{"name": "stall", "params": {"N": 12, "Lx": 3.5, "Ly": 3.5, "phi_i": 0.15, "ke_stop": 1e-3,
+ "bulk_bottom": 0.5, "bulk_top": 0.5, "stall_time": 2, "max_steps": 10000000},
+ "cases": [{"seed": 1}, {"seed": 2, "gravity": 0, "bed": false, "init_ke": 1}]}
+JSON
+q() { "$GS" query --db s.db "$1" --format csv | tail -n +2; }
+out=$("$GS" run stall.json --db s.db --jobs 2 2>&1) || fail "run exited $?: $out"
+grep -q "STALLED" <<< "$out" || fail "no STALLED line: $out"
+grep -q "stall: 2 jobs: 1 done, 1 stalled, 0 failed, 0 not finished" <<< "$out" || fail "summary: $out"
+[[ $(q "SELECT count(*) FROM jobs WHERE state = 'stalled' AND gravity = 0 AND reason LIKE 'stalled at step %most KE in grains id %'") == 1 ]] ||
+  fail "the weightless job is not stalled with its reason: $(q "SELECT seed, state, reason FROM jobs")"
+[[ $(q "SELECT count(*) FROM runs WHERE status = 'stalled'") == 1 ]] || fail "no stalled run"
+# It stopped within one KE check of stall_time after its last progress, far from max_steps.
+steps=$(q "SELECT r.steps FROM results r JOIN jobs j USING (job_id) WHERE j.state = 'stalled'")
+[[ "$steps" -lt 1000000 ]] || fail "stalled only at step $steps"
+# Measured and kept: export writes its 12 grains.
+job=$(q "SELECT job_id FROM jobs WHERE state = 'stalled'")
+"$GS" export "$job" --db s.db --out stalled.dump
+[[ $(awk '/ITEM: NUMBER OF ATOMS/{getline; print}' stalled.dump) == 12 ]] || fail "export of the stalled job"
+# status names it and says why.
+"$GS" status --db s.db > status.txt
+grep -q "stalled jobs:" status.txt && grep -q "$job  stalled at step" status.txt || { cat status.txt; fail "status"; }
+# A second run has nothing to do.
+again=$("$GS" run stall.json --db s.db --dry-run)
+grep -q "0 of 2 jobs would run" <<< "$again" || fail "a stalled job would run again: $again"
+# The figures leave it out, and say so: figure 7's query over this study sees one job.
+fig=$("$GS" figure fig7 --db s.db --study stall --studies . --out figs 2>&1) || fail "figure: $fig"
+grep -q "1 stalled job left out" <<< "$fig" || fail "figure does not mention the stalled job: $fig"
+[[ $(awk -F, 'NR == 2 {print $4}' figs/fig7.csv) == 1 ]] || { cat figs/fig7.csv; fail "fig7.csv counts the stalled job"; }
+echo "stalled job: $job at step $steps"

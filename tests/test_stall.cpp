@@ -1,0 +1,138 @@
+// The stall rule (engine/stall.hpp): a job whose kinetic energy stops falling
+// ends as stalled after stall_time, at a step known in advance; a restored
+// job stalls where an uninterrupted one does; a version-1 checkpoint (no
+// stall watch) is still read and starts its watch afresh.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "engine/checkpoint.hpp"
+#include "engine/hash.hpp"
+#include "engine/stall.hpp"
+#include "helpers.hpp"
+
+namespace granstudy {
+namespace {
+
+TEST(StallWatch, FollowsThePourPeakThenNeedsATenPercentDrop) {
+  StallWatch w;
+  // The pour: KE rises, each check a new peak, so never stalled.
+  for (int k = 1; k <= 5; ++k) EXPECT_FALSE(w.observe(0.1 * k, 1000 * k, 3000));
+  EXPECT_EQ(w.min_step, 5000);
+  // Settling: 0.45 is no progress (not below 0.9 x 0.5), 0.4 is.
+  EXPECT_FALSE(w.observe(0.45, 6000, 3000));
+  EXPECT_EQ(w.min_step, 5000);
+  EXPECT_FALSE(w.observe(0.4, 7000, 3000));
+  EXPECT_EQ(w.min_step, 7000);
+  // A plateau (and a bump below the peak) for the window: stalled.
+  EXPECT_FALSE(w.observe(0.39, 8000, 3000));
+  EXPECT_FALSE(w.observe(0.45, 9000, 3000));
+  EXPECT_TRUE(w.observe(0.38, 10000, 3000));
+  // Window 0: never.
+  StallWatch off;
+  for (int k = 0; k < 100; ++k) EXPECT_FALSE(off.observe(1.0, 1000 * k, 0));
+}
+
+// Two grains that never meet: the kinetic energy is constant, the job stalls.
+SimParams drifting() {
+  SimParams p = test::free_space_params();
+  p.stall_time = 1.0;  // sqrt(d/g): 8945 steps of dt = 0.05/sqrt(2e5)
+  p.max_steps = 1'000'000;
+  return p;
+}
+GrainState two_drifting_grains() { return test::grains({{{2, 5, 5}, {0.3, 0, 0}}, {{7, 5, 5}, {0, 0.1, 0}}}); }
+
+TEST(Stall, ConstantKineticEnergyStallsAfterStallTime) {
+  Simulation sim(drifting(), two_drifting_grains());
+  const RunResult r = sim.run();
+  ASSERT_EQ(r.status, RunStatus::stalled) << r.reason;
+  // First check at step 1000 sets the peak; the window of ceil(1/dt) = 8945
+  // steps has passed at the check of step 10000.
+  EXPECT_EQ(std::ceil(1.0 / sim.dt()), 8945.0);
+  EXPECT_EQ(r.steps, 10000);
+  // The reason names the grain with most of the KE first: id 1 (0.3^2 against
+  // 0.1^2), where it has drifted to: x = 2 + 0.3 * 10000 dt.
+  EXPECT_NE(r.reason.find("stalled at step 10000"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("grains id 1 at (2.34, 5.00, 5.00) 90%, id 2 at (7.00, 5.11, 5.00) 10%"), std::string::npos) << r.reason;
+}
+
+TEST(Stall, StallTimeZeroRunsToMaxSteps) {
+  SimParams p = drifting();
+  p.stall_time = 0.0;
+  p.max_steps = 30000;
+  Simulation sim(p, two_drifting_grains());
+  const RunResult r = sim.run();
+  EXPECT_EQ(r.status, RunStatus::not_converged);
+  EXPECT_EQ(r.steps, 30000);
+}
+
+// Pause at a check, checkpoint, restore, go on.
+Simulation paused_at(const SimParams& p, std::int64_t step) {
+  Simulation sim(p, two_drifting_grains());
+  RunControl pause;
+  pause.on_check = [&](const RunProgress& pr) { return pr.step < step; };
+  EXPECT_EQ(sim.run(pause).status, RunStatus::interrupted);
+  EXPECT_EQ(sim.steps(), step);
+  return sim;
+}
+
+TEST(Stall, RestoredJobStallsAtTheSameStep) {
+  const SimParams p = drifting();
+  Simulation restored = Simulation::restore(p, paused_at(p, 5000).checkpoint());
+  const RunResult r = restored.run();
+  EXPECT_EQ(r.status, RunStatus::stalled);
+  EXPECT_EQ(r.steps, 10000);
+}
+
+// A version-1 blob: the same payload with 32 bytes of generator state where
+// version 2 has the stall watch (24 bytes).
+std::string as_version_1(const std::string& v2) {
+  constexpr std::size_t head = 8 + 4 + 8;
+  std::uint64_t params_len;
+  std::memcpy(&params_len, v2.data() + head, 8);
+  const std::size_t watch_at = head + 8 + params_len + 8 + 8;  // params, step, wall time
+  std::string payload = v2.substr(head, watch_at - head) + std::string(32, '\0') +
+                        v2.substr(watch_at + 24, v2.size() - 8 - (watch_at + 24));
+  std::string out = v2.substr(0, 8);
+  const std::uint32_t version = 1;
+  const std::uint64_t len = payload.size();
+  out.append(reinterpret_cast<const char*>(&version), 4);
+  out.append(reinterpret_cast<const char*>(&len), 8);
+  out += payload;
+  const std::uint64_t sum = fnv1a64(out);
+  out.append(reinterpret_cast<const char*>(&sum), 8);
+  return out;
+}
+
+TEST(Stall, VersionOneCheckpointIsReadAndItsWatchStartsAfresh) {
+  const SimParams p = drifting();
+  Simulation paused = paused_at(p, 5000);
+  const std::string v2 = paused.checkpoint();
+  Simulation old = Simulation::restore(p, as_version_1(v2));
+  EXPECT_EQ(old.steps(), 5000);
+  EXPECT_EQ(old.state().x, paused.state().x);
+  EXPECT_EQ(old.state().v, paused.state().v);
+  // The watch restarts at the first check after the restore (step 6000).
+  const RunResult r = old.run();
+  EXPECT_EQ(r.status, RunStatus::stalled);
+  EXPECT_EQ(r.steps, 15000);
+}
+
+TEST(Stall, CheckpointWithAnImpossibleWatchIsRejected) {
+  const SimParams p = drifting();
+  std::string blob = paused_at(p, 5000).checkpoint();
+  // min_step (the third field of the watch) after the step: impossible.
+  constexpr std::size_t head = 8 + 4 + 8;
+  std::uint64_t params_len;
+  std::memcpy(&params_len, blob.data() + head, 8);
+  const std::size_t min_step_at = head + 8 + params_len + 8 + 8 + 16;
+  const std::int64_t later = 999'999;
+  std::memcpy(blob.data() + min_step_at, &later, 8);
+  const std::uint64_t sum = fnv1a64(std::string_view(blob).substr(0, blob.size() - 8));
+  std::memcpy(blob.data() + blob.size() - 8, &sum, 8);
+  EXPECT_THROW(Simulation::restore(p, blob), CheckpointError);
+}
+
+}  // namespace
+}  // namespace granstudy
