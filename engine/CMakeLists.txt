@@ -1,6 +1,7 @@
 # granstudy::engine — one simulation, single-threaded and reentrant.
 add_library(granstudy_engine
   params.cpp
+  restitution.cpp
   scene.cpp
   neighbor.cpp
   force.cpp
@@ -11,6 +12,7 @@ add_library(granstudy_engine
   stall.cpp
   checkpoint.cpp
   measure.cpp
+  collision.cpp
   output.cpp)
 add_library(granstudy::engine ALIAS granstudy_engine)
 target_include_directories(granstudy_engine PUBLIC ${PROJECT_SOURCE_DIR})

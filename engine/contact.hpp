@@ -1,8 +1,8 @@
 // The contact force law of docs/model.md ("Contact law"): a pure function of one
 // pair's geometry and velocities plus its stored tangential displacement.
 // The spring-dashpot algebra is written once here; the Hooke and Hertz
-// evaluators (contact_hooke.hpp, contact_hertz.hpp) differ only in the factor
-// that multiplies every stiffness and damping term.
+// evaluators (contact_hooke.hpp, contact_hertz.hpp) differ only in the factors
+// that multiply the stiffness and the damping terms.
 #pragma once
 
 #include <cmath>
@@ -35,25 +35,32 @@ struct ContactForce {
   double ft_mag;      // |F_t| after the Coulomb limit
 };
 
-// Spring-dashpot with stiffness/damping factor `scale` (1 for Hooke,
-// sqrt(delta R_eff) for Hertz). With Friction = false there is no tangential
+// Spring-dashpot with stiffness factor `kscale` and damping factor `gscale`
+// (1 and 1 for Hooke; sqrt(delta R_eff) and (delta R_eff)^(1/4) for Hertz).
+// The stored tangential history is gscale-weighted: it grows by
+// gscale v_t dt and the spring force is -gscale k_t s. For Hooke that is the
+// displacement itself; for Hertz the incremental stiffness is still
+// k_t sqrt(delta R_eff), but the spring energy k_t |s|^2 / 2 no longer changes
+// when delta does at fixed s: with F_t = -k_t sqrt(delta R_eff) s on the
+// displacement, a contact whose overlap breathes while it sticks gains energy
+// (docs/model.md "Contact law"; tests/test_energy.cpp). With Friction = false there is no tangential
 // force at all: the frictionless fast path (docs/model.md: "no tangential force,
 // no torque, no rotation"). The arithmetic of the normal part is identical
 // in both instantiations, so the fast path reproduces the general one at
 // mu = 0 bit for bit.
 template <bool Friction>
-[[gnu::always_inline]] inline ContactForce spring_dashpot(const ContactParams& p, const ContactInput& c, double scale, Vec3* shear,
-                                   bool update_history) {
+[[gnu::always_inline]] inline ContactForce spring_dashpot(const ContactParams& p, const ContactInput& c, double kscale,
+                                                         double gscale, Vec3* shear, bool update_history) {
   ContactForce out{};
   const double r = std::sqrt(c.rsq);
   const double rinv = 1.0 / r;
   const double rsqinv = rinv * rinv;
   const double radsum = c.radi + c.radj;
 
-  // Normal: F_n = scale (k_n delta n - m_eff gamma_n v_n).
+  // Normal: F_n = kscale k_n delta n - gscale m_eff gamma_n v_n.
   const double vnnr = dot(c.dv, c.del);
   const double damp = c.meff * p.gamma_n * vnnr * rsqinv;
-  const double ccel = scale * (p.kn * (radsum - r) * rinv - damp);  // F_n = ccel * r_ij
+  const double ccel = kscale * (p.kn * (radsum - r) * rinv) - gscale * damp;  // F_n = ccel * r_ij
   out.fn_mag = std::fabs(ccel * r);
   if constexpr (!Friction) {
     out.force = ccel * c.del;
@@ -66,14 +73,14 @@ template <bool Friction>
     const Vec3 vtr = vt - cross(wr, c.del);
 
     Vec3& s = *shear;
-    if (update_history) s += p.dt * vtr;
+    if (update_history) s += (gscale * p.dt) * vtr;
     const double shrmag2 = norm2(s);  // only compared with 0: no sqrt needed
     if (update_history) {
       // Project s onto the tangent plane: s <- s - (s.n) n.
       const double rsht = dot(s, c.del) * rsqinv;
       s -= rsht * c.del;
     }
-    const double kt = scale * p.kt, gt = scale * c.meff * p.gamma_t;
+    const double kt = gscale * p.kt, gt = gscale * c.meff * p.gamma_t;
     const Vec3 ft_elastic = -1.0 * (kt * s + gt * vtr);
     // Coulomb limit, compared in squares. Written without branches (every
     // term computed, the result selected) so that a batch of contacts runs

@@ -1,6 +1,9 @@
-// Hertzian evaluator: every stiffness and damping term of the Hooke law
-// multiplied by sqrt(delta R_eff), R_eff = Ri Rj / (Ri + Rj) (docs/model.md;
-// LAMMPS gran/hertz/history).
+// Hertzian evaluator: every stiffness term of the Hooke law multiplied by
+// sqrt(delta R_eff), R_eff = Ri Rj / (Ri + Rj), every damping term by
+// (delta R_eff)^(1/4), so that the restitution does not depend on the impact
+// velocity (Tsuji et al. 1992; restitution.hpp, docs/model.md "Contact law").
+// LAMMPS gran/hertz/history scales the damping by sqrt(delta R_eff) too, which
+// makes slow collisions nearly elastic.
 #pragma once
 
 #include <cmath>
@@ -15,7 +18,8 @@ struct HertzContact {
     const double radsum = c.radi + c.radj;
     const double delta = radsum - std::sqrt(c.rsq);
     const double reff = c.radi * c.radj / radsum;
-    return spring_dashpot<Friction>(p, c, std::sqrt(delta * reff), shear, update_history);
+    const double stiffness_scale = std::sqrt(delta * reff);
+    return spring_dashpot<Friction>(p, c, stiffness_scale, std::sqrt(stiffness_scale), shear, update_history);
   }
 };
 

@@ -8,7 +8,7 @@ namespace granstudy {
 struct HookeContact {
   template <bool Friction>
   [[gnu::always_inline]] static ContactForce evaluate(const ContactParams& p, const ContactInput& c, Vec3* shear, bool update_history) {
-    return spring_dashpot<Friction>(p, c, 1.0, shear, update_history);
+    return spring_dashpot<Friction>(p, c, 1.0, 1.0, shear, update_history);
   }
 };
 

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <functional>
 #include <limits>
-#include <numbers>
 
 namespace granstudy {
 
@@ -12,21 +11,9 @@ ParamError::ParamError(std::string key_, std::string value_, std::string why_)
     : std::runtime_error("parameter " + key_ + "=" + value_ + ": " + why_),
       key(std::move(key_)), value(std::move(value_)), why(std::move(why_)) {}
 
-double gamma_n_from_eps(double kn, double eps, double m) {
-  const double l = std::log(eps);
-  return 2.0 * std::sqrt(2.0 * kn / m) * (-l) / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
-}
-
-double collision_time(double kn, double gamma_n, double m) {
-  return std::numbers::pi / std::sqrt(2.0 * kn / m - gamma_n * gamma_n / 4.0);
-}
-
-double eps_from_gamma_n(double kn, double gamma_n, double m) {
-  return std::exp(-gamma_n * collision_time(kn, gamma_n, m) / 2.0);
-}
-
 double SimParams::gamma_n_effective() const {
-  return gamma_n >= 0.0 ? gamma_n : gamma_n_from_eps(kn, eps);
+  if (gamma_n >= 0.0) return gamma_n;
+  return contact == ContactLaw::hertz ? hertz_gamma_n_from_eps(kn, eps) : gamma_n_from_eps(kn, eps);
 }
 
 double SimParams::dt() const { return dt_factor * std::sqrt(1.0 / kn); }

@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/restitution.hpp"
+
 namespace granstudy {
 
 enum class ContactLaw { hooke, hertz };
@@ -49,7 +51,7 @@ struct SimParams {
 
   // Derived quantities.
   double kt() const { return kt_ratio * kn; }
-  double gamma_n_effective() const;  // gamma_n if given, else from eps (docs/model.md)
+  double gamma_n_effective() const;  // gamma_n if given, else from eps for the contact law (restitution.hpp)
   double dt() const;                 // dt_factor * sqrt(m/k_n), m = 1
 };
 
@@ -59,11 +61,7 @@ struct ParamError : std::runtime_error {
   std::string key, value, why;
 };
 
-// gamma_n = 2 sqrt(2 k_n / m) (-ln eps) / sqrt(pi^2 + ln^2 eps)   (docs/model.md)
-double gamma_n_from_eps(double kn, double eps, double m = 1.0);
-// eps = exp(-gamma_n t_col / 2), t_col = pi (2 k_n/m - gamma_n^2/4)^(-1/2)
-double eps_from_gamma_n(double kn, double gamma_n, double m = 1.0);
-double collision_time(double kn, double gamma_n, double m = 1.0);
+// The restitution formulas of each contact law: engine/restitution.hpp.
 
 // One known key.
 struct ParamInfo {

@@ -16,6 +16,7 @@
 
 #include "db/database.hpp"
 #include "db/store.hpp"
+#include "engine/collision.hpp"
 #include "engine/scene.hpp"
 #include "engine/simulation.hpp"
 #include "figures/fit.hpp"
@@ -490,41 +491,18 @@ bool fig1(Context& cx) {
 // and t_col against docs/model.md, averaged over 8 phases of the time step.
 std::pair<double, double> collision_errors(double dt_factor, double eps, double kn) {
   SimParams p;
-  p.bed = false;
-  p.gravity = 0;
   p.kn = kn;
   p.eps = eps;
   p.dt_factor = dt_factor;
-  p.ke_stop = 1e-300;
-  const double gamma = p.gamma_n_effective();
-  const double t_exact = collision_time(kn, gamma);
+  const double t_exact = collision_time(kn, p.gamma_n_effective());
   double e_err = 0, t_err = 0;
   constexpr int phases = 8;
   for (int k = 0; k < phases; ++k) {
-    const double gap = 0.002 + p.dt() * k / phases;
-    GrainState s;
-    s.Lx = s.Ly = 10;
-    s.resize(2);
-    s.n_mobile = 2;
-    s.x = {{5 - 0.5 - 0.5 * gap, 5, 5}, {5 + 0.5 + 0.5 * gap, 5, 5}};
-    s.v = {{0.5, 0, 0}, {-0.5, 0, 0}};
-    s.radius = {0.5, 0.5};
-    s.mass = {1, 1};
-    s.tag = {0, 1};
-    Simulation sim(p, s);
-    auto overlap = [&] { return 1.0 - (sim.state().x[1].x - sim.state().x[0].x); };
-    double prev = overlap(), t_start = -1, t_end = -1;
-    for (int n = 0; n < 1'000'000 && t_end < 0; ++n) {
-      sim.step();
-      const double now = overlap();
-      const double t = static_cast<double>(sim.steps()) * sim.dt();
-      if (prev <= 0 && now > 0) t_start = t - sim.dt() * now / (now - prev);
-      if (prev > 0 && now <= 0) t_end = t - sim.dt() * now / (now - prev);
-      prev = now;
-    }
-    const double e_meas = (sim.state().v[1].x - sim.state().v[0].x) / 1.0;
-    e_err += std::fabs(e_meas / eps - 1) / phases;
-    t_err += std::fabs((t_end - t_start) / t_exact - 1) / phases;
+    HeadOnCollision setup;  // two grains approaching at 1 d/sqrt(d/g) along x
+    setup.gap = 0.002 + p.dt() * k / phases;
+    const MeasuredCollision c = measure_collision(p, setup);
+    e_err += std::fabs(c.eps / eps - 1) / phases;
+    t_err += std::fabs(c.t_col / t_exact - 1) / phases;
   }
   return {e_err, t_err};
 }

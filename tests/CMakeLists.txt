@@ -15,7 +15,8 @@ add_executable(granstudy_tests
   test_figures.cpp
   test_shard.cpp
   test_threads.cpp
-  test_stall.cpp)
+  test_stall.cpp
+  test_energy.cpp)
 target_link_libraries(granstudy_tests PRIVATE granstudy::engine granstudy::db granstudy::runner granstudy::figures
   granstudy::warnings GTest::gtest_main)
 target_compile_definitions(granstudy_tests PRIVATE GRANSTUDY_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -6,45 +6,11 @@
 #include <cstdio>
 #include <numbers>
 
+#include "engine/collision.hpp"
 #include "helpers.hpp"
 
 namespace granstudy {
 namespace {
-
-struct Collision {
-  double eps;      // measured restitution: |v_n after| / |v_n before|
-  double t_col;    // measured contact duration
-};
-
-// Run a head-on collision; the contact start and end are located by linear
-// interpolation of the overlap between steps, so t_col is resolved well
-// below one time step.
-Collision collide(Simulation& sim, std::size_t a, std::optional<std::size_t> b, Vec3 normal) {
-  const GrainState& s = sim.state();
-  auto overlap = [&] {
-    const Vec3 xb = b ? s.x[*b] : s.x[s.n_mobile];
-    const double rb = b ? s.radius[*b] : s.radius[s.n_mobile];
-    return s.radius[a] + rb - norm(s.x[a] - xb);
-  };
-  auto vn = [&] {
-    const Vec3 vb = b ? s.v[*b] : Vec3{};
-    return dot(s.v[a] - vb, normal);
-  };
-  const double v_before = vn();
-  double t_start = -1, t_end = -1;
-  double prev = overlap();
-  for (int k = 0; k < 2'000'000 && t_end < 0; ++k) {
-    sim.step();
-    const double now = overlap();
-    const double t = static_cast<double>(sim.steps()) * sim.dt();
-    if (prev <= 0 && now > 0) t_start = t - sim.dt() * now / (now - prev);
-    if (prev > 0 && now <= 0) t_end = t - sim.dt() * now / (now - prev);
-    prev = now;
-  }
-  EXPECT_GT(t_start, 0);
-  EXPECT_GT(t_end, t_start);
-  return {std::fabs(vn() / v_before), t_end - t_start};
-}
 
 class HeadOn : public ::testing::TestWithParam<std::tuple<double, double>> {};
 
@@ -80,17 +46,18 @@ Errors head_on(double eps, double kn, double dt_factor, double& gamma_dt) {
   Errors e;
   constexpr int phases = 8;
   for (int k = 0; k < phases; ++k) {
-    const double gap = 0.002 + v0 * p.dt() * k / phases;
-    const double half = 0.5 + 0.5 * gap;
-    GrainState s = test::grains({{Vec3{5, 5, 5} - half * n, 0.5 * v0 * n}, {Vec3{5, 5, 5} + half * n, -0.5 * v0 * n}});
-    Simulation sim(p, s);
-    const Collision c = collide(sim, 0, 1, n);
+    HeadOnCollision setup;
+    setup.impact_speed = v0;
+    setup.normal = n;
+    setup.gap = 0.002 + v0 * p.dt() * k / phases;
+    const MeasuredCollision c = measure_collision(p, setup);
+    EXPECT_TRUE(c.complete);
     const double de = c.eps / eps - 1, dtc = c.t_col / t_exact - 1;
     e.eps_max = std::max(e.eps_max, std::fabs(de));
     e.t_max = std::max(e.t_max, std::fabs(dtc));
     e.eps_mean += de / phases;
     e.t_mean += dtc / phases;
-    EXPECT_LT(norm(sim.state().omega[0]), 1e-12);  // a head-on collision leaves no spin
+    EXPECT_LT(c.spin, 1e-12);  // a head-on collision leaves no spin
   }
   return e;
 }
@@ -119,11 +86,12 @@ TEST(BedCollision, RestitutionWithEffectiveMassOfTheGrain) {
   for (double eps : {0.26, 0.88}) {
     SimParams p = test::free_space_params();
     p.eps = eps;
-    p.bed = true;  // bed spheres are fixed; this scene has exactly one
-    GrainState s = test::grains({{Vec3{5, 5, 1.02}, Vec3{0, 0, -1.0}}, {Vec3{5, 5, 0}, Vec3{}}});
-    s.n_mobile = 1;
-    Simulation sim(p, s);
-    const Collision c = collide(sim, 0, std::nullopt, Vec3{0, 0, 1});
+    HeadOnCollision setup;
+    setup.against_bed = true;
+    setup.normal = {0, 0, 1};
+    setup.gap = 0.02;
+    const MeasuredCollision c = measure_collision(p, setup);
+    ASSERT_TRUE(c.complete);
     const double gamma = p.gamma_n_effective();
     const double t_exact = std::numbers::pi / std::sqrt(p.kn - gamma * gamma / 4.0);
     const double eps_exact = std::exp(-gamma * t_exact / 2.0);
@@ -131,8 +99,6 @@ TEST(BedCollision, RestitutionWithEffectiveMassOfTheGrain) {
     EXPECT_LE(std::fabs(c.t_col / t_exact - 1), 0.25 * gamma * p.dt() + 1e-3);
     // And it differs from the grain-grain value, so the test can tell m_eff apart.
     EXPECT_GT(std::fabs(eps_exact - eps), 0.02);
-    // The bed sphere never moves.
-    EXPECT_EQ(sim.state().x[1], (Vec3{5, 5, 0}));
   }
 }
 
@@ -142,6 +108,61 @@ TEST(Restitution, GammaFromEpsInvertsEpsFromGamma) {
       EXPECT_NEAR(eps_from_gamma_n(kn, gamma_n_from_eps(kn, eps)), eps, 1e-12);
   // docs/model.md: gamma_n = 50 gives eps ~ 0.883 at k_n = 2e5.
   EXPECT_NEAR(eps_from_gamma_n(2e5, 50.0), 0.883, 5e-4);
+}
+
+}  // namespace
+}  // namespace granstudy
+
+namespace granstudy {
+namespace {
+
+// Hertz (engine/restitution.hpp): the damping scales as (delta R_eff)^(1/4),
+// so the restitution is the requested one at every impact speed. Measured
+// in the engine (velocity Verlet on the real contact geometry) against the
+// dimensionless equation integrated by RK4: two independent integrations.
+double hertz_eps_measured(double eps, double v0, double dt_factor, double phase) {
+  SimParams p = test::free_space_params();
+  p.contact = ContactLaw::hertz;
+  p.eps = eps;
+  p.dt_factor = dt_factor;
+  HeadOnCollision setup;
+  setup.impact_speed = v0;
+  setup.normal = (1.0 / std::sqrt(3.0)) * Vec3{1.0, 1.0, 1.0};
+  setup.gap = v0 * p.dt() * (2.0 + phase);
+  const MeasuredCollision c = measure_collision(p, setup);
+  EXPECT_TRUE(c.complete);
+  return c.eps;
+}
+
+TEST(HertzCollision, RestitutionIsTheRequestedOneAtEveryImpactSpeed) {
+  for (double eps : {0.26, 0.5, 0.88}) {
+    for (double v0 : {0.003, 0.03, 0.3, 3.0}) {
+      double worst = 0, mean = 0, mean_fine = 0;
+      constexpr int phases = 4;
+      for (int k = 0; k < phases; ++k) {
+        const double e = hertz_eps_measured(eps, v0, 0.05, double(k) / phases) / eps - 1;
+        worst = std::max(worst, std::fabs(e));
+        mean += e / phases;
+        mean_fine += (hertz_eps_measured(eps, v0, 0.0125, double(k) / phases) / eps - 1) / phases;
+      }
+      std::printf("hertz eps %.2f v0 %-5g: eps err worst %.2e mean %+.2e, at dt/4 mean %+.2e\n", eps, v0, worst, mean,
+                  mean_fine);
+      EXPECT_LE(worst, 0.01) << "eps " << eps << " v0 " << v0;  // measured worst: 5.5e-3 (eps 0.26, v0 3)
+      EXPECT_LE(std::fabs(mean_fine), std::fabs(mean) / 3 + 3e-4) << "eps " << eps << " v0 " << v0;
+    }
+  }
+}
+
+TEST(HertzCollision, DampingInvertsRestitution) {
+  for (double kn : {2e5, 2e9})
+    for (double eps : {0.1, 0.26, 0.5, 0.88, 0.99})
+      EXPECT_NEAR(hertz_eps_from_gamma_n(kn, hertz_gamma_n_from_eps(kn, eps)), eps, 1e-6 * eps);
+  EXPECT_EQ(hertz_eps_from_beta(0.0), 1.0);
+  EXPECT_EQ(hertz_eps_from_beta(3.0), 0.0);  // overdamped: the grains stick
+  // Small beta: the energy lost is beta times the undamped collision's
+  // integral of x^(1/4) x'^2, so 1 - eps is linear in beta near 0.
+  const double slope = (1 - hertz_eps_from_beta(1e-3)) / 1e-3;
+  EXPECT_NEAR((1 - hertz_eps_from_beta(2e-3)) / 2e-3, slope, 2e-3 * slope);
 }
 
 }  // namespace

@@ -32,7 +32,8 @@ TEST(Coulomb, EvaluatorScalesAStretchedSpringOntoTheCone) {
                                  : HookeContact::evaluate<true>(cp, c, &s, true);
     EXPECT_NEAR(f.ft_mag / (cp.mu * f.fn_mag), 1.0, 1e-13);
     // The history was reset onto the cone too: -k_t s alone gives the limit (gamma_t = 0).
-    const double scale = hertz ? std::sqrt(0.001 * 0.25) : 1.0;
+    // (Hertz: the history is (delta R_eff)^(1/4)-weighted, contact.hpp.)
+    const double scale = hertz ? std::sqrt(std::sqrt(0.001 * 0.25)) : 1.0;
     EXPECT_NEAR(scale * cp.kt * norm(s), cp.mu * f.fn_mag, 1e-10 * f.fn_mag);
     // And s lies in the tangent plane.
     EXPECT_NEAR(dot(s, c.del), 0.0, 1e-15);
