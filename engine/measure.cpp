@@ -1,3 +1,4 @@
+#include "engine/periodic.hpp"
 #include "engine/measure.hpp"
 
 #include <algorithm>
@@ -56,7 +57,6 @@ std::vector<ContactRecord> contacts_of(const Simulation& sim) {
   return out;
 }
 
-double min_image(double d, double L) { return d - L * std::nearbyint(d / L); }
 
 }  // namespace
 
@@ -157,7 +157,7 @@ Measurements measure(const Simulation& sim) {
     const int nz = std::max(1, static_cast<int>(std::floor((zhi - zlo) / rmax)) + 1);
     std::vector<std::vector<std::int32_t>> cells(static_cast<std::size_t>(nx) * ny * nz);
     auto cell = [&](const Vec3& q, int& ix, int& iy, int& iz) {
-      const double wx = q.x - s.Lx * std::floor(q.x / s.Lx), wy = q.y - s.Ly * std::floor(q.y / s.Ly);
+      const double wx = wrap_periodic(q.x, s.Lx), wy = wrap_periodic(q.y, s.Ly);
       ix = std::clamp(static_cast<int>(wx / s.Lx * nx), 0, nx - 1);
       iy = std::clamp(static_cast<int>(wy / s.Ly * ny), 0, ny - 1);
       iz = std::clamp(static_cast<int>((q.z - zlo) / rmax), 0, nz - 1);
@@ -186,7 +186,7 @@ Measurements measure(const Simulation& sim) {
             for (auto jj : cells[c]) {
               const auto j = static_cast<std::size_t>(jj);
               if (j == i) continue;
-              const double dx = min_image(s.x[i].x - s.x[j].x, s.Lx), dy = min_image(s.x[i].y - s.x[j].y, s.Ly);
+              const double dx = min_image(s.x[i].x - s.x[j].x, s.Lx).d, dy = min_image(s.x[i].y - s.x[j].y, s.Ly).d;
               const double dz = s.x[i].z - s.x[j].z;
               const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
               if (r < rmax) counts[static_cast<std::size_t>(r / rmax * nbins)] += 1.0;

@@ -1,3 +1,4 @@
+#include "engine/periodic.hpp"
 #include "engine/neighbor.hpp"
 
 #include <algorithm>
@@ -185,8 +186,8 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
   // so the images stored in the list stay valid until the next build.
   for (std::size_t i = 0; i < s.n_mobile; ++i) {
     Vec3& q = s.x[i];
-    q.x -= s.Lx * std::floor(q.x / s.Lx);
-    q.y -= s.Ly * std::floor(q.y / s.Ly);
+    q.x = wrap_periodic(q.x, s.Lx);
+    q.y = wrap_periodic(q.y, s.Ly);
     if (q.x >= s.Lx) q.x = 0.0;  // floor rounding at the upper edge
     if (q.y >= s.Ly) q.y = 0.0;
   }
@@ -205,7 +206,6 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
   nl.image_x.clear();
   nl.image_y.clear();
   nl.shear.clear();
-  const double halfx = 0.5 * s.Lx, halfy = 0.5 * s.Ly;
   // The highest cell layer holding a bed sphere. Mobile grains are in cell
   // order here (sorted above), so a row of cells that lies wholly before i's
   // cell and above every bed sphere holds only partners j < i, which the
@@ -222,10 +222,8 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
       for (auto m = w.cell_start[lo]; m < w.cell_start[hi]; ++m) {
         const auto j = static_cast<std::size_t>(w.binned[static_cast<std::size_t>(m)]);
         if (j <= i) continue;  // each pair once; bed-bed never (bed indices follow every mobile one)
-        double dx = xi.x - s.x[j].x, dy = xi.y - s.x[j].y;
-        std::int8_t sx = 0, sy = 0;
-        if (dx > halfx) { sx = 1; dx -= s.Lx; } else if (dx < -halfx) { sx = -1; dx += s.Lx; }
-        if (dy > halfy) { sy = 1; dy -= s.Ly; } else if (dy < -halfy) { sy = -1; dy += s.Ly; }
+        const auto [dx, sx] = min_image(xi.x - s.x[j].x, s.Lx);
+        const auto [dy, sy] = min_image(xi.y - s.x[j].y, s.Ly);
         const double dz = xi.z - s.x[j].z;
         const double rc = s.radius[i] + s.radius[j] + nl.skin;
         if (dx * dx + dy * dy + dz * dz >= rc * rc) continue;

@@ -1,3 +1,4 @@
+#include "engine/periodic.hpp"
 #include "engine/output.hpp"
 
 #include <algorithm>
@@ -20,8 +21,8 @@ void write_dump(std::ostream& out, const GrainState& s, std::int64_t step) {
   std::snprintf(buf, sizeof buf, "0 %.17g\n0 %.17g\n%.17g %.17g\n", s.Lx, s.Ly, zmin, zmax);
   out << buf << "ITEM: ATOMS id type x y z radius vx vy vz\n";
   for (std::size_t i = 0; i < s.size(); ++i) {
-    const double x = s.x[i].x - s.Lx * std::floor(s.x[i].x / s.Lx);
-    const double y = s.x[i].y - s.Ly * std::floor(s.x[i].y / s.Ly);
+    const double x = wrap_periodic(s.x[i].x, s.Lx);
+    const double y = wrap_periodic(s.x[i].y, s.Ly);
     std::snprintf(buf, sizeof buf, "%d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", s.tag[i] + 1,
                   s.is_bed(i) ? 2 : 1, x, y, s.x[i].z, s.radius[i], s.v[i].x, s.v[i].y, s.v[i].z);
     out << buf;

@@ -1,3 +1,4 @@
+#include "engine/periodic.hpp"
 #include "engine/scene.hpp"
 
 #include <algorithm>
@@ -21,12 +22,6 @@ constexpr double kRadius = 0.5;
 // m = 1 for d = 1 (docs/model.md "Units"): density 6/pi.
 constexpr double kGrainMass = 1.0;
 
-// Periodic minimum image of a separation.
-double min_image(double dx, double L) {
-  if (dx > 0.5 * L) return dx - L;
-  if (dx < -0.5 * L) return dx + L;
-  return dx;
-}
 
 // A 2D periodic cell grid of cells at least one diameter wide, holding
 // indices into a list of disc centres.
@@ -47,8 +42,8 @@ struct DiscGrid {
       for (int oy = -1; oy <= 1; ++oy) {
         const int jx = (ix + ox + nx) % nx, jy = (iy + oy + ny) % ny;
         for (int k : cells[static_cast<std::size_t>(jx * ny + jy)]) {
-          const double dx = min_image(x - c[static_cast<std::size_t>(k)].x, Lx);
-          const double dy = min_image(y - c[static_cast<std::size_t>(k)].y, Ly);
+          const double dx = min_image(x - c[static_cast<std::size_t>(k)].x, Lx).d;
+          const double dy = min_image(y - c[static_cast<std::size_t>(k)].y, Ly).d;
           if (dx * dx + dy * dy < dmin * dmin) return false;
         }
       }
@@ -141,7 +136,7 @@ void place_grains(GrainState& s, const SimParams& p) {
           const int jx = (ix + ox + nx) % nx, jy = (iy + oy + ny) % ny;
           for (int k : cells[(static_cast<std::size_t>(jx) * ny + jy) * nz + jz]) {
             const Vec3& o = placed[static_cast<std::size_t>(k)];
-            const double dx = min_image(q.x - o.x, p.Lx), dy = min_image(q.y - o.y, p.Ly), dz = q.z - o.z;
+            const double dx = min_image(q.x - o.x, p.Lx).d, dy = min_image(q.y - o.y, p.Ly).d, dz = q.z - o.z;
             if (dx * dx + dy * dy + dz * dz < kDiameter * kDiameter) { ok = false; break; }
           }
         }
@@ -318,8 +313,8 @@ GrainState read_lammps_data(std::istream& in, const std::string& path) {
     const Row& r = rows[i];
     if (r.type != 2) s.n_mobile = i + 1;
     s.x[i] = {r.x.x - xlo, r.x.y - ylo, r.x.z};
-    s.x[i].x -= s.Lx * std::floor(s.x[i].x / s.Lx);
-    s.x[i].y -= s.Ly * std::floor(s.x[i].y / s.Ly);
+    s.x[i].x = wrap_periodic(s.x[i].x, s.Lx);
+    s.x[i].y = wrap_periodic(s.x[i].y, s.Ly);
     s.v[i] = r.type == 2 ? Vec3{} : r.v;
     s.omega[i] = r.type == 2 ? Vec3{} : r.w;
     s.radius[i] = 0.5 * r.d;
@@ -345,8 +340,8 @@ void write_lammps_data(const std::string& path, const GrainState& s) {
   for (std::size_t i = 0; i < s.size(); ++i) {
     const double d = 2.0 * s.radius[i];
     const double rho = s.mass[i] / (std::numbers::pi / 6.0 * d * d * d);
-    double x = s.x[i].x - s.Lx * std::floor(s.x[i].x / s.Lx);
-    double y = s.x[i].y - s.Ly * std::floor(s.x[i].y / s.Ly);
+    const double x = wrap_periodic(s.x[i].x, s.Lx);
+    const double y = wrap_periodic(s.x[i].y, s.Ly);
     std::fprintf(out, "%d %d %.17g %.17g %.17g %.17g %.17g\n", s.tag[i] + 1, s.is_bed(i) ? 2 : 1, d, rho, x, y,
                  s.x[i].z);
   }
@@ -479,8 +474,8 @@ GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_t
     const Atom& a = atoms[i];
     if (a.type != bed_type) s.n_mobile = i + 1;
     s.x[i] = {a.x.x - lo[0], a.x.y - lo[1], a.x.z};
-    s.x[i].x -= s.Lx * std::floor(s.x[i].x / s.Lx);
-    s.x[i].y -= s.Ly * std::floor(s.x[i].y / s.Ly);
+    s.x[i].x = wrap_periodic(s.x[i].x, s.Lx);
+    s.x[i].y = wrap_periodic(s.x[i].y, s.Ly);
     s.v[i] = a.type == bed_type ? Vec3{} : a.v;
     s.omega[i] = a.type == bed_type ? Vec3{} : a.w;
     s.radius[i] = a.r;

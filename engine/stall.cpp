@@ -32,11 +32,18 @@ std::string describe_stall(const GrainState& s, bool rotation, const StallWatch&
   for (std::size_t k = 0; k < top; ++k) {
     const std::size_t i = order[k];
     // Ids as in the exported dump (granstudy export): tag + 1.
-    std::snprintf(buf, sizeof buf, "%s id %d at (%.2f, %.2f, %.2f) %.0f%%", k ? "," : "", s.tag[i] + 1, s.x[i].x,
+    std::snprintf(buf, sizeof buf, "%s id %d at (%.2f, %.2f, %.2f) %.2g%%", k ? "," : "", s.tag[i] + 1, s.x[i].x,
                   s.x[i].y, s.x[i].z, total > 0 ? 100.0 * ke[i] / total : 0.0);
     out += buf;
   }
-  return out;
+  // How concentrated the KE is: a rattler or a leak holds it in a few grains,
+  // a collective motion (creep, an avalanche) spreads it over many.
+  std::sort(ke.begin(), ke.end(), [](double a, double b) { return a > b; });
+  double held = 0.0;
+  std::size_t grains = 0;
+  while (grains < n && held < 0.5 * total) held += ke[grains++];
+  std::snprintf(buf, sizeof buf, "; half the KE in %zu of %zu grains", grains, n);
+  return out + buf;
 }
 
 }  // namespace granstudy

@@ -54,7 +54,7 @@ TEST(Stall, ConstantKineticEnergyStallsAfterStallTime) {
   // The reason names the grain with most of the KE first: id 1 (0.3^2 against
   // 0.1^2), where it has drifted to: x = 2 + 0.3 * 10000 dt.
   EXPECT_NE(r.reason.find("stalled at step 10000"), std::string::npos) << r.reason;
-  EXPECT_NE(r.reason.find("grains id 1 at (2.34, 5.00, 5.00) 90%, id 2 at (7.00, 5.11, 5.00) 10%"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("grains id 1 at (2.34, 5.00, 5.00) 90%, id 2 at (7.00, 5.11, 5.00) 10%; half the KE in 1 of 2 grains"), std::string::npos) << r.reason;
 }
 
 TEST(Stall, StallTimeZeroRunsToMaxSteps) {
