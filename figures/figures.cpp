@@ -1,143 +1,53 @@
+// `granstudy figure`: the registry of the paper's figures (one row each:
+// name, the study it is drawn from, any other study it needs, the function
+// that draws it), which jobs a figure still misses, and the two entry points.
+// A figure's query is db/queries/NAME.sql; its drawing lives with its family
+// (packing.cpp, hard_sphere.cpp, pile.cpp, accuracy.cpp; shared tools in plot.*).
 #include "figures/figures.hpp"
 
-#include <sqlite3.h>
-
 #include <algorithm>
-#include <array>
-#include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <map>
-#include <numbers>
-#include <set>
-#include <sstream>
+#include <stdexcept>
 
-#include <nlohmann/json.hpp>
-
-#include "db/database.hpp"
 #include "db/store.hpp"
-#include "engine/collision.hpp"
-#include "engine/scene.hpp"
-#include "engine/simulation.hpp"
-#include "figures/fit.hpp"
+#include "figures/plot.hpp"
 #include "figures/queries_sql.hpp"
 #include "runner/study.hpp"
 
 namespace granstudy::figures {
 
-namespace fs = std::filesystem;
-
 namespace {
 
-// ------------------------------------------------------------ query results
-
-struct Table {
-  std::vector<std::string> columns;
-  std::vector<std::vector<std::optional<double>>> num;
-  std::vector<std::vector<std::string>> text;
-  std::size_t col(const std::string& name) const {
-    for (std::size_t c = 0; c < columns.size(); ++c)
-      if (columns[c] == name) return c;
-    throw std::runtime_error("query has no column " + name);
-  }
-  double at(std::size_t r, const std::string& name) const {
-    const auto& v = num[r][col(name)];
-    return v ? *v : std::numeric_limits<double>::quiet_NaN();
-  }
-  std::string str(std::size_t r, const std::string& name) const { return text[r][col(name)]; }
-  std::size_t rows() const { return num.size(); }
+struct Figure {
+  std::string_view name;
+  std::string_view study;  // the study it is drawn from unless --study says otherwise
+  std::string_view also;   // another study whose jobs it needs too ("" for none)
+  bool (*draw)(Context&);
 };
 
-Table run(db::Database& d, const std::string& sql, const std::string& study) {
-  Table t;
-  db::Stmt st = d.prepare(sql);
-  st.bind_named(":study", study);
-  for (int c = 0; c < st.columns(); ++c) t.columns.push_back(st.name(c));
-  while (st.step()) {
-    std::vector<std::optional<double>> n;
-    std::vector<std::string> s;
-    for (int c = 0; c < st.columns(); ++c) {
-      const int ty = st.type(c);
-      if (ty == SQLITE_INTEGER || ty == SQLITE_FLOAT) n.emplace_back(st.real(c));
-      else n.emplace_back(std::nullopt);
-      s.push_back(ty == SQLITE_NULL ? "" : ty == SQLITE_FLOAT ? nlohmann::json(st.real(c)).dump() : st.text(c));
-    }
-    t.num.push_back(std::move(n));
-    t.text.push_back(std::move(s));
-  }
-  return t;
-}
-
-void write_csv(const fs::path& path, const Table& t) {
-  std::ofstream out(path);
-  for (std::size_t c = 0; c < t.columns.size(); ++c) out << (c ? "," : "") << t.columns[c];
-  out << "\n";
-  for (const auto& row : t.text) {
-    for (std::size_t c = 0; c < row.size(); ++c) out << (c ? "," : "") << row[c];
-    out << "\n";
-  }
-}
-
-// ------------------------------------------------------------ plot data
-
-struct Series {
-  std::string title;
-  std::vector<std::array<double, 3>> pts;  // x, y, y error (NaN: none)
+// Adding a figure: one row here, its query in db/queries/, its function in its family's file.
+constexpr Figure kFigures[] = {
+    {"fig1", "fig2", "", fig1},
+    {"fig2", "fig2", "", fig2},
+    {"fig3", "fig2", "", fig3},
+    {"fig4", "fig2", "", fig4},
+    {"fig5", "fig2", "", fig5},
+    {"fig6", "fig2", "fig7", fig6},  // the near-contact g of both studies' k_n
+    {"fig7", "fig7", "", fig7},
+    {"fig8", "fig2", "", fig8},
+    {"fig9", "fig9", "", fig9},
+    {"accuracy", "accuracy", "", accuracy},
 };
 
-void write_dat(const fs::path& path, const std::vector<Series>& series) {
-  std::ofstream out(path);
-  out.precision(17);
-  for (std::size_t s = 0; s < series.size(); ++s) {
-    out << "# " << s << ": " << series[s].title << "\n";
-    for (const auto& p : series[s].pts)
-      out << p[0] << " " << p[1] << " " << (std::isfinite(p[2]) ? p[2] : 0.0) << "\n";
-    out << "\n\n";
-  }
+const Figure& find_figure(const std::string& name) {
+  for (const auto& f : kFigures)
+    if (f.name == name) return f;
+  throw std::invalid_argument("unknown figure '" + name + "' (fig1 ... fig9, accuracy, all)");
 }
 
-std::string fmt(double x, const char* f = "%.4g") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "\"";
-  for (char c : s) q += (c == '"') ? std::string("\\\"") : std::string(1, c);
-  return q + "\"";
-}
-
-// A gnuplot script drawing the same body to PNG and to SVG.
-void write_and_plot(const FigureOptions& opt, const std::string& name, const std::string& body,
-                    const std::string& size = "900,650") {
-  const fs::path dir(opt.out_dir);
-  std::ofstream gp(dir / (name + ".gp"));
-  gp << "# " << name << ": generated by `granstudy figure " << name << "`; edit and run `gnuplot " << name
-     << ".gp` to restyle\n";
-  gp << "set encoding utf8\n";
-  gp << "set terminal pngcairo size " << size << " enhanced font 'DejaVu Sans,11'\nset output '" << name << ".png'\n";
-  gp << body << "\nunset output\n";
-  gp << "reset\nset encoding utf8\nset terminal svg size " << size << " enhanced font 'DejaVu Sans,11'\nset output '" << name << ".svg'\n";
-  gp << body << "\nunset output\n";
-  gp.close();
-  const std::string cmd = "cd '" + dir.string() + "' && '" + opt.gnuplot + "' '" + name + ".gp' 2> '" + name + ".gnuplot.log'";
-  if (std::system(cmd.c_str()) != 0)
-    throw std::runtime_error("gnuplot failed for " + name + " (see " + (dir / (name + ".gnuplot.log")).string() +
-                             "; scripts/setup.sh installs gnuplot-nox)");
-  fs::remove(dir / (name + ".gnuplot.log"));
-}
-
-// Plot commands for every series of a .dat file.
-std::string plot_series(const std::string& dat, const std::vector<Series>& series, const std::string& with,
-                        bool errors) {
-  std::string s;
-  for (std::size_t i = 0; i < series.size(); ++i) {
-    if (!s.empty()) s += ", \\\n     ";
-    s += "'" + dat + "' index " + std::to_string(i) + (errors ? " using 1:2:3" : " using 1:2") + " with " + with +
-         " lw 2 pt 7 ps 0.8 title " + quote(series[i].title);
-  }
-  return s;
+std::vector<std::string> studies_needed(const Figure& f, const std::string& study) {
+  std::vector<std::string> out{study};
+  if (!f.also.empty() && f.also != study) out.emplace_back(f.also);
+  return out;
 }
 
 // ------------------------------------------------------------ missing jobs
@@ -174,420 +84,14 @@ Completeness completeness(db::Database& d, const FigureOptions& opt, const std::
   return c;
 }
 
-// The study each figure is drawn from by default; figure 6 also uses fig7.
-std::string default_study(const std::string& figure) {
-  if (figure == "fig7" || figure == "fig9" || figure == "accuracy") return figure;
-  return "fig2";
-}
-std::vector<std::string> studies_needed(const std::string& figure, const std::string& study) {
-  if (figure == "fig6") return {study, "fig7"};
-  return {study};
-}
-
-// Group rows by a key column into series of (x, y, yerr).
-std::vector<Series> group(const Table& t, const std::string& key, const std::string& x, const std::string& y,
-                          const std::string& yerr, const std::function<std::string(double)>& title,
-                          const std::function<bool(std::size_t)>& keep = {}) {
-  std::vector<Series> out;
-  std::map<double, std::size_t> index;
-  std::vector<double> order;
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    if (keep && !keep(r)) continue;
-    const double k = t.at(r, key);
-    if (!index.count(k)) {
-      index[k] = out.size();
-      out.push_back({title(k), {}});
-    }
-    out[index[k]].pts.push_back({t.at(r, x), t.at(r, y), yerr.empty() ? NAN : t.at(r, yerr)});
-  }
-  return out;
-}
-
-std::string mu_title(double mu) { return "{/Symbol m} = " + fmt(mu, "%g"); }
-
-// ------------------------------------------------------------ the figures
-
-struct Context {
-  db::Database& db;
-  const FigureOptions& opt;
-  fs::path dir;
-  std::string study;  // bound to :study in the queries
-  nlohmann::json fits = nlohmann::json::object();
-};
-
-Table query_to_csv(Context& cx, const std::string& name) {
-  Table t = run(cx.db, query_text(name), cx.study);
-  write_csv(cx.dir / (name + ".csv"), t);
-  return t;
-}
-
-// z or phi_f against mu (figures 2 and 3).
-bool figure_vs_mu(Context& cx, const std::string& name, const std::string& col, const std::string& ylabel,
-                  double paper_mu0, const std::string& paper_mu0_label, double paper_mu05) {
-  const Table t = query_to_csv(cx, name);
-  if (t.rows() == 0) return false;
-  std::vector<Series> curves = group(t, "eps", "mu", col, col + "_stderr",
-                                     [](double e) { return "{/Symbol e} = " + fmt(e, "%g"); },
-                                     [&](std::size_t r) { return t.at(r, "mu") > 0; });
-  std::string mu0_lines;
-  int lt = 1;
-  for (std::size_t r = 0; r < t.rows(); ++r)
-    if (t.at(r, "mu") == 0) {
-      mu0_lines += ", \\\n     " + fmt(t.at(r, col), "%.6g") + " with lines dt 2 lw 1.5 lc " + std::to_string(lt++) +
-                   " title " + quote("ours, {/Symbol m} = 0, {/Symbol e} = " + fmt(t.at(r, "eps"), "%g") + ": " +
-                                     fmt(t.at(r, col), "%.4f"));
-    }
-  write_dat(cx.dir / (name + ".dat"), curves);
-  std::ostringstream b;
-  b << "set datafile missing 'nan'\nset logscale x\nset xrange [0.05:20]\n"
-    << "set xlabel '{/Symbol m}'\nset ylabel '" << ylabel << "'\nset key outside bottom center vertical maxrows 4\nset grid\n"
-    << "$paper << EOD\n0.5 " << paper_mu05 << "\nEOD\n"
-    << "plot " << plot_series(name + ".dat", curves, "yerrorlines", true) << mu0_lines << ", \\\n     "
-    << paper_mu0 << " with lines dt 3 lw 2 lc 'black' title " << quote(paper_mu0_label) << ", \\\n     "
-    << "$paper using 1:2 with points pt 9 ps 2 lc 'black' title "
-    << quote("paper, {/Symbol m} = 0.5, {/Symbol e} = 0.88: " + fmt(paper_mu05, "%g"));
-  write_and_plot(cx.opt, name, b.str());
-  return true;
-}
-
-bool fig4(Context& cx) {
-  const Table t = query_to_csv(cx, "fig4");
-  if (t.rows() == 0) return false;
-  auto curves = group(t, "mu", "contacts", "P", "P_stderr", mu_title);
-  write_dat(cx.dir / "fig4.dat", curves);
-  std::ostringstream b;
-  b << "set xlabel 'contacts z of a bulk grain'\nset ylabel 'P(z)'\nset xrange [-0.5:12.5]\nset xtics 1\n"
-    << "set grid\nset key top right\nset title 'P(z), k_n = 2·10^5, {/Symbol e} = 0.88 (paper: shifts to lower z with "
-       "{/Symbol m}, shape kept; z = 2 appears at {/Symbol m} = 0.5)'\n"
-    << "plot " << plot_series("fig4.dat", curves, "yerrorlines", true);
-  write_and_plot(cx.opt, "fig4", b.str());
-  return true;
-}
-
-bool fig5(Context& cx) {
-  const Table t = query_to_csv(cx, "fig5");
-  if (t.rows() == 0) return false;
-  auto curves = group(t, "mu", "r", "g", "", mu_title);
-  // Offset the curves by 2 per mu for readability, as such plots usually are.
-  for (std::size_t s = 0; s < curves.size(); ++s) {
-    for (auto& p : curves[s].pts) p[1] += 2.0 * static_cast<double>(s);
-    curves[s].title += s ? " (+" + std::to_string(2 * s) + ")" : "";
-  }
-  write_dat(cx.dir / "fig5.dat", curves);
-  std::ostringstream b;
-  b << "set xlabel 'r / d'\nset ylabel 'g(r) (curves offset by 2)'\nset xrange [0.8:3]\nset grid\n"
-    << "set arrow from sqrt(3), graph 0 to sqrt(3), graph 1 nohead dt 3 lc 'gray'\n"
-    << "set arrow from 2, graph 0 to 2, graph 1 nohead dt 3 lc 'gray'\n"
-    << "set label '√3 d' at sqrt(3), graph 0.95 offset -4,0\nset label '2 d' at 2, graph 0.95 offset 0.5,0\n"
-    << "set title 'g(r): split second peak at √3 d and 2 d; secondary peaks weaken with {/Symbol m}'\n"
-    << "plot " << plot_series("fig5.dat", curves, "lines", false);
-  write_and_plot(cx.opt, "fig5", b.str());
-  return true;
-}
-
-bool fig6(Context& cx) {
-  const Table t = query_to_csv(cx, "fig6");
-  if (t.rows() == 0) return false;
-  // One series per (mu, k_n); fit g = A h^-alpha over 1e-4 <= h <= 1e-2 where
-  // the power law holds (above 1e-2 the first shell's shape takes over).
-  std::map<std::pair<double, double>, Series> by;
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    const auto key = std::make_pair(t.at(r, "mu"), t.at(r, "kn"));
-    auto& s = by[key];
-    s.title = "{/Symbol m} = " + fmt(key.first, "%g") + ", k_n = " + fmt(key.second, "%.0e");
-    s.pts.push_back({t.at(r, "h"), t.at(r, "g"), t.at(r, "g_stderr")});
-  }
-  std::vector<Series> curves;
-  nlohmann::json fits = nlohmann::json::array();
-  for (auto& [key, s] : by) {
-    std::vector<double> x, y;
-    for (const auto& p : s.pts)
-      if (p[0] >= 1e-4 && p[0] <= 1e-2 && p[1] > 0) {
-        x.push_back(p[0]);
-        y.push_back(p[1]);
-      }
-    if (x.size() >= 3) {
-      const Fit f = fit_power_law(x, y);
-      s.title += ": {/Symbol a} = " + fmt(f.value[0], "%.2f") + " ± " + fmt(f.error[0], "%.2f");
-      fits.push_back({{"mu", key.first}, {"kn", key.second}, {"alpha", f.value[0]}, {"alpha_err", f.error[0]},
-                      {"points", x.size()}});
-      std::fprintf(cx.opt.out, "fig6: mu = %g, k_n = %.0e: %s\n", key.first, key.second,
-                   describe(f, {"alpha", "A"}).c_str());
-    }
-    curves.push_back(s);
-  }
-  cx.fits["fig6"] = fits;
-  write_dat(cx.dir / "fig6.dat", curves);
-  std::ostringstream b;
-  b << "set logscale xy\nset xlabel '(r - d) / d'\nset ylabel 'g'\nset xrange [1e-5:0.1]\nset grid\nset key bottom left\n"
-    << "set format x '10^{%L}'\nset title 'g near contact; fits over 10^{-4} ≤ h ≤ 10^{-2}; paper: {/Symbol a} = 0.52 ± 0.03'\n"
-    << "plot " << plot_series("fig6.dat", curves, "linespoints", false)
-    << ", \\\n     0.3*x**(-0.5) with lines dt 2 lw 2 lc 'black' title 'slope -1/2'";
-  write_and_plot(cx.opt, "fig6", b.str());
-  return true;
-}
-
-bool fig7(Context& cx) {
-  const Table t = query_to_csv(cx, "fig7");
-  if (t.rows() == 0) return false;
-  std::map<std::pair<double, double>, Series> by;
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    const auto key = std::make_pair(t.at(r, "mu"), t.at(r, "eps"));
-    auto& s = by[key];
-    s.title = "[{/Symbol m}, {/Symbol e}] = [" + fmt(key.first, "%g") + ", " + fmt(key.second, "%g") + "]";
-    s.pts.push_back({t.at(r, "kn"), t.at(r, "z"), t.at(r, "z_stderr")});
-  }
-  std::vector<Series> curves;
-  std::string fit_lines;
-  nlohmann::json fits = nlohmann::json::array();
-  int lt = 1;
-  for (auto& [key, s] : by) {
-    std::vector<double> k, z, e;
-    for (const auto& p : s.pts) {
-      k.push_back(p[0]);
-      z.push_back(p[1]);
-      e.push_back(p[2]);
-    }
-    if (k.size() >= 4) {
-      const Fit f = fit_hard_sphere_approach(k, z, e);
-      s.title += ": z_∞ = " + fmt(f.value[0], "%.3f") + " ± " + fmt(f.error[0], "%.3f") +
-                 ", {/Symbol a} = " + fmt(f.value[2], "%.3f") + " ± " + fmt(f.error[2], "%.3f");
-      fit_lines += ", \\\n     " + fmt(f.value[0], "%.10g") + " + " + fmt(f.value[1], "%.10g") + "*x**(-" +
-                   fmt(f.value[2], "%.10g") + ") with lines dt 2 lc " + std::to_string(lt) + " notitle";
-      fits.push_back({{"mu", key.first}, {"eps", key.second}, {"z_inf", f.value[0]}, {"z_inf_err", f.error[0]},
-                      {"a", f.value[1]}, {"alpha", f.value[2]}, {"alpha_err", f.error[2]}, {"points", k.size()}});
-      std::fprintf(cx.opt.out, "fig7: mu = %g, eps = %g: %s\n", key.first, key.second,
-                   describe(f, {"z_inf", "a", "alpha"}).c_str());
-    }
-    curves.push_back(s);
-    ++lt;
-  }
-  cx.fits["fig7"] = fits;
-  write_dat(cx.dir / "fig7.dat", curves);
-  std::ostringstream b;
-  b << "set logscale x\nset xlabel 'k_n (mg/d)'\nset ylabel 'z'\nset grid\nset key outside bottom center vertical\n"
-    << "set format x '10^{%L}'\nset title 'z = z_∞ + a k_n^{-{/Symbol a}}; paper, frictionless: "
-       "z_∞ = 6.01 ± 0.02, {/Symbol a} = 0.498 ± 0.002'\n"
-    << "plot " << plot_series("fig7.dat", curves, "yerrorbars", true) << fit_lines
-    << ", \\\n     6.0 with lines dt 3 lc 'black' title 'isostatic z = 6', 4.0 with lines dt 4 lc 'gray' title 'z = 4'";
-  write_and_plot(cx.opt, "fig7", b.str(), "900,800");
-  return true;
-}
-
-bool fig8(Context& cx) {
-  const Table t = query_to_csv(cx, "fig8");
-  if (t.rows() == 0) return false;
-  auto zeta = group(t, "mu", "x", "p_over_max", "", mu_title, [&](std::size_t r) { return t.str(r, "kind") == "zeta"; });
-  auto ratio = group(t, "mu", "x", "p", "", mu_title, [&](std::size_t r) { return t.str(r, "kind") == "ft_over_fn"; });
-  write_dat(cx.dir / "fig8.dat", zeta);
-  write_dat(cx.dir / "fig8_ratio.dat", ratio);
-  std::ostringstream b;
-  b << "set multiplot layout 1,2\nset grid\nset key top left\n"
-    << "set xlabel '{/Symbol z} = F_t / ({/Symbol m} F_n)'\nset ylabel 'P({/Symbol z}) / max'\nset xrange [0:1.02]\n"
-    << "set title 'almost all contacts below {/Symbol z} = 1'\n"
-    << "plot " << plot_series("fig8.dat", zeta, "lines", false) << "\n"
-    << "set xlabel 'F_t / F_n'\nset ylabel 'fraction of bulk contacts'\nset xrange [0:2]\nset key top right\n"
-    << "set title 'F_t / F_n: independent of {/Symbol m} for {/Symbol m} ≥ 1'\n"
-    << "plot " << plot_series("fig8_ratio.dat", ratio, "lines", false) << "\nunset multiplot";
-  write_and_plot(cx.opt, "fig8", b.str(), "1300,550");
-  return true;
-}
-
-bool fig9(Context& cx) {
-  const Table t = query_to_csv(cx, "fig9");
-  if (t.rows() == 0) return false;
-  Series phi{"ours, {/Symbol f}^f", {}}, z{"ours, z", {}};
-  std::vector<double> x, y, e;
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    phi.pts.push_back({t.at(r, "phi_i"), t.at(r, "phi_f"), t.at(r, "phi_f_stderr")});
-    z.pts.push_back({t.at(r, "phi_i"), t.at(r, "z"), t.at(r, "z_stderr")});
-    x.push_back(t.at(r, "phi_i"));
-    y.push_back(t.at(r, "phi_f"));
-    e.push_back(t.at(r, "phi_f_stderr"));
-  }
-  std::string fit_line;
-  if (x.size() >= 4) {
-    const Fit f = fit_exp_decay(x, y, e);
-    cx.fits["fig9"] = {{"A", f.value[0]}, {"A_err", f.error[0]}, {"B", f.value[1]}, {"B_err", f.error[1]},
-                       {"C", f.value[2]}, {"C_err", f.error[2]}, {"points", x.size()}};
-    std::fprintf(cx.opt.out, "fig9: phi_f = A + B exp(-C phi_i): %s\n", describe(f, {"A", "B", "C"}).c_str());
-    fit_line = ", \\\n     " + fmt(f.value[0], "%.10g") + " + " + fmt(f.value[1], "%.10g") + "*exp(-" +
-               fmt(f.value[2], "%.10g") + "*x) with lines lw 2 lc 1 title " +
-               quote("fit: " + fmt(f.value[0], "%.4f") + " + " + fmt(f.value[1], "%.4f") + " exp(-" +
-                     fmt(f.value[2], "%.2f") + " {/Symbol f}^i)");
-  }
-  write_dat(cx.dir / "fig9.dat", {phi, z});
-  std::ostringstream b;
-  b << "set multiplot layout 1,2\nset grid\nset xlabel '{/Symbol f}^i'\nset xrange [0:0.32]\n"
-    << "set ylabel '{/Symbol f}^f'\nset key top right\n"
-    << "plot 'fig9.dat' index 0 using 1:2:3 with yerrorbars pt 7 lc 1 title " << quote(phi.title) << fit_line
-    << ", \\\n     0.5778 + 0.0567*exp(-4.3*x) with lines dt 2 lw 2 lc 'black' title "
-       "'paper: 0.5778 + 0.0567 exp(-4.3 {/Symbol f}^i)'\n"
-    << "set ylabel 'z'\nplot 'fig9.dat' index 1 using 1:2:3 with yerrorlines pt 7 lc 2 title " << quote(z.title)
-    << "\nunset multiplot";
-  write_and_plot(cx.opt, "fig9", b.str(), "1300,550");
-  return true;
-}
-
-// Figure 1: side views of the initial and the settled pile of one job
-// (mu = 0.5, eps = 0.88, seed 1 of study fig2), a slab 2 d thick in y.
-bool fig1(Context& cx) {
-  db::Stmt pick = cx.db.prepare(
-      "SELECT j.job_id, j.params_json, r.box_y FROM jobs j JOIN results r USING (job_id) "
-      "WHERE j.mu = 0.5 AND j.eps = 0.88 AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies "
-      "USING (study_id) WHERE name = ?1) ORDER BY j.seed LIMIT 1");
-  pick.bind(1, cx.study);
-  if (!pick.step()) return false;
-  const std::string job = pick.text(0);
-  const SimParams p = params_from_json(nlohmann::json::parse(pick.text(1)));
-  const double Ly = pick.real(2);
-  const GrainState initial = p.start.empty() ? build_scene(p) : read_lammps_data(p.start);
-  std::ofstream csv(cx.dir / "fig1.csv");
-  csv.precision(17);
-  csv << "state,id,type,x,y,z,radius\n";
-  std::ofstream dat(cx.dir / "fig1.dat");
-  dat.precision(17);
-  const double y0 = 0.5 * Ly - 1.0, y1 = 0.5 * Ly + 1.0;
-  for (int pass = 0; pass < 2; ++pass) {
-    dat << "# " << (pass ? "final" : "initial") << " grains, then bed\n";
-    for (int type = 1; type <= 2; ++type) {
-      if (pass == 0) {
-        for (std::size_t i = 0; i < initial.size(); ++i) {
-          if ((initial.is_bed(i) ? 2 : 1) != type) continue;
-          const Vec3& q = initial.x[i];
-          if (q.y < y0 || q.y > y1) continue;
-          csv << "initial," << initial.tag[i] + 1 << "," << type << "," << q.x << "," << q.y << "," << q.z << ","
-              << initial.radius[i] << "\n";
-          dat << q.x << " " << q.z << " " << initial.radius[i] << "\n";
-        }
-      } else {
-        db::Stmt g = cx.db.prepare(
-            "SELECT id, x, y, z, radius FROM final_grains WHERE job_id = ?1 AND type = ?2 AND y BETWEEN ?3 AND ?4");
-        g.bind(1, job).bind(2, type).bind(3, y0).bind(4, y1);
-        while (g.step()) {
-          csv << "final," << g.int64(0) << "," << type << "," << g.real(1) << "," << g.real(2) << "," << g.real(3)
-              << "," << g.real(4) << "\n";
-          dat << g.real(1) << " " << g.real(3) << " " << g.real(4) << "\n";
-        }
-      }
-      dat << "\n\n";
-    }
-  }
-  dat.close();
-  std::ostringstream b;
-  b << "set multiplot layout 1,2\nset size ratio -1\nset xrange [0:" << p.Lx << "]\nset yrange [-1:60]\n"
-    << "set xlabel 'x / d'\nset ylabel 'z / d'\nset style fill solid 0.6 border lc 'black'\n"
-    << "set title '(a) initial, {/Symbol f}^i = " << fmt(p.phi_i, "%g") << " (lower portion)'\n"
-    << "plot 'fig1.dat' index 0 using 1:2:3 with circles lc rgb '#4a90d9' notitle, "
-       "'' index 1 using 1:2:3 with circles lc rgb 'black' notitle\n"
-    << "set title '(c) final, static, job " << job.substr(0, 8) << "'\n"
-    << "plot 'fig1.dat' index 2 using 1:2:3 with circles lc rgb '#d9a04a' notitle, "
-       "'' index 3 using 1:2:3 with circles lc rgb 'black' notitle\nunset multiplot";
-  write_and_plot(cx.opt, "fig1", b.str(), "900,1000");
-  return true;
-}
-
-// A head-on grain-grain collision at this dt_factor: relative errors of eps
-// and t_col against docs/model.md, averaged over 8 phases of the time step.
-std::pair<double, double> collision_errors(double dt_factor, double eps, double kn) {
-  SimParams p;
-  p.kn = kn;
-  p.eps = eps;
-  p.dt_factor = dt_factor;
-  const double t_exact = collision_time(kn, p.gamma_n_effective());
-  double e_err = 0, t_err = 0;
-  constexpr int phases = 8;
-  for (int k = 0; k < phases; ++k) {
-    HeadOnCollision setup;  // two grains approaching at 1 d/sqrt(d/g) along x
-    setup.gap = 0.002 + p.dt() * k / phases;
-    const MeasuredCollision c = measure_collision(p, setup);
-    e_err += std::fabs(c.eps / eps - 1) / phases;
-    t_err += std::fabs(c.t_col / t_exact - 1) / phases;
-  }
-  return {e_err, t_err};
-}
-
-bool accuracy(Context& cx) {
-  Table t = run(cx.db, query_text("accuracy"), cx.study);
-  if (t.rows() == 0) return false;
-  // Add the binary-collision errors of each row's dt_factor (eps = 0.88, k_n = 2e5).
-  t.columns.push_back("collision_eps_err");
-  t.columns.push_back("collision_tcol_err");
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    const auto [ee, te] = collision_errors(t.at(r, "dt_factor"), 0.88, 2e5);
-    t.num[r].emplace_back(ee);
-    t.num[r].emplace_back(te);
-    t.text[r].push_back(nlohmann::json(ee).dump());
-    t.text[r].push_back(nlohmann::json(te).dump());
-  }
-  write_csv(cx.dir / "accuracy.csv", t);
-  std::vector<Series> collision(2), packing(2);
-  collision[0].title = "|{/Symbol e} error| (binary collision)";
-  collision[1].title = "|t_{col} error| (binary collision)";
-  packing[0].title = "|z - z_{finest}|";
-  packing[1].title = "|{/Symbol f}^f - {/Symbol f}^f_{finest}| × 10";
-  std::ostringstream labels;
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    const double w = t.at(r, "wall_s");
-    const bool dt_row = t.at(r, "skin") == 0.1 && t.at(r, "ke_check_every") == 1000;
-    if (dt_row) {
-      collision[0].pts.push_back({w, t.at(r, "collision_eps_err"), NAN});
-      collision[1].pts.push_back({w, t.at(r, "collision_tcol_err"), NAN});
-    }
-    // The finest setting is the reference itself: no deviation to show on log axes.
-    if (t.at(r, "dz") == 0.0 && t.at(r, "dphi_f") == 0.0) continue;
-    packing[0].pts.push_back({w, std::fabs(t.at(r, "dz")), t.at(r, "z_stderr")});
-    packing[1].pts.push_back({w, 10 * std::fabs(t.at(r, "dphi_f")), 10 * t.at(r, "phi_f_stderr")});
-    std::string lab = dt_row ? "dt " + fmt(t.at(r, "dt_factor"), "%g")
-                      : t.at(r, "skin") != 0.1 ? "skin " + fmt(t.at(r, "skin"), "%g")
-                                               : "check " + fmt(t.at(r, "ke_check_every"), "%g");
-    labels << "set label " << quote(lab) << " at " << w << "," << std::max(std::fabs(t.at(r, "dz")), 1e-4)
-           << " offset 0.5,0.5 font ',8'\n";
-  }
-  write_dat(cx.dir / "accuracy_collision.dat", collision);
-  write_dat(cx.dir / "accuracy_packing.dat", packing);
-  std::ostringstream b;
-  b << "set multiplot layout 1,2\nset grid\nset logscale xy\nset xlabel 'wall time per job (s)'\n"
-    << "set ylabel 'relative error'\nset key top right\nset title 'binary collision vs dt\\_factor (0.01 ... 0.2)'\n"
-    << "plot " << plot_series("accuracy_collision.dat", collision, "linespoints", false) << "\n"
-    << "set ylabel 'deviation from the finest setting'\nset title 'pile: error bars = seed standard error'\n"
-    << labels.str();
-  if (packing[0].pts.empty())
-    b << "unset logscale\nset xrange [0:1]\nset yrange [0:1]\nset label 'only the finest setting is done' at 0.3, 0.5\nplot -1 notitle";
-  else
-    b << "plot " << plot_series("accuracy_packing.dat", packing, "yerrorbars", true);
-  b << "\nunset multiplot";
-  write_and_plot(cx.opt, "accuracy", b.str(), "1300,600");
-  return true;
-}
-
-bool draw_one(Context& cx, const std::string& name) {
-  if (name == "fig1") return fig1(cx);
-  if (name == "fig2")
-    return figure_vs_mu(cx, "fig2", "z", "z (bulk coordination number)", 6.144, "paper, {/Symbol m} = 0: 6.144", 4.90);
-  if (name == "fig3")
-    return figure_vs_mu(cx, "fig3", "phi_f", "{/Symbol f}^f (bulk packing fraction)", 0.64,
-                        "paper, {/Symbol m} = 0: 0.64 (random close packing)", 0.61);
-  if (name == "fig4") return fig4(cx);
-  if (name == "fig5") return fig5(cx);
-  if (name == "fig6") return fig6(cx);
-  if (name == "fig7") return fig7(cx);
-  if (name == "fig8") return fig8(cx);
-  if (name == "fig9") return fig9(cx);
-  if (name == "accuracy") return accuracy(cx);
-  throw std::invalid_argument("unknown figure " + name);
-}
-
-void save_fits(Context& cx, const std::string& name) {
-  if (!cx.fits.contains(name)) return;
-  std::ofstream(cx.dir / (name + ".fits.json")) << cx.fits[name].dump(1) << "\n";
-}
-
 }  // namespace
 
 const std::vector<std::string>& figure_names() {
-  static const std::vector<std::string> names = {"fig1", "fig2", "fig3", "fig4", "fig5",
-                                                 "fig6", "fig7", "fig8", "fig9", "accuracy"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const auto& f : kFigures) v.emplace_back(f.name);
+    return v;
+  }();
   return names;
 }
 
@@ -606,14 +110,13 @@ void print_stalled(const FigureOptions& opt, const Completeness& c) {
 }  // namespace
 
 int draw(const std::string& name, const FigureOptions& opt) {
-  if (std::find(figure_names().begin(), figure_names().end(), name) == figure_names().end())
-    throw std::invalid_argument("unknown figure '" + name + "' (fig1 ... fig9, accuracy, all)");
+  const Figure& f = find_figure(name);
   db::Database d(opt.db_path, db::OpenMode::read_only);
   fs::create_directories(opt.out_dir);
-  const std::string study = opt.study.empty() ? default_study(name) : opt.study;
+  const std::string study = opt.study.empty() ? std::string(f.study) : opt.study;
   Context cx{d, opt, fs::path(opt.out_dir), study};
-  const Completeness c = completeness(d, opt, studies_needed(name, study));
-  if (!draw_one(cx, name)) {
+  const Completeness c = completeness(d, opt, studies_needed(f, study));
+  if (!f.draw(cx)) {
     std::fprintf(opt.out, "%s: no done jobs yet", name.c_str());
     for (const auto& m : c.studies_missing) std::fprintf(opt.out, "; %s", m.c_str());
     std::fprintf(opt.out, "\n");
@@ -634,9 +137,10 @@ int draw_all(const FigureOptions& opt) {
   db::Database d(opt.db_path, db::OpenMode::read_only);
   fs::create_directories(opt.out_dir);
   int drawn = 0;
-  for (const auto& name : figure_names()) {
-    const std::string study = opt.study.empty() ? default_study(name) : opt.study;
-    const Completeness c = completeness(d, opt, studies_needed(name, study));
+  for (const Figure& f : kFigures) {
+    const std::string name(f.name);
+    const std::string study = opt.study.empty() ? std::string(f.study) : opt.study;
+    const Completeness c = completeness(d, opt, studies_needed(f, study));
     if (!c.studies_missing.empty()) {
       std::fprintf(opt.out, "%s: not drawn, missing jobs:", name.c_str());
       for (const auto& m : c.studies_missing) std::fprintf(opt.out, " %s", m.c_str());
@@ -644,7 +148,7 @@ int draw_all(const FigureOptions& opt) {
       continue;
     }
     Context cx{d, opt, fs::path(opt.out_dir), study};
-    if (draw_one(cx, name)) {
+    if (f.draw(cx)) {
       save_fits(cx, name);
       std::fprintf(opt.out, "%s: wrote %s/%s.{csv,png,svg}", name.c_str(), opt.out_dir.c_str(), name.c_str());
       print_stalled(opt, c);

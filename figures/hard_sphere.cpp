@@ -1,0 +1,100 @@
+// The hard-sphere limit: figure 6 (near-contact g and its exponent) and figure 7 (z against k_n, fitted).
+#include "figures/plot.hpp"
+
+#include <map>
+#include <sstream>
+
+#include "figures/fit.hpp"
+
+namespace granstudy::figures {
+
+bool fig6(Context& cx) {
+  const Table t = query_to_csv(cx, "fig6");
+  if (t.rows() == 0) return false;
+  // One series per (mu, k_n); fit g = A h^-alpha over 1e-4 <= h <= 1e-2 where
+  // the power law holds (above 1e-2 the first shell's shape takes over).
+  std::map<std::pair<double, double>, Series> by;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const auto key = std::make_pair(t.at(r, "mu"), t.at(r, "kn"));
+    auto& s = by[key];
+    s.title = "{/Symbol m} = " + fmt(key.first, "%g") + ", k_n = " + fmt(key.second, "%.0e");
+    s.pts.push_back({t.at(r, "h"), t.at(r, "g"), t.at(r, "g_stderr")});
+  }
+  std::vector<Series> curves;
+  nlohmann::json fits = nlohmann::json::array();
+  for (auto& [key, s] : by) {
+    std::vector<double> x, y;
+    for (const auto& p : s.pts)
+      if (p[0] >= 1e-4 && p[0] <= 1e-2 && p[1] > 0) {
+        x.push_back(p[0]);
+        y.push_back(p[1]);
+      }
+    if (x.size() >= 3) {
+      const Fit f = fit_power_law(x, y);
+      s.title += ": {/Symbol a} = " + fmt(f.value[0], "%.2f") + " ± " + fmt(f.error[0], "%.2f");
+      fits.push_back({{"mu", key.first}, {"kn", key.second}, {"alpha", f.value[0]}, {"alpha_err", f.error[0]},
+                      {"points", x.size()}});
+      std::fprintf(cx.opt.out, "fig6: mu = %g, k_n = %.0e: %s\n", key.first, key.second,
+                   describe(f, {"alpha", "A"}).c_str());
+    }
+    curves.push_back(s);
+  }
+  cx.fits["fig6"] = fits;
+  write_dat(cx.dir / "fig6.dat", curves);
+  std::ostringstream b;
+  b << "set logscale xy\nset xlabel '(r - d) / d'\nset ylabel 'g'\nset xrange [1e-5:0.1]\nset grid\nset key bottom left\n"
+    << "set format x '10^{%L}'\nset title 'g near contact; fits over 10^{-4} ≤ h ≤ 10^{-2}; paper: {/Symbol a} = 0.52 ± 0.03'\n"
+    << "plot " << plot_series("fig6.dat", curves, "linespoints", false)
+    << ", \\\n     0.3*x**(-0.5) with lines dt 2 lw 2 lc 'black' title 'slope -1/2'";
+  write_and_plot(cx.opt, "fig6", b.str());
+  return true;
+}
+
+bool fig7(Context& cx) {
+  const Table t = query_to_csv(cx, "fig7");
+  if (t.rows() == 0) return false;
+  std::map<std::pair<double, double>, Series> by;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const auto key = std::make_pair(t.at(r, "mu"), t.at(r, "eps"));
+    auto& s = by[key];
+    s.title = "[{/Symbol m}, {/Symbol e}] = [" + fmt(key.first, "%g") + ", " + fmt(key.second, "%g") + "]";
+    s.pts.push_back({t.at(r, "kn"), t.at(r, "z"), t.at(r, "z_stderr")});
+  }
+  std::vector<Series> curves;
+  std::string fit_lines;
+  nlohmann::json fits = nlohmann::json::array();
+  int lt = 1;
+  for (auto& [key, s] : by) {
+    std::vector<double> k, z, e;
+    for (const auto& p : s.pts) {
+      k.push_back(p[0]);
+      z.push_back(p[1]);
+      e.push_back(p[2]);
+    }
+    if (k.size() >= 4) {
+      const Fit f = fit_hard_sphere_approach(k, z, e);
+      s.title += ": z_∞ = " + fmt(f.value[0], "%.3f") + " ± " + fmt(f.error[0], "%.3f") +
+                 ", {/Symbol a} = " + fmt(f.value[2], "%.3f") + " ± " + fmt(f.error[2], "%.3f");
+      fit_lines += ", \\\n     " + fmt(f.value[0], "%.10g") + " + " + fmt(f.value[1], "%.10g") + "*x**(-" +
+                   fmt(f.value[2], "%.10g") + ") with lines dt 2 lc " + std::to_string(lt) + " notitle";
+      fits.push_back({{"mu", key.first}, {"eps", key.second}, {"z_inf", f.value[0]}, {"z_inf_err", f.error[0]},
+                      {"a", f.value[1]}, {"alpha", f.value[2]}, {"alpha_err", f.error[2]}, {"points", k.size()}});
+      std::fprintf(cx.opt.out, "fig7: mu = %g, eps = %g: %s\n", key.first, key.second,
+                   describe(f, {"z_inf", "a", "alpha"}).c_str());
+    }
+    curves.push_back(s);
+    ++lt;
+  }
+  cx.fits["fig7"] = fits;
+  write_dat(cx.dir / "fig7.dat", curves);
+  std::ostringstream b;
+  b << "set logscale x\nset xlabel 'k_n (mg/d)'\nset ylabel 'z'\nset grid\nset key outside bottom center vertical\n"
+    << "set format x '10^{%L}'\nset title 'z = z_∞ + a k_n^{-{/Symbol a}}; paper, frictionless: "
+       "z_∞ = 6.01 ± 0.02, {/Symbol a} = 0.498 ± 0.002'\n"
+    << "plot " << plot_series("fig7.dat", curves, "yerrorbars", true) << fit_lines
+    << ", \\\n     6.0 with lines dt 3 lc 'black' title 'isostatic z = 6', 4.0 with lines dt 4 lc 'gray' title 'z = 4'";
+  write_and_plot(cx.opt, "fig7", b.str(), "900,800");
+  return true;
+}
+
+}  // namespace granstudy::figures

@@ -1,0 +1,103 @@
+// The packing against friction: figures 2 (z), 3 (phi_f), 4 (P(z)), 5 (z(height)), 8 (force ratios).
+#include "figures/plot.hpp"
+
+#include <sstream>
+
+namespace granstudy::figures {
+
+// z or phi_f against mu (figures 2 and 3).
+namespace {
+bool figure_vs_mu(Context& cx, const std::string& name, const std::string& col, const std::string& ylabel,
+                  double paper_mu0, const std::string& paper_mu0_label, double paper_mu05) {
+  const Table t = query_to_csv(cx, name);
+  if (t.rows() == 0) return false;
+  std::vector<Series> curves = group(t, "eps", "mu", col, col + "_stderr",
+                                     [](double e) { return "{/Symbol e} = " + fmt(e, "%g"); },
+                                     [&](std::size_t r) { return t.at(r, "mu") > 0; });
+  std::string mu0_lines;
+  int lt = 1;
+  for (std::size_t r = 0; r < t.rows(); ++r)
+    if (t.at(r, "mu") == 0) {
+      mu0_lines += ", \\\n     " + fmt(t.at(r, col), "%.6g") + " with lines dt 2 lw 1.5 lc " + std::to_string(lt++) +
+                   " title " + quote("ours, {/Symbol m} = 0, {/Symbol e} = " + fmt(t.at(r, "eps"), "%g") + ": " +
+                                     fmt(t.at(r, col), "%.4f"));
+    }
+  write_dat(cx.dir / (name + ".dat"), curves);
+  std::ostringstream b;
+  b << "set datafile missing 'nan'\nset logscale x\nset xrange [0.05:20]\n"
+    << "set xlabel '{/Symbol m}'\nset ylabel '" << ylabel << "'\nset key outside bottom center vertical maxrows 4\nset grid\n"
+    << "$paper << EOD\n0.5 " << paper_mu05 << "\nEOD\n"
+    << "plot " << plot_series(name + ".dat", curves, "yerrorlines", true) << mu0_lines << ", \\\n     "
+    << paper_mu0 << " with lines dt 3 lw 2 lc 'black' title " << quote(paper_mu0_label) << ", \\\n     "
+    << "$paper using 1:2 with points pt 9 ps 2 lc 'black' title "
+    << quote("paper, {/Symbol m} = 0.5, {/Symbol e} = 0.88: " + fmt(paper_mu05, "%g"));
+  write_and_plot(cx.opt, name, b.str());
+  return true;
+}
+
+}  // namespace
+
+bool fig2(Context& cx) {
+  return figure_vs_mu(cx, "fig2", "z", "z (bulk coordination number)", 6.144, "paper, {/Symbol m} = 0: 6.144", 4.90);
+}
+
+bool fig3(Context& cx) {
+  return figure_vs_mu(cx, "fig3", "phi_f", "{/Symbol f}^f (bulk packing fraction)", 0.64,
+                      "paper, {/Symbol m} = 0: 0.64 (random close packing)", 0.61);
+}
+
+bool fig4(Context& cx) {
+  const Table t = query_to_csv(cx, "fig4");
+  if (t.rows() == 0) return false;
+  auto curves = group(t, "mu", "contacts", "P", "P_stderr", mu_title);
+  write_dat(cx.dir / "fig4.dat", curves);
+  std::ostringstream b;
+  b << "set xlabel 'contacts z of a bulk grain'\nset ylabel 'P(z)'\nset xrange [-0.5:12.5]\nset xtics 1\n"
+    << "set grid\nset key top right\nset title 'P(z), k_n = 2·10^5, {/Symbol e} = 0.88 (paper: shifts to lower z with "
+       "{/Symbol m}, shape kept; z = 2 appears at {/Symbol m} = 0.5)'\n"
+    << "plot " << plot_series("fig4.dat", curves, "yerrorlines", true);
+  write_and_plot(cx.opt, "fig4", b.str());
+  return true;
+}
+
+bool fig5(Context& cx) {
+  const Table t = query_to_csv(cx, "fig5");
+  if (t.rows() == 0) return false;
+  auto curves = group(t, "mu", "r", "g", "", mu_title);
+  // Offset the curves by 2 per mu for readability, as such plots usually are.
+  for (std::size_t s = 0; s < curves.size(); ++s) {
+    for (auto& p : curves[s].pts) p[1] += 2.0 * static_cast<double>(s);
+    curves[s].title += s ? " (+" + std::to_string(2 * s) + ")" : "";
+  }
+  write_dat(cx.dir / "fig5.dat", curves);
+  std::ostringstream b;
+  b << "set xlabel 'r / d'\nset ylabel 'g(r) (curves offset by 2)'\nset xrange [0.8:3]\nset grid\n"
+    << "set arrow from sqrt(3), graph 0 to sqrt(3), graph 1 nohead dt 3 lc 'gray'\n"
+    << "set arrow from 2, graph 0 to 2, graph 1 nohead dt 3 lc 'gray'\n"
+    << "set label '√3 d' at sqrt(3), graph 0.95 offset -4,0\nset label '2 d' at 2, graph 0.95 offset 0.5,0\n"
+    << "set title 'g(r): split second peak at √3 d and 2 d; secondary peaks weaken with {/Symbol m}'\n"
+    << "plot " << plot_series("fig5.dat", curves, "lines", false);
+  write_and_plot(cx.opt, "fig5", b.str());
+  return true;
+}
+
+bool fig8(Context& cx) {
+  const Table t = query_to_csv(cx, "fig8");
+  if (t.rows() == 0) return false;
+  auto zeta = group(t, "mu", "x", "p_over_max", "", mu_title, [&](std::size_t r) { return t.str(r, "kind") == "zeta"; });
+  auto ratio = group(t, "mu", "x", "p", "", mu_title, [&](std::size_t r) { return t.str(r, "kind") == "ft_over_fn"; });
+  write_dat(cx.dir / "fig8.dat", zeta);
+  write_dat(cx.dir / "fig8_ratio.dat", ratio);
+  std::ostringstream b;
+  b << "set multiplot layout 1,2\nset grid\nset key top left\n"
+    << "set xlabel '{/Symbol z} = F_t / ({/Symbol m} F_n)'\nset ylabel 'P({/Symbol z}) / max'\nset xrange [0:1.02]\n"
+    << "set title 'almost all contacts below {/Symbol z} = 1'\n"
+    << "plot " << plot_series("fig8.dat", zeta, "lines", false) << "\n"
+    << "set xlabel 'F_t / F_n'\nset ylabel 'fraction of bulk contacts'\nset xrange [0:2]\nset key top right\n"
+    << "set title 'F_t / F_n: independent of {/Symbol m} for {/Symbol m} ≥ 1'\n"
+    << "plot " << plot_series("fig8_ratio.dat", ratio, "lines", false) << "\nunset multiplot";
+  write_and_plot(cx.opt, "fig8", b.str(), "1300,550");
+  return true;
+}
+
+}  // namespace granstudy::figures

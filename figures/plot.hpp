@@ -1,0 +1,94 @@
+// What every figure's drawing shares (figures/README.md): a query's result as
+// a table, the files it writes (CSV, gnuplot data, the gnuplot script, fits;
+// each written whole to a temporary and renamed: runner/files.hpp), series and
+// their plot commands, and the context a figure is drawn in. Internal to
+// figures/.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "db/database.hpp"
+#include "figures/figures.hpp"
+
+namespace granstudy::figures {
+
+namespace fs = std::filesystem;
+
+// A query's result: numbers where SQLite has them, and the text of every cell.
+struct Table {
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::optional<double>>> num;
+  std::vector<std::vector<std::string>> text;
+  std::size_t col(const std::string& name) const {
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      if (columns[c] == name) return c;
+    throw std::runtime_error("query has no column " + name);
+  }
+  double at(std::size_t r, const std::string& name) const {
+    const auto& v = num[r][col(name)];
+    return v ? *v : std::numeric_limits<double>::quiet_NaN();
+  }
+  std::string str(std::size_t r, const std::string& name) const { return text[r][col(name)]; }
+  std::size_t rows() const { return num.size(); }
+};
+
+// Runs a figure's SQL with :study bound.
+Table run_query(db::Database& d, const std::string& sql, const std::string& study);
+
+struct Series {
+  std::string title;
+  std::vector<std::array<double, 3>> pts;  // x, y, y error (NaN: none)
+};
+
+void write_csv(const fs::path& path, const Table& t);
+void write_dat(const fs::path& path, const std::vector<Series>& series);
+std::string fmt(double x, const char* f = "%.4g");
+std::string quote(const std::string& s);
+// A gnuplot script drawing the same body to PNG and to SVG, run.
+void write_and_plot(const FigureOptions& opt, const std::string& name, const std::string& body,
+                    const std::string& size = "900,650");
+// Plot commands for every series of a .dat file.
+std::string plot_series(const std::string& dat, const std::vector<Series>& series, const std::string& with,
+                        bool errors);
+// Group rows by a key column into series of (x, y, yerr).
+std::vector<Series> group(const Table& t, const std::string& key, const std::string& x, const std::string& y,
+                          const std::string& yerr, const std::function<std::string(double)>& title,
+                          const std::function<bool(std::size_t)>& keep = {});
+std::string mu_title(double mu);
+
+struct Context {
+  db::Database& db;
+  const FigureOptions& opt;
+  fs::path dir;
+  std::string study;  // bound to :study in the queries
+  nlohmann::json fits = nlohmann::json::object();
+};
+
+// The figure's query run and its result written as NAME.csv.
+Table query_to_csv(Context& cx, const std::string& name);
+// NAME.fits.json, when the figure fitted anything.
+void save_fits(Context& cx, const std::string& name);
+
+// The figures, by family (each returns false when there is nothing to draw).
+bool fig1(Context& cx);                  // pile.cpp
+bool fig9(Context& cx);                  // pile.cpp
+bool fig2(Context& cx);                  // packing.cpp
+bool fig3(Context& cx);                  // packing.cpp
+bool fig4(Context& cx);                  // packing.cpp
+bool fig5(Context& cx);                  // packing.cpp
+bool fig8(Context& cx);                  // packing.cpp
+bool fig6(Context& cx);                  // hard_sphere.cpp
+bool fig7(Context& cx);                  // hard_sphere.cpp
+bool accuracy(Context& cx);              // accuracy.cpp
+
+}  // namespace granstudy::figures
