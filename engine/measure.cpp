@@ -60,25 +60,37 @@ std::vector<ContactRecord> contacts_of(const Simulation& sim) {
 
 }  // namespace
 
-Measurements measure(const Simulation& sim) {
-  const GrainState& s = sim.state();
-  const SimParams& p = sim.params();
-  Measurements m;
-  const std::size_t n = s.n_mobile;
+namespace {
 
-  // Free surface and bulk.
+// The stages of measure(), in the order it runs them (docs/model.md "What is measured").
+
+// Free surface (the height below which all but one layer of grains lie) and
+// the bulk slab between bulk_bottom above the bed and bulk_top below it.
+struct BulkRegion {
+  double surface_height = 0.0, lo = 0.0, hi = 0.0;
+  std::size_t n_mobile = 0;
+  double top = 0.0;  // the highest grain centre
+  bool contains(const GrainState& s, std::size_t i) const { return i < n_mobile && s.x[i].z >= lo && s.x[i].z <= hi; }
+};
+
+BulkRegion bulk_region(const GrainState& s, const SimParams& p) {
+  BulkRegion b;
+  const std::size_t n = s.n_mobile;
+  b.n_mobile = n;
   std::vector<double> heights(n);
   for (std::size_t i = 0; i < n; ++i) heights[i] = s.x[i].z;
   std::sort(heights.begin(), heights.end());
   const auto top_layer = static_cast<std::size_t>(std::floor(s.Lx * s.Ly));
   const std::size_t rank = n > top_layer ? n - 1 - top_layer : n - 1;
-  m.surface_height = n ? heights[rank] : 0.0;
-  m.bulk_lo = p.bulk_bottom;
-  m.bulk_hi = m.surface_height - p.bulk_top;
-  auto in_bulk = [&](std::size_t i) { return i < n && s.x[i].z >= m.bulk_lo && s.x[i].z <= m.bulk_hi; };
+  b.surface_height = n ? heights[rank] : 0.0;
+  b.top = n ? heights.back() : 0.0;
+  b.lo = p.bulk_bottom;
+  b.hi = b.surface_height - p.bulk_top;
+  return b;
+}
 
-  // Contacts.
-  const auto records = contacts_of(sim);
+// Contacts per grain (bed spheres included), and the overlaps.
+std::vector<int> count_contacts(const GrainState& s, const std::vector<ContactRecord>& records, Measurements& m) {
   std::vector<int> ncontact(s.size(), 0);
   double overlap_sum = 0.0;
   for (const auto& c : records) {
@@ -90,34 +102,42 @@ Measurements measure(const Simulation& sim) {
   }
   m.contacts = static_cast<std::int64_t>(records.size());
   m.mean_overlap = records.empty() ? 0.0 : overlap_sum / static_cast<double>(records.size());
+  return ncontact;
+}
 
-  // z and P(z).
+// z of the bulk and P(z).
+Distribution coordination(const GrainState& s, const BulkRegion& bulk, const std::vector<int>& ncontact,
+                          Measurements& m) {
   std::int64_t zsum = 0;
   int zmax = 12;
-  for (std::size_t i = 0; i < n; ++i)
-    if (in_bulk(i)) {
+  for (std::size_t i = 0; i < s.n_mobile; ++i)
+    if (bulk.contains(s, i)) {
       ++m.n_bulk;
       zsum += ncontact[i];
       zmax = std::max(zmax, ncontact[i]);
     }
   Distribution pz = linear_bins("P_z", -0.5, zmax + 0.5, zmax + 1);
-  for (std::size_t i = 0; i < n; ++i)
-    if (in_bulk(i)) pz.value[static_cast<std::size_t>(ncontact[i])] += 1.0;
+  for (std::size_t i = 0; i < s.n_mobile; ++i)
+    if (bulk.contains(s, i)) pz.value[static_cast<std::size_t>(ncontact[i])] += 1.0;
   for (auto& v : pz.value) v = m.n_bulk ? v / static_cast<double>(m.n_bulk) : 0.0;
   m.coordination_number = m.n_bulk ? static_cast<double>(zsum) / static_cast<double>(m.n_bulk) : kNaN;
+  return pz;
+}
 
-  // phi_f: exact sphere volume inside the bulk slab.
-  const double slab = m.bulk_hi - m.bulk_lo;
-  if (slab > 0.0 && m.n_bulk > 0) {
-    double vol = 0.0;
-    for (std::size_t i = 0; i < s.size(); ++i) vol += sphere_slab_volume(s.x[i].z, s.radius[i], m.bulk_lo, m.bulk_hi);
-    m.phi_final = vol / (s.Lx * s.Ly * slab);
-  } else {
-    m.phi_final = kNaN;
-  }
+// phi_f: the exact sphere volume inside the bulk slab.
+double bulk_packing_fraction(const GrainState& s, const BulkRegion& bulk, std::int64_t n_bulk) {
+  const double slab = bulk.hi - bulk.lo;
+  if (!(slab > 0.0 && n_bulk > 0)) return kNaN;
+  double vol = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) vol += sphere_slab_volume(s.x[i].z, s.radius[i], bulk.lo, bulk.hi);
+  return vol / (s.Lx * s.Ly * slab);
+}
 
-  // Profiles z(height) and phi(height), 1 d bins from the bed plane.
-  const int nlayers = std::max(1, static_cast<int>(std::ceil(n ? heights.back() + 0.5 : 1.0)));
+// Profiles z(height) and phi(height), 1 d bins from the bed plane.
+std::pair<Distribution, Distribution> profiles(const GrainState& s, const BulkRegion& bulk,
+                                               const std::vector<int>& ncontact) {
+  const std::size_t n = s.n_mobile;
+  const int nlayers = std::max(1, static_cast<int>(std::ceil(n ? bulk.top + 0.5 : 1.0)));
   Distribution zprof = linear_bins("z_profile", 0.0, nlayers, nlayers);
   Distribution phiprof = linear_bins("phi_profile", 0.0, nlayers, nlayers);
   std::vector<double> layer_count(static_cast<std::size_t>(nlayers), 0.0);
@@ -135,8 +155,15 @@ Measurements measure(const Simulation& sim) {
         vol += sphere_slab_volume(s.x[i].z, s.radius[i], phiprof.lo[b], phiprof.hi[b]);
     phiprof.value[b] = vol / (s.Lx * s.Ly);
   }
+  return {std::move(zprof), std::move(phiprof)};
+}
 
-  // g(r) of bulk grains against all grains (bed included), minimum image in x, y.
+// g(r) of bulk grains against all grains (bed included), minimum image in x, y,
+// and g against the gap h = r/(Ri+Rj) - 1 near contact.
+std::pair<Distribution, Distribution> pair_distribution(const GrainState& s, const BulkRegion& bulk,
+                                                        std::int64_t n_bulk) {
+  const std::size_t n = s.n_mobile;
+  const double slab = bulk.hi - bulk.lo;
   constexpr double rmax = 3.0;
   constexpr int nbins = 300;
   Distribution gr = linear_bins("g_r", 0.0, rmax, nbins);
@@ -148,7 +175,7 @@ Measurements measure(const Simulation& sim) {
     gnear.hi.push_back(std::pow(10.0, -5.0 + 0.1 * (b + 1)));
     gnear.value.push_back(0.0);
   }
-  if (m.n_bulk > 0 && slab > 0.0) {
+  if (n_bulk > 0 && slab > 0.0) {
     // Cell grid of width >= rmax over all grains.
     const int nx = std::max(1, static_cast<int>(std::floor(s.Lx / rmax)));
     const int ny = std::max(1, static_cast<int>(std::floor(s.Ly / rmax)));
@@ -169,7 +196,7 @@ Measurements measure(const Simulation& sim) {
     }
     std::vector<double> counts(nbins, 0.0), near_counts(near_bins, 0.0);
     for (std::size_t i = 0; i < n; ++i) {
-      if (!in_bulk(i)) continue;
+      if (!bulk.contains(s, i)) continue;
       int ix, iy, iz;
       cell(s.x[i], ix, iy, iz);
       // Visit each distinct neighbouring cell once (few cells per direction in small boxes).
@@ -200,8 +227,8 @@ Measurements measure(const Simulation& sim) {
       }
     }
     // Normalise by the bulk number density rho = n_bulk / V_bulk.
-    const double rho = static_cast<double>(m.n_bulk) / (s.Lx * s.Ly * slab);
-    const double norm = static_cast<double>(m.n_bulk) * rho * 4.0 / 3.0 * std::numbers::pi;
+    const double rho = static_cast<double>(n_bulk) / (s.Lx * s.Ly * slab);
+    const double norm = static_cast<double>(n_bulk) * rho * 4.0 / 3.0 * std::numbers::pi;
     for (int b = 0; b < nbins; ++b) {
       const double a = gr.lo[static_cast<std::size_t>(b)], c = gr.hi[static_cast<std::size_t>(b)];
       gr.value[static_cast<std::size_t>(b)] = counts[static_cast<std::size_t>(b)] / (norm * (c * c * c - a * a * a));
@@ -213,12 +240,17 @@ Measurements measure(const Simulation& sim) {
     }
   }
 
-  // Contact forces of bulk contacts: zeta = F_t/(mu F_n) and F_t/F_n.
+  return {std::move(gr), std::move(gnear)};
+}
+
+// Contact forces of bulk contacts: zeta = F_t/(mu F_n) and F_t/F_n.
+std::pair<Distribution, Distribution> force_ratios(const GrainState& s, const SimParams& p, const BulkRegion& bulk,
+                                                   const std::vector<ContactRecord>& records, Measurements& m) {
   Distribution zeta = linear_bins("zeta", 0.0, 1.0, 50);
   Distribution ratio = linear_bins("ft_over_fn", 0.0, 2.0, 50);
   std::int64_t sliding = 0;
   for (const auto& c : records) {
-    if (!in_bulk(c.i) && !in_bulk(c.j)) continue;
+    if (!bulk.contains(s, c.i) && !bulk.contains(s, c.j)) continue;
     ++m.bulk_contacts;
     if (c.fn <= 0.0) continue;
     const double q = c.ft / c.fn;
@@ -233,6 +265,26 @@ Measurements measure(const Simulation& sim) {
     for (auto& v : d->value) v = m.bulk_contacts ? v / static_cast<double>(m.bulk_contacts) : 0.0;
   m.sliding_fraction = m.bulk_contacts ? static_cast<double>(sliding) / static_cast<double>(m.bulk_contacts) : 0.0;
 
+  return {std::move(zeta), std::move(ratio)};
+}
+
+}  // namespace
+
+Measurements measure(const Simulation& sim) {
+  const GrainState& s = sim.state();
+  const SimParams& p = sim.params();
+  Measurements m;
+  const BulkRegion bulk = bulk_region(s, p);
+  m.surface_height = bulk.surface_height;
+  m.bulk_lo = bulk.lo;
+  m.bulk_hi = bulk.hi;
+  const auto records = contacts_of(sim);
+  const std::vector<int> ncontact = count_contacts(s, records, m);
+  Distribution pz = coordination(s, bulk, ncontact, m);
+  m.phi_final = bulk_packing_fraction(s, bulk, m.n_bulk);
+  auto [zprof, phiprof] = profiles(s, bulk, ncontact);
+  auto [gr, gnear] = pair_distribution(s, bulk, m.n_bulk);
+  auto [zeta, ratio] = force_ratios(s, p, bulk, records, m);
   m.distributions = {std::move(pz), std::move(gr), std::move(gnear), std::move(zeta), std::move(ratio),
                      std::move(zprof), std::move(phiprof)};
   return m;
