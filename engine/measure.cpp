@@ -1,5 +1,7 @@
-#include "engine/periodic.hpp"
 #include "engine/measure.hpp"
+
+#include "engine/cell_grid.hpp"
+#include "engine/periodic.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -176,55 +178,32 @@ std::pair<Distribution, Distribution> pair_distribution(const GrainState& s, con
     gnear.value.push_back(0.0);
   }
   if (n_bulk > 0 && slab > 0.0) {
-    // Cell grid of width >= rmax over all grains.
-    const int nx = std::max(1, static_cast<int>(std::floor(s.Lx / rmax)));
-    const int ny = std::max(1, static_cast<int>(std::floor(s.Ly / rmax)));
+    // Cell grid (cell_grid.hpp) of width >= rmax over all grains, positions wrapped into the box.
     double zlo = s.x.empty() ? 0.0 : s.x[0].z, zhi = zlo;
     for (const auto& q : s.x) { zlo = std::min(zlo, q.z); zhi = std::max(zhi, q.z); }
-    const int nz = std::max(1, static_cast<int>(std::floor((zhi - zlo) / rmax)) + 1);
-    std::vector<std::vector<std::int32_t>> cells(static_cast<std::size_t>(nx) * ny * nz);
-    auto cell = [&](const Vec3& q, int& ix, int& iy, int& iz) {
-      const double wx = wrap_periodic(q.x, s.Lx), wy = wrap_periodic(q.y, s.Ly);
-      ix = std::clamp(static_cast<int>(wx / s.Lx * nx), 0, nx - 1);
-      iy = std::clamp(static_cast<int>(wy / s.Ly * ny), 0, ny - 1);
-      iz = std::clamp(static_cast<int>((q.z - zlo) / rmax), 0, nz - 1);
-    };
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      int ix, iy, iz;
-      cell(s.x[i], ix, iy, iz);
-      cells[(static_cast<std::size_t>(iz) * ny + iy) * nx + ix].push_back(static_cast<std::int32_t>(i));
-    }
+    const CellGrid grid = CellGrid::covering(s.Lx, s.Ly, zlo, zhi, rmax, 1e9);
+    const auto cell_of = [&](const Vec3& q) { return grid.index({wrap_periodic(q.x, s.Lx), wrap_periodic(q.y, s.Ly), q.z}); };
+    std::vector<std::vector<std::int32_t>> cells(grid.cells());
+    for (std::size_t i = 0; i < s.size(); ++i)
+      cells[static_cast<std::size_t>(cell_of(s.x[i]))].push_back(static_cast<std::int32_t>(i));
     std::vector<double> counts(nbins, 0.0), near_counts(near_bins, 0.0);
     for (std::size_t i = 0; i < n; ++i) {
       if (!bulk.contains(s, i)) continue;
-      int ix, iy, iz;
-      cell(s.x[i], ix, iy, iz);
-      // Visit each distinct neighbouring cell once (few cells per direction in small boxes).
-      std::vector<std::size_t> seen;
-      for (int oz = -1; oz <= 1; ++oz) {
-        const int jz = iz + oz;
-        if (jz < 0 || jz >= nz) continue;
-        for (int oy = -1; oy <= 1; ++oy)
-          for (int ox = -1; ox <= 1; ++ox) {
-            const int jx = ((ix + ox) % nx + nx) % nx, jy = ((iy + oy) % ny + ny) % ny;
-            const std::size_t c = (static_cast<std::size_t>(jz) * ny + jy) * nx + jx;
-            if (std::find(seen.begin(), seen.end(), c) != seen.end()) continue;
-            seen.push_back(c);
-            for (auto jj : cells[c]) {
-              const auto j = static_cast<std::size_t>(jj);
-              if (j == i) continue;
-              const double dx = min_image(s.x[i].x - s.x[j].x, s.Lx).d, dy = min_image(s.x[i].y - s.x[j].y, s.Ly).d;
-              const double dz = s.x[i].z - s.x[j].z;
-              const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-              if (r < rmax) counts[static_cast<std::size_t>(r / rmax * nbins)] += 1.0;
-              const double h = r / (s.radius[i] + s.radius[j]) - 1.0;
-              if (h >= 1e-5 && h < 1e-1) {
-                const int b = std::clamp(static_cast<int>(std::floor((std::log10(h) + 5.0) * 10.0)), 0, near_bins - 1);
-                near_counts[static_cast<std::size_t>(b)] += 1.0;
-              }
-            }
+      grid.for_each_cell_around(cell_of(s.x[i]), [&](std::size_t c) {
+        for (auto jj : cells[c]) {
+          const auto j = static_cast<std::size_t>(jj);
+          if (j == i) continue;
+          const double dx = min_image(s.x[i].x - s.x[j].x, s.Lx).d, dy = min_image(s.x[i].y - s.x[j].y, s.Ly).d;
+          const double dz = s.x[i].z - s.x[j].z;
+          const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+          if (r < rmax) counts[static_cast<std::size_t>(r / rmax * nbins)] += 1.0;
+          const double h = r / (s.radius[i] + s.radius[j]) - 1.0;
+          if (h >= 1e-5 && h < 1e-1) {
+            const int b = std::clamp(static_cast<int>(std::floor((std::log10(h) + 5.0) * 10.0)), 0, near_bins - 1);
+            near_counts[static_cast<std::size_t>(b)] += 1.0;
           }
-      }
+        }
+      });
     }
     // Normalise by the bulk number density rho = n_bulk / V_bulk.
     const double rho = static_cast<double>(n_bulk) / (s.Lx * s.Ly * slab);

@@ -1,5 +1,7 @@
-#include "engine/periodic.hpp"
 #include "engine/neighbor.hpp"
+
+#include "engine/cell_grid.hpp"
+#include "engine/periodic.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -51,46 +53,20 @@ bool needs_rebuild(const GrainState& s, const NeighborList& nl, SimdPath path) {
 
 namespace {
 
-struct CellGrid {
-  int nx = 1, ny = 1, nz = 1;
-  double hx = 1, hy = 1, hz = 1, zmin = 0;
-  // A coordinate in cell units to a cell in [0, n): clamped before the
-  // conversion to int, which a far-away grain would overflow and a NaN (a
-  // blown-up state, about to fail the job) would make undefined; in range
-  // it is the plain conversion.
-  static int cell(double v, int n) { return v >= 0.0 ? (v < n - 1 ? static_cast<int>(v) : n - 1) : 0; }
-  int index(const Vec3& q) const {
-    const int ix = cell(q.x / hx, nx);
-    const int iy = cell(q.y / hy, ny);
-    // Clamping in z is safe: everything above the top lands in the top cell,
-    // which still neighbours the cell below it.
-    const int iz = cell((q.z - zmin) / hz, nz);
-    return (iz * ny + iy) * nx + ix;
-  }
-};
-
 CellGrid make_grid(const GrainState& s, double cutoff) {
-  CellGrid g;
   if (!(s.Lx / cutoff <= 1e5 && s.Ly / cutoff <= 1e5))
     throw std::runtime_error("box too large for the neighbor grid: at most 1e5 cells along x and y");
-  g.nx = static_cast<int>(std::floor(s.Lx / cutoff));
-  g.ny = static_cast<int>(std::floor(s.Ly / cutoff));
-  if (g.nx < 3 || g.ny < 3) throw std::runtime_error("box too small for the neighbor grid: need L >= 3 (d + skin)");
-  g.hx = s.Lx / g.nx;
-  g.hy = s.Ly / g.ny;
+  if (std::floor(s.Lx / cutoff) < 3 || std::floor(s.Ly / cutoff) < 3)
+    throw std::runtime_error("box too small for the neighbor grid: need L >= 3 (d + skin)");
   double zmin = s.x.empty() ? 0.0 : s.x[0].z, zmax = zmin;
   for (const auto& q : s.x) {
     zmin = std::min(zmin, q.z);
     zmax = std::max(zmax, q.z);
   }
   if (!std::isfinite(zmin) || !std::isfinite(zmax)) throw std::runtime_error("non-finite grain position");
-  g.zmin = zmin;
-  g.hz = cutoff;
   // Cap the number of z layers so that a few grains far away cannot blow up memory.
-  const double layers = std::floor((zmax - zmin) / cutoff) + 1.0;
-  const double cap = 4.0 * static_cast<double>(s.size()) / (g.nx * g.ny) + 8.0;
-  g.nz = static_cast<int>(std::min(layers, cap));
-  return g;
+  const double cap = 4.0 * static_cast<double>(s.size()) / (std::floor(s.Lx / cutoff) * std::floor(s.Ly / cutoff)) + 8.0;
+  return CellGrid::covering(s.Lx, s.Ly, zmin, zmax, cutoff, cap);
 }
 
 // Counting sort of particles [0, n) into cells.

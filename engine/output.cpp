@@ -1,5 +1,6 @@
-#include "engine/periodic.hpp"
 #include "engine/output.hpp"
+
+#include "engine/periodic.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,7 @@
-#include "engine/periodic.hpp"
 #include "engine/scene.hpp"
+
+#include "engine/cell_grid.hpp"
+#include "engine/periodic.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -23,34 +25,27 @@ constexpr double kRadius = 0.5;
 constexpr double kGrainMass = 1.0;
 
 
-// A 2D periodic cell grid of cells at least one diameter wide, holding
-// indices into a list of disc centres.
+// Disc centres on the bed plane in a one-layer cell grid (cell_grid.hpp) of
+// cells at least one diameter wide.
 struct DiscGrid {
-  int nx, ny;
   double Lx, Ly;
+  CellGrid grid;
   std::vector<std::vector<int>> cells;
-  DiscGrid(double lx, double ly) : Lx(lx), Ly(ly) {
-    nx = std::max(1, static_cast<int>(std::floor(lx / kDiameter)));
-    ny = std::max(1, static_cast<int>(std::floor(ly / kDiameter)));
-    cells.resize(static_cast<std::size_t>(nx * ny));
-  }
-  int cx(double x) const { return std::clamp(static_cast<int>(x / Lx * nx), 0, nx - 1); }
-  int cy(double y) const { return std::clamp(static_cast<int>(y / Ly * ny), 0, ny - 1); }
+  DiscGrid(double lx, double ly)
+      : Lx(lx), Ly(ly), grid(CellGrid::covering(lx, ly, 0.0, 0.0, kDiameter, 1.0)), cells(grid.cells()) {}
   bool fits(double x, double y, const std::vector<Vec3>& c, double dmin = kDiameter) const {
-    const int ix = cx(x), iy = cy(y);
-    for (int ox = -1; ox <= 1; ++ox)
-      for (int oy = -1; oy <= 1; ++oy) {
-        const int jx = (ix + ox + nx) % nx, jy = (iy + oy + ny) % ny;
-        for (int k : cells[static_cast<std::size_t>(jx * ny + jy)]) {
-          const double dx = min_image(x - c[static_cast<std::size_t>(k)].x, Lx).d;
-          const double dy = min_image(y - c[static_cast<std::size_t>(k)].y, Ly).d;
-          if (dx * dx + dy * dy < dmin * dmin) return false;
-        }
+    bool ok = true;
+    grid.for_each_cell_around(grid.index({x, y, 0.0}), [&](std::size_t cell) {
+      for (int k : cells[cell]) {
+        const double dx = min_image(x - c[static_cast<std::size_t>(k)].x, Lx).d;
+        const double dy = min_image(y - c[static_cast<std::size_t>(k)].y, Ly).d;
+        if (dx * dx + dy * dy < dmin * dmin) ok = false;
       }
-    return true;
+    });
+    return ok;
   }
   void add(double x, double y, std::vector<Vec3>& c) {
-    cells[static_cast<std::size_t>(cx(x) * ny + cy(y))].push_back(static_cast<int>(c.size()));
+    cells[static_cast<std::size_t>(grid.index({x, y, 0.0}))].push_back(static_cast<int>(c.size()));
     c.push_back({x, y, 0.0});
   }
 };
@@ -104,16 +99,8 @@ void place_grains(GrainState& s, const SimParams& p) {
   const double H = static_cast<double>(p.N) * (std::numbers::pi / 6.0) / (p.phi_i * p.Lx * p.Ly);
   const double z0 = p.bed ? 0.5 : 0.0;
   const double zlo = z0 + kRadius, zhi = std::max(zlo, z0 + H - kRadius);
-  const int nx = std::max(1, static_cast<int>(std::floor(p.Lx / kDiameter)));
-  const int ny = std::max(1, static_cast<int>(std::floor(p.Ly / kDiameter)));
-  const int nz = std::max(1, static_cast<int>(std::floor((zhi - zlo + kDiameter) / kDiameter)));
-  const double hz = (zhi - zlo + kDiameter) / nz;
-  std::vector<std::vector<int>> cells(static_cast<std::size_t>(nx) * ny * nz);
-  auto cell_of = [&](const Vec3& q, int& ix, int& iy, int& iz) {
-    ix = std::clamp(static_cast<int>(q.x / p.Lx * nx), 0, nx - 1);
-    iy = std::clamp(static_cast<int>(q.y / p.Ly * ny), 0, ny - 1);
-    iz = std::clamp(static_cast<int>((q.z - zlo + 0.5 * kDiameter) / hz), 0, nz - 1);
-  };
+  const CellGrid grid = CellGrid::covering(p.Lx, p.Ly, zlo, zhi, kDiameter, 1e9);
+  std::vector<std::vector<int>> cells(grid.cells());
   std::vector<Vec3> placed;
   placed.reserve(n);
   Rng rng(p.seed * 3 + 2);
@@ -125,23 +112,18 @@ void place_grains(GrainState& s, const SimParams& p) {
                        "could place only " + std::to_string(placed.size()) + " of " + std::to_string(n) +
                            " grains without overlap (random sequential addition jams near 0.38)");
     const Vec3 q{rng.uniform(0.0, p.Lx), rng.uniform(0.0, p.Ly), rng.uniform(zlo, zhi)};
-    int ix, iy, iz;
-    cell_of(q, ix, iy, iz);
+    const int c = grid.index(q);
     bool ok = true;
-    for (int ox = -1; ox <= 1 && ok; ++ox)
-      for (int oy = -1; oy <= 1 && ok; ++oy)
-        for (int oz = -1; oz <= 1 && ok; ++oz) {
-          const int jz = iz + oz;
-          if (jz < 0 || jz >= nz) continue;
-          const int jx = (ix + ox + nx) % nx, jy = (iy + oy + ny) % ny;
-          for (int k : cells[(static_cast<std::size_t>(jx) * ny + jy) * nz + jz]) {
-            const Vec3& o = placed[static_cast<std::size_t>(k)];
-            const double dx = min_image(q.x - o.x, p.Lx).d, dy = min_image(q.y - o.y, p.Ly).d, dz = q.z - o.z;
-            if (dx * dx + dy * dy + dz * dz < kDiameter * kDiameter) { ok = false; break; }
-          }
-        }
+    grid.for_each_cell_around(c, [&](std::size_t cell) {
+      for (int k : cells[cell]) {
+        const Vec3& o = placed[static_cast<std::size_t>(k)];
+        const double dx = min_image(q.x - o.x, p.Lx).d, dy = min_image(q.y - o.y, p.Ly).d;
+        const double dz = q.z - o.z;
+        if (dx * dx + dy * dy + dz * dz < kDiameter * kDiameter) ok = false;
+      }
+    });
     if (!ok) continue;
-    cells[(static_cast<std::size_t>(ix) * ny + iy) * nz + iz].push_back(static_cast<int>(placed.size()));
+    cells[static_cast<std::size_t>(c)].push_back(static_cast<int>(placed.size()));
     placed.push_back(q);
   }
   const std::size_t first = s.size();
