@@ -18,13 +18,25 @@ namespace granstudy::db {
 namespace {
 // SQLite's message, and for a storage error the operating system's cause
 // ("disk I/O error (File too large)", "database or disk is full (No space left on device)").
-std::string error_text(sqlite3* db) {
+std::string error_text(sqlite3* db, const char* message = nullptr) {
   if (!db) return "out of memory";
-  std::string msg = sqlite3_errmsg(db);
+  std::string msg = message ? message : sqlite3_errmsg(db);
   const int code = sqlite3_errcode(db) & 0xff;
   const int sys = sqlite3_system_errno(db);
   if (sys != 0 && (code == SQLITE_IOERR || code == SQLITE_FULL || code == SQLITE_CANTOPEN || code == SQLITE_READONLY))
-    msg += std::string(" (") + std::strerror(sys) + ")";
+    return msg + " (" + std::strerror(sys) + ")";
+  // Without the system's cause (SQLite may have done other I/O since, as
+  // the rollback after a failed commit), at least which operation failed.
+  if (code == SQLITE_IOERR) {
+    switch (sqlite3_extended_errcode(db)) {
+      case SQLITE_IOERR_WRITE: return msg + " (a write to the file failed)";
+      case SQLITE_IOERR_FSYNC: return msg + " (fsync failed)";
+      case SQLITE_IOERR_TRUNCATE: return msg + " (truncating the file failed)";
+      case SQLITE_IOERR_READ: return msg + " (a read failed)";
+      case SQLITE_IOERR_SHORT_READ: return msg + " (the file is shorter than expected)";
+      default: break;
+    }
+  }
   return msg;
 }
 
@@ -156,12 +168,8 @@ void Database::exec(std::string_view sql) {
   char* err = nullptr;
   const std::string s(sql);
   if (sqlite3_exec(db_, s.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-    std::string msg = err ? err : sqlite3_errmsg(db_);
+    const std::string msg = error_text(db_, err);
     sqlite3_free(err);
-    const int code = sqlite3_errcode(db_) & 0xff;
-    if (sqlite3_system_errno(db_) != 0 &&
-        (code == SQLITE_IOERR || code == SQLITE_FULL || code == SQLITE_CANTOPEN || code == SQLITE_READONLY))
-      msg += std::string(" (") + std::strerror(sqlite3_system_errno(db_)) + ")";
     throw DbError(path_ + ": " + msg + " (in: " + s.substr(0, 60) + ")");
   }
 }

@@ -90,6 +90,10 @@ add_test(NAME cli.merge_help COMMAND ${GS} merge --help)
 add_test(NAME run.disk_full_loses_nothing
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_disk_full.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_disk_full
           ${PROJECT_SOURCE_DIR})
+add_test(NAME run.read_only_database_loses_nothing
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_read_only.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_read_only
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(run.read_only_database_loses_nothing PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 set_tests_properties(run.disk_full_loses_nothing PROPERTIES TIMEOUT 300)
 add_subdirectory(fuzz)
 
