@@ -32,7 +32,7 @@ std::string describe_stall(const GrainState& s, bool rotation, const StallWatch&
   for (std::size_t k = 0; k < top; ++k) {
     const std::size_t i = order[k];
     // Ids as in the exported dump (granstudy export): tag + 1.
-    std::snprintf(buf, sizeof buf, "%s id %d at (%.2f, %.2f, %.2f) %.2g%%", k ? "," : "", s.tag[i] + 1, s.x[i].x,
+    std::snprintf(buf, sizeof buf, "%s id %d at (%.2f, %.2f, %.2f) %.3g%%", k ? "," : "", s.tag[i] + 1, s.x[i].x,
                   s.x[i].y, s.x[i].z, total > 0 ? 100.0 * ke[i] / total : 0.0);
     out += buf;
   }
