@@ -129,7 +129,7 @@ int cmd_simulate(int argc, char** argv) {
                 {"n_mobile", sim.state().n_mobile},
                 {"n_bed", sim.state().n_bed()},
                 {"dt", sim.dt()},
-                {"gamma_n", p.gamma_n_effective()},
+                {"gamma_n", sim.gamma_n()},
                 {"frictional", sim.tangential_forces()}};
     j["measurements"] = measurements_to_json(m);
 
@@ -138,7 +138,7 @@ int cmd_simulate(int argc, char** argv) {
     std::printf("grains               %zu mobile, %zu bed, box %g x %g\n", sim.state().n_mobile,
                 sim.state().n_bed(), sim.state().Lx, sim.state().Ly);
     std::printf("steps                %lld (dt %.4g, gamma_n %.4g)\n", static_cast<long long>(r.steps), sim.dt(),
-                p.gamma_n_effective());
+                sim.gamma_n());
     std::printf("wall time            %.2f s, %.3g particle-steps/s\n", r.wall_s, r.particle_steps_per_s);
     print_packing(m);
     if (p.mu > 0) std::printf("sliding contacts     %.4f of bulk contacts (zeta > 0.999)\n", m.sliding_fraction);

@@ -54,7 +54,7 @@ struct Finished {
   Attempt attempt;
   double total_wall_s = 0.0;
   double ke_per_grain = 0.0, dt = 0.0, gamma_n = 0.0;
-  std::optional<Measurements> measurements;  // for converged jobs
+  std::optional<Measurements> measurements;  // for converged and stalled jobs
   const GrainState* final_state = nullptr;   // stored in final_grains when set
   std::string final_checkpoint;              // the end state, kept for re-analysis
 };

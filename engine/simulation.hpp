@@ -67,6 +67,8 @@ class Simulation {
   const ForceSettings& force_settings() const { return force_; }
   std::int64_t steps() const { return step_; }
   double dt() const { return force_.contact.dt; }
+  // The normal damping in use (gamma_n, or derived from eps once at setup).
+  double gamma_n() const { return force_.contact.gamma_n; }
   // Tangential forces, torques and rotation on (the general path); off on the
   // frictionless fast path.
   bool tangential_forces() const { return force_.tangential; }

@@ -300,7 +300,7 @@ void run_one(Context& cx, std::size_t slot_index, const db::Claim& claim) {
       f.total_wall_s = r.wall_s;
       f.ke_per_grain = r.ke_per_grain;
       f.dt = sim.dt();
-      f.gamma_n = p.gamma_n_effective();
+      f.gamma_n = sim.gamma_n();
       // A stalled job is measured and kept too: its final state is the finding.
       if (r.status == RunStatus::converged || r.status == RunStatus::stalled) {
         f.measurements = measure(sim);
