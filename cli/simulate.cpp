@@ -130,7 +130,7 @@ int cmd_simulate(int argc, char** argv) {
                 {"n_bed", sim.state().n_bed()},
                 {"dt", sim.dt()},
                 {"gamma_n", sim.gamma_n()},
-                {"frictional", sim.tangential_forces()}};
+                {"tangential_forces", sim.tangential_forces()}};
     j["measurements"] = measurements_to_json(m);
 
     std::printf("status               %s%s%s\n", std::string(to_string(r.status)).c_str(),

@@ -1,5 +1,4 @@
 // granstudy run / status / query / export: the sweep and its database.
-#include <sqlite3.h>
 
 #include <unistd.h>
 
@@ -147,19 +146,6 @@ int cmd_status(int argc, char** argv) {
 
 namespace {
 
-std::string cell_text(db::Stmt& st, int c) {
-  switch (st.type(c)) {
-    case SQLITE_NULL: return "";
-    case SQLITE_INTEGER: return std::to_string(st.int64(c));
-    case SQLITE_FLOAT: {
-      // Shortest text that reads back to the same double.
-      return nlohmann::json(st.real(c)).dump();
-    }
-    case SQLITE_BLOB: return "<blob " + std::to_string(st.blob(c).size()) + " bytes>";
-    default: return st.text(c);
-  }
-}
-
 std::string csv_quote(const std::string& s, char sep) {
   if (s.find_first_of(std::string(1, sep) + "\"\n") == std::string::npos) return s;
   std::string q = "\"";
@@ -196,17 +182,18 @@ int cmd_query(int argc, char** argv) {
       if (format == "json") {
         nlohmann::ordered_json row;
         for (int c = 0; c < nc; ++c) {
-          switch (st.type(c)) {
-            case SQLITE_NULL: row[names[static_cast<std::size_t>(c)]] = nullptr; break;
-            case SQLITE_INTEGER: row[names[static_cast<std::size_t>(c)]] = st.int64(c); break;
-            case SQLITE_FLOAT: row[names[static_cast<std::size_t>(c)]] = st.real(c); break;
-            default: row[names[static_cast<std::size_t>(c)]] = cell_text(st, c);
+          auto& cell = row[names[static_cast<std::size_t>(c)]];
+          switch (st.column_type(c)) {
+            case db::Stmt::ColumnType::null: cell = nullptr; break;
+            case db::Stmt::ColumnType::integer: cell = st.int64(c); break;
+            case db::Stmt::ColumnType::real: cell = st.real(c); break;
+            default: cell = st.cell_text(c);
           }
         }
         jrows.push_back(row);
       } else {
         std::vector<std::string> row;
-        for (int c = 0; c < nc; ++c) row.push_back(cell_text(st, c));
+        for (int c = 0; c < nc; ++c) row.push_back(st.cell_text(c));
         rows.push_back(std::move(row));
       }
     }

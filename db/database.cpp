@@ -1,5 +1,7 @@
 #include "db/database.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <sqlite3.h>
 
 #include <chrono>
@@ -107,7 +109,26 @@ std::string Stmt::blob(int c) const {
   return p ? std::string(static_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(st_, c)))
            : std::string();
 }
-int Stmt::type(int c) const { return sqlite3_column_type(st_, c); }
+Stmt::ColumnType Stmt::column_type(int c) const {
+  switch (sqlite3_column_type(st_, c)) {
+    case SQLITE_NULL: return ColumnType::null;
+    case SQLITE_INTEGER: return ColumnType::integer;
+    case SQLITE_FLOAT: return ColumnType::real;
+    case SQLITE_BLOB: return ColumnType::blob;
+    default: return ColumnType::text;
+  }
+}
+
+std::string Stmt::cell_text(int c) const {
+  switch (column_type(c)) {
+    case ColumnType::null: return "";
+    case ColumnType::integer: return std::to_string(int64(c));
+    case ColumnType::real: return nlohmann::json(real(c)).dump();
+    case ColumnType::blob: return "<blob " + std::to_string(blob(c).size()) + " bytes>";
+    case ColumnType::text: break;
+  }
+  return text(c);
+}
 std::string Stmt::name(int c) const { return sqlite3_column_name(st_, c); }
 
 Database::Database(const std::string& path, OpenMode mode, Journal journal) : path_(path) {

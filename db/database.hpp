@@ -48,7 +48,11 @@ class Stmt {
   double real(int c) const;
   std::string text(int c) const;
   std::string blob(int c) const;
-  int type(int c) const;          // SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB, SQLITE_NULL
+  enum class ColumnType { null, integer, real, text, blob };
+  ColumnType column_type(int c) const;
+  // A cell as text: "" for NULL, the shortest text that reads back to the
+  // same double for a REAL, "<blob N bytes>" for a BLOB (query output, CSVs).
+  std::string cell_text(int c) const;
   std::string name(int c) const;
 
  private:

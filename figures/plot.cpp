@@ -5,8 +5,6 @@
 #include <map>
 #include <sstream>
 
-#include <sqlite3.h>
-
 #include "runner/files.hpp"
 
 namespace granstudy::figures {
@@ -20,10 +18,10 @@ Table run_query(db::Database& d, const std::string& sql, const std::string& stud
     std::vector<std::optional<double>> n;
     std::vector<std::string> s;
     for (int c = 0; c < st.columns(); ++c) {
-      const int ty = st.type(c);
-      if (ty == SQLITE_INTEGER || ty == SQLITE_FLOAT) n.emplace_back(st.real(c));
+      const auto ty = st.column_type(c);
+      if (ty == db::Stmt::ColumnType::integer || ty == db::Stmt::ColumnType::real) n.emplace_back(st.real(c));
       else n.emplace_back(std::nullopt);
-      s.push_back(ty == SQLITE_NULL ? "" : ty == SQLITE_FLOAT ? nlohmann::json(st.real(c)).dump() : st.text(c));
+      s.push_back(st.cell_text(c));
     }
     t.num.push_back(std::move(n));
     t.text.push_back(std::move(s));
