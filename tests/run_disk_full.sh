@@ -12,6 +12,7 @@ DIR=$2
 SRC=$3
 rm -rf "$DIR" && mkdir -p "$DIR" && cd "$DIR"
 fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$SRC/tests/storage_fault_checks.sh"
 cat > tiny.json <<'JSON'
 {"name": "tiny", "params": {"N": 150, "Lx": 4, "Ly": 4, "phi_i": 0.3, "bulk_bottom": 1, "bulk_top": 1,
  "ke_stop": 1e-6}, "grid": {"mu": [0, 0.5], "kn": [2e5, 2e6], "seed": [1, 2]}}
@@ -27,18 +28,5 @@ for mode in wal shard; do
      > out.txt 2> err.txt)
   rc=$?
   set -e
-  [[ $rc -eq 1 ]] || fail "$mode: a sweep on a full file exited $rc, not 1 ($(cat err.txt))"
-  [[ $(wc -l < err.txt) -eq 1 ]] || fail "$mode: more than one line of error: $(cat err.txt)"
-  grep -q "^granstudy: error: full.db: .*\(disk I/O error\|database or disk is full\)" err.txt ||
-    fail "$mode: the error does not name the file and the cause: $(cat err.txt)"
-  [[ $(sqlite3 full.db "PRAGMA integrity_check") == ok ]] || fail "$mode: integrity_check after the fault"
-  failed=$(sqlite3 full.db "SELECT count(*) FROM jobs WHERE state = 'failed'")
-  [[ $failed -eq 0 ]] || fail "$mode: $failed jobs were marked failed for a storage error"
-  done_before=$(sqlite3 full.db "SELECT count(*) FROM jobs WHERE state = 'done'")
-  [[ $done_before -lt 8 ]] || fail "$mode: the limit did not bite (all 8 jobs done)"
-  "$GS" run tiny.json --db full.db --jobs 2 --quiet "${extra[@]}" > /dev/null || fail "$mode: the resumed sweep failed"
-  bash "$SRC/tests/science_tables.sh" full.db > full.txt
-  cmp -s straight.txt full.txt || fail "$mode: the resumed sweep's science tables differ from an uninterrupted run"
-  echo "$mode: stopped with $done_before of 8 jobs done: $(cat err.txt); resumed to the same science tables"
-  rm -f full.db full.db-wal full.db-shm full.db-journal
+  check_stopped_and_resumed "$mode" "$rc" full.db "\(disk I/O error\|database or disk is full\)"
 done

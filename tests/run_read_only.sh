@@ -13,6 +13,7 @@ GS=$1
 DIR=$2
 SRC=$3
 fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$SRC/tests/storage_fault_checks.sh"
 pick_dir() {
   for d in "$DIR" "/var/tmp/granstudy-read-only-test-$$" "/tmp/granstudy-read-only-test-$$"; do
     rm -rf "$d" && mkdir -p "$d" || continue
@@ -51,18 +52,6 @@ for mode in wal shard; do
   rc=$?
   set -e
   unlock
-  [[ $rc -eq 1 ]] || fail "$mode: a sweep on a read-only file exited $rc, not 1 ($(cat err.txt))"
-  [[ $(wc -l < err.txt) -eq 1 ]] || fail "$mode: more than one line of error: $(cat err.txt)"
-  grep -q "^granstudy: error: ro.db: \(disk I/O error (\(a write to the file failed\|Operation not permitted\))\|attempt to write a readonly database\)" err.txt ||
-    fail "$mode: the error does not name the file and the cause: $(cat err.txt)"
-  [[ $(sqlite3 ro.db "PRAGMA integrity_check") == ok ]] || fail "$mode: integrity_check after the fault"
-  failed=$(sqlite3 ro.db "SELECT count(*) FROM jobs WHERE state = 'failed'")
-  [[ $failed -eq 0 ]] || fail "$mode: $failed jobs were marked failed for a storage error"
-  done_before=$(sqlite3 ro.db "SELECT count(*) FROM jobs WHERE state = 'done'")
-  [[ $done_before -lt 8 ]] || fail "$mode: the lock came too late (all 8 jobs done)"
-  "$GS" run tiny.json --db ro.db --jobs 2 --quiet "${extra[@]}" > /dev/null || fail "$mode: the resumed sweep failed"
-  bash "$SRC/tests/science_tables.sh" ro.db > ro.txt
-  cmp -s straight.txt ro.txt || fail "$mode: the resumed sweep's science tables differ from an uninterrupted run"
-  echo "$mode: stopped with $done_before of 8 jobs done: $(cat err.txt); resumed to the same science tables"
-  rm -f ro.db ro.db-wal ro.db-shm ro.db-journal
+  check_stopped_and_resumed "$mode" "$rc" ro.db \
+    "\(disk I/O error (\(a write to the file failed\|Operation not permitted\))\|attempt to write a readonly database\)"
 done
