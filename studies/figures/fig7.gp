@@ -9,10 +9,10 @@ set grid
 set key outside bottom center vertical
 set format x '10^{%L}'
 set title 'z = z_∞ + a k_n^{-{/Symbol a}}; paper, frictionless: z_∞ = 6.01 ± 0.02, {/Symbol a} = 0.498 ± 0.002'
-plot 'fig7.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.037 ± 0.005, {/Symbol a} = 0.887 ± 0.143", \
-     'fig7.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.903 ± 0.028, {/Symbol a} = 0.343 ± 0.205", \
-     6.037274662 + 4189.419028*x**(-0.8866545741) with lines dt 2 lc 1 notitle, \
-     4.903482561 + 5.382562566*x**(-0.3430850851) with lines dt 2 lc 2 notitle, \
+plot 'fig7.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.033 ± 0.004, {/Symbol a} = 0.798 ± 0.091", \
+     'fig7.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.191 ± 5.453, {/Symbol a} = 0.024 ± 0.178", \
+     6.033020799 + 1490.068242*x**(-0.7979938734) with lines dt 2 lc 1 notitle, \
+     4.191186906 + 1.060376125*x**(-0.02406794518) with lines dt 2 lc 2 notitle, \
      6.0 with lines dt 3 lc 'black' title 'isostatic z = 6', 4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset output
 reset
@@ -26,9 +26,9 @@ set grid
 set key outside bottom center vertical
 set format x '10^{%L}'
 set title 'z = z_∞ + a k_n^{-{/Symbol a}}; paper, frictionless: z_∞ = 6.01 ± 0.02, {/Symbol a} = 0.498 ± 0.002'
-plot 'fig7.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.037 ± 0.005, {/Symbol a} = 0.887 ± 0.143", \
-     'fig7.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.903 ± 0.028, {/Symbol a} = 0.343 ± 0.205", \
-     6.037274662 + 4189.419028*x**(-0.8866545741) with lines dt 2 lc 1 notitle, \
-     4.903482561 + 5.382562566*x**(-0.3430850851) with lines dt 2 lc 2 notitle, \
+plot 'fig7.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.033 ± 0.004, {/Symbol a} = 0.798 ± 0.091", \
+     'fig7.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.191 ± 5.453, {/Symbol a} = 0.024 ± 0.178", \
+     6.033020799 + 1490.068242*x**(-0.7979938734) with lines dt 2 lc 1 notitle, \
+     4.191186906 + 1.060376125*x**(-0.02406794518) with lines dt 2 lc 2 notitle, \
      6.0 with lines dt 3 lc 'black' title 'isostatic z = 6', 4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset output
