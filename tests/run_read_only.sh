@@ -28,12 +28,7 @@ WORK=$(pick_dir)
 cd "$WORK"
 unlock() { chattr -i ro.db ro.db-wal ro.db-journal 2>/dev/null || true; }
 trap 'unlock; [[ "$WORK" != "$DIR" ]] && rm -rf "$WORK"' EXIT
-cat > tiny.json <<'JSON'
-{"name": "tiny", "params": {"N": 150, "Lx": 4, "Ly": 4, "phi_i": 0.3, "bulk_bottom": 1, "bulk_top": 1,
- "ke_stop": 1e-6}, "grid": {"mu": [0, 0.5], "kn": [2e5, 2e6], "seed": [1, 2]}}
-JSON
-"$GS" run tiny.json --db straight.db --jobs 2 --quiet > /dev/null
-bash "$SRC/tests/science_tables.sh" straight.db > straight.txt
+write_study_and_reference
 
 for mode in wal shard; do
   extra=()

@@ -1,6 +1,18 @@
-# What every storage-fault test asserts once the sweep has stopped on its
-# fault (sourced by run_disk_full.sh and run_read_only.sh, which define
-# fail, GS, SRC, tiny.json with 8 jobs, extra[] and straight.txt):
+# What every storage-fault test shares (sourced by run_disk_full.sh and
+# run_read_only.sh, which define fail, GS, SRC and, per mode, extra[]).
+
+# The 8-job study of the tests (tiny.json) and the science tables of its
+# uninterrupted run (straight.txt), in the current directory.
+write_study_and_reference() {
+  cat > tiny.json <<'JSON'
+{"name": "tiny", "params": {"N": 150, "Lx": 4, "Ly": 4, "phi_i": 0.3, "bulk_bottom": 1, "bulk_top": 1,
+ "ke_stop": 1e-6}, "grid": {"mu": [0, 0.5], "kn": [2e5, 2e6], "seed": [1, 2]}}
+JSON
+  "$GS" run tiny.json --db straight.db --jobs 2 --quiet > /dev/null
+  bash "$SRC/tests/science_tables.sh" straight.db > straight.txt
+}
+
+# What a test asserts once the sweep has stopped on its fault:
 #   check_stopped_and_resumed MODE RC DB ERROR_REGEX
 # exit 1 with one line of error naming the file and the cause, no abort,
 # integrity_check ok, no job marked failed, not every job done yet; then a
