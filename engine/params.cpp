@@ -16,7 +16,13 @@ double SimParams::gamma_n_effective() const {
   return contact == ContactLaw::hertz ? hertz_gamma_n_from_eps(kn, eps) : gamma_n_from_eps(kn, eps);
 }
 
-double SimParams::dt() const { return dt_factor * std::sqrt(1.0 / kn); }
+// The time scale of one contact (docs/model.md "Restitution, collision time,
+// time step"): Hooke's sqrt(m/k_n); Hertz's (m/(k_n sqrt(d)))^(2/5) (d/g)^(1/10),
+// the length of a Hertz collision of two grains at impact speed sqrt(gd) over
+// its dimensionless duration (~3.2), which sqrt(m/k_n) would underrate ~3x.
+double SimParams::dt() const {
+  return dt_factor * (contact == ContactLaw::hertz ? std::pow(kn, -0.4) : std::sqrt(1.0 / kn));
+}
 
 std::string_view to_string(ContactLaw law) { return law == ContactLaw::hooke ? "hooke" : "hertz"; }
 
@@ -164,7 +170,7 @@ const std::vector<Entry>& entries() {
            [](double x) { return x >= 0; }, "must be >= 0");
     number("mu", "Coulomb friction coefficient (default 0.5); 0 selects the frictionless fast path",
            &SimParams::mu, [](double x) { return x >= 0; }, "must be >= 0");
-    number("dt_factor", "time step dt = dt_factor * sqrt(m/k_n) (default 0.05)", &SimParams::dt_factor,
+    number("dt_factor", "time step dt = dt_factor * sqrt(m/k_n); for Hertz dt_factor * (m/k_n)^(2/5), d = g = 1 (default 0.05)", &SimParams::dt_factor,
            [](double x) { return x > 0 && x <= 0.5; }, "must be in (0, 0.5]");
     number("ke_stop", "stop when kinetic energy per grain < ke_stop, mgd (default 1e-8)",
            &SimParams::ke_stop, [](double x) { return x > 0; }, "must be > 0");

@@ -52,7 +52,7 @@ struct SimParams {
   // Derived quantities.
   double kt() const { return kt_ratio * kn; }
   double gamma_n_effective() const;  // gamma_n if given, else from eps for the contact law (restitution.hpp)
-  double dt() const;                 // dt_factor * sqrt(m/k_n), m = 1
+  double dt() const;                 // dt_factor * sqrt(m/k_n); Hertz: dt_factor * k_n^(-2/5) (m = d = g = 1)
 };
 
 // A bad parameter: which key, which value, and why.

@@ -116,9 +116,10 @@ class Board {
     std::vector<std::string> lines;
     for (const auto& s : slots_)
       if (s.active) {
-        char buf[256];
+        // The label whole (cut to a width, "kn=63246000.0" read as "kn=632").
+        char buf[512];
         std::snprintf(buf, sizeof buf, "  %s  %-34s step %-9lld KE/grain %.2e -> %.0e  %6.0f steps/s  ETA ~%s",
-                      s.job_id.substr(0, 8).c_str(), s.label.substr(0, 34).c_str(), static_cast<long long>(s.step),
+                      s.job_id.substr(0, 8).c_str(), s.label.c_str(), static_cast<long long>(s.step),
                       s.ke, s.ke_stop, s.steps_per_s, duration(s.eta_s).c_str());
         lines.push_back(buf);
       }

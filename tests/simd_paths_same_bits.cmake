@@ -3,8 +3,9 @@
 # pair-at-a-time loop of commit 8da53a6): each case's final dump (%.17g, every
 # position and velocity) has the MD5 that engine wrote. Paths this CPU lacks
 # are reported and left out; sse2 always runs. (hertz_mu05's MD5 is of the
-# engine since the Hertzian damping became (delta R_eff)^(1/4), commit after
-# bd270c7: the pre-SIMD engine had the old damping; every path agreed on both.)
+# engine since the Hertzian damping became (delta R_eff)^(1/4) and the Hertz
+# time step dt_factor k_n^(-2/5): the pre-SIMD engine had the old damping and
+# dt; every path agreed on each.)
 #   cmake -DGS=path/to/granstudy -DDIR=scratch -P simd_paths_same_bits.cmake
 set(common --set N=400 --set Lx=6 --set Ly=6 --set phi_i=0.2 --set ke_stop=1e-30 --set max_steps=60000
            --set bulk_bottom=1 --set bulk_top=1 --quiet)
@@ -13,7 +14,7 @@ set(cases
   "hooke_mu05|--set,mu=0.5|dc097e789e9f49107ed3fdbbe1467674"
   "hooke_mu0_fast_path|--set,mu=0|16ac32290f0fede09c745b04b4a7b6da"
   "hooke_mu0_general_path|--set,mu=0,--set,fast_path=false|16ac32290f0fede09c745b04b4a7b6da"
-  "hertz_mu05|--set,mu=0.5,--set,contact=hertz|e1a6070bf3de5a8ebc51e91924504765"
+  "hertz_mu05|--set,mu=0.5,--set,contact=hertz|19f0e1d206b7af92ce699826672cab71"
   "hooke_gamma_t|--set,mu=0.3,--set,gamma_t=20,--set,kn=2e6|c44a66b318b5b602fa000fbc8f4bf500")
 file(MAKE_DIRECTORY ${DIR})
 set(ran 0)
