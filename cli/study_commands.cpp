@@ -27,7 +27,7 @@ namespace granstudy::cli {
 namespace {
 
 constexpr const char* kRunHelp =
-    "usage: granstudy run STUDY.json [--db FILE] [--jobs N] [--dry-run] [--retry-failed]\n"
+    "usage: granstudy run STUDY.json [--db FILE] [--jobs N] [--dry-run] [--retry-failed] [--retry-stalled]\n"
     "                     [--checkpoint-every SECONDS] [--quiet] [--shard I/N]\n"
     "                     [--manifest FILE] [--slurm-requeue MAX]\n"
     "\n"
@@ -35,7 +35,8 @@ constexpr const char* kRunHelp =
     "hardware threads), each on its own single-threaded engine. Results go to the SQLite database\n"
     "(default $GRANSTUDY_DB, else ./granstudy.db). Interrupted jobs resume from their last\n"
     "checkpoint (every --checkpoint-every seconds, default 60); failed jobs run again only with\n"
-    "--retry-failed. SIGINT/SIGTERM/SIGUSR1 checkpoint the running jobs and exit (130/143/138).\n"
+    "--retry-failed, stalled ones (their results removed) only with --retry-stalled, both from step 0.\n"
+    "SIGINT/SIGTERM/SIGUSR1 checkpoint the running jobs and exit (130/143/138).\n"
     "\n"
     "--shard I/N (0 <= I < N): only the jobs of shard I of N, split by estimated cost\n"
     "(N_grains sqrt(k_n), twice for mu = 0), the same split whatever has run; the database gets a\n"
@@ -69,6 +70,7 @@ int cmd_run(int argc, char** argv) {
     if (auto c = a.value("checkpoint-every"); !c.empty()) opt.checkpoint_every = option_number("checkpoint-every", c, 0);
     opt.dry_run = a.flag("dry-run");
     opt.retry_failed = a.flag("retry-failed");
+    opt.retry_stalled = a.flag("retry-stalled");
     opt.quiet = a.flag("quiet");
     if (auto sh = a.value("shard"); !sh.empty()) {
       try {

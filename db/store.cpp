@@ -156,16 +156,42 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
   return study_id;
 }
 
+std::size_t retry_ended_jobs(Database& db, std::int64_t study_id, bool failed, bool stalled) {
+  std::size_t n = 0;
+  db.transaction([&] {
+    std::vector<std::string> ids;
+    {
+      Stmt pick = db.prepare(
+          "SELECT j.job_id FROM study_jobs s JOIN jobs j ON j.job_id = s.job_id WHERE s.study_id = ?1 AND "
+          "((?2 AND j.state = 'failed') OR (?3 AND j.state = 'stalled'))");
+      pick.bind(1, study_id).bind(2, static_cast<std::int64_t>(failed)).bind(3, static_cast<std::int64_t>(stalled));
+      while (pick.step()) ids.push_back(pick.text(0));
+    }
+    for (const auto& id : ids) {
+      // A retried job starts afresh; a stalled one's measurements and final state go with it.
+      for (const char* table : {"checkpoints", "distributions", "final_grains", "results"}) {
+        Stmt del = db.prepare(std::string("DELETE FROM ") + table + " WHERE job_id = ?1");
+        del.bind(1, id).run();
+      }
+      Stmt up = db.prepare(
+          "UPDATE jobs SET state = 'pending', reason = NULL, claimed_by = NULL, lease_expires = NULL WHERE job_id = ?1");
+      up.bind(1, id).run();
+    }
+    n = ids.size();
+  });
+  return n;
+}
+
 std::optional<Claim> claim_next(Database& db, std::int64_t study_id, const std::string& owner, double lease_s,
-                                bool retry_failed, const BuildInfo& build, bool take_over_running) {
+                                const BuildInfo& build, bool take_over_running) {
   std::optional<Claim> claim;
   db.transaction([&] {
     const double now = now_unix();
     Stmt pick = db.prepare(
         "SELECT j.job_id, j.params_json, j.state, j.claimed_by, j.lease_expires FROM study_jobs s "
         "JOIN jobs j ON j.job_id = s.job_id WHERE s.study_id = ?1 AND "
-        "(j.state = 'pending' OR j.state = 'running' OR (?2 AND j.state = 'failed')) ORDER BY s.rowid");
-    pick.bind(1, study_id).bind(2, static_cast<std::int64_t>(retry_failed));
+        "(j.state = 'pending' OR j.state = 'running') ORDER BY s.rowid");
+    pick.bind(1, study_id);
     while (pick.step()) {
       const std::string state = pick.text(2);
       if (state == "running") {
@@ -176,11 +202,6 @@ std::optional<Claim> claim_next(Database& db, std::int64_t study_id, const std::
       Claim c;
       c.job_id = pick.text(0);
       c.params = nlohmann::json::parse(pick.text(1));
-      if (state == "failed") {
-        // A retried job starts afresh.
-        Stmt del = db.prepare("DELETE FROM checkpoints WHERE job_id = ?1");
-        del.bind(1, c.job_id).run();
-      }
       claim = std::move(c);
       break;
     }

@@ -62,14 +62,21 @@ struct Finished {
 // Insert the study (or update its title and spec) and its jobs; returns study_id.
 std::int64_t register_study(Database& db, const StudyRecord& study, const std::vector<JobRecord>& jobs);
 
-// Claim the next runnable job of a study for `owner`: pending ones, running
-// ones whose lease expired or whose owner process on this host is gone, and
-// failed ones when retry_failed. With take_over_running, any running job of
+// Make the study's failed jobs (and/or its stalled ones) pending again, to run
+// afresh from step 0: their checkpoints go, and a stalled job's measurements
+// and final state. Once, before a run claims any job, so that a job that
+// fails or stalls again in that run is not retried over and over. Returns
+// how many were reset.
+std::size_t retry_ended_jobs(Database& db, std::int64_t study_id, bool failed, bool stalled);
+
+// Claim the next runnable job of a study for `owner`: pending ones, and
+// running ones whose lease expired or whose owner process on this host is
+// gone. With take_over_running, any running job of
 // another owner too: for a file that by construction has one writer at a time
 // (a Slurm array task's shard, requeued after its node died). Opens a run
 // row. Empty when nothing is left.
 std::optional<Claim> claim_next(Database& db, std::int64_t study_id, const std::string& owner, double lease_s,
-                                bool retry_failed, const BuildInfo& build, bool take_over_running = false);
+                                const BuildInfo& build, bool take_over_running = false);
 
 // Store a checkpoint and renew the lease; false if the job is no longer ours.
 bool save_checkpoint(Database& db, const std::string& job_id, const std::string& owner, std::int64_t step,

@@ -344,7 +344,7 @@ void worker(Context& cx, std::size_t slot_index) {
     std::optional<db::Claim> claim;
     try {
       claim = store(cx, [&](db::Database& d) {
-        return db::claim_next(d, cx.study_id, cx.owner, cx.lease_s, cx.opt.retry_failed, cx.build,
+        return db::claim_next(d, cx.study_id, cx.owner, cx.lease_s, cx.build,
                               cx.opt.take_over_running);
       });
     } catch (const StorageFault&) {
@@ -374,7 +374,8 @@ int dry_run(const Study& study, const RunOptions& opt) {
   for (const auto& j : study.jobs) {
     const auto it = state.find(j.id);
     const std::string s = it == state.end() ? "new" : it->second;
-    const bool runs = s == "new" || s == "pending" || s == "interrupted" || (s == "failed" && opt.retry_failed);
+    const bool runs = s == "new" || s == "pending" || s == "interrupted" || (s == "failed" && opt.retry_failed) ||
+                      (s == "stalled" && opt.retry_stalled);
     would += runs;
     std::fprintf(opt.out, "  %s  %-11s %-9s %s\n", j.id.c_str(), s.c_str(), runs ? "would run" : "skip",
                  describe(j.varying).c_str());
@@ -403,7 +404,9 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
   try {
     study_id = writer
                    .call([&](db::Database& d) {
-                     return db::register_study(d, {study.name, study.title, study.spec}, records);
+                     const std::int64_t id = db::register_study(d, {study.name, study.title, study.spec}, records);
+                     if (opt.retry_failed || opt.retry_stalled) db::retry_ended_jobs(d, id, opt.retry_failed, opt.retry_stalled);
+                     return id;
                    })
                    .get();
   } catch (const db::DbError& e) {
@@ -435,7 +438,7 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
   };
   try {
     const Counts c = count_states();
-    board.set_totals(study.jobs.size(), c.done, c.stalled, opt.retry_failed ? 0 : c.failed);
+    board.set_totals(study.jobs.size(), c.done, c.stalled, c.failed);
     if (!opt.quiet)
       std::fprintf(opt.progress, "study %s%s: %zu jobs, %zu done, %s%zu failed; running up to %d at once (database %s)\n",
                    study.name.c_str(), shard_label(opt).c_str(), study.jobs.size(), c.done,

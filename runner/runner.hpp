@@ -19,6 +19,7 @@ struct RunOptions {
   int jobs = 0;                    // concurrent simulations; 0 = hardware threads
   bool dry_run = false;
   bool retry_failed = false;
+  bool retry_stalled = false;      // run stalled jobs again from step 0 (after a change of engine or stall rule)
   double checkpoint_every = 60.0;  // seconds between checkpoints of a running job
   bool quiet = false;
   // Run only this shard's jobs (shard.hpp); only they are registered in the database.

@@ -2,7 +2,8 @@
 # A job whose kinetic energy stops falling ends as `stalled` (engine/stall.hpp)
 # instead of running to max_steps: the sweep ends (exit 0), the job is
 # measured and its final state kept (export shows it), status says why, the
-# figures leave it out, and a second run leaves it alone.
+# figures leave it out, a second run leaves it alone, and --retry-stalled
+# runs it again from step 0.
 set -euo pipefail
 GS=$1
 DIR=$2
@@ -35,6 +36,17 @@ grep -q "stalled jobs:" status.txt && grep -q "$job  stalled at step" status.txt
 # A second run has nothing to do.
 again=$("$GS" run stall.json --db s.db --dry-run)
 grep -q "0 of 2 jobs would run" <<< "$again" || fail "a stalled job would run again: $again"
+# --retry-stalled runs it again from step 0, its old results removed: the
+# same engine stalls it at the same step, with the same measurements.
+before=$(q "SELECT r.steps, r.coordination_number, r.phi_final FROM results r JOIN jobs j USING (job_id) WHERE j.state = 'stalled'")
+grep -q "1 of 2 jobs would run" <<< "$("$GS" run stall.json --db s.db --dry-run --retry-stalled)" || fail "--retry-stalled --dry-run"
+retry=$("$GS" run stall.json --db s.db --retry-stalled 2>&1) || fail "retry exited $?: $retry"
+grep -q "stall: 2 jobs: 1 done, 1 stalled, 0 failed, 0 not finished" <<< "$retry" || fail "retry summary: $retry"
+[[ $(q "SELECT count(*) FROM runs WHERE status = 'stalled'") == 2 ]] || fail "the retry left no second stalled run"
+[[ $(q "SELECT count(*) FROM runs WHERE job_id = '$job' AND start_step = 0") == 2 ]] || fail "the retry did not start at step 0"
+after=$(q "SELECT r.steps, r.coordination_number, r.phi_final FROM results r JOIN jobs j USING (job_id) WHERE j.state = 'stalled'")
+[[ "$after" == "$before" ]] || fail "the retried job differs: $before against $after"
+[[ $(q "SELECT count(*) FROM final_grains WHERE job_id = '$job'") == 12 ]] || fail "final state after the retry"
 # The figures leave it out, and say so: figure 7's query over this study sees one job.
 fig=$("$GS" figure fig7 --db s.db --study stall --studies . --out figs 2>&1) || fail "figure: $fig"
 grep -q "1 stalled job left out" <<< "$fig" || fail "figure does not mention the stalled job: $fig"

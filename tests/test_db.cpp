@@ -185,17 +185,17 @@ TEST(Store, ClaimsAreExclusiveAndLeasesExpire) {
   Database d(t.path, OpenMode::read_write);
   const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, jobs_for({0.0, 0.5}));
   const BuildInfo b = this_build();
-  const auto c1 = claim_next(d, sid, "host:1:a", 60, false, b);
-  const auto c2 = claim_next(d, sid, "host:1:b", 60, false, b);
+  const auto c1 = claim_next(d, sid, "host:1:a", 60, b);
+  const auto c2 = claim_next(d, sid, "host:1:b", 60, b);
   ASSERT_TRUE(c1 && c2);
   EXPECT_NE(c1->job_id, c2->job_id);
-  EXPECT_FALSE(claim_next(d, sid, "host:1:c", 60, false, b));
+  EXPECT_FALSE(claim_next(d, sid, "host:1:c", 60, b));
   // A checkpoint from the owner is stored; from anyone else it is refused.
   EXPECT_TRUE(save_checkpoint(d, c1->job_id, "host:1:a", 1234, "blob", 60));
   EXPECT_FALSE(save_checkpoint(d, c1->job_id, "host:1:z", 1, "x", 60));
   // Let c1's lease expire: another owner takes it, with its checkpoint.
   d.exec("UPDATE jobs SET lease_expires = 0 WHERE job_id = '" + c1->job_id + "'");
-  const auto c3 = claim_next(d, sid, "host:1:c", 60, false, b);
+  const auto c3 = claim_next(d, sid, "host:1:c", 60, b);
   ASSERT_TRUE(c3);
   EXPECT_EQ(c3->job_id, c1->job_id);
   ASSERT_TRUE(c3->checkpoint);
@@ -265,7 +265,7 @@ TEST(Store, FinishedJobRoundTrip) {
   p.bulk_top = 1;
   const std::vector<JobRecord> jobs{{runner::job_identity(p), params_to_json(p)}};
   const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, jobs);
-  const auto claim = claim_next(d, sid, "me:1:x", 60, false, this_build());
+  const auto claim = claim_next(d, sid, "me:1:x", 60, this_build());
   ASSERT_TRUE(claim);
   Simulation sim(p);
   const RunResult r = sim.run();
@@ -300,7 +300,7 @@ TEST(Store, FinishedJobRoundTrip) {
   const Simulation back = Simulation::restore(p, cp.blob(0));
   EXPECT_EQ(back.state().x, sim.state().x);
   // A done job is not claimed again.
-  EXPECT_FALSE(claim_next(d, sid, "other:1:y", 60, true, this_build()));
+  EXPECT_FALSE(claim_next(d, sid, "other:1:y", 60, this_build()));
   // Integrity.
   Stmt ic = d.prepare("PRAGMA integrity_check");
   ic.step();
