@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <set>
 
 namespace granstudy::db {
 
@@ -116,7 +117,7 @@ bool owner_is_dead(const std::string& owner) {
   return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
 }
 
-std::int64_t register_study(Database& db, const StudyRecord& study, const std::vector<JobRecord>& jobs) {
+std::int64_t register_study(Database& db, const StudyRecord& study, const std::vector<JobRecord>& jobs, bool whole) {
   std::int64_t study_id = 0;
   db.transaction([&] {
     const std::string now = now_iso8601();
@@ -151,6 +152,22 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
       ins.run();
       link.reset();
       link.bind(1, study_id).bind(2, j.job_id).run();
+    }
+    if (whole) {
+      std::set<std::string> current;
+      for (const auto& j : jobs) current.insert(j.job_id);
+      std::vector<std::string> dropped;
+      {
+        Stmt linked = db.prepare("SELECT job_id FROM study_jobs WHERE study_id = ?1");
+        linked.bind(1, study_id);
+        while (linked.step())
+          if (!current.count(linked.text(0))) dropped.push_back(linked.text(0));
+      }
+      Stmt unlink = db.prepare("DELETE FROM study_jobs WHERE study_id = ?1 AND job_id = ?2");
+      for (const auto& id : dropped) {
+        unlink.reset();
+        unlink.bind(1, study_id).bind(2, id).run();
+      }
     }
   });
   return study_id;

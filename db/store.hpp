@@ -60,7 +60,12 @@ struct Finished {
 };
 
 // Insert the study (or update its title and spec) and its jobs; returns study_id.
-std::int64_t register_study(Database& db, const StudyRecord& study, const std::vector<JobRecord>& jobs);
+// With `whole` (the study's complete job list, not a shard's), jobs of an
+// earlier version of the study that the list no longer holds are unlinked
+// from it (their rows and results stay: another study may share them), so
+// that an edited study neither runs nor draws a case it dropped.
+std::int64_t register_study(Database& db, const StudyRecord& study, const std::vector<JobRecord>& jobs,
+                            bool whole = true);
 
 // Make the study's failed jobs (and/or its stalled ones) pending again, to run
 // afresh from step 0: their checkpoints go, and a stalled job's measurements

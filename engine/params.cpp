@@ -179,8 +179,8 @@ const std::vector<Entry>& entries() {
     integer("ke_check_every", "steps between kinetic-energy checks (default 1000)",
             &SimParams::ke_check_every, 1, 100'000'000, "must be >= 1");
     number("stall_time",
-           "end a job as stalled when KE per grain has not fallen below 0.9 x its lowest (since the pour "
-           "or a burst above 10x) for this long, sqrt(d/g) (default 100; 0: never)",
+           "end a job as stalled when KE per grain has not fallen below 0.9 x its lowest value for this "
+           "long, sqrt(d/g) (default 100; 0: never)",
            &SimParams::stall_time, [](double x) { return x >= 0; }, "must be >= 0");
     number("skin", "Verlet list skin, d (default 0.1)", &SimParams::skin,
            [](double x) { return x > 0 && x <= 1; }, "must be in (0, 1]");

@@ -24,8 +24,8 @@ std::string describe_stall(const GrainState& s, bool rotation, const StallWatch&
                     [&](std::size_t a, std::size_t b) { return ke[a] > ke[b] || (ke[a] == ke[b] && a < b); });
   char buf[256];
   std::snprintf(buf, sizeof buf,
-                "stalled at step %lld: KE per grain %.3g, no check below %.1f x its lowest (since the pour "
-                "or a burst), %.3g, since step %lld, for %g sqrt(d/g); most KE in grains",
+                "stalled at step %lld: KE per grain %.3g has not fallen below %.1f x its lowest, %.3g "
+                "(step %lld), for %g sqrt(d/g); most KE in grains",
                 static_cast<long long>(step), ke_per_grain, StallWatch::kProgress, w.ke_min,
                 static_cast<long long>(w.min_step), window_time);
   std::string out = buf;

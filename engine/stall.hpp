@@ -4,15 +4,11 @@
 // KE per grain is read at every KE check. During the pour it rises (the
 // grains fall), so the watch follows the highest KE seen and starts again
 // from each new peak; after the peak, a check whose KE is below 0.9 x the
-// reference (the lowest KE since the peak or the last burst) is progress.
-// A burst — a check above 10 x the reference, a rearrangement releasing
-// energy — makes that check the new reference, so that the pile's recovery
-// from it counts as progress; it does not restart the clock, so a KE that
-// only grows (a rattler fed by gravity) still stalls. No progress for
-// stall_time (in sqrt(d/g)) is a stall. A settling pile's KE falls by
-// orders of magnitude in about 100 sqrt(d/g); the longest excursions
-// measured before a pile settled anyway lasted 20-35 sqrt(d/g)
-// (docs/model.md), so the default of 100 leaves a margin of three.
+// lowest KE so far is a new minimum. No new minimum for stall_time (in
+// sqrt(d/g)) is a stall. A settling pile's KE falls by orders of magnitude
+// in about 100 sqrt(d/g); the longest excursions measured before a pile
+// settled anyway lasted 20-35 sqrt(d/g) (docs/model.md), so the default
+// of 100 leaves a margin of three.
 #pragma once
 
 #include <cstdint>
@@ -26,14 +22,12 @@ namespace granstudy {
 struct StallWatch {
   // The fraction of the lowest KE a check must fall below to count as progress.
   static constexpr double kProgress = 0.9;
-  // A check above this many times the reference is a burst.
-  static constexpr double kBurst = 10.0;
 
   double ke_peak = 0.0;                                     // highest KE per grain seen
-  double ke_min = std::numeric_limits<double>::infinity();  // the reference: lowest since the peak or the last burst
-  std::int64_t min_step = 0;                                // the step of the last progress (or of the peak)
+  double ke_min = std::numeric_limits<double>::infinity();  // lowest since the peak
+  std::int64_t min_step = 0;                                // the step of ke_min (or of the peak)
 
-  // Takes one KE check; true when the job has stalled: no progress within
+  // Takes one KE check; true when the job has stalled: no new minimum within
   // `window_steps` steps (window_steps <= 0: never).
   bool observe(double ke, std::int64_t step, std::int64_t window_steps) {
     if (ke > ke_peak) {
@@ -43,8 +37,6 @@ struct StallWatch {
     } else if (ke < kProgress * ke_min) {
       ke_min = ke;
       min_step = step;
-    } else if (ke > kBurst * ke_min) {
-      ke_min = ke;  // (min_step stays: only progress restarts the clock)
     }
     return window_steps > 0 && step - min_step >= window_steps;
   }

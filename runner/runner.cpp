@@ -404,7 +404,8 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
   try {
     study_id = writer
                    .call([&](db::Database& d) {
-                     const std::int64_t id = db::register_study(d, {study.name, study.title, study.spec}, records);
+                     const std::int64_t id = db::register_study(d, {study.name, study.title, study.spec}, records,
+                                                                 !opt.shard.has_value());
                      if (opt.retry_failed || opt.retry_stalled) db::retry_ended_jobs(d, id, opt.retry_failed, opt.retry_stalled);
                      return id;
                    })

@@ -178,6 +178,22 @@ TEST(Store, RegisterIsIdempotentAndSharesJobsBetweenStudies) {
   EXPECT_EQ(mu.real(1), 2e5);
   EXPECT_EQ(mu.text(2), "hooke");
   EXPECT_TRUE(mu.is_null(3));  // derived from eps
+  // An edited study that dropped a case no longer holds its job; the job
+  // stays, and so does study b's link to it.
+  register_study(d, {"b", "B", nlohmann::json::object()}, jobs_for({1.0}));
+  Stmt links = d.prepare("SELECT count(*) FROM study_jobs WHERE study_id = ?1");
+  links.bind(1, b);
+  links.step();
+  EXPECT_EQ(links.int64(0), 1);
+  Stmt still = d.prepare("SELECT count(*) FROM jobs");
+  still.step();
+  EXPECT_EQ(still.int64(0), 3);
+  // A shard registers only its own jobs and unlinks nothing.
+  register_study(d, {"a", "A", nlohmann::json::object()}, jobs_for({0.0}), false);
+  Stmt shard = d.prepare("SELECT count(*) FROM study_jobs WHERE study_id = ?1");
+  shard.bind(1, a);
+  shard.step();
+  EXPECT_EQ(shard.int64(0), 2);
 }
 
 TEST(Store, ClaimsAreExclusiveAndLeasesExpire) {

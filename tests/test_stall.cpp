@@ -34,32 +34,6 @@ TEST(StallWatch, FollowsThePourPeakThenNeedsATenPercentDrop) {
   for (int k = 0; k < 100; ++k) EXPECT_FALSE(off.observe(1.0, 1000 * k, 0));
 }
 
-// A rearrangement (the N = 8000 pile of docs/model.md "Stopping"): the KE
-// jumps 100x above its lowest and then falls again. The recovery is
-// progress; a KE that only grows, past 10x and beyond, is not.
-TEST(StallWatch, ARecoveryFromABurstIsProgressAGrowingKineticEnergyIsNot) {
-  StallWatch w;
-  EXPECT_FALSE(w.observe(1.0, 1000, 5000));  // the pour's peak
-  EXPECT_FALSE(w.observe(1e-3, 2000, 5000));
-  EXPECT_EQ(w.min_step, 2000);
-  EXPECT_FALSE(w.observe(2e-3, 3000, 5000));  // a rise, not yet a burst
-  EXPECT_FALSE(w.observe(0.1, 4000, 5000));   // the burst: the new reference
-  EXPECT_EQ(w.min_step, 2000);                // ... the clock runs on
-  EXPECT_EQ(w.ke_min, 0.1);
-  EXPECT_FALSE(w.observe(0.05, 6000, 5000));  // falling again: progress
-  EXPECT_EQ(w.min_step, 6000);
-  EXPECT_FALSE(w.observe(0.02, 10000, 5000));
-  EXPECT_EQ(w.min_step, 10000);
-
-  StallWatch g;
-  EXPECT_FALSE(g.observe(1.0, 1000, 5000));
-  EXPECT_FALSE(g.observe(1e-4, 2000, 5000));
-  // Growing 3x per check: bursts every other check, never progress.
-  double ke = 1e-4;
-  for (std::int64_t step = 3000; step < 7000; step += 1000) EXPECT_FALSE(g.observe(ke *= 3, step, 5000));
-  EXPECT_TRUE(g.observe(ke * 3, 7000, 5000));
-}
-
 // Two grains that never meet: the kinetic energy is constant, the job stalls.
 SimParams drifting() {
   SimParams p = test::free_space_params();
