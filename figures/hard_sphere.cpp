@@ -1,6 +1,7 @@
 // The hard-sphere limit: figure 6 (near-contact g and its exponent) and figure 7 (z against k_n, fitted).
 #include "figures/plot.hpp"
 
+#include <array>
 #include <map>
 #include <sstream>
 
@@ -11,8 +12,8 @@ namespace granstudy::figures {
 bool fig6(Context& cx) {
   const Table t = query_to_csv(cx, "fig6");
   if (t.rows() == 0) return false;
-  // One series per (mu, k_n); fit g = A h^-alpha over 1e-4 <= h <= 1e-2 where
-  // the power law holds (above 1e-2 the first shell's shape takes over).
+  // One series per (mu, k_n); fit g = A h^-alpha over 1e-4 <= h <= 1e-2, where
+  // the paper's power law holds (above 1e-2 the first shell's shape takes over).
   std::map<std::pair<double, double>, Series> by;
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const auto key = std::make_pair(t.at(r, "mu"), t.at(r, "kn"));
@@ -20,21 +21,26 @@ bool fig6(Context& cx) {
     s.title = "{/Symbol m} = " + fmt(key.first, "%g") + ", k_n = " + fmt(key.second, "%.0e");
     s.pts.push_back({t.at(r, "h"), t.at(r, "g"), t.at(r, "g_stderr")});
   }
+  // Each series is fitted over two windows: the plotted one, and 1e-3..1e-1,
+  // which shows how far the power law reaches (README "Figure 6").
+  constexpr std::array<std::array<double, 2>, 2> windows{{{1e-4, 1e-2}, {1e-3, 1e-1}}};
   std::vector<Series> curves;
   nlohmann::json fits = nlohmann::json::array();
   for (auto& [key, s] : by) {
-    std::vector<double> x, y;
-    for (const auto& p : s.pts)
-      if (p[0] >= 1e-4 && p[0] <= 1e-2 && p[1] > 0) {
-        x.push_back(p[0]);
-        y.push_back(p[1]);
-      }
-    if (x.size() >= 3) {
+    for (std::size_t w = 0; w < windows.size(); ++w) {
+      const auto [lo, hi] = windows[w];
+      std::vector<double> x, y;
+      for (const auto& p : s.pts)
+        if (p[0] >= lo && p[0] <= hi && p[1] > 0) {
+          x.push_back(p[0]);
+          y.push_back(p[1]);
+        }
+      if (x.size() < 3) continue;
       const Fit f = fit_power_law(x, y);
-      s.title += ": {/Symbol a} = " + fmt(f.value[0], "%.2f") + " ± " + fmt(f.error[0], "%.2f");
-      fits.push_back({{"mu", key.first}, {"kn", key.second}, {"alpha", f.value[0]}, {"alpha_err", f.error[0]},
-                      {"points", x.size()}});
-      std::fprintf(cx.opt.out, "fig6: mu = %g, k_n = %.0e: %s\n", key.first, key.second,
+      if (w == 0) s.title += ": {/Symbol a} = " + fmt(f.value[0], "%.2f") + " ± " + fmt(f.error[0], "%.2f");
+      fits.push_back({{"mu", key.first}, {"kn", key.second}, {"h_lo", lo}, {"h_hi", hi}, {"alpha", f.value[0]},
+                      {"alpha_err", f.error[0]}, {"points", x.size()}});
+      std::fprintf(cx.opt.out, "fig6: mu = %g, k_n = %.0e, %g <= h <= %g: %s\n", key.first, key.second, lo, hi,
                    describe(f, {"alpha", "A"}).c_str());
     }
     curves.push_back(s);

@@ -9,10 +9,10 @@ set grid
 set key outside bottom center vertical
 set format x '10^{%L}'
 set title 'z = z_∞ + a k_n^{-{/Symbol a}}; paper, frictionless: z_∞ = 6.01 ± 0.02, {/Symbol a} = 0.498 ± 0.002'
-plot 'fig7.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.033 ± 0.004, {/Symbol a} = 0.798 ± 0.091", \
-     'fig7.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.191 ± 5.453, {/Symbol a} = 0.024 ± 0.178", \
-     6.033020799 + 1490.068242*x**(-0.7979938734) with lines dt 2 lc 1 notitle, \
-     4.191186906 + 1.060376125*x**(-0.02406794518) with lines dt 2 lc 2 notitle, \
+plot 'fig7.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.029 ± 0.003, {/Symbol a} = 0.721 ± 0.084", \
+     'fig7.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 3.241 ± 22.873, {/Symbol a} = 0.011 ± 0.147", \
+     6.028938383 + 606.0915759*x**(-0.7207348956) with lines dt 2 lc 1 notitle, \
+     3.241138512 + 1.988417874*x**(-0.01086618619) with lines dt 2 lc 2 notitle, \
      6.0 with lines dt 3 lc 'black' title 'isostatic z = 6', 4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset output
 reset
@@ -26,9 +26,9 @@ set grid
 set key outside bottom center vertical
 set format x '10^{%L}'
 set title 'z = z_∞ + a k_n^{-{/Symbol a}}; paper, frictionless: z_∞ = 6.01 ± 0.02, {/Symbol a} = 0.498 ± 0.002'
-plot 'fig7.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.033 ± 0.004, {/Symbol a} = 0.798 ± 0.091", \
-     'fig7.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.191 ± 5.453, {/Symbol a} = 0.024 ± 0.178", \
-     6.033020799 + 1490.068242*x**(-0.7979938734) with lines dt 2 lc 1 notitle, \
-     4.191186906 + 1.060376125*x**(-0.02406794518) with lines dt 2 lc 2 notitle, \
+plot 'fig7.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.029 ± 0.003, {/Symbol a} = 0.721 ± 0.084", \
+     'fig7.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 3.241 ± 22.873, {/Symbol a} = 0.011 ± 0.147", \
+     6.028938383 + 606.0915759*x**(-0.7207348956) with lines dt 2 lc 1 notitle, \
+     3.241138512 + 1.988417874*x**(-0.01086618619) with lines dt 2 lc 2 notitle, \
      6.0 with lines dt 3 lc 'black' title 'isostatic z = 6', 4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset output
