@@ -117,10 +117,16 @@ class Board {
     for (const auto& s : slots_)
       if (s.active) {
         // The label whole (cut to a width, "kn=63246000.0" read as "kn=632").
+        // Before a job's first KE check there is no KE or rate to show yet.
+        char ke[16] = "   -    ", rate[16] = "     -";
+        if (s.steps_per_s > 0) {
+          std::snprintf(ke, sizeof ke, "%.2e", s.ke);
+          std::snprintf(rate, sizeof rate, "%6.0f", s.steps_per_s);
+        }
         char buf[512];
-        std::snprintf(buf, sizeof buf, "  %s  %-34s step %-9lld KE/grain %.2e -> %.0e  %6.0f steps/s  ETA ~%s",
-                      s.job_id.substr(0, 8).c_str(), s.label.c_str(), static_cast<long long>(s.step),
-                      s.ke, s.ke_stop, s.steps_per_s, duration(s.eta_s).c_str());
+        std::snprintf(buf, sizeof buf, "  %s  %-34s step %-9lld KE/grain %s -> %.0e  %s steps/s  ETA ~%s",
+                      s.job_id.substr(0, 8).c_str(), s.label.c_str(), static_cast<long long>(s.step), ke,
+                      s.ke_stop, rate, duration(s.eta_s).c_str());
         lines.push_back(buf);
       }
     const std::size_t ended = done_ + stalled_ + failed_;
