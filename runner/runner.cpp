@@ -407,12 +407,14 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
   // write fails (EFBIG) instead of the process dying of SIGXFSZ.
   std::signal(SIGXFSZ, SIG_IGN);
   std::int64_t study_id = 0;
+  std::size_t retried = 0;
   try {
     study_id = writer
                    .call([&](db::Database& d) {
                      const std::int64_t id = db::register_study(d, {study.name, study.title, study.spec}, records,
                                                                  !opt.shard.has_value());
-                     if (opt.retry_failed || opt.retry_stalled) db::retry_ended_jobs(d, id, opt.retry_failed, opt.retry_stalled);
+                     if (opt.retry_failed || opt.retry_stalled)
+                       retried = db::retry_ended_jobs(d, id, opt.retry_failed, opt.retry_stalled);
                      return id;
                    })
                    .get();
@@ -446,6 +448,11 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
   try {
     const Counts c = count_states();
     board.set_totals(study.jobs.size(), c.done, c.stalled, c.failed);
+    if (!opt.quiet && retried > 0)
+      std::fprintf(opt.progress, "study %s%s: %zu %s job%s made pending, to run again from step 0\n", study.name.c_str(),
+                   shard_label(opt).c_str(), retried,
+                   opt.retry_failed && opt.retry_stalled ? "failed or stalled" : opt.retry_failed ? "failed" : "stalled",
+                   retried == 1 ? "" : "s");
     if (!opt.quiet)
       std::fprintf(opt.progress, "study %s%s: %zu jobs, %zu done, %s%zu failed; running up to %d at once (database %s)\n",
                    study.name.c_str(), shard_label(opt).c_str(), study.jobs.size(), c.done,

@@ -41,6 +41,7 @@ grep -q "0 of 2 jobs would run" <<< "$again" || fail "a stalled job would run ag
 before=$(q "SELECT r.steps, r.coordination_number, r.phi_final FROM results r JOIN jobs j USING (job_id) WHERE j.state = 'stalled'")
 grep -q "1 of 2 jobs would run" <<< "$("$GS" run stall.json --db s.db --dry-run --retry-stalled)" || fail "--retry-stalled --dry-run"
 retry=$("$GS" run stall.json --db s.db --retry-stalled 2>&1) || fail "retry exited $?: $retry"
+grep -q "stall: 1 stalled job made pending, to run again from step 0" <<< "$retry" || fail "retry message: $retry"
 grep -q "stall: 2 jobs: 1 done, 1 stalled, 0 failed, 0 not finished" <<< "$retry" || fail "retry summary: $retry"
 [[ $(q "SELECT count(*) FROM runs WHERE status = 'stalled'") == 2 ]] || fail "the retry left no second stalled run"
 [[ $(q "SELECT count(*) FROM runs WHERE job_id = '$job' AND start_step = 0") == 2 ]] || fail "the retry did not start at step 0"
