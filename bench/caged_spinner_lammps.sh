@@ -99,14 +99,17 @@ with open(f"{work}/log.{law}") as f:
         if on and len(w) == 3 and w[0].isdigit(): kinetic[int(w[0])] = float(w[1]) + float(w[2])
         elif on and w[:1] == ["Loop"]: on = False
 spring = {}
+# The dump read one block at a time (400 000 steps make ~200 MB of text).
 with open(f"{work}/pairs.{law}") as f:
-    lines = f.read().split("\n")
-i = 0
-while i < len(lines):
-    if lines[i] == "ITEM: TIMESTEP":
-        step = int(lines[i + 1]); n = int(lines[i + 3]); e = 0.0
-        for row in lines[i + 9:i + 9 + n]:
-            dist, ft = map(float, row.split())
+    for line in f:
+        if line.strip() != "ITEM: TIMESTEP": continue
+        step = int(next(f))
+        next(f)
+        n = int(next(f))
+        for _ in range(5): next(f)  # box bounds and the column header
+        e = 0.0
+        for _ in range(n):
+            dist, ft = map(float, next(f).split())
             delta = 1.0 - dist
             if delta <= 0: continue
             if law == "hooke": e += 0.5 * kn * delta**2 + ft * ft / (2 * kt)
@@ -114,8 +117,6 @@ while i < len(lines):
                 root = math.sqrt(delta * reff)
                 e += 0.4 * kn * math.sqrt(reff) * delta**2.5 + ft * ft / (2 * kt * root)
         spring[step] = e
-        i += 9 + n
-    else: i += 1
 window = 20000
 maxima = {}
 for step, ek in kinetic.items():
