@@ -46,6 +46,7 @@ struct Options {
   int repeat = 1;  // settles per code; the fastest counts (noise only adds time)
   int tile = 1;    // the dense phase on the settled pile repeated tile x tile times in x and y
   bool lammps_settle = true;
+  std::string dense_from;  // --dense-from: the dense phase only, from this data file
   std::vector<std::uint64_t> seeds;  // --seeds: settle from one start per seed (default: the one of --set seed)
 };
 
@@ -67,6 +68,8 @@ void usage() {
       "--tile K: the dense phase runs on the settled pile repeated K x K times in x and y (a periodic\n"
       "pile stays static when tiled): e.g. N=5000 in 10 d x 10 d with --tile 2 is the paper's 20,000\n"
       "grains in 20 d x 20 d. --no-lammps-settle: LAMMPS runs the dense phase only.\n"
+      "--dense-from FILE: no settle; the dense phase from a LAMMPS data file as it is (its velocities\n"
+      "too; --tile applies), e.g. a bench-work/dense.data of an earlier run: to compare piles.\n"
       "--keep-subnormals: granstudy without the flush-to-zero of subnormals (to measure what it saves).\n"
       "Prints the CPU, the SIMD path, wall seconds, particle-steps per second (mobile grains x steps /\n"
       "loop seconds), granstudy's time per grain-step by stage, and the ratios to LAMMPS.");
@@ -205,8 +208,58 @@ void print_profile(const StageProfile& prof, std::int64_t steps, std::size_t n, 
   std::printf("  granstudy time per grain-step by stage (ns):\n");
   for (std::size_t k = 0; k < kStageCount; ++k)
     std::printf("    %-20s %7.2f\n", std::string(to_string(static_cast<Stage>(k))).c_str(), prof.seconds[k] * per);
-  std::printf("    %-20s %7.2f   (one checkpoint every 60 s, amortized)\n", "checkpoint", checkpoint_ns);
+  if (checkpoint_ns > 0)  // (not measured for --dense-from)
+    std::printf("    %-20s %7.2f   (one checkpoint every 60 s, amortized)\n", "checkpoint", checkpoint_ns);
   std::printf("    %-20s %7.2f\n", "total", prof.total() * per + checkpoint_ns);
+}
+
+// The dense phase: `pile` written to one data file and continued by both
+// codes for --dense-steps (best of three each); granstudy's time by stage.
+void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, const GrainState& pile,
+                 double checkpoint_ns) {
+  const std::string dense_data = (dir / "dense.data").string();
+  write_lammps_data(dense_data, pile);
+  SimParams dp = p;
+  dp.start = dense_data;
+  Simulation dense(dp);
+  if (!o.simd.empty()) dense.set_simd_path(simd_path_from_string(o.simd));
+  dense.set_flush_subnormals(!o.keep_subnormals);
+  Simulation dense_profiled = dense;
+  // Best of three (from the same state each time): a shared machine's noise
+  // only ever adds time.
+  Timing dt;
+  for (int rep = 0; rep < 3; ++rep) {
+    Simulation copy = dense;
+    const Timing t = run_fixed(copy, o.dense_steps, nullptr);
+    if (rep == 0 || t.seconds < dt.seconds) dt = t;
+    if (rep == 2) dense = std::move(copy);
+  }
+  StageProfile prof;
+  const Timing dtp = run_fixed(dense_profiled, o.dense_steps, &prof);
+  const std::string what = o.dense_from.empty() ? "the settled pile" : o.dense_from;
+  std::printf("\ndense phase: %s%s%s, %lld steps from one data file, best of 3\n", what.c_str(),
+              o.tile > 1 ? (" tiled " + std::to_string(o.tile) + " x " + std::to_string(o.tile)).c_str() : "",
+              o.dense_from.empty() ? " kicked (KE 1e-3 per grain)" : "", static_cast<long long>(o.dense_steps));
+  const std::size_t nd = dense.state().n_mobile;
+  print_row("granstudy", nd, dt);
+  std::size_t touching = 0;
+  for_each_contact(dense.state(), dense.neighbors(), dense.force_settings(),
+                   [&](std::size_t, std::size_t, std::size_t, const ContactInput&, const ContactForce&) { ++touching; });
+  std::printf("  (listed pairs per grain %.2f, touching %.2f)\n", static_cast<double>(dense.neighbors().pairs()) / nd,
+              static_cast<double>(touching) / nd);
+  print_profile(prof, dtp.steps, nd, checkpoint_ns);
+  std::printf("    (profiled run %.2f s: the clock reads cost %.0f%%)\n", dtp.seconds,
+              100.0 * (dtp.seconds - dt.seconds) / dt.seconds);
+  if (o.lammps) {
+    std::string final_data;
+    Timing ld;
+    for (int rep = 0; rep < 3; ++rep) {
+      const Timing t = lammps_run(o, dir, "dense", dense_data, false, o.dense_steps, final_data);
+      if (rep == 0 || t.seconds < ld.seconds) ld = t;
+    }
+    print_row("LAMMPS gran/hooke/history", nd, ld);
+    std::printf("  ratio granstudy / LAMMPS, particle-steps per second: %.2f\n", dt.ps_per_s(nd) / ld.ps_per_s(nd));
+  }
 }
 
 }  // namespace
@@ -237,6 +290,7 @@ int main(int argc, char** argv) {
       else if (a == "--tile") o.tile = std::max(1, std::stoi(next()));
       else if (a == "--no-lammps-settle") o.lammps_settle = false;
       else if (a == "--no-lammps") o.lammps = false;
+      else if (a == "--dense-from") o.dense_from = next();
       else if (a == "--lmp") o.lmp = next();
       else if (a == "--seeds") {
         std::stringstream list(next());
@@ -248,6 +302,16 @@ int main(int argc, char** argv) {
     validate(o.p);
     const fs::path dir = fs::absolute(o.workdir);
     fs::create_directories(dir);
+    if (!o.dense_from.empty()) {
+      const GrainState pile = tiled(read_lammps_data(o.dense_from), o.tile);
+      std::printf("cpu: %s; SIMD path %s\n", cpu_model().c_str(),
+                  std::string(to_string(o.simd.empty() ? default_simd_path() : simd_path_from_string(o.simd))).c_str());
+      std::printf("scene: %zu grains from %s, %g d x %g d, mu %g, eps %g, k_n %g, %s, dt %.6g\n", pile.n_mobile,
+                  o.dense_from.c_str(), pile.Lx, pile.Ly, o.p.mu, o.p.eps, o.p.kn,
+                  std::string(to_string(o.p.contact)).c_str(), o.p.dt());
+      dense_phase(o, dir, o.p, pile, 0.0);
+      return 0;
+    }
     const std::string start = (dir / "start.data").string();
     write_lammps_data(start, build_scene(o.p));
     SimParams p = o.p;
@@ -387,55 +451,13 @@ int main(int argc, char** argv) {
     const double cp_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
     const double steps_per_interval = ours.ps_per_s(n) / static_cast<double>(n) * o.checkpoint_every;
     const double checkpoint_ns = cp_s * 1e9 / (steps_per_interval * static_cast<double>(n));
+    std::printf("\ncheckpoint of the settled pile: %zu bytes in %.1f ms\n", blob.size(), cp_s * 1e3);
 
     // The dense phase: the settled pile, kicked so that every contact is active,
     // continued by both codes from one data file.
     GrainState kicked = tiled(sim.state(), o.tile);
     set_initial_velocities(kicked, 1e-3, 99);
-    const std::string dense_data = (dir / "dense.data").string();
-    write_lammps_data(dense_data, kicked);
-    SimParams dp = p;
-    dp.start = dense_data;
-    Simulation dense(dp);
-    if (!o.simd.empty()) dense.set_simd_path(simd_path_from_string(o.simd));
-    dense.set_flush_subnormals(!o.keep_subnormals);
-    Simulation dense_profiled = dense;
-    // Best of three (from the same state each time): a shared machine's noise
-    // only ever adds time.
-    Timing dt;
-    for (int rep = 0; rep < 3; ++rep) {
-      Simulation copy = dense;
-      const Timing t = run_fixed(copy, o.dense_steps, nullptr);
-      if (rep == 0 || t.seconds < dt.seconds) dt = t;
-      if (rep == 2) dense = std::move(copy);
-    }
-    StageProfile prof;
-    const Timing dtp = run_fixed(dense_profiled, o.dense_steps, &prof);
-    std::printf("\ndense phase: the settled pile%s kicked (KE 1e-3 per grain), %lld steps from one data file, "
-                "best of 3\n",
-                o.tile > 1 ? (" tiled " + std::to_string(o.tile) + " x " + std::to_string(o.tile)).c_str() : "",
-                static_cast<long long>(o.dense_steps));
-    const std::size_t nd = dense.state().n_mobile;
-    print_row("granstudy", nd, dt);
-    std::size_t touching = 0;
-    for_each_contact(dense.state(), dense.neighbors(), dense.force_settings(),
-                     [&](std::size_t, std::size_t, std::size_t, const ContactInput&, const ContactForce&) { ++touching; });
-    std::printf("  (listed pairs per grain %.2f, touching %.2f; ", static_cast<double>(dense.neighbors().pairs()) / nd,
-                static_cast<double>(touching) / nd);
-    std::printf("checkpoint: %zu bytes in %.1f ms)\n", blob.size(), cp_s * 1e3);
-    print_profile(prof, dtp.steps, nd, checkpoint_ns);
-    std::printf("    (profiled run %.2f s: the clock reads cost %.0f%%)\n", dtp.seconds,
-                100.0 * (dtp.seconds - dt.seconds) / dt.seconds);
-    if (o.lammps) {
-      std::string final_data;
-      Timing ld;
-      for (int rep = 0; rep < 3; ++rep) {
-        const Timing t = lammps_run(o, dir, "dense", dense_data, false, o.dense_steps, final_data);
-        if (rep == 0 || t.seconds < ld.seconds) ld = t;
-      }
-      print_row("LAMMPS gran/hooke/history", nd, ld);
-      std::printf("  ratio granstudy / LAMMPS, particle-steps per second: %.2f\n", dt.ps_per_s(nd) / ld.ps_per_s(nd));
-    }
+    dense_phase(o, dir, p, kicked, checkpoint_ns);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granstudy-bench: error: %s\n", e.what());
