@@ -144,6 +144,94 @@ Fit fit_hard_sphere_approach(const std::vector<double>& k, const std::vector<dou
   return best;
 }
 
+double hard_sphere_chi2(const std::vector<double>& k, const std::vector<double>& z, const std::vector<double>& sigma,
+                        double z_inf, double alpha, double* a) {
+  const auto w = weights(sigma, k.size());
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    const double x = std::pow(k[i], -alpha);
+    sxy += w[i] * x * (z[i] - z_inf);
+    sxx += w[i] * x * x;
+  }
+  const double best_a = sxx > 0 ? sxy / sxx : 0.0;
+  if (a) *a = best_a;
+  double c = 0;
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    const double r = z[i] - z_inf - best_a * std::pow(k[i], -alpha);
+    c += w[i] * r * r;
+  }
+  return c;
+}
+
+double hard_sphere_profile_chi2(const std::vector<double>& k, const std::vector<double>& z,
+                                const std::vector<double>& sigma, double alpha, double* z_inf) {
+  // z = z_inf + a x with x = k^-alpha: a straight line in x, fitted by
+  // weighted linear least squares.
+  const auto w = weights(sigma, k.size());
+  double S = 0, Sx = 0, Sy = 0, Sxx = 0, Sxy = 0;
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    const double x = std::pow(k[i], -alpha);
+    S += w[i];
+    Sx += w[i] * x;
+    Sy += w[i] * z[i];
+    Sxx += w[i] * x * x;
+    Sxy += w[i] * x * z[i];
+  }
+  const double det = S * Sxx - Sx * Sx;
+  const double zi = det != 0 ? (Sxx * Sy - Sx * Sxy) / det : Sy / S;
+  if (z_inf) *z_inf = zi;
+  return hard_sphere_chi2(k, z, sigma, zi, alpha);
+}
+
+ExponentInterval hard_sphere_exponent_interval(const std::vector<double>& k, const std::vector<double>& z,
+                                               const std::vector<double>& sigma, double delta) {
+  if (k.size() != z.size() || k.size() < 3) throw std::invalid_argument("exponent interval needs >= 3 points");
+  // The profile on a fine grid (it can have more than one minimum), then
+  // each crossing of chi2_min + delta refined by bisection.
+  constexpr double kMax = 5.0;
+  constexpr int kGrid = 5000;
+  auto chi = [&](double al) { return hard_sphere_profile_chi2(k, z, sigma, al); };
+  std::vector<double> c(kGrid + 1);
+  int best = 1;
+  for (int g = 1; g <= kGrid; ++g) {
+    c[static_cast<std::size_t>(g)] = chi(kMax * g / kGrid);
+    if (c[static_cast<std::size_t>(g)] < c[static_cast<std::size_t>(best)]) best = g;
+  }
+  // Refine the minimum by golden-section search between the grid neighbours.
+  double lo = kMax * std::max(best - 1, 1) / kGrid, hi = kMax * std::min(best + 1, kGrid) / kGrid;
+  for (int it = 0; it < 100; ++it) {
+    const double m1 = lo + (hi - lo) * 0.381966, m2 = hi - (hi - lo) * 0.381966;
+    if (chi(m1) < chi(m2)) hi = m2;
+    else lo = m1;
+  }
+  ExponentInterval r;
+  r.best = 0.5 * (lo + hi);
+  r.chi2_min = chi(r.best);
+  const double level = r.chi2_min + delta;
+  auto crossing = [&](double inside, double outside) {
+    for (int it = 0; it < 100; ++it) {
+      const double m = 0.5 * (inside + outside);
+      (chi(m) <= level ? inside : outside) = m;
+    }
+    return 0.5 * (inside + outside);
+  };
+  r.lo = kMax / kGrid;
+  for (int g = best - 1; g >= 1; --g)
+    if (c[static_cast<std::size_t>(g)] > level) {
+      r.lo = crossing(kMax * (g + 1) / kGrid, kMax * g / kGrid);
+      r.bounded_lo = true;
+      break;
+    }
+  r.hi = kMax;
+  for (int g = best + 1; g <= kGrid; ++g)
+    if (c[static_cast<std::size_t>(g)] > level) {
+      r.hi = crossing(kMax * (g - 1) / kGrid, kMax * g / kGrid);
+      r.bounded_hi = true;
+      break;
+    }
+  return r;
+}
+
 Fit fit_exp_decay(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma) {
   auto f = [](double t, const std::vector<double>& p) { return p[0] + p[1] * std::exp(-p[2] * t); };
   auto g = [](double t, const std::vector<double>& p) {

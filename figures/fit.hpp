@@ -28,6 +28,26 @@ Fit fit_power_law(const std::vector<double>& x, const std::vector<double>& y, co
 Fit fit_hard_sphere_approach(const std::vector<double>& k, const std::vector<double>& z,
                              const std::vector<double>& sigma = {});
 
+// chi^2 of z = z_inf + a k^(-alpha) with z_inf and alpha given and a at its
+// best (weighted linear least squares; sigma absolute, as measured).
+// `a` receives that best a when not null.
+double hard_sphere_chi2(const std::vector<double>& k, const std::vector<double>& z, const std::vector<double>& sigma,
+                        double z_inf, double alpha, double* a = nullptr);
+// The same with z_inf at its best too: the profile chi^2 of the exponent.
+double hard_sphere_profile_chi2(const std::vector<double>& k, const std::vector<double>& z,
+                                const std::vector<double>& sigma, double alpha, double* z_inf = nullptr);
+
+// The exponent's interval where the profile chi^2 is within `delta` (1: one
+// standard deviation) of its minimum, with the points' errors taken as they
+// are (absolute: not rescaled by chi^2/dof). Searched over 0 < alpha <= 5;
+// a side that stays within delta up to the search's end is not bounded.
+struct ExponentInterval {
+  double best = 0, lo = 0, hi = 0, chi2_min = 0;
+  bool bounded_lo = false, bounded_hi = false;
+};
+ExponentInterval hard_sphere_exponent_interval(const std::vector<double>& k, const std::vector<double>& z,
+                                               const std::vector<double>& sigma, double delta = 1.0);
+
 // phi = A + B exp(-C x) (docs/model.md figure 9). Parameters {A, B, C}.
 Fit fit_exp_decay(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma = {});
 

@@ -79,14 +79,35 @@ bool fig7(Context& cx) {
     }
     if (k.size() >= 4) {
       const Fit f = fit_hard_sphere_approach(k, z, e);
-      s.title += ": z_∞ = " + fmt(f.value[0], "%.3f") + " ± " + fmt(f.error[0], "%.3f") +
-                 ", {/Symbol a} = " + fmt(f.value[2], "%.3f") + " ± " + fmt(f.error[2], "%.3f");
       fit_lines += ", \\\n     " + fmt(f.value[0], "%.10g") + " + " + fmt(f.value[1], "%.10g") + "*x**(-" +
                    fmt(f.value[2], "%.10g") + ") with lines dt 2 lc " + std::to_string(lt) + " notitle";
-      fits.push_back({{"mu", key.first}, {"eps", key.second}, {"z_inf", f.value[0]}, {"z_inf_err", f.error[0]},
-                      {"a", f.value[1]}, {"alpha", f.value[2]}, {"alpha_err", f.error[2]}, {"points", k.size()}});
-      std::fprintf(cx.opt.out, "fig7: mu = %g, eps = %g: %s\n", key.first, key.second,
-                   describe(f, {"z_inf", "a", "alpha"}).c_str());
+      nlohmann::json row = {{"mu", key.first}, {"eps", key.second}, {"z_inf", f.value[0]}, {"z_inf_err", f.error[0]},
+                            {"a", f.value[1]}, {"alpha", f.value[2]}, {"alpha_err", f.error[2]}, {"points", k.size()},
+                            {"chi2", f.chi2}, {"dof", f.dof}};
+      // The errors above are scaled by chi2/dof (fit.hpp); the exponent's
+      // profile interval takes the seeds' standard errors as they are, and
+      // is not symmetric: the honest error bar of a three-parameter fit.
+      const ExponentInterval pi = hard_sphere_exponent_interval(k, z, e);
+      double z_lo = 0, z_hi = 0;
+      hard_sphere_profile_chi2(k, z, e, pi.lo, &z_lo);
+      hard_sphere_profile_chi2(k, z, e, pi.hi, &z_hi);
+      row["alpha_profile"] = {{"delta_chi2", 1.0}, {"best", pi.best}, {"lo", pi.lo}, {"hi", pi.hi},
+                              {"bounded_lo", pi.bounded_lo}, {"bounded_hi", pi.bounded_hi},
+                              {"chi2_min", pi.chi2_min}, {"z_inf_at_lo", z_lo}, {"z_inf_at_hi", z_hi}};
+      std::string paper;
+      if (key.first == 0.0) {
+        // The paper's frictionless curve (z_inf = 6.01, alpha_n = 0.498, a at its best) against these points.
+        const double dchi = hard_sphere_chi2(k, z, e, 6.01, 0.498) - pi.chi2_min;
+        row["paper_curve_delta_chi2"] = dchi;
+        paper = ", the paper's z_inf = 6.01, alpha = 0.498: delta chi2 = " + fmt(dchi, "%.2f");
+      }
+      s.title += ": z_∞ = " + fmt(f.value[0], "%.3f") + " ± " + fmt(f.error[0], "%.3f") + ", {/Symbol a} = " +
+                 fmt(f.value[2], "%.3f") + " (Δχ^2 = 1: " + (pi.bounded_lo ? "" : "≤ ") + fmt(pi.lo, "%.2f") +
+                 " … " + (pi.bounded_hi ? fmt(pi.hi, "%.2f") : "∞") + ")";
+      fits.push_back(row);
+      std::fprintf(cx.opt.out, "fig7: mu = %g, eps = %g: %s; alpha profile (delta chi2 = 1, absolute errors) %s%.3f .. %.3f%s%s\n",
+                   key.first, key.second, describe(f, {"z_inf", "a", "alpha"}).c_str(), pi.bounded_lo ? "" : "<= ",
+                   pi.lo, pi.hi, pi.bounded_hi ? "" : " (not bounded above)", paper.c_str());
     }
     curves.push_back(s);
     ++lt;

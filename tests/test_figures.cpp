@@ -61,6 +61,51 @@ TEST(Fits, HardSphereApproachRecoversZInfinityAndExponent) {
   EXPECT_NEAR(g.value[2], 0.25, 1e-6);
 }
 
+TEST(Fits, ExponentIntervalIsTheBruteForceProfile) {
+  // Figure 7's frictionless points (N = 2000, four seeds): the interval where
+  // the profile chi^2 of the exponent is within 1 of its minimum, against an
+  // independent brute force: chi^2 on a (z_inf, alpha) grid with a at its
+  // best, minimized over z_inf for each alpha.
+  const std::vector<double> k{2e5, 6.3246e5, 2e6, 6.3246e6, 2e7, 6.3246e7};
+  const std::vector<double> z{6.1209, 6.0670, 6.0517, 6.0377, 6.0341, 6.0265};
+  const std::vector<double> s{0.0061, 0.0070, 0.0115, 0.0100, 0.0117, 0.0107};
+  const ExponentInterval r = hard_sphere_exponent_interval(k, z, s);
+  ASSERT_TRUE(r.bounded_lo && r.bounded_hi);
+  double best = 1e300, lo = 10, hi = 0;
+  std::vector<std::pair<double, double>> profile;
+  for (int ia = 1; ia <= 400; ++ia) {
+    const double al = 0.005 * ia;
+    double m = 1e300;
+    for (int iz = 0; iz <= 2000; ++iz) m = std::min(m, hard_sphere_chi2(k, z, s, 5.95 + 0.0001 * iz, al));
+    profile.emplace_back(al, m);
+    best = std::min(best, m);
+  }
+  for (const auto& [al, m] : profile)
+    if (m <= best + 1.0) {
+      lo = std::min(lo, al);
+      hi = std::max(hi, al);
+    }
+  EXPECT_NEAR(r.chi2_min, best, 1e-3);
+  EXPECT_NEAR(r.lo, lo, 0.006);
+  EXPECT_NEAR(r.hi, hi, 0.006);
+  EXPECT_LT(r.lo, r.best);
+  EXPECT_GT(r.hi, r.best);
+  // The best exponent is the full three-parameter fit's.
+  const Fit f = fit_hard_sphere_approach(k, z, s);
+  EXPECT_NEAR(r.best, f.value[2], 2e-3);
+  EXPECT_NEAR(r.chi2_min, f.chi2, 1e-4);
+}
+
+TEST(Fits, ExponentIntervalOfAFlatSeriesIsNotBoundedAbove) {
+  // Points that do not fall with k: any fast enough decay fits them.
+  const std::vector<double> k{2e5, 6.3e5, 2e6, 6.3e6, 2e7};
+  const std::vector<double> z{4.90, 4.91, 4.89, 4.90, 4.91};
+  const std::vector<double> s(5, 0.01);
+  const ExponentInterval r = hard_sphere_exponent_interval(k, z, s);
+  EXPECT_FALSE(r.bounded_hi);
+  EXPECT_DOUBLE_EQ(r.hi, 5.0);
+}
+
 TEST(Fits, ExponentialDecayRecoversThePapersCurve) {
   Rng rng(7);
   std::vector<double> x, y, s;
