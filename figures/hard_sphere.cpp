@@ -2,6 +2,7 @@
 #include "figures/plot.hpp"
 
 #include <array>
+#include <cmath>
 #include <map>
 #include <sstream>
 
@@ -56,6 +57,53 @@ bool fig6(Context& cx) {
   return true;
 }
 
+namespace {
+
+// sqrt(mean sigma^2) over the finite, positive errors (0 when there are none:
+// equal weights).
+double pooled_error(const std::vector<double>& e) {
+  double sum = 0;
+  int n = 0;
+  for (double x : e)
+    if (x > 0 && std::isfinite(x)) {
+      sum += x * x;
+      ++n;
+    }
+  return n > 0 ? std::sqrt(sum / n) : 0.0;
+}
+
+struct Approach {
+  Fit fit;
+  ExponentInterval interval;
+  nlohmann::json json;
+};
+
+// z = z_inf + a k^-alpha: the fit, the exponent's profile interval with the
+// errors as given (not rescaled by chi2/dof, unlike the fit's errors:
+// fit.hpp), and for a frictionless series the paper's curve against it.
+Approach fit_approach(const std::vector<double>& k, const std::vector<double>& z, const std::vector<double>& sigma,
+                      bool frictionless) {
+  const std::vector<double> w = sigma.empty() || sigma.front() > 0 ? sigma : std::vector<double>{};
+  Approach r;
+  r.fit = fit_hard_sphere_approach(k, z, w);
+  r.interval = hard_sphere_exponent_interval(k, z, w);
+  const Fit& f = r.fit;
+  const ExponentInterval& pi = r.interval;
+  double z_lo = 0, z_hi = 0;
+  hard_sphere_profile_chi2(k, z, w, pi.lo, &z_lo);
+  hard_sphere_profile_chi2(k, z, w, pi.hi, &z_hi);
+  r.json = {{"z_inf", f.value[0]}, {"z_inf_err", f.error[0]}, {"a", f.value[1]}, {"alpha", f.value[2]},
+            {"alpha_err", f.error[2]}, {"chi2", f.chi2}, {"dof", f.dof}};
+  r.json["alpha_profile"] = {{"delta_chi2", 1.0}, {"best", pi.best}, {"lo", pi.lo}, {"hi", pi.hi},
+                             {"bounded_lo", pi.bounded_lo}, {"bounded_hi", pi.bounded_hi},
+                             {"chi2_min", pi.chi2_min}, {"z_inf_at_lo", z_lo}, {"z_inf_at_hi", z_hi}};
+  if (frictionless)  // the paper's curve (z_inf = 6.01, alpha_n = 0.498, a at its best) against these points
+    r.json["paper_curve_delta_chi2"] = hard_sphere_chi2(k, z, w, 6.01, 0.498) - pi.chi2_min;
+  return r;
+}
+
+}  // namespace
+
 bool fig7(Context& cx) {
   const Table t = query_to_csv(cx, "fig7");
   if (t.rows() == 0) return false;
@@ -78,36 +126,35 @@ bool fig7(Context& cx) {
       e.push_back(p[2]);
     }
     if (k.size() >= 4) {
-      const Fit f = fit_hard_sphere_approach(k, z, e);
+      // Weights: the seed scatter pooled over the series' k_n (each point's
+      // own standard error comes from four seeds or so and is itself
+      // uncertain by ~40 %: a point whose seeds happen to agree would
+      // outweigh all others). The per-point weighting is kept beside it.
+      const std::vector<double> pooled(k.size(), pooled_error(e));
+      const Approach fit = fit_approach(k, z, pooled, key.first == 0.0);
+      nlohmann::json row = fit.json;
+      row["mu"] = key.first;
+      row["eps"] = key.second;
+      row["points"] = k.size();
+      row["weights"] = "pooled seed scatter";
+      row["pooled_stderr"] = pooled.front();
+      row["per_point_weights"] = fit_approach(k, z, e, key.first == 0.0).json;
+      const Fit& f = fit.fit;
+      const ExponentInterval& pi = fit.interval;
       fit_lines += ", \\\n     " + fmt(f.value[0], "%.10g") + " + " + fmt(f.value[1], "%.10g") + "*x**(-" +
                    fmt(f.value[2], "%.10g") + ") with lines dt 2 lc " + std::to_string(lt) + " notitle";
-      nlohmann::json row = {{"mu", key.first}, {"eps", key.second}, {"z_inf", f.value[0]}, {"z_inf_err", f.error[0]},
-                            {"a", f.value[1]}, {"alpha", f.value[2]}, {"alpha_err", f.error[2]}, {"points", k.size()},
-                            {"chi2", f.chi2}, {"dof", f.dof}};
-      // The errors above are scaled by chi2/dof (fit.hpp); the exponent's
-      // profile interval takes the seeds' standard errors as they are, and
-      // is not symmetric: the honest error bar of a three-parameter fit.
-      const ExponentInterval pi = hard_sphere_exponent_interval(k, z, e);
-      double z_lo = 0, z_hi = 0;
-      hard_sphere_profile_chi2(k, z, e, pi.lo, &z_lo);
-      hard_sphere_profile_chi2(k, z, e, pi.hi, &z_hi);
-      row["alpha_profile"] = {{"delta_chi2", 1.0}, {"best", pi.best}, {"lo", pi.lo}, {"hi", pi.hi},
-                              {"bounded_lo", pi.bounded_lo}, {"bounded_hi", pi.bounded_hi},
-                              {"chi2_min", pi.chi2_min}, {"z_inf_at_lo", z_lo}, {"z_inf_at_hi", z_hi}};
-      std::string paper;
-      if (key.first == 0.0) {
-        // The paper's frictionless curve (z_inf = 6.01, alpha_n = 0.498, a at its best) against these points.
-        const double dchi = hard_sphere_chi2(k, z, e, 6.01, 0.498) - pi.chi2_min;
-        row["paper_curve_delta_chi2"] = dchi;
-        paper = ", the paper's z_inf = 6.01, alpha = 0.498: delta chi2 = " + fmt(dchi, "%.2f");
-      }
       s.title += ": z_∞ = " + fmt(f.value[0], "%.3f") + " ± " + fmt(f.error[0], "%.3f") + ", {/Symbol a} = " +
                  fmt(f.value[2], "%.3f") + " (Δχ^2 = 1: " + (pi.bounded_lo ? "" : "≤ ") + fmt(pi.lo, "%.2f") +
                  " … " + (pi.bounded_hi ? fmt(pi.hi, "%.2f") : "∞") + ")";
       fits.push_back(row);
-      std::fprintf(cx.opt.out, "fig7: mu = %g, eps = %g: %s; alpha profile (delta chi2 = 1, absolute errors) %s%.3f .. %.3f%s%s\n",
-                   key.first, key.second, describe(f, {"z_inf", "a", "alpha"}).c_str(), pi.bounded_lo ? "" : "<= ",
-                   pi.lo, pi.hi, pi.bounded_hi ? "" : " (not bounded above)", paper.c_str());
+      std::string paper;
+      if (row.contains("paper_curve_delta_chi2"))
+        paper = ", the paper's z_inf = 6.01, alpha = 0.498: delta chi2 = " +
+                fmt(row["paper_curve_delta_chi2"].get<double>(), "%.2f");
+      std::fprintf(cx.opt.out,
+                   "fig7: mu = %g, eps = %g (pooled errors %.4f): %s; alpha profile (delta chi2 = 1) %s%.3f .. %.3f%s%s\n",
+                   key.first, key.second, pooled.front(), describe(f, {"z_inf", "a", "alpha"}).c_str(),
+                   pi.bounded_lo ? "" : "<= ", pi.lo, pi.hi, pi.bounded_hi ? "" : " (not bounded above)", paper.c_str());
     }
     curves.push_back(s);
     ++lt;
