@@ -11,6 +11,16 @@
 
 namespace granstudy {
 
+// Contact detection in one branchy loop over the listed pairs, or in two
+// branch-free passes (pair_loop.hpp); `automatic` takes two passes for lists
+// longer than kTwoPassPairs.
+enum class Detection { automatic, one_pass, two_pass };
+// Where two passes start to pay (measured on a Zen 4 EPYC, README
+// "Performance"): up to ~20,000 listed pairs (N = 5000) one branchy pass is faster,
+// its branch predictor learning which pairs of a settling pile touch; from
+// ~32,000 (N = 8000) on two passes are 20 % faster per step.
+constexpr std::size_t kTwoPassPairs = 26000;
+
 struct ForceSettings {
   ContactParams contact;
   ContactLaw law = ContactLaw::hooke;
@@ -20,6 +30,8 @@ struct ForceSettings {
   double gravity = 1.0;
   SimdPath simd = SimdPath::sse2;  // which compiled force-law kernel runs (same bits on every path)
   UniformGrains uniform;           // set from the state by Simulation (off: per-grain radii and masses)
+  // How contact detection runs (pair_loop.hpp); every choice gives the same bits.
+  Detection detection = Detection::automatic;
 };
 
 // Forces and torques on every mobile grain for the current positions and

@@ -5,7 +5,10 @@
 //
 // For each batch of up to ContactBatch::capacity touching pairs, in list order:
 //   1. contact detection: separation of each listed pair; a touching one is
-//      gathered into the batch (an open one forgets its history);
+//      gathered into the batch (an open one forgets its history). For a long
+//      list in two branch-free passes (ForceSettings::detection, force.hpp):
+//      a pile of more than a few thousand grains touches in no pattern the
+//      CPU's branch predictor can learn, a small settling pile does;
 //   2. force law: the kernel over the whole batch;
 //   3. scatter: `visit` sees each contact, in list order (the force stage adds
 //      forces and torques; measurements record them); the new history goes
@@ -14,7 +17,9 @@
 // over the list, so batching changes no bit of any result.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <type_traits>
 #include <cstdint>
 
 #include "engine/contact_kernels.hpp"
@@ -34,7 +39,7 @@ struct PairLoopOptions {
 
 namespace detail {
 
-template <bool Tangential, bool UpdateHistory, bool Uniform, class Visitor>
+template <bool Tangential, bool UpdateHistory, bool Uniform, bool TwoPass, class Visitor>
 void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, ContactKernel kernel,
                const ContactParams& cp, const UniformGrains& u, StageProfile* profile, Visitor& visit) {
   const std::size_t n_mobile = s.n_mobile;
@@ -68,57 +73,105 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
     clock.lap(Stage::force_scatter);
   };
 
+  // One touching pair into the batch (its separation and squared distance
+  // already formed); a full batch goes through the force law.
+  const auto gather = [&](std::size_t i, double ri, double mi, std::int32_t k, const Vec3& del, double rsq) {
+    const auto kk = static_cast<std::size_t>(k);
+    const auto j = static_cast<std::size_t>(partner[kk]);
+    const bool bed = j >= n_mobile;
+    const double rj = Uniform ? u.radius : rad[j];
+    const std::size_t t = nb++;
+    b.pair[t] = k;
+    b.i[t] = static_cast<std::int32_t>(i);
+    b.j[t] = static_cast<std::int32_t>(j);
+    b.dx[t] = del.x;
+    b.dy[t] = del.y;
+    b.dz[t] = del.z;
+    b.rsq[t] = rsq;
+    if constexpr (!Uniform) {  // (with Uniform, the kernel takes the one radius)
+      b.radi[t] = ri;
+      b.radj[t] = rj;
+    }
+    // m_eff = m_i m_j/(m_i+m_j); against a fixed bed sphere m_eff = m_i (docs/model.md).
+    if constexpr (Uniform) b.meff[t] = bed ? mi : u.meff_pair;
+    else b.meff[t] = bed ? mi : mi * mass[j] / (mi + mass[j]);
+    const Vec3 dv = v[i] - v[j];
+    b.dvx[t] = dv.x;
+    b.dvy[t] = dv.y;
+    b.dvz[t] = dv.z;
+    if constexpr (Tangential) {
+      const Vec3 rw = ri * w[i] + rj * w[j];
+      b.rwx[t] = rw.x;
+      b.rwy[t] = rw.y;
+      b.rwz[t] = rw.z;
+      const Vec3 sh = history[kk];
+      b.sx[t] = sh.x;
+      b.sy[t] = sh.y;
+      b.sz[t] = sh.z;
+    }
+    if (nb == ContactBatch::capacity) flush();
+  };
+
+  // Two passes (TwoPass) over each chunk of an owner's listed pairs: which
+  // touch, compacted without a branch, then the gather of the touching ones
+  // and the reset of the opened ones, loops without a data-dependent branch.
+  // One pass: one loop, a branch per pair. Both put the same contacts into
+  // the batch in the same order: the same bits.
+  constexpr std::int32_t chunk = 32;
+  std::int32_t touch_k[chunk], open_k[chunk];
+  double touch_rsq[chunk];
+  Vec3 touch_del[chunk];
   for (std::size_t i = 0; i < n_mobile; ++i) {
     const Vec3 xi = x[i];
     const double ri = Uniform ? u.radius : rad[i], mi = Uniform ? u.mass : mass[i];
-    for (auto k = offset[i]; k < offset[i + 1]; ++k) {
-      const auto kk = static_cast<std::size_t>(k);
+    const auto separation = [&](std::size_t kk) {
       const auto j = static_cast<std::size_t>(partner[kk]);
-      const bool bed = j >= n_mobile;
-      const Vec3 del{xi.x - x[j].x - imx[kk] * Lx, xi.y - x[j].y - imy[kk] * Ly, xi.z - x[j].z};
-      const double rsq = norm2(del);
-      const double rj = Uniform ? u.radius : rad[j];
-      const double radsum = ri + rj;
-      if (rsq >= radsum * radsum) {
-        if constexpr (Tangential && UpdateHistory) shear[kk] = Vec3{};  // the contact opened: forget s
-        continue;
+      return Vec3{xi.x - x[j].x - imx[kk] * Lx, xi.y - x[j].y - imy[kk] * Ly, xi.z - x[j].z};
+    };
+    const auto contact_distance = [&](std::size_t kk) {
+      return ri + (Uniform ? u.radius : rad[static_cast<std::size_t>(partner[kk])]);
+    };
+    if constexpr (TwoPass) {
+      for (auto k0 = offset[i]; k0 < offset[i + 1]; k0 += chunk) {
+        const auto k1 = std::min(k0 + chunk, offset[i + 1]);
+        int nt = 0, no = 0;
+        for (auto k = k0; k < k1; ++k) {
+          const auto kk = static_cast<std::size_t>(k);
+          const Vec3 del = separation(kk);
+          const double rsq = norm2(del), radsum = contact_distance(kk);
+          const bool touching = rsq < radsum * radsum;
+          touch_k[nt] = k;
+          touch_del[nt] = del;
+          touch_rsq[nt] = rsq;
+          open_k[no] = k;
+          nt += touching ? 1 : 0;
+          no += touching ? 0 : 1;
+        }
+        if constexpr (Tangential && UpdateHistory)
+          for (int q = 0; q < no; ++q) shear[static_cast<std::size_t>(open_k[q])] = Vec3{};  // opened: forget s
+        for (int q = 0; q < nt; ++q) gather(i, ri, mi, touch_k[q], touch_del[q], touch_rsq[q]);
       }
-      const std::size_t t = nb++;
-      b.pair[t] = k;
-      b.i[t] = static_cast<std::int32_t>(i);
-      b.j[t] = static_cast<std::int32_t>(j);
-      b.dx[t] = del.x;
-      b.dy[t] = del.y;
-      b.dz[t] = del.z;
-      b.rsq[t] = rsq;
-      if constexpr (!Uniform) {  // (with Uniform, the kernel takes the one radius)
-        b.radi[t] = ri;
-        b.radj[t] = rj;
+    } else {
+      for (auto k = offset[i]; k < offset[i + 1]; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        const Vec3 del = separation(kk);
+        const double rsq = norm2(del), radsum = contact_distance(kk);
+        if (rsq >= radsum * radsum) {
+          if constexpr (Tangential && UpdateHistory) shear[kk] = Vec3{};  // the contact opened: forget s
+          continue;
+        }
+        gather(i, ri, mi, k, del, rsq);
       }
-      // m_eff = m_i m_j/(m_i+m_j); against a fixed bed sphere m_eff = m_i (docs/model.md).
-      if constexpr (Uniform) b.meff[t] = bed ? mi : u.meff_pair;
-      else b.meff[t] = bed ? mi : mi * mass[j] / (mi + mass[j]);
-      const Vec3 dv = v[i] - v[j];
-      b.dvx[t] = dv.x;
-      b.dvy[t] = dv.y;
-      b.dvz[t] = dv.z;
-      if constexpr (Tangential) {
-        const Vec3 rw = ri * w[i] + rj * w[j];
-        b.rwx[t] = rw.x;
-        b.rwy[t] = rw.y;
-        b.rwz[t] = rw.z;
-        const Vec3 sh = history[kk];
-        b.sx[t] = sh.x;
-        b.sy[t] = sh.y;
-        b.sz[t] = sh.z;
-      }
-      if (nb == ContactBatch::capacity) flush();
     }
   }
   if (nb > 0) flush();
 }
 
 }  // namespace detail
+
+inline bool two_pass_detection(const ForceSettings& fs, const NeighborList& nl) {
+  return fs.detection == Detection::two_pass || (fs.detection == Detection::automatic && nl.pairs() > kTwoPassPairs);
+}
 
 // Every touching pair of the list, with its force, shown to
 // visit(i, j, k, const ContactInput&, const ContactForce&) in list order.
@@ -140,14 +193,19 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
   const ContactParams& cp = fs.contact;
   // The force stage of the paper's monodisperse scenes takes the constant
   // radii and masses; everything else the per-grain arrays.
-  if (fs.tangential) {
-    if (!opt.update_history) detail::pair_loop<true, false, false>(s, nl, shear, kernel, cp, u, opt.profile, visit);
-    else if (choice.uniform) detail::pair_loop<true, true, true>(s, nl, shear, kernel, cp, u, opt.profile, visit);
-    else detail::pair_loop<true, true, false>(s, nl, shear, kernel, cp, u, opt.profile, visit);
-  } else {
-    if (choice.uniform) detail::pair_loop<false, false, true>(s, nl, shear, kernel, cp, u, opt.profile, visit);
-    else detail::pair_loop<false, false, false>(s, nl, shear, kernel, cp, u, opt.profile, visit);
-  }
+  const auto run = [&](auto two_pass) {
+    constexpr bool TP = decltype(two_pass)::value;
+    if (fs.tangential) {
+      if (!opt.update_history) detail::pair_loop<true, false, false, TP>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+      else if (choice.uniform) detail::pair_loop<true, true, true, TP>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+      else detail::pair_loop<true, true, false, TP>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+    } else {
+      if (choice.uniform) detail::pair_loop<false, false, true, TP>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+      else detail::pair_loop<false, false, false, TP>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+    }
+  };
+  if (two_pass_detection(fs, nl)) run(std::true_type{});
+  else run(std::false_type{});
 }
 
 // Read-only: the contacts of the current state, the list left untouched.
@@ -160,8 +218,8 @@ void for_each_contact(const GrainState& s, const NeighborList& nl, const ForceSe
   choice.magnitudes = true;
   const ContactKernel kernel = contact_kernel(choice);
   const UniformGrains u{};
-  if (fs.tangential) detail::pair_loop<true, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
-  else detail::pair_loop<false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
+  if (fs.tangential) detail::pair_loop<true, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
+  else detail::pair_loop<false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
 }
 
 }  // namespace granstudy

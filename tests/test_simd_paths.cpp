@@ -90,6 +90,30 @@ TEST(Shortcuts, MonodisperseConstantsGiveThePerGrainBits) {
   }
 }
 
+TEST(Shortcuts, TwoPassDetectionGivesTheOnePassBits) {
+  // The branch-free two-pass contact detection (pair_loop.hpp) against the
+  // branchy one-pass loop, with the monodisperse constants and without: the
+  // same contacts in the same order, so the same state bit for bit.
+  for (const Case& c : kCases) {
+    for (const bool uniform : {true, false}) {
+      Engine one = poured(c.mu, c.law, c.gamma_t);
+      if (!uniform) one.fs.uniform = UniformGrains{};
+      Engine two = one;
+      one.fs.detection = Detection::one_pass;
+      two.fs.detection = Detection::two_pass;
+      ASSERT_TRUE(two_pass_detection(two.fs, two.nl));
+      ASSERT_FALSE(two_pass_detection(one.fs, one.nl));
+      const std::int64_t builds = one.nl.builds;
+      for (int k = 0; k < 2000; ++k) {
+        one.step(one.fs.tangential);
+        two.step(two.fs.tangential);
+      }
+      EXPECT_GT(one.nl.builds, builds) << "rebuilds were exercised";
+      expect_same(one, two, (std::string(c.name) + (uniform ? ", uniform" : ", per grain")).c_str());
+    }
+  }
+}
+
 TEST(Shortcuts, EverySimdPathGivesTheSse2Bits) {
   const std::vector<SimdPath> paths = supported_simd_paths();
   ASSERT_EQ(paths.front(), SimdPath::sse2);
