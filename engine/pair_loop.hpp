@@ -19,8 +19,8 @@
 
 #include <algorithm>
 #include <cstddef>
-#include <type_traits>
 #include <cstdint>
+#include <type_traits>
 
 #include "engine/contact_kernels.hpp"
 #include "engine/force.hpp"
@@ -118,9 +118,12 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
   // One pass: one loop, a branch per pair. Both put the same contacts into
   // the batch in the same order: the same bits.
   constexpr std::int32_t chunk = 32;
-  std::int32_t touch_k[chunk], open_k[chunk];
-  double touch_rsq[chunk];
-  Vec3 touch_del[chunk];
+  struct Compacted {  // one chunk's touching pairs (k, separation, r^2) and opened pairs (k)
+    std::int32_t touch_k[chunk], open_k[chunk];
+    double touch_rsq[chunk];
+    Vec3 touch_del[chunk];
+  };
+  [[maybe_unused]] Compacted c;
   for (std::size_t i = 0; i < n_mobile; ++i) {
     const Vec3 xi = x[i];
     const double ri = Uniform ? u.radius : rad[i], mi = Uniform ? u.mass : mass[i];
@@ -140,16 +143,16 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
           const Vec3 del = separation(kk);
           const double rsq = norm2(del), radsum = contact_distance(kk);
           const bool touching = rsq < radsum * radsum;
-          touch_k[nt] = k;
-          touch_del[nt] = del;
-          touch_rsq[nt] = rsq;
-          open_k[no] = k;
+          c.touch_k[nt] = k;
+          c.touch_del[nt] = del;
+          c.touch_rsq[nt] = rsq;
+          c.open_k[no] = k;
           nt += touching ? 1 : 0;
           no += touching ? 0 : 1;
         }
         if constexpr (Tangential && UpdateHistory)
-          for (int q = 0; q < no; ++q) shear[static_cast<std::size_t>(open_k[q])] = Vec3{};  // opened: forget s
-        for (int q = 0; q < nt; ++q) gather(i, ri, mi, touch_k[q], touch_del[q], touch_rsq[q]);
+          for (int q = 0; q < no; ++q) shear[static_cast<std::size_t>(c.open_k[q])] = Vec3{};  // opened: forget s
+        for (int q = 0; q < nt; ++q) gather(i, ri, mi, c.touch_k[q], c.touch_del[q], c.touch_rsq[q]);
       }
     } else {
       for (auto k = offset[i]; k < offset[i + 1]; ++k) {
