@@ -59,8 +59,7 @@ bool fig6(Context& cx) {
 
 namespace {
 
-// sqrt(mean sigma^2) over the finite, positive errors (0 when there are none:
-// equal weights).
+// sqrt(mean sigma^2) over the finite, positive errors (0 when there are none).
 double pooled_error(const std::vector<double>& e) {
   double sum = 0;
   int n = 0;
@@ -83,7 +82,9 @@ struct Approach {
 // fit.hpp), and for a frictionless series the paper's curve against it.
 Approach fit_approach(const std::vector<double>& k, const std::vector<double>& z, const std::vector<double>& sigma,
                       bool frictionless) {
-  const std::vector<double> w = sigma.empty() || sigma.front() > 0 ? sigma : std::vector<double>{};
+  // (An error that is 0 or not finite weighs 1, fit.cpp: a pooled error of
+  // 0, no seed scatter known, is equal weights.)
+  const std::vector<double>& w = sigma;
   Approach r;
   r.fit = fit_hard_sphere_approach(k, z, w);
   r.interval = hard_sphere_exponent_interval(k, z, w);
