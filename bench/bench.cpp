@@ -44,6 +44,7 @@ struct Options {
   double checkpoint_every = 60.0;  // the runner's default, to amortize one checkpoint
   bool keep_subnormals = false;
   int repeat = 1;  // settles per code; the fastest counts (noise only adds time)
+  int dense_repeat = 3;  // dense-phase runs per code; the fastest counts
   int tile = 1;    // the dense phase on the settled pile repeated tile x tile times in x and y
   bool lammps_settle = true;
   std::string dense_from;  // --dense-from: the dense phase only, from this data file
@@ -53,7 +54,7 @@ struct Options {
 void usage() {
   std::puts(
       "usage: granstudy-bench [--set KEY=VALUE]... [--dense-steps N] [--pour-steps S] [--simd sse2|avx2|avx512]\n"
-      "                       [--repeat R] [--tile K] [--no-lammps-settle] [--keep-subnormals] [--no-lammps]\n"
+      "                       [--repeat R] [--dense-repeat R] [--tile K] [--no-lammps-settle] [--keep-subnormals] [--no-lammps]\n"
       "                       [--seeds S1,S2,...] [--lmp PATH] [--workdir DIR]\n"
       "\n"
       "Default scene: N = 2000 grains in 10 d x 10 d, phi_i = 0.13, mu = 0.5, eps = 0.88, k_n = 2e5,\n"
@@ -61,7 +62,8 @@ void usage() {
       "start file, then the settled pile continued by both for --dense-steps (default 20000).\n"
       "--pour-steps S: instead, both codes run S steps from the start file (no settle); granstudy prints\n"
       "its rate and the subnormal doubles in its state every S/10 steps.\n"
-      "--repeat R: settle R times with each code and report the fastest of each (default 1).\n"
+      "--repeat R: settle R times with each code, the two taking turns, and report the fastest of each\n"
+      "(default 1). --dense-repeat R: the same for the dense phase (default 3).\n"
       "--seeds S1,S2,...: settle from one start file per seed (steps to ke_stop are chaotic: one start\n"
       "can take either code 25% more steps) and report the ratio of the summed wall times too; the\n"
       "dense phase continues the first seed's pile.\n"
@@ -214,7 +216,7 @@ void print_profile(const StageProfile& prof, std::int64_t steps, std::size_t n, 
 }
 
 // The dense phase: `pile` written to one data file and continued by both
-// codes for --dense-steps (best of three each); granstudy's time by stage.
+// codes for --dense-steps (best of --dense-repeat each, taking turns); granstudy's time by stage.
 void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, const GrainState& pile,
                  double checkpoint_ns) {
   const std::string dense_data = (dir / "dense.data").string();
@@ -225,38 +227,40 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
   if (!o.simd.empty()) dense.set_simd_path(simd_path_from_string(o.simd));
   dense.set_flush_subnormals(!o.keep_subnormals);
   Simulation dense_profiled = dense;
-  // Best of three (from the same state each time): a shared machine's noise
-  // only ever adds time.
-  Timing dt;
-  for (int rep = 0; rep < 3; ++rep) {
+  // Best of --dense-repeat (from the same state each time): a shared
+  // machine's noise only ever adds time. The two codes take turns, so that
+  // both see the same slow and fast spells of the machine.
+  Timing dt, ld;
+  std::string final_data;
+  for (int rep = 0; rep < o.dense_repeat; ++rep) {
     Simulation copy = dense;
     const Timing t = run_fixed(copy, o.dense_steps, nullptr);
     if (rep == 0 || t.seconds < dt.seconds) dt = t;
-    if (rep == 2) dense = std::move(copy);
+    if (rep == o.dense_repeat - 1) dense = std::move(copy);
+    if (o.lammps) {
+      const Timing tl = lammps_run(o, dir, "dense", dense_data, false, o.dense_steps, final_data);
+      if (rep == 0 || tl.seconds < ld.seconds) ld = tl;
+    }
   }
   StageProfile prof;
   const Timing dtp = run_fixed(dense_profiled, o.dense_steps, &prof);
   const std::string what = o.dense_from.empty() ? "the settled pile" : o.dense_from;
-  std::printf("\ndense phase: %s%s%s, %lld steps from one data file, best of 3\n", what.c_str(),
+  std::printf("\ndense phase: %s%s%s, %lld steps from one data file, best of %d, the codes taking turns\n", what.c_str(),
               o.tile > 1 ? (" tiled " + std::to_string(o.tile) + " x " + std::to_string(o.tile)).c_str() : "",
-              o.dense_from.empty() ? " kicked (KE 1e-3 per grain)" : "", static_cast<long long>(o.dense_steps));
+              o.dense_from.empty() ? " kicked (KE 1e-3 per grain)" : "", static_cast<long long>(o.dense_steps), o.dense_repeat);
   const std::size_t nd = dense.state().n_mobile;
   print_row("granstudy", nd, dt);
   std::size_t touching = 0;
   for_each_contact(dense.state(), dense.neighbors(), dense.force_settings(),
                    [&](std::size_t, std::size_t, std::size_t, const ContactInput&, const ContactForce&) { ++touching; });
-  std::printf("  (listed pairs per grain %.2f, touching %.2f)\n", static_cast<double>(dense.neighbors().pairs()) / nd,
-              static_cast<double>(touching) / nd);
+  std::printf("  (listed pairs per grain %.2f, contact candidates %.2f, touching %.2f; candidates chosen %lld times)\n",
+              static_cast<double>(dense.neighbors().pairs()) / nd,
+              static_cast<double>(dense.neighbors().candidate.size()) / nd, static_cast<double>(touching) / nd,
+              static_cast<long long>(dense.neighbors().candidate_choices));
   print_profile(prof, dtp.steps, nd, checkpoint_ns);
   std::printf("    (profiled run %.2f s: the clock reads cost %.0f%%)\n", dtp.seconds,
               100.0 * (dtp.seconds - dt.seconds) / dt.seconds);
   if (o.lammps) {
-    std::string final_data;
-    Timing ld;
-    for (int rep = 0; rep < 3; ++rep) {
-      const Timing t = lammps_run(o, dir, "dense", dense_data, false, o.dense_steps, final_data);
-      if (rep == 0 || t.seconds < ld.seconds) ld = t;
-    }
     print_row("LAMMPS gran/hooke/history", nd, ld);
     std::printf("  ratio granstudy / LAMMPS, particle-steps per second: %.2f\n", dt.ps_per_s(nd) / ld.ps_per_s(nd));
   }
@@ -287,6 +291,7 @@ int main(int argc, char** argv) {
       else if (a == "--simd") o.simd = next();
       else if (a == "--keep-subnormals") o.keep_subnormals = true;
       else if (a == "--repeat") o.repeat = std::max(1, std::stoi(next()));
+      else if (a == "--dense-repeat") o.dense_repeat = std::max(1, std::stoi(next()));
       else if (a == "--tile") o.tile = std::max(1, std::stoi(next()));
       else if (a == "--no-lammps-settle") o.lammps_settle = false;
       else if (a == "--no-lammps") o.lammps = false;
@@ -358,30 +363,33 @@ int main(int argc, char** argv) {
     }
 
     // The settle (the fastest of --repeat runs from the same start; all end
-    // in the same state, bit for bit), from one start per seed.
+    // in the same state, bit for bit), from one start per seed. The two codes
+    // take turns, so that both see the machine's slow and fast spells.
     const auto settle = [&](Simulation& s, const fs::path& sdir, const std::string& sstart, const SimParams& sp,
                             std::uint64_t seed, Timing& lt, Measurements& m_ours, Measurements& m_lmp) {
       const Simulation fresh = s;
-      RunResult r = s.run();
-      for (int rep = 1; rep < o.repeat; ++rep) {
+      const bool with_lammps = o.lammps && o.lammps_settle;
+      std::string final_data;
+      RunResult r;
+      for (int rep = 0; rep < o.repeat; ++rep) {
         Simulation again = fresh;
         const RunResult ra = again.run();
-        if (ra.wall_s < r.wall_s) r = ra;
+        if (rep == 0 || ra.wall_s < r.wall_s) r = ra;
+        if (rep == 0) s = std::move(again);
+        if (with_lammps) {
+          const Timing t = lammps_run(o, sdir, "settle", sstart, true, sp.max_steps, final_data);
+          if (rep == 0 || t.seconds < lt.seconds) lt = t;
+        }
       }
       const Timing ours{r.steps, r.wall_s};
       std::printf("\nsettle to ke_stop, seed %llu (status %s%s)\n", static_cast<unsigned long long>(seed),
                   std::string(to_string(r.status)).c_str(),
-                  o.repeat > 1 ? (", fastest of " + std::to_string(o.repeat) + " runs per code").c_str() : "");
+                  o.repeat > 1 ? (", fastest of " + std::to_string(o.repeat) + " runs per code, taking turns").c_str()
+                               : "");
       print_row("granstudy", n, ours);
       m_ours = measure(s);
       print_measure("  granstudy's final state", m_ours);
-      if (o.lammps && o.lammps_settle) {
-        std::string final_data;
-        lt = lammps_run(o, sdir, "settle", sstart, true, sp.max_steps, final_data);
-        for (int rep = 1; rep < o.repeat; ++rep) {
-          const Timing t = lammps_run(o, sdir, "settle", sstart, true, sp.max_steps, final_data);
-          if (t.seconds < lt.seconds) lt = t;
-        }
+      if (with_lammps) {
         print_row("LAMMPS gran/hooke/history", n, lt);
         SimParams lp = sp;
         lp.start = final_data;

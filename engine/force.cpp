@@ -8,6 +8,8 @@ namespace granstudy {
 
 void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, StageProfile* profile) {
   StageClock clock(profile);
+  const bool chose = refresh_candidates(s, nl, fs.simd);
+  clock.lap(chose ? Stage::candidate_choice : Stage::neighbor_check);
   std::fill(s.f.begin(), s.f.end(), Vec3{});
   if (fs.tangential) std::fill(s.torque.begin(), s.torque.end(), Vec3{});
   clock.lap(Stage::force_scatter);
@@ -17,6 +19,7 @@ void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, St
   const double* __restrict rad = s.radius.data();
   PairLoopOptions opt;
   opt.profile = profile;
+  opt.candidates = true;
   if (fs.tangential) {
     for_each_contact(s, nl, fs, opt,
                      [&](std::size_t i, std::size_t j, std::size_t, const ContactInput&, const ContactForce& cf) {

@@ -11,15 +11,18 @@
 
 namespace granstudy {
 
-// Contact detection in one branchy loop over the listed pairs, or in two
-// branch-free passes (pair_loop.hpp); `automatic` takes two passes for lists
-// longer than kTwoPassPairs.
+// Contact detection in one branchy loop over the tested pairs, or in two
+// branch-free passes (pair_loop.hpp); `automatic` takes two passes for more
+// than kTwoPassPairs tested pairs of which more than kTwoPassOpen are open.
 enum class Detection { automatic, one_pass, two_pass };
-// Where two passes start to pay (measured on a Zen 4 EPYC, README
-// "Performance"): up to ~20,000 listed pairs (N = 5000) one branchy pass is faster,
-// its branch predictor learning which pairs of a settling pile touch; from
-// ~32,000 (N = 8000) on two passes are 20 % faster per step.
-constexpr std::size_t kTwoPassPairs = 26000;
+// Where two passes pay (measured on a Zen 4 EPYC, README "Performance"): up
+// to ~20,000 tested pairs (N = 5000) one branchy pass is faster, the branch
+// predictor learning which pairs of a pile touch; from ~32,000 (N = 8000) on
+// two passes are faster where 40 % or more of the tested pairs are open (the
+// whole list of a pile, or the contact candidates of a kicked frictionless
+// one), one pass where 20 % are (the candidates of a frictional pile).
+constexpr std::size_t kTwoPassPairs = 22000;
+constexpr double kTwoPassOpen = 0.3;
 
 struct ForceSettings {
   ContactParams contact;

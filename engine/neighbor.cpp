@@ -12,11 +12,11 @@ namespace granstudy {
 namespace {
 
 // Every grain is checked (no early exit) so that the loop is SIMD: a max of
-// squared displacements is exact in any order.
-[[gnu::always_inline]] inline bool moved_past_half_skin(const GrainState& s, const NeighborList& nl) {
-  const double limit2 = 0.25 * nl.skin * nl.skin;
+// squared displacements is exact in any order. A NaN position never compares
+// greater: a NaN grain is caught by the run's failure check, and forces a
+// rebuild through make_grid's check.
+[[gnu::always_inline]] inline double max_moved2(const GrainState& s, const Vec3* __restrict x0) {
   const Vec3* __restrict x = s.x.data();
-  const Vec3* __restrict x0 = nl.x_at_build.data();
   const std::size_t n = s.n_mobile;
   double worst = 0.0;
 #pragma omp simd reduction(max : worst)
@@ -25,30 +25,61 @@ namespace {
     const double d2 = dx * dx + dy * dy + dz * dz;
     worst = d2 > worst ? d2 : worst;
   }
-  // A NaN position never compares greater: a NaN grain is caught by the
-  // run's failure check, and forces a rebuild through make_grid's check.
-  return worst > limit2;
+  return worst;
 }
 
-bool moved_sse2(const GrainState& s, const NeighborList& nl) { return moved_past_half_skin(s, nl); }
-GRANSTUDY_TARGET_AVX2 bool moved_avx2(const GrainState& s, const NeighborList& nl) {
-  return moved_past_half_skin(s, nl);
-}
-GRANSTUDY_TARGET_AVX512 bool moved_avx512(const GrainState& s,
-                                                                             const NeighborList& nl) {
-  return moved_past_half_skin(s, nl);
+double moved_sse2(const GrainState& s, const Vec3* x0) { return max_moved2(s, x0); }
+GRANSTUDY_TARGET_AVX2 double moved_avx2(const GrainState& s, const Vec3* x0) { return max_moved2(s, x0); }
+GRANSTUDY_TARGET_AVX512 double moved_avx512(const GrainState& s, const Vec3* x0) { return max_moved2(s, x0); }
+
+// The largest squared displacement of a mobile grain from x0 (the same on every path).
+double max_moved2(const GrainState& s, const std::vector<Vec3>& x0, SimdPath path) {
+  switch (path) {
+    case SimdPath::avx512: return moved_avx512(s, x0.data());
+    case SimdPath::avx2: return moved_avx2(s, x0.data());
+    case SimdPath::sse2: break;
+  }
+  return moved_sse2(s, x0.data());
 }
 
 }  // namespace
 
 bool needs_rebuild(const GrainState& s, const NeighborList& nl, SimdPath path) {
   if (nl.x_at_build.size() != s.n_mobile || nl.offset.size() != s.n_mobile + 1) return true;
-  switch (path) {
-    case SimdPath::avx512: return moved_avx512(s, nl);
-    case SimdPath::avx2: return moved_avx2(s, nl);
-    case SimdPath::sse2: break;
+  return max_moved2(s, nl.x_at_build, path) > 0.25 * nl.skin * nl.skin;
+}
+
+bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path) {
+  // A pair left out had a gap of at least contact_skin; it closes only once
+  // its two grains have moved that far together, one of them half of it. The
+  // limit keeps a margin of 10 % of that below any rounding.
+  const double half = 0.45 * nl.contact_skin;
+  const bool fresh = nl.candidates_of_build == nl.builds && nl.candidates_skin == nl.contact_skin &&
+                     nl.x_at_candidates.size() == s.n_mobile && nl.candidate_offset.size() == s.n_mobile + 1;
+  if (fresh && max_moved2(s, nl.x_at_candidates, path) <= half * half) return false;
+
+  const std::size_t n = s.n_mobile;
+  const bool history = !nl.shear.empty();
+  nl.candidate_offset.assign(n + 1, 0);
+  nl.candidate.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 xi = s.x[i];
+    for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      const auto j = static_cast<std::size_t>(nl.partner[kk]);
+      const Vec3 del{xi.x - s.x[j].x - nl.image_x[kk] * s.Lx, xi.y - s.x[j].y - nl.image_y[kk] * s.Ly,
+                     xi.z - s.x[j].z};
+      const double reach = s.radius[i] + s.radius[j] + nl.contact_skin;
+      if (norm2(del) < reach * reach) nl.candidate.push_back(k);
+      else if (history) nl.shear[kk] = Vec3{};  // open: forget s
+    }
+    nl.candidate_offset[i + 1] = static_cast<std::int32_t>(nl.candidate.size());
   }
-  return moved_sse2(s, nl);
+  nl.x_at_candidates.assign(s.x.begin(), s.x.begin() + static_cast<std::ptrdiff_t>(n));
+  nl.candidates_of_build = nl.builds;
+  nl.candidates_skin = nl.contact_skin;
+  ++nl.candidate_choices;
+  return true;
 }
 
 namespace {

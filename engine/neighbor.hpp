@@ -27,6 +27,23 @@ struct NeighborList {
   std::vector<Vec3> x_at_build;  // mobile positions when the list was built
   std::int64_t builds = 0;
 
+  // Contact candidates, an inner Verlet shell: the listed pairs whose gap was
+  // under contact_skin when they were chosen, per owner in list order. No
+  // other pair can touch until a grain has moved contact_skin/2 from
+  // x_at_candidates, so the force stage tests only these: the same contacts
+  // in the same order, the same bits (refresh_candidates). Derived data: never
+  // checkpointed, chosen again whenever it may be stale.
+  double contact_skin = 0.01;
+  std::vector<std::int32_t> candidate_offset;  // CSR over owners, as `offset`
+  std::vector<std::int32_t> candidate;         // list index k, ascending within an owner
+  std::vector<Vec3> x_at_candidates;
+  std::int64_t candidates_of_build = -1;  // `builds` when they were chosen
+  double candidates_skin = 0.0;           // contact_skin when they were chosen
+  std::int64_t candidate_choices = 0;
+  // Pairs that touched in the last force stage: it picks how contact
+  // detection runs (pair_loop.hpp), which changes no result.
+  std::size_t touching = 0;
+
   std::size_t pairs() const { return partner.size(); }
 };
 
@@ -44,6 +61,12 @@ struct NeighborScratch {
 // True once any mobile grain has moved more than skin/2 since the last build
 // (`path`: the instruction set of the check; the answer is the same on every path).
 bool needs_rebuild(const GrainState& s, const NeighborList& nl, SimdPath path = SimdPath::sse2);
+
+// Choose the contact candidates again when the list was rebuilt since, or a
+// grain has moved close to contact_skin/2 since they were chosen. A listed pair
+// left out is open now, so its history is forgotten now, as the pair loop
+// would (docs/model.md). True when it chose.
+bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path = SimdPath::sse2);
 
 // Wrap positions into the box, optionally sort the mobile grains along the
 // cell grid (better cache use), and rebuild the list, keeping history.

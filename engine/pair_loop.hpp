@@ -4,11 +4,13 @@
 // touching pairs by a SIMD kernel (contact_batch.hpp, contact_kernels.cpp).
 //
 // For each batch of up to ContactBatch::capacity touching pairs, in list order:
-//   1. contact detection: separation of each listed pair; a touching one is
-//      gathered into the batch (an open one forgets its history). For a long
-//      list in two branch-free passes (ForceSettings::detection, force.hpp):
-//      a pile of more than a few thousand grains touches in no pattern the
-//      CPU's branch predictor can learn, a small settling pile does;
+//   1. contact detection: separation of each tested pair (in the force stage
+//      the list's contact candidates, neighbor.hpp; else every listed pair);
+//      a touching one is gathered into the batch (an open one forgets its
+//      history). For many tested pairs, most open, in two branch-free passes
+//      (ForceSettings::detection, force.hpp): a pile of more than a few
+//      thousand grains touches in no pattern the CPU's branch predictor can
+//      learn, a small settling pile does;
 //   2. force law: the kernel over the whole batch;
 //   3. scatter: `visit` sees each contact, in list order (the force stage adds
 //      forces and torques; measurements record them); the new history goes
@@ -35,12 +37,18 @@ struct PairLoopOptions {
   // visitor may use only i, j, k, del, rsq, m_eff, dv and the force terms.
   bool magnitudes = false;
   StageProfile* profile = nullptr;  // charge detection, force law and scatter to their stages
+  // Test only the list's contact candidates (neighbor.hpp), which the caller
+  // has just refreshed (refresh_candidates): the force stage. Off: every listed pair.
+  bool candidates = false;
 };
 
 namespace detail {
 
-template <bool Tangential, bool UpdateHistory, bool Uniform, bool TwoPass, class Visitor>
-void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, ContactKernel kernel,
+// Candidates: the force stage, which tests only the list's contact candidates
+// (neighbor.hpp); the others (measurements) test every listed pair.
+// Returns how many pairs touched.
+template <bool Tangential, bool UpdateHistory, bool Uniform, bool TwoPass, bool Candidates, class Visitor>
+std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, ContactKernel kernel,
                const ContactParams& cp, const UniformGrains& u, StageProfile* profile, Visitor& visit) {
   const std::size_t n_mobile = s.n_mobile;
   const double Lx = s.Lx, Ly = s.Ly;
@@ -49,7 +57,10 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
   const Vec3* __restrict w = s.omega.data();
   const double* __restrict rad = s.radius.data();
   const double* __restrict mass = s.mass.data();
-  const std::int32_t* __restrict offset = nl.offset.data();
+  // The pairs of owner i: row[i] to row[i+1] of the candidates, or of the list.
+  const std::int32_t* __restrict row = Candidates ? nl.candidate_offset.data() : nl.offset.data();
+  const std::int32_t* __restrict candidate = nl.candidate.data();
+  const auto pair_at = [&](std::int32_t c) { return Candidates ? candidate[c] : c; };
   const std::int32_t* __restrict partner = nl.partner.data();
   const std::int8_t* __restrict imx = nl.image_x.data();
   const std::int8_t* __restrict imy = nl.image_y.data();
@@ -59,6 +70,7 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
   ContactBatch b;
   b.radius = u.radius;
   std::size_t nb = 0;  // contacts in the batch so far (a register; b.n is set at the flush)
+  std::size_t touching = 0;
   const auto flush = [&]() {
     b.n = nb;
     clock.lap(Stage::contact_detection);
@@ -69,6 +81,7 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
       if constexpr (Tangential && UpdateHistory) shear[k] = b.shear(t);
       visit(static_cast<std::size_t>(b.i[t]), static_cast<std::size_t>(b.j[t]), k, b.input(t), b.force(t));
     }
+    touching += nb;
     nb = 0;
     clock.lap(Stage::force_scatter);
   };
@@ -123,7 +136,7 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
     double touch_rsq[chunk];
     Vec3 touch_del[chunk];
   };
-  [[maybe_unused]] Compacted c;
+  [[maybe_unused]] Compacted cmp;
   for (std::size_t i = 0; i < n_mobile; ++i) {
     const Vec3 xi = x[i];
     const double ri = Uniform ? u.radius : rad[i], mi = Uniform ? u.mass : mass[i];
@@ -135,27 +148,29 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
       return ri + (Uniform ? u.radius : rad[static_cast<std::size_t>(partner[kk])]);
     };
     if constexpr (TwoPass) {
-      for (auto k0 = offset[i]; k0 < offset[i + 1]; k0 += chunk) {
-        const auto k1 = std::min(k0 + chunk, offset[i + 1]);
+      for (auto c0 = row[i]; c0 < row[i + 1]; c0 += chunk) {
+        const auto c1 = std::min(c0 + chunk, row[i + 1]);
         int nt = 0, no = 0;
-        for (auto k = k0; k < k1; ++k) {
+        for (auto c = c0; c < c1; ++c) {
+          const std::int32_t k = pair_at(c);
           const auto kk = static_cast<std::size_t>(k);
           const Vec3 del = separation(kk);
           const double rsq = norm2(del), radsum = contact_distance(kk);
-          const bool touching = rsq < radsum * radsum;
-          c.touch_k[nt] = k;
-          c.touch_del[nt] = del;
-          c.touch_rsq[nt] = rsq;
-          c.open_k[no] = k;
-          nt += touching ? 1 : 0;
-          no += touching ? 0 : 1;
+          const bool touches = rsq < radsum * radsum;
+          cmp.touch_k[nt] = k;
+          cmp.touch_del[nt] = del;
+          cmp.touch_rsq[nt] = rsq;
+          cmp.open_k[no] = k;
+          nt += touches ? 1 : 0;
+          no += touches ? 0 : 1;
         }
         if constexpr (Tangential && UpdateHistory)
-          for (int q = 0; q < no; ++q) shear[static_cast<std::size_t>(c.open_k[q])] = Vec3{};  // opened: forget s
-        for (int q = 0; q < nt; ++q) gather(i, ri, mi, c.touch_k[q], c.touch_del[q], c.touch_rsq[q]);
+          for (int q = 0; q < no; ++q) shear[static_cast<std::size_t>(cmp.open_k[q])] = Vec3{};  // opened: forget s
+        for (int q = 0; q < nt; ++q) gather(i, ri, mi, cmp.touch_k[q], cmp.touch_del[q], cmp.touch_rsq[q]);
       }
     } else {
-      for (auto k = offset[i]; k < offset[i + 1]; ++k) {
+      for (auto c = row[i]; c < row[i + 1]; ++c) {
+        const std::int32_t k = pair_at(c);
         const auto kk = static_cast<std::size_t>(k);
         const Vec3 del = separation(kk);
         const double rsq = norm2(del), radsum = contact_distance(kk);
@@ -168,12 +183,19 @@ void pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, Contact
     }
   }
   if (nb > 0) flush();
+  return touching;
 }
 
 }  // namespace detail
 
-inline bool two_pass_detection(const ForceSettings& fs, const NeighborList& nl) {
-  return fs.detection == Detection::two_pass || (fs.detection == Detection::automatic && nl.pairs() > kTwoPassPairs);
+// Two passes pay where the branch "does this pair touch" follows no pattern
+// the CPU can learn: a long list (kTwoPassPairs) of which many pairs are open
+// (kTwoPassOpen, from the last force stage's count). Either way the same bits.
+inline bool two_pass_detection(const ForceSettings& fs, const NeighborList& nl, bool candidates) {
+  if (fs.detection != Detection::automatic) return fs.detection == Detection::two_pass;
+  const std::size_t tested = candidates ? nl.candidate.size() : nl.pairs();
+  const double open = tested > 0 ? 1.0 - static_cast<double>(nl.touching) / static_cast<double>(tested) : 0.0;
+  return tested > kTwoPassPairs && open > kTwoPassOpen;
 }
 
 // Every touching pair of the list, with its force, shown to
@@ -196,19 +218,25 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
   const ContactParams& cp = fs.contact;
   // The force stage of the paper's monodisperse scenes takes the constant
   // radii and masses; everything else the per-grain arrays.
-  const auto run = [&](auto two_pass) {
-    constexpr bool TP = decltype(two_pass)::value;
+  const auto run = [&](auto two_pass, auto candidates) {
+    constexpr bool TP = decltype(two_pass)::value, C = decltype(candidates)::value;
     if (fs.tangential) {
-      if (!opt.update_history) detail::pair_loop<true, false, false, TP>(s, nl, shear, kernel, cp, u, opt.profile, visit);
-      else if (choice.uniform) detail::pair_loop<true, true, true, TP>(s, nl, shear, kernel, cp, u, opt.profile, visit);
-      else detail::pair_loop<true, true, false, TP>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+      if (!opt.update_history) nl.touching = detail::pair_loop<true, false, false, TP, C>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+      else if (choice.uniform) nl.touching = detail::pair_loop<true, true, true, TP, C>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+      else nl.touching = detail::pair_loop<true, true, false, TP, C>(s, nl, shear, kernel, cp, u, opt.profile, visit);
     } else {
-      if (choice.uniform) detail::pair_loop<false, false, true, TP>(s, nl, shear, kernel, cp, u, opt.profile, visit);
-      else detail::pair_loop<false, false, false, TP>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+      if (choice.uniform) nl.touching = detail::pair_loop<false, false, true, TP, C>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+      else nl.touching = detail::pair_loop<false, false, false, TP, C>(s, nl, shear, kernel, cp, u, opt.profile, visit);
     }
   };
-  if (two_pass_detection(fs, nl)) run(std::true_type{});
-  else run(std::false_type{});
+  const bool two_pass = two_pass_detection(fs, nl, opt.candidates);
+  if (opt.candidates) {
+    if (two_pass) run(std::true_type{}, std::true_type{});
+    else run(std::false_type{}, std::true_type{});
+  } else {
+    if (two_pass) run(std::true_type{}, std::false_type{});
+    else run(std::false_type{}, std::false_type{});
+  }
 }
 
 // Read-only: the contacts of the current state, the list left untouched.
@@ -221,8 +249,8 @@ void for_each_contact(const GrainState& s, const NeighborList& nl, const ForceSe
   choice.magnitudes = true;
   const ContactKernel kernel = contact_kernel(choice);
   const UniformGrains u{};
-  if (fs.tangential) detail::pair_loop<true, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
-  else detail::pair_loop<false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
+  if (fs.tangential) detail::pair_loop<true, false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
+  else detail::pair_loop<false, false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
 }
 
 }  // namespace granstudy

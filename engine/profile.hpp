@@ -13,6 +13,7 @@ namespace granstudy {
 enum class Stage : std::size_t {
   neighbor_check,    // has any grain moved more than skin/2?
   neighbor_rebuild,  // wrap, sort, bin, list, history carried over
+  candidate_choice,  // the listed pairs near enough to touch before a grain moves contact_skin/2
   contact_detection, // which listed pairs touch: gathered into a batch
   force_law,         // the contact law over the batch (SIMD)
   force_scatter,     // forces and torques back onto the grains, history back into the list, gravity
@@ -25,7 +26,7 @@ constexpr std::size_t kStageCount = static_cast<std::size_t>(Stage::count);
 
 inline std::string_view to_string(Stage s) {
   constexpr std::array<std::string_view, kStageCount> names{
-      "neighbor check", "neighbor rebuild", "contact detection", "force law", "force scatter", "integration",
+      "neighbor check", "neighbor rebuild", "candidate choice", "contact detection", "force law", "force scatter", "integration",
       "KE check"};
   return names[static_cast<std::size_t>(s)];
 }

@@ -3,6 +3,7 @@
 // tangential history across rebuilds.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 
 #include "engine/scene.hpp"
@@ -40,6 +41,61 @@ TEST(Neighbor, ListContactsEqualBruteForceAtEveryStep) {
   EXPECT_GT(max_contacts, 100u);
   EXPECT_TRUE(saw_image_pair);
   EXPECT_GT(sim.neighbors().builds, 20);
+}
+
+TEST(Neighbor, ContactCandidatesHoldEveryTouchingPair) {
+  // The force stage tests only the contact candidates (neighbor.hpp): at every
+  // step a listed pair left out must be open and hold no history.
+  Simulation sim(small_violent());
+  std::size_t left_out = 0;
+  for (int k = 0; k < 3000; ++k) {
+    if (k == 1500)
+      for (int q = 0; q < 60000; ++q) sim.step();
+    sim.step();
+    const GrainState& s = sim.state();
+    const NeighborList& nl = sim.neighbors();
+    ASSERT_EQ(nl.candidates_of_build, nl.builds);
+    for (std::size_t i = 0; i < s.n_mobile; ++i) {
+      auto c = nl.candidate_offset[i];
+      for (auto q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
+        if (c < nl.candidate_offset[i + 1] && nl.candidate[static_cast<std::size_t>(c)] == q) {
+          ++c;
+          continue;
+        }
+        ++left_out;
+        const auto kk = static_cast<std::size_t>(q);
+        const auto j = static_cast<std::size_t>(nl.partner[kk]);
+        const Vec3 del{s.x[i].x - s.x[j].x - nl.image_x[kk] * s.Lx, s.x[i].y - s.x[j].y - nl.image_y[kk] * s.Ly,
+                       s.x[i].z - s.x[j].z};
+        ASSERT_GT(std::sqrt(norm2(del)), s.radius[i] + s.radius[j]) << "a touching pair left out, step " << sim.steps();
+        ASSERT_EQ(nl.shear[kk], Vec3{}) << "an open pair kept its history, step " << sim.steps();
+      }
+      ASSERT_EQ(c, nl.candidate_offset[i + 1]) << "candidates in list order";
+    }
+  }
+  EXPECT_GT(left_out, 100000u);
+  EXPECT_GT(sim.neighbors().candidate_choices, 2 * sim.neighbors().builds);
+}
+
+TEST(Neighbor, ContactCandidatesForgetTheHistoryOfPairsLeftOut) {
+  SimParams p = small_violent();
+  p.init_ke = 0.0;
+  Simulation sim(p);
+  for (int k = 0; k < 20000; ++k) sim.step();
+  GrainState s = sim.state();
+  NeighborList nl = sim.neighbors();
+  // Give every listed pair a history, then choose again: only candidates keep it.
+  for (auto& sh : nl.shear) sh = Vec3{1e-3, 2e-3, 3e-3};
+  nl.contact_skin *= 2.0;  // a new skin: chosen again
+  ASSERT_TRUE(refresh_candidates(s, nl));
+  ASSERT_FALSE(refresh_candidates(s, nl)) << "nothing moved: still fresh";
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < nl.pairs(); ++k) kept += nl.shear[k] == Vec3{} ? 0 : 1;
+  EXPECT_EQ(kept, nl.candidate.size());
+  EXPECT_LT(kept, nl.pairs());
+  // A grain moved by half the contact skin makes them stale.
+  s.x[0].z += 0.5 * nl.contact_skin;
+  EXPECT_TRUE(refresh_candidates(s, nl));
 }
 
 TEST(Neighbor, EachPairOnceAndNoBedBedPairs) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <limits>
 
 #include "engine/fpenv.hpp"
 #include "engine/integrate.hpp"
@@ -101,8 +102,8 @@ TEST(Shortcuts, TwoPassDetectionGivesTheOnePassBits) {
       Engine two = one;
       one.fs.detection = Detection::one_pass;
       two.fs.detection = Detection::two_pass;
-      ASSERT_TRUE(two_pass_detection(two.fs, two.nl));
-      ASSERT_FALSE(two_pass_detection(one.fs, one.nl));
+      ASSERT_TRUE(two_pass_detection(two.fs, two.nl, true));
+      ASSERT_FALSE(two_pass_detection(one.fs, one.nl, true));
       const std::int64_t builds = one.nl.builds;
       for (int k = 0; k < 2000; ++k) {
         one.step(one.fs.tangential);
@@ -111,6 +112,30 @@ TEST(Shortcuts, TwoPassDetectionGivesTheOnePassBits) {
       EXPECT_GT(one.nl.builds, builds) << "rebuilds were exercised";
       expect_same(one, two, (std::string(c.name) + (uniform ? ", uniform" : ", per grain")).c_str());
     }
+  }
+}
+
+TEST(Shortcuts, ContactCandidatesGiveTheEveryPairBits) {
+  // The force stage tests only the contact candidates (neighbor.hpp: pairs
+  // within contact_skin when chosen); with an infinite contact_skin every
+  // listed pair is one, as in a plain loop over the list. A violent pour moves
+  // grains far between rebuilds, so candidates are chosen again and again.
+  for (const Case& c : kCases) {
+    Engine inner = poured(c.mu, c.law, c.gamma_t);
+    Engine every = inner;
+    every.nl.contact_skin = std::numeric_limits<double>::infinity();
+    const std::int64_t builds = inner.nl.builds, choices = inner.nl.candidate_choices;
+    std::size_t fewer = 0;
+    for (int k = 0; k < 2000; ++k) {
+      inner.step(inner.fs.tangential);
+      every.step(every.fs.tangential);
+      if (inner.nl.candidate.size() < every.nl.candidate.size()) ++fewer;
+    }
+    ASSERT_EQ(every.nl.candidate.size(), every.nl.pairs()) << c.name;
+    EXPECT_GT(inner.nl.candidate_choices - choices, 2 * (inner.nl.builds - builds))
+        << c.name << ": candidates were chosen again between rebuilds";
+    EXPECT_GT(fewer, 1900U) << c.name << ": fewer pairs tested at almost every step";
+    expect_same(inner, every, c.name);
   }
 }
 
