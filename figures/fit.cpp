@@ -163,10 +163,9 @@ double hard_sphere_chi2(const std::vector<double>& k, const std::vector<double>&
   return c;
 }
 
-double hard_sphere_profile_chi2(const std::vector<double>& k, const std::vector<double>& z,
-                                const std::vector<double>& sigma, double alpha, double* z_inf) {
-  // z = z_inf + a x with x = k^-alpha: a straight line in x, fitted by
-  // weighted linear least squares.
+FixedExponentFit fit_hard_sphere_fixed_exponent(const std::vector<double>& k, const std::vector<double>& z,
+                                                const std::vector<double>& sigma, double alpha) {
+  if (k.size() != z.size() || k.size() < 2) throw std::invalid_argument("a fixed-exponent fit needs >= 2 points");
   const auto w = weights(sigma, k.size());
   double S = 0, Sx = 0, Sy = 0, Sxx = 0, Sxy = 0;
   for (std::size_t i = 0; i < k.size(); ++i) {
@@ -177,10 +176,28 @@ double hard_sphere_profile_chi2(const std::vector<double>& k, const std::vector<
     Sxx += w[i] * x * x;
     Sxy += w[i] * x * z[i];
   }
+  FixedExponentFit r;
+  r.alpha = alpha;
   const double det = S * Sxx - Sx * Sx;
-  const double zi = det != 0 ? (Sxx * Sy - Sx * Sxy) / det : Sy / S;
-  if (z_inf) *z_inf = zi;
-  return hard_sphere_chi2(k, z, sigma, zi, alpha);
+  if (det > 0) {
+    r.z_inf = (Sxx * Sy - Sx * Sxy) / det;
+    r.a = (S * Sxy - Sx * Sy) / det;
+    r.z_inf_err = std::sqrt(Sxx / det);  // the covariance (X^T W X)^-1
+    r.a_err = std::sqrt(S / det);
+  } else {  // every k the same: only the mean is known
+    r.z_inf = Sy / S;
+    r.z_inf_err = r.a_err = kNaN;
+  }
+  r.chi2 = hard_sphere_chi2(k, z, sigma, r.z_inf, alpha);
+  return r;
+}
+
+double hard_sphere_profile_chi2(const std::vector<double>& k, const std::vector<double>& z,
+                                const std::vector<double>& sigma, double alpha, double* z_inf) {
+  // z = z_inf + a x with x = k^-alpha: a straight line in x.
+  const FixedExponentFit f = fit_hard_sphere_fixed_exponent(k, z, sigma, alpha);
+  if (z_inf) *z_inf = f.z_inf;
+  return f.chi2;
 }
 
 ExponentInterval hard_sphere_exponent_interval(const std::vector<double>& k, const std::vector<double>& z,

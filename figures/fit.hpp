@@ -37,6 +37,16 @@ double hard_sphere_chi2(const std::vector<double>& k, const std::vector<double>&
 double hard_sphere_profile_chi2(const std::vector<double>& k, const std::vector<double>& z,
                                 const std::vector<double>& sigma, double alpha, double* z_inf = nullptr);
 
+// z = z_inf + a k^(-alpha) with the exponent given: a straight line in
+// k^(-alpha), by weighted linear least squares. The errors of z_inf and a are
+// those of the points' errors as given (absolute, as the profile interval's;
+// sigma empty: equal weights of 1).
+struct FixedExponentFit {
+  double alpha = 0, z_inf = 0, z_inf_err = 0, a = 0, a_err = 0, chi2 = 0;
+};
+FixedExponentFit fit_hard_sphere_fixed_exponent(const std::vector<double>& k, const std::vector<double>& z,
+                                                const std::vector<double>& sigma, double alpha);
+
 // The exponent's interval where the profile chi^2 is within `delta` (1: one
 // standard deviation) of its minimum, with the points' errors taken as they
 // are (absolute: not rescaled by chi^2/dof). Searched over 0 < alpha <= 5;

@@ -100,6 +100,13 @@ Approach fit_approach(const std::vector<double>& k, const std::vector<double>& z
                              {"chi2_min", pi.chi2_min}, {"z_inf_at_lo", z_lo}, {"z_inf_at_hi", z_hi}};
   if (frictionless)  // the paper's curve (z_inf = 6.01, alpha_n = 0.498, a at its best) against these points
     r.json["paper_curve_delta_chi2"] = hard_sphere_chi2(k, z, w, 6.01, 0.498) - pi.chi2_min;
+  // The limit if the paper's exponent holds: alpha_n = 0.498 frictionless; for
+  // friction the size of the exponent the paper prints (alpha_f ~ -1/4, "a
+  // slower approach", docs/model.md figure 7). delta_chi2 says how much
+  // worse than the best exponent it fits.
+  const FixedExponentFit at = fit_hard_sphere_fixed_exponent(k, z, w, frictionless ? 0.498 : 0.25);
+  r.json["at_paper_exponent"] = {{"alpha", at.alpha},   {"z_inf", at.z_inf}, {"z_inf_err", at.z_inf_err},
+                                 {"a", at.a},           {"chi2", at.chi2},   {"delta_chi2", at.chi2 - pi.chi2_min}};
   return r;
 }
 
@@ -152,6 +159,10 @@ bool fig7(Context& cx) {
       if (row.contains("paper_curve_delta_chi2"))
         paper = ", the paper's z_inf = 6.01, alpha = 0.498: delta chi2 = " +
                 fmt(row["paper_curve_delta_chi2"].get<double>(), "%.2f");
+      const nlohmann::json& at = row["at_paper_exponent"];
+      paper += "; at alpha = " + fmt(at["alpha"].get<double>(), "%g") + ": z_inf = " +
+               fmt(at["z_inf"].get<double>(), "%.4f") + " +- " + fmt(at["z_inf_err"].get<double>(), "%.4f") +
+               " (delta chi2 = " + fmt(at["delta_chi2"].get<double>(), "%.2f") + ")";
       std::fprintf(cx.opt.out,
                    "fig7: mu = %g, eps = %g (pooled errors %.4f): %s; alpha profile (delta chi2 = 1) %s%.3f .. %.3f%s%s\n",
                    key.first, key.second, pooled.front(), describe(f, {"z_inf", "a", "alpha"}).c_str(),

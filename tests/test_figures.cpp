@@ -96,6 +96,36 @@ TEST(Fits, ExponentIntervalIsTheBruteForceProfile) {
   EXPECT_NEAR(r.chi2_min, f.chi2, 1e-4);
 }
 
+TEST(Fits, FixedExponentFitIsTheStraightLineInKToTheMinusAlpha) {
+  // Points on z = 4.8 + 3 k^-1/4 give the line back with chi^2 = 0; the error
+  // of z_inf is the textbook one of a straight line through equally weighted
+  // points, sigma sqrt(sum x^2 / (n sum x^2 - (sum x)^2)), x = k^-1/4.
+  const std::vector<double> k{2e5, 6.3246e5, 2e6, 6.3246e6, 2e7};
+  std::vector<double> z, s(k.size(), 0.02);
+  double sx = 0, sxx = 0;
+  for (double kk : k) {
+    const double x = std::pow(kk, -0.25);
+    z.push_back(4.8 + 3.0 * x);
+    sx += x;
+    sxx += x * x;
+  }
+  const FixedExponentFit f = fit_hard_sphere_fixed_exponent(k, z, s, 0.25);
+  EXPECT_NEAR(f.z_inf, 4.8, 1e-12);
+  EXPECT_NEAR(f.a, 3.0, 1e-9);
+  EXPECT_NEAR(f.chi2, 0.0, 1e-18);
+  const double n = static_cast<double>(k.size());
+  EXPECT_NEAR(f.z_inf_err, 0.02 * std::sqrt(sxx / (n * sxx - sx * sx)), 1e-12);
+  EXPECT_NEAR(f.a_err, 0.02 * std::sqrt(n / (n * sxx - sx * sx)), 1e-9);
+  // Its chi^2 is the profile's at that exponent, and its z_inf the profile's.
+  z[1] += 0.01;
+  double zi = 0;
+  const double c = hard_sphere_profile_chi2(k, z, s, 0.25, &zi);
+  const FixedExponentFit g = fit_hard_sphere_fixed_exponent(k, z, s, 0.25);
+  EXPECT_DOUBLE_EQ(g.chi2, c);
+  EXPECT_DOUBLE_EQ(g.z_inf, zi);
+  EXPECT_GT(g.chi2, 0.1);
+}
+
 TEST(Fits, ExponentIntervalOfAFlatSeriesIsNotBoundedAbove) {
   // Points that do not fall with k: any fast enough decay fits them.
   const std::vector<double> k{2e5, 6.3e5, 2e6, 6.3e6, 2e7};
