@@ -54,8 +54,8 @@ struct Options {
 void usage() {
   std::puts(
       "usage: granstudy-bench [--set KEY=VALUE]... [--dense-steps N] [--pour-steps S] [--simd sse2|avx2|avx512]\n"
-      "                       [--repeat R] [--dense-repeat R] [--tile K] [--no-lammps-settle] [--keep-subnormals] [--no-lammps]\n"
-      "                       [--seeds S1,S2,...] [--lmp PATH] [--workdir DIR]\n"
+      "                       [--repeat R] [--dense-repeat R] [--tile K] [--no-lammps-settle] [--keep-subnormals]\n"
+      "                       [--no-lammps] [--seeds S1,S2,...] [--lmp PATH] [--workdir DIR]\n"
       "\n"
       "Default scene: N = 2000 grains in 10 d x 10 d, phi_i = 0.13, mu = 0.5, eps = 0.88, k_n = 2e5,\n"
       "settled to ke_stop = 1e-8 (checked every 1000 steps) by granstudy and by LAMMPS from the same\n"
@@ -245,9 +245,10 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
   StageProfile prof;
   const Timing dtp = run_fixed(dense_profiled, o.dense_steps, &prof);
   const std::string what = o.dense_from.empty() ? "the settled pile" : o.dense_from;
-  std::printf("\ndense phase: %s%s%s, %lld steps from one data file, best of %d, the codes taking turns\n", what.c_str(),
-              o.tile > 1 ? (" tiled " + std::to_string(o.tile) + " x " + std::to_string(o.tile)).c_str() : "",
-              o.dense_from.empty() ? " kicked (KE 1e-3 per grain)" : "", static_cast<long long>(o.dense_steps), o.dense_repeat);
+  std::printf("\ndense phase: %s%s%s, %lld steps from one data file, best of %d, the codes taking turns\n",
+              what.c_str(), o.tile > 1 ? (" tiled " + std::to_string(o.tile) + " x " + std::to_string(o.tile)).c_str() : "",
+              o.dense_from.empty() ? " kicked (KE 1e-3 per grain)" : "", static_cast<long long>(o.dense_steps),
+              o.dense_repeat);
   const std::size_t nd = dense.state().n_mobile;
   print_row("granstudy", nd, dt);
   std::size_t touching = 0;

@@ -49,7 +49,7 @@ namespace detail {
 // Returns how many pairs touched.
 template <bool Tangential, bool UpdateHistory, bool Uniform, bool TwoPass, bool Candidates, class Visitor>
 std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, ContactKernel kernel,
-               const ContactParams& cp, const UniformGrains& u, StageProfile* profile, Visitor& visit) {
+                      const ContactParams& cp, const UniformGrains& u, StageProfile* profile, Visitor& visit) {
   const std::size_t n_mobile = s.n_mobile;
   const double Lx = s.Lx, Ly = s.Ly;
   const Vec3* __restrict x = s.x.data();
@@ -220,13 +220,19 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
   // radii and masses; everything else the per-grain arrays.
   const auto run = [&](auto two_pass, auto candidates) {
     constexpr bool TP = decltype(two_pass)::value, C = decltype(candidates)::value;
+    const auto loop = [&](auto tangential, auto update_history, auto uniform) {
+      nl.touching = detail::pair_loop<decltype(tangential)::value, decltype(update_history)::value,
+                                      decltype(uniform)::value, TP, C>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+    };
+    using yes = std::true_type;
+    using no = std::false_type;
     if (fs.tangential) {
-      if (!opt.update_history) nl.touching = detail::pair_loop<true, false, false, TP, C>(s, nl, shear, kernel, cp, u, opt.profile, visit);
-      else if (choice.uniform) nl.touching = detail::pair_loop<true, true, true, TP, C>(s, nl, shear, kernel, cp, u, opt.profile, visit);
-      else nl.touching = detail::pair_loop<true, true, false, TP, C>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+      if (!opt.update_history) loop(yes{}, no{}, no{});
+      else if (choice.uniform) loop(yes{}, yes{}, yes{});
+      else loop(yes{}, yes{}, no{});
     } else {
-      if (choice.uniform) nl.touching = detail::pair_loop<false, false, true, TP, C>(s, nl, shear, kernel, cp, u, opt.profile, visit);
-      else nl.touching = detail::pair_loop<false, false, false, TP, C>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+      if (choice.uniform) loop(no{}, no{}, yes{});
+      else loop(no{}, no{}, no{});
     }
   };
   const bool two_pass = two_pass_detection(fs, nl, opt.candidates);
@@ -249,8 +255,10 @@ void for_each_contact(const GrainState& s, const NeighborList& nl, const ForceSe
   choice.magnitudes = true;
   const ContactKernel kernel = contact_kernel(choice);
   const UniformGrains u{};
-  if (fs.tangential) detail::pair_loop<true, false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
-  else detail::pair_loop<false, false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
+  if (fs.tangential)
+    detail::pair_loop<true, false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
+  else
+    detail::pair_loop<false, false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
 }
 
 }  // namespace granstudy
