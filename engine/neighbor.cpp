@@ -15,7 +15,7 @@ namespace {
 // squared displacements is exact in any order. A NaN position never compares
 // greater: a NaN grain is caught by the run's failure check, and forces a
 // rebuild through make_grid's check.
-[[gnu::always_inline]] inline double max_moved2(const GrainState& s, const Vec3* __restrict x0) {
+[[gnu::always_inline]] inline double max_moved2_loop(const GrainState& s, const Vec3* __restrict x0) {
   const Vec3* __restrict x = s.x.data();
   const std::size_t n = s.n_mobile;
   double worst = 0.0;
@@ -28,9 +28,9 @@ namespace {
   return worst;
 }
 
-double moved_sse2(const GrainState& s, const Vec3* x0) { return max_moved2(s, x0); }
-GRANSTUDY_TARGET_AVX2 double moved_avx2(const GrainState& s, const Vec3* x0) { return max_moved2(s, x0); }
-GRANSTUDY_TARGET_AVX512 double moved_avx512(const GrainState& s, const Vec3* x0) { return max_moved2(s, x0); }
+double moved_sse2(const GrainState& s, const Vec3* x0) { return max_moved2_loop(s, x0); }
+GRANSTUDY_TARGET_AVX2 double moved_avx2(const GrainState& s, const Vec3* x0) { return max_moved2_loop(s, x0); }
+GRANSTUDY_TARGET_AVX512 double moved_avx512(const GrainState& s, const Vec3* x0) { return max_moved2_loop(s, x0); }
 
 // The largest squared displacement of a mobile grain from x0 (the same on every path).
 double max_moved2(const GrainState& s, const std::vector<Vec3>& x0, SimdPath path) {
