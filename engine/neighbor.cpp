@@ -62,6 +62,9 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path) {
   const bool history = !nl.shear.empty();
   nl.candidate_offset.assign(n + 1, 0);
   nl.candidate.clear();
+  nl.candidate_partner.clear();
+  nl.candidate_shift_x.clear();
+  nl.candidate_shift_y.clear();
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 xi = s.x[i];
     for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
@@ -70,8 +73,14 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path) {
       const Vec3 del{xi.x - s.x[j].x - nl.image_x[kk] * s.Lx, xi.y - s.x[j].y - nl.image_y[kk] * s.Ly,
                      xi.z - s.x[j].z};
       const double reach = s.radius[i] + s.radius[j] + nl.contact_skin;
-      if (norm2(del) < reach * reach) nl.candidate.push_back(k);
-      else if (history) nl.shear[kk] = Vec3{};  // open: forget s
+      if (norm2(del) < reach * reach) {
+        nl.candidate.push_back(k);
+        nl.candidate_partner.push_back(nl.partner[kk]);
+        nl.candidate_shift_x.push_back(nl.image_x[kk] * s.Lx);
+        nl.candidate_shift_y.push_back(nl.image_y[kk] * s.Ly);
+      } else if (history) {
+        nl.shear[kk] = Vec3{};  // open: forget s
+      }
     }
     nl.candidate_offset[i + 1] = static_cast<std::int32_t>(nl.candidate.size());
   }

@@ -36,6 +36,11 @@ struct NeighborList {
   double contact_skin = 0.01;
   std::vector<std::int32_t> candidate_offset;  // CSR over owners, as `offset`
   std::vector<std::int32_t> candidate;         // list index k, ascending within an owner
+  // Per candidate, what the force stage reads of its pair, so that it reads
+  // it in one stream: the partner j, and the image offsets image_x * Lx and
+  // image_y * Ly (the products it would form, so the same bits).
+  std::vector<std::int32_t> candidate_partner;
+  std::vector<double> candidate_shift_x, candidate_shift_y;
   std::vector<Vec3> x_at_candidates;
   std::int64_t candidates_of_build = -1;  // `builds` when they were chosen
   double candidates_skin = 0.0;           // contact_skin when they were chosen

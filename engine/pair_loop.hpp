@@ -61,9 +61,13 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
   const std::int32_t* __restrict row = Candidates ? nl.candidate_offset.data() : nl.offset.data();
   const std::int32_t* __restrict candidate = nl.candidate.data();
   const auto pair_at = [&](std::int32_t c) { return Candidates ? candidate[c] : c; };
-  const std::int32_t* __restrict partner = nl.partner.data();
+  // The partner and image of tested pair c: a candidate carries them (in one
+  // stream), a listed pair has them in the list.
+  const std::int32_t* __restrict partner = Candidates ? nl.candidate_partner.data() : nl.partner.data();
   const std::int8_t* __restrict imx = nl.image_x.data();
   const std::int8_t* __restrict imy = nl.image_y.data();
+  const double* __restrict shift_x = nl.candidate_shift_x.data();
+  const double* __restrict shift_y = nl.candidate_shift_y.data();
   const Vec3* history = Tangential ? nl.shear.data() : nullptr;
 
   StageClock clock(profile);
@@ -88,9 +92,9 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
 
   // One touching pair into the batch (its separation and squared distance
   // already formed); a full batch goes through the force law.
-  const auto gather = [&](std::size_t i, double ri, double mi, std::int32_t k, const Vec3& del, double rsq) {
+  const auto gather = [&](std::size_t i, double ri, double mi, std::int32_t k, std::size_t j, const Vec3& del,
+                          double rsq) {
     const auto kk = static_cast<std::size_t>(k);
-    const auto j = static_cast<std::size_t>(partner[kk]);
     const bool bed = j >= n_mobile;
     const double rj = Uniform ? u.radius : rad[j];
     const std::size_t t = nb++;
@@ -131,8 +135,8 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
   // One pass: one loop, a branch per pair. Both put the same contacts into
   // the batch in the same order: the same bits.
   constexpr std::int32_t chunk = 32;
-  struct Compacted {  // one chunk's touching pairs (k, separation, r^2) and opened pairs (k)
-    std::int32_t touch_k[chunk], open_k[chunk];
+  struct Compacted {  // one chunk's touching pairs (k, j, separation, r^2) and opened pairs (k)
+    std::int32_t touch_k[chunk], touch_j[chunk], open_k[chunk];
     double touch_rsq[chunk];
     Vec3 touch_del[chunk];
   };
@@ -140,24 +144,25 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
   for (std::size_t i = 0; i < n_mobile; ++i) {
     const Vec3 xi = x[i];
     const double ri = Uniform ? u.radius : rad[i], mi = Uniform ? u.mass : mass[i];
-    const auto separation = [&](std::size_t kk) {
-      const auto j = static_cast<std::size_t>(partner[kk]);
-      return Vec3{xi.x - x[j].x - imx[kk] * Lx, xi.y - x[j].y - imy[kk] * Ly, xi.z - x[j].z};
+    // Tested pair c (a candidate, or list index c) with partner j.
+    const auto separation = [&](std::int32_t c, std::size_t j) {
+      const auto cc = static_cast<std::size_t>(c);
+      const double sx = Candidates ? shift_x[cc] : imx[cc] * Lx, sy = Candidates ? shift_y[cc] : imy[cc] * Ly;
+      return Vec3{xi.x - x[j].x - sx, xi.y - x[j].y - sy, xi.z - x[j].z};
     };
-    const auto contact_distance = [&](std::size_t kk) {
-      return ri + (Uniform ? u.radius : rad[static_cast<std::size_t>(partner[kk])]);
-    };
+    const auto contact_distance = [&](std::size_t j) { return ri + (Uniform ? u.radius : rad[j]); };
     if constexpr (TwoPass) {
       for (auto c0 = row[i]; c0 < row[i + 1]; c0 += chunk) {
         const auto c1 = std::min(c0 + chunk, row[i + 1]);
         int nt = 0, no = 0;
         for (auto c = c0; c < c1; ++c) {
           const std::int32_t k = pair_at(c);
-          const auto kk = static_cast<std::size_t>(k);
-          const Vec3 del = separation(kk);
-          const double rsq = norm2(del), radsum = contact_distance(kk);
+          const auto j = static_cast<std::size_t>(partner[c]);
+          const Vec3 del = separation(c, j);
+          const double rsq = norm2(del), radsum = contact_distance(j);
           const bool touches = rsq < radsum * radsum;
           cmp.touch_k[nt] = k;
+          cmp.touch_j[nt] = static_cast<std::int32_t>(j);
           cmp.touch_del[nt] = del;
           cmp.touch_rsq[nt] = rsq;
           cmp.open_k[no] = k;
@@ -166,19 +171,21 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
         }
         if constexpr (Tangential && UpdateHistory)
           for (int q = 0; q < no; ++q) shear[static_cast<std::size_t>(cmp.open_k[q])] = Vec3{};  // opened: forget s
-        for (int q = 0; q < nt; ++q) gather(i, ri, mi, cmp.touch_k[q], cmp.touch_del[q], cmp.touch_rsq[q]);
+        for (int q = 0; q < nt; ++q)
+          gather(i, ri, mi, cmp.touch_k[q], static_cast<std::size_t>(cmp.touch_j[q]), cmp.touch_del[q],
+                 cmp.touch_rsq[q]);
       }
     } else {
       for (auto c = row[i]; c < row[i + 1]; ++c) {
         const std::int32_t k = pair_at(c);
-        const auto kk = static_cast<std::size_t>(k);
-        const Vec3 del = separation(kk);
-        const double rsq = norm2(del), radsum = contact_distance(kk);
+        const auto j = static_cast<std::size_t>(partner[c]);
+        const Vec3 del = separation(c, j);
+        const double rsq = norm2(del), radsum = contact_distance(j);
         if (rsq >= radsum * radsum) {
-          if constexpr (Tangential && UpdateHistory) shear[kk] = Vec3{};  // the contact opened: forget s
+          if constexpr (Tangential && UpdateHistory) shear[static_cast<std::size_t>(k)] = Vec3{};  // opened: forget s
           continue;
         }
-        gather(i, ri, mi, k, del, rsq);
+        gather(i, ri, mi, k, j, del, rsq);
       }
     }
   }
