@@ -249,6 +249,19 @@ ExponentInterval hard_sphere_exponent_interval(const std::vector<double>& k, con
   return r;
 }
 
+std::vector<double> pooled_seed_errors(const std::vector<double>& stderr_, const std::vector<double>& seeds) {
+  double sum = 0, dof = 0;
+  for (std::size_t i = 0; i < stderr_.size(); ++i)
+    if (stderr_[i] > 0 && std::isfinite(stderr_[i]) && seeds[i] > 1) {
+      sum += (seeds[i] - 1) * seeds[i] * stderr_[i] * stderr_[i];
+      dof += seeds[i] - 1;
+    }
+  const double sd = dof > 0 ? std::sqrt(sum / dof) : 0.0;
+  std::vector<double> e(stderr_.size());
+  for (std::size_t i = 0; i < e.size(); ++i) e[i] = seeds[i] > 0 ? sd / std::sqrt(seeds[i]) : 0.0;
+  return e;
+}
+
 Fit fit_exp_decay(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma) {
   auto f = [](double t, const std::vector<double>& p) { return p[0] + p[1] * std::exp(-p[2] * t); };
   auto g = [](double t, const std::vector<double>& p) {

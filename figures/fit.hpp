@@ -58,6 +58,14 @@ struct ExponentInterval {
 ExponentInterval hard_sphere_exponent_interval(const std::vector<double>& k, const std::vector<double>& z,
                                                const std::vector<double>& sigma, double delta = 1.0);
 
+// Each point's standard error from the seed scatter pooled over the series:
+// the seed standard deviations sd_i = stderr_i sqrt(n_i) pooled by their
+// degrees of freedom n_i - 1, then sd / sqrt(n_i) per point, so that a point
+// with more seeds weighs more. With equal n_i this is sqrt(mean stderr_i^2).
+// Points without a finite, positive error (one seed) count with their n_i
+// but add nothing to the pool; all 0 when no point has one.
+std::vector<double> pooled_seed_errors(const std::vector<double>& stderr_, const std::vector<double>& seeds);
+
 // phi = A + B exp(-C x) (docs/model.md figure 9). Parameters {A, B, C}.
 Fit fit_exp_decay(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma = {});
 

@@ -1,6 +1,7 @@
 // The hard-sphere limit: figure 6 (near-contact g and its exponent) and figure 7 (z against k_n, fitted).
 #include "figures/plot.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -59,18 +60,6 @@ bool fig6(Context& cx) {
 
 namespace {
 
-// sqrt(mean sigma^2) over the finite, positive errors (0 when there are none).
-double pooled_error(const std::vector<double>& e) {
-  double sum = 0;
-  int n = 0;
-  for (double x : e)
-    if (x > 0 && std::isfinite(x)) {
-      sum += x * x;
-      ++n;
-    }
-  return n > 0 ? std::sqrt(sum / n) : 0.0;
-}
-
 struct Approach {
   Fit fit;
   ExponentInterval interval;
@@ -116,11 +105,13 @@ bool fig7(Context& cx) {
   const Table t = query_to_csv(cx, "fig7");
   if (t.rows() == 0) return false;
   std::map<std::pair<double, double>, Series> by;
+  std::map<std::pair<double, double>, std::vector<double>> seeds_of;  // per point, as by's
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const auto key = std::make_pair(t.at(r, "mu"), t.at(r, "eps"));
     auto& s = by[key];
     s.title = "[{/Symbol m}, {/Symbol e}] = [" + fmt(key.first, "%g") + ", " + fmt(key.second, "%g") + "]";
     s.pts.push_back({t.at(r, "kn"), t.at(r, "z"), t.at(r, "z_stderr")});
+    seeds_of[key].push_back(t.at(r, "seeds"));
   }
   std::vector<Series> curves;
   std::string fit_lines;
@@ -128,6 +119,7 @@ bool fig7(Context& cx) {
   int lt = 1;
   for (auto& [key, s] : by) {
     std::vector<double> k, z, e;
+    const std::vector<double>& seeds = seeds_of[key];
     for (const auto& p : s.pts) {
       k.push_back(p[0]);
       z.push_back(p[1]);
@@ -135,17 +127,17 @@ bool fig7(Context& cx) {
     }
     if (k.size() >= 4) {
       // Weights: the seed scatter pooled over the series' k_n (each point's
-      // own standard error comes from four seeds or so and is itself
-      // uncertain by ~40 %: a point whose seeds happen to agree would
+      // own standard error comes from four to eight seeds and is itself
+      // uncertain by 25-40 %: a point whose seeds happen to agree would
       // outweigh all others). The per-point weighting is kept beside it.
-      const std::vector<double> pooled(k.size(), pooled_error(e));
+      const std::vector<double> pooled = pooled_seed_errors(e, seeds);
       const Approach fit = fit_approach(k, z, pooled, key.first == 0.0);
       nlohmann::json row = fit.json;
       row["mu"] = key.first;
       row["eps"] = key.second;
       row["points"] = k.size();
       row["weights"] = "pooled seed scatter";
-      row["pooled_stderr"] = pooled.front();
+      row["pooled_stderr"] = pooled;
       row["per_point_weights"] = fit_approach(k, z, e, key.first == 0.0).json;
       const Fit& f = fit.fit;
       const ExponentInterval& pi = fit.interval;
@@ -164,8 +156,9 @@ bool fig7(Context& cx) {
                fmt(at["z_inf"].get<double>(), "%.4f") + " +- " + fmt(at["z_inf_err"].get<double>(), "%.4f") +
                " (delta chi2 = " + fmt(at["delta_chi2"].get<double>(), "%.2f") + ")";
       std::fprintf(cx.opt.out,
-                   "fig7: mu = %g, eps = %g (pooled errors %.4f): %s; alpha profile (delta chi2 = 1) %s%.3f .. %.3f%s%s\n",
-                   key.first, key.second, pooled.front(), describe(f, {"z_inf", "a", "alpha"}).c_str(),
+                   "fig7: mu = %g, eps = %g (pooled errors %.4f .. %.4f): %s; alpha profile (delta chi2 = 1) %s%.3f .. %.3f%s%s\n",
+                   key.first, key.second, *std::min_element(pooled.begin(), pooled.end()),
+                   *std::max_element(pooled.begin(), pooled.end()), describe(f, {"z_inf", "a", "alpha"}).c_str(),
                    pi.bounded_lo ? "" : "<= ", pi.lo, pi.hi, pi.bounded_hi ? "" : " (not bounded above)", paper.c_str());
     }
     curves.push_back(s);

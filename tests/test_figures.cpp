@@ -126,6 +126,36 @@ TEST(Fits, FixedExponentFitIsTheStraightLineInKToTheMinusAlpha) {
   EXPECT_GT(g.chi2, 0.1);
 }
 
+TEST(Fits, PooledSeedErrorsAreThePooledVarianceOfTheRawSeeds) {
+  // Three points with 4, 8 and 4 seeds. The reference pools the raw
+  // deviations from each point's mean: s^2 = sum (z - mean)^2 / sum (n - 1);
+  // each point's error is then s / sqrt(n).
+  const std::vector<std::vector<double>> raw{
+      {6.10, 6.13, 6.12, 6.09}, {6.05, 6.07, 6.02, 6.06, 6.08, 6.04, 6.05, 6.03}, {6.03, 6.04, 6.06, 6.01}};
+  std::vector<double> stderr_, seeds;
+  double ss = 0, dof = 0;
+  for (const auto& r : raw) {
+    const double n = static_cast<double>(r.size());
+    double mean = 0;
+    for (double z : r) mean += z / n;
+    double dev2 = 0;
+    for (double z : r) dev2 += (z - mean) * (z - mean);
+    ss += dev2;
+    dof += n - 1;
+    stderr_.push_back(std::sqrt(dev2 / (n - 1) / n));
+    seeds.push_back(n);
+  }
+  const std::vector<double> e = pooled_seed_errors(stderr_, seeds);
+  ASSERT_EQ(e.size(), raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) EXPECT_NEAR(e[i], std::sqrt(ss / dof / seeds[i]), 1e-12) << i;
+  EXPECT_LT(e[1], e[0]);  // the point with more seeds weighs more
+  // Equal seed counts: the root mean square of the errors, as before mixed counts.
+  const std::vector<double> same = pooled_seed_errors({0.01, 0.02, 0.0}, {4, 4, 4});
+  for (double x : same) EXPECT_NEAR(x, std::sqrt((0.01 * 0.01 + 0.02 * 0.02) / 2), 1e-15);
+  // One seed everywhere: nothing to pool.
+  for (double x : pooled_seed_errors({0.0, 0.0}, {1, 1})) EXPECT_EQ(x, 0.0);
+}
+
 TEST(Fits, ExponentIntervalOfAFlatSeriesIsNotBoundedAbove) {
   // Points that do not fall with k: any fast enough decay fits them.
   const std::vector<double> k{2e5, 6.3e5, 2e6, 6.3e6, 2e7};
