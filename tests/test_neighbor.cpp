@@ -59,6 +59,11 @@ TEST(Neighbor, ContactCandidatesHoldEveryTouchingPair) {
       auto c = nl.candidate_offset[i];
       for (auto q = nl.offset[i]; q < nl.offset[i + 1]; ++q) {
         if (c < nl.candidate_offset[i + 1] && nl.candidate[static_cast<std::size_t>(c)] == q) {
+          // What a candidate carries is its pair's, as the list has it.
+          const auto cc = static_cast<std::size_t>(c), kk = static_cast<std::size_t>(q);
+          ASSERT_EQ(nl.candidate_partner[cc], nl.partner[kk]);
+          ASSERT_EQ(nl.candidate_shift_x[cc], nl.image_x[kk] * s.Lx);
+          ASSERT_EQ(nl.candidate_shift_y[cc], nl.image_y[kk] * s.Ly);
           ++c;
           continue;
         }
