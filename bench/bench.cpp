@@ -110,7 +110,7 @@ Timing lammps_run(const Options& o, const fs::path& dir, const std::string& tag,
     std::snprintf(buf, sizeof buf, "neighbor %.17g bin\n", p.skin);
     f << buf << "neigh_modify delay 0 every 1 check yes exclude type 2 2\n";
     std::snprintf(buf, sizeof buf, "pair_style gran/%s/history %.17g %.17g %.17g %.17g %.17g 1\n",
-                  p.contact == ContactLaw::hooke ? "hooke" : "hertz", p.kn, p.kt(), p.gamma_n_effective(), p.gamma_t,
+                  p.contact == ContactLaw::hooke ? "hooke" : "hertz", p.kn, p.kt(), p.gamma_n_effective(), p.gamma_t_effective(),
                   p.mu);
     f << buf << "pair_coeff * *\n";
     std::snprintf(buf, sizeof buf, "timestep %.17g\n", p.dt());

@@ -130,6 +130,7 @@ int cmd_simulate(int argc, char** argv) {
                 {"n_bed", sim.state().n_bed()},
                 {"dt", sim.dt()},
                 {"gamma_n", sim.gamma_n()},
+                {"gamma_t", sim.gamma_t()},
                 {"tangential_forces", sim.tangential_forces()}};
     j["measurements"] = measurements_to_json(m);
 
@@ -137,8 +138,8 @@ int cmd_simulate(int argc, char** argv) {
                 r.reason.empty() ? "" : ": ", r.reason.c_str());
     std::printf("grains               %zu mobile, %zu bed, box %g x %g\n", sim.state().n_mobile,
                 sim.state().n_bed(), sim.state().Lx, sim.state().Ly);
-    std::printf("steps                %lld (dt %.4g, gamma_n %.4g)\n", static_cast<long long>(r.steps), sim.dt(),
-                sim.gamma_n());
+    std::printf("steps                %lld (dt %.4g, gamma_n %.4g, gamma_t %.4g)\n", static_cast<long long>(r.steps),
+                sim.dt(), sim.gamma_n(), sim.gamma_t());
     std::printf("wall time            %.2f s, %.3g particle-steps/s\n", r.wall_s, r.particle_steps_per_s);
     print_packing(m);
     if (p.mu > 0) std::printf("sliding contacts     %.4f of bulk contacts (zeta > 0.999)\n", m.sliding_fraction);

@@ -16,6 +16,13 @@ double SimParams::gamma_n_effective() const {
   return contact == ContactLaw::hertz ? hertz_gamma_n_from_eps(kn, eps) : gamma_n_from_eps(kn, eps);
 }
 
+double SimParams::gamma_t_effective() const {
+  if (gamma_t >= 0.0) return gamma_t;
+  // Hertz: gamma_t / gamma_n = sqrt(k_t / k_n), the same damping ratio for the
+  // tangential spring as for the normal one (docs/model.md "Contact law").
+  return contact == ContactLaw::hertz ? gamma_n_effective() * std::sqrt(kt_ratio) : 0.0;
+}
+
 // The time scale of one contact (docs/model.md "Restitution, collision time,
 // time step"): Hooke's sqrt(m/k_n); Hertz's (m/(k_n sqrt(d)))^(2/5) (d/g)^(1/10),
 // the length of a Hertz collision of two grains at impact speed sqrt(gd) over
@@ -166,8 +173,18 @@ const std::vector<Entry>& entries() {
                  [](const SimParams& p) {
                    return p.gamma_n >= 0.0 ? nlohmann::json(p.gamma_n) : nlohmann::json(nullptr);
                  }});
-    number("gamma_t", "tangential damping gamma_t (default 0)", &SimParams::gamma_t,
-           [](double x) { return x >= 0; }, "must be >= 0");
+    t.push_back({{"gamma_t", "number",
+                  "tangential damping gamma_t (default: 0 for hooke, the paper's; gamma_n sqrt(kt_ratio) for hertz)"},
+                 [](SimParams& p, std::string_view k, const RawValue& v) {
+                   if (v.json && v.json->is_null()) { p.gamma_t = -1.0; return; }
+                   const double x = as_number(k, v);
+                   require(x >= 0, k, v, "must be >= 0");
+                   p.gamma_t = x;
+                 },
+                 [](const SimParams& p) {
+                   if (p.gamma_t >= 0.0) return nlohmann::json(p.gamma_t);
+                   return p.contact == ContactLaw::hooke ? nlohmann::json(0.0) : nlohmann::json(nullptr);
+                 }});
     number("mu", "Coulomb friction coefficient (default 0.5); 0 selects the frictionless fast path",
            &SimParams::mu, [](double x) { return x >= 0; }, "must be >= 0");
     number("dt_factor", "time step dt = dt_factor * sqrt(m/k_n); for Hertz dt_factor * (m/k_n)^(2/5), d = g = 1 (default 0.05)", &SimParams::dt_factor,

@@ -33,7 +33,7 @@ struct SimParams {
   double kt_ratio = 2.0 / 7.0; // k_t / k_n
   double eps = 0.88;           // restitution; used only when gamma_n is not given
   double gamma_n = -1.0;       // normal damping; < 0 means "derive from eps"
-  double gamma_t = 0.0;        // tangential damping
+  double gamma_t = -1.0;       // tangential damping; < 0 means "the contact law's default" (gamma_t_effective)
   double mu = 0.5;             // Coulomb friction coefficient
 
   // Integration and stopping (docs/model.md "Restitution..." and "Stopping").
@@ -52,6 +52,9 @@ struct SimParams {
   // Derived quantities.
   double kt() const { return kt_ratio * kn; }
   double gamma_n_effective() const;  // gamma_n if given, else from eps for the contact law (restitution.hpp)
+  // gamma_t if given; else 0 for Hooke (the paper's) and gamma_n_effective() sqrt(kt_ratio)
+  // for Hertz (LIGGGHTS' Hertz default: the tangential dashpot with the normal one's damping ratio).
+  double gamma_t_effective() const;
   double dt() const;                 // dt_factor * sqrt(m/k_n); Hertz: dt_factor * k_n^(-2/5) (m = d = g = 1)
 };
 
@@ -79,7 +82,9 @@ void set_param_json(SimParams& p, std::string_view key, const nlohmann::json& va
 // Cross-key checks (box large enough, etc.). Throws ParamError.
 void validate(const SimParams& p);
 
-// Every key with its value; gamma_n is null when derived from eps.
+// Every key with its value; gamma_n is null when derived from eps, gamma_t
+// null when it is Hertz's default (Hooke's default is written as its value, 0,
+// as before that default depended on the law: every Hooke job keeps its identity).
 nlohmann::json params_to_json(const SimParams& p);
 // And back (a job's stored params_json); throws ParamError for a bad key or value.
 SimParams params_from_json(const nlohmann::json& j);

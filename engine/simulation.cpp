@@ -48,7 +48,7 @@ void Simulation::setup(bool build_list) {
   force_.contact.kn = params_.kn;
   force_.contact.kt = params_.kt();
   force_.contact.gamma_n = params_.gamma_n_effective();
-  force_.contact.gamma_t = params_.gamma_t;
+  force_.contact.gamma_t = params_.gamma_t_effective();
   force_.contact.mu = params_.mu;
   force_.contact.dt = params_.dt();
   nl_.skin = params_.skin;

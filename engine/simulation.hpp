@@ -69,6 +69,7 @@ class Simulation {
   double dt() const { return force_.contact.dt; }
   // The normal damping in use (gamma_n, or derived from eps once at setup).
   double gamma_n() const { return force_.contact.gamma_n; }
+  double gamma_t() const { return force_.contact.gamma_t; }
   // Tangential forces, torques and rotation on (the general path); off on the
   // frictionless fast path.
   bool tangential_forces() const { return force_.tangential; }

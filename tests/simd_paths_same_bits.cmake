@@ -5,7 +5,9 @@
 # are reported and left out; sse2 always runs. (hertz_mu05's MD5 is of the
 # engine since the Hertzian damping became (delta R_eff)^(1/4) and the Hertz
 # time step dt_factor k_n^(-2/5): the pre-SIMD engine had the old damping and
-# dt; every path agreed on each.)
+# dt; every path agreed on each. Since Hertz's default gamma_t is gamma_n
+# sqrt(k_t/k_n), hertz_mu05 sets gamma_t = 0, the default it was written with,
+# and hertz_mu05_default_gamma_t's MD5 is of the engine that brought that default.)
 #   cmake -DGS=path/to/granstudy -DDIR=scratch -P simd_paths_same_bits.cmake
 set(common --set N=400 --set Lx=6 --set Ly=6 --set phi_i=0.2 --set ke_stop=1e-30 --set max_steps=60000
            --set bulk_bottom=1 --set bulk_top=1 --quiet)
@@ -14,7 +16,8 @@ set(cases
   "hooke_mu05|--set,mu=0.5|dc097e789e9f49107ed3fdbbe1467674"
   "hooke_mu0_fast_path|--set,mu=0|16ac32290f0fede09c745b04b4a7b6da"
   "hooke_mu0_general_path|--set,mu=0,--set,fast_path=false|16ac32290f0fede09c745b04b4a7b6da"
-  "hertz_mu05|--set,mu=0.5,--set,contact=hertz|19f0e1d206b7af92ce699826672cab71"
+  "hertz_mu05|--set,mu=0.5,--set,contact=hertz,--set,gamma_t=0|19f0e1d206b7af92ce699826672cab71"
+  "hertz_mu05_default_gamma_t|--set,mu=0.5,--set,contact=hertz|28eb8b8c9f5e93dc1627ad4c3f43dc13"
   "hooke_gamma_t|--set,mu=0.3,--set,gamma_t=20,--set,kn=2e6|c44a66b318b5b602fa000fbc8f4bf500")
 file(MAKE_DIRECTORY ${DIR})
 set(ran 0)

@@ -20,7 +20,7 @@ TEST(Params, DefaultsAreThePapers) {
   EXPECT_EQ(p.kn, 2e5);
   EXPECT_DOUBLE_EQ(p.kt(), 2.0 / 7.0 * 2e5);
   EXPECT_EQ(p.eps, 0.88);
-  EXPECT_EQ(p.gamma_t, 0.0);
+  EXPECT_EQ(p.gamma_t_effective(), 0.0);  // Hooke: the paper's gamma_t = 0
   EXPECT_EQ(p.mu, 0.5);
   EXPECT_EQ(p.phi_i, 0.13);
   EXPECT_EQ(p.ke_stop, 1e-8);
@@ -64,6 +64,34 @@ TEST(Params, BadKeysAndValuesNameThemselves) {
   SimParams small;
   small.Lx = 3.0;
   EXPECT_THROW(validate(small), ParamError);
+}
+
+TEST(Params, HertzTangentialDampingHasTheNormalDampingRatio) {
+  // Hertz's default gamma_t: for a dashpot beside a spring the damping ratio
+  // is gamma / (2 sqrt(k/m)); gamma_t = gamma_n sqrt(k_t/k_n) gives the
+  // tangential spring the normal one's ratio.
+  SimParams p;
+  set_param(p, "contact", "hertz");
+  const double ratio_n = p.gamma_n_effective() / (2.0 * std::sqrt(p.kn));
+  const double ratio_t = p.gamma_t_effective() / (2.0 * std::sqrt(p.kt()));
+  EXPECT_GT(p.gamma_t_effective(), 0.0);
+  EXPECT_NEAR(ratio_t, ratio_n, 1e-12 * ratio_n);
+  // Given, it wins, for either law; 0 is the undamped tangential spring.
+  set_param(p, "gamma_t", "0");
+  EXPECT_EQ(p.gamma_t_effective(), 0.0);
+  set_param(p, "contact", "hooke");
+  set_param(p, "gamma_t", "12.5");
+  EXPECT_EQ(p.gamma_t_effective(), 12.5);
+  // In JSON the Hertz default is null; Hooke's is written as its value, 0,
+  // so that a Hooke job's parameters (and identity) are what they were
+  // before the default depended on the law.
+  SimParams hooke, hertz;
+  set_param(hertz, "contact", "hertz");
+  EXPECT_EQ(params_to_json(hooke).at("gamma_t"), nlohmann::json(0.0));
+  EXPECT_TRUE(params_to_json(hertz).at("gamma_t").is_null());
+  SimParams back = params_from_json(params_to_json(hertz));
+  EXPECT_EQ(back.gamma_t_effective(), hertz.gamma_t_effective());
+  EXPECT_THROW(set_param(p, "gamma_t", "-1"), ParamError);
 }
 
 TEST(Params, JsonRoundTrip) {
