@@ -9,9 +9,9 @@ set grid
 set key outside bottom center vertical
 set format x '10^{%L}'
 set title 'z = z_∞ + a k_n^{-{/Symbol a}}; paper, frictionless: z_∞ = 6.01 ± 0.02, {/Symbol a} = 0.498 ± 0.002'
-plot 'fig7.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.032 ± 0.003, {/Symbol a} = 0.749 (Δχ^2 = 1: 0.55 … 1.01)", \
+plot 'fig7.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.025 ± 0.004, {/Symbol a} = 0.665 (Δχ^2 = 1: 0.53 … 0.83)", \
      'fig7.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 2.099 ± 27.135, {/Symbol a} = 0.007 (Δχ^2 = 1: ≤ 0.00 … 0.13)", \
-     6.031777666 + 826.3154524*x**(-0.7487471738) with lines dt 2 lc 1 notitle, \
+     6.024944242 + 309.268938*x**(-0.664686547) with lines dt 2 lc 1 notitle, \
      2.099073594 + 3.138916785*x**(-0.006834504705) with lines dt 2 lc 2 notitle, \
      6.0 with lines dt 3 lc 'black' title 'isostatic z = 6', 4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset output
@@ -26,9 +26,9 @@ set grid
 set key outside bottom center vertical
 set format x '10^{%L}'
 set title 'z = z_∞ + a k_n^{-{/Symbol a}}; paper, frictionless: z_∞ = 6.01 ± 0.02, {/Symbol a} = 0.498 ± 0.002'
-plot 'fig7.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.032 ± 0.003, {/Symbol a} = 0.749 (Δχ^2 = 1: 0.55 … 1.01)", \
+plot 'fig7.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.025 ± 0.004, {/Symbol a} = 0.665 (Δχ^2 = 1: 0.53 … 0.83)", \
      'fig7.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 2.099 ± 27.135, {/Symbol a} = 0.007 (Δχ^2 = 1: ≤ 0.00 … 0.13)", \
-     6.031777666 + 826.3154524*x**(-0.7487471738) with lines dt 2 lc 1 notitle, \
+     6.024944242 + 309.268938*x**(-0.664686547) with lines dt 2 lc 1 notitle, \
      2.099073594 + 3.138916785*x**(-0.006834504705) with lines dt 2 lc 2 notitle, \
      6.0 with lines dt 3 lc 'black' title 'isostatic z = 6', 4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset output
