@@ -89,6 +89,21 @@ void require(bool ok, std::string_view key, const RawValue& v, const char* why) 
 }
 
 using Setter = std::function<void(SimParams&, std::string_view, const RawValue&)>;
+
+// A damping rate that may be left to be derived: JSON null (or no value)
+// means -1, "derive it" (gamma_n from eps, gamma_t from the contact law);
+// otherwise a number >= 0.
+Setter derived_or_number(double SimParams::*field) {
+  return [field](SimParams& p, std::string_view k, const RawValue& v) {
+    if (v.json && v.json->is_null()) {
+      p.*field = -1.0;
+      return;
+    }
+    const double x = as_number(k, v);
+    require(x >= 0, k, v, "must be >= 0");
+    p.*field = x;
+  };
+}
 using Getter = std::function<nlohmann::json(const SimParams&)>;
 
 // One parameter: its name and help, how it is read (text or JSON, range-checked)
@@ -164,23 +179,13 @@ const std::vector<Entry>& entries() {
     number("eps", "coefficient of restitution (default 0.88); gamma_n, if given, wins", &SimParams::eps,
            [](double x) { return x > 0 && x <= 1; }, "must be in (0, 1]");
     t.push_back({{"gamma_n", "number", "normal damping gamma_n (default: derived from eps); wins over eps"},
-                 [](SimParams& p, std::string_view k, const RawValue& v) {
-                   if (v.json && v.json->is_null()) { p.gamma_n = -1.0; return; }
-                   const double x = as_number(k, v);
-                   require(x >= 0, k, v, "must be >= 0");
-                   p.gamma_n = x;
-                 },
+                 derived_or_number(&SimParams::gamma_n),
                  [](const SimParams& p) {
                    return p.gamma_n >= 0.0 ? nlohmann::json(p.gamma_n) : nlohmann::json(nullptr);
                  }});
     t.push_back({{"gamma_t", "number",
                   "tangential damping gamma_t (default: 0 for hooke, the paper's; gamma_n sqrt(kt_ratio) for hertz)"},
-                 [](SimParams& p, std::string_view k, const RawValue& v) {
-                   if (v.json && v.json->is_null()) { p.gamma_t = -1.0; return; }
-                   const double x = as_number(k, v);
-                   require(x >= 0, k, v, "must be >= 0");
-                   p.gamma_t = x;
-                 },
+                 derived_or_number(&SimParams::gamma_t),
                  [](const SimParams& p) {
                    if (p.gamma_t >= 0.0) return nlohmann::json(p.gamma_t);
                    return p.contact == ContactLaw::hooke ? nlohmann::json(0.0) : nlohmann::json(nullptr);
