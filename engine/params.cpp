@@ -89,9 +89,10 @@ void require(bool ok, std::string_view key, const RawValue& v, const char* why) 
 }
 
 using Setter = std::function<void(SimParams&, std::string_view, const RawValue&)>;
+using Getter = std::function<nlohmann::json(const SimParams&)>;
 
-// A damping rate that may be left to be derived: JSON null (or no value)
-// means -1, "derive it" (gamma_n from eps, gamma_t from the contact law);
+// A damping rate that may be left to be derived: JSON null means
+// -1, "derive it" (gamma_n from eps, gamma_t from the contact law);
 // otherwise a number >= 0.
 Setter derived_or_number(double SimParams::*field) {
   return [field](SimParams& p, std::string_view k, const RawValue& v) {
@@ -104,7 +105,6 @@ Setter derived_or_number(double SimParams::*field) {
     p.*field = x;
   };
 }
-using Getter = std::function<nlohmann::json(const SimParams&)>;
 
 // One parameter: its name and help, how it is read (text or JSON, range-checked)
 // and how it is written back (params_to_json): the one place a key is defined.
