@@ -70,14 +70,14 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path) {
     for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
       const auto kk = static_cast<std::size_t>(k);
       const auto j = static_cast<std::size_t>(nl.partner[kk]);
-      const Vec3 del{xi.x - s.x[j].x - nl.image_x[kk] * s.Lx, xi.y - s.x[j].y - nl.image_y[kk] * s.Ly,
-                     xi.z - s.x[j].z};
+      const double shift_x = nl.image_x[kk] * s.Lx, shift_y = nl.image_y[kk] * s.Ly;
+      const Vec3 del{xi.x - s.x[j].x - shift_x, xi.y - s.x[j].y - shift_y, xi.z - s.x[j].z};
       const double reach = s.radius[i] + s.radius[j] + nl.contact_skin;
       if (norm2(del) < reach * reach) {
         nl.candidate.push_back(k);
         nl.candidate_partner.push_back(nl.partner[kk]);
-        nl.candidate_shift_x.push_back(nl.image_x[kk] * s.Lx);
-        nl.candidate_shift_y.push_back(nl.image_y[kk] * s.Ly);
+        nl.candidate_shift_x.push_back(shift_x);
+        nl.candidate_shift_y.push_back(shift_y);
       } else if (history) {
         nl.shear[kk] = Vec3{};  // open: forget s
       }
