@@ -43,7 +43,7 @@ constexpr const char* kSlurmHelp =
     "Exit status: 0 done, 1 sbatch failed, 2 bad input or no Slurm commands on PATH.\n";
 
 constexpr const char* kMergeHelp =
-    "usage: granstudy merge SHARD.db... --into OUT.db [--manifest FILE]\n"
+    "usage: granstudy merge SHARD.db... --into OUT.db [--manifest FILE] [--results-only]\n"
     "\n"
     "Merges granstudy databases (the shard files of `granstudy slurm submit`, or any) into OUT.db by\n"
     "job identity: studies, jobs, runs, results, distributions, final grains and checkpoints. Each\n"
@@ -52,6 +52,11 @@ constexpr const char* kMergeHelp =
     "twice changes nothing. OUT.db is written whole or not at all (a temporary, then a rename).\n"
     "--manifest (found by itself beside a shards/ directory): list the jobs of the submitted study\n"
     "that are done in no input.\n"
+    "--results-only: OUT.db keeps no states (final grains, checkpoints): a study's results and\n"
+    "distributions in a file small enough to keep beside its figures. figure and query read it;\n"
+    "merged into a database it brings its jobs as done, so a resumed study runs only the rest;\n"
+    "export and figure 1 need the states; a job not done in it starts again. A job done in two\n"
+    "files is compared on its results where one of them holds no state.\n"
     "\n"
     "Exit status: 0 merged (and every manifest job done), 1 merged but manifest jobs missing,\n"
     "2 bad input or a conflict (OUT.db unchanged).\n";
@@ -142,6 +147,8 @@ int cmd_merge(int argc, char** argv) {
     }
     const std::string into = a.value("into");
     std::string manifest = a.value("manifest");
+    db::MergeOptions opt;
+    opt.results_only = a.flag("results-only");
     const auto inputs = a.positionals();
     a.finish();
     if (into.empty()) throw UsageError("merge needs --into OUT.db");
@@ -169,7 +176,7 @@ int cmd_merge(int argc, char** argv) {
       const auto m = runner::read_manifest(manifest);
       for (const auto& j : m.at("jobs")) manifest_jobs.push_back(j.at("job_id").get<std::string>());
     }
-    const db::MergeStats total = db::merge_files(inputs, into, stderr);
+    const db::MergeStats total = db::merge_files(inputs, into, stderr, opt);
     std::printf("merged %zu inputs into %s: %zu jobs new, %zu replaced, %zu already there\n", inputs.size(),
                 into.c_str(), total.jobs_added, total.jobs_replaced, total.jobs_same);
     if (!manifest_jobs.empty()) {

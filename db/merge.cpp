@@ -45,6 +45,15 @@ bool same_rows(Database& db, const std::string& table, const std::string& cols, 
   return true;
 }
 
+// Whether job ?1 has its final state (final checkpoint) in `schema`: a
+// results-only file (merge --results-only) has none.
+bool has_state(Database& db, const char* schema, const std::string& job_id) {
+  Stmt st = db.prepare(std::string("SELECT count(*) FROM ") + schema + ".checkpoints WHERE job_id = ?1 AND final = 1");
+  st.bind(1, job_id);
+  st.step();
+  return st.int64(0) != 0;
+}
+
 // The final states of job ?1 in both files agree but for the wall time in them.
 bool same_final_state(Database& db, const std::string& job_id, const std::string& out_name) {
   std::optional<std::string> blobs[2];
@@ -132,14 +141,20 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
             take = true;
             ++stats.jobs_replaced;
           } else if (r_in == 3 && r_out == 3) {
+            // The states are compared where both files hold them; a
+            // results-only file (no states) is compared on its results.
+            const bool state_in = has_state(out, "src", id), state_out = has_state(out, "main", id);
+            const bool both_states = state_in && state_out;
             const bool same = same_rows(out, "results", result_cols, id) &&
                               same_rows(out, "distributions", dist_cols, id) &&
-                              same_rows(out, "final_grains", grain_cols, id) &&
-                              same_final_state(out, id, out_name);
+                              (!both_states || (same_rows(out, "final_grains", grain_cols, id) &&
+                                                same_final_state(out, id, out_name)));
             if (!same)
               throw MergeConflict("job " + id + " is done in both " + input_path + " and " + out_name +
                                   " with different results");
-            ++stats.jobs_same;
+            // The same job, and only the input holds its state: take it.
+            take = state_in && !state_out;
+            ++(take ? stats.jobs_replaced : stats.jobs_same);
           } else if (r_in == r_out && r_in == 1) {
             // Both still to run: keep the checkpoint that got further.
             step_of.reset();
@@ -195,7 +210,8 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
   return stats;
 }
 
-MergeStats merge_files(const std::vector<std::string>& inputs, const std::string& into, std::FILE* log) {
+MergeStats merge_files(const std::vector<std::string>& inputs, const std::string& into, std::FILE* log,
+                       const MergeOptions& opt) {
   namespace fs = std::filesystem;
   for (const auto& in : inputs) check_merge_input(in);
   if (fs::exists(into)) {
@@ -231,6 +247,17 @@ MergeStats merge_files(const std::vector<std::string>& inputs, const std::string
         total.jobs_same += s.jobs_same;
         total.jobs_kept += s.jobs_kept;
         total.runs_added += s.runs_added;
+      }
+      if (opt.results_only) {
+        out.transaction([&] {
+          out.exec("DELETE FROM final_grains");
+          out.exec("DELETE FROM checkpoints");
+          // A job still to run loses its checkpoint, so it starts again: say so.
+          out.exec(
+              "UPDATE jobs SET state = 'pending', claimed_by = NULL, lease_expires = NULL "
+              "WHERE state = 'running'");
+        });
+        out.exec("VACUUM");
       }
       Stmt ic = out.prepare("PRAGMA integrity_check");
       ic.step();

@@ -34,9 +34,19 @@ void check_merge_input(const std::string& path);
 // Merge one input into `out` in one transaction (all or nothing). A job done
 // in both with different science rows (results but their wall time,
 // distributions, final grains, the final state but its wall time) throws MergeConflict naming
-// the job and both files.
+// the job and both files; the states are compared only where both files hold
+// them (a results-only file holds none), and a state only the input holds is taken.
 // `out_name` is how messages name the output (it may be written under a temporary name).
 MergeStats merge_database(Database& out, const std::string& input_path, const std::string& out_name);
+
+struct MergeOptions {
+  // Leave out every job's state (final grains and checkpoints): a file of a
+  // study's results and distributions, small enough to keep beside its
+  // figures. `figure` and `query` read it; merged into a database it brings
+  // its jobs as done (a resumed study runs only the rest); `export` and
+  // figure 1 need the states; a job not yet done in it starts again.
+  bool results_only = false;
+};
 
 // Merge the input files into the file `into` (created if absent), all or
 // nothing: every input is checked first (check_merge_input, and `into` too if
@@ -44,7 +54,9 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
 // VACUUM INTO, with a rollback journal), checked, and renamed over `into`.
 // Refuses an `into` that another process has open (a non-empty -wal file).
 // Says what each input brought on `log`.
-MergeStats merge_files(const std::vector<std::string>& inputs, const std::string& into, std::FILE* log);
+// With results_only, `into` holds no state afterwards (MergeOptions).
+MergeStats merge_files(const std::vector<std::string>& inputs, const std::string& into, std::FILE* log,
+                       const MergeOptions& opt = {});
 
 // Of these job ids, those that have not ended (done or stalled) in `db`, absent ones included.
 std::vector<std::string> jobs_not_ended(Database& db, const std::vector<std::string>& job_ids);

@@ -3,7 +3,8 @@
 # the other, merge into a database whose science tables equal a one-process
 # run; merging twice changes nothing; a job computed differently in two
 # inputs is an error naming it and leaves the output as it was; a job of the
-# manifest that no input has done is reported; bad inputs are refused.
+# manifest that no input has done is reported; bad inputs are refused; a
+# results-only file (--results-only) holds the results without the states.
 #   tests/run_shards_merge.sh GRANSTUDY WORKDIR SOURCE_DIR
 set -euo pipefail
 GS=$1
@@ -36,6 +37,26 @@ before=$(sqlite3 merged.db .dump | md5sum)
 # The one-process database merges too: the same jobs, identical.
 "$GS" merge single.db --into merged.db 2>&1 | grep -q "0 jobs new, 0 replaced, 8 already there" || fail "merging the one-process run"
 before=$(sqlite3 merged.db .dump | md5sum)  # (with the one-process run's runs added)
+
+# A results-only file: no states, the same results and distributions; it
+# merges back into the full database as the same jobs (nothing changes), the
+# full one brings the states back into it, and a study on it has nothing to run.
+"$GS" merge merged.db --into slim.db --results-only > /dev/null 2>&1 || fail "results-only merge failed"
+[[ $(sqlite3 slim.db "SELECT (SELECT count(*) FROM checkpoints) + (SELECT count(*) FROM final_grains)") == 0 ]] ||
+  fail "a results-only file holds states"
+[[ $(stat -c %s slim.db) -lt $(( $(stat -c %s merged.db) / 2 )) ]] || fail "the results-only file is not smaller"
+bash "$SRC/tests/science_tables.sh" slim.db | grep -v '^grain|\|^final_state|' > slim.txt
+grep -v '^grain|\|^final_state|' single.txt > single_results.txt
+cmp -s slim.txt single_results.txt || fail "the results-only file's results differ from a one-process run"
+out=$("$GS" merge slim.db --into merged.db 2>&1)
+grep -q "into merged.db: 0 jobs new, 0 replaced, 8 already there" <<< "$out" ||
+  fail "merging the results-only file into the full one: $out"
+[[ $(sqlite3 merged.db .dump | md5sum) == "$before" ]] || fail "merging the results-only file changed the full one"
+cp slim.db slim_states.db
+out=$("$GS" merge merged.db --into slim_states.db 2>&1)
+grep -q "into slim_states.db: 0 jobs new, 8 replaced" <<< "$out" || fail "the states did not come back: $out"
+bash "$SRC/tests/science_tables.sh" slim_states.db | cmp -s - single.txt || fail "states merged back differ"
+"$GS" run tiny.json --db slim.db --dry-run | grep -q "0 of 8 jobs would run" || fail "a study on the results-only file reruns jobs"
 
 # A conflict names the job and leaves the output untouched.
 cp s0.db bad.db
