@@ -19,7 +19,7 @@ int cmd_figure(int argc, char** argv) {
                 "fits. Names: fig1 ... fig9, accuracy. `all` draws every figure whose jobs are all done\n"
                 "and names the studies the others are missing. --out defaults to figures-out, --studies\n"
                 "(where the study files are, to know which jobs a figure needs) to studies. --study draws\n"
-                "from another study's jobs (the queries' :study parameter), e.g. --study quick.");
+                "from that study's jobs alone (figure 6 reads fig2 and fig7 without it), e.g. --study quick.");
       return 0;
     }
     figures::FigureOptions opt;

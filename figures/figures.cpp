@@ -44,10 +44,17 @@ const Figure& find_figure(const std::string& name) {
   throw std::invalid_argument("unknown figure '" + name + "' (fig1 ... fig9, accuracy, all)");
 }
 
-std::vector<std::string> studies_needed(const Figure& f, const std::string& study) {
-  std::vector<std::string> out{study};
-  if (!f.also.empty() && f.also != study) out.emplace_back(f.also);
+// A figure's own studies, or only the one that --study names.
+std::vector<std::string> studies_needed(const Figure& f, const FigureOptions& opt) {
+  if (!opt.study.empty()) return {opt.study};
+  std::vector<std::string> out{std::string(f.study)};
+  if (!f.also.empty()) out.emplace_back(f.also);
   return out;
+}
+
+Context context(db::Database& d, const Figure& f, const FigureOptions& opt) {
+  const std::vector<std::string> studies = studies_needed(f, opt);
+  return Context{d, opt, fs::path(opt.out_dir), studies.front(), studies.size() > 1 ? studies[1] : std::string()};
 }
 
 // ------------------------------------------------------------ missing jobs
@@ -113,9 +120,8 @@ int draw(const std::string& name, const FigureOptions& opt) {
   const Figure& f = find_figure(name);
   db::Database d(opt.db_path, db::OpenMode::read_only);
   fs::create_directories(opt.out_dir);
-  const std::string study = opt.study.empty() ? std::string(f.study) : opt.study;
-  Context cx{d, opt, fs::path(opt.out_dir), study};
-  const Completeness c = completeness(d, opt, studies_needed(f, study));
+  Context cx = context(d, f, opt);
+  const Completeness c = completeness(d, opt, studies_needed(f, opt));
   if (!f.draw(cx)) {
     std::fprintf(opt.out, "%s: no done jobs yet", name.c_str());
     for (const auto& m : c.studies_missing) std::fprintf(opt.out, "; %s", m.c_str());
@@ -139,15 +145,14 @@ int draw_all(const FigureOptions& opt) {
   int drawn = 0;
   for (const Figure& f : kFigures) {
     const std::string name(f.name);
-    const std::string study = opt.study.empty() ? std::string(f.study) : opt.study;
-    const Completeness c = completeness(d, opt, studies_needed(f, study));
+    const Completeness c = completeness(d, opt, studies_needed(f, opt));
     if (!c.studies_missing.empty()) {
       std::fprintf(opt.out, "%s: not drawn, missing jobs:", name.c_str());
       for (const auto& m : c.studies_missing) std::fprintf(opt.out, " %s", m.c_str());
       std::fprintf(opt.out, "\n");
       continue;
     }
-    Context cx{d, opt, fs::path(opt.out_dir), study};
+    Context cx = context(d, f, opt);
     if (f.draw(cx)) {
       save_fits(cx, name);
       std::fprintf(opt.out, "%s: wrote %s/%s.{csv,png,svg}", name.c_str(), opt.out_dir.c_str(), name.c_str());

@@ -9,10 +9,11 @@
 
 namespace granstudy::figures {
 
-Table run_query(db::Database& d, const std::string& sql, const std::string& study) {
+Table run_query(db::Database& d, const std::string& sql, const std::string& study, const std::string& also) {
   Table t;
   db::Stmt st = d.prepare(sql);
   st.bind_named(":study", study);
+  st.bind_named(":also", also.empty() ? study : also);
   for (int c = 0; c < st.columns(); ++c) t.columns.push_back(st.name(c));
   while (st.step()) {
     std::vector<std::optional<double>> n;
@@ -100,7 +101,7 @@ std::string plot_series(const std::string& dat, const std::vector<Series>& serie
 
 
 Table query_to_csv(Context& cx, const std::string& name) {
-  Table t = run_query(cx.db, query_text(name), cx.study);
+  Table t = run_query(cx.db, query_text(name), cx.study, cx.also);
   write_csv(cx.dir / (name + ".csv"), t);
   return t;
 }

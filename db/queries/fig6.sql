@@ -1,11 +1,12 @@
 -- Figure 6: g against the gap h = r/d - 1 near contact, log bins (10 per
--- decade), for each (mu, k_n) with eps = 0.88 in studies fig2 and fig7.
+-- decade), for each (mu, k_n) with eps = 0.88 in studies fig2 and fig7 (or
+-- the one study of --study).
 -- Bins with no pair in any seed are left out (log axes).
 SELECT j.mu, j.kn, sqrt(d.lo * d.hi) AS h, count(*) AS seeds, avg(d.value) AS g,
        sqrt(max(avg(d.value * d.value) - avg(d.value) * avg(d.value), 0.0) / nullif(count(*) - 1, 0)) AS g_stderr
 FROM jobs j JOIN distributions d USING (job_id)
 WHERE d.kind = 'g_near_contact' AND j.eps = 0.88
-  AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name IN (:study, 'fig7'))
+  AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name IN (:study, :also))
   AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)
 GROUP BY j.mu, j.kn, d.bin
 HAVING avg(d.value) > 0
