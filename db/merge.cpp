@@ -249,13 +249,10 @@ MergeStats merge_files(const std::vector<std::string>& inputs, const std::string
         total.runs_added += s.runs_added;
       }
       if (opt.results_only) {
+        // (A job not done loses its checkpoint with them: it starts again.)
         out.transaction([&] {
           out.exec("DELETE FROM final_grains");
           out.exec("DELETE FROM checkpoints");
-          // A job still to run loses its checkpoint, so it starts again: say so.
-          out.exec(
-              "UPDATE jobs SET state = 'pending', claimed_by = NULL, lease_expires = NULL "
-              "WHERE state = 'running'");
         });
         out.exec("VACUUM");
       }
