@@ -61,6 +61,10 @@ add_test(NAME figure.on_the_quick_study
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figure_smoke.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/figure_smoke
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(figure.on_the_quick_study PROPERTIES TIMEOUT 900)
+# The committed figures are what the committed results (studies/results/) give.
+add_test(NAME figure.committed_results
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/committed_results.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/committed_results
+          ${PROJECT_SOURCE_DIR})
 
 # Every SIMD path this CPU has gives the scalar engine's bits (golden MD5s).
 add_test(NAME engine.simd_paths_same_bits

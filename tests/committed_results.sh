@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The committed figures are what the committed results give: each results
+# file of studies/results/ (a study's jobs without their states, `granstudy
+# merge --results-only`), redrawn, gives the committed CSV and fits byte for
+# byte, and is left unchanged by it.
+#   tests/committed_results.sh GRANSTUDY WORKDIR SOURCE_DIR
+set -euo pipefail
+GS=$1
+DIR=$2
+SRC=$3
+rm -rf "$DIR" && mkdir -p "$DIR"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+n=0
+# results file (studies/results/NAME.db), figure, study, the committed name (studies/figures/NAME.*)
+while read -r results fig study name; do
+  [[ -z $results || $results == \#* ]] && continue
+  db="$SRC/studies/results/$results.db"
+  [[ -f $db ]] || fail "$db is missing"
+  before=$(md5sum < "$db")
+  out="$DIR/$results-$fig"
+  "$GS" figure "$fig" --db "$db" --study "$study" --studies "$SRC/studies" --out "$out" > /dev/null
+  [[ $(md5sum < "$db") == "$before" ]] || fail "drawing $fig changed $db"
+  for ext in csv fits.json; do
+    [[ -f "$SRC/studies/figures/$name.$ext" ]] || continue
+    cmp -s "$out/$fig.$ext" "$SRC/studies/figures/$name.$ext" ||
+      fail "$fig from $results.db differs from studies/figures/$name.$ext: $(diff "$out/$fig.$ext" "$SRC/studies/figures/$name.$ext" | head -4)"
+    n=$((n + 1))
+  done
+done <<'LIST'
+fig7_tall fig7 fig7_tall fig7_tall
+fig7_tall fig6 fig7_tall fig6_tall
+LIST
+echo "committed results: $n committed files redrawn byte for byte"
