@@ -44,7 +44,7 @@ struct Table {
 
 // Runs a figure's SQL with :study bound, and :also (the other study a figure
 // reads, or the study itself when there is none).
-Table run_query(db::Database& d, const std::string& sql, const std::string& study, const std::string& also = "");
+Table run_query(db::Database& d, const std::string& sql, const std::string& study, const std::string& also);
 
 struct Series {
   std::string title;
