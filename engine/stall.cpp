@@ -1,20 +1,54 @@
 #include "engine/stall.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <numeric>
 #include <vector>
 
 namespace granstudy {
 
-std::string describe_stall(const GrainState& s, bool rotation, const StallWatch& w, std::int64_t step,
-                           double ke_per_grain, double window_time) {
+namespace {
+
+// Grain g's touching contacts (with grains or the bed) and the smallest angle,
+// in degrees, between its spin axis and a contact normal. Once, at a stall:
+// a scan of the whole list.
+struct SpinAxis {
+  int contacts = 0;
+  double angle_deg = 90.0;
+};
+
+SpinAxis spin_axis(const GrainState& s, const NeighborList& nl, std::size_t g) {
+  SpinAxis a;
+  const double wn = norm(s.omega[g]);
+  if (!(wn > 0.0)) return a;
+  const Vec3 axis = (1.0 / wn) * s.omega[g];
+  double best = 0.0;  // the largest |cos| between the axis and a normal
+  for (std::size_t i = 0; i < s.n_mobile; ++i)
+    for (auto k = static_cast<std::size_t>(nl.offset[i]); k < static_cast<std::size_t>(nl.offset[i + 1]); ++k) {
+      const auto j = static_cast<std::size_t>(nl.partner[k]);
+      if (i != g && j != g) continue;
+      const Vec3 del = s.x[i] - (s.x[j] + Vec3{nl.image_x[k] * s.Lx, nl.image_y[k] * s.Ly, 0.0});
+      const double rsum = s.radius[i] + s.radius[j];
+      const double rsq = norm2(del);
+      if (!(rsq < rsum * rsum) || rsq == 0.0) continue;
+      ++a.contacts;
+      best = std::max(best, std::abs(dot(axis, del)) / std::sqrt(rsq));
+    }
+  if (a.contacts > 0) a.angle_deg = std::acos(std::min(1.0, best)) * 180.0 / 3.14159265358979323846;
+  return a;
+}
+
+}  // namespace
+
+std::string describe_stall(const GrainState& s, const NeighborList& nl, bool rotation, const StallWatch& w,
+                           std::int64_t step, double ke_per_grain, double window_time) {
   const std::size_t n = s.n_mobile;
-  std::vector<double> ke(n);
+  std::vector<double> ke(n), ke_rot(n, 0.0);
   double total = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    ke[i] = 0.5 * s.mass[i] * norm2(s.v[i]);
-    if (rotation) ke[i] += 0.5 * sphere_inertia(s.mass[i], s.radius[i]) * norm2(s.omega[i]);
+    if (rotation) ke_rot[i] = 0.5 * sphere_inertia(s.mass[i], s.radius[i]) * norm2(s.omega[i]);
+    ke[i] = 0.5 * s.mass[i] * norm2(s.v[i]) + ke_rot[i];
     total += ke[i];
   }
   std::vector<std::size_t> order(n);
@@ -35,6 +69,15 @@ std::string describe_stall(const GrainState& s, bool rotation, const StallWatch&
     std::snprintf(buf, sizeof buf, "%s id %d at (%.2f, %.2f, %.2f) %.3g%%", k ? "," : "", s.tag[i] + 1, s.x[i].x,
                   s.x[i].y, s.x[i].z, total > 0 ? 100.0 * ke[i] / total : 0.0);
     out += buf;
+    if (ke[i] > 0.0 && ke_rot[i] >= 0.5 * ke[i]) {
+      const SpinAxis a = spin_axis(s, nl, i);
+      if (a.contacts == 0)
+        std::snprintf(buf, sizeof buf, " (rotation %.3g%%, no contacts)", 100.0 * ke_rot[i] / ke[i]);
+      else
+        std::snprintf(buf, sizeof buf, " (rotation %.3g%%, %d contact%s, spin axis %.2g deg from a contact normal)",
+                      100.0 * ke_rot[i] / ke[i], a.contacts, a.contacts == 1 ? "" : "s", a.angle_deg);
+      out += buf;
+    }
   }
   // How concentrated the KE is: a rattler or a leak holds it in a few grains,
   // a collective motion (creep, an avalanche) spreads it over many.

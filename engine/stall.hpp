@@ -15,6 +15,7 @@
 #include <limits>
 #include <string>
 
+#include "engine/neighbor.hpp"
 #include "engine/state.hpp"
 
 namespace granstudy {
@@ -44,8 +45,13 @@ struct StallWatch {
 
 // Why a job stalled, in one line: the step, its KE per grain against the
 // lowest, and the grains that hold most of the kinetic energy (tag, position,
-// share), so that a rattler or a leak can be found in the final state.
-std::string describe_stall(const GrainState& s, bool rotation, const StallWatch& w, std::int64_t step,
-                           double ke_per_grain, double window_time);
+// share), so that a rattler or a leak can be found in the final state. A
+// listed grain whose KE is mostly rotation also gets its rotational share, its
+// contacts and the angle between its spin axis and the nearest contact
+// normal: a grain spinning about the line through its contacts slides on
+// none of them, and nothing in the model brakes that spin (docs/model.md
+// "Stopping", the axial spinner).
+std::string describe_stall(const GrainState& s, const NeighborList& nl, bool rotation, const StallWatch& w,
+                           std::int64_t step, double ke_per_grain, double window_time);
 
 }  // namespace granstudy

@@ -57,6 +57,56 @@ TEST(Stall, ConstantKineticEnergyStallsAfterStallTime) {
   EXPECT_NE(r.reason.find("grains id 1 at (2.34, 5.00, 5.00) 90%, id 2 at (7.00, 5.11, 5.00) 10%; half the KE in 1 of 2 grains"), std::string::npos) << r.reason;
 }
 
+// The axial spinner (docs/model.md "Stopping"): a grain held between two
+// antipodal contacts, spinning about the line through them, slides on
+// neither (its surface moves along each contact's circle of zero tangential
+// velocity), and the model has no twisting torque, so its spin is kept exactly
+// and the job stalls. The reason says so: rotation, two contacts, the spin
+// axis along a contact normal. (A frictional pile's job that would not settle
+// held all of its KE in two such grains: README "Figure 7".)
+TEST(Stall, AxialSpinnerKeepsItsSpinAndTheReasonSaysSo) {
+  SimParams p = drifting();
+  p.bed = true;
+  p.mu = 0.5;
+  p.gamma_t = 0.0;
+  const Vec3 c{5, 5, 5};
+  const double d = 1.0 - 1e-3;  // overlap 1e-3 with each fixed sphere
+  GrainState s = test::grains({{c, {}}, {c + Vec3{0, 0, d}, {}}, {c - Vec3{0, 0, d}, {}}});
+  s.n_mobile = 1;
+  const Vec3 spin{0, 0, 0.1};
+  s.omega[0] = spin;
+  Simulation sim(p, s);
+  const RunResult r = sim.run();
+  ASSERT_EQ(r.status, RunStatus::stalled) << r.reason;
+  EXPECT_EQ(sim.state().omega[0].x, spin.x);
+  EXPECT_EQ(sim.state().omega[0].y, spin.y);
+  EXPECT_EQ(sim.state().omega[0].z, spin.z);
+  EXPECT_NE(r.reason.find("id 1 at (5.00, 5.00, 5.00) 100% (rotation 100%, 2 contacts, spin axis 0 deg from a contact normal)"),
+            std::string::npos)
+      << r.reason;
+}
+
+// The same grain spun about an axis 30 degrees from the contacts' line: the
+// reason gives that angle (a grain that slides is braked by friction, and its
+// description tells it from the axial spinner).
+TEST(Stall, SpinAxisAngleIsMeasuredFromTheNearestContactNormal) {
+  SimParams p = drifting();
+  p.bed = true;
+  const Vec3 c{5, 5, 5};
+  const double d = 1.0 - 1e-3;
+  GrainState s = test::grains({{c, {}}, {c + Vec3{0, 0, d}, {}}, {c - Vec3{0, 0, d}, {}}});
+  s.n_mobile = 1;
+  s.omega[0] = {0.5, 0, std::sqrt(3.0) / 2};
+  NeighborList nl;
+  NeighborScratch scratch;
+  rebuild(s, nl, scratch, false);
+  StallWatch w;
+  const std::string why = describe_stall(s, nl, true, w, 1000, 1.0, 1.0);
+  EXPECT_NE(why.find("(rotation 100%, 2 contacts, spin axis 30 deg from a contact normal)"), std::string::npos) << why;
+  // Without rotation (the frictionless fast path) nothing is said of spin.
+  EXPECT_EQ(describe_stall(s, nl, false, w, 1000, 1.0, 1.0).find("rotation"), std::string::npos);
+}
+
 TEST(Stall, StallTimeZeroRunsToMaxSteps) {
   SimParams p = drifting();
   p.stall_time = 0.0;
