@@ -27,7 +27,7 @@ while read -r results fig study name; do
     n=$((n + 1))
   done
 done <<'LIST'
-fig7_tall fig7 fig7_tall fig7_tall
+fig7_tall fig7 fig7_tall fig7
 fig7_tall fig6 fig7_tall fig6_tall
 LIST
 echo "committed results: $n committed files redrawn byte for byte"

@@ -9,10 +9,10 @@ set grid
 set key outside bottom center vertical
 set format x '10^{%L}'
 set title 'z = z_∞ + a k_n^{-{/Symbol a}}; paper, frictionless: z_∞ = 6.01 ± 0.02, {/Symbol a} = 0.498 ± 0.002'
-plot 'fig7.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.025 ± 0.004, {/Symbol a} = 0.665 (Δχ^2 = 1: 0.53 … 0.83)", \
-     'fig7.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 2.099 ± 27.135, {/Symbol a} = 0.007 (Δχ^2 = 1: ≤ 0.00 … 0.13)", \
-     6.024944242 + 309.268938*x**(-0.664686547) with lines dt 2 lc 1 notitle, \
-     2.099073594 + 3.138916785*x**(-0.006834504705) with lines dt 2 lc 2 notitle, \
+plot 'fig7.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.006 ± 0.004, {/Symbol a} = 0.501 (Δχ^2 = 1: 0.46 … 0.54)", \
+     'fig7.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.794 ± 0.012, {/Symbol a} = 0.543 (Δχ^2 = 1: 0.40 … 0.70)", \
+     6.006411089 + 60.15547919*x**(-0.5010294506) with lines dt 2 lc 1 notitle, \
+     4.793889318 + 76.40923289*x**(-0.5431092053) with lines dt 2 lc 2 notitle, \
      6.0 with lines dt 3 lc 'black' title 'isostatic z = 6', 4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset output
 reset
@@ -26,9 +26,9 @@ set grid
 set key outside bottom center vertical
 set format x '10^{%L}'
 set title 'z = z_∞ + a k_n^{-{/Symbol a}}; paper, frictionless: z_∞ = 6.01 ± 0.02, {/Symbol a} = 0.498 ± 0.002'
-plot 'fig7.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.025 ± 0.004, {/Symbol a} = 0.665 (Δχ^2 = 1: 0.53 … 0.83)", \
-     'fig7.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 2.099 ± 27.135, {/Symbol a} = 0.007 (Δχ^2 = 1: ≤ 0.00 … 0.13)", \
-     6.024944242 + 309.268938*x**(-0.664686547) with lines dt 2 lc 1 notitle, \
-     2.099073594 + 3.138916785*x**(-0.006834504705) with lines dt 2 lc 2 notitle, \
+plot 'fig7.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.006 ± 0.004, {/Symbol a} = 0.501 (Δχ^2 = 1: 0.46 … 0.54)", \
+     'fig7.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.794 ± 0.012, {/Symbol a} = 0.543 (Δχ^2 = 1: 0.40 … 0.70)", \
+     6.006411089 + 60.15547919*x**(-0.5010294506) with lines dt 2 lc 1 notitle, \
+     4.793889318 + 76.40923289*x**(-0.5431092053) with lines dt 2 lc 2 notitle, \
      6.0 with lines dt 3 lc 'black' title 'isostatic z = 6', 4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset output
