@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <numeric>
 #include <vector>
 
@@ -35,7 +36,7 @@ SpinAxis spin_axis(const GrainState& s, const NeighborList& nl, std::size_t g) {
       ++a.contacts;
       best = std::max(best, std::abs(dot(axis, del)) / std::sqrt(rsq));
     }
-  if (a.contacts > 0) a.angle_deg = std::acos(std::min(1.0, best)) * 180.0 / 3.14159265358979323846;
+  if (a.contacts > 0) a.angle_deg = std::acos(std::min(1.0, best)) * 180.0 / std::numbers::pi;
   return a;
 }
 

@@ -90,8 +90,6 @@ TEST(Stall, AxialSpinnerKeepsItsSpinAndTheReasonSaysSo) {
 // reason gives that angle (a grain that slides is braked by friction, and its
 // description tells it from the axial spinner).
 TEST(Stall, SpinAxisAngleIsMeasuredFromTheNearestContactNormal) {
-  SimParams p = drifting();
-  p.bed = true;
   const Vec3 c{5, 5, 5};
   const double d = 1.0 - 1e-3;
   GrainState s = test::grains({{c, {}}, {c + Vec3{0, 0, d}, {}}, {c - Vec3{0, 0, d}, {}}});
