@@ -142,7 +142,7 @@ RunResult Simulation::run(const RunControl& control) {
     if (ke < params_.ke_stop) return finish(RunStatus::converged, {});
     if (stall_.observe(ke, step_, stall_steps))
       return finish(RunStatus::stalled,
-                    describe_stall(state_, nl_, force_.tangential, stall_, step_, ke, params_.stall_time));
+                    describe_stall(state_, nl_, force_, stall_, step_, ke, params_.stall_time));
     if (step_ >= params_.max_steps)
       return finish(RunStatus::not_converged, "max_steps reached before ke_stop (KE per grain " +
                                                   std::to_string(ke) + ")");

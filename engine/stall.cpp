@@ -7,43 +7,40 @@
 #include <numeric>
 #include <vector>
 
+#include "engine/pair_loop.hpp"
+
 namespace granstudy {
 
 namespace {
 
 // Grain g's touching contacts (with grains or the bed) and the smallest angle,
 // in degrees, between its spin axis and a contact normal. Once, at a stall:
-// a scan of the whole list.
+// the read-only pair loop over the whole list.
 struct SpinAxis {
   int contacts = 0;
   double angle_deg = 90.0;
 };
 
-SpinAxis spin_axis(const GrainState& s, const NeighborList& nl, std::size_t g) {
+SpinAxis spin_axis(const GrainState& s, const NeighborList& nl, const ForceSettings& fs, std::size_t g) {
   SpinAxis a;
   const double wn = norm(s.omega[g]);
   if (!(wn > 0.0)) return a;
   const Vec3 axis = (1.0 / wn) * s.omega[g];
   double best = 0.0;  // the largest |cos| between the axis and a normal
-  for (std::size_t i = 0; i < s.n_mobile; ++i)
-    for (auto k = static_cast<std::size_t>(nl.offset[i]); k < static_cast<std::size_t>(nl.offset[i + 1]); ++k) {
-      const auto j = static_cast<std::size_t>(nl.partner[k]);
-      if (i != g && j != g) continue;
-      const Vec3 del = s.x[i] - (s.x[j] + Vec3{nl.image_x[k] * s.Lx, nl.image_y[k] * s.Ly, 0.0});
-      const double rsum = s.radius[i] + s.radius[j];
-      const double rsq = norm2(del);
-      if (!(rsq < rsum * rsum) || rsq == 0.0) continue;
-      ++a.contacts;
-      best = std::max(best, std::abs(dot(axis, del)) / std::sqrt(rsq));
-    }
+  for_each_contact(s, nl, fs, [&](std::size_t i, std::size_t j, std::size_t, const ContactInput& c, const ContactForce&) {
+    if (i != g && j != g) return;
+    ++a.contacts;
+    best = std::max(best, std::abs(dot(axis, c.del)) / std::sqrt(c.rsq));
+  });
   if (a.contacts > 0) a.angle_deg = std::acos(std::min(1.0, best)) * 180.0 / std::numbers::pi;
   return a;
 }
 
 }  // namespace
 
-std::string describe_stall(const GrainState& s, const NeighborList& nl, bool rotation, const StallWatch& w,
+std::string describe_stall(const GrainState& s, const NeighborList& nl, const ForceSettings& fs, const StallWatch& w,
                            std::int64_t step, double ke_per_grain, double window_time) {
+  const bool rotation = fs.tangential;  // off only on the frictionless fast path
   const std::size_t n = s.n_mobile;
   std::vector<double> ke(n), ke_rot(n, 0.0);
   double total = 0.0;
@@ -71,7 +68,7 @@ std::string describe_stall(const GrainState& s, const NeighborList& nl, bool rot
                   s.x[i].y, s.x[i].z, total > 0 ? 100.0 * ke[i] / total : 0.0);
     out += buf;
     if (ke[i] > 0.0 && ke_rot[i] >= 0.5 * ke[i]) {
-      const SpinAxis a = spin_axis(s, nl, i);
+      const SpinAxis a = spin_axis(s, nl, fs, i);
       if (a.contacts == 0)
         std::snprintf(buf, sizeof buf, " (rotation %.3g%%, no contacts)", 100.0 * ke_rot[i] / ke[i]);
       else

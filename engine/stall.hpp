@@ -15,6 +15,7 @@
 #include <limits>
 #include <string>
 
+#include "engine/force.hpp"
 #include "engine/neighbor.hpp"
 #include "engine/state.hpp"
 
@@ -50,8 +51,8 @@ struct StallWatch {
 // contacts and the angle between its spin axis and the nearest contact
 // normal: a grain spinning about the line through its contacts slides on
 // none of them, and nothing in the model brakes that spin (docs/model.md
-// "Stopping", the axial spinner).
-std::string describe_stall(const GrainState& s, const NeighborList& nl, bool rotation, const StallWatch& w,
+// "Stopping", the axial spinner). Rotation counts where fs.tangential is on.
+std::string describe_stall(const GrainState& s, const NeighborList& nl, const ForceSettings& fs, const StallWatch& w,
                            std::int64_t step, double ke_per_grain, double window_time);
 
 }  // namespace granstudy

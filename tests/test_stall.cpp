@@ -90,19 +90,23 @@ TEST(Stall, AxialSpinnerKeepsItsSpinAndTheReasonSaysSo) {
 // reason gives that angle (a grain that slides is braked by friction, and its
 // description tells it from the axial spinner).
 TEST(Stall, SpinAxisAngleIsMeasuredFromTheNearestContactNormal) {
+  SimParams p = drifting();
+  p.bed = true;
+  p.mu = 0.5;
   const Vec3 c{5, 5, 5};
   const double d = 1.0 - 1e-3;
   GrainState s = test::grains({{c, {}}, {c + Vec3{0, 0, d}, {}}, {c - Vec3{0, 0, d}, {}}});
   s.n_mobile = 1;
   s.omega[0] = {0.5, 0, std::sqrt(3.0) / 2};
-  NeighborList nl;
-  NeighborScratch scratch;
-  rebuild(s, nl, scratch, false);
-  StallWatch w;
-  const std::string why = describe_stall(s, nl, true, w, 1000, 1.0, 1.0);
+  const Simulation sim(p, s);
+  const StallWatch w;
+  const std::string why = describe_stall(sim.state(), sim.neighbors(), sim.force_settings(), w, 1000, 1.0, 1.0);
   EXPECT_NE(why.find("(rotation 100%, 2 contacts, spin axis 30 deg from a contact normal)"), std::string::npos) << why;
   // Without rotation (the frictionless fast path) nothing is said of spin.
-  EXPECT_EQ(describe_stall(s, nl, false, w, 1000, 1.0, 1.0).find("rotation"), std::string::npos);
+  ForceSettings frictionless = sim.force_settings();
+  frictionless.tangential = false;
+  EXPECT_EQ(describe_stall(sim.state(), sim.neighbors(), frictionless, w, 1000, 1.0, 1.0).find("rotation"),
+            std::string::npos);
 }
 
 TEST(Stall, StallTimeZeroRunsToMaxSteps) {
