@@ -6,9 +6,10 @@
 
 namespace granstudy {
 
-void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, StageProfile* profile) {
+void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, StageProfile* profile,
+                    std::optional<double> since_candidates2) {
   StageClock clock(profile);
-  const bool chose = refresh_candidates(s, nl, fs.simd);
+  const bool chose = refresh_candidates(s, nl, fs.simd, since_candidates2);
   clock.lap(chose ? Stage::candidate_choice : Stage::neighbor_check);
   std::fill(s.f.begin(), s.f.end(), Vec3{});
   if (fs.tangential) std::fill(s.torque.begin(), s.torque.end(), Vec3{});

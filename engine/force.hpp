@@ -2,6 +2,8 @@
 // neighbor list with the contact law's kernel, add gravity.
 #pragma once
 
+#include <optional>
+
 #include "engine/contact.hpp"
 #include "engine/neighbor.hpp"
 #include "engine/params.hpp"
@@ -40,6 +42,8 @@ struct ForceSettings {
 // Forces and torques on every mobile grain for the current positions and
 // velocities; advances the tangential history in the list. With a profile,
 // charges its time to the detection, force-law and scatter stages.
-void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, StageProfile* profile = nullptr);
+// `since_candidates2`: the step's moved2_since_candidates (neighbor.hpp), if measured.
+void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, StageProfile* profile = nullptr,
+                    std::optional<double> since_candidates2 = std::nullopt);
 
 }  // namespace granstudy

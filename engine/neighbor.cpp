@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace granstudy {
@@ -42,21 +43,34 @@ double max_moved2(const GrainState& s, const std::vector<Vec3>& x0, SimdPath pat
   return moved_sse2(s, x0.data());
 }
 
-}  // namespace
-
-bool needs_rebuild(const GrainState& s, const NeighborList& nl, SimdPath path) {
-  if (nl.x_at_build.size() != s.n_mobile || nl.offset.size() != s.n_mobile + 1) return true;
-  return max_moved2(s, nl.x_at_build, path) > 0.25 * nl.skin * nl.skin;
+bool candidates_fresh(const GrainState& s, const NeighborList& nl) {
+  return nl.candidates_of_build == nl.builds && nl.candidates_skin == nl.contact_skin &&
+         nl.x_at_candidates.size() == s.n_mobile && nl.candidate_offset.size() == s.n_mobile + 1;
 }
 
-bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path) {
+}  // namespace
+
+double moved2_since_candidates(const GrainState& s, const NeighborList& nl, SimdPath path) {
+  if (!candidates_fresh(s, nl)) return std::numeric_limits<double>::infinity();
+  return max_moved2(s, nl.x_at_candidates, path);
+}
+
+bool needs_rebuild(const GrainState& s, const NeighborList& nl, SimdPath path, double since_candidates2) {
+  if (nl.x_at_build.size() != s.n_mobile || nl.offset.size() != s.n_mobile + 1) return true;
+  const double half_skin = 0.5 * nl.skin;
+  // (The 10 % margin is far above the rounding of either displacement.)
+  if (std::sqrt(since_candidates2) + nl.candidates_drift <= 0.9 * half_skin) return false;
+  return max_moved2(s, nl.x_at_build, path) > half_skin * half_skin;
+}
+
+bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, std::optional<double> since_candidates2) {
   // A pair left out had a gap of at least contact_skin; it closes only once
   // its two grains have moved that far together, one of them half of it. The
   // limit keeps a margin of 10 % of that below any rounding.
   const double half = 0.45 * nl.contact_skin;
-  const bool fresh = nl.candidates_of_build == nl.builds && nl.candidates_skin == nl.contact_skin &&
-                     nl.x_at_candidates.size() == s.n_mobile && nl.candidate_offset.size() == s.n_mobile + 1;
-  if (fresh && max_moved2(s, nl.x_at_candidates, path) <= half * half) return false;
+  if (candidates_fresh(s, nl) &&
+      (since_candidates2 ? *since_candidates2 : max_moved2(s, nl.x_at_candidates, path)) <= half * half)
+    return false;
 
   const std::size_t n = s.n_mobile;
   const bool history = !nl.shear.empty();
@@ -85,6 +99,8 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path) {
     nl.candidate_offset[i + 1] = static_cast<std::int32_t>(nl.candidate.size());
   }
   nl.x_at_candidates.assign(s.x.begin(), s.x.begin() + static_cast<std::ptrdiff_t>(n));
+  nl.candidates_drift = nl.x_at_build.size() == n ? std::sqrt(max_moved2(s, nl.x_at_build, path))
+                                                  : std::numeric_limits<double>::infinity();
   nl.candidates_of_build = nl.builds;
   nl.candidates_skin = nl.contact_skin;
   ++nl.candidate_choices;

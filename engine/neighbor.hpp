@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
+#include <optional>
 #include <vector>
 
 #include "engine/simd.hpp"
@@ -42,6 +44,10 @@ struct NeighborList {
   std::vector<std::int32_t> candidate_partner;
   std::vector<double> candidate_shift_x, candidate_shift_y;
   std::vector<Vec3> x_at_candidates;
+  // How far the grains had moved from x_at_build when the candidates were
+  // chosen (the largest displacement): with the displacement since the choice
+  // it bounds every displacement since the build (needs_rebuild).
+  double candidates_drift = 0.0;
   std::int64_t candidates_of_build = -1;  // `builds` when they were chosen
   double candidates_skin = 0.0;           // contact_skin when they were chosen
   std::int64_t candidate_choices = 0;
@@ -63,15 +69,30 @@ struct NeighborScratch {
   std::vector<std::int32_t> tmp_int;
 };
 
+// The largest squared displacement of a mobile grain since the contact
+// candidates were chosen, or +infinity when they are stale (chosen for
+// another list, contact skin or number of grains). Measured once per step, it
+// serves both checks below.
+double moved2_since_candidates(const GrainState& s, const NeighborList& nl, SimdPath path = SimdPath::sse2);
+
 // True once any mobile grain has moved more than skin/2 since the last build
-// (`path`: the instruction set of the check; the answer is the same on every path).
-bool needs_rebuild(const GrainState& s, const NeighborList& nl, SimdPath path = SimdPath::sse2);
+// (`path`: the instruction set of the check; the answer is the same on every
+// path). With `since_candidates2` (moved2_since_candidates of the current
+// positions) most steps need no pass over the grains: the displacement since
+// the choice plus the candidates' drift bounds every displacement since the
+// build (the triangle inequality), and while that bound stays under 90 % of
+// skin/2 no grain can have moved skin/2, which is what the pass would find.
+// Above it, the pass decides. Either way the same answer.
+bool needs_rebuild(const GrainState& s, const NeighborList& nl, SimdPath path = SimdPath::sse2,
+                   double since_candidates2 = std::numeric_limits<double>::infinity());
 
 // Choose the contact candidates again when the list was rebuilt since, or a
 // grain has moved close to contact_skin/2 since they were chosen. A listed pair
 // left out is open now, so its history is forgotten now, as the pair loop
-// would (docs/model.md). True when it chose.
-bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path = SimdPath::sse2);
+// would (docs/model.md). True when it chose. `since_candidates2`: the step's
+// moved2_since_candidates, measured here when not given.
+bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path = SimdPath::sse2,
+                        std::optional<double> since_candidates2 = std::nullopt);
 
 // Wrap positions into the box, optionally sort the mobile grains along the
 // cell grid (better cache use), and rebuild the list, keeping history.

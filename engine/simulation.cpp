@@ -79,13 +79,17 @@ void Simulation::advance() {
   StageClock clock(profile_);
   initial_integrate(state_, dt, rotation, force_.simd, force_.uniform);
   clock.lap(Stage::integration);
-  const bool rebuild_now = needs_rebuild(state_, nl_, force_.simd);
+  // One pass over the grains, how far they moved since the contact
+  // candidates were chosen, serves the rebuild check (in most steps) and the
+  // candidates' own check (neighbor.hpp).
+  const double moved2 = moved2_since_candidates(state_, nl_, force_.simd);
+  const bool rebuild_now = needs_rebuild(state_, nl_, force_.simd, moved2);
   clock.lap(Stage::neighbor_check);
   if (rebuild_now) {
     rebuild(state_, nl_, scratch_, true);
     clock.lap(Stage::neighbor_rebuild);
   }
-  compute_forces(state_, nl_, force_, profile_);
+  compute_forces(state_, nl_, force_, profile_, rebuild_now ? std::nullopt : std::optional<double>(moved2));
   clock = StageClock(profile_);
   final_integrate(state_, dt, rotation, force_.simd, force_.uniform);
   clock.lap(Stage::integration);

@@ -82,6 +82,40 @@ TEST(Neighbor, ContactCandidatesHoldEveryTouchingPair) {
   EXPECT_GT(sim.neighbors().candidate_choices, 2 * sim.neighbors().builds);
 }
 
+TEST(Neighbor, RebuildCheckFromTheCandidatesGivesTheAnswerOfTheFullPass) {
+  // needs_rebuild answers most steps from the displacement since the contact
+  // candidates were chosen plus their drift from the build (neighbor.hpp).
+  // It must say what the pass over the grains says, on both sides of skin/2.
+  // Push the grain that had drifted farthest from the build on along its
+  // drift: without the drift term, or with no margin, the answers part.
+  Simulation sim(small_violent());
+  for (int k = 0; k < 20000 && !(sim.neighbors().candidates_drift > 0.2 * sim.neighbors().skin); ++k) sim.step();
+  GrainState s = sim.state();
+  const NeighborList nl = sim.neighbors();
+  ASSERT_GT(nl.candidates_drift, 0.2 * nl.skin) << "found no state whose candidates had drifted";
+  std::size_t far = 0;
+  double far2 = 0.0;
+  for (std::size_t i = 0; i < s.n_mobile; ++i) {
+    const Vec3 d = nl.x_at_candidates[i] - nl.x_at_build[i];
+    if (norm2(d) > far2) far2 = norm2(d), far = i;
+  }
+  const Vec3 along = (1.0 / std::sqrt(far2)) * (nl.x_at_candidates[far] - nl.x_at_build[far]);
+  int shortcut = 0, yes = 0, no = 0;
+  for (int q = 0; q <= 120; ++q) {
+    const double d = q * 0.005 * nl.skin;
+    s.x[far] = nl.x_at_candidates[far] + d * along;
+    const double moved2 = moved2_since_candidates(s, nl);
+    ASSERT_TRUE(std::isfinite(moved2));
+    const bool full = needs_rebuild(s, nl);
+    ASSERT_EQ(needs_rebuild(s, nl, SimdPath::sse2, moved2), full) << "pushed " << d;
+    if (std::sqrt(moved2) + nl.candidates_drift <= 0.45 * nl.skin) ++shortcut;
+    (full ? yes : no) += 1;
+  }
+  EXPECT_GT(shortcut, 0);
+  EXPECT_GT(yes, 0);
+  EXPECT_GT(no, shortcut) << "some answers without a rebuild came from the pass";
+}
+
 TEST(Neighbor, ContactCandidatesForgetTheHistoryOfPairsLeftOut) {
   SimParams p = small_violent();
   p.init_ke = 0.0;
