@@ -23,7 +23,7 @@ void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, St
   opt.candidates = true;
   if (fs.tangential) {
     for_each_contact(s, nl, fs, opt,
-                     [&](std::size_t i, std::size_t j, std::size_t, const ContactInput&, const ContactForce& cf) {
+                     [&](std::size_t i, std::size_t j, const ContactInput&, const ContactForce& cf) {
                        f[i] += cf.force;
                        f[j] -= cf.force;
                        tq[i] -= rad[i] * cf.n_cross_ft;
@@ -31,7 +31,7 @@ void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, St
                      });
   } else {
     for_each_contact(s, nl, fs, opt,
-                     [&](std::size_t i, std::size_t j, std::size_t, const ContactInput&, const ContactForce& cf) {
+                     [&](std::size_t i, std::size_t j, const ContactInput&, const ContactForce& cf) {
                        f[i] += cf.force;
                        f[j] -= cf.force;
                      });

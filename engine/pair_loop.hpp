@@ -50,6 +50,11 @@ namespace detail {
 template <bool Tangential, bool UpdateHistory, bool Uniform, bool TwoPass, bool Candidates, class Visitor>
 std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, ContactKernel kernel,
                       const ContactParams& cp, const UniformGrains& u, StageProfile* profile, Visitor& visit) {
+  // A visitor that takes no list index, visit(i, j, input, force), gets none,
+  // and then the loop carries none unless the history needs it.
+  constexpr bool VisitorTakesPair =
+      std::is_invocable_v<Visitor&, std::size_t, std::size_t, std::size_t, const ContactInput&, const ContactForce&>;
+  constexpr bool KeepPair = VisitorTakesPair || (Tangential && UpdateHistory);
   const std::size_t n_mobile = s.n_mobile;
   const double Lx = s.Lx, Ly = s.Ly;
   const Vec3* __restrict x = s.x.data();
@@ -70,6 +75,8 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
   const double* __restrict shift_y = nl.candidate_shift_y.data();
   const Vec3* history = Tangential ? nl.shear.data() : nullptr;
 
+  // (Copies, so that they stay in registers across the batch's stores.)
+  const double radius_u = u.radius, mass_u = u.mass, meff_u = u.meff_pair;
   StageClock clock(profile);
   ContactBatch b;
   b.radius = u.radius;
@@ -81,9 +88,15 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
     kernel(cp, b);
     clock.lap(Stage::force_law);
     for (std::size_t t = 0; t < b.n; ++t) {
-      const auto k = static_cast<std::size_t>(b.pair[t]);
-      if constexpr (Tangential && UpdateHistory) shear[k] = b.shear(t);
-      visit(static_cast<std::size_t>(b.i[t]), static_cast<std::size_t>(b.j[t]), k, b.input(t), b.force(t));
+      const auto i = static_cast<std::size_t>(b.i[t]), j = static_cast<std::size_t>(b.j[t]);
+      if constexpr (KeepPair) {
+        const auto k = static_cast<std::size_t>(b.pair[t]);
+        if constexpr (Tangential && UpdateHistory) shear[k] = b.shear(t);
+        if constexpr (VisitorTakesPair) visit(i, j, k, b.input(t), b.force(t));
+        else visit(i, j, b.input(t), b.force(t));
+      } else {
+        visit(i, j, b.input(t), b.force(t));
+      }
     }
     touching += nb;
     nb = 0;
@@ -96,9 +109,9 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
                           double rsq) {
     const auto kk = static_cast<std::size_t>(k);
     const bool bed = j >= n_mobile;
-    const double rj = Uniform ? u.radius : rad[j];
+    const double rj = Uniform ? radius_u : rad[j];
     const std::size_t t = nb++;
-    b.pair[t] = k;
+    if constexpr (KeepPair) b.pair[t] = k;
     b.i[t] = static_cast<std::int32_t>(i);
     b.j[t] = static_cast<std::int32_t>(j);
     b.dx[t] = del.x;
@@ -110,7 +123,7 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
       b.radj[t] = rj;
     }
     // m_eff = m_i m_j/(m_i+m_j); against a fixed bed sphere m_eff = m_i (docs/model.md).
-    if constexpr (Uniform) b.meff[t] = bed ? mi : u.meff_pair;
+    if constexpr (Uniform) b.meff[t] = bed ? mi : meff_u;
     else b.meff[t] = bed ? mi : mi * mass[j] / (mi + mass[j]);
     const Vec3 dv = v[i] - v[j];
     b.dvx[t] = dv.x;
@@ -143,41 +156,41 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
   [[maybe_unused]] Compacted cmp;
   for (std::size_t i = 0; i < n_mobile; ++i) {
     const Vec3 xi = x[i];
-    const double ri = Uniform ? u.radius : rad[i], mi = Uniform ? u.mass : mass[i];
+    const double ri = Uniform ? radius_u : rad[i], mi = Uniform ? mass_u : mass[i];
     // Tested pair c (a candidate, or list index c) with partner j.
     const auto separation = [&](std::int32_t c, std::size_t j) {
       const auto cc = static_cast<std::size_t>(c);
       const double sx = Candidates ? shift_x[cc] : imx[cc] * Lx, sy = Candidates ? shift_y[cc] : imy[cc] * Ly;
       return Vec3{xi.x - x[j].x - sx, xi.y - x[j].y - sy, xi.z - x[j].z};
     };
-    const auto contact_distance = [&](std::size_t j) { return ri + (Uniform ? u.radius : rad[j]); };
+    const auto contact_distance = [&](std::size_t j) { return ri + (Uniform ? radius_u : rad[j]); };
     if constexpr (TwoPass) {
       for (auto c0 = row[i]; c0 < row[i + 1]; c0 += chunk) {
         const auto c1 = std::min(c0 + chunk, row[i + 1]);
         int nt = 0, no = 0;
         for (auto c = c0; c < c1; ++c) {
-          const std::int32_t k = pair_at(c);
+          const std::int32_t k = KeepPair ? pair_at(c) : 0;
           const auto j = static_cast<std::size_t>(partner[c]);
           const Vec3 del = separation(c, j);
           const double rsq = norm2(del), radsum = contact_distance(j);
           const bool touches = rsq < radsum * radsum;
-          cmp.touch_k[nt] = k;
+          if constexpr (KeepPair) cmp.touch_k[nt] = k;
           cmp.touch_j[nt] = static_cast<std::int32_t>(j);
           cmp.touch_del[nt] = del;
           cmp.touch_rsq[nt] = rsq;
-          cmp.open_k[no] = k;
+          if constexpr (Tangential && UpdateHistory) cmp.open_k[no] = k;
           nt += touches ? 1 : 0;
           no += touches ? 0 : 1;
         }
         if constexpr (Tangential && UpdateHistory)
           for (int q = 0; q < no; ++q) shear[static_cast<std::size_t>(cmp.open_k[q])] = Vec3{};  // opened: forget s
         for (int q = 0; q < nt; ++q)
-          gather(i, ri, mi, cmp.touch_k[q], static_cast<std::size_t>(cmp.touch_j[q]), cmp.touch_del[q],
+          gather(i, ri, mi, KeepPair ? cmp.touch_k[q] : 0, static_cast<std::size_t>(cmp.touch_j[q]), cmp.touch_del[q],
                  cmp.touch_rsq[q]);
       }
     } else {
       for (auto c = row[i]; c < row[i + 1]; ++c) {
-        const std::int32_t k = pair_at(c);
+        const std::int32_t k = KeepPair ? pair_at(c) : 0;
         const auto j = static_cast<std::size_t>(partner[c]);
         const Vec3 del = separation(c, j);
         const double rsq = norm2(del), radsum = contact_distance(j);
@@ -206,7 +219,9 @@ inline bool two_pass_detection(const ForceSettings& fs, const NeighborList& nl, 
 }
 
 // Every touching pair of the list, with its force, shown to
-// visit(i, j, k, const ContactInput&, const ContactForce&) in list order.
+// visit(i, j, k, const ContactInput&, const ContactForce&) in list order (k:
+// the pair's index in the list), or to visit(i, j, const ContactInput&,
+// const ContactForce&), which the loop then spares carrying k.
 // With update_history the tangential history in `nl` advances one step (the
 // force stage); without, `nl` is only read (measurements, tests).
 template <class Visitor>
