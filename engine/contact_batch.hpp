@@ -21,8 +21,13 @@ struct ContactBatch {
   static constexpr std::size_t capacity = 128;
   std::size_t n = 0;
   // Monodisperse grains and bed (UniformGrains): every radius is this one,
-  // and radi/radj are not filled.
+  // and radi/radj, rsq and meff are not filled. The kernel forms |r_ij|^2
+  // from dx, dy, dz (the gather's own operations, so the same bits) and
+  // m_eff from whether j is a bed sphere (index n_mobile or above). Fewer
+  // stores per contact: the gather is bound by them.
   double radius = 0.0;
+  double meff_grain = 0.0, meff_bed = 0.0;  // m_eff of a grain-grain and a grain-bed contact
+  std::int32_t n_mobile = 0;
 
   // Which pair: index in the neighbor list, and its two grains.
   alignas(64) std::int32_t pair[capacity];
@@ -68,12 +73,12 @@ template <class Evaluator, bool Friction, bool UpdateHistory, bool Magnitudes, b
   const std::size_t n = b.n;
 #pragma omp simd
   for (std::size_t t = 0; t < n; ++t) {
-    // (Uniform: one radius for grains and bed alike; m_eff still per pair,
-    // since it tells a bed contact from a grain contact.)
+    // (Uniform: one radius for grains and bed alike; m_eff by the partner.)
     const double radi = Uniform ? b.radius : b.radi[t];
     const double radj = Uniform ? b.radius : b.radj[t];
-    const double meff = b.meff[t];
-    const ContactInput c{Vec3{b.dx[t], b.dy[t], b.dz[t]},    b.rsq[t], radi, radj, meff,
+    const double meff = Uniform ? (b.j[t] >= b.n_mobile ? b.meff_bed : b.meff_grain) : b.meff[t];
+    const double rsq = Uniform ? norm2(Vec3{b.dx[t], b.dy[t], b.dz[t]}) : b.rsq[t];
+    const ContactInput c{Vec3{b.dx[t], b.dy[t], b.dz[t]},    rsq, radi, radj, meff,
                          Vec3{b.dvx[t], b.dvy[t], b.dvz[t]}, Vec3{b.rwx[t], b.rwy[t], b.rwz[t]}};
     Vec3 s{b.sx[t], b.sy[t], b.sz[t]};
     const ContactForce cf = Evaluator::template evaluate<Friction>(p, c, &s, UpdateHistory);

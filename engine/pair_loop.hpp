@@ -33,8 +33,8 @@ namespace granstudy {
 struct PairLoopOptions {
   bool update_history = true;       // false: read-only, the list's history is left as it is
   // Fill ContactForce::fn_mag and ft_mag. Without it (the force stage of a
-  // monodisperse scene) ContactInput's radii are not filled in either: such a
-  // visitor may use only i, j, k, del, rsq, m_eff, dv and the force terms.
+  // monodisperse scene) ContactInput's radii, rsq and m_eff are not filled in
+  // either: such a visitor may use only i, j, k, del, dv and the force terms.
   bool magnitudes = false;
   StageProfile* profile = nullptr;  // charge detection, force law and scatter to their stages
   // Test only the list's contact candidates (neighbor.hpp), which the caller
@@ -76,10 +76,13 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
   const Vec3* history = Tangential ? nl.shear.data() : nullptr;
 
   // (Copies, so that they stay in registers across the batch's stores.)
-  const double radius_u = u.radius, mass_u = u.mass, meff_u = u.meff_pair;
+  const double radius_u = u.radius, mass_u = u.mass;
   StageClock clock(profile);
   ContactBatch b;
   b.radius = u.radius;
+  b.meff_grain = u.meff_pair;
+  b.meff_bed = u.mass;
+  b.n_mobile = static_cast<std::int32_t>(n_mobile);
   std::size_t nb = 0;  // contacts in the batch so far (a register; b.n is set at the flush)
   std::size_t touching = 0;
   const auto flush = [&]() {
@@ -108,7 +111,6 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
   const auto gather = [&](std::size_t i, double ri, double mi, std::int32_t k, std::size_t j, const Vec3& del,
                           double rsq) {
     const auto kk = static_cast<std::size_t>(k);
-    const bool bed = j >= n_mobile;
     const double rj = Uniform ? radius_u : rad[j];
     const std::size_t t = nb++;
     if constexpr (KeepPair) b.pair[t] = k;
@@ -117,14 +119,13 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
     b.dx[t] = del.x;
     b.dy[t] = del.y;
     b.dz[t] = del.z;
-    b.rsq[t] = rsq;
-    if constexpr (!Uniform) {  // (with Uniform, the kernel takes the one radius)
+    if constexpr (!Uniform) {  // (with Uniform, the kernel forms these: contact_batch.hpp)
+      b.rsq[t] = rsq;
       b.radi[t] = ri;
       b.radj[t] = rj;
+      // m_eff = m_i m_j/(m_i+m_j); against a fixed bed sphere m_eff = m_i (docs/model.md).
+      b.meff[t] = j >= n_mobile ? mi : mi * mass[j] / (mi + mass[j]);
     }
-    // m_eff = m_i m_j/(m_i+m_j); against a fixed bed sphere m_eff = m_i (docs/model.md).
-    if constexpr (Uniform) b.meff[t] = bed ? mi : meff_u;
-    else b.meff[t] = bed ? mi : mi * mass[j] / (mi + mass[j]);
     const Vec3 dv = v[i] - v[j];
     b.dvx[t] = dv.x;
     b.dvy[t] = dv.y;
