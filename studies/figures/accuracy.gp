@@ -13,14 +13,14 @@ plot 'accuracy_collision.dat' index 0 using 1:2 with linespoints lw 2 pt 7 ps 0.
      'accuracy_collision.dat' index 1 using 1:2 with linespoints lw 2 pt 7 ps 0.8 title "|t_{col} error| (binary collision)"
 set ylabel 'deviation from the finest setting'
 set title 'pile: error bars = seed standard error'
-set label "skin 0.05" at 10.5598,0.0896789 offset 0.5,0.5 font ',8'
-set label "check 100" at 5.93079,0.0945407 offset 0.5,0.5 font ',8'
-set label "dt 0.02" at 18.9046,0.113783 offset 0.5,0.5 font ',8'
-set label "dt 0.05" at 7.92624,0.0945319 offset 0.5,0.5 font ',8'
-set label "dt 0.1" at 5.04743,0.088422 offset 0.5,0.5 font ',8'
-set label "dt 0.2" at 2.80933,0.0241004 offset 0.5,0.5 font ',8'
-set label "check 10000" at 6.44376,0.0964415 offset 0.5,0.5 font ',8'
-set label "skin 0.3" at 8.49875,0.030683 offset 0.5,0.5 font ',8'
+set label "skin 0.05" at 10.6729,0.0896789 offset 0.5,0.5 font ',8'
+set label "check 100" at 7.37438,0.0945407 offset 0.5,0.5 font ',8'
+set label "dt 0.02" at 18.3241,0.113783 offset 0.5,0.5 font ',8'
+set label "dt 0.05" at 7.74397,0.0945319 offset 0.5,0.5 font ',8'
+set label "dt 0.1" at 5.07079,0.088422 offset 0.5,0.5 font ',8'
+set label "dt 0.2" at 2.53511,0.0241004 offset 0.5,0.5 font ',8'
+set label "check 10000" at 8.05263,0.0964415 offset 0.5,0.5 font ',8'
+set label "skin 0.3" at 10.7747,0.030683 offset 0.5,0.5 font ',8'
 plot 'accuracy_packing.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "|z - z_{finest}|", \
      'accuracy_packing.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "|{/Symbol f}^f - {/Symbol f}^f_{finest}| × 10"
 unset multiplot
@@ -40,14 +40,14 @@ plot 'accuracy_collision.dat' index 0 using 1:2 with linespoints lw 2 pt 7 ps 0.
      'accuracy_collision.dat' index 1 using 1:2 with linespoints lw 2 pt 7 ps 0.8 title "|t_{col} error| (binary collision)"
 set ylabel 'deviation from the finest setting'
 set title 'pile: error bars = seed standard error'
-set label "skin 0.05" at 10.5598,0.0896789 offset 0.5,0.5 font ',8'
-set label "check 100" at 5.93079,0.0945407 offset 0.5,0.5 font ',8'
-set label "dt 0.02" at 18.9046,0.113783 offset 0.5,0.5 font ',8'
-set label "dt 0.05" at 7.92624,0.0945319 offset 0.5,0.5 font ',8'
-set label "dt 0.1" at 5.04743,0.088422 offset 0.5,0.5 font ',8'
-set label "dt 0.2" at 2.80933,0.0241004 offset 0.5,0.5 font ',8'
-set label "check 10000" at 6.44376,0.0964415 offset 0.5,0.5 font ',8'
-set label "skin 0.3" at 8.49875,0.030683 offset 0.5,0.5 font ',8'
+set label "skin 0.05" at 10.6729,0.0896789 offset 0.5,0.5 font ',8'
+set label "check 100" at 7.37438,0.0945407 offset 0.5,0.5 font ',8'
+set label "dt 0.02" at 18.3241,0.113783 offset 0.5,0.5 font ',8'
+set label "dt 0.05" at 7.74397,0.0945319 offset 0.5,0.5 font ',8'
+set label "dt 0.1" at 5.07079,0.088422 offset 0.5,0.5 font ',8'
+set label "dt 0.2" at 2.53511,0.0241004 offset 0.5,0.5 font ',8'
+set label "check 10000" at 8.05263,0.0964415 offset 0.5,0.5 font ',8'
+set label "skin 0.3" at 10.7747,0.030683 offset 0.5,0.5 font ',8'
 plot 'accuracy_packing.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "|z - z_{finest}|", \
      'accuracy_packing.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "|{/Symbol f}^f - {/Symbol f}^f_{finest}| × 10"
 unset multiplot
