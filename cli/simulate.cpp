@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -20,7 +21,8 @@ namespace granstudy::cli {
 namespace {
 
 constexpr const char* kSimulateHelp =
-    "usage: granstudy simulate [--start FILE.data] [--set KEY=VALUE]... [--dump FILE] [--json FILE] [--quiet]\n"
+    "usage: granstudy simulate [--start FILE.data] [--set KEY=VALUE]... [--steps N] [--dump FILE] [--json FILE]\n"
+    "                          [--quiet]\n"
     "\n"
     "Runs one simulation of the paper's protocol (pour onto a rough bed, settle until the\n"
     "kinetic energy per grain is below ke_stop) and prints the measurements of the packing.\n"
@@ -29,11 +31,15 @@ constexpr const char* kSimulateHelp =
     "                 N and the box come from the file\n"
     "  --set K=V      set a parameter (repeatable); `granstudy params` lists every key.\n"
     "                 Given both eps and gamma_n, gamma_n wins.\n"
+    "  --steps N      run exactly N steps, no stop rule (as LAMMPS' `run N`): the state\n"
+    "                 at step N is measured and dumped, exit 0; without it the step budget\n"
+    "                 (max_steps) must cover the pour (docs/model.md \"Stopping\")\n"
     "  --dump FILE    write the final configuration as a LAMMPS dump (%.17g)\n"
     "  --json FILE    write parameters, run statistics and measurements as JSON\n"
     "  --quiet        no progress line\n"
     "\n"
-    "Exit status: 0 converged, 1 not converged (max_steps) or failed, 2 bad input.\n";
+    "Exit status: 0 converged (or N steps run with --steps), 1 not converged (max_steps),\n"
+    "stalled or failed (what settled is not a packing, a NaN), 2 bad input.\n";
 
 [[noreturn]] void bad(const std::string& why) { throw UsageError(why); }
 
@@ -98,9 +104,23 @@ int cmd_simulate(int argc, char** argv) {
       return 0;
     }
     SimParams p = params_from(a);
+    const std::string steps_text = a.value("steps");
     const std::string dump = a.value("dump"), json_out = a.value("json");
     const bool quiet = a.flag("quiet");
     a.finish();
+    const bool fixed_steps = !steps_text.empty();
+    if (fixed_steps) {
+      // Exactly N steps: the budget is N and ke_stop never ends the run.
+      try {
+        set_param(p, "max_steps", steps_text);
+      } catch (const ParamError& e) {
+        bad("--steps " + steps_text + ": " + e.why);
+      }
+      p.ke_stop = std::numeric_limits<double>::min();
+      p.stall_time = 0.0;
+    } else {
+      validate_budget(p);
+    }
     check_writable(dump);
     check_writable(json_out);
 
@@ -114,13 +134,24 @@ int cmd_simulate(int argc, char** argv) {
                         " steps/s");
         return true;
       };
-    const RunResult r = sim.run(control);
+    RunResult r = sim.run(control);
     progress.done();
     const Measurements m = measure(sim);
+    std::string status(to_string(r.status));
+    if (fixed_steps && r.status == RunStatus::not_converged) {
+      status = "stopped";
+      r.reason = "ran the " + std::to_string(r.steps) + " steps asked for (--steps)";
+    } else if (r.status == RunStatus::converged) {
+      if (std::string why = not_a_packing(m); !why.empty()) {
+        status = "failed";
+        r.reason = why;
+      }
+    }
+    const bool ok = status == "converged" || status == "stopped";
 
     nlohmann::json j;
     j["params"] = params_to_json(p);
-    j["run"] = {{"status", std::string(to_string(r.status))},
+    j["run"] = {{"status", status},
                 {"reason", r.reason},
                 {"steps", r.steps},
                 {"ke_per_grain", r.ke_per_grain},
@@ -134,7 +165,7 @@ int cmd_simulate(int argc, char** argv) {
                 {"tangential_forces", sim.tangential_forces()}};
     j["measurements"] = measurements_to_json(m);
 
-    std::printf("status               %s%s%s\n", std::string(to_string(r.status)).c_str(),
+    std::printf("status               %s%s%s\n", status.c_str(),
                 r.reason.empty() ? "" : ": ", r.reason.c_str());
     std::printf("grains               %zu mobile, %zu bed, box %g x %g\n", sim.state().n_mobile,
                 sim.state().n_bed(), sim.state().Lx, sim.state().Ly);
@@ -150,7 +181,7 @@ int cmd_simulate(int argc, char** argv) {
       runner::write_atomically(dump, os.str());
     }
     if (!json_out.empty()) runner::write_atomically(json_out, j.dump(1) + "\n");
-    return r.status == RunStatus::converged ? 0 : 1;
+    return ok ? 0 : 1;
   } catch (const std::exception& e) {
     return report_error(e);
   }

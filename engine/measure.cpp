@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
@@ -248,6 +249,23 @@ std::pair<Distribution, Distribution> force_ratios(const GrainState& s, const Si
 }
 
 }  // namespace
+
+std::string not_a_packing(const Measurements& m) {
+  char buf[160];
+  if (m.contacts == 0) return "not a packing: no two grains touch";
+  if (m.n_bulk > 0) {
+    const double z = m.coordination_number, phi = m.phi_final;
+    if (!(z >= 1.0 && z <= 12.0)) {
+      std::snprintf(buf, sizeof buf, "not a packing: z = %.4g in the bulk, outside [1, 12]", z);
+      return buf;
+    }
+    if (!(phi >= 0.2 && phi <= 0.9)) {
+      std::snprintf(buf, sizeof buf, "not a packing: phi_f = %.4g in the bulk, outside [0.2, 0.9]", phi);
+      return buf;
+    }
+  }
+  return {};
+}
 
 Measurements measure(const Simulation& sim) {
   const GrainState& s = sim.state();

@@ -43,6 +43,13 @@ struct Measurements {
 
 Measurements measure(const Simulation& sim);
 
+// Why these measurements are not those of a static packing, or empty if they
+// are (docs/model.md "Stopping"): the grains touch (contacts > 0) and, where
+// the bulk holds grains, 1 <= z <= 12 and 0.2 <= phi_f <= 0.9 (bounds that a
+// slab that never fell, z = 0, or grains driven through each other fail). A job whose
+// KE fell below ke_stop without passing this ends failed, not done.
+std::string not_a_packing(const Measurements& m);
+
 // Volume of a sphere of radius R centred at zc that lies in the slab [a, b].
 double sphere_slab_volume(double zc, double R, double a, double b);
 

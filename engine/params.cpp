@@ -2,6 +2,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <functional>
 #include <limits>
 
@@ -197,9 +199,9 @@ const std::vector<Entry>& entries() {
     number("ke_stop", "stop when kinetic energy per grain < ke_stop, mgd (default 1e-8)",
            &SimParams::ke_stop, [](double x) { return x > 0; }, "must be > 0");
     integer("max_steps", "give up (not converged) after this many steps (default 1e8)", &SimParams::max_steps,
-            1, std::numeric_limits<std::int64_t>::max() / 2, "must be >= 1");
+            1, 1'000'000'000'000'000, "must be between 1 and 10^15");
     integer("ke_check_every", "steps between kinetic-energy checks (default 1000)",
-            &SimParams::ke_check_every, 1, 100'000'000, "must be >= 1");
+            &SimParams::ke_check_every, 1, 100'000'000, "must be between 1 and 10^8");
     number("stall_time",
            "end a job as stalled when KE per grain has not fallen below 0.9 x its lowest value for this "
            "long, sqrt(d/g) (default 100; 0: never)",
@@ -249,6 +251,19 @@ void set_param_json(SimParams& p, std::string_view key, const nlohmann::json& va
   e->set(p, key, RawValue{value.dump(), &value});
 }
 
+namespace {
+// Limits of what a machine can hold (validate).
+constexpr double kMaxBedArea = 1e6;     // d^2
+constexpr double kMaxSlabVolume = 1e8;  // d^3
+
+// A number as %g writes it, for messages.
+std::string fmt_g(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+}  // namespace
+
 void validate(const SimParams& p) {
   // The cell grid needs at least three cells per periodic direction so that
   // each pair is found once; a cell is one diameter plus the skin.
@@ -261,6 +276,38 @@ void validate(const SimParams& p) {
   }
   if (p.gamma_n >= 0.0 && p.gamma_n * p.gamma_n / 4.0 >= 2.0 * p.kn)
     throw ParamError("gamma_n", std::to_string(p.gamma_n), "overdamped: need gamma_n^2/4 < 2 k_n/m");
+  if (p.start.empty()) {
+    // Sizes whose memory would not fit a machine: refused here, not as
+    // std::bad_alloc once the job runs. The bed holds ~1.2 spheres per d^2;
+    // the pour's placement grid one cell per d^3 of the slab.
+    if (!(p.Lx * p.Ly <= kMaxBedArea))
+      throw ParamError("Lx", fmt_g(p.Lx), "box too large: Lx Ly = " + fmt_g(p.Lx * p.Ly) +
+                                               " d^2, at most 1e6 d^2 (the bed alone would need over 10^6 spheres)");
+    const double slab_volume = static_cast<double>(p.N) * (std::numbers::pi / 6.0) / p.phi_i;
+    if (!(slab_volume <= kMaxSlabVolume))
+      throw ParamError("phi_i", fmt_g(p.phi_i), "the poured slab N (pi/6) / phi_i = " + fmt_g(slab_volume) +
+                                                    " d^3 is over 1e8 d^3: raise phi_i or lower N");
+  }
+}
+
+void validate_budget(const SimParams& p) {
+  // The pour must be able to finish within the step budget (docs/model.md
+  // "Stopping"): the top of the slab falls to the bed in sqrt(2 h / g).
+  if (const double t_fall = pour_time(p); t_fall > 0.0) {
+    const double steps_needed = std::ceil(t_fall / p.dt());
+    if (!(steps_needed <= static_cast<double>(p.max_steps)))
+      throw ParamError("max_steps", std::to_string(p.max_steps),
+                       "the pour cannot finish: the top of the slab falls for " + fmt_g(t_fall) +
+                           " sqrt(d/g), " + fmt_g(steps_needed) + " steps of dt = " + fmt_g(p.dt()) + " (kn = " +
+                           fmt_g(p.kn) + ", dt_factor = " + fmt_g(p.dt_factor) + "); raise max_steps or lower kn");
+  }
+}
+
+double pour_time(const SimParams& p) {
+  if (!p.start.empty() || !(p.gravity > 0.0)) return 0.0;
+  const double slab_height = static_cast<double>(p.N) * (std::numbers::pi / 6.0) / (p.phi_i * p.Lx * p.Ly);
+  const double top = (p.bed ? 0.5 : 0.0) + slab_height;
+  return std::sqrt(2.0 * top / p.gravity);
 }
 
 nlohmann::json params_to_json(const SimParams& p) {

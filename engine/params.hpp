@@ -82,6 +82,17 @@ void set_param_json(SimParams& p, std::string_view key, const nlohmann::json& va
 // Cross-key checks (box large enough, etc.). Throws ParamError.
 void validate(const SimParams& p);
 
+// A job of the protocol (pour and settle) must be able to settle within its
+// step budget: max_steps dt at least pour_time (docs/model.md "Stopping").
+// Checked for every job of a study and by `simulate`; a run cut short on
+// purpose (`simulate --steps`, tests) skips it. Throws ParamError.
+void validate_budget(const SimParams& p);
+
+// How long the top of the generated slab falls to the bed, sqrt(2 h / g) in
+// sqrt(d/g): the least time a pour takes (0 with a start file or without
+// gravity).
+double pour_time(const SimParams& p);
+
 // Every key with its value; gamma_n is null when derived from eps, gamma_t
 // null when it is Hertz's default (Hooke's default is written as its value, 0,
 // as before that default depended on the law: every Hooke job keeps its identity).

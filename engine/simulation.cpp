@@ -143,7 +143,7 @@ RunResult Simulation::run(const RunControl& control) {
     if (!std::isfinite(ke)) return finish(RunStatus::failed, "non-finite kinetic energy (NaN)");
     if (std::string why = failure_reason(); !why.empty()) return finish(RunStatus::failed, why);
     check_clock.lap(Stage::ke_check);
-    if (ke < params_.ke_stop) return finish(RunStatus::converged, {});
+    if (ke < params_.ke_stop && stall_.pour_over(ke)) return finish(RunStatus::converged, {});
     if (stall_.observe(ke, step_, stall_steps))
       return finish(RunStatus::stalled,
                     describe_stall(state_, nl_, force_, stall_, step_, ke, params_.stall_time));

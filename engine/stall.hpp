@@ -11,6 +11,7 @@
 // of 100 leaves a margin of three.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -28,6 +29,13 @@ struct StallWatch {
   double ke_peak = 0.0;                                     // highest KE per grain seen
   double ke_min = std::numeric_limits<double>::infinity();  // lowest since the peak
   std::int64_t min_step = 0;                                // the step of ke_min (or of the peak)
+
+  // The pour is over (docs/model.md "Stopping"): the KE has peaked and, at
+  // this check or before, fallen below kPourOver x that peak. Until then
+  // ke_stop does not apply: grains that have not yet fallen (at rest at the
+  // start, or accelerating at a tiny dt) are not a settled pile.
+  static constexpr double kPourOver = 0.5;
+  bool pour_over(double ke) const { return ke_peak > 0.0 && std::min(ke_min, ke) < kPourOver * ke_peak; }
 
   // Takes one KE check; true when the job has stalled: no new minimum within
   // `window_steps` steps (window_steps <= 0: never).

@@ -313,6 +313,14 @@ void run_one(Context& cx, std::size_t slot_index, const db::Claim& claim) {
         f.measurements = measure(sim);
         f.final_state = &sim.state();
       }
+      // Below ke_stop is done only if what settled is a packing.
+      if (r.status == RunStatus::converged)
+        if (std::string why = not_a_packing(*f.measurements); !why.empty()) {
+          f.attempt.status = "failed";
+          f.attempt.reason = why;
+          f.measurements.reset();
+          f.final_state = nullptr;
+        }
       f.final_checkpoint = sim.checkpoint();
       store(cx, [&](db::Database& d) { db::finish_job(d, claim, cx.owner, f); });
     }

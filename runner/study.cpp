@@ -136,6 +136,7 @@ Study parse_study(const ordered& spec, const std::string& file, const std::strin
       }
       try {
         validate(job.params);
+        validate_budget(job.params);
       } catch (const ParamError& e) {
         throw StudyError(file, where + " (" + e.key + ")", e.value, e.why);
       }

@@ -9,7 +9,7 @@
 # sqrt(k_t/k_n), hertz_mu05 sets gamma_t = 0, the default it was written with,
 # and hertz_mu05_default_gamma_t's MD5 is of the engine that brought that default.)
 #   cmake -DGS=path/to/granstudy -DDIR=scratch -P simd_paths_same_bits.cmake
-set(common --set N=400 --set Lx=6 --set Ly=6 --set phi_i=0.2 --set ke_stop=1e-30 --set max_steps=60000
+set(common --set N=400 --set Lx=6 --set Ly=6 --set phi_i=0.2 --steps 60000
            --set bulk_bottom=1 --set bulk_top=1 --quiet)
 # name | extra parameters (,-separated) | MD5 of the pre-SIMD engine's dump
 set(cases
