@@ -251,13 +251,22 @@ std::optional<Claim> claim_next(Database& db, std::int64_t study_id, const std::
   return claim;
 }
 
+namespace {
+// Inside a transaction: does `owner` still hold the job? Every write that
+// advances or finishes a job asks first, so that a process that lost its
+// lease (stopped, then another took the job over) writes nothing.
+bool holds_claim(Database& db, const std::string& job_id, const std::string& owner) {
+  Stmt who = db.prepare("SELECT claimed_by FROM jobs WHERE job_id = ?1 AND state = 'running'");
+  who.bind(1, job_id);
+  return who.step() && !who.is_null(0) && who.text(0) == owner;
+}
+}  // namespace
+
 bool save_checkpoint(Database& db, const std::string& job_id, const std::string& owner, std::int64_t step,
                      const std::string& blob, double lease_s) {
   bool ours = false;
   db.transaction([&] {
-    Stmt who = db.prepare("SELECT claimed_by FROM jobs WHERE job_id = ?1 AND state = 'running'");
-    who.bind(1, job_id);
-    ours = who.step() && who.text(0) == owner;
+    ours = holds_claim(db, job_id, owner);
     if (!ours) return;
     Stmt st = db.prepare(
         "INSERT INTO checkpoints(job_id, step, final, blob, saved_at) VALUES (?1, ?2, 0, ?3, ?4) "
@@ -285,18 +294,25 @@ void close_run(Database& db, std::int64_t run_id, const Attempt& a) {
 }
 }  // namespace
 
-void release_job(Database& db, const Claim& claim, const std::string& owner, const Attempt& attempt) {
+bool release_job(Database& db, const Claim& claim, const std::string& owner, const Attempt& attempt) {
+  bool ours = false;
   db.transaction([&] {
+    ours = holds_claim(db, claim.job_id, owner);
+    if (!ours) return;
     close_run(db, claim.run_id, attempt);
     Stmt st = db.prepare(
         "UPDATE jobs SET state = 'pending', claimed_by = NULL, lease_expires = NULL "
         "WHERE job_id = ?1 AND claimed_by = ?2");
     st.bind(1, claim.job_id).bind(2, owner).run();
   });
+  return ours;
 }
 
-void finish_job(Database& db, const Claim& claim, const std::string& owner, const Finished& f) {
+bool finish_job(Database& db, const Claim& claim, const std::string& owner, const Finished& f) {
+  bool ours = false;
   db.transaction([&] {
+    ours = holds_claim(db, claim.job_id, owner);
+    if (!ours) return;
     close_run(db, claim.run_id, f.attempt);
     const bool ok = f.attempt.status == "converged";
     const bool stalled = f.attempt.status == "stalled";
@@ -361,6 +377,7 @@ void finish_job(Database& db, const Claim& claim, const std::string& owner, cons
       }
     }
   });
+  return ours;
 }
 
 void renew_leases(Database& db, const std::string& owner, double lease_s) {

@@ -88,10 +88,14 @@ bool save_checkpoint(Database& db, const std::string& job_id, const std::string&
                      const std::string& blob, double lease_s);
 
 // Give a paused job back (pending), closing its run row as interrupted.
-void release_job(Database& db, const Claim& claim, const std::string& owner, const Attempt& attempt);
+// False, and nothing written, if the job is no longer ours.
+bool release_job(Database& db, const Claim& claim, const std::string& owner, const Attempt& attempt);
 
-// Record the end of a job: run row, job state, results, distributions, final grains.
-void finish_job(Database& db, const Claim& claim, const std::string& owner, const Finished& f);
+// Record the end of a job: run row, job state, results, distributions, final
+// grains, final checkpoint, in one transaction that first checks the claim is
+// still `owner`'s: false, and nothing written, if another process holds the
+// job now (this one lost its lease while stopped).
+bool finish_job(Database& db, const Claim& claim, const std::string& owner, const Finished& f);
 
 void renew_leases(Database& db, const std::string& owner, double lease_s);
 

@@ -293,15 +293,15 @@ void run_one(Context& cx, std::size_t slot_index, const db::Claim& claim) {
       if (!lost) {
         // Stopped by a signal: keep the work, give the job back.
         const std::string blob = sim.checkpoint();
-        store(cx, [&](db::Database& d) {
-          db::save_checkpoint(d, claim.job_id, cx.owner, sim.steps(), blob, cx.lease_s);
+        lost = !store(cx, [&](db::Database& d) {
           f.attempt.reason = "stopped by signal " + std::to_string(stop_signal());
-          db::release_job(d, claim, cx.owner, f.attempt);
+          return db::save_checkpoint(d, claim.job_id, cx.owner, sim.steps(), blob, cx.lease_s) &&
+                 db::release_job(d, claim, cx.owner, f.attempt);
         });
-        cx.board.message("paused " + claim.job_id + " at step " + std::to_string(sim.steps()) + " (checkpointed)");
-      } else {
-        cx.board.message("lost   " + claim.job_id + ": another process holds it now");
+        if (!lost)
+          cx.board.message("paused " + claim.job_id + " at step " + std::to_string(sim.steps()) + " (checkpointed)");
       }
+      if (lost) cx.board.message("lost   " + claim.job_id + ": another process holds it now; wrote nothing");
       released = true;
     } else {
       f.total_wall_s = r.wall_s;
@@ -322,7 +322,12 @@ void run_one(Context& cx, std::size_t slot_index, const db::Claim& claim) {
           f.final_state = nullptr;
         }
       f.final_checkpoint = sim.checkpoint();
-      store(cx, [&](db::Database& d) { db::finish_job(d, claim, cx.owner, f); });
+      if (!store(cx, [&](db::Database& d) { return db::finish_job(d, claim, cx.owner, f); })) {
+        // Our lease ran out (this process was stopped) and another took the
+        // job over: its holder writes the results, not us.
+        cx.board.message("lost   " + claim.job_id + ": another process holds it now; wrote nothing");
+        released = true;
+      }
     }
   } catch (const StorageFault&) {
     released = true;  // not the job's fault: it stays resumable (see above)
@@ -333,7 +338,7 @@ void run_one(Context& cx, std::size_t slot_index, const db::Claim& claim) {
     f.attempt.wall_s = elapsed();
     f.attempt.steps = claim.start_step;
     try {
-      store(cx, [&](db::Database& d) { db::finish_job(d, claim, cx.owner, f); });
+      if (!store(cx, [&](db::Database& d) { return db::finish_job(d, claim, cx.owner, f); })) released = true;
     } catch (const StorageFault&) {
       released = true;
     }

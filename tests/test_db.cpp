@@ -269,6 +269,78 @@ TEST(Store, ZombieAndReusedPidAreNotLiveOwners) {
   EXPECT_FALSE(owner_is_dead(parent + "1"));  // the older id format: only existence is known
 }
 
+// The stale writer (issue: SIGSTOP A for longer than its lease, B takes the
+// job over, SIGCONT A): A's lease has run out when B claims; A then finishes
+// the job first. A must write nothing, B's results are the job's: one
+// converged run, one results row, written by the holder. The race in the
+// order a paused process meets it, without timing: A's lease is 0 s.
+TEST(Store, AnOwnerThatLostItsLeaseWritesNothing) {
+  TempDb t;
+  Database d(t.path, OpenMode::read_write);
+  SimParams p;
+  p.N = 120;
+  p.Lx = p.Ly = 5;
+  p.phi_i = 0.3;
+  p.ke_stop = 1e-5;
+  p.bulk_bottom = 1;
+  p.bulk_top = 1;
+  const std::vector<JobRecord> jobs{{runner::job_identity(p), params_to_json(p)}};
+  const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, jobs);
+  const std::string a = "hostA:1:1:a", b = "hostB:2:2:b";  // other hosts: only the lease counts
+  const auto claim_a = claim_next(d, sid, a, 0.0, this_build());  // expires at once: A was "stopped"
+  ASSERT_TRUE(claim_a);
+  const auto claim_b = claim_next(d, sid, b, 600, this_build());  // B takes the expired job over
+  ASSERT_TRUE(claim_b);
+  EXPECT_EQ(claim_b->job_id, claim_a->job_id);
+  Simulation sim(p);
+  const RunResult r = sim.run();
+  ASSERT_EQ(r.status, RunStatus::converged);
+  Finished f;
+  f.attempt = {"converged", "", r.steps, r.wall_s, r.particle_steps_per_s, std::nullopt};
+  f.total_wall_s = r.wall_s;
+  f.measurements = measure(sim);
+  f.final_state = &sim.state();
+  f.final_checkpoint = sim.checkpoint();
+  // A wakes up: its checkpoint, its release and its finish all write nothing.
+  EXPECT_FALSE(save_checkpoint(d, claim_a->job_id, a, r.steps, f.final_checkpoint, 60));
+  EXPECT_FALSE(release_job(d, *claim_a, a, f.attempt));
+  EXPECT_FALSE(finish_job(d, *claim_a, a, f));
+  auto count = [&](const std::string& sql) {
+    Stmt st = d.prepare(sql);
+    st.step();
+    return st.int64(0);
+  };
+  EXPECT_EQ(count("SELECT count(*) FROM results"), 0);
+  EXPECT_EQ(count("SELECT count(*) FROM checkpoints"), 0);
+  EXPECT_EQ(count("SELECT count(*) FROM final_grains"), 0);
+  EXPECT_EQ(count("SELECT count(*) FROM runs WHERE status = 'converged'"), 0);
+  {
+    Stmt st = d.prepare("SELECT state, claimed_by FROM jobs");
+    ASSERT_TRUE(st.step());
+    EXPECT_EQ(st.text(0), "running");
+    EXPECT_EQ(st.text(1), b);
+  }
+  {  // A's run row stays as B's claim closed it.
+    Stmt st = d.prepare("SELECT status FROM runs WHERE run_id = ?1");
+    st.bind(1, claim_a->run_id);
+    ASSERT_TRUE(st.step());
+    EXPECT_EQ(st.text(0), "interrupted");
+  }
+  // The holder finishes: one converged run (B's), one results row, done.
+  EXPECT_TRUE(finish_job(d, *claim_b, b, f));
+  EXPECT_EQ(count("SELECT count(*) FROM results"), 1);
+  EXPECT_EQ(count("SELECT count(*) FROM runs WHERE status = 'converged'"), 1);
+  {
+    Stmt st = d.prepare("SELECT run_id FROM runs WHERE status = 'converged'");
+    ASSERT_TRUE(st.step());
+    EXPECT_EQ(st.int64(0), claim_b->run_id);
+  }
+  EXPECT_EQ(count("SELECT count(*) FROM jobs WHERE state = 'done' AND claimed_by IS NULL"), 1);
+  // And A, later still, cannot overwrite the done job.
+  EXPECT_FALSE(finish_job(d, *claim_a, a, f));
+  EXPECT_EQ(count("SELECT count(*) FROM runs WHERE status = 'converged'"), 1);
+}
+
 TEST(Store, FinishedJobRoundTrip) {
   TempDb t;
   Database d(t.path, OpenMode::read_write);
