@@ -66,6 +66,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(engine)
+add_subdirectory(common)
 add_subdirectory(db)
 add_subdirectory(runner)
 add_subdirectory(figures)

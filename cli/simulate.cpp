@@ -9,7 +9,7 @@
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
-#include "runner/files.hpp"
+#include "common/files.hpp"
 #include "cli/progress.hpp"
 #include "engine/measure.hpp"
 #include "engine/output.hpp"
@@ -59,6 +59,7 @@ SimParams params_from(Args& a) {
   if (auto start = a.value("start"); !start.empty()) p.start = start;
   if (!p.start.empty() && !std::filesystem::exists(p.start))
     throw ParamError("start", p.start, "start file does not exist");
+  if (!p.start.empty()) common::require_regular_file(p.start, "the start file");
   validate(p);
   return p;
 }
@@ -178,9 +179,9 @@ int cmd_simulate(int argc, char** argv) {
     if (!dump.empty()) {
       std::ostringstream os;
       write_dump(os, sim.state(), r.steps);
-      runner::write_atomically(dump, os.str());
+      common::write_atomically(dump, os.str());
     }
-    if (!json_out.empty()) runner::write_atomically(json_out, j.dump(1) + "\n");
+    if (!json_out.empty()) common::write_atomically(json_out, j.dump(1) + "\n");
     return ok ? 0 : 1;
   } catch (const std::exception& e) {
     return report_error(e);
@@ -258,6 +259,7 @@ int cmd_measure(int argc, char** argv) {
     const long bed_type = std::strtol(bed_type_text.c_str(), &end, 10);
     if (*end != '\0' || bed_type < 1) bad("--bed-type " + bed_type_text + ": expected a positive atom type");
     if (!std::filesystem::exists(file)) bad(file + ": no such file");
+    common::require_regular_file(file, "the packing file");
     check_writable(json_out);
     // A dump starts with ITEM: TIMESTEP; anything else is read as a data file.
     std::string first;
@@ -293,7 +295,7 @@ int cmd_measure(int argc, char** argv) {
       j["file"] = file;
       j["params"] = params_to_json(p);
       j["measurements"] = measurements_to_json(m);
-      runner::write_atomically(json_out, j.dump(1) + "\n");
+      common::write_atomically(json_out, j.dump(1) + "\n");
     }
     return 0;
   } catch (const std::exception& e) {

@@ -14,7 +14,7 @@
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
-#include "runner/files.hpp"
+#include "common/files.hpp"
 #include "db/database.hpp"
 #include "db/store.hpp"
 #include "engine/output.hpp"
@@ -162,7 +162,9 @@ int cmd_query(int argc, char** argv) {
     Args a(argc, argv, 2);
     if (a.flag("help")) {
       std::puts("usage: granstudy query [--db FILE] \"SQL\" [--format csv|tsv|json|table]\n\n"
-                "Runs SQL on the database opened read-only (default format: table on a terminal, csv otherwise).");
+                "Runs one SQL statement that only reads (SELECT, WITH, read-only pragmas such as table_info;\n"
+                "no ATTACH, VACUUM INTO or writes: exit 2) on the database opened read-only\n"
+                "(default format: table on a terminal, csv otherwise).");
       return 0;
     }
     const std::string path = a.value("db", runner::default_db_path());
@@ -174,7 +176,7 @@ int cmd_query(int argc, char** argv) {
     if (format != "csv" && format != "tsv" && format != "json" && format != "table")
       throw UsageError("--format " + format + ": expected csv, tsv, json or table");
     db::Database d(path, db::OpenMode::read_only);
-    db::Stmt st = d.prepare(pos[0]);
+    db::Stmt st = db::prepare_read_only_query(d, pos[0]);
     const int nc = st.columns();
     std::vector<std::string> names;
     for (int c = 0; c < nc; ++c) names.push_back(st.name(c));
@@ -255,6 +257,10 @@ int cmd_export(int argc, char** argv) {
     const std::string job = matches.front();
     const auto fc = db::final_configuration(d, job);
     if (!fc) throw UsageError("job " + job + " has no final configuration (not done)");
+    if (fc->state.size() == 0)
+      throw UsageError(path + ": this database holds results only (job " + job +
+                       " has results but no final grains: `merge --results-only` drops them); export it from the "
+                       "database that ran it");
     std::ostringstream os;
     const GrainState& s = fc->state;
     if (format == "csv") {
@@ -272,7 +278,7 @@ int cmd_export(int argc, char** argv) {
     if (out_path.empty()) {
       std::fputs(os.str().c_str(), stdout);
     } else {
-      runner::write_atomically(out_path, os.str());
+      common::write_atomically(out_path, os.str());
       std::fprintf(stderr, "wrote %s (%zu grains of job %s)\n", out_path.c_str(), s.size(), job.c_str());
     }
     return 0;

@@ -9,7 +9,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS schema.sql migrat
 add_library(granstudy_db database.cpp store.cpp merge.cpp)
 add_library(granstudy::db ALIAS granstudy_db)
 target_include_directories(granstudy_db PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(granstudy_db PUBLIC granstudy::engine SQLite::SQLite3 PRIVATE granstudy::warnings)
+target_link_libraries(granstudy_db PUBLIC granstudy::engine granstudy::common SQLite::SQLite3 PRIVATE granstudy::warnings)
 target_compile_definitions(granstudy_db PRIVATE
   GRANSTUDY_VERSION="${PROJECT_VERSION}" GRANSTUDY_GIT_REV="${GRANSTUDY_GIT_REV}"
   GRANSTUDY_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

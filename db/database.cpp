@@ -11,8 +11,10 @@
 #include <filesystem>
 #include <unistd.h>
 
+#include <cctype>
 #include <cstring>
 
+#include "common/files.hpp"
 #include "db/schema_sql.hpp"
 
 namespace granstudy::db {
@@ -44,6 +46,8 @@ std::string error_text(sqlite3* db, const char* message = nullptr) {
 
 [[noreturn]] void fail(sqlite3* db, const std::string& what) {
   const char* file = db ? sqlite3_db_filename(db, "main") : nullptr;
+  if (db && (sqlite3_errcode(db) & 0xff) == SQLITE_BUSY)
+    throw DbBusy((file && *file ? std::string(file) + ": " : std::string()) + what + ": " + error_text(db));
   throw DbError((file && *file ? std::string(file) + ": " : std::string()) + what + ": " + error_text(db));
 }
 }  // namespace
@@ -131,11 +135,115 @@ std::string Stmt::cell_text(int c) const {
 }
 std::string Stmt::name(int c) const { return sqlite3_column_name(st_, c); }
 
+namespace {
+
+// The file format's read version (header byte 18): 1 a rollback journal, 2 WAL;
+// 0 when the file is too short to say (empty: a database being created).
+int header_read_version(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return 0;
+  unsigned char header[100] = {};
+  const std::size_t n = std::fread(header, 1, sizeof header, f);
+  std::fclose(f);
+  return n == sizeof header && std::memcmp(header, "SQLite format 3", 16) == 0 ? header[18] : 0;
+}
+
+bool directory_writable(const std::string& path) {
+  const std::filesystem::path p(path);
+  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+  return ::access(dir.c_str(), W_OK) == 0;
+}
+
+// A file: URI for a path (RFC 3986 percent-encoding of what a URI may not hold).
+std::string file_uri(const std::string& path) {
+  std::string uri = "file:";
+  const std::string abs = std::filesystem::absolute(path).string();
+  for (const unsigned char c : abs) {
+    if (std::isalnum(c) || c == '/' || c == '-' || c == '_' || c == '.' || c == '~') uri += static_cast<char>(c);
+    else {
+      char buf[4];
+      std::snprintf(buf, sizeof buf, "%%%02X", c);
+      uri += buf;
+    }
+  }
+  return uri;
+}
+
+// Copy the whole database at `path` into a new in-memory database, under one
+// short read lock (SQLite's online backup). A writer waits for that lock only
+// while the pages are copied, never for the reader's queries.
+sqlite3* snapshot_into_memory(const std::string& path) {
+  sqlite3* src = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &src, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    const std::string msg = path + ": cannot open database: " + (src ? sqlite3_errmsg(src) : "out of memory");
+    sqlite3_close(src);
+    throw DbError(msg);
+  }
+  sqlite3* mem = nullptr;
+  if (sqlite3_open_v2(":memory:", &mem, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
+    sqlite3_close(mem);
+    sqlite3_close(src);
+    throw DbError(path + ": cannot open an in-memory copy: out of memory");
+  }
+  sqlite3_backup* b = sqlite3_backup_init(mem, "main", src, "main");
+  int rc = SQLITE_OK;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  if (b) {
+    while (true) {
+      rc = sqlite3_backup_step(b, -1);
+      if (rc == SQLITE_DONE) break;
+      if ((rc == SQLITE_BUSY || rc == SQLITE_LOCKED) && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        continue;
+      }
+      break;
+    }
+    sqlite3_backup_finish(b);
+  }
+  const std::string why = !b ? sqlite3_errmsg(mem) : sqlite3_errstr(rc);
+  const int src_code = sqlite3_extended_errcode(src);
+  sqlite3_close(src);
+  if (!b || rc != SQLITE_DONE) {
+    sqlite3_close(mem);
+    if (rc == SQLITE_BUSY || rc == SQLITE_LOCKED)
+      throw DbBusy(path + ": database is busy: another process held a write lock on it for 30 s; try again");
+    if (src_code == SQLITE_READONLY_ROLLBACK || src_code == SQLITE_CANTOPEN)
+      throw DbError(path + ": has a hot journal (a writer stopped mid-transaction): `granstudy run` on it rolls "
+                           "that back; it cannot be read until then");
+    throw DbError(path + ": cannot read database: " + why);
+  }
+  return mem;
+}
+
+}  // namespace
+
 Database::Database(const std::string& path, OpenMode mode, Journal journal) : path_(path) {
-  const int flags = mode == OpenMode::read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
-  if (mode == OpenMode::read_only && !std::filesystem::exists(path))
-    throw DbError(path + ": no such database");
-  if (sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_FULLMUTEX, nullptr) != SQLITE_OK) {
+  // A FIFO would block the open forever; a directory or a device is no database.
+  if (const std::string kind = common::not_regular_file_kind(path); !kind.empty())
+    throw DbError(path + ": is " + kind + ", not a database file");
+  if (mode == OpenMode::read_only) {
+    if (!std::filesystem::exists(path)) throw DbError(path + ": no such database");
+    // Readers never hold a lock a writer waits on. WAL readers do not block
+    // the writer; a rollback-journal file (a shard) is read from a snapshot
+    // taken under one short read lock. A WAL file in a directory this process
+    // cannot write (no -shm can be made there) is opened immutable: nothing
+    // can be writing it there.
+    const bool wal = header_read_version(path) == 2;
+    if (!wal) {
+      db_ = snapshot_into_memory(path);
+    } else {
+      const bool immutable = !directory_writable(path);
+      const std::string name = immutable ? file_uri(path) + "?immutable=1" : path;
+      const int flags = SQLITE_OPEN_READONLY | SQLITE_OPEN_FULLMUTEX | (immutable ? SQLITE_OPEN_URI : 0);
+      if (sqlite3_open_v2(name.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+        std::string msg = path + ": cannot open database: " + (db_ ? sqlite3_errmsg(db_) : "out of memory");
+        sqlite3_close(db_);
+        db_ = nullptr;
+        throw DbError(msg);
+      }
+    }
+  } else if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
+                             nullptr) != SQLITE_OK) {
     std::string msg = path + ": cannot open database: " + (db_ ? sqlite3_errmsg(db_) : "out of memory");
     sqlite3_close(db_);
     db_ = nullptr;
@@ -191,6 +299,8 @@ void Database::exec(std::string_view sql) {
   if (sqlite3_exec(db_, s.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
     const std::string msg = error_text(db_, err);
     sqlite3_free(err);
+    if ((sqlite3_errcode(db_) & 0xff) == SQLITE_BUSY)
+      throw DbBusy(path_ + ": " + msg + " (in: " + s.substr(0, 60) + ")");
     throw DbError(path_ + ": " + msg + " (in: " + s.substr(0, 60) + ")");
   }
 }
@@ -246,7 +356,8 @@ void check_database_path(const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path p(path);
   if (fs::exists(p)) {
-    if (fs::is_directory(p)) throw DbError(path + ": is a directory, not a database file");
+    if (const std::string kind = common::not_regular_file_kind(path); !kind.empty())
+      throw DbError(path + ": is " + kind + ", not a database file");
     sqlite3* raw = nullptr;
     if (sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
       const std::string msg = raw ? sqlite3_errmsg(raw) : "out of memory";
@@ -277,6 +388,84 @@ void check_database_path(const std::string& path) {
   if (!f) throw DbError(path + ": directory " + dir.string() + " is not writable");
   std::fclose(f);
   fs::remove(probe);
+}
+
+namespace {
+
+// The authorizer of prepare_read_only_query (SQLite's sqlite3_set_authorizer):
+// reads only. Any action not listed is denied.
+int read_only_authorizer(void* refused, int action, const char* a1, const char* a2, const char*, const char*) {
+  auto deny = [&](const std::string& what) {
+    auto* why = static_cast<std::string*>(refused);
+    if (why->empty()) *why = what;
+    return SQLITE_DENY;
+  };
+  switch (action) {
+    case SQLITE_SELECT:
+    case SQLITE_READ:
+    case SQLITE_RECURSIVE: return SQLITE_OK;
+    case SQLITE_FUNCTION: {
+      const std::string f = a2 ? a2 : "";
+      for (const char* touches_files : {"load_extension", "readfile", "writefile", "edit", "fts3_tokenizer"})
+        if (f == touches_files) return deny("the function " + f + "() touches files");
+      return SQLITE_OK;
+    }
+    case SQLITE_PRAGMA: {
+      const std::string name = a1 ? a1 : "";
+      for (const char* reads : {"table_info", "table_xinfo", "index_list", "index_info", "index_xinfo",
+                                "foreign_key_list", "foreign_key_check", "integrity_check", "quick_check",
+                                "collation_list", "function_list", "pragma_list", "database_list", "page_count",
+                                "compile_options"})
+        if (name == reads) return SQLITE_OK;
+      if ((name == "user_version" || name == "schema_version" || name == "application_id") && !a2) return SQLITE_OK;
+      return deny("PRAGMA " + name + (a2 ? " = " + std::string(a2) : std::string()) + " is not a read-only pragma");
+    }
+    case SQLITE_ATTACH: return deny("ATTACH (and VACUUM INTO, which attaches its output) writes files");
+    case SQLITE_TRANSACTION: return deny("a transaction statement");
+    case SQLITE_INSERT: return deny(std::string("INSERT into ") + (a1 ? a1 : "?"));
+    case SQLITE_UPDATE: return deny(std::string("UPDATE of ") + (a1 ? a1 : "?"));
+    case SQLITE_DELETE: return deny(std::string("DELETE from ") + (a1 ? a1 : "?"));
+    default: return deny("a statement that changes the database (authorizer action " + std::to_string(action) + ")");
+  }
+}
+
+}  // namespace
+
+Stmt prepare_read_only_query(Database& db, const std::string& sql) {
+  sqlite3* h = db.handle();
+  std::string refused;
+  sqlite3_set_authorizer(h, read_only_authorizer, &refused);
+  struct Uninstall {
+    sqlite3* h;
+    ~Uninstall() { sqlite3_set_authorizer(h, nullptr, nullptr); }
+  } uninstall{h};
+  // Exactly one statement: what follows the first must be blanks or comments.
+  const char* tail = nullptr;
+  sqlite3_stmt* first = nullptr;
+  const int rc = sqlite3_prepare_v2(h, sql.c_str(), static_cast<int>(sql.size()), &first, &tail);
+  if (rc != SQLITE_OK) {
+    const std::string msg = sqlite3_errmsg(h);
+    sqlite3_finalize(first);
+    if (!refused.empty()) throw DbError("query refused: " + refused + "; `granstudy query` only reads");
+    throw DbError("SQL error: " + msg);
+  }
+  if (!first) throw DbError("query: no SQL statement given");
+  const bool reads_only = sqlite3_stmt_readonly(first) != 0;
+  sqlite3_finalize(first);
+  if (!reads_only) throw DbError("query refused: the statement would write; `granstudy query` only reads");
+  if (tail && *tail) {
+    sqlite3_stmt* second = nullptr;
+    const char* rest = nullptr;
+    const int rc2 = sqlite3_prepare_v2(h, tail, -1, &second, &rest);
+    sqlite3_finalize(second);
+    if (rc2 != SQLITE_OK || second)
+      throw DbError("query takes one SQL statement; another follows the first: '" +
+                    std::string(tail).substr(0, 60) + "'");
+  }
+  refused.clear();
+  // Prepared again through Stmt (its errors and lifetime), the authorizer
+  // still installed.
+  return db.prepare(std::string_view(sql.c_str(), static_cast<std::size_t>(tail - sql.c_str())));
 }
 
 std::string now_iso8601() {

@@ -19,6 +19,11 @@ inline constexpr int kSchemaVersion = 2;
 struct DbError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// Another process held a lock on the database past the busy timeout (30 s):
+// the storage is sound, the file was busy.
+struct DbBusy : DbError {
+  using DbError::DbError;
+};
 
 class Stmt {
  public:
@@ -113,6 +118,13 @@ class Database {
   sqlite3* db_ = nullptr;
   std::string path_;
 };
+
+// A user's SQL for `granstudy query`: exactly one statement, and one that only
+// reads (an SQLite authorizer allows SELECT, reads of tables, functions that
+// touch no file, recursive CTEs and the read-only pragmas such as table_info
+// and integrity_check; no ATTACH, hence no VACUUM INTO, no writes, no
+// transactions). Throws DbError saying what was refused.
+Stmt prepare_read_only_query(Database& db, const std::string& sql);
 
 // Check before anything runs: the database path can be created or opened for
 // writing, and is not of a newer schema. Throws DbError naming the path.

@@ -1,5 +1,7 @@
 #include "db/merge.hpp"
 
+#include "common/files.hpp"
+
 #include <filesystem>
 #include <optional>
 
@@ -210,10 +212,29 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
   return stats;
 }
 
-MergeStats merge_files(const std::vector<std::string>& inputs, const std::string& into, std::FILE* log,
+namespace {
+// The file a merge writes: `into` itself, or where a symbolic link `into`
+// points (followed link by link), so that the merged file replaces the
+// link's target and the link stays a link.
+std::string merge_target(const std::string& into) {
+  namespace fs = std::filesystem;
+  fs::path p(into);
+  for (int hops = 0; fs::is_symlink(p); ++hops) {
+    if (hops > 40) throw DbError(into + ": too many levels of symbolic links");
+    const fs::path t = fs::read_symlink(p);
+    p = t.is_absolute() ? t : p.parent_path() / t;
+  }
+  return p.lexically_normal().string();
+}
+}  // namespace
+
+MergeStats merge_files(const std::vector<std::string>& inputs, const std::string& into_arg, std::FILE* log,
                        const MergeOptions& opt) {
   namespace fs = std::filesystem;
   for (const auto& in : inputs) check_merge_input(in);
+  const std::string into = merge_target(into_arg);
+  if (const std::string kind = common::not_regular_file_kind(into); !kind.empty())
+    throw DbError(into + ": is " + kind + ", not a database file");
   if (fs::exists(into)) {
     std::error_code ec;
     if (fs::exists(into + "-wal") && fs::file_size(into + "-wal", ec) > 0)

@@ -199,6 +199,43 @@ std::string strip_comment(const std::string& line) {
   throw StartFileError(path + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + why);
 }
 
+// A LAMMPS line is short; a file whose "line" runs on for 64 KiB (/dev/zero,
+// a binary file) is not one, and is refused before it fills the memory.
+constexpr std::streamsize kMaxLine = 65536;
+
+// std::getline with that cap: false at the end of the file.
+bool read_line(std::istream& in, std::string& line, std::vector<char>& buf, const std::string& path, int lineno) {
+  buf.resize(static_cast<std::size_t>(kMaxLine) + 1);
+  in.getline(buf.data(), kMaxLine + 1);
+  const std::streamsize got = in.gcount();
+  if (in.bad()) fail(path, lineno, "read error");
+  if (in.fail() && !in.eof()) {
+    if (got >= kMaxLine) fail(path, lineno, "line longer than 65536 characters: not a LAMMPS text file");
+    return false;
+  }
+  if (got == 0 && in.eof()) return false;
+  line.assign(buf.data());
+  return true;
+}
+
+// Heights a cell grid can cover: a pile is at most 1e6 d tall.
+constexpr double kMaxHeightSpan = 1e6;
+
+void check_height_span(const GrainState& s, const std::string& path) {
+  if (s.x.empty()) return;
+  double lo = s.x[0].z, hi = lo;
+  for (const Vec3& q : s.x) {
+    lo = std::min(lo, q.z);
+    hi = std::max(hi, q.z);
+  }
+  if (!(hi - lo <= kMaxHeightSpan)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "the grains span %g d in z (from z = %g to %g): a pile spans at most 1e6 d",
+                  hi - lo, lo, hi);
+    fail(path, 0, buf);
+  }
+}
+
 }  // namespace
 
 GrainState read_lammps_data(const std::string& path) {
@@ -213,13 +250,17 @@ GrainState read_lammps_data(std::istream& in, const std::string& path) {
   long long natoms = -1;
   double xlo = 0, xhi = 0, ylo = 0, yhi = 0;
   bool have_x = false, have_y = false;
-  std::getline(in, line);  // the first line is a title
+  {
+    std::vector<char> title;
+    read_line(in, line, title, path, 1);  // the first line is a title
+  }
   ++lineno;
   struct Row { long long id; int type; double d, rho; Vec3 x; Vec3 v{}; Vec3 w{}; bool has_v = false; };
   std::vector<Row> rows;
   std::vector<long long> index_of_id;
   std::string section;
-  while (std::getline(in, line)) {
+  std::vector<char> buf;
+  while (read_line(in, line, buf, path, lineno + 1)) {
     ++lineno;
     const std::string s = strip_comment(line);
     if (s.empty()) continue;
@@ -306,6 +347,7 @@ GrainState read_lammps_data(std::istream& in, const std::string& path) {
   }
   if (s.n_mobile == 0) fail(path, 0, "no mobile grains (every atom is type 2, the bed)");
   if (s.Lx < 3.0 * dmax || s.Ly < 3.0 * dmax) fail(path, 0, "box too small: need Lx, Ly >= 3 diameters");
+  check_height_span(s, path);
   return s;
 }
 
@@ -347,11 +389,12 @@ GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_t
   bool any = false;
   std::string line;
   int lineno = 0;
+  std::vector<char> buf;
   const auto next = [&](const char* what) {
-    if (!std::getline(in, line)) fail(path, lineno, std::string("truncated: expected ") + what);
+    if (!read_line(in, line, buf, path, lineno + 1)) fail(path, lineno, std::string("truncated: expected ") + what);
     ++lineno;
   };
-  while (std::getline(in, line)) {
+  while (read_line(in, line, buf, path, lineno + 1)) {
     ++lineno;
     if (line.empty()) continue;
     if (line.rfind("ITEM: TIMESTEP", 0) != 0) fail(path, lineno, "expected 'ITEM: TIMESTEP' (a LAMMPS text dump)");
@@ -467,6 +510,7 @@ GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_t
   }
   if (s.n_mobile == 0) fail(path, 0, "no mobile grains (every atom is of the bed type " + std::to_string(bed_type) + ")");
   if (s.Lx < 6.0 * rmax || s.Ly < 6.0 * rmax) fail(path, 0, "box too small: need Lx, Ly >= 3 diameters");
+  check_height_span(s, path);
   return s;
 }
 

@@ -5,7 +5,7 @@
 
 #include "engine/scene.hpp"
 #include "figures/fit.hpp"
-#include "runner/files.hpp"
+#include "common/files.hpp"
 
 namespace granstudy::figures {
 
@@ -85,8 +85,8 @@ bool fig1(Context& cx) {
       dat << "\n\n";
     }
   }
-  runner::write_atomically((cx.dir / "fig1.csv").string(), csv.str());
-  runner::write_atomically((cx.dir / "fig1.dat").string(), dat.str());
+  common::write_atomically((cx.dir / "fig1.csv").string(), csv.str());
+  common::write_atomically((cx.dir / "fig1.dat").string(), dat.str());
   std::ostringstream b;
   b << "set multiplot layout 1,2\nset size ratio -1\nset xrange [0:" << p.Lx << "]\nset yrange [-1:60]\n"
     << "set xlabel 'x / d'\nset ylabel 'z / d'\nset style fill solid 0.6 border lc 'black'\n"

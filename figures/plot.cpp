@@ -5,7 +5,7 @@
 #include <map>
 #include <sstream>
 
-#include "runner/files.hpp"
+#include "common/files.hpp"
 
 namespace granstudy::figures {
 
@@ -38,7 +38,7 @@ void write_csv(const fs::path& path, const Table& t) {
     for (std::size_t c = 0; c < row.size(); ++c) out << (c ? "," : "") << row[c];
     out << "\n";
   }
-  runner::write_atomically(path.string(), out.str());
+  common::write_atomically(path.string(), out.str());
 }
 
 void write_dat(const fs::path& path, const std::vector<Series>& series) {
@@ -50,7 +50,7 @@ void write_dat(const fs::path& path, const std::vector<Series>& series) {
       out << p[0] << " " << p[1] << " " << (std::isfinite(p[2]) ? p[2] : 0.0) << "\n";
     out << "\n\n";
   }
-  runner::write_atomically(path.string(), out.str());
+  common::write_atomically(path.string(), out.str());
 }
 
 std::string fmt(double x, const char* f) {
@@ -77,7 +77,7 @@ void write_and_plot(const FigureOptions& opt, const std::string& name, const std
   gp << body << "\nunset output\n";
   gp << "reset\nset encoding utf8\nset terminal svg size " << size << " enhanced font 'DejaVu Sans,11'\nset output '" << name << ".svg'\n";
   gp << body << "\nunset output\n";
-  runner::write_atomically((dir / (name + ".gp")).string(), gp.str());
+  common::write_atomically((dir / (name + ".gp")).string(), gp.str());
   const std::string cmd = "cd '" + dir.string() + "' && '" + opt.gnuplot + "' '" + name + ".gp' 2> '" + name + ".gnuplot.log'";
   if (std::system(cmd.c_str()) != 0)
     throw std::runtime_error("gnuplot failed for " + name + " (see " + (dir / (name + ".gnuplot.log")).string() +
@@ -108,7 +108,7 @@ Table query_to_csv(Context& cx, const std::string& name) {
 
 void save_fits(Context& cx, const std::string& name) {
   if (!cx.fits.contains(name)) return;
-  runner::write_atomically((cx.dir / (name + ".fits.json")).string(), cx.fits[name].dump(1) + "\n");
+  common::write_atomically((cx.dir / (name + ".fits.json")).string(), cx.fits[name].dump(1) + "\n");
 }
 
 // Group rows by a key column into series of (x, y, yerr).

@@ -1,6 +1,6 @@
 // What every figure's drawing shares (figures/README.md): a query's result as
 // a table, the files it writes (CSV, gnuplot data, the gnuplot script, fits;
-// each written whole to a temporary and renamed: runner/files.hpp), series and
+// each written whole to a temporary and renamed: common/files.hpp), series and
 // their plot commands, and the context a figure is drawn in. Internal to
 // figures/.
 #pragma once

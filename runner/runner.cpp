@@ -173,6 +173,7 @@ struct StorageHealth {
   std::atomic<bool> failed{false};
   std::mutex mu;
   std::string error;
+  bool busy = false;  // the first error was a lock held past the busy timeout, not broken storage
 };
 
 struct Context {
@@ -201,7 +202,10 @@ auto store(Context& cx, F&& fn) {
   } catch (const db::DbError& e) {
     {
       std::lock_guard<std::mutex> l(cx.storage.mu);
-      if (cx.storage.error.empty()) cx.storage.error = e.what();
+      if (cx.storage.error.empty()) {
+        cx.storage.error = e.what();
+        cx.storage.busy = dynamic_cast<const db::DbBusy*>(&e) != nullptr;
+      }
     }
     cx.storage.failed = true;
     throw StorageFault(e.what());
@@ -513,9 +517,14 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
     // or the file moved) resumes them from their last checkpoints.
     writer_ptr.reset();
     std::signal(SIGXFSZ, SIG_DFL);
-    std::fprintf(opt.out, "study %s%s: stopped: the database could not be written; no job was marked failed for it, "
-                          "run again once the storage is fixed to resume\n",
-                 study.name.c_str(), shard_label(opt).c_str());
+    if (cx.storage.busy)
+      std::fprintf(opt.out, "study %s%s: stopped: the database was busy (another process held a lock on it for 30 s); "
+                            "no job was marked failed for it, run again to resume\n",
+                   study.name.c_str(), shard_label(opt).c_str());
+    else
+      std::fprintf(opt.out, "study %s%s: stopped: the database could not be written; no job was marked failed for it, "
+                            "run again once the storage is fixed to resume\n",
+                   study.name.c_str(), shard_label(opt).c_str());
     std::fprintf(stderr, "granstudy: error: %s\n", cx.storage.error.c_str());
     return 1;
   }

@@ -10,7 +10,8 @@
 
 #include "db/database.hpp"
 #include "db/store.hpp"
-#include "runner/files.hpp"
+#include "common/files.hpp"
+#include "common/json_input.hpp"
 #include "runner/process.hpp"
 #include "runner/shard.hpp"
 
@@ -105,7 +106,7 @@ std::string submit(const std::string& script, const std::optional<std::string>& 
   return id;
 }
 
-void write_manifest(const std::string& path, const nlohmann::json& m) { write_atomically(path, m.dump(1) + "\n"); }
+void write_manifest(const std::string& path, const nlohmann::json& m) { common::write_atomically(path, m.dump(1) + "\n"); }
 
 // The shard of each job, from the manifest.
 std::map<int, std::vector<std::string>> jobs_by_shard(const nlohmann::json& m) {
@@ -216,10 +217,12 @@ std::string manifest_path(const std::string& dir) { return (fs::path(dir) / "man
 nlohmann::json read_manifest(const std::string& path) {
   nlohmann::json m;
   try {
-    m = nlohmann::json::parse(read_file(path));
+    m = nlohmann::json::parse(common::parse_json_input(common::read_file(path)).dump());
+  } catch (const common::JsonInputError& e) {
+    throw SlurmError(path + ": not a granstudy manifest (" + e.what() + ")");
   } catch (const nlohmann::json::exception& e) {
     throw SlurmError(path + ": not a granstudy manifest (" + e.what() + ")");
-  } catch (const FileError& e) {
+  } catch (const common::FileError& e) {
     throw SlurmError(std::string(e.what()) + " (is this a directory written by `granstudy slurm submit`?)");
   }
   if (!m.is_object() || m.value("granstudy_manifest", 0) != kManifestFormat || !m.contains("jobs") ||
@@ -292,7 +295,7 @@ int slurm_submit(const Study& study, const SlurmSubmitOptions& opt, std::FILE* o
     if (ec) throw SlurmError("cannot create " + (fs::path(dir) / sub).string() + ": " + ec.message());
   }
   const std::string script_path = (fs::path(dir) / "array.sbatch").string();
-  write_atomically(script_path, script);
+  common::write_atomically(script_path, script);
   fs::permissions(script_path, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
   write_manifest(manifest_path(dir), m);
   std::string id;

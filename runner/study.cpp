@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "common/files.hpp"
+#include "common/json_input.hpp"
 #include "runner/identity.hpp"
 
 namespace granstudy::runner {
@@ -32,6 +34,8 @@ void apply(SimParams& p, const std::string& file, const std::string& where, cons
     fs::path sp(v.get<std::string>());
     if (sp.is_relative()) sp = fs::path(base_dir) / sp;
     if (!fs::exists(sp)) throw StudyError(file, where, short_value(value), "start file " + sp.string() + " does not exist");
+    if (const std::string kind = common::not_regular_file_kind(sp.string()); !kind.empty())
+      throw StudyError(file, where, short_value(value), "start file " + sp.string() + " is " + kind + ", not a regular file");
     v = fs::weakly_canonical(sp).string();
   }
   try {
@@ -158,6 +162,8 @@ Study parse_study(const ordered& spec, const std::string& file, const std::strin
 }
 
 Study load_study(const std::string& path) {
+  if (const std::string kind = common::not_regular_file_kind(path); !kind.empty())
+    throw StudyError(path, "file", "", "the study file is " + kind + ", not a regular file");
   std::ifstream in(path);
   if (!in) throw StudyError(path, "file", "", "cannot open study file");
   std::stringstream buf;
@@ -169,15 +175,9 @@ Study load_study(const std::string& path) {
 Study study_from_text(const std::string& text, const std::string& file, const std::string& base_dir) {
   ordered spec;
   try {
-    spec = ordered::parse(text);
-  } catch (const ordered::parse_error& e) {
-    // e.byte is the offset; report it as a line number.
-    const std::size_t upto = std::min<std::size_t>(e.byte, text.size());
-    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n');
-    throw StudyError(file, "line " + std::to_string(line), "", "malformed JSON");
-  } catch (const ordered::exception& e) {
-    // A number too large for a double (1e400) and the like (found by fuzzing).
-    throw StudyError(file, "JSON", "", std::string("unreadable JSON: ") + e.what());
+    spec = common::parse_json_input(text);
+  } catch (const common::JsonInputError& e) {
+    throw StudyError(file, e.where, "", e.why);
   }
   return parse_study(spec, file, base_dir);
 }

@@ -19,7 +19,32 @@ check() {  # name, expected text, args...
 }
 study() { echo "$2" > "$1.json"; }
 study malformed '{"name": "x", "grid": {"mu": [0, 1,]}}'
-check malformed "malformed.json: line 1: malformed JSON" malformed.json
+check malformed "malformed.json: line 1, column 36: malformed JSON: syntax error while parsing value - unexpected ']'" malformed.json
+# Nesting capped before anything parses it: 100 000 brackets, in a value,
+# in the grid, or as the whole file (each crashed the error message once).
+python3 -c "print('{\"name\": \"x\", \"description\": ' + '[' * 100000 + ']' * 100000 + '}')" > deep_value.json
+check deep_value "deep_value.json: line 1, column 93: JSON nested deeper than 64 levels" deep_value.json
+python3 -c "print('{\"name\": \"x\", \"grid\": {\"mu\": ' + '[' * 100000 + ']' * 100000 + '}}')" > deep_grid.json
+check deep_grid "deep_grid.json: line 1, column .*: JSON nested deeper than 64 levels" deep_grid.json
+python3 -c "print('[' * 100000 + ']' * 100000)" > deep_top.json
+check deep_top "deep_top.json: line 1, column 65: JSON nested deeper than 64 levels" deep_top.json
+study duplicate '{"name": "x", "grid": {"mu": [0, 1], "mu": [2]}}'
+check duplicate 'duplicate.json: grid: duplicate key "mu"' duplicate.json
+study duplicate_top '{"name": "x", "name": "y"}'
+check duplicate_top 'duplicate_top.json: top level: duplicate key "name"' duplicate_top.json
+# Values that would pass, then die at run time (std::bad_alloc) or never settle.
+study huge_box '{"name": "x", "params": {"Lx": 1e308}}'
+check huge_box "box too large: Lx Ly = inf d^2, at most 1e6 d^2" huge_box.json
+study thin_slab '{"name": "x", "params": {"phi_i": 1e-300}}'
+check thin_slab "the poured slab N (pi/6) / phi_i = 2.61799e+303 d^3 is over 1e8 d^3" thin_slab.json
+study stiff '{"name": "x", "cases": [{"kn": 1e308}]}'
+check stiff "the pour cannot finish" stiff.json
+study check_every '{"name": "x", "params": {"ke_check_every": 1e11}}'
+check check_every "params.ke_check_every = 100000000000.0: must be between 1 and 10^8" check_every.json
+mkfifo fifo.json
+check fifo_study "fifo.json: file: the study file is a FIFO, not a regular file" fifo.json
+study start_dir '{"name": "x", "params": {"start": "."}}'
+check start_dir "is a directory, not a regular file" start_dir.json
 study unknown_key '{"name": "x", "prams": {}}'
 check unknown_key "unknown_key.json: prams" unknown_key.json
 study unknown_param '{"name": "x", "params": {"friction": 1}}'
