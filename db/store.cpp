@@ -12,6 +12,8 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace granstudy::db {
 
@@ -145,10 +147,11 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
     Stmt ins = db.prepare(sql);
     Stmt link = db.prepare("INSERT OR IGNORE INTO study_jobs(study_id, job_id) VALUES (?1, ?2)");
     for (const auto& j : jobs) {
+      const nlohmann::json params = params_to_json(j.params);
       ins.reset();
-      ins.bind(1, j.job_id).bind(2, j.params.dump()).bind(3, now);
+      ins.bind(1, j.job_id).bind(2, params.dump()).bind(3, now);
       for (std::size_t k = 0; k < table.size(); ++k)
-        bind_json(ins, static_cast<int>(k + 4), j.params.at(std::string(table[k].name)));
+        bind_json(ins, static_cast<int>(k + 4), params.at(std::string(table[k].name)));
       ins.run();
       link.reset();
       link.bind(1, study_id).bind(2, j.job_id).run();
@@ -401,17 +404,33 @@ std::vector<StateCount> job_states(Database& db, const std::optional<std::string
 
 std::vector<std::pair<std::string, std::string>> states_of(Database& db, const std::vector<std::string>& job_ids) {
   std::vector<std::pair<std::string, std::string>> out;
-  Stmt st = db.prepare("SELECT state, claimed_by, lease_expires FROM jobs WHERE job_id = ?1");
-  for (const auto& id : job_ids) {
-    st.reset();
-    st.bind(1, id);
-    if (st.step()) {
-      std::string state = st.text(0);
-      if (state == "running" && (st.is_null(2) || st.real(2) < now_unix() || owner_is_dead(st.text(1))))
-        state = "interrupted";
-      out.emplace_back(id, state);
+  const double now = now_unix();
+  const auto state_of = [&](Stmt& st, int c) {
+    std::string state = st.text(c);
+    if (state == "running" && (st.is_null(c + 2) || st.real(c + 2) < now || owner_is_dead(st.text(c + 1))))
+      state = "interrupted";
+    return state;
+  };
+  if (job_ids.size() < 2000) {
+    Stmt st = db.prepare("SELECT state, claimed_by, lease_expires FROM jobs WHERE job_id = ?1");
+    for (const auto& id : job_ids) {
+      st.reset();
+      st.bind(1, id);
+      if (st.step()) out.emplace_back(id, state_of(st, 0));
     }
+    return out;
   }
+  // Many ids (a 10^5-job study): one scan of the table beats a lookup each.
+  std::unordered_map<std::string, std::string> found;
+  found.reserve(job_ids.size());
+  const std::unordered_set<std::string> wanted(job_ids.begin(), job_ids.end());
+  Stmt st = db.prepare("SELECT job_id, state, claimed_by, lease_expires FROM jobs");
+  while (st.step()) {
+    std::string id = st.text(0);
+    if (wanted.count(id)) found.emplace(std::move(id), state_of(st, 1));
+  }
+  for (const auto& id : job_ids)
+    if (auto it = found.find(id); it != found.end()) out.emplace_back(id, it->second);
   return out;
 }
 

@@ -11,13 +11,14 @@
 
 #include "db/database.hpp"
 #include "engine/measure.hpp"
+#include "engine/params.hpp"
 #include "engine/state.hpp"
 
 namespace granstudy::db {
 
 struct JobRecord {
   std::string job_id;
-  nlohmann::json params;  // params_to_json: every key, defaults filled
+  SimParams params;  // stored as params_to_json (every key, defaults filled), one job at a time
 };
 
 struct StudyRecord {

@@ -310,6 +310,10 @@ double pour_time(const SimParams& p) {
   return std::sqrt(2.0 * top / p.gravity);
 }
 
+void for_each_param_value(const SimParams& p, const std::function<void(std::string_view, const nlohmann::json&)>& f) {
+  for (const auto& e : entries()) f(e.info.name, e.get(p));
+}
+
 nlohmann::json params_to_json(const SimParams& p) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& e : entries()) j[std::string(e.info.name)] = e.get(p);

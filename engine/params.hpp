@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <stdexcept>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -97,6 +98,9 @@ double pour_time(const SimParams& p);
 // null when it is Hertz's default (Hooke's default is written as its value, 0,
 // as before that default depended on the law: every Hooke job keeps its identity).
 nlohmann::json params_to_json(const SimParams& p);
+// The same values one key at a time, in the parameter table's order, without
+// building the object (job identities of 10^5-job studies).
+void for_each_param_value(const SimParams& p, const std::function<void(std::string_view, const nlohmann::json&)>& f);
 // And back (a job's stored params_json); throws ParamError for a bad key or value.
 SimParams params_from_json(const nlohmann::json& j);
 

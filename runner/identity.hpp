@@ -12,7 +12,11 @@
 
 namespace granstudy::runner {
 
+// The definition: every key's value, a few left out (identity.cpp says which).
 nlohmann::json canonical_params(const SimParams& p);
+// canonical_params(p).dump(), byte for byte, written faster (no object built).
+std::string canonical_text(const SimParams& p);
+// fnv1a64 of canonical_text, 16 hex digits.
 std::string job_identity(const SimParams& p);
 
 }  // namespace granstudy::runner

@@ -15,6 +15,7 @@
 #include <deque>
 #include <filesystem>
 #include <map>
+#include <unordered_map>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -384,7 +385,7 @@ std::string shard_label(const RunOptions& opt) {
 }
 
 int dry_run(const Study& study, const RunOptions& opt) {
-  std::map<std::string, std::string> state;
+  std::unordered_map<std::string, std::string> state;
   if (std::filesystem::exists(opt.db_path)) {
     db::Database d(opt.db_path, db::OpenMode::read_only);
     std::vector<std::string> ids;
@@ -410,7 +411,10 @@ int dry_run(const Study& study, const RunOptions& opt) {
 }  // namespace
 
 int run_study(const Study& whole_study, const RunOptions& opt) {
-  const Study study = opt.shard ? select_shard(whole_study, *opt.shard) : whole_study;
+  // (A shard is a copy; the whole study is used as it is.)
+  std::optional<Study> shard_study;
+  if (opt.shard) shard_study = select_shard(whole_study, *opt.shard);
+  const Study& study = shard_study ? *shard_study : whole_study;
   if (opt.dry_run) return dry_run(study, opt);
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int jobs = std::max(1, opt.jobs > 0 ? opt.jobs : hw);
@@ -419,7 +423,7 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
   Writer& writer = *writer_ptr;
   std::vector<db::JobRecord> records;
   records.reserve(study.jobs.size());
-  for (const auto& j : study.jobs) records.push_back({j.id, j.params_json});
+  for (const auto& j : study.jobs) records.push_back({j.id, j.params});
   // A file-size limit (ulimit -f) is a storage fault like a full disk: the
   // write fails (EFBIG) instead of the process dying of SIGXFSZ.
   std::signal(SIGXFSZ, SIG_IGN);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <unordered_set>
 #include <sstream>
 
 #include "common/files.hpp"
@@ -27,9 +28,11 @@ std::string short_value(const ordered& v) {
   return s.size() > 60 ? s.substr(0, 57) + "..." : s;
 }
 
-void apply(SimParams& p, const std::string& file, const std::string& where, const std::string& key,
-           const ordered& value, const std::string& base_dir) {
-  nlohmann::json v = nlohmann::json::parse(value.dump());
+// A study file's value of `key` as the engine takes it (a start file's path
+// made absolute), set on p: throws StudyError naming where it stands.
+nlohmann::json apply(SimParams& p, const std::string& file, const std::string& where, const std::string& key,
+                     const ordered& value, const std::string& base_dir) {
+  nlohmann::json v(value);
   if (key == "start" && v.is_string() && !v.get<std::string>().empty()) {
     fs::path sp(v.get<std::string>());
     if (sp.is_relative()) sp = fs::path(base_dir) / sp;
@@ -43,6 +46,7 @@ void apply(SimParams& p, const std::string& file, const std::string& where, cons
   } catch (const ParamError& e) {
     throw StudyError(file, where, short_value(value), e.why);
   }
+  return v;
 }
 
 }  // namespace
@@ -77,7 +81,8 @@ Study parse_study(const ordered& spec, const std::string& file, const std::strin
   }
 
   // Grid axes, in file order.
-  std::vector<std::pair<std::string, std::vector<ordered>>> axes;
+  // Each value as the engine takes it, converted and checked once, not per job.
+  std::vector<std::pair<std::string, std::vector<nlohmann::json>>> axes;
   std::size_t total = 1;
   if (spec.contains("grid")) {
     if (!spec["grid"].is_object()) throw StudyError(file, "grid", short_value(spec["grid"]), "must be an object");
@@ -85,40 +90,42 @@ Study parse_study(const ordered& spec, const std::string& file, const std::strin
       if (!is_param_key(k)) throw StudyError(file, "grid." + k, "", "unknown parameter");
       if (!v.is_array()) throw StudyError(file, "grid." + k, short_value(v), "a grid axis is a list of values");
       if (v.empty()) throw StudyError(file, "grid." + k, "[]", "empty grid axis: the study would have no jobs");
-      std::vector<ordered> vals(v.begin(), v.end());
+      std::vector<nlohmann::json> vals;
       SimParams probe = base;
-      for (std::size_t i = 0; i < vals.size(); ++i)
-        apply(probe, file, "grid." + k + "[" + std::to_string(i) + "]", k, vals[i], base_dir);
+      for (std::size_t i = 0; i < v.size(); ++i)
+        vals.push_back(apply(probe, file, "grid." + k + "[" + std::to_string(i) + "]", k, v[i], base_dir));
       total *= vals.size();
       if (total > kMaxJobsPerStudy)
         throw StudyError(file, "grid", "", "more than " + std::to_string(kMaxJobsPerStudy) + " jobs: split the study");
       axes.emplace_back(k, std::move(vals));
     }
   }
-  std::vector<ordered> cases;
+  std::vector<std::vector<std::pair<std::string, nlohmann::json>>> cases;
   if (spec.contains("cases")) {
     const auto& c = spec["cases"];
     if (!c.is_array()) throw StudyError(file, "cases", short_value(c), "must be a list of parameter objects");
     if (c.empty()) throw StudyError(file, "cases", "[]", "empty cases list: the study would have no jobs");
     for (std::size_t i = 0; i < c.size(); ++i) {
       if (!c[i].is_object()) throw StudyError(file, "cases[" + std::to_string(i) + "]", short_value(c[i]), "must be an object");
+      std::vector<std::pair<std::string, nlohmann::json>> one;
       for (const auto& [k, v] : c[i].items()) {
         for (const auto& ax : axes)
           if (ax.first == k)
             throw StudyError(file, "cases[" + std::to_string(i) + "]." + k, short_value(v), "key is also a grid axis");
         SimParams probe = base;
-        apply(probe, file, "cases[" + std::to_string(i) + "]." + k, k, v, base_dir);
+        one.emplace_back(k, apply(probe, file, "cases[" + std::to_string(i) + "]." + k, k, v, base_dir));
       }
-      cases.push_back(c[i]);
+      cases.push_back(std::move(one));
     }
     total *= cases.size();
     if (total > kMaxJobsPerStudy)
       throw StudyError(file, "cases", "", "more than " + std::to_string(kMaxJobsPerStudy) + " jobs: split the study");
   } else {
-    cases.push_back(ordered::object());
+    cases.emplace_back();
   }
 
-  std::set<std::string> seen;
+  std::unordered_set<std::string> seen;
+  seen.reserve(total);
   std::vector<std::size_t> idx(axes.size(), 0);
   for (std::size_t ci = 0; ci < cases.size(); ++ci) {
     std::fill(idx.begin(), idx.end(), 0);
@@ -126,26 +133,25 @@ Study parse_study(const ordered& spec, const std::string& file, const std::strin
       Job job;
       job.params = base;
       job.varying = nlohmann::json::object();
-      std::string where = "job";
+      // (Every value was checked alone above; here they meet.)
       for (std::size_t a = 0; a < axes.size(); ++a) {
         const auto& v = axes[a].second[idx[a]];
-        apply(job.params, file, "grid." + axes[a].first, axes[a].first, v, base_dir);
-        job.varying[axes[a].first] = nlohmann::json::parse(v.dump());
-        where += " " + axes[a].first + "=" + v.dump();
+        set_param_json(job.params, axes[a].first, v);
+        job.varying[axes[a].first] = v;
       }
-      for (const auto& [k, v] : cases[ci].items()) {
-        apply(job.params, file, "cases[" + std::to_string(ci) + "]." + k, k, v, base_dir);
-        job.varying[k] = nlohmann::json::parse(v.dump());
-        where += " " + k + "=" + v.dump();
+      for (const auto& [k, v] : cases[ci]) {
+        set_param_json(job.params, k, v);
+        job.varying[k] = v;
       }
       try {
         validate(job.params);
         validate_budget(job.params);
       } catch (const ParamError& e) {
+        std::string where = "job";
+        for (const auto& [k, v] : job.varying.items()) where += " " + k + "=" + v.dump();
         throw StudyError(file, where + " (" + e.key + ")", e.value, e.why);
       }
       job.id = job_identity(job.params);
-      job.params_json = params_to_json(job.params);
       if (seen.insert(job.id).second) st.jobs.push_back(std::move(job));
       // Next grid point (odometer, last axis fastest).
       std::size_t a = axes.size();

@@ -26,7 +26,6 @@ struct StudyError : std::runtime_error {
 struct Job {
   std::string id;          // identity hash, 16 hex digits
   SimParams params;
-  nlohmann::json params_json;  // params_to_json(params)
   nlohmann::json varying;      // the grid and case keys of this job, for display
 };
 

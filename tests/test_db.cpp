@@ -44,7 +44,7 @@ std::vector<JobRecord> jobs_for(std::initializer_list<double> mus) {
   for (double mu : mus) {
     SimParams p;
     p.mu = mu;
-    out.push_back({runner::job_identity(p), params_to_json(p)});
+    out.push_back({runner::job_identity(p), p});
   }
   return out;
 }
@@ -284,7 +284,7 @@ TEST(Store, AnOwnerThatLostItsLeaseWritesNothing) {
   p.ke_stop = 1e-5;
   p.bulk_bottom = 1;
   p.bulk_top = 1;
-  const std::vector<JobRecord> jobs{{runner::job_identity(p), params_to_json(p)}};
+  const std::vector<JobRecord> jobs{{runner::job_identity(p), p}};
   const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, jobs);
   const std::string a = "hostA:1:1:a", b = "hostB:2:2:b";  // other hosts: only the lease counts
   const auto claim_a = claim_next(d, sid, a, 0.0, this_build());  // expires at once: A was "stopped"
@@ -351,7 +351,7 @@ TEST(Store, FinishedJobRoundTrip) {
   p.ke_stop = 1e-5;
   p.bulk_bottom = 1;
   p.bulk_top = 1;
-  const std::vector<JobRecord> jobs{{runner::job_identity(p), params_to_json(p)}};
+  const std::vector<JobRecord> jobs{{runner::job_identity(p), p}};
   const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, jobs);
   const auto claim = claim_next(d, sid, "me:1:x", 60, this_build());
   ASSERT_TRUE(claim);

@@ -67,6 +67,34 @@ TEST(Identity, KeyOrderNumberFormAndDefaultsDoNotMatter) {
   EXPECT_EQ(job_identity(SimParams{}).size(), 16u);
 }
 
+// job_identity hashes canonical_text, written without building the JSON
+// object; it must be canonical_params' dump byte for byte, or every job id
+// of every database would change.
+TEST(Identity, CanonicalTextIsTheDump) {
+  std::vector<SimParams> cases(1);
+  auto add = [&](auto change) {
+    SimParams p;
+    change(p);
+    cases.push_back(p);
+  };
+  add([](SimParams& p) { p.mu = 0; });
+  add([](SimParams& p) { p.kn = 2e9, p.ke_stop = 1e-11, p.eps = 0.26; });
+  add([](SimParams& p) { p.gamma_n = 57.5; });                        // eps dropped
+  add([](SimParams& p) { p.stall_time = 300; });                      // stall_time kept
+  add([](SimParams& p) { p.contact = ContactLaw::hertz, p.gamma_t = -1; });  // gamma_t null
+  add([](SimParams& p) { p.phi_i = 0.1 + 1e-17, p.seed = 123456789, p.Lx = 1.0 / 3.0; });
+  add([](SimParams& p) { p.max_steps = 1'000'000'000'000, p.fast_path = false, p.bed = false; });
+  add([](SimParams& p) { p.init_ke = 1e-300, p.kt_ratio = 0; });
+  for (const SimParams& p : cases) {
+    EXPECT_EQ(runner::canonical_text(p), runner::canonical_params(p).dump());
+    EXPECT_EQ(runner::job_identity(p).size(), 16u);
+  }
+  // The id the committed results give this fig7_tall job (studies/results/fig7_tall.db).
+  SimParams fig7;
+  fig7.N = 5000, fig7.mu = 0, fig7.kn = 200000.0, fig7.ke_stop = 1e-08, fig7.seed = 1, fig7.phi_i = 0.13;
+  EXPECT_EQ(runner::job_identity(fig7), "0e0532bc1d82b752");
+}
+
 TEST(Identity, ExtendingAGridReusesEveryJob) {
   const Study small = parse(R"({"name": "s", "grid": {"mu": [0, 0.5], "seed": [1]}})");
   const Study big = parse(R"({"name": "b", "grid": {"seed": [1, 2], "mu": [0, 0.2, 0.5]}})");
