@@ -1,5 +1,9 @@
 #include "cli/args.hpp"
 
+#include <string_view>
+
+#include "engine/params.hpp"
+
 #include <cmath>
 #include <cstdlib>
 
@@ -33,6 +37,7 @@ Args::Args(int argc, char** argv, int first) {
 }
 
 std::vector<std::string> Args::values(const std::string& name) {
+  known_.push_back(name);
   std::vector<std::string> out;
   for (auto& it : items_)
     if (!it.used && it.name == name) {
@@ -57,6 +62,7 @@ bool Args::has_value(const std::string& name) const {
 }
 
 bool Args::flag(const std::string& name) {
+  known_.push_back(name);
   bool found = false;
   for (std::size_t k = 0; k < items_.size(); ++k) {
     auto& it = items_[k];
@@ -87,7 +93,9 @@ void Args::finish() const {
   for (const auto& it : items_)
     if (!it.used) {
       if (it.name.empty()) throw UsageError("unexpected argument '" + it.value + "'");
-      throw UsageError("unknown option --" + it.name);
+      std::vector<std::string_view> names(known_.begin(), known_.end());
+      const std::string near = closest_name(it.name, names);
+      throw UsageError("unknown option --" + it.name + (near.empty() ? "" : " (did you mean --" + near + "?)"));
     }
 }
 

@@ -18,7 +18,7 @@ class Args {
   // Options taking a value; each call consumes all occurrences.
   std::vector<std::string> values(const std::string& name);
   std::string value(const std::string& name, const std::string& fallback = {});
-  bool has_value(const std::string& name) const;
+  bool has_value(const std::string& name) const;  // (does not mark the option as known)
   bool flag(const std::string& name);
   std::vector<std::string> positionals();
   // Throw for anything not consumed.
@@ -27,6 +27,7 @@ class Args {
  private:
   struct Item { std::string name, value; bool has_value = false; bool used = false; bool from_next = false; };
   std::vector<Item> items_;
+  std::vector<std::string> known_;  // every option name asked for: the "did you mean" candidates
 };
 
 // An option's value as a number >= lo, or as a whole number >= lo (<= 1e6);

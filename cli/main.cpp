@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cli/commands.hpp"
+#include "engine/params.hpp"
 
 namespace {
 
@@ -54,6 +55,11 @@ int main(int argc, char** argv) {
   if (cmd == "figure") return granstudy::cli::cmd_figure(argc, argv);
   if (cmd == "slurm") return granstudy::cli::cmd_slurm(argc, argv);
   if (cmd == "merge") return granstudy::cli::cmd_merge(argc, argv);
-  std::fprintf(stderr, "granstudy: error: unknown command '%s' (try granstudy --help)\n", cmd.c_str());
+  const std::string near = granstudy::closest_name(
+      cmd, {"run", "status", "query", "export", "slurm", "merge", "figure", "simulate", "scene", "measure", "params"});
+  if (!near.empty())
+    std::fprintf(stderr, "granstudy: error: unknown command '%s' (did you mean %s?)\n", cmd.c_str(), near.c_str());
+  else
+    std::fprintf(stderr, "granstudy: error: unknown command '%s' (try granstudy --help)\n", cmd.c_str());
   return 2;
 }

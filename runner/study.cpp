@@ -87,7 +87,7 @@ Study parse_study(const ordered& spec, const std::string& file, const std::strin
   if (spec.contains("grid")) {
     if (!spec["grid"].is_object()) throw StudyError(file, "grid", short_value(spec["grid"]), "must be an object");
     for (const auto& [k, v] : spec["grid"].items()) {
-      if (!is_param_key(k)) throw StudyError(file, "grid." + k, "", "unknown parameter");
+      if (!is_param_key(k)) throw StudyError(file, "grid." + k, "", unknown_parameter_why(k));
       if (!v.is_array()) throw StudyError(file, "grid." + k, short_value(v), "a grid axis is a list of values");
       if (v.empty()) throw StudyError(file, "grid." + k, "[]", "empty grid axis: the study would have no jobs");
       std::vector<nlohmann::json> vals;

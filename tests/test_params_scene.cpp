@@ -47,7 +47,11 @@ TEST(Params, BadKeysAndValuesNameThemselves) {
     }
     return std::string("accepted");
   };
-  EXPECT_EQ(why("nonsense", "1"), "unknown parameter");
+  EXPECT_EQ(why("nonsense", "1"), "unknown parameter (`granstudy params` lists them)");
+  EXPECT_EQ(why("kns", "1"), "unknown parameter (did you mean kn?)");
+  EXPECT_EQ(why("phi_initial", "0.1"), "unknown parameter (`granstudy params` lists them)");
+  EXPECT_EQ(why("ke_stpo", "1"), "unknown parameter (did you mean ke_stop?)");
+  EXPECT_EQ(why("MU", "1"), "unknown parameter (did you mean mu?)");
   EXPECT_NE(why("kn", "-1"), "accepted");
   EXPECT_NE(why("kn", "abc"), "accepted");
   EXPECT_NE(why("eps", "0"), "accepted");
