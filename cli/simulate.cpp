@@ -218,7 +218,7 @@ int cmd_scene(int argc, char** argv) {
 namespace {
 
 constexpr const char* kMeasureHelp =
-    "usage: granstudy measure FILE [--box LX LY] [--set KEY=VALUE]... [--bed-type T] [--json F]\n"
+    "usage: granstudy measure FILE [--box LX LY] [--set KEY=VALUE]... [--bed-type T] [--json F] [--force]\n"
     "\n"
     "Measures a static packing written by any code with granstudy's own measurement code: z, phi_f,\n"
     "P(z), g(r), the near-contact g(h), z and phi profiles, contacts and overlaps (the same numbers\n"
@@ -230,7 +230,16 @@ constexpr const char* kMeasureHelp =
     "bulk_top); force ratios need the tangential history, which a dump does not hold (they come\n"
     "out as if every contact were unstretched).\n"
     "\n"
-    "Exit status: 0 measured, 2 bad input (a one-line error naming the file and line).\n";
+    "Precision: a contact is an overlap delta > 0, and a settled pile's mean overlap is ~1e-4 d at\n"
+    "k_n = 2e5 (1e-6 d at 2e7). A dump's positions are known only to the digits it wrote: LAMMPS'\n"
+    "default %g (6 digits) resolves 1e-4 d in a 42 d pile, and z comes out wrong (4.38 for 6.02).\n"
+    "measure estimates the resolution from the digits written and refuses (exit 2) a dump coarser\n"
+    "than a tenth of the packing's mean overlap, warns above a hundredth; --force measures anyway.\n"
+    "Write dumps with `dump_modify ID format float %.17g`. A bulk of fewer than 500 grains is\n"
+    "warned about (z and phi_f then carry a large sampling error; see bulk_bottom, bulk_top).\n"
+    "\n"
+    "Exit status: 0 measured, 2 bad input (a one-line error naming the file and line) or a dump\n"
+    "too coarse to count contacts.\n";
 
 }  // namespace
 
@@ -244,6 +253,7 @@ int cmd_measure(int argc, char** argv) {
     SimParams p = params_from_set(a);
     const std::string json_out = a.value("json");
     const std::string bed_type_text = a.value("bed-type", "2");
+    const bool force = a.flag("force");
     const auto box = a.values("box");
     const auto pos = a.positionals();
     a.finish();
@@ -267,8 +277,9 @@ int cmd_measure(int argc, char** argv) {
       std::ifstream in(file);
       std::getline(in, first);
     }
-    GrainState s = first.rfind("ITEM: TIMESTEP", 0) == 0 ? read_lammps_dump(file, static_cast<int>(bed_type))
-                                                          : read_lammps_data(file);
+    const bool is_dump = first.rfind("ITEM: TIMESTEP", 0) == 0;
+    DumpPrecision precision;
+    GrainState s = is_dump ? read_lammps_dump(file, static_cast<int>(bed_type), &precision) : read_lammps_data(file);
     if (box.size() == 1) {
       // --box LX LY: the first value came with the option, the second is a positional.
       const auto number = [&](const std::string& t) {
@@ -286,7 +297,29 @@ int cmd_measure(int argc, char** argv) {
     validate(p);
     const Simulation sim(p, std::move(s));
     const Measurements m = measure(sim);
+    // Contacts are overlaps > 0: positions coarser than the overlaps miscount them.
+    const double coarseness = is_dump && m.mean_overlap > 0 ? precision.resolution / m.mean_overlap : 0.0;
+    char precision_line[240] = "";
+    if (is_dump)
+      std::snprintf(precision_line, sizeof precision_line,
+                    "positions written to %d significant digits: resolution %.2g d, %.2g of the mean overlap %.3g d",
+                    precision.significant_digits, precision.resolution, coarseness, m.mean_overlap);
+    if (coarseness > 0.1 && !force)
+      bad(file + ": " + precision_line +
+          ": too coarse to count contacts (over a tenth); write the dump with `dump_modify ID format float %.17g`, "
+          "or pass --force");
+    if (coarseness > 0.01)
+      std::fprintf(stderr, "granstudy: warning: %s: %s%s\n", file.c_str(), precision_line,
+                   coarseness > 0.1 ? " (measured anyway: --force)" : ": z may be off; %.17g is exact");
+    if (m.n_bulk < 500)
+      std::fprintf(stderr,
+                   "granstudy: warning: %s: the bulk holds %lld grains (fewer than 500): z and phi_f carry a large "
+                   "sampling error; bulk_bottom and bulk_top (--set) move its limits\n",
+                   file.c_str(), static_cast<long long>(m.n_bulk));
     std::printf("file                 %s\n", file.c_str());
+    if (is_dump)
+      std::printf("precision            %d significant digits: %.2g d (%.2g of the mean overlap)\n",
+                  precision.significant_digits, precision.resolution, coarseness);
     std::printf("grains               %zu mobile, %zu bed, box %g x %g\n", sim.state().n_mobile, sim.state().n_bed(),
                 sim.state().Lx, sim.state().Ly);
     print_packing(m);
@@ -295,6 +328,10 @@ int cmd_measure(int argc, char** argv) {
       j["file"] = file;
       j["params"] = params_to_json(p);
       j["measurements"] = measurements_to_json(m);
+      if (is_dump)
+        j["precision"] = {{"significant_digits", precision.significant_digits},
+                          {"resolution", precision.resolution},
+                          {"over_mean_overlap", coarseness}};
       common::write_atomically(json_out, j.dump(1) + "\n");
     }
     return 0;

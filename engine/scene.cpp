@@ -376,13 +376,36 @@ void write_lammps_data(const std::string& path, const GrainState& s) {
   if (std::fclose(out) != 0) throw StartFileError(path + ": write failed");
 }
 
-GrainState read_lammps_dump(const std::string& path, int bed_type) {
+GrainState read_lammps_dump(const std::string& path, int bed_type) { return read_lammps_dump(path, bed_type, nullptr); }
+
+GrainState read_lammps_dump(const std::string& path, int bed_type, DumpPrecision* precision) {
   std::ifstream in(path);
   if (!in) fail(path, 0, "cannot open dump file");
-  return read_lammps_dump(in, path, bed_type);
+  return read_lammps_dump(in, path, bed_type, precision);
 }
 
 GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_type) {
+  return read_lammps_dump(in, path, bed_type, nullptr);
+}
+
+namespace {
+// The significant digits a number was written with ("12.3456" 6, "0.00120" 3,
+// "4" 1: %g drops trailing zeros, so the most over many numbers is the format's).
+int significant_digits(const std::string& t) {
+  int n = 0;
+  bool leading = true;
+  for (const char c : t) {
+    if (c == 'e' || c == 'E') break;
+    if (c < '0' || c > '9') continue;
+    if (leading && c == '0') continue;
+    leading = false;
+    ++n;
+  }
+  return n;
+}
+}  // namespace
+
+GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_type, DumpPrecision* precision) {
   struct Atom { long long id; int type; Vec3 x, v, w; double r; };
   std::vector<Atom> atoms;
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
@@ -446,6 +469,9 @@ GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_t
     atoms.clear();
     atoms.reserve(static_cast<std::size_t>(std::min<long long>(n, 1'000'000)));
     std::vector<std::string> f(cols.size());
+    // Position precision of this snapshot: the most digits written, the largest magnitudes.
+    int digits = 0;
+    double biggest[3] = {0, 0, 0};
     for (long long k = 0; k < n; ++k) {
       next("an atom line (fewer atoms than the header says)");
       std::istringstream ls(line);
@@ -465,6 +491,14 @@ GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_t
       a.id = static_cast<long long>(id);
       a.type = static_cast<int>(type);
       a.x = {num(cx), num(cy), num(cz)};
+      {
+        const int cc[3] = {cx, cy, cz};
+        const double xyz[3] = {a.x.x, a.x.y, a.x.z};
+        for (int d = 0; d < 3; ++d) {
+          digits = std::max(digits, significant_digits(f[static_cast<std::size_t>(cc[d])]));
+          biggest[d] = std::max(biggest[d], std::fabs(xyz[d]));
+        }
+      }
       if (scaled) {
         a.x.x = lo[0] + a.x.x * (hi[0] - lo[0]);
         a.x.y = lo[1] + a.x.y * (hi[1] - lo[1]);
@@ -482,6 +516,16 @@ GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_t
     std::sort(ids.begin(), ids.end());
     if (const auto dup = std::adjacent_find(ids.begin(), ids.end()); dup != ids.end())
       fail(path, lineno, "atom id " + std::to_string(*dup) + " twice in one snapshot");
+    if (precision) {
+      // A value v written with P significant digits is known to 10^(floor(log10 |v|) + 1 - P).
+      precision->significant_digits = digits;
+      precision->resolution = 0.0;
+      for (int d = 0; d < 3; ++d) {
+        if (!(biggest[d] > 0.0) || digits == 0) continue;
+        const double q = std::pow(10.0, std::floor(std::log10(biggest[d])) + 1.0 - digits);
+        precision->resolution = std::max(precision->resolution, scaled ? q * (hi[d] - lo[d]) : q);
+      }
+    }
     any = true;  // and on to the next snapshot, if any: the last one counts
   }
   if (!any) fail(path, 0, "empty dump file");

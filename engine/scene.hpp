@@ -49,4 +49,14 @@ void write_lammps_data(const std::string& path, const GrainState& s);
 GrainState read_lammps_dump(const std::string& path, int bed_type = 2);
 GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_type = 2);
 
+// How finely a dump wrote its positions (the last snapshot): the most
+// significant digits of any position, and the resulting resolution, in d, of
+// the coarsest coordinate (a %g dump of a 42 d pile: 6 digits, 1e-4 d).
+struct DumpPrecision {
+  int significant_digits = 0;
+  double resolution = 0.0;
+};
+GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_type, DumpPrecision* precision);
+GrainState read_lammps_dump(const std::string& path, int bed_type, DumpPrecision* precision);
+
 }  // namespace granstudy

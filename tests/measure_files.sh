@@ -26,6 +26,54 @@ awk 'BEGIN{a=0} /^ITEM: ATOMS/{print "ITEM: ATOMS radius vz z mass y type x id v
 "$GS" measure shuffled.dump --set bulk_bottom=1.5 --set bulk_top=1.5 --set mu=0.5 --json m2.json > /dev/null
 [[ $(got m2.json) == "$want" ]] || fail "the shuffled dump measures $(got m2.json), not $want"
 
+# Precision: the same packing with its positions at %g (LAMMPS' default) and
+# %.8g. %g resolves 1e-4 d here, over the mean overlap: refused, exit 2, one
+# line saying how to write the dump; --force measures it with a warning. %.8g
+# (1e-6 d) is measured with a warning and gives the exact z; %.17g no warning.
+reformat() {  # FORMAT OUT: x y z of every atom written with FORMAT
+  python3 - "$1" "$2" <<'PY'
+import sys
+fmt, out_path = sys.argv[1], sys.argv[2]
+out, atoms = [], False
+for line in open("final.dump"):
+    if line.startswith("ITEM:"):
+        atoms = line.startswith("ITEM: ATOMS")
+        out.append(line)
+        continue
+    if atoms:
+        t = line.split()
+        for k in (2, 3, 4):
+            t[k] = fmt % float(t[k])
+        line = " ".join(t) + "\n"
+    out.append(line)
+open(out_path, "w").writelines(out)
+PY
+}
+reformat "%g" g6.dump
+reformat "%.8g" g8.dump
+set +e
+"$GS" measure g6.dump --set bulk_bottom=1.5 --set bulk_top=1.5 --set mu=0.5 > out.txt 2> err.txt
+rc=$?
+set -e
+[[ $rc -eq 2 && $(wc -l < err.txt) -eq 1 ]] || fail "%g dump: exit $rc: $(cat err.txt)"
+grep -q "6 significant digits: resolution 0.0001 d.*too coarse to count contacts.*format float %.17g" err.txt ||
+  fail "%g dump: $(cat err.txt)"
+"$GS" measure g6.dump --set bulk_bottom=1.5 --set bulk_top=1.5 --set mu=0.5 --force > out.txt 2> err.txt ||
+  fail "%g dump with --force: exit $?"
+grep -q "warning: g6.dump: positions written to 6 significant digits.*measured anyway: --force" err.txt ||
+  fail "%g --force: no warning: $(cat err.txt)"
+"$GS" measure g8.dump --set bulk_bottom=1.5 --set bulk_top=1.5 --set mu=0.5 --json m8.json > out.txt 2> err.txt ||
+  fail "%.8g dump: exit $?"
+grep -q "warning: g8.dump: positions written to 8 significant digits: resolution 1e-06 d" err.txt ||
+  fail "%.8g dump: no precision warning: $(cat err.txt)"
+[[ $(got m8.json | cut -d' ' -f1) == $(got m1.json | cut -d' ' -f1) ]] || fail "%.8g dump: z $(got m8.json), exact $(got m1.json)"
+"$GS" measure final.dump --set bulk_bottom=1.5 --set bulk_top=1.5 --set mu=0.5 > out.txt 2> err.txt
+! grep -q "significant digits" err.txt || fail "%.17g dump warned about its precision: $(cat err.txt)"
+grep -q "precision            17 significant digits" out.txt || fail "%.17g: $(cat out.txt)"
+# A small bulk is warned about, and the bulk used is printed.
+grep -q "warning: final.dump: the bulk holds 201 grains (fewer than 500)" err.txt || fail "no small-bulk warning: $(cat err.txt)"
+grep -q "bulk 1.500 .. .* d, 201 grains" out.txt || fail "the bulk used is not printed: $(cat out.txt)"
+
 # Bad files: one line on stderr, exit 2.
 check_bad() {  # FILE PATTERN
   set +e
