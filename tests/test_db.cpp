@@ -269,6 +269,29 @@ TEST(Store, ZombieAndReusedPidAreNotLiveOwners) {
   EXPECT_FALSE(owner_is_dead(parent + "1"));  // the older id format: only existence is known
 }
 
+// A 120-grain pile that settles in a second, registered as one job.
+SimParams small_settling_pile() {
+  SimParams p;
+  p.N = 120;
+  p.Lx = p.Ly = 5;
+  p.phi_i = 0.3;
+  p.ke_stop = 1e-5;
+  p.bulk_bottom = 1;
+  p.bulk_top = 1;
+  return p;
+}
+
+// What the runner stores for a converged run of sim.
+Finished finished_converged(const Simulation& sim, const RunResult& r) {
+  Finished f;
+  f.attempt = {"converged", "", r.steps, r.wall_s, r.particle_steps_per_s, std::nullopt};
+  f.total_wall_s = r.wall_s;
+  f.measurements = measure(sim);
+  f.final_state = &sim.state();
+  f.final_checkpoint = sim.checkpoint();
+  return f;
+}
+
 // The stale writer (issue: SIGSTOP A for longer than its lease, B takes the
 // job over, SIGCONT A): A's lease has run out when B claims; A then finishes
 // the job first. A must write nothing, B's results are the job's: one
@@ -277,15 +300,8 @@ TEST(Store, ZombieAndReusedPidAreNotLiveOwners) {
 TEST(Store, AnOwnerThatLostItsLeaseWritesNothing) {
   TempDb t;
   Database d(t.path, OpenMode::read_write);
-  SimParams p;
-  p.N = 120;
-  p.Lx = p.Ly = 5;
-  p.phi_i = 0.3;
-  p.ke_stop = 1e-5;
-  p.bulk_bottom = 1;
-  p.bulk_top = 1;
-  const std::vector<JobRecord> jobs{{runner::job_identity(p), p}};
-  const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, jobs);
+  const SimParams p = small_settling_pile();
+  const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, {{runner::job_identity(p), p}});
   const std::string a = "hostA:1:1:a", b = "hostB:2:2:b";  // other hosts: only the lease counts
   const auto claim_a = claim_next(d, sid, a, 0.0, this_build());  // expires at once: A was "stopped"
   ASSERT_TRUE(claim_a);
@@ -295,12 +311,7 @@ TEST(Store, AnOwnerThatLostItsLeaseWritesNothing) {
   Simulation sim(p);
   const RunResult r = sim.run();
   ASSERT_EQ(r.status, RunStatus::converged);
-  Finished f;
-  f.attempt = {"converged", "", r.steps, r.wall_s, r.particle_steps_per_s, std::nullopt};
-  f.total_wall_s = r.wall_s;
-  f.measurements = measure(sim);
-  f.final_state = &sim.state();
-  f.final_checkpoint = sim.checkpoint();
+  const Finished f = finished_converged(sim, r);
   // A wakes up: its checkpoint, its release and its finish all write nothing.
   EXPECT_FALSE(save_checkpoint(d, claim_a->job_id, a, r.steps, f.final_checkpoint, 60));
   EXPECT_FALSE(release_job(d, *claim_a, a, f.attempt));
@@ -344,26 +355,14 @@ TEST(Store, AnOwnerThatLostItsLeaseWritesNothing) {
 TEST(Store, FinishedJobRoundTrip) {
   TempDb t;
   Database d(t.path, OpenMode::read_write);
-  SimParams p;
-  p.N = 120;
-  p.Lx = p.Ly = 5;
-  p.phi_i = 0.3;
-  p.ke_stop = 1e-5;
-  p.bulk_bottom = 1;
-  p.bulk_top = 1;
-  const std::vector<JobRecord> jobs{{runner::job_identity(p), p}};
-  const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, jobs);
+  const SimParams p = small_settling_pile();
+  const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, {{runner::job_identity(p), p}});
   const auto claim = claim_next(d, sid, "me:1:x", 60, this_build());
   ASSERT_TRUE(claim);
   Simulation sim(p);
   const RunResult r = sim.run();
   ASSERT_EQ(r.status, RunStatus::converged);
-  Finished f;
-  f.attempt = {"converged", "", r.steps, r.wall_s, r.particle_steps_per_s, std::nullopt};
-  f.total_wall_s = r.wall_s;
-  f.measurements = measure(sim);
-  f.final_state = &sim.state();
-  f.final_checkpoint = sim.checkpoint();
+  const Finished f = finished_converged(sim, r);
   finish_job(d, *claim, "me:1:x", f);
 
   Stmt st = d.prepare("SELECT j.state, r.coordination_number, r.phi_final, r.steps, r.box_x FROM jobs j "
