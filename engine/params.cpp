@@ -160,12 +160,13 @@ const std::vector<Entry>& entries() {
                  },
                  [](const SimParams& p) { return nlohmann::json(p.seed); }});
     number("init_ke", "mean initial kinetic energy per grain, mgd (default 0)", &SimParams::init_ke,
-           [](double x) { return x >= 0; }, "must be >= 0");
+           [](double x) { return x >= 0 && x <= 1e6; },
+           "must be between 0 and 1e6 (a grain at 1e300 flies 1e146 d a step: no pile, memory grows)");
     t.push_back({{"bed", "bool", "rough bed of fixed spheres at z = 0 (default true)"},
                  [](SimParams& p, std::string_view k, const RawValue& v) { p.bed = as_bool(k, v); },
                  [](const SimParams& p) { return nlohmann::json(p.bed); }});
     number("gravity", "gravitational acceleration, g (default 1)", &SimParams::gravity,
-           [](double x) { return x >= 0; }, "must be >= 0");
+           [](double x) { return x >= 0 && x <= 1e6; }, "must be between 0 and 1e6");
     t.push_back({{"start", "string", "LAMMPS data file to start from (atom_style sphere; type 2 = bed)"},
                  [](SimParams& p, std::string_view k, const RawValue& v) { p.start = as_string(k, v); },
                  [](const SimParams& p) { return nlohmann::json(p.start); }});
