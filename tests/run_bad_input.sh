@@ -40,7 +40,7 @@ check thin_slab "the poured slab N (pi/6) / phi_i = 2.61799e+303 d^3 is over 1e8
 study stiff '{"name": "x", "cases": [{"kn": 1e308}]}'
 check stiff "the pour cannot finish" stiff.json
 study init_ke '{"name": "x", "params": {"init_ke": 1e300}}'
-check init_ke "params.init_ke = 1e300: must be between 0 and 1e6" init_ke.json
+check init_ke "params.init_ke = 1e+300: must be between 0 and 1e6" init_ke.json
 study check_every '{"name": "x", "params": {"ke_check_every": 1e11}}'
 check check_every "params.ke_check_every = 100000000000.0: must be between 1 and 10^8" check_every.json
 mkfifo fifo.json
