@@ -218,9 +218,7 @@ sqlite3* snapshot_into_memory(const std::string& path) {
 }  // namespace
 
 Database::Database(const std::string& path, OpenMode mode, Journal journal) : path_(path) {
-  // A FIFO would block the open forever; a directory or a device is no database.
-  if (const std::string kind = common::not_regular_file_kind(path); !kind.empty())
-    throw DbError(path + ": is " + kind + ", not a database file");
+  require_database_file(path);
   if (mode == OpenMode::read_only) {
     if (!std::filesystem::exists(path)) throw DbError(path + ": no such database");
     // Readers never hold a lock a writer waits on. WAL readers do not block
@@ -352,12 +350,17 @@ void Database::migrate() {
   exec("PRAGMA foreign_keys = ON");
 }
 
+void require_database_file(const std::string& path) {
+  // A FIFO would block the open forever; a directory or a device is no database.
+  if (const std::string kind = common::not_regular_file_kind(path); !kind.empty())
+    throw DbError(path + ": is " + kind + ", not a database file");
+}
+
 void check_database_path(const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path p(path);
   if (fs::exists(p)) {
-    if (const std::string kind = common::not_regular_file_kind(path); !kind.empty())
-      throw DbError(path + ": is " + kind + ", not a database file");
+    require_database_file(path);
     sqlite3* raw = nullptr;
     if (sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
       const std::string msg = raw ? sqlite3_errmsg(raw) : "out of memory";

@@ -126,6 +126,10 @@ class Database {
 // transactions). Throws DbError saying what was refused.
 Stmt prepare_read_only_query(Database& db, const std::string& sql);
 
+// Throws DbError "<path>: is a FIFO, not a database file" unless path is a
+// regular file (after symlinks) or absent.
+void require_database_file(const std::string& path);
+
 // Check before anything runs: the database path can be created or opened for
 // writing, and is not of a newer schema. Throws DbError naming the path.
 void check_database_path(const std::string& path);

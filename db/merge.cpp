@@ -1,7 +1,5 @@
 #include "db/merge.hpp"
 
-#include "common/files.hpp"
-
 #include <filesystem>
 #include <optional>
 
@@ -233,8 +231,7 @@ MergeStats merge_files(const std::vector<std::string>& inputs, const std::string
   namespace fs = std::filesystem;
   for (const auto& in : inputs) check_merge_input(in);
   const std::string into = merge_target(into_arg);
-  if (const std::string kind = common::not_regular_file_kind(into); !kind.empty())
-    throw DbError(into + ": is " + kind + ", not a database file");
+  require_database_file(into);
   if (fs::exists(into)) {
     std::error_code ec;
     if (fs::exists(into + "-wal") && fs::file_size(into + "-wal", ec) > 0)
