@@ -67,6 +67,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(common)
+add_subdirectory(study)
 add_subdirectory(db)
 add_subdirectory(runner)
 add_subdirectory(figures)
@@ -80,3 +81,7 @@ if(GRANSTUDY_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The layer rule (docs/architecture.md "Layers"), checked on the graph just made.
+include(cmake/layers.cmake)
+granstudy_check_layers()

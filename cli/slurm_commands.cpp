@@ -14,7 +14,7 @@
 #include "db/database.hpp"
 #include "db/merge.hpp"
 #include "runner/slurm.hpp"
-#include "runner/study.hpp"
+#include "study/study.hpp"
 
 namespace granstudy::cli {
 
@@ -99,7 +99,7 @@ int slurm_submit_cmd(Args& a) {
   if (shards.empty()) throw UsageError("slurm submit needs --shards N");
   opt.shards = option_int("shards", shards, 1);
   check_time(opt.time);
-  const runner::Study study = runner::load_study(pos[1]);
+  const study::Study study = study::load_study(pos[1]);
   opt.study_path = pos[1];
   opt.granstudy = this_executable();
   if (opt.shards > static_cast<int>(study.jobs.size()))

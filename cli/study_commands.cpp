@@ -20,7 +20,7 @@
 #include "engine/output.hpp"
 #include "runner/runner.hpp"
 #include "runner/slurm.hpp"
-#include "runner/study.hpp"
+#include "study/study.hpp"
 
 namespace granstudy::cli {
 
@@ -74,7 +74,7 @@ int cmd_run(int argc, char** argv) {
     opt.quiet = a.flag("quiet");
     if (auto sh = a.value("shard"); !sh.empty()) {
       try {
-        opt.shard = runner::parse_shard(sh);
+        opt.shard = study::parse_shard(sh);
       } catch (const std::invalid_argument& e) {
         throw UsageError(e.what());
       }
@@ -90,7 +90,7 @@ int cmd_run(int argc, char** argv) {
     a.finish();
     if (pos.size() != 1) throw UsageError("run needs exactly one STUDY.json");
     // Everything is checked before anything is written.
-    const runner::Study study = runner::load_study(pos[0]);
+    const study::Study study = study::load_study(pos[0]);
     if (!manifest.empty()) runner::check_study_matches_manifest(study, runner::read_manifest(manifest), manifest);
     if (!opt.dry_run) db::check_database_path(opt.db_path);
     const int status = runner::run_study(study, opt);
@@ -116,7 +116,7 @@ int cmd_status(int argc, char** argv) {
     a.finish();
     std::optional<std::string> name;
     if (pos.size() > 1) throw UsageError("status takes at most one STUDY.json");
-    if (pos.size() == 1) name = runner::load_study(pos[0]).name;
+    if (pos.size() == 1) name = study::load_study(pos[0]).name;
     db::Database d(path, db::OpenMode::read_only);
     const auto rows = db::job_states(d, name);
     if (rows.empty()) {

@@ -14,5 +14,5 @@ configure_file(queries_sql.hpp.in ${PROJECT_BINARY_DIR}/generated/figures/querie
 add_library(granstudy_figures figures.cpp plot.cpp packing.cpp hard_sphere.cpp pile.cpp accuracy.cpp fit.cpp)
 add_library(granstudy::figures ALIAS granstudy_figures)
 target_include_directories(granstudy_figures PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(granstudy_figures PUBLIC granstudy::engine granstudy::common granstudy::db granstudy::runner Eigen3::Eigen
+target_link_libraries(granstudy_figures PUBLIC granstudy::engine granstudy::common granstudy::study granstudy::db Eigen3::Eigen
   PRIVATE granstudy::warnings)

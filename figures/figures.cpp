@@ -11,7 +11,7 @@
 #include "db/store.hpp"
 #include "figures/plot.hpp"
 #include "figures/queries_sql.hpp"
-#include "runner/study.hpp"
+#include "study/study.hpp"
 
 namespace granstudy::figures {
 
@@ -73,7 +73,7 @@ Completeness completeness(db::Database& d, const FigureOptions& opt, const std::
       c.studies_missing.push_back(name + " (no study file " + file.string() + ")");
       continue;
     }
-    const runner::Study st = runner::load_study(file.string());
+    const study::Study st = study::load_study(file.string());
     std::vector<std::string> ids;
     for (const auto& j : st.jobs) ids.push_back(j.id);
     std::size_t done = 0, stalled = 0;

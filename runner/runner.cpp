@@ -30,6 +30,9 @@
 
 namespace granstudy::runner {
 
+using study::Job;
+using study::Study;
+
 using clock_type = std::chrono::steady_clock;
 
 std::string default_db_path() {
@@ -413,7 +416,7 @@ int dry_run(const Study& study, const RunOptions& opt) {
 int run_study(const Study& whole_study, const RunOptions& opt) {
   // (A shard is a copy; the whole study is used as it is.)
   std::optional<Study> shard_study;
-  if (opt.shard) shard_study = select_shard(whole_study, *opt.shard);
+  if (opt.shard) shard_study = study::select_shard(whole_study, *opt.shard);
   const Study& study = shard_study ? *shard_study : whole_study;
   if (opt.dry_run) return dry_run(study, opt);
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -9,8 +9,8 @@
 #include <optional>
 
 #include "db/database.hpp"
-#include "runner/shard.hpp"
-#include "runner/study.hpp"
+#include "study/shard.hpp"
+#include "study/study.hpp"
 
 namespace granstudy::runner {
 
@@ -23,7 +23,7 @@ struct RunOptions {
   double checkpoint_every = 60.0;  // seconds between checkpoints of a running job
   bool quiet = false;
   // Run only this shard's jobs (shard.hpp); only they are registered in the database.
-  std::optional<Shard> shard;
+  std::optional<study::Shard> shard;
   db::Journal journal = db::Journal::wal;  // rollback for a shard file on a cluster's shared filesystem
   bool take_over_running = false;          // the file has one writer at a time (db::claim_next)
   std::FILE* out = stdout;         // listings and the summary
@@ -33,7 +33,7 @@ struct RunOptions {
 // Exit status: 0 every job of the study (or shard) done (converged), 1 some
 // failed or remain, 130 / 143 / 138 stopped by SIGINT / SIGTERM / SIGUSR1
 // (everything committed, the database closed).
-int run_study(const Study& study, const RunOptions& opt);
+int run_study(const study::Study& study, const RunOptions& opt);
 
 // The default database path: $GRANSTUDY_DB, else ./granstudy.db.
 std::string default_db_path();

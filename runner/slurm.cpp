@@ -13,9 +13,11 @@
 #include "common/files.hpp"
 #include "common/json_input.hpp"
 #include "runner/process.hpp"
-#include "runner/shard.hpp"
+#include "study/shard.hpp"
 
 namespace granstudy::runner {
+
+using study::Study;
 
 namespace fs = std::filesystem;
 
@@ -251,8 +253,8 @@ int slurm_submit(const Study& study, const SlurmSubmitOptions& opt, std::FILE* o
   if (fs::exists(manifest_path(dir)))
     throw SlurmError(dir + " already holds a submitted study (manifest.json): use `granstudy slurm resubmit " + dir +
                      "` or another --dir");
-  const std::vector<int> shard = assign_shards(study.jobs, opt.shards);
-  const std::vector<double> cost = shard_costs(study.jobs, opt.shards);
+  const std::vector<int> shard = study::assign_shards(study.jobs, opt.shards);
+  const std::vector<double> cost = study::shard_costs(study.jobs, opt.shards);
   nlohmann::json m;
   m["granstudy_manifest"] = kManifestFormat;
   m["study"] = study.name;
@@ -268,7 +270,7 @@ int slurm_submit(const Study& study, const SlurmSubmitOptions& opt, std::FILE* o
   for (std::size_t k = 0; k < study.jobs.size(); ++k)
     m["jobs"].push_back({{"job_id", study.jobs[k].id},
                          {"shard", shard[k]},
-                         {"cost", estimated_cost(study.jobs[k].params)},
+                         {"cost", study::estimated_cost(study.jobs[k].params)},
                          {"varying", study.jobs[k].varying}});
   m["shard_cost"] = cost;
   m["submissions"] = nlohmann::json::array();

@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "runner/study.hpp"
+#include "study/study.hpp"
 
 namespace granstudy::runner {
 
@@ -43,7 +43,7 @@ struct SlurmSubmitOptions {
 
 // Writes D/manifest.json and D/array.sbatch, submits the array and prints its
 // job id; with dry_run prints the plan and the script and writes nothing.
-int slurm_submit(const Study& study, const SlurmSubmitOptions& opt, std::FILE* out);
+int slurm_submit(const study::Study& study, const SlurmSubmitOptions& opt, std::FILE* out);
 
 // Jobs done / running / pending / failed per shard (from the shard files)
 // beside each task's Slurm state (squeue; sacct where accounting exists).
@@ -57,7 +57,7 @@ nlohmann::json read_manifest(const std::string& path);
 
 // The study a task reads must be the one that was submitted: same jobs.
 // Throws SlurmError saying what changed.
-void check_study_matches_manifest(const Study& study, const nlohmann::json& manifest, const std::string& path);
+void check_study_matches_manifest(const study::Study& study, const nlohmann::json& manifest, const std::string& path);
 
 // At Slurm's time-limit warning, after the sweep checkpointed and closed its
 // database: requeue this array task (scontrol requeue JOB_TASK) unless it

@@ -17,7 +17,7 @@ add_executable(granstudy_tests
   test_threads.cpp
   test_stall.cpp
   test_energy.cpp)
-target_link_libraries(granstudy_tests PRIVATE granstudy::engine granstudy::db granstudy::runner granstudy::figures
+target_link_libraries(granstudy_tests PRIVATE granstudy::engine granstudy::db granstudy::study granstudy::runner granstudy::figures
   granstudy::warnings GTest::gtest_main)
 target_compile_definitions(granstudy_tests PRIVATE GRANSTUDY_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(granstudy_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -112,3 +112,12 @@ add_subdirectory(fuzz)
 add_test(NAME cli.measure_dump_and_data
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/measure_files.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/measure_files)
 add_test(NAME cli.measure_help COMMAND ${GS} measure --help)
+
+# The layer rule (cmake/layers.cmake): a stand-in graph passes as built and
+# fails, naming the path, when db links the runner.
+add_test(NAME build.layers_as_built
+  COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/layers -B ${CMAKE_CURRENT_BINARY_DIR}/layers_ok)
+add_test(NAME build.layers_wrong_link_fails
+  COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/layers -B ${CMAKE_CURRENT_BINARY_DIR}/layers_wrong -DWRONG=runner_in_db)
+set_tests_properties(build.layers_wrong_link_fails PROPERTIES
+  PASS_REGULAR_EXPRESSION "granstudy_figures must not link granstudy_runner: granstudy_figures -> granstudy_db -> granstudy_runner")

@@ -18,7 +18,7 @@
 #include "db/store.hpp"
 #include "engine/measure.hpp"
 #include "engine/simulation.hpp"
-#include "runner/identity.hpp"
+#include "study/identity.hpp"
 
 namespace granstudy::db {
 namespace {
@@ -44,7 +44,7 @@ std::vector<JobRecord> jobs_for(std::initializer_list<double> mus) {
   for (double mu : mus) {
     SimParams p;
     p.mu = mu;
-    out.push_back({runner::job_identity(p), p});
+    out.push_back({study::job_identity(p), p});
   }
   return out;
 }
@@ -130,7 +130,7 @@ TEST(Database, MigratesAVersionOneDatabase) {
   Stmt jobs = d.prepare("SELECT job_id, params_json FROM jobs");
   int n = 0;
   while (jobs.step()) {
-    EXPECT_EQ(runner::job_identity(params_from_json(nlohmann::json::parse(jobs.text(1)))), jobs.text(0));
+    EXPECT_EQ(study::job_identity(params_from_json(nlohmann::json::parse(jobs.text(1)))), jobs.text(0));
     ++n;
   }
   EXPECT_EQ(n, 2);
@@ -301,7 +301,7 @@ TEST(Store, AnOwnerThatLostItsLeaseWritesNothing) {
   TempDb t;
   Database d(t.path, OpenMode::read_write);
   const SimParams p = small_settling_pile();
-  const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, {{runner::job_identity(p), p}});
+  const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, {{study::job_identity(p), p}});
   const std::string a = "hostA:1:1:a", b = "hostB:2:2:b";  // other hosts: only the lease counts
   const auto claim_a = claim_next(d, sid, a, 0.0, this_build());  // expires at once: A was "stopped"
   ASSERT_TRUE(claim_a);
@@ -356,7 +356,7 @@ TEST(Store, FinishedJobRoundTrip) {
   TempDb t;
   Database d(t.path, OpenMode::read_write);
   const SimParams p = small_settling_pile();
-  const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, {{runner::job_identity(p), p}});
+  const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, {{study::job_identity(p), p}});
   const auto claim = claim_next(d, sid, "me:1:x", 60, this_build());
   ASSERT_TRUE(claim);
   Simulation sim(p);

@@ -6,11 +6,11 @@
 #include <map>
 #include <random>
 
-#include "runner/shard.hpp"
-#include "runner/study.hpp"
+#include "study/shard.hpp"
+#include "study/study.hpp"
 
 using namespace granstudy;
-using namespace granstudy::runner;
+using namespace granstudy::study;
 
 namespace {
 

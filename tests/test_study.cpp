@@ -4,10 +4,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "runner/identity.hpp"
-#include "runner/study.hpp"
+#include "study/identity.hpp"
+#include "study/study.hpp"
 
-namespace granstudy::runner {
+namespace granstudy::study {
 namespace {
 
 using nlohmann::json;
@@ -86,13 +86,13 @@ TEST(Identity, CanonicalTextIsTheDump) {
   add([](SimParams& p) { p.max_steps = 1'000'000'000'000, p.fast_path = false, p.bed = false; });
   add([](SimParams& p) { p.init_ke = 1e-300, p.kt_ratio = 0; });
   for (const SimParams& p : cases) {
-    EXPECT_EQ(runner::canonical_text(p), runner::canonical_params(p).dump());
-    EXPECT_EQ(runner::job_identity(p).size(), 16u);
+    EXPECT_EQ(study::canonical_text(p), study::canonical_params(p).dump());
+    EXPECT_EQ(study::job_identity(p).size(), 16u);
   }
   // The id the committed results give this fig7_tall job (studies/results/fig7_tall.db).
   SimParams fig7;
   fig7.N = 5000, fig7.mu = 0, fig7.kn = 200000.0, fig7.ke_stop = 1e-08, fig7.seed = 1, fig7.phi_i = 0.13;
-  EXPECT_EQ(runner::job_identity(fig7), "0e0532bc1d82b752");
+  EXPECT_EQ(study::job_identity(fig7), "0e0532bc1d82b752");
 }
 
 TEST(Identity, ExtendingAGridReusesEveryJob) {
@@ -172,4 +172,4 @@ TEST(StudyErrors, MalformedJsonNamesTheLine) {
 }
 
 }  // namespace
-}  // namespace granstudy::runner
+}  // namespace granstudy::study

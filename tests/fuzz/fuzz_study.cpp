@@ -4,13 +4,13 @@
 #include <cstdint>
 #include <string>
 
-#include "runner/study.hpp"
+#include "study/study.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    (void)granstudy::runner::study_from_text(text, "fuzz.json", "/nonexistent-fuzz-dir");
-  } catch (const granstudy::runner::StudyError&) {
+    (void)granstudy::study::study_from_text(text, "fuzz.json", "/nonexistent-fuzz-dir");
+  } catch (const granstudy::study::StudyError&) {
   }
   return 0;
 }

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "runner/study.hpp"
+#include "study/study.hpp"
 
-namespace granstudy::runner {
+namespace granstudy::study {
 
 struct Shard {
   int index = 0;  // 0 <= index < count (Slurm's array task id)
@@ -36,4 +36,4 @@ Study select_shard(const Study& study, const Shard& shard);
 // Estimated cost of each shard, in the units of estimated_cost.
 std::vector<double> shard_costs(const std::vector<Job>& jobs, int count);
 
-}  // namespace granstudy::runner
+}  // namespace granstudy::study

@@ -1,11 +1,11 @@
-#include "runner/shard.hpp"
+#include "study/shard.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
 
-namespace granstudy::runner {
+namespace granstudy::study {
 
 Shard parse_shard(const std::string& text) {
   const auto slash = text.find('/');
@@ -67,4 +67,4 @@ std::vector<double> shard_costs(const std::vector<Job>& jobs, int count) {
   return load;
 }
 
-}  // namespace granstudy::runner
+}  // namespace granstudy::study

@@ -10,7 +10,7 @@
 
 #include "engine/params.hpp"
 
-namespace granstudy::runner {
+namespace granstudy::study {
 
 // The definition: every key's value, a few left out (identity.cpp says which).
 nlohmann::json canonical_params(const SimParams& p);
@@ -19,4 +19,4 @@ std::string canonical_text(const SimParams& p);
 // fnv1a64 of canonical_text, 16 hex digits.
 std::string job_identity(const SimParams& p);
 
-}  // namespace granstudy::runner
+}  // namespace granstudy::study

@@ -1,4 +1,4 @@
-#include "runner/identity.hpp"
+#include "study/identity.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -9,7 +9,7 @@
 
 #include "engine/hash.hpp"
 
-namespace granstudy::runner {
+namespace granstudy::study {
 
 nlohmann::json canonical_params(const SimParams& p) {
   nlohmann::json j = params_to_json(p);
@@ -68,4 +68,4 @@ std::string job_identity(const SimParams& p) {
   return hex;
 }
 
-}  // namespace granstudy::runner
+}  // namespace granstudy::study

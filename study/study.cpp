@@ -1,4 +1,4 @@
-#include "runner/study.hpp"
+#include "study/study.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -10,9 +10,9 @@
 
 #include "common/files.hpp"
 #include "common/json_input.hpp"
-#include "runner/identity.hpp"
+#include "study/identity.hpp"
 
-namespace granstudy::runner {
+namespace granstudy::study {
 
 namespace fs = std::filesystem;
 using ordered = nlohmann::ordered_json;
@@ -188,4 +188,4 @@ Study study_from_text(const std::string& text, const std::string& file, const st
   return parse_study(spec, file, base_dir);
 }
 
-}  // namespace granstudy::runner
+}  // namespace granstudy::study

@@ -16,7 +16,7 @@
 
 #include "engine/params.hpp"
 
-namespace granstudy::runner {
+namespace granstudy::study {
 
 // A bad study: the file, where in it, the value, and why.
 struct StudyError : std::runtime_error {
@@ -43,4 +43,4 @@ Study study_from_text(const std::string& text, const std::string& file, const st
 // The spec is an ordered_json so that grid axes expand in file order (last axis fastest).
 Study parse_study(const nlohmann::ordered_json& spec, const std::string& file, const std::string& base_dir);
 
-}  // namespace granstudy::runner
+}  // namespace granstudy::study
