@@ -5,7 +5,7 @@
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "figures/figures.hpp"
-#include "runner/runner.hpp"
+#include "db/database.hpp"
 
 namespace granstudy::cli {
 
@@ -23,7 +23,7 @@ int cmd_figure(int argc, char** argv) {
       return 0;
     }
     figures::FigureOptions opt;
-    opt.db_path = a.value("db", runner::default_db_path());
+    opt.db_path = a.value("db", db::default_db_path());
     opt.out_dir = a.value("out", opt.out_dir);
     opt.studies_dir = a.value("studies", opt.studies_dir);
     opt.study = a.value("study");

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli/args.hpp"
@@ -18,6 +19,7 @@
 #include "db/database.hpp"
 #include "db/store.hpp"
 #include "engine/output.hpp"
+#include "cli/sweep_board.hpp"
 #include "runner/runner.hpp"
 #include "runner/slurm.hpp"
 #include "study/study.hpp"
@@ -65,13 +67,13 @@ int cmd_run(int argc, char** argv) {
       return 0;
     }
     runner::RunOptions opt;
-    opt.db_path = a.value("db", runner::default_db_path());
+    opt.db_path = a.value("db", db::default_db_path());
     if (auto j = a.value("jobs"); !j.empty()) opt.jobs = option_int("jobs", j, 1);
     if (auto c = a.value("checkpoint-every"); !c.empty()) opt.checkpoint_every = option_number("checkpoint-every", c, 0);
     opt.dry_run = a.flag("dry-run");
     opt.retry_failed = a.flag("retry-failed");
     opt.retry_stalled = a.flag("retry-stalled");
-    opt.quiet = a.flag("quiet");
+    const bool quiet = a.flag("quiet");
     if (auto sh = a.value("shard"); !sh.empty()) {
       try {
         opt.shard = study::parse_shard(sh);
@@ -93,6 +95,9 @@ int cmd_run(int argc, char** argv) {
     const study::Study study = study::load_study(pos[0]);
     if (!manifest.empty()) runner::check_study_matches_manifest(study, runner::read_manifest(manifest), manifest);
     if (!opt.dry_run) db::check_database_path(opt.db_path);
+    const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    SweepBoard board(static_cast<std::size_t>(opt.jobs > 0 ? opt.jobs : hw), stderr);
+    if (!quiet) opt.progress = &board;
     const int status = runner::run_study(study, opt);
     if (status == 128 + SIGUSR1 && max_requeues) {
       std::fflush(stdout);  // the summary before what the requeue says, in the task's log
@@ -111,7 +116,7 @@ int cmd_status(int argc, char** argv) {
       std::puts("usage: granstudy status [--db FILE] [STUDY.json]\n\nJobs by state, per study.");
       return 0;
     }
-    const std::string path = a.value("db", runner::default_db_path());
+    const std::string path = a.value("db", db::default_db_path());
     const auto pos = a.positionals();
     a.finish();
     std::optional<std::string> name;
@@ -130,12 +135,12 @@ int cmd_status(int argc, char** argv) {
         std::printf("%s%s\n", current.empty() ? "" : "\n", r.study.c_str());
         current = r.study;
       }
-      std::printf("  %-10s %lld\n", r.state.c_str(), static_cast<long long>(r.count));
+      std::printf("  %-10s %lld\n", std::string(to_string(r.state)).c_str(), static_cast<long long>(r.count));
     }
-    for (const char* ended : {"stalled", "failed"}) {
+    for (const db::JobState ended : {db::JobState::stalled, db::JobState::failed}) {
       bool header = false;
       for (const auto& f : db::jobs_ended_as(d, ended, name)) {
-        if (!header) std::printf("\n%s jobs:\n", ended);
+        if (!header) std::printf("\n%s jobs:\n", std::string(to_string(ended)).c_str());
         header = true;
         std::printf("  %s  %s\n", f.job_id.c_str(), f.reason.c_str());
       }
@@ -167,7 +172,7 @@ int cmd_query(int argc, char** argv) {
                 "(default format: table on a terminal, csv otherwise).");
       return 0;
     }
-    const std::string path = a.value("db", runner::default_db_path());
+    const std::string path = a.value("db", db::default_db_path());
     std::string format = a.value("format");
     const auto pos = a.positionals();
     a.finish();
@@ -242,7 +247,7 @@ int cmd_export(int argc, char** argv) {
                 "The LAMMPS dump (ITEM: ATOMS id type x y z radius vx vy vz, %.17g) opens in OVITO.");
       return 0;
     }
-    const std::string path = a.value("db", runner::default_db_path());
+    const std::string path = a.value("db", db::default_db_path());
     const std::string format = a.value("format", "lammps-dump");
     const std::string out_path = a.value("out");
     const auto pos = a.positionals();

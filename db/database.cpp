@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <cctype>
+#include <cstdlib>
 #include <cstring>
 
 #include "common/files.hpp"
@@ -469,6 +470,11 @@ Stmt prepare_read_only_query(Database& db, const std::string& sql) {
   // Prepared again through Stmt (its errors and lifetime), the authorizer
   // still installed.
   return db.prepare(std::string_view(sql.c_str(), static_cast<std::size_t>(tail - sql.c_str())));
+}
+
+std::string default_db_path() {
+  if (const char* env = std::getenv("GRANSTUDY_DB"); env && *env) return env;
+  return "granstudy.db";
 }
 
 std::string now_iso8601() {

@@ -135,6 +135,9 @@ void require_database_file(const std::string& path);
 void check_database_path(const std::string& path);
 
 std::string now_iso8601();
+
+// The database a command uses without --db: $GRANSTUDY_DB, else ./granstudy.db.
+std::string default_db_path();
 double now_unix();
 
 }  // namespace granstudy::db

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "db/job_state.hpp"
 #include "engine/checkpoint.hpp"
 
 namespace granstudy::db {
@@ -11,9 +12,10 @@ namespace {
 
 // Higher is further along: a job that ended (done, or stalled: one job gives
 // one outcome) beats a failed one beats one still to run.
-int progress_rank(const std::string& state) {
-  if (state == "done" || state == "stalled") return 3;
-  if (state == "failed") return 2;
+int progress_rank(const std::string& text) {
+  const std::optional<JobState> state = parse_job_state(text);
+  if (state == JobState::done || state == JobState::stalled) return 3;
+  if (state == JobState::failed) return 2;
   return 1;  // pending, running (a stale lease in a copied file)
 }
 
@@ -295,7 +297,12 @@ std::vector<std::string> jobs_not_ended(Database& db, const std::vector<std::str
   for (const auto& id : job_ids) {
     st.reset();
     st.bind(1, id);
-    if (!st.step() || (st.text(0) != "done" && st.text(0) != "stalled")) out.push_back(id);
+    if (!st.step()) {
+      out.push_back(id);
+      continue;
+    }
+    const std::optional<JobState> state = parse_job_state(st.text(0));
+    if (state != JobState::done && state != JobState::stalled) out.push_back(id);
   }
   return out;
 }

@@ -2,15 +2,9 @@
 
 #include "engine/params.hpp"
 
-#include <signal.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <chrono>
 #include <cmath>
-#include <random>
+#include <cstdio>
 #include <set>
 #include <unordered_map>
 #include <unordered_set>
@@ -19,12 +13,11 @@ namespace granstudy::db {
 
 namespace {
 
-std::string hostname() {
-  char buf[256] = {};
-  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
-  return buf;
+// A state as stored: the schema's CHECK admits only JobState's names.
+JobState stored_state(const std::string& text) {
+  if (const auto s = parse_job_state(text)) return *s;
+  throw DbError("a job in state '" + text + "', which this version does not know");
 }
-
 
 void bind_json(Stmt& st, int i, const nlohmann::json& v) {
   if (v.is_null()) st.bind_null(i);
@@ -36,88 +29,6 @@ void bind_json(Stmt& st, int i, const nlohmann::json& v) {
 }
 
 }  // namespace
-
-BuildInfo this_build() {
-  BuildInfo b;
-  b.host = hostname();
-#ifdef GRANSTUDY_VERSION
-  b.version = GRANSTUDY_VERSION;
-#endif
-#ifdef GRANSTUDY_GIT_REV
-  b.git_rev = GRANSTUDY_GIT_REV;
-#endif
-#ifdef GRANSTUDY_BUILD_TYPE
-  b.build_type = GRANSTUDY_BUILD_TYPE;
-#endif
-  // The compiler that built this binary, as it names itself.
-#if defined(__clang__)
-  b.compiler = std::string("clang++ ") + __clang_version__;
-#elif defined(__GNUC__)
-  b.compiler = std::string("g++ ") + __VERSION__;
-#else
-  b.compiler = "unknown compiler";
-#endif
-  return b;
-}
-
-
-namespace {
-
-// Field 3 (state) and field 22 (start time, clock ticks since boot) of
-// /proc/PID/stat; false if the process does not exist (or there is no /proc).
-// The command name (field 2) may hold spaces and parentheses: fields are
-// counted from the last ')'.
-bool proc_stat(long pid, char& state, unsigned long long& start_ticks) {
-  std::FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/stat").c_str(), "r");
-  if (!f) return false;
-  char buf[1024];
-  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
-  std::fclose(f);
-  buf[n] = '\0';
-  const char* p = std::strrchr(buf, ')');
-  if (!p) return false;
-  if (std::sscanf(p + 1, " %c", &state) != 1) return false;
-  // After ") S" come fields 4..: skip 18 of them to reach field 22.
-  const char* q = p + 1;
-  for (int field = 2; field < 22 && *q; ++q)
-    if (*q == ' ') ++field;
-  return std::sscanf(q, "%llu", &start_ticks) == 1;
-}
-
-}  // namespace
-
-std::string make_owner_id() {
-  std::random_device rd;
-  char state = 0;
-  unsigned long long start = 0;
-  const long pid = ::getpid();
-  if (!proc_stat(pid, state, start)) start = 0;
-  // host:pid:start:nonce — the start time tells a reused PID from the owner.
-  return hostname() + ":" + std::to_string(pid) + ":" + std::to_string(start) + ":" + std::to_string(rd());
-}
-
-bool owner_is_dead(const std::string& owner) {
-  const auto a = owner.find(':');
-  const auto b = owner.find(':', a == std::string::npos ? a : a + 1);
-  if (a == std::string::npos || b == std::string::npos) return false;
-  if (owner.substr(0, a) != hostname()) return false;  // another host: trust the lease
-  const long pid = std::strtol(owner.substr(a + 1, b - a - 1).c_str(), nullptr, 10);
-  if (pid <= 0) return false;
-  if (pid == ::getpid()) return false;  // ourselves (an earlier claim of this process)
-  char state = 0;
-  unsigned long long start = 0;
-  if (proc_stat(pid, state, start)) {
-    if (state == 'Z' || state == 'X') return true;  // killed, not yet reaped: it will never renew its lease
-    // host:pid:start:nonce (older ids are host:pid:nonce, without a start time).
-    const auto c = owner.find(':', b + 1);
-    if (c != std::string::npos) {
-      const unsigned long long owner_start = std::strtoull(owner.substr(b + 1, c - b - 1).c_str(), nullptr, 10);
-      if (owner_start != 0 && owner_start != start) return true;  // the PID now belongs to another process
-    }
-    return false;
-  }
-  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
-}
 
 std::int64_t register_study(Database& db, const StudyRecord& study, const std::vector<JobRecord>& jobs, bool whole) {
   std::int64_t study_id = 0;
@@ -287,7 +198,7 @@ void close_run(Database& db, std::int64_t run_id, const Attempt& a) {
   Stmt st = db.prepare(
       "UPDATE runs SET status = ?2, reason = ?3, ended_at = ?4, steps = ?5, wall_s = ?6, "
       "particle_steps_per_s = ?7, start_step = coalesce(?8, start_step) WHERE run_id = ?1");
-  st.bind(1, run_id).bind(2, a.status);
+  st.bind(1, run_id).bind(2, std::string(to_string(a.status)));
   if (a.reason.empty()) st.bind_null(3);
   else st.bind(3, a.reason);
   st.bind(4, now_iso8601()).bind(5, a.steps).bind(6, a.wall_s).bind(7, a.particle_steps_per_s);
@@ -317,16 +228,15 @@ bool finish_job(Database& db, const Claim& claim, const std::string& owner, cons
     ours = holds_claim(db, claim.job_id, owner);
     if (!ours) return;
     close_run(db, claim.run_id, f.attempt);
-    const bool ok = f.attempt.status == "converged";
-    const bool stalled = f.attempt.status == "stalled";
+    const JobState state = job_state_after(f.attempt.status);
     {
       Stmt st = db.prepare(
           "UPDATE jobs SET state = ?3, reason = ?4, claimed_by = NULL, lease_expires = NULL "
           "WHERE job_id = ?1 AND claimed_by = ?2");
-      st.bind(1, claim.job_id).bind(2, owner).bind(3, ok ? "done" : stalled ? "stalled" : "failed");
-      if (ok) st.bind_null(4);
-      else if (stalled) st.bind(4, f.attempt.reason);
-      else st.bind(4, f.attempt.status + ": " + f.attempt.reason);
+      st.bind(1, claim.job_id).bind(2, owner).bind(3, std::string(to_string(state)));
+      if (state == JobState::done) st.bind_null(4);
+      else if (state == JobState::stalled) st.bind(4, f.attempt.reason);
+      else st.bind(4, std::string(to_string(f.attempt.status)) + ": " + f.attempt.reason);
       st.run();
     }
     for (const char* t : {"results", "distributions", "final_grains"}) {
@@ -398,17 +308,17 @@ std::vector<StateCount> job_states(Database& db, const std::optional<std::string
       "ORDER BY s.name, j.state");
   if (study) st.bind(1, *study);
   else st.bind_null(1);
-  while (st.step()) out.push_back({st.text(0), st.text(1), st.int64(2)});
+  while (st.step()) out.push_back({st.text(0), stored_state(st.text(1)), st.int64(2)});
   return out;
 }
 
-std::vector<std::pair<std::string, std::string>> states_of(Database& db, const std::vector<std::string>& job_ids) {
-  std::vector<std::pair<std::string, std::string>> out;
+std::vector<std::pair<std::string, JobState>> states_of(Database& db, const std::vector<std::string>& job_ids) {
+  std::vector<std::pair<std::string, JobState>> out;
   const double now = now_unix();
   const auto state_of = [&](Stmt& st, int c) {
-    std::string state = st.text(c);
-    if (state == "running" && (st.is_null(c + 2) || st.real(c + 2) < now || owner_is_dead(st.text(c + 1))))
-      state = "interrupted";
+    JobState state = stored_state(st.text(c));
+    if (state == JobState::running && (st.is_null(c + 2) || st.real(c + 2) < now || owner_is_dead(st.text(c + 1))))
+      state = JobState::interrupted;
     return state;
   };
   if (job_ids.size() < 2000) {
@@ -421,7 +331,7 @@ std::vector<std::pair<std::string, std::string>> states_of(Database& db, const s
     return out;
   }
   // Many ids (a 10^5-job study): one scan of the table beats a lookup each.
-  std::unordered_map<std::string, std::string> found;
+  std::unordered_map<std::string, JobState> found;
   found.reserve(job_ids.size());
   const std::unordered_set<std::string> wanted(job_ids.begin(), job_ids.end());
   Stmt st = db.prepare("SELECT job_id, state, claimed_by, lease_expires FROM jobs");
@@ -471,7 +381,7 @@ std::optional<FinalConfiguration> final_configuration(Database& db, const std::s
   return fc;
 }
 
-std::vector<EndedJob> jobs_ended_as(Database& db, const std::string& state, const std::optional<std::string>& study) {
+std::vector<EndedJob> jobs_ended_as(Database& db, JobState state, const std::optional<std::string>& study) {
   std::vector<EndedJob> out;
   Stmt st = db.prepare(
       "SELECT j.job_id, coalesce(j.reason, '') FROM jobs j WHERE j.state = ?2 AND (?1 IS NULL OR j.job_id IN "
@@ -479,7 +389,7 @@ std::vector<EndedJob> jobs_ended_as(Database& db, const std::string& state, cons
       "ORDER BY j.job_id");
   if (study) st.bind(1, *study);
   else st.bind_null(1);
-  st.bind(2, state);
+  st.bind(2, std::string(to_string(state)));
   while (st.step()) out.push_back({st.text(0), st.text(1)});
   return out;
 }

@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "db/database.hpp"
+#include "db/host.hpp"
+#include "db/job_state.hpp"
 #include "engine/measure.hpp"
 #include "engine/params.hpp"
 #include "engine/state.hpp"
@@ -26,12 +28,6 @@ struct StudyRecord {
   nlohmann::json spec;
 };
 
-// Where and by what a run happened.
-struct BuildInfo {
-  std::string host, version, git_rev, compiler, build_type;
-};
-BuildInfo this_build();
-
 struct Claim {
   std::string job_id;
   nlohmann::json params;
@@ -41,7 +37,7 @@ struct Claim {
 };
 
 struct Attempt {
-  std::string status;  // converged, not_converged, failed, interrupted
+  RunStatus status = RunStatus::failed;  // how the run ended (runs.status); the job's state follows (job_state_after)
   std::string reason;
   std::int64_t steps = 0;
   double wall_s = 0.0;  // this attempt
@@ -101,13 +97,15 @@ bool finish_job(Database& db, const Claim& claim, const std::string& owner, cons
 void renew_leases(Database& db, const std::string& owner, double lease_s);
 
 struct StateCount {
-  std::string study, state;
+  std::string study;
+  JobState state = JobState::pending;
   std::int64_t count = 0;
 };
 std::vector<StateCount> job_states(Database& db, const std::optional<std::string>& study);
 
-// The state of each of these jobs (absent ones are not listed).
-std::vector<std::pair<std::string, std::string>> states_of(Database& db, const std::vector<std::string>& job_ids);
+// The state of each of these jobs (absent ones are not listed); a running
+// job whose lease ran out or whose owner is gone reads as interrupted.
+std::vector<std::pair<std::string, JobState>> states_of(Database& db, const std::vector<std::string>& job_ids);
 
 // The ids of the jobs whose id starts with `prefix`, in order.
 std::vector<std::string> jobs_with_prefix(Database& db, const std::string& prefix);
@@ -124,16 +122,8 @@ struct EndedJob {
   std::string job_id;
   std::string reason;
 };
-// The jobs that ended in `state` ("failed" or "stalled") with the reason
+// The jobs that ended in `state` (failed or stalled) with the reason
 // recorded, of one study or of all.
-std::vector<EndedJob> jobs_ended_as(Database& db, const std::string& state, const std::optional<std::string>& study);
-
-// A process identity for leases: host:pid:start:nonce (start: the process's
-// start time from /proc, so that a reused PID is not taken for the owner).
-std::string make_owner_id();
-// True if owner names a process on this host that no longer exists, is a
-// zombie (killed, not yet reaped), or whose PID now belongs to a process
-// started at another time.
-bool owner_is_dead(const std::string& owner);
+std::vector<EndedJob> jobs_ended_as(Database& db, JobState state, const std::optional<std::string>& study);
 
 }  // namespace granstudy::db

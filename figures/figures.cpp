@@ -76,11 +76,9 @@ Completeness completeness(db::Database& d, const FigureOptions& opt, const std::
     const study::Study st = study::load_study(file.string());
     std::vector<std::string> ids;
     for (const auto& j : st.jobs) ids.push_back(j.id);
-    std::size_t done = 0, stalled = 0;
-    for (const auto& [id, s] : db::states_of(d, ids)) {
-      done += s == "done";
-      stalled += s == "stalled";
-    }
+    db::StateCounts counts;
+    for (const auto& [id, s] : db::states_of(d, ids)) counts.add(s);
+    const std::size_t done = counts[db::JobState::done], stalled = counts[db::JobState::stalled];
     c.total += ids.size();
     c.done += done;
     c.stalled += stalled;

@@ -11,6 +11,7 @@
 #include "db/database.hpp"
 #include "study/shard.hpp"
 #include "study/study.hpp"
+#include "runner/sweep_progress.hpp"
 
 namespace granstudy::runner {
 
@@ -21,13 +22,12 @@ struct RunOptions {
   bool retry_failed = false;
   bool retry_stalled = false;      // run stalled jobs again from step 0 (after a change of engine or stall rule)
   double checkpoint_every = 60.0;  // seconds between checkpoints of a running job
-  bool quiet = false;
   // Run only this shard's jobs (shard.hpp); only they are registered in the database.
   std::optional<study::Shard> shard;
   db::Journal journal = db::Journal::wal;  // rollback for a shard file on a cluster's shared filesystem
   bool take_over_running = false;          // the file has one writer at a time (db::claim_next)
   std::FILE* out = stdout;         // listings and the summary
-  std::FILE* progress = stderr;    // progress lines
+  SweepProgress* progress = nullptr;  // told what runs (cli/sweep_board.*); nothing shown when null
 };
 
 // Exit status: 0 every job of the study (or shard) done (converged), 1 some
@@ -35,8 +35,6 @@ struct RunOptions {
 // (everything committed, the database closed).
 int run_study(const study::Study& study, const RunOptions& opt);
 
-// The default database path: $GRANSTUDY_DB, else ./granstudy.db.
-std::string default_db_path();
 
 
 }  // namespace granstudy::runner

@@ -120,15 +120,17 @@ std::map<int, std::vector<std::string>> jobs_by_shard(const nlohmann::json& m) {
 
 struct ShardState {
   bool file = false;
-  std::size_t done = 0, stalled = 0, running = 0, pending = 0, failed = 0;
-  std::string error;  // the file could not be read
-  bool finished(std::size_t jobs) const { return file && error.empty() && done + stalled + failed == jobs; }
+  db::StateCounts counts;  // a job not in the file yet counts as pending
+  std::string error;       // the file could not be read
+  bool finished(std::size_t jobs) const { return file && error.empty() && counts.ended() == jobs; }
+  // The columns of `slurm status`: an interrupted job (a stale lease) is pending.
+  std::size_t pending() const { return counts[db::JobState::pending] + counts[db::JobState::interrupted]; }
 };
 
 ShardState read_shard(const std::string& path, const std::vector<std::string>& ids) {
   ShardState st;
   if (!fs::exists(path)) {
-    st.pending = ids.size();
+    st.counts.add(db::JobState::pending, ids.size());
     return st;
   }
   st.file = true;
@@ -137,13 +139,9 @@ ShardState read_shard(const std::string& path, const std::vector<std::string>& i
     std::set<std::string> seen;
     for (const auto& [id, state] : db::states_of(d, ids)) {
       seen.insert(id);
-      if (state == "done") ++st.done;
-      else if (state == "stalled") ++st.stalled;
-      else if (state == "failed") ++st.failed;
-      else if (state == "running") ++st.running;
-      else ++st.pending;  // pending, or interrupted (a stale lease)
+      st.counts.add(state);
     }
-    st.pending += ids.size() - seen.size();
+    st.counts.add(db::JobState::pending, ids.size() - seen.size());
   } catch (const std::exception& e) {
     st.error = e.what();
   }
@@ -338,18 +336,18 @@ int slurm_status(const std::string& dir, std::FILE* out) {
     const auto it = q.state.find(shard);
     std::string slurm = it == q.state.end() ? "-" : it->second;
     if (!st.error.empty()) errors.push_back("shard " + std::to_string(shard) + ": " + st.error);
-    std::fprintf(out, "%5d %5zu %5zu %7zu %8zu %8zu %7zu  %s%s\n", shard, idlist.size(), st.done, st.stalled,
-                 st.running, st.pending, st.failed, slurm.c_str(), st.file ? "" : "  (no shard file yet)");
-    total.done += st.done;
-    total.stalled += st.stalled;
-    total.running += st.running;
-    total.pending += st.pending;
-    total.failed += st.failed;
+    using db::JobState;
+    std::fprintf(out, "%5d %5zu %5zu %7zu %8zu %8zu %7zu  %s%s\n", shard, idlist.size(), st.counts[JobState::done],
+                 st.counts[JobState::stalled], st.counts[JobState::running], st.pending(), st.counts[JobState::failed],
+                 slurm.c_str(), st.file ? "" : "  (no shard file yet)");
+    for (std::size_t k = 0; k < db::kJobStates; ++k) total.counts.n[k] += st.counts.n[k];
     jobs_total += idlist.size();
     finished += st.finished(idlist.size());
   }
   std::fprintf(out, "%5s %5zu %5zu %7zu %8zu %8zu %7zu  %zu of %zu shards finished\n", "total", jobs_total,
-               total.done, total.stalled, total.running, total.pending, total.failed, finished, by.size());
+               total.counts[db::JobState::done], total.counts[db::JobState::stalled],
+               total.counts[db::JobState::running], total.pending(), total.counts[db::JobState::failed], finished,
+               by.size());
   for (const auto& e : errors) std::fprintf(out, "cannot read %s\n", e.c_str());
   if (!q.note.empty()) std::fprintf(out, "(%s)\n", q.note.c_str());
   if (finished == by.size())

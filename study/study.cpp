@@ -49,12 +49,11 @@ nlohmann::json apply(SimParams& p, const std::string& file, const std::string& w
   return v;
 }
 
-}  // namespace
+using Axes = std::vector<std::pair<std::string, std::vector<nlohmann::json>>>;
+using Case = std::vector<std::pair<std::string, nlohmann::json>>;
 
-Study parse_study(const ordered& spec, const std::string& file, const std::string& base_dir) {
-  Study st;
-  st.file = file;
-  st.spec = nlohmann::json::parse(spec.dump());
+// The keys a study has, its name (a file-name-safe word), title, description.
+void read_header(Study& st, const ordered& spec, const std::string& file) {
   if (!spec.is_object()) throw StudyError(file, "top level", "", "a study is a JSON object");
   const std::set<std::string> allowed = {"name", "title", "description", "params", "grid", "cases"};
   for (const auto& [k, v] : spec.items())
@@ -73,96 +72,120 @@ Study parse_study(const ordered& spec, const std::string& file, const std::strin
   }
   if (spec.contains("description") && !spec["description"].is_string())
     throw StudyError(file, "description", short_value(spec["description"]), "must be a string");
+}
 
+void check_job_count(std::size_t total, const std::string& file, const std::string& where) {
+  if (total > kMaxJobsPerStudy)
+    throw StudyError(file, where, "", "more than " + std::to_string(kMaxJobsPerStudy) + " jobs: split the study");
+}
+
+// Grid axes, in file order; each value as the engine takes it, converted and
+// checked once, not per job.
+Axes read_grid(const ordered& spec, const SimParams& base, const std::string& file, const std::string& base_dir,
+               std::size_t& total) {
+  Axes axes;
+  if (!spec.contains("grid")) return axes;
+  if (!spec["grid"].is_object()) throw StudyError(file, "grid", short_value(spec["grid"]), "must be an object");
+  for (const auto& [k, v] : spec["grid"].items()) {
+    if (!is_param_key(k)) throw StudyError(file, "grid." + k, "", unknown_parameter_why(k));
+    if (!v.is_array()) throw StudyError(file, "grid." + k, short_value(v), "a grid axis is a list of values");
+    if (v.empty()) throw StudyError(file, "grid." + k, "[]", "empty grid axis: the study would have no jobs");
+    std::vector<nlohmann::json> vals;
+    SimParams probe = base;
+    for (std::size_t i = 0; i < v.size(); ++i)
+      vals.push_back(apply(probe, file, "grid." + k + "[" + std::to_string(i) + "]", k, v[i], base_dir));
+    total *= vals.size();
+    check_job_count(total, file, "grid");
+    axes.emplace_back(k, std::move(vals));
+  }
+  return axes;
+}
+
+// The linked parameter sets, each checked alone; one empty case without them.
+std::vector<Case> read_cases(const ordered& spec, const SimParams& base, const Axes& axes, const std::string& file,
+                             const std::string& base_dir, std::size_t& total) {
+  if (!spec.contains("cases")) return {Case{}};
+  const auto& c = spec["cases"];
+  if (!c.is_array()) throw StudyError(file, "cases", short_value(c), "must be a list of parameter objects");
+  if (c.empty()) throw StudyError(file, "cases", "[]", "empty cases list: the study would have no jobs");
+  std::vector<Case> cases;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const std::string at = "cases[" + std::to_string(i) + "]";
+    if (!c[i].is_object()) throw StudyError(file, at, short_value(c[i]), "must be an object");
+    Case one;
+    for (const auto& [k, v] : c[i].items()) {
+      for (const auto& ax : axes)
+        if (ax.first == k) throw StudyError(file, at + "." + k, short_value(v), "key is also a grid axis");
+      SimParams probe = base;
+      one.emplace_back(k, apply(probe, file, at + "." + k, k, v, base_dir));
+    }
+    cases.push_back(std::move(one));
+  }
+  total *= cases.size();
+  check_job_count(total, file, "cases");
+  return cases;
+}
+
+// One job: the base, one grid point and one case, checked together.
+Job make_job(const SimParams& base, const Axes& axes, const std::vector<std::size_t>& idx, const Case& one,
+             const std::string& file) {
+  Job job;
+  job.params = base;
+  job.varying = nlohmann::json::object();
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    const auto& v = axes[a].second[idx[a]];
+    set_param_json(job.params, axes[a].first, v);
+    job.varying[axes[a].first] = v;
+  }
+  for (const auto& [k, v] : one) {
+    set_param_json(job.params, k, v);
+    job.varying[k] = v;
+  }
+  try {
+    validate(job.params);
+    validate_budget(job.params);
+  } catch (const ParamError& e) {
+    std::string where = "job";
+    for (const auto& [k, v] : job.varying.items()) where += " " + k + "=" + v.dump();
+    throw StudyError(file, where + " (" + e.key + ")", e.value, e.why);
+  }
+  job.id = job_identity(job.params);
+  return job;
+}
+
+// The next grid point (an odometer, last axis fastest); false after the last.
+bool next_point(std::vector<std::size_t>& idx, const Axes& axes) {
+  for (std::size_t a = axes.size(); a > 0; --a) {
+    if (++idx[a - 1] < axes[a - 1].second.size()) return true;
+    idx[a - 1] = 0;
+  }
+  return false;
+}
+
+}  // namespace
+
+Study parse_study(const ordered& spec, const std::string& file, const std::string& base_dir) {
+  Study st;
+  st.file = file;
+  st.spec = nlohmann::json::parse(spec.dump());
+  read_header(st, spec, file);
   SimParams base;
   if (spec.contains("params")) {
     if (!spec["params"].is_object()) throw StudyError(file, "params", short_value(spec["params"]), "must be an object");
     for (const auto& [k, v] : spec["params"].items()) apply(base, file, "params." + k, k, v, base_dir);
   }
-
-  // Grid axes, in file order.
-  // Each value as the engine takes it, converted and checked once, not per job.
-  std::vector<std::pair<std::string, std::vector<nlohmann::json>>> axes;
   std::size_t total = 1;
-  if (spec.contains("grid")) {
-    if (!spec["grid"].is_object()) throw StudyError(file, "grid", short_value(spec["grid"]), "must be an object");
-    for (const auto& [k, v] : spec["grid"].items()) {
-      if (!is_param_key(k)) throw StudyError(file, "grid." + k, "", unknown_parameter_why(k));
-      if (!v.is_array()) throw StudyError(file, "grid." + k, short_value(v), "a grid axis is a list of values");
-      if (v.empty()) throw StudyError(file, "grid." + k, "[]", "empty grid axis: the study would have no jobs");
-      std::vector<nlohmann::json> vals;
-      SimParams probe = base;
-      for (std::size_t i = 0; i < v.size(); ++i)
-        vals.push_back(apply(probe, file, "grid." + k + "[" + std::to_string(i) + "]", k, v[i], base_dir));
-      total *= vals.size();
-      if (total > kMaxJobsPerStudy)
-        throw StudyError(file, "grid", "", "more than " + std::to_string(kMaxJobsPerStudy) + " jobs: split the study");
-      axes.emplace_back(k, std::move(vals));
-    }
-  }
-  std::vector<std::vector<std::pair<std::string, nlohmann::json>>> cases;
-  if (spec.contains("cases")) {
-    const auto& c = spec["cases"];
-    if (!c.is_array()) throw StudyError(file, "cases", short_value(c), "must be a list of parameter objects");
-    if (c.empty()) throw StudyError(file, "cases", "[]", "empty cases list: the study would have no jobs");
-    for (std::size_t i = 0; i < c.size(); ++i) {
-      if (!c[i].is_object()) throw StudyError(file, "cases[" + std::to_string(i) + "]", short_value(c[i]), "must be an object");
-      std::vector<std::pair<std::string, nlohmann::json>> one;
-      for (const auto& [k, v] : c[i].items()) {
-        for (const auto& ax : axes)
-          if (ax.first == k)
-            throw StudyError(file, "cases[" + std::to_string(i) + "]." + k, short_value(v), "key is also a grid axis");
-        SimParams probe = base;
-        one.emplace_back(k, apply(probe, file, "cases[" + std::to_string(i) + "]." + k, k, v, base_dir));
-      }
-      cases.push_back(std::move(one));
-    }
-    total *= cases.size();
-    if (total > kMaxJobsPerStudy)
-      throw StudyError(file, "cases", "", "more than " + std::to_string(kMaxJobsPerStudy) + " jobs: split the study");
-  } else {
-    cases.emplace_back();
-  }
-
+  const Axes axes = read_grid(spec, base, file, base_dir, total);
+  const std::vector<Case> cases = read_cases(spec, base, axes, file, base_dir, total);
+  // Cases outermost, then the grid in file order; a job met twice is kept once.
   std::unordered_set<std::string> seen;
   seen.reserve(total);
-  std::vector<std::size_t> idx(axes.size(), 0);
-  for (std::size_t ci = 0; ci < cases.size(); ++ci) {
-    std::fill(idx.begin(), idx.end(), 0);
-    while (true) {
-      Job job;
-      job.params = base;
-      job.varying = nlohmann::json::object();
-      // (Every value was checked alone above; here they meet.)
-      for (std::size_t a = 0; a < axes.size(); ++a) {
-        const auto& v = axes[a].second[idx[a]];
-        set_param_json(job.params, axes[a].first, v);
-        job.varying[axes[a].first] = v;
-      }
-      for (const auto& [k, v] : cases[ci]) {
-        set_param_json(job.params, k, v);
-        job.varying[k] = v;
-      }
-      try {
-        validate(job.params);
-        validate_budget(job.params);
-      } catch (const ParamError& e) {
-        std::string where = "job";
-        for (const auto& [k, v] : job.varying.items()) where += " " + k + "=" + v.dump();
-        throw StudyError(file, where + " (" + e.key + ")", e.value, e.why);
-      }
-      job.id = job_identity(job.params);
+  for (const Case& one : cases) {
+    std::vector<std::size_t> idx(axes.size(), 0);
+    do {
+      Job job = make_job(base, axes, idx, one, file);
       if (seen.insert(job.id).second) st.jobs.push_back(std::move(job));
-      // Next grid point (odometer, last axis fastest).
-      std::size_t a = axes.size();
-      while (a > 0) {
-        --a;
-        if (++idx[a] < axes[a].second.size()) break;
-        idx[a] = 0;
-        if (a == 0) { a = static_cast<std::size_t>(-1); break; }
-      }
-      if (axes.empty() || a == static_cast<std::size_t>(-1)) break;
-    }
+    } while (next_point(idx, axes));
   }
   return st;
 }

@@ -162,6 +162,38 @@ TEST(Database, NewerSchemaAndForeignFilesAreRefused) {
   EXPECT_FALSE(fs::exists("/nonexistent-dir/x.db"));
 }
 
+// JobState is the schema's list of states (plus `interrupted`, which only
+// readers see), each name round trips, and every run outcome maps to one state.
+TEST(JobState, IsTheSchemasStatesAndEachRunOutcomeHasOne) {
+  TempDb t;
+  Database d(t.path, OpenMode::read_write);
+  const auto jobs = jobs_for({0.5});
+  register_study(d, {"s", "", nlohmann::json::object()}, jobs);
+  for (std::size_t k = 0; k < kJobStates; ++k) {
+    const auto s = static_cast<JobState>(k);
+    const std::string name(to_string(s));
+    ASSERT_EQ(parse_job_state(name), s) << name;
+    Stmt up = d.prepare("UPDATE jobs SET state = ?1 WHERE job_id = ?2");
+    up.bind(1, name).bind(2, jobs[0].job_id);
+    if (s == JobState::interrupted) EXPECT_THROW(up.run(), DbError) << "the schema must not store " << name;
+    else EXPECT_NO_THROW(up.run()) << "the schema refuses " << name;
+  }
+  EXPECT_EQ(parse_job_state("converged"), std::nullopt);
+  Stmt bad = d.prepare("UPDATE jobs SET state = 'queued'");
+  EXPECT_THROW(bad.run(), DbError);  // the CHECK holds no name JobState lacks (one probe)
+  EXPECT_EQ(job_state_after(RunStatus::converged), JobState::done);
+  EXPECT_EQ(job_state_after(RunStatus::stalled), JobState::stalled);
+  EXPECT_EQ(job_state_after(RunStatus::interrupted), JobState::pending);
+  EXPECT_EQ(job_state_after(RunStatus::not_converged), JobState::failed);
+  EXPECT_EQ(job_state_after(RunStatus::failed), JobState::failed);
+  StateCounts c;
+  c.add(JobState::done, 3);
+  c.add(JobState::failed);
+  c.add(JobState::interrupted);
+  EXPECT_EQ(c.ended(), 4u);
+  EXPECT_EQ(c.total(), 5u);
+}
+
 TEST(Store, RegisterIsIdempotentAndSharesJobsBetweenStudies) {
   TempDb t;
   Database d(t.path, OpenMode::read_write);
@@ -284,7 +316,7 @@ SimParams small_settling_pile() {
 // What the runner stores for a converged run of sim.
 Finished finished_converged(const Simulation& sim, const RunResult& r) {
   Finished f;
-  f.attempt = {"converged", "", r.steps, r.wall_s, r.particle_steps_per_s, std::nullopt};
+  f.attempt = {RunStatus::converged, "", r.steps, r.wall_s, r.particle_steps_per_s, std::nullopt};
   f.total_wall_s = r.wall_s;
   f.measurements = measure(sim);
   f.final_state = &sim.state();

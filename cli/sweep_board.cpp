@@ -1,0 +1,185 @@
+#include "cli/sweep_board.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace granstudy::cli {
+
+using db::JobState;
+
+std::string short_duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  char buf[32];
+  if (s < 90) std::snprintf(buf, sizeof buf, "%.0fs", s);
+  else if (s < 5400) std::snprintf(buf, sizeof buf, "%.0fm", s / 60);
+  else std::snprintf(buf, sizeof buf, "%.1fh", s / 3600);
+  return buf;
+}
+
+SweepBoard::SweepBoard(std::size_t workers, std::FILE* out)
+    : slots_(workers), out_(out), tty_(isatty(fileno(out)) != 0) {}
+
+SweepBoard::Slot& SweepBoard::slot(std::size_t worker) {
+  if (worker >= slots_.size()) slots_.resize(worker + 1);
+  return slots_[worker];
+}
+
+void SweepBoard::sweep_started(const runner::SweepStart& s) {
+  std::lock_guard<std::mutex> l(mu_);
+  total_ = s.jobs;
+  counts_ = s.states;
+  concurrency_ = static_cast<std::size_t>(std::max(1, s.concurrency));
+  if (s.retried > 0)
+    std::fprintf(out_, "study %s: %zu %s job%s made pending, to run again from step 0\n", s.study.c_str(), s.retried,
+                 s.retried_what.c_str(), s.retried == 1 ? "" : "s");
+  const std::size_t stalled = s.states[JobState::stalled];
+  std::fprintf(out_, "study %s: %zu jobs, %zu done, %s%zu failed; running up to %d at once (database %s)\n",
+               s.study.c_str(), s.jobs, s.states[JobState::done],
+               stalled ? (std::to_string(stalled) + " stalled, ").c_str() : "", s.states[JobState::failed],
+               s.concurrency, s.db_path.c_str());
+  std::fflush(out_);
+}
+
+void SweepBoard::job_started(std::size_t worker, const runner::JobStart& j) {
+  std::lock_guard<std::mutex> l(mu_);
+  Slot& s = slot(worker);
+  s = Slot{};
+  s.active = true;
+  s.job_id = j.job_id;
+  s.label = j.label;
+  s.step = j.start_step;
+  s.ke_stop = j.ke_stop;
+  line_locked("start  " + j.job_id + "  " + j.label +
+              (j.start_step > 0 ? "  (resuming at step " + std::to_string(j.start_step) + ")" : ""));
+}
+
+void SweepBoard::job_checked(std::size_t worker, const RunProgress& p) {
+  std::lock_guard<std::mutex> l(mu_);
+  Slot& s = slot(worker);
+  s.step = p.step;
+  s.ke = p.ke_per_grain;
+  s.ke_stop = p.ke_stop;
+  s.steps_per_s = p.steps_per_second;
+  if (p.ke_per_grain > 0) s.history.emplace_back(static_cast<double>(p.step), std::log(p.ke_per_grain));
+  while (s.history.size() > 50) s.history.pop_front();
+  s.eta_s = eta_guess(s);
+}
+
+void SweepBoard::job_restarted(std::size_t worker, const std::string& why) {
+  std::lock_guard<std::mutex> l(mu_);
+  line_locked("restart " + slot(worker).job_id + ": " + why);
+}
+
+void SweepBoard::job_ended(std::size_t worker, JobState state, const db::Attempt& a) {
+  std::lock_guard<std::mutex> l(mu_);
+  Slot& s = slot(worker);
+  s.active = false;
+  counts_.add(state);
+  finished_wall_ += a.wall_s;
+  ++finished_here_;
+  const std::string took = std::to_string(a.steps) + " steps, " + short_duration(a.wall_s);
+  if (state == JobState::done) line_locked("done   " + s.job_id + "  " + s.label + "  " + took);
+  else if (state == JobState::stalled) line_locked("STALLED " + s.job_id + "  " + s.label + "  " + took + ": " + a.reason);
+  else
+    line_locked("FAILED " + s.job_id + "  " + s.label + "  " + std::string(to_string(a.status)) + ": " + a.reason);
+}
+
+void SweepBoard::job_paused(std::size_t worker, std::int64_t step) {
+  std::lock_guard<std::mutex> l(mu_);
+  Slot& s = slot(worker);
+  s.active = false;
+  line_locked("paused " + s.job_id + " at step " + std::to_string(step) + " (checkpointed)");
+}
+
+void SweepBoard::job_lost(std::size_t worker) {
+  std::lock_guard<std::mutex> l(mu_);
+  Slot& s = slot(worker);
+  s.active = false;
+  line_locked("lost   " + s.job_id + ": another process holds it now; wrote nothing");
+}
+
+void SweepBoard::job_abandoned(std::size_t worker) {
+  std::lock_guard<std::mutex> l(mu_);
+  slot(worker).active = false;
+}
+
+void SweepBoard::tick() {
+  std::lock_guard<std::mutex> l(mu_);
+  const auto now = std::chrono::steady_clock::now();
+  const double every = tty_ ? 0.5 : 30.0;
+  if (std::chrono::duration<double>(now - last_).count() < every) return;
+  last_ = now;
+  draw_locked();
+}
+
+void SweepBoard::sweep_ended() {
+  std::lock_guard<std::mutex> l(mu_);
+  drawn_ = 0;
+}
+
+// ETA guess: extrapolate log KE linearly in steps to log ke_stop over the
+// recent checks. KE falls roughly exponentially once the pile is dense.
+double SweepBoard::eta_guess(const Slot& s) {
+  if (s.history.size() < 5 || s.steps_per_s <= 0) return NAN;
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (const auto& [x, y] : s.history) {
+    n += 1; sx += x; sy += y; sxx += x * x; sxy += x * y;
+  }
+  const double den = n * sxx - sx * sx;
+  if (den <= 0) return NAN;
+  const double slope = (n * sxy - sx * sy) / den;
+  if (slope >= 0) return NAN;
+  const double steps = (std::log(s.ke) - std::log(s.ke_stop)) / -slope;
+  return steps / s.steps_per_s;
+}
+
+void SweepBoard::line_locked(const std::string& text) {
+  clear_locked();
+  std::fprintf(out_, "%s\n", text.c_str());
+  std::fflush(out_);
+}
+
+void SweepBoard::clear_locked() {
+  if (!tty_ || drawn_ == 0) return;
+  for (std::size_t i = 0; i < drawn_; ++i) std::fprintf(out_, "\033[1A\033[2K");
+  drawn_ = 0;
+}
+
+void SweepBoard::draw_locked() {
+  std::vector<std::string> lines;
+  for (const auto& s : slots_) {
+    if (!s.active) continue;
+    // The label whole (cut to a width, "kn=63246000.0" read as "kn=632").
+    // Before a job's first KE check there is no KE or rate to show yet.
+    char ke[16] = "   -    ", rate[16] = "     -";
+    if (s.steps_per_s > 0) {
+      std::snprintf(ke, sizeof ke, "%.2e", s.ke);
+      std::snprintf(rate, sizeof rate, "%6.0f", s.steps_per_s);
+    }
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "  %s  %-34s step %-9lld KE/grain %s -> %.0e  %s steps/s  ETA ~%s",
+                  s.job_id.substr(0, 8).c_str(), s.label.c_str(), static_cast<long long>(s.step), ke, s.ke_stop, rate,
+                  short_duration(s.eta_s).c_str());
+    lines.push_back(buf);
+  }
+  const std::size_t ended = counts_.ended();
+  const std::size_t remaining = total_ > ended ? total_ - ended : 0;
+  double eta_all = NAN;
+  if (finished_here_ > 0)
+    eta_all = finished_wall_ / static_cast<double>(finished_here_) * static_cast<double>(remaining) /
+              static_cast<double>(std::min(concurrency_, std::max<std::size_t>(remaining, 1)));
+  char stalled[40] = "";
+  if (counts_[JobState::stalled] > 0) std::snprintf(stalled, sizeof stalled, "%zu stalled, ", counts_[JobState::stalled]);
+  char head[240];
+  std::snprintf(head, sizeof head, "jobs: %zu done, %s%zu failed, %zu to go of %zu  (ETA ~%s)", counts_[JobState::done],
+                stalled, counts_[JobState::failed], remaining, total_, short_duration(eta_all).c_str());
+  clear_locked();
+  std::fprintf(out_, "%s\n", head);
+  for (const auto& line : lines) std::fprintf(out_, "%s\n", line.c_str());
+  std::fflush(out_);
+  drawn_ = tty_ ? lines.size() + 1 : 0;
+}
+
+}  // namespace granstudy::cli

@@ -1,0 +1,65 @@
+// The sweep's progress on a terminal or in a log (runner::SweepProgress):
+// one line per job event ("start", "done", "STALLED", "FAILED", "paused",
+// "lost", "restart"), and a block with every running job's step, KE per
+// grain, rate and ETA — redrawn in place on a terminal every 0.5 s, printed
+// plainly every 30 s otherwise.
+#pragma once
+
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "runner/sweep_progress.hpp"
+
+namespace granstudy::cli {
+
+class SweepBoard final : public runner::SweepProgress {
+ public:
+  SweepBoard(std::size_t workers, std::FILE* out);
+
+  void sweep_started(const runner::SweepStart& s) override;
+  void job_started(std::size_t worker, const runner::JobStart& j) override;
+  void job_checked(std::size_t worker, const RunProgress& p) override;
+  void job_restarted(std::size_t worker, const std::string& why) override;
+  void job_ended(std::size_t worker, db::JobState state, const db::Attempt& a) override;
+  void job_paused(std::size_t worker, std::int64_t step) override;
+  void job_lost(std::size_t worker) override;
+  void job_abandoned(std::size_t worker) override;
+  void tick() override;
+  void sweep_ended() override;
+
+ private:
+  // What a worker shows about its job.
+  struct Slot {
+    bool active = false;
+    std::string job_id, label;
+    std::int64_t step = 0;
+    double ke = 0, ke_stop = 0, steps_per_s = 0;
+    double eta_s = 0;
+    std::deque<std::pair<double, double>> history;  // (step, log KE) of recent checks
+  };
+  static double eta_guess(const Slot& s);
+  Slot& slot(std::size_t worker);  // (grows: a worker index past the count given is shown too)
+  void line_locked(const std::string& text);
+  void clear_locked();
+  void draw_locked();
+
+  std::vector<Slot> slots_;
+  std::FILE* out_;
+  bool tty_;
+  std::mutex mu_;
+  std::chrono::steady_clock::time_point last_{};
+  std::size_t drawn_ = 0;
+  std::size_t total_ = 0, concurrency_ = 1, finished_here_ = 0;
+  db::StateCounts counts_;
+  double finished_wall_ = 0.0;
+};
+
+// "42s", "7m", "3.1h"; "?" for an unknown (NaN) time.
+std::string short_duration(double seconds);
+
+}  // namespace granstudy::cli

@@ -1,0 +1,51 @@
+// What a sweep tells whoever shows its progress (the terminal board is
+// cli/sweep_board.*). The job_* calls come from the worker threads, each
+// about the job its worker runs; sweep_started, tick and sweep_ended from the
+// thread that called run_study. Implementations are thread-safe.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "db/job_state.hpp"
+#include "db/store.hpp"
+#include "engine/simulation.hpp"
+
+namespace granstudy::runner {
+
+struct SweepStart {
+  std::string study;        // its name, and " shard I/N" for a shard
+  std::size_t jobs = 0;     // of the study (or shard)
+  db::StateCounts states;   // of those jobs, before any runs
+  std::size_t retried = 0;  // failed or stalled jobs made pending by --retry-*
+  std::string retried_what; // "failed", "stalled", "failed or stalled"
+  int concurrency = 1;      // jobs run at once
+  std::string db_path;
+};
+
+struct JobStart {
+  std::string job_id;
+  std::string label;           // its grid and case keys, "eps=0.26 mu=10 seed=3"
+  std::int64_t start_step = 0; // > 0: resumed from a checkpoint
+  double ke_stop = 0.0;
+};
+
+class SweepProgress {
+ public:
+  virtual ~SweepProgress() = default;
+  virtual void sweep_started(const SweepStart& s) = 0;
+  // Every job_started is followed, on the same worker, by one of job_ended,
+  // job_paused, job_lost, job_abandoned.
+  virtual void job_started(std::size_t worker, const JobStart& j) = 0;
+  virtual void job_checked(std::size_t worker, const RunProgress& p) = 0;  // at each KE check
+  virtual void job_restarted(std::size_t worker, const std::string& why) = 0;  // its checkpoint was rejected
+  virtual void job_ended(std::size_t worker, db::JobState state, const db::Attempt& a) = 0;
+  virtual void job_paused(std::size_t worker, std::int64_t step) = 0;  // checkpointed and given back (a signal)
+  virtual void job_lost(std::size_t worker) = 0;      // another process holds it now: nothing written
+  virtual void job_abandoned(std::size_t worker) = 0; // the storage failed: left for the next run
+  virtual void tick() = 0;                            // about 10 times a second: redraw if due
+  virtual void sweep_ended() = 0;
+};
+
+}  // namespace granstudy::runner
