@@ -27,6 +27,7 @@
 #include "engine/pair_loop.hpp"
 #include "engine/scene.hpp"
 #include "engine/simulation.hpp"
+#include "cli/args.hpp"
 
 using namespace granstudy;
 namespace fs = std::filesystem;
@@ -267,203 +268,234 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
   }
 }
 
+// The options, read as the granstudy CLI reads its own (cli/args.hpp).
+Options read_options(int argc, char** argv, bool& help) {
+  using cli::option_int;
+  Options o;
+  o.p.N = 2000;
+  o.p.max_steps = 20'000'000;
+  cli::Args a(argc, argv, 1);
+  help = a.flag("help");
+  if (help) return o;
+  for (const auto& kv : a.values("set")) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw cli::UsageError("--set expects KEY=VALUE, got '" + kv + "'");
+    set_param(o.p, kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  if (auto v = a.value("dense-steps"); !v.empty()) o.dense_steps = cli::option_count("dense-steps", v, 1);
+  if (auto v = a.value("pour-steps"); !v.empty()) o.pour_steps = cli::option_count("pour-steps", v, 1);
+  if (auto v = a.value("repeat"); !v.empty()) o.repeat = option_int("repeat", v, 1);
+  if (auto v = a.value("dense-repeat"); !v.empty()) o.dense_repeat = option_int("dense-repeat", v, 1);
+  if (auto v = a.value("tile"); !v.empty()) o.tile = option_int("tile", v, 1);
+  o.simd = a.value("simd");
+  o.keep_subnormals = a.flag("keep-subnormals");
+  o.lammps_settle = !a.flag("no-lammps-settle");
+  o.lammps = !a.flag("no-lammps");
+  o.dense_from = a.value("dense-from");
+  o.lmp = a.value("lmp", o.lmp);
+  o.workdir = a.value("workdir", o.workdir);
+  if (auto v = a.value("seeds"); !v.empty()) {
+    std::stringstream list(v);
+    for (std::string item; std::getline(list, item, ',');)
+      o.seeds.push_back(static_cast<std::uint64_t>(cli::option_count("seeds", item, 0)));
+  }
+  const auto pos = a.positionals();
+  a.finish();
+  if (!pos.empty()) throw cli::UsageError("unexpected argument '" + pos[0] + "'");
+  validate(o.p);
+  return o;
+}
+
+void print_cpu_and_scene(const Simulation& sim, const SimParams& p) {
+  std::string paths;
+  for (SimdPath s : supported_simd_paths()) paths += std::string(paths.empty() ? "" : " ") + std::string(to_string(s));
+  std::printf("cpu: %s; SIMD path %s (this CPU: %s)\n", cpu_model().c_str(),
+              std::string(to_string(sim.simd_path())).c_str(), paths.c_str());
+  std::printf("scene: %zu grains, %g d x %g d, phi_i %g, mu %g, eps %g (gamma_n %.6g), k_n %g, %s, dt %.6g, "
+              "ke_stop %g, skin %g\n",
+              sim.state().n_mobile, p.Lx, p.Ly, p.phi_i, p.mu, p.eps, p.gamma_n_effective(), p.kn,
+              std::string(to_string(p.contact)).c_str(), p.dt(), p.ke_stop, p.skin);
+}
+
+// --dense-from: the dense phase only, from a data file as it is.
+void dense_from_file(const Options& o, const fs::path& dir) {
+  const GrainState pile = tiled(read_lammps_data(o.dense_from), o.tile);
+  std::printf("cpu: %s; SIMD path %s\n", cpu_model().c_str(),
+              std::string(to_string(o.simd.empty() ? default_simd_path() : simd_path_from_string(o.simd))).c_str());
+  std::printf("scene: %zu grains from %s, %g d x %g d, mu %g, eps %g, k_n %g, %s, dt %.6g\n", pile.n_mobile,
+              o.dense_from.c_str(), pile.Lx, pile.Ly, o.p.mu, o.p.eps, o.p.kn,
+              std::string(to_string(o.p.contact)).c_str(), o.p.dt());
+  dense_phase(o, dir, o.p, pile, 0.0);
+}
+
+// --pour-steps: both codes run S steps from the start file.
+void pour(const Options& o, const fs::path& dir, Simulation& sim, const std::string& start) {
+  const std::size_t n = sim.state().n_mobile;
+  StageProfile prof;
+  std::printf("\npour: %lld steps from the start file%s\n", static_cast<long long>(o.pour_steps),
+              o.keep_subnormals ? ", subnormals kept" : "");
+  Timing ours;
+  const std::int64_t window = std::max<std::int64_t>(1, o.pour_steps / 10);
+  for (std::int64_t done = 0; done < o.pour_steps;) {
+    const std::int64_t k = std::min(window, o.pour_steps - done);
+    const Timing t = run_fixed(sim, k, &prof);
+    done += k;
+    ours.steps += t.steps;
+    ours.seconds += t.seconds;
+    std::printf("    step %-9lld %9.0f steps/s  KE/grain %.3g  subnormal doubles in the state: %zu\n",
+                static_cast<long long>(done), t.seconds > 0 ? k / t.seconds : 0.0, sim.ke_per_grain(),
+                count_subnormals(sim));
+  }
+  print_row("granstudy", n, ours);
+  print_profile(prof, ours.steps, n, 0.0);
+  if (!o.lammps) return;
+  std::string final_data;
+  const Timing lt = lammps_run(o, dir, "pour", start, false, o.pour_steps, final_data);
+  print_row("LAMMPS gran/hooke/history", n, lt);
+  std::printf("  ratio granstudy / LAMMPS, particle-steps per second: %.2f\n", ours.ps_per_s(n) / lt.ps_per_s(n));
+}
+
+struct SettleResult {
+  Timing ours, lammps;  // lammps.seconds == 0 when LAMMPS did not settle
+  Measurements m_ours, m_lammps;
+};
+
+// The settle (the fastest of --repeat runs from the same start; all end in
+// the same state, bit for bit). The two codes take turns, so that both see
+// the machine's slow and fast spells. `s` is left in granstudy's final state.
+SettleResult settle(const Options& o, Simulation& s, const fs::path& sdir, const std::string& sstart,
+                    const SimParams& sp, std::uint64_t seed) {
+  const std::size_t n = s.state().n_mobile;
+  const Simulation fresh = s;
+  const bool with_lammps = o.lammps && o.lammps_settle;
+  std::string final_data;
+  SettleResult out;
+  RunResult r;
+  for (int rep = 0; rep < o.repeat; ++rep) {
+    Simulation again = fresh;
+    const RunResult ra = again.run();
+    if (rep == 0 || ra.wall_s < r.wall_s) r = ra;
+    if (rep == 0) s = std::move(again);
+    if (with_lammps) {
+      const Timing t = lammps_run(o, sdir, "settle", sstart, true, sp.max_steps, final_data);
+      if (rep == 0 || t.seconds < out.lammps.seconds) out.lammps = t;
+    }
+  }
+  out.ours = Timing{r.steps, r.wall_s};
+  std::printf("\nsettle to ke_stop, seed %llu (status %s%s)\n", static_cast<unsigned long long>(seed),
+              std::string(to_string(r.status)).c_str(),
+              o.repeat > 1 ? (", fastest of " + std::to_string(o.repeat) + " runs per code, taking turns").c_str() : "");
+  print_row("granstudy", n, out.ours);
+  out.m_ours = measure(s);
+  print_measure("  granstudy's final state", out.m_ours);
+  if (!with_lammps) return out;
+  print_row("LAMMPS gran/hooke/history", n, out.lammps);
+  SimParams lp = sp;
+  lp.start = final_data;
+  out.m_lammps = measure(Simulation(lp));
+  print_measure("  LAMMPS' final state (our measure)", out.m_lammps);
+  std::printf("  ratio LAMMPS / granstudy, wall time to ke_stop: %.2f\n", out.lammps.seconds / out.ours.seconds);
+  std::printf("  ratio granstudy / LAMMPS, particle-steps per second: %.2f\n",
+              out.ours.ps_per_s(n) / out.lammps.ps_per_s(n));
+  return out;
+}
+
+Simulation configured(const Options& o, const SimParams& p) {
+  Simulation s(p);
+  if (!o.simd.empty()) s.set_simd_path(simd_path_from_string(o.simd));
+  s.set_flush_subnormals(!o.keep_subnormals);
+  return s;
+}
+
+// --seeds: settle from one more start per seed; the summed times and the
+// largest differences between the codes' packings.
+void more_seeds(const Options& o, const fs::path& dir, const SimParams& p, const SettleResult& first) {
+  Timing sum_ours = first.ours, sum_lmp = first.lammps;
+  double dz = std::abs(first.m_ours.coordination_number - first.m_lammps.coordination_number);
+  double dphi = std::abs(first.m_ours.phi_final - first.m_lammps.phi_final);
+  double lo = first.lammps.seconds / first.ours.seconds, hi = lo;
+  std::size_t k = 1;
+  std::string list = std::to_string(p.seed);
+  for (const std::uint64_t seed : o.seeds) {
+    if (seed == p.seed) continue;
+    SimParams sp = o.p;
+    sp.seed = seed;
+    const fs::path sdir = dir / ("seed-" + std::to_string(seed));
+    fs::create_directories(sdir);
+    const std::string sstart = (sdir / "start.data").string();
+    write_lammps_data(sstart, build_scene(sp));
+    sp.start = sstart;
+    Simulation s = configured(o, sp);
+    const SettleResult r = settle(o, s, sdir, sstart, sp, seed);
+    sum_ours.steps += r.ours.steps;
+    sum_ours.seconds += r.ours.seconds;
+    sum_lmp.steps += r.lammps.steps;
+    sum_lmp.seconds += r.lammps.seconds;
+    if (r.lammps.seconds > 0) {
+      dz = std::max(dz, std::abs(r.m_ours.coordination_number - r.m_lammps.coordination_number));
+      dphi = std::max(dphi, std::abs(r.m_ours.phi_final - r.m_lammps.phi_final));
+      lo = std::min(lo, r.lammps.seconds / r.ours.seconds);
+      hi = std::max(hi, r.lammps.seconds / r.ours.seconds);
+    }
+    ++k;
+    list += ',';
+    list += std::to_string(seed);
+  }
+  std::printf("\nsettle over %zu starts (seeds %s)\n", k, list.c_str());
+  std::printf("  granstudy  %lld steps in all, %.2f s\n", static_cast<long long>(sum_ours.steps), sum_ours.seconds);
+  if (sum_lmp.seconds <= 0) return;
+  std::printf("  LAMMPS     %lld steps in all, %.2f s\n", static_cast<long long>(sum_lmp.steps), sum_lmp.seconds);
+  std::printf("  ratio LAMMPS / granstudy, summed wall time to ke_stop: %.2f (per start %.2f to %.2f)\n",
+              sum_lmp.seconds / sum_ours.seconds, lo, hi);
+  std::printf("  ratio of summed steps LAMMPS / granstudy: %.3f; largest |z difference| %.4f, |phi_f "
+              "difference| %.4f\n",
+              static_cast<double>(sum_lmp.steps) / static_cast<double>(sum_ours.steps), dz, dphi);
+}
+
+// One checkpoint of the settled pile, per grain-step amortized over the
+// runner's default interval (ns).
+double checkpoint_cost(const Options& o, const Simulation& sim, const Timing& ours) {
+  const std::size_t n = sim.state().n_mobile;
+  const auto c0 = std::chrono::steady_clock::now();
+  const std::string blob = sim.checkpoint();
+  const double cp_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+  const double steps_per_interval = ours.ps_per_s(n) / static_cast<double>(n) * o.checkpoint_every;
+  std::printf("\ncheckpoint of the settled pile: %zu bytes in %.1f ms\n", blob.size(), cp_s * 1e3);
+  return cp_s * 1e9 / (steps_per_interval * static_cast<double>(n));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each line as it is printed, also into a file
-  Options o;
-  o.p.N = 2000;
-  o.p.max_steps = 20'000'000;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::runtime_error("option " + a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") { usage(); return 0; }
-      else if (a == "--set") {
-        const std::string kv = next();
-        const auto eq = kv.find('=');
-        if (eq == std::string::npos) throw std::runtime_error("--set expects KEY=VALUE");
-        set_param(o.p, kv.substr(0, eq), kv.substr(eq + 1));
-      } else if (a == "--dense-steps") o.dense_steps = std::stoll(next());
-      else if (a == "--pour-steps") o.pour_steps = std::stoll(next());
-      else if (a == "--simd") o.simd = next();
-      else if (a == "--keep-subnormals") o.keep_subnormals = true;
-      else if (a == "--repeat") o.repeat = std::max(1, std::stoi(next()));
-      else if (a == "--dense-repeat") o.dense_repeat = std::max(1, std::stoi(next()));
-      else if (a == "--tile") o.tile = std::max(1, std::stoi(next()));
-      else if (a == "--no-lammps-settle") o.lammps_settle = false;
-      else if (a == "--no-lammps") o.lammps = false;
-      else if (a == "--dense-from") o.dense_from = next();
-      else if (a == "--lmp") o.lmp = next();
-      else if (a == "--seeds") {
-        std::stringstream list(next());
-        for (std::string item; std::getline(list, item, ',');) o.seeds.push_back(std::stoull(item));
-      }
-      else if (a == "--workdir") o.workdir = next();
-      else throw std::runtime_error("unknown option " + a);
+    bool help = false;
+    const Options o = read_options(argc, argv, help);
+    if (help) {
+      usage();
+      return 0;
     }
-    validate(o.p);
     const fs::path dir = fs::absolute(o.workdir);
     fs::create_directories(dir);
     if (!o.dense_from.empty()) {
-      const GrainState pile = tiled(read_lammps_data(o.dense_from), o.tile);
-      std::printf("cpu: %s; SIMD path %s\n", cpu_model().c_str(),
-                  std::string(to_string(o.simd.empty() ? default_simd_path() : simd_path_from_string(o.simd))).c_str());
-      std::printf("scene: %zu grains from %s, %g d x %g d, mu %g, eps %g, k_n %g, %s, dt %.6g\n", pile.n_mobile,
-                  o.dense_from.c_str(), pile.Lx, pile.Ly, o.p.mu, o.p.eps, o.p.kn,
-                  std::string(to_string(o.p.contact)).c_str(), o.p.dt());
-      dense_phase(o, dir, o.p, pile, 0.0);
+      dense_from_file(o, dir);
       return 0;
     }
     const std::string start = (dir / "start.data").string();
     write_lammps_data(start, build_scene(o.p));
     SimParams p = o.p;
     p.start = start;
-
-    Simulation sim(p);
-    if (!o.simd.empty()) sim.set_simd_path(simd_path_from_string(o.simd));
-    sim.set_flush_subnormals(!o.keep_subnormals);
-    const std::size_t n = sim.state().n_mobile;
-    std::string paths;
-    for (SimdPath s : supported_simd_paths()) paths += std::string(paths.empty() ? "" : " ") + std::string(to_string(s));
-    std::printf("cpu: %s; SIMD path %s (this CPU: %s)\n", cpu_model().c_str(),
-                std::string(to_string(sim.simd_path())).c_str(), paths.c_str());
-    std::printf("scene: %zu grains, %g d x %g d, phi_i %g, mu %g, eps %g (gamma_n %.6g), k_n %g, %s, dt %.6g, "
-                "ke_stop %g, skin %g\n",
-                n, p.Lx, p.Ly, p.phi_i, p.mu, p.eps, p.gamma_n_effective(), p.kn,
-                std::string(to_string(p.contact)).c_str(), p.dt(), p.ke_stop, p.skin);
-
+    Simulation sim = configured(o, p);
+    print_cpu_and_scene(sim, p);
     if (o.pour_steps > 0) {
-      StageProfile prof;
-      std::printf("\npour: %lld steps from the start file%s\n", static_cast<long long>(o.pour_steps),
-                  o.keep_subnormals ? ", subnormals kept" : "");
-      Timing ours;
-      const std::int64_t window = std::max<std::int64_t>(1, o.pour_steps / 10);
-      for (std::int64_t done = 0; done < o.pour_steps;) {
-        const std::int64_t k = std::min(window, o.pour_steps - done);
-        const Timing t = run_fixed(sim, k, &prof);
-        done += k;
-        ours.steps += t.steps;
-        ours.seconds += t.seconds;
-        std::printf("    step %-9lld %9.0f steps/s  KE/grain %.3g  subnormal doubles in the state: %zu\n",
-                    static_cast<long long>(done), t.seconds > 0 ? k / t.seconds : 0.0, sim.ke_per_grain(),
-                    count_subnormals(sim));
-      }
-      print_row("granstudy", n, ours);
-      print_profile(prof, ours.steps, n, 0.0);
-      if (o.lammps) {
-        std::string final_data;
-        const Timing lt = lammps_run(o, dir, "pour", start, false, o.pour_steps, final_data);
-        print_row("LAMMPS gran/hooke/history", n, lt);
-        std::printf("  ratio granstudy / LAMMPS, particle-steps per second: %.2f\n", ours.ps_per_s(n) / lt.ps_per_s(n));
-      }
+      pour(o, dir, sim, start);
       return 0;
     }
-
-    // The settle (the fastest of --repeat runs from the same start; all end
-    // in the same state, bit for bit), from one start per seed. The two codes
-    // take turns, so that both see the machine's slow and fast spells.
-    const auto settle = [&](Simulation& s, const fs::path& sdir, const std::string& sstart, const SimParams& sp,
-                            std::uint64_t seed, Timing& lt, Measurements& m_ours, Measurements& m_lmp) {
-      const Simulation fresh = s;
-      const bool with_lammps = o.lammps && o.lammps_settle;
-      std::string final_data;
-      RunResult r;
-      for (int rep = 0; rep < o.repeat; ++rep) {
-        Simulation again = fresh;
-        const RunResult ra = again.run();
-        if (rep == 0 || ra.wall_s < r.wall_s) r = ra;
-        if (rep == 0) s = std::move(again);
-        if (with_lammps) {
-          const Timing t = lammps_run(o, sdir, "settle", sstart, true, sp.max_steps, final_data);
-          if (rep == 0 || t.seconds < lt.seconds) lt = t;
-        }
-      }
-      const Timing ours{r.steps, r.wall_s};
-      std::printf("\nsettle to ke_stop, seed %llu (status %s%s)\n", static_cast<unsigned long long>(seed),
-                  std::string(to_string(r.status)).c_str(),
-                  o.repeat > 1 ? (", fastest of " + std::to_string(o.repeat) + " runs per code, taking turns").c_str()
-                               : "");
-      print_row("granstudy", n, ours);
-      m_ours = measure(s);
-      print_measure("  granstudy's final state", m_ours);
-      if (with_lammps) {
-        print_row("LAMMPS gran/hooke/history", n, lt);
-        SimParams lp = sp;
-        lp.start = final_data;
-        m_lmp = measure(Simulation(lp));
-        print_measure("  LAMMPS' final state (our measure)", m_lmp);
-        std::printf("  ratio LAMMPS / granstudy, wall time to ke_stop: %.2f\n", lt.seconds / ours.seconds);
-        std::printf("  ratio granstudy / LAMMPS, particle-steps per second: %.2f\n",
-                    ours.ps_per_s(n) / lt.ps_per_s(n));
-      }
-      return ours;
-    };
-    Timing lt;
-    Measurements m_ours, m_lmp;
-    const Timing ours = settle(sim, dir, start, p, p.seed, lt, m_ours, m_lmp);
-    if (o.seeds.size() > 1 || (o.seeds.size() == 1 && o.seeds[0] != p.seed)) {
-      // More starts: the first is the one above when it is --set seed's.
-      Timing sum_ours = ours, sum_lmp = lt;
-      double dz = std::abs(m_ours.coordination_number - m_lmp.coordination_number);
-      double dphi = std::abs(m_ours.phi_final - m_lmp.phi_final);
-      double lo = lt.seconds / ours.seconds, hi = lo;
-      std::size_t k = 1;
-      std::string list = std::to_string(p.seed);
-      for (const std::uint64_t seed : o.seeds) {
-        if (seed == p.seed) continue;
-        SimParams sp = o.p;
-        sp.seed = seed;
-        const fs::path sdir = dir / ("seed-" + std::to_string(seed));
-        fs::create_directories(sdir);
-        const std::string sstart = (sdir / "start.data").string();
-        write_lammps_data(sstart, build_scene(sp));
-        sp.start = sstart;
-        Simulation s(sp);
-        if (!o.simd.empty()) s.set_simd_path(simd_path_from_string(o.simd));
-        s.set_flush_subnormals(!o.keep_subnormals);
-        Timing l;
-        Measurements mo, ml;
-        const Timing t = settle(s, sdir, sstart, sp, seed, l, mo, ml);
-        sum_ours.steps += t.steps;
-        sum_ours.seconds += t.seconds;
-        sum_lmp.steps += l.steps;
-        sum_lmp.seconds += l.seconds;
-        if (l.seconds > 0) {
-          dz = std::max(dz, std::abs(mo.coordination_number - ml.coordination_number));
-          dphi = std::max(dphi, std::abs(mo.phi_final - ml.phi_final));
-          lo = std::min(lo, l.seconds / t.seconds);
-          hi = std::max(hi, l.seconds / t.seconds);
-        }
-        ++k;
-        list += "," + std::to_string(seed);
-      }
-      std::printf("\nsettle over %zu starts (seeds %s)\n", k, list.c_str());
-      std::printf("  granstudy  %lld steps in all, %.2f s\n", static_cast<long long>(sum_ours.steps), sum_ours.seconds);
-      if (sum_lmp.seconds > 0) {
-        std::printf("  LAMMPS     %lld steps in all, %.2f s\n", static_cast<long long>(sum_lmp.steps),
-                    sum_lmp.seconds);
-        std::printf("  ratio LAMMPS / granstudy, summed wall time to ke_stop: %.2f (per start %.2f to %.2f)\n",
-                    sum_lmp.seconds / sum_ours.seconds, lo, hi);
-        std::printf("  ratio of summed steps LAMMPS / granstudy: %.3f; largest |z difference| %.4f, |phi_f "
-                    "difference| %.4f\n",
-                    static_cast<double>(sum_lmp.steps) / static_cast<double>(sum_ours.steps), dz, dphi);
-      }
-    }
-
-    // One checkpoint of the settled pile, amortized over the runner's default interval.
-    const auto c0 = std::chrono::steady_clock::now();
-    const std::string blob = sim.checkpoint();
-    const double cp_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
-    const double steps_per_interval = ours.ps_per_s(n) / static_cast<double>(n) * o.checkpoint_every;
-    const double checkpoint_ns = cp_s * 1e9 / (steps_per_interval * static_cast<double>(n));
-    std::printf("\ncheckpoint of the settled pile: %zu bytes in %.1f ms\n", blob.size(), cp_s * 1e3);
-
-    // The dense phase: the settled pile, kicked so that every contact is active,
-    // continued by both codes from one data file.
+    const SettleResult first = settle(o, sim, dir, start, p, p.seed);
+    if (o.seeds.size() > 1 || (o.seeds.size() == 1 && o.seeds[0] != p.seed)) more_seeds(o, dir, p, first);
+    const double checkpoint_ns = checkpoint_cost(o, sim, first.ours);
+    // The dense phase: the settled pile, kicked so that every contact is
+    // active, continued by both codes from one data file.
     GrainState kicked = tiled(sim.state(), o.tile);
     set_initial_velocities(kicked, 1e-3, 99);
     dense_phase(o, dir, p, kicked, checkpoint_ns);

@@ -4,6 +4,7 @@
 
 #include "engine/params.hpp"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 
@@ -113,6 +114,15 @@ int option_int(const std::string& opt, const std::string& v, int lo) {
   if (v.empty() || *end != '\0' || x < lo || x > 1000000)
     throw UsageError("option --" + opt + " = " + v + ": expected a whole number >= " + std::to_string(lo));
   return static_cast<int>(x);
+}
+
+std::int64_t option_count(const std::string& opt, const std::string& v, std::int64_t lo) {
+  char* end = nullptr;
+  errno = 0;
+  const long long x = std::strtoll(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || errno == ERANGE || x < lo || x > 1'000'000'000'000'000'000LL)
+    throw UsageError("option --" + opt + " = " + v + ": expected a whole number >= " + std::to_string(lo));
+  return static_cast<std::int64_t>(x);
 }
 
 }  // namespace granstudy::cli

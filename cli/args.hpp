@@ -2,6 +2,7 @@
 // flags, repeated options, positionals. Errors name the argument.
 #pragma once
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,5 +35,7 @@ class Args {
 // UsageError naming the option and value otherwise.
 double option_number(const std::string& opt, const std::string& v, double lo);
 int option_int(const std::string& opt, const std::string& v, int lo);
+// A count that may be large (steps, seeds): a whole number, lo <= x <= 10^18.
+std::int64_t option_count(const std::string& opt, const std::string& v, std::int64_t lo);
 
 }  // namespace granstudy::cli

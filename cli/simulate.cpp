@@ -20,27 +20,6 @@ namespace granstudy::cli {
 
 namespace {
 
-constexpr const char* kSimulateHelp =
-    "usage: granstudy simulate [--start FILE.data] [--set KEY=VALUE]... [--steps N] [--dump FILE] [--json FILE]\n"
-    "                          [--quiet]\n"
-    "\n"
-    "Runs one simulation of the paper's protocol (pour onto a rough bed, settle until the\n"
-    "kinetic energy per grain is below ke_stop) and prints the measurements of the packing.\n"
-    "\n"
-    "  --start FILE   start from a LAMMPS data file (atom_style sphere, type 2 = bed);\n"
-    "                 N and the box come from the file\n"
-    "  --set K=V      set a parameter (repeatable); `granstudy params` lists every key.\n"
-    "                 Given both eps and gamma_n, gamma_n wins.\n"
-    "  --steps N      run exactly N steps, no stop rule (as LAMMPS' `run N`): the state\n"
-    "                 at step N is measured and dumped, exit 0; without it the step budget\n"
-    "                 (max_steps) must cover the pour (docs/model.md \"Stopping\")\n"
-    "  --dump FILE    write the final configuration as a LAMMPS dump (%.17g)\n"
-    "  --json FILE    write parameters, run statistics and measurements as JSON\n"
-    "  --quiet        no progress line\n"
-    "\n"
-    "Exit status: 0 converged (or N steps run with --steps), 1 not converged (max_steps),\n"
-    "stalled or failed (what settled is not a packing, a NaN), 2 bad input.\n";
-
 [[noreturn]] void bad(const std::string& why) { throw UsageError(why); }
 
 // Every --set KEY=VALUE applied to the defaults.
@@ -100,10 +79,7 @@ int report_error(const std::exception& e) {
 int cmd_simulate(int argc, char** argv) {
   try {
     Args a(argc, argv, 2);
-    if (a.flag("help")) {
-      std::fputs(kSimulateHelp, stdout);
-      return 0;
-    }
+    if (a.flag("help")) return show_help("simulate");
     SimParams p = params_from(a);
     const std::string steps_text = a.value("steps");
     const std::string dump = a.value("dump"), json_out = a.value("json");
@@ -191,13 +167,7 @@ int cmd_simulate(int argc, char** argv) {
 int cmd_scene(int argc, char** argv) {
   try {
     Args a(argc, argv, 2);
-    if (a.flag("help")) {
-      std::fputs("usage: granstudy scene [--set KEY=VALUE]... --out FILE.data\n\n"
-                 "Writes the generated start (bed, poured grains, initial velocities) as a LAMMPS data\n"
-                 "file, so that granstudy and LAMMPS can run from the very same start.\n",
-                 stdout);
-      return 0;
-    }
+    if (a.flag("help")) return show_help("scene");
     SimParams p = params_from(a);
     const std::string out = a.value("out");
     a.finish();
@@ -215,41 +185,10 @@ int cmd_scene(int argc, char** argv) {
   }
 }
 
-namespace {
-
-constexpr const char* kMeasureHelp =
-    "usage: granstudy measure FILE [--box LX LY] [--set KEY=VALUE]... [--bed-type T] [--json F] [--force]\n"
-    "\n"
-    "Measures a static packing written by any code with granstudy's own measurement code: z, phi_f,\n"
-    "P(z), g(r), the near-contact g(h), z and phi profiles, contacts and overlaps (the same numbers\n"
-    "a study stores). FILE is a LAMMPS text dump (ITEM: ATOMS with id, type, x y z or xs ys zs, and\n"
-    "radius or diameter, in any order; vx vy vz optional; the last snapshot counts; the periodic box\n"
-    "from its header) or a LAMMPS data file (atom_style sphere). Atoms of --bed-type (default 2) are\n"
-    "the fixed bed, whose plane is z = 0. --box overrides the periodic box. --set gives the model\n"
-    "parameters the contact forces need (kn, mu, eps ...) and the bulk region (bulk_bottom,\n"
-    "bulk_top); force ratios need the tangential history, which a dump does not hold (they come\n"
-    "out as if every contact were unstretched).\n"
-    "\n"
-    "Precision: a contact is an overlap delta > 0, and a settled pile's mean overlap is ~1e-4 d at\n"
-    "k_n = 2e5 (1e-6 d at 2e7). A dump's positions are known only to the digits it wrote: LAMMPS'\n"
-    "default %g (6 digits) resolves 1e-4 d in a 42 d pile, and z comes out wrong (4.38 for 6.02).\n"
-    "measure estimates the resolution from the digits written and refuses (exit 2) a dump coarser\n"
-    "than a tenth of the packing's mean overlap, warns above a hundredth; --force measures anyway.\n"
-    "Write dumps with `dump_modify ID format float %.17g`. A bulk of fewer than 500 grains is\n"
-    "warned about (z and phi_f then carry a large sampling error; see bulk_bottom, bulk_top).\n"
-    "\n"
-    "Exit status: 0 measured, 2 bad input (a one-line error naming the file and line) or a dump\n"
-    "too coarse to count contacts.\n";
-
-}  // namespace
-
 int cmd_measure(int argc, char** argv) {
   try {
     Args a(argc, argv, 2);
-    if (a.flag("help")) {
-      std::fputs(kMeasureHelp, stdout);
-      return 0;
-    }
+    if (a.flag("help")) return show_help("measure");
     SimParams p = params_from_set(a);
     const std::string json_out = a.value("json");
     const std::string bed_type_text = a.value("bed-type", "2");
@@ -343,6 +282,7 @@ int cmd_measure(int argc, char** argv) {
 int cmd_params(int argc, char** argv) {
   try {
     Args a(argc, argv, 2);
+    if (a.flag("help")) return show_help("params");
     const bool as_json = a.flag("json");
     a.finish();
     if (as_json) {

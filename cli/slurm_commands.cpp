@@ -22,45 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kSlurmHelp =
-    "usage: granstudy slurm submit STUDY.json --dir D --shards N [--partition P] [--time HH:MM:SS]\n"
-    "                      [--cpus-per-task C] [--max-running M] [--signal-lead S]\n"
-    "                      [--checkpoint-every SECONDS] [--max-requeues R] [--dry-run]\n"
-    "       granstudy slurm status D\n"
-    "       granstudy slurm resubmit D [--dry-run]\n"
-    "\n"
-    "submit: splits the study into N shards balanced by estimated cost, writes D/manifest.json (the\n"
-    "shard of every job) and D/array.sbatch (a job array, one task per shard: granstudy run --shard\n"
-    "on C cores into D/shards/shard-I.db, at most M tasks at once, USR1 S seconds (default 300)\n"
-    "before the time limit), submits it with sbatch and prints the array job id. At USR1 a task\n"
-    "checkpoints and requeues itself, at most R times (default 100). --dry-run prints the split and\n"
-    "the script and writes nothing.\n"
-    "status: per shard, jobs done / running / pending / failed (from the shard files) and the task's\n"
-    "Slurm state (squeue; sacct where the cluster keeps accounting).\n"
-    "resubmit: submits again the shards that are not finished and not in the queue.\n"
-    "Then: granstudy merge D/shards/shard-*.db --into study.db\n"
-    "\n"
-    "Exit status: 0 done, 1 sbatch failed, 2 bad input or no Slurm commands on PATH.\n";
-
-constexpr const char* kMergeHelp =
-    "usage: granstudy merge SHARD.db... --into OUT.db [--manifest FILE] [--results-only]\n"
-    "\n"
-    "Merges granstudy databases (the shard files of `granstudy slurm submit`, or any) into OUT.db by\n"
-    "job identity: studies, jobs, runs, results, distributions, final grains and checkpoints. Each\n"
-    "input must pass integrity_check and have this granstudy's schema version. A job done in two\n"
-    "inputs with different results is an error naming it; identical rows merge once, so merging\n"
-    "twice changes nothing. OUT.db is written whole or not at all (a temporary, then a rename).\n"
-    "--manifest (found by itself beside a shards/ directory): list the jobs of the submitted study\n"
-    "that are done in no input.\n"
-    "--results-only: OUT.db keeps no states (final grains, checkpoints): a study's results and\n"
-    "distributions in a file small enough to keep beside its figures. figure and query read it;\n"
-    "merged into a database it brings its jobs as done, so a resumed study runs only the rest;\n"
-    "export and figure 1 need the states; a job not done in it starts again. A job done in two\n"
-    "files is compared on its results where one of them holds no state.\n"
-    "\n"
-    "Exit status: 0 merged (and every manifest job done), 1 merged but manifest jobs missing,\n"
-    "2 bad input or a conflict (OUT.db unchanged).\n";
-
 int fail(const std::exception& e) {
   std::fprintf(stderr, "granstudy: error: %s\n", e.what());
   return 2;
@@ -112,10 +73,7 @@ int slurm_submit_cmd(Args& a) {
 int cmd_slurm(int argc, char** argv) {
   try {
     Args a(argc, argv, 2);
-    if (a.flag("help")) {
-      std::fputs(kSlurmHelp, stdout);
-      return 0;
-    }
+    if (a.flag("help")) return show_help("slurm");
     const auto peek = argc > 2 ? std::string(argv[2]) : std::string();
     if (peek == "submit") return slurm_submit_cmd(a);
     if (peek == "status" || peek == "resubmit") {
@@ -141,10 +99,7 @@ int cmd_slurm(int argc, char** argv) {
 int cmd_merge(int argc, char** argv) {
   try {
     Args a(argc, argv, 2);
-    if (a.flag("help")) {
-      std::fputs(kMergeHelp, stdout);
-      return 0;
-    }
+    if (a.flag("help")) return show_help("merge");
     const std::string into = a.value("into");
     std::string manifest = a.value("manifest");
     db::MergeOptions opt;

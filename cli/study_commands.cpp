@@ -28,29 +28,6 @@ namespace granstudy::cli {
 
 namespace {
 
-constexpr const char* kRunHelp =
-    "usage: granstudy run STUDY.json [--db FILE] [--jobs N] [--dry-run] [--retry-failed] [--retry-stalled]\n"
-    "                     [--checkpoint-every SECONDS] [--quiet] [--shard I/N]\n"
-    "                     [--manifest FILE] [--slurm-requeue MAX]\n"
-    "\n"
-    "Expands the study into jobs and runs those not done yet, up to --jobs at once (default: the\n"
-    "hardware threads), each on its own single-threaded engine. Results go to the SQLite database\n"
-    "(default $GRANSTUDY_DB, else ./granstudy.db). Interrupted jobs resume from their last\n"
-    "checkpoint (every --checkpoint-every seconds, default 60); failed jobs run again only with\n"
-    "--retry-failed, stalled ones (their results removed) only with --retry-stalled, both from step 0.\n"
-    "SIGINT/SIGTERM/SIGUSR1 checkpoint the running jobs and exit (130/143/138).\n"
-    "\n"
-    "--shard I/N (0 <= I < N): only the jobs of shard I of N, split by estimated cost\n"
-    "(N_grains sqrt(k_n), twice for mu = 0), the same split whatever has run; the database gets a\n"
-    "rollback journal, safe on a network filesystem. With --dry-run it lists the shard's jobs.\n"
-    "--manifest FILE: refuse to run if the study's jobs differ from those `slurm submit` recorded.\n"
-    "--slurm-requeue MAX (what `granstudy slurm submit` writes into its array script): on SIGUSR1,\n"
-    "Slurm's time-limit warning, checkpoint, requeue this array task (scontrol requeue) unless it\n"
-    "was requeued MAX times already, and exit 0; any running job in the file is this task's own.\n"
-    "\n"
-    "Exit status: 0 every job ended done or stalled (or requeued), 1 some failed or unfinished, 2 bad input,\n"
-    "130/143/138 stopped by SIGINT/SIGTERM/SIGUSR1.\n";
-
 int error(const std::exception& e) {
   std::fprintf(stderr, "granstudy: error: %s\n", e.what());
   return 2;
@@ -62,10 +39,7 @@ int error(const std::exception& e) {
 int cmd_run(int argc, char** argv) {
   try {
     Args a(argc, argv, 2);
-    if (a.flag("help")) {
-      std::fputs(kRunHelp, stdout);
-      return 0;
-    }
+    if (a.flag("help")) return show_help("run");
     runner::RunOptions opt;
     opt.db_path = a.value("db", db::default_db_path());
     if (auto j = a.value("jobs"); !j.empty()) opt.jobs = option_int("jobs", j, 1);
@@ -112,10 +86,7 @@ int cmd_run(int argc, char** argv) {
 int cmd_status(int argc, char** argv) {
   try {
     Args a(argc, argv, 2);
-    if (a.flag("help")) {
-      std::puts("usage: granstudy status [--db FILE] [STUDY.json]\n\nJobs by state, per study.");
-      return 0;
-    }
+    if (a.flag("help")) return show_help("status");
     const std::string path = a.value("db", db::default_db_path());
     const auto pos = a.positionals();
     a.finish();
@@ -165,13 +136,7 @@ std::string csv_quote(const std::string& s, char sep) {
 int cmd_query(int argc, char** argv) {
   try {
     Args a(argc, argv, 2);
-    if (a.flag("help")) {
-      std::puts("usage: granstudy query [--db FILE] \"SQL\" [--format csv|tsv|json|table]\n\n"
-                "Runs one SQL statement that only reads (SELECT, WITH, read-only pragmas such as table_info;\n"
-                "no ATTACH, VACUUM INTO or writes: exit 2) on the database opened read-only\n"
-                "(default format: table on a terminal, csv otherwise).");
-      return 0;
-    }
+    if (a.flag("help")) return show_help("query");
     const std::string path = a.value("db", db::default_db_path());
     std::string format = a.value("format");
     const auto pos = a.positionals();
@@ -241,12 +206,7 @@ int cmd_query(int argc, char** argv) {
 int cmd_export(int argc, char** argv) {
   try {
     Args a(argc, argv, 2);
-    if (a.flag("help")) {
-      std::puts("usage: granstudy export JOB [--db FILE] [--format lammps-dump|csv] [--out FILE]\n\n"
-                "Writes a job's final configuration. JOB is its identity hash or a unique prefix of it.\n"
-                "The LAMMPS dump (ITEM: ATOMS id type x y z radius vx vy vz, %.17g) opens in OVITO.");
-      return 0;
-    }
+    if (a.flag("help")) return show_help("export");
     const std::string path = a.value("db", db::default_db_path());
     const std::string format = a.value("format", "lammps-dump");
     const std::string out_path = a.value("out");

@@ -121,3 +121,16 @@ add_test(NAME build.layers_wrong_link_fails
   COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/layers -B ${CMAKE_CURRENT_BINARY_DIR}/layers_wrong -DWRONG=runner_in_db)
 set_tests_properties(build.layers_wrong_link_fails PROPERTIES
   PASS_REGULAR_EXPRESSION "granstudy_figures must not link granstudy_runner: granstudy_figures -> granstudy_db -> granstudy_runner")
+
+# The README's command table is the registry's; every command's help answers both ways.
+add_test(NAME cli.readme_command_table
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh ${GS} ${PROJECT_SOURCE_DIR}/README.md)
+add_test(NAME cli.help_command COMMAND ${GS} help run)
+set_tests_properties(cli.help_command PROPERTIES PASS_REGULAR_EXPRESSION "usage: granstudy run STUDY.json")
+if(TARGET granstudy-bench)
+  # The benchmark parses as the CLI does (cli/args.hpp); it is never run from here.
+  add_test(NAME bench.help COMMAND $<TARGET_FILE:granstudy-bench> --help)
+  add_test(NAME bench.bad_option COMMAND $<TARGET_FILE:granstudy-bench> --no-lamps)
+  set_tests_properties(bench.bad_option PROPERTIES
+    PASS_REGULAR_EXPRESSION "unknown option --no-lamps \\(did you mean --no-lammps\\?\\)")
+endif()
