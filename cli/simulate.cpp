@@ -289,9 +289,14 @@ int cmd_params(int argc, char** argv) {
       std::printf("%s\n", params_to_json(SimParams{}).dump(1).c_str());
       return 0;
     }
-    for (const auto& info : param_table())
-      std::printf("%-15s %-7s %s\n", std::string(info.name).c_str(), std::string(info.type).c_str(),
-                  std::string(info.help).c_str());
+    std::printf("%-15s %-7s %-12s %s\n", "key", "type", "default", "meaning");
+    for (const auto& info : param_table()) {
+      // A long default (a rule, not a value) goes into the meaning.
+      const bool short_default = info.default_text.size() <= 12;
+      std::printf("%-15s %-7s %-12s %s%s\n", std::string(info.name).c_str(), std::string(info.type).c_str(),
+                  short_default ? info.default_text.c_str() : "(see text)", std::string(info.help).c_str(),
+                  short_default ? "" : (" (default: " + info.default_text + ")").c_str());
+    }
     return 0;
   } catch (const std::exception& e) {
     return report_error(e);

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "engine/contact_batch.hpp"
-#include "engine/params.hpp"
+#include "engine/contact_law.hpp"
 #include "engine/simd.hpp"
 
 namespace granstudy {

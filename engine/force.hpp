@@ -6,7 +6,7 @@
 
 #include "engine/contact.hpp"
 #include "engine/neighbor.hpp"
-#include "engine/params.hpp"
+#include "engine/contact_law.hpp"
 #include "engine/profile.hpp"
 #include "engine/simd.hpp"
 #include "engine/state.hpp"

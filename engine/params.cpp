@@ -111,115 +111,146 @@ Setter derived_or_number(double SimParams::*field) {
   };
 }
 
-// One parameter: its name and help, how it is read (text or JSON, range-checked)
-// and how it is written back (params_to_json): the one place a key is defined.
+// One parameter: its name, type, default, help and identity rule, how it is
+// read (text or JSON, range-checked) and written back (params_to_json): the
+// one place a key is defined. SimParams' defaults are the rows' (SimParams()).
 struct Entry {
   ParamInfo info;
   Setter set;
   Getter get;
+  std::function<void(SimParams&)> reset;  // set the field to its default
+};
+
+// "%g" of a default, for `granstudy params` ("2e+05" as 200000, 1e-08 as 1e-08).
+std::string shown(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+class TableBuilder {
+ public:
+  std::vector<Entry> rows;
+
+  // A real number with a range check. `show` overrides how the default reads.
+  void number(std::string_view name, double SimParams::*field, double def, std::string_view help,
+              std::function<bool(double)> ok, const char* why, IdentityRule rule = IdentityRule::always,
+              std::string show = {}) {
+    rows.push_back({{name, "number", help, show.empty() ? shown(def) : show, rule},
+                    [=](SimParams& p, std::string_view k, const RawValue& v) {
+                      const double x = as_number(k, v);
+                      require(ok(x), k, v, why);
+                      p.*field = x;
+                    },
+                    [=](const SimParams& p) { return nlohmann::json(p.*field); },
+                    [=](SimParams& p) { p.*field = def; }});
+  }
+  template <class Int>
+  void integer(std::string_view name, Int SimParams::*field, Int def, std::string_view help, std::int64_t lo,
+               std::int64_t hi, const char* why, IdentityRule rule = IdentityRule::always, std::string show = {}) {
+    rows.push_back({{name, "int", help, show.empty() ? std::to_string(def) : show, rule},
+                    [=](SimParams& p, std::string_view k, const RawValue& v) {
+                      const std::int64_t x = as_int(k, v);
+                      require(x >= lo && x <= hi, k, v, why);
+                      p.*field = static_cast<Int>(x);
+                    },
+                    [=](const SimParams& p) { return nlohmann::json(p.*field); },
+                    [=](SimParams& p) { p.*field = def; }});
+  }
+  void boolean(std::string_view name, bool SimParams::*field, bool def, std::string_view help,
+               IdentityRule rule = IdentityRule::always) {
+    rows.push_back({{name, "bool", help, def ? "true" : "false", rule},
+                    [=](SimParams& p, std::string_view k, const RawValue& v) { p.*field = as_bool(k, v); },
+                    [=](const SimParams& p) { return nlohmann::json(p.*field); },
+                    [=](SimParams& p) { p.*field = def; }});
+  }
+  // A damping rate that may be left to be derived (default -1: "derive it").
+  void derived(std::string_view name, double SimParams::*field, std::string_view help, std::string show, Getter get) {
+    rows.push_back({{name, "number", help, std::move(show), IdentityRule::always}, derived_or_number(field),
+                    std::move(get), [=](SimParams& p) { p.*field = -1.0; }});
+  }
+  void other(Entry e) { rows.push_back(std::move(e)); }
 };
 
 const std::vector<Entry>& entries() {
   // Built once and never modified: immutable, so safe to share between engines.
   static const std::vector<Entry> table = [] {
-    std::vector<Entry> t;
-    auto number = [&](std::string_view name, std::string_view help, double SimParams::*field,
-                      std::function<bool(double)> ok, const char* why) {
-      t.push_back({{name, "number", help},
-                   [=](SimParams& p, std::string_view k, const RawValue& v) {
-                     const double x = as_number(k, v);
-                     require(ok(x), k, v, why);
-                     p.*field = x;
-                   },
-                   [=](const SimParams& p) { return nlohmann::json(p.*field); }});
-    };
-    auto integer = [&](std::string_view name, std::string_view help, std::int64_t SimParams::*field,
-                       std::int64_t lo, std::int64_t hi, const char* why) {
-      t.push_back({{name, "int", help},
-                   [=](SimParams& p, std::string_view k, const RawValue& v) {
-                     const std::int64_t x = as_int(k, v);
-                     require(x >= lo && x <= hi, k, v, why);
-                     p.*field = x;
-                   },
-                   [=](const SimParams& p) { return nlohmann::json(p.*field); }});
-    };
-    integer("N", "number of mobile grains (default 5000; from the file with a start file)", &SimParams::N, 1,
-            10'000'000, "must be between 1 and 10^7");
-    number("Lx", "periodic box length in x, d (default 10)", &SimParams::Lx, [](double x) { return x > 0; },
-           "must be > 0");
-    number("Ly", "periodic box length in y, d (default 10)", &SimParams::Ly, [](double x) { return x > 0; },
-           "must be > 0");
-    number("phi_i", "initial packing fraction of the poured slab (default 0.13), 0 < phi_i < 0.35",
-           &SimParams::phi_i, [](double x) { return x > 0 && x < 0.35; },
-           "must satisfy 0 < phi_i < 0.35 (random sequential addition jams near 0.38)");
-    t.push_back({{"seed", "int", "random seed of bed, grains and initial velocities (default 1)"},
-                 [](SimParams& p, std::string_view k, const RawValue& v) {
-                   const std::int64_t x = as_int(k, v);
-                   require(x >= 0, k, v, "must be >= 0");
-                   p.seed = static_cast<std::uint64_t>(x);
-                 },
-                 [](const SimParams& p) { return nlohmann::json(p.seed); }});
-    number("init_ke", "mean initial kinetic energy per grain, mgd (default 0)", &SimParams::init_ke,
-           [](double x) { return x >= 0 && x <= 1e6; },
-           "must be between 0 and 1e6 (a grain at 1e300 flies 1e146 d a step: no pile, memory grows)");
-    t.push_back({{"bed", "bool", "rough bed of fixed spheres at z = 0 (default true)"},
-                 [](SimParams& p, std::string_view k, const RawValue& v) { p.bed = as_bool(k, v); },
-                 [](const SimParams& p) { return nlohmann::json(p.bed); }});
-    number("gravity", "gravitational acceleration, g (default 1)", &SimParams::gravity,
-           [](double x) { return x >= 0 && x <= 1e6; }, "must be between 0 and 1e6");
-    t.push_back({{"start", "string", "LAMMPS data file to start from (atom_style sphere; type 2 = bed)"},
-                 [](SimParams& p, std::string_view k, const RawValue& v) { p.start = as_string(k, v); },
-                 [](const SimParams& p) { return nlohmann::json(p.start); }});
-    t.push_back({{"contact", "string", "contact law: hooke or hertz (default hooke)"},
-                 [](SimParams& p, std::string_view k, const RawValue& v) {
-                   const std::string s = as_string(k, v);
-                   if (s == "hooke") p.contact = ContactLaw::hooke;
-                   else if (s == "hertz") p.contact = ContactLaw::hertz;
-                   else throw ParamError(std::string(k), v.text, "must be hooke or hertz");
-                 },
-                 [](const SimParams& p) { return nlohmann::json(std::string(to_string(p.contact))); }});
-    number("kn", "normal stiffness k_n, mg/d (default 2e5)", &SimParams::kn, [](double x) { return x > 0; },
-           "must be > 0");
-    number("kt_ratio", "k_t / k_n (default 2/7)", &SimParams::kt_ratio, [](double x) { return x >= 0; },
-           "must be >= 0");
-    number("eps", "coefficient of restitution (default 0.88); gamma_n, if given, wins", &SimParams::eps,
-           [](double x) { return x > 0 && x <= 1; }, "must be in (0, 1]");
-    t.push_back({{"gamma_n", "number", "normal damping gamma_n (default: derived from eps); wins over eps"},
-                 derived_or_number(&SimParams::gamma_n),
-                 [](const SimParams& p) {
-                   return p.gamma_n >= 0.0 ? nlohmann::json(p.gamma_n) : nlohmann::json(nullptr);
-                 }});
-    t.push_back({{"gamma_t", "number",
-                  "tangential damping gamma_t (default: 0 for hooke, the paper's; gamma_n sqrt(kt_ratio) for hertz)"},
-                 derived_or_number(&SimParams::gamma_t),
-                 [](const SimParams& p) {
-                   if (p.gamma_t >= 0.0) return nlohmann::json(p.gamma_t);
-                   return p.contact == ContactLaw::hooke ? nlohmann::json(0.0) : nlohmann::json(nullptr);
-                 }});
-    number("mu", "Coulomb friction coefficient (default 0.5); 0 selects the frictionless fast path",
-           &SimParams::mu, [](double x) { return x >= 0; }, "must be >= 0");
-    number("dt_factor", "time step dt = dt_factor * sqrt(m/k_n); for Hertz dt_factor * (m/k_n)^(2/5), d = g = 1 (default 0.05)", &SimParams::dt_factor,
-           [](double x) { return x > 0 && x <= 0.5; }, "must be in (0, 0.5]");
-    number("ke_stop", "stop when kinetic energy per grain < ke_stop, mgd (default 1e-8)",
-           &SimParams::ke_stop, [](double x) { return x > 0; }, "must be > 0");
-    integer("max_steps", "give up (not converged) after this many steps (default 1e8)", &SimParams::max_steps,
-            1, 1'000'000'000'000'000, "must be between 1 and 10^15");
-    integer("ke_check_every", "steps between kinetic-energy checks (default 1000)",
-            &SimParams::ke_check_every, 1, 100'000'000, "must be between 1 and 10^8");
-    number("stall_time",
-           "end a job as stalled when KE per grain has not fallen below 0.9 x its lowest value for this "
-           "long, sqrt(d/g) (default 100; 0: never)",
-           &SimParams::stall_time, [](double x) { return x >= 0; }, "must be >= 0");
-    number("skin", "Verlet list skin, d (default 0.1)", &SimParams::skin,
-           [](double x) { return x > 0 && x <= 1; }, "must be in (0, 1]");
-    t.push_back({{"fast_path", "bool", "with mu = 0, skip history, torque and rotation (default true)"},
-                 [](SimParams& p, std::string_view k, const RawValue& v) { p.fast_path = as_bool(k, v); },
-                 [](const SimParams& p) { return nlohmann::json(p.fast_path); }});
-    number("bulk_bottom", "bulk region starts this far above the bed plane, d (default 4)",
-           &SimParams::bulk_bottom, [](double x) { return x >= 0; }, "must be >= 0");
-    number("bulk_top", "bulk region ends this far below the free surface, d (default 4)",
-           &SimParams::bulk_top, [](double x) { return x >= 0; }, "must be >= 0");
-    return t;
+    using R = IdentityRule;
+    TableBuilder t;
+    auto positive = [](double x) { return x > 0; };
+    auto non_negative = [](double x) { return x >= 0; };
+    // Scene (docs/model.md "Scene").
+    t.integer<std::int64_t>("N", &SimParams::N, 5000, "number of mobile grains (from the file with a start file)", 1,
+                            10'000'000, "must be between 1 and 10^7", R::scene);
+    t.number("Lx", &SimParams::Lx, 10.0, "periodic box length in x, d", positive, "must be > 0", R::scene);
+    t.number("Ly", &SimParams::Ly, 10.0, "periodic box length in y, d", positive, "must be > 0", R::scene);
+    t.number("phi_i", &SimParams::phi_i, 0.13, "initial packing fraction of the poured slab, 0 < phi_i < 0.35",
+             [](double x) { return x > 0 && x < 0.35; },
+             "must satisfy 0 < phi_i < 0.35 (random sequential addition jams near 0.38)", R::scene);
+    t.integer<std::uint64_t>("seed", &SimParams::seed, 1, "random seed of bed, grains and initial velocities", 0,
+                             std::numeric_limits<std::int64_t>::max(), "must be >= 0");
+    t.number("init_ke", &SimParams::init_ke, 0.0, "mean initial kinetic energy per grain, mgd",
+             [](double x) { return x >= 0 && x <= 1e6; },
+             "must be between 0 and 1e6 (a grain at 1e300 flies 1e146 d a step: no pile, memory grows)", R::scene);
+    t.boolean("bed", &SimParams::bed, true, "rough bed of fixed spheres at z = 0", R::scene);
+    t.number("gravity", &SimParams::gravity, 1.0, "gravitational acceleration, g",
+             [](double x) { return x >= 0 && x <= 1e6; }, "must be between 0 and 1e6");
+    t.other({{"start", "string", "LAMMPS data file to start from (atom_style sphere; type 2 = bed); its content, not "
+                                 "its path, enters the identity",
+              "none", R::always},
+             [](SimParams& p, std::string_view k, const RawValue& v) { p.start = as_string(k, v); },
+             [](const SimParams& p) { return nlohmann::json(p.start); }, [](SimParams& p) { p.start.clear(); }});
+    // Contact law (docs/model.md "Contact law").
+    t.other({{"contact", "string", "contact law: hooke or hertz", "hooke", R::always},
+             [](SimParams& p, std::string_view k, const RawValue& v) {
+               const std::string s = as_string(k, v);
+               if (s == "hooke") p.contact = ContactLaw::hooke;
+               else if (s == "hertz") p.contact = ContactLaw::hertz;
+               else throw ParamError(std::string(k), v.text, "must be hooke or hertz");
+             },
+             [](const SimParams& p) { return nlohmann::json(std::string(to_string(p.contact))); },
+             [](SimParams& p) { p.contact = ContactLaw::hooke; }});
+    t.number("kn", &SimParams::kn, 2e5, "normal stiffness k_n, mg/d", positive, "must be > 0");
+    t.number("kt_ratio", &SimParams::kt_ratio, 2.0 / 7.0, "k_t / k_n", non_negative, "must be >= 0", R::always,
+             "2/7");
+    t.number("eps", &SimParams::eps, 0.88, "coefficient of restitution; gamma_n, if given, wins",
+             [](double x) { return x > 0 && x <= 1; }, "must be in (0, 1]", R::unless_gamma_n);
+    t.derived("gamma_n", &SimParams::gamma_n, "normal damping gamma_n; wins over eps", "derived from eps",
+              [](const SimParams& p) { return p.gamma_n >= 0.0 ? nlohmann::json(p.gamma_n) : nlohmann::json(nullptr); });
+    t.derived("gamma_t", &SimParams::gamma_t, "tangential damping gamma_t",
+              "0 for hooke (the paper's), gamma_n sqrt(kt_ratio) for hertz", [](const SimParams& p) {
+                if (p.gamma_t >= 0.0) return nlohmann::json(p.gamma_t);
+                return p.contact == ContactLaw::hooke ? nlohmann::json(0.0) : nlohmann::json(nullptr);
+              });
+    t.number("mu", &SimParams::mu, 0.5, "Coulomb friction coefficient; 0 (with fast_path) has no tangential forces",
+             non_negative, "must be >= 0");
+    // Integration and stopping (docs/model.md "Restitution ..." and "Stopping").
+    t.number("dt_factor", &SimParams::dt_factor, 0.05,
+             "time step dt = dt_factor * sqrt(m/k_n); for Hertz dt_factor * (m/k_n)^(2/5), d = g = 1",
+             [](double x) { return x > 0 && x <= 0.5; }, "must be in (0, 0.5]");
+    t.number("ke_stop", &SimParams::ke_stop, 1e-8, "stop when kinetic energy per grain < ke_stop, mgd (after the pour)",
+             positive, "must be > 0");
+    t.integer<std::int64_t>("max_steps", &SimParams::max_steps, 100'000'000,
+                            "give up (not converged) after this many steps", 1, 1'000'000'000'000'000,
+                            "must be between 1 and 10^15", R::always, "1e8");
+    t.integer<std::int64_t>("ke_check_every", &SimParams::ke_check_every, 1000, "steps between kinetic-energy checks",
+                            1, 100'000'000, "must be between 1 and 10^8");
+    // stall_time came after the first schema: at its default it stays out of
+    // the identity, so that every job of an older database keeps its id.
+    t.number("stall_time", &SimParams::stall_time, 100.0,
+             "end a job as stalled when KE per grain has not fallen below 0.9 x its lowest value for this long, "
+             "sqrt(d/g) (0: never)",
+             non_negative, "must be >= 0", R::unless_default);
+    t.number("skin", &SimParams::skin, 0.1, "Verlet list skin, d", [](double x) { return x > 0 && x <= 1; },
+             "must be in (0, 1]");
+    t.boolean("fast_path", &SimParams::fast_path, true,
+              "with mu = 0, no tangential forces: no history, torque or rotation (false: the general path)");
+    // Measurement (docs/model.md "What is measured").
+    t.number("bulk_bottom", &SimParams::bulk_bottom, 4.0, "bulk region starts this far above the bed plane, d",
+             non_negative, "must be >= 0");
+    t.number("bulk_top", &SimParams::bulk_top, 4.0, "bulk region ends this far below the free surface, d",
+             non_negative, "must be >= 0");
+    return t.rows;
   }();
   return table;
 }
@@ -231,6 +262,10 @@ const Entry* find_entry(std::string_view key) {
 }
 
 }  // namespace
+
+SimParams::SimParams() {
+  for (const auto& e : entries()) e.reset(*this);
+}
 
 const std::vector<ParamInfo>& param_table() {
   static const std::vector<ParamInfo> infos = [] {
@@ -352,6 +387,25 @@ double pour_time(const SimParams& p) {
 
 void for_each_param_value(const SimParams& p, const std::function<void(std::string_view, const nlohmann::json&)>& f) {
   for (const auto& e : entries()) f(e.info.name, e.get(p));
+}
+
+bool in_identity(const ParamInfo& info, const SimParams& p) {
+  switch (info.identity) {
+    case IdentityRule::always: return true;
+    case IdentityRule::scene: return p.start.empty();
+    case IdentityRule::unless_gamma_n: return p.gamma_n < 0.0;
+    case IdentityRule::unless_default: {
+      const Entry* e = find_entry(info.name);
+      return e->get(p) != e->get(SimParams{});
+    }
+  }
+  return true;
+}
+
+void for_each_identity_value(const SimParams& p,
+                             const std::function<void(std::string_view, const nlohmann::json&)>& f) {
+  for (const auto& e : entries())
+    if (in_identity(e.info, p)) f(e.info.name, e.get(p));
 }
 
 nlohmann::json params_to_json(const SimParams& p) {

@@ -11,44 +11,51 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/contact_law.hpp"
 #include "engine/restitution.hpp"
 
 namespace granstudy {
 
-enum class ContactLaw { hooke, hertz };
-
+// Every field's default, meaning and checks are its row of the parameter
+// table (params.cpp, `granstudy params`); SimParams() sets the defaults.
 struct SimParams {
+  SimParams();
+
   // Scene (docs/model.md "Scene").
-  std::int64_t N = 5000;       // mobile grains (ignored with a start file)
-  double Lx = 10.0, Ly = 10.0; // periodic box, in d (ignored with a start file)
-  double phi_i = 0.13;         // initial packing fraction of the slab
-  std::uint64_t seed = 1;      // bed and grain placement, initial velocities
-  double init_ke = 0.0;        // mean initial kinetic energy per grain, mgd
-  bool bed = true;             // rough bed at z = 0
-  double gravity = 1.0;        // g, in units of g
-  std::string start;           // LAMMPS data file to start from ("" = generate)
+  std::int64_t N;       // mobile grains (ignored with a start file)
+  double Lx, Ly;        // periodic box, in d (ignored with a start file)
+  double phi_i;         // initial packing fraction of the slab
+  std::uint64_t seed;   // bed and grain placement, initial velocities
+  double init_ke;       // mean initial kinetic energy per grain, mgd
+  bool bed;             // rough bed at z = 0
+  double gravity;       // g, in units of g
+  std::string start;    // LAMMPS data file to start from ("" = generate)
 
   // Contact law (docs/model.md "Contact law").
-  ContactLaw contact = ContactLaw::hooke;
-  double kn = 2e5;             // normal stiffness, mg/d
-  double kt_ratio = 2.0 / 7.0; // k_t / k_n
-  double eps = 0.88;           // restitution; used only when gamma_n is not given
-  double gamma_n = -1.0;       // normal damping; < 0 means "derive from eps"
-  double gamma_t = -1.0;       // tangential damping; < 0 means "the contact law's default" (gamma_t_effective)
-  double mu = 0.5;             // Coulomb friction coefficient
+  ContactLaw contact;
+  double kn;            // normal stiffness, mg/d
+  double kt_ratio;      // k_t / k_n
+  double eps;           // restitution; used only when gamma_n is not given
+  double gamma_n;       // normal damping; < 0 means "derive from eps"
+  double gamma_t;       // tangential damping; < 0 means "the contact law's default" (gamma_t_effective)
+  double mu;            // Coulomb friction coefficient
 
   // Integration and stopping (docs/model.md "Restitution..." and "Stopping").
-  double dt_factor = 0.05;     // dt = dt_factor * sqrt(m / k_n)
-  double ke_stop = 1e-8;       // stop when KE per grain < ke_stop, mgd
-  std::int64_t max_steps = 100'000'000;
-  std::int64_t ke_check_every = 1000;  // steps between KE checks
-  double stall_time = 100.0;   // end as stalled after this long without a new KE minimum, sqrt(d/g); 0 = never
-  double skin = 0.1;           // Verlet skin, d
-  bool fast_path = true;       // mu = 0 uses the frictionless fast path; false forces the general path
+  double dt_factor;     // dt = dt_factor * sqrt(m / k_n)
+  double ke_stop;       // stop when KE per grain < ke_stop, mgd
+  std::int64_t max_steps;
+  std::int64_t ke_check_every;  // steps between KE checks
+  double stall_time;    // end as stalled after this long without a new KE minimum, sqrt(d/g); 0 = never
+  double skin;          // Verlet skin, d
+  bool fast_path;       // mu = 0 has no tangential forces; false forces the general path
 
   // Measurement (docs/model.md "What is measured").
-  double bulk_bottom = 4.0;    // bulk starts this far above the bed plane z = 0
-  double bulk_top = 4.0;       // bulk ends this far below the free surface
+  double bulk_bottom;   // bulk starts this far above the bed plane z = 0
+  double bulk_top;      // bulk ends this far below the free surface
+
+  // Tangential forces (history, torque, rotation) are on: mu > 0, or the
+  // general path forced (docs/model.md "The frictionless fast path").
+  bool tangential() const { return mu > 0.0 || !fast_path; }
 
   // Derived quantities.
   double kt() const { return kt_ratio * kn; }
@@ -67,11 +74,21 @@ struct ParamError : std::runtime_error {
 
 // The restitution formulas of each contact law: engine/restitution.hpp.
 
-// One known key.
+// When a key enters a job's identity (study/identity.cpp hashes the keys kept).
+enum class IdentityRule {
+  always,
+  scene,           // a generated scene's keys: not with a start file (N and the box come from it)
+  unless_gamma_n,  // eps: not when gamma_n is given (gamma_n wins, eps has no effect)
+  unless_default,  // added after the first schema: only off its default, so older jobs keep their ids
+};
+
+// One known key: a row of the parameter table.
 struct ParamInfo {
   std::string_view name;
   std::string_view type;  // "int", "number", "string", "bool"
   std::string_view help;
+  std::string default_text;  // as `granstudy params` shows it
+  IdentityRule identity = IdentityRule::always;
 };
 const std::vector<ParamInfo>& param_table();
 bool is_param_key(std::string_view key);
@@ -106,9 +123,13 @@ nlohmann::json params_to_json(const SimParams& p);
 // The same values one key at a time, in the parameter table's order, without
 // building the object (job identities of 10^5-job studies).
 void for_each_param_value(const SimParams& p, const std::function<void(std::string_view, const nlohmann::json&)>& f);
+// The keys of the identity (each row's IdentityRule), with their values, in
+// table order: what study/identity.cpp hashes.
+bool in_identity(const ParamInfo& info, const SimParams& p);
+void for_each_identity_value(const SimParams& p,
+                             const std::function<void(std::string_view, const nlohmann::json&)>& f);
 // And back (a job's stored params_json); throws ParamError for a bad key or value.
 SimParams params_from_json(const nlohmann::json& j);
 
-std::string_view to_string(ContactLaw law);
 
 }  // namespace granstudy

@@ -42,7 +42,7 @@ void Simulation::setup(bool build_list) {
   validate(params_);
   // Model only what the scene needs: mu = 0 means no tangential history,
   // no torque and no rotation (docs/model.md "Frictionless").
-  force_.tangential = params_.mu > 0.0 || !params_.fast_path;
+  force_.tangential = params_.tangential();
   force_.law = params_.contact;
   force_.gravity = params_.gravity;
   force_.contact.kn = params_.kn;

@@ -26,6 +26,29 @@ TEST(Params, DefaultsAreThePapers) {
   EXPECT_EQ(p.ke_stop, 1e-8);
   EXPECT_EQ(p.Lx, 10.0);
   EXPECT_NEAR(p.dt(), 1.118e-4, 1e-7);  // "dt ~ 1e-4 at k_n = 2e5"
+  // Every other field, as docs/model.md states it: SimParams() takes them
+  // from the parameter table's rows, so a wrong row shows here.
+  EXPECT_EQ(p.N, 5000);
+  EXPECT_EQ(p.Ly, 10.0);
+  EXPECT_EQ(p.seed, 1u);
+  EXPECT_EQ(p.init_ke, 0.0);
+  EXPECT_TRUE(p.bed);
+  EXPECT_EQ(p.gravity, 1.0);
+  EXPECT_EQ(p.start, "");
+  EXPECT_EQ(p.contact, ContactLaw::hooke);
+  EXPECT_EQ(p.kt_ratio, 2.0 / 7.0);
+  EXPECT_LT(p.gamma_n, 0.0);  // derived from eps
+  EXPECT_LT(p.gamma_t, 0.0);  // the law's default
+  EXPECT_EQ(p.dt_factor, 0.05);
+  EXPECT_EQ(p.max_steps, 100'000'000);
+  EXPECT_EQ(p.ke_check_every, 1000);
+  EXPECT_EQ(p.stall_time, 100.0);
+  EXPECT_EQ(p.skin, 0.1);
+  EXPECT_TRUE(p.fast_path);
+  EXPECT_TRUE(p.tangential());
+  EXPECT_EQ(p.bulk_bottom, 4.0);
+  EXPECT_EQ(p.bulk_top, 4.0);
+  EXPECT_EQ(param_table().size(), 25u) << "a new key: add it here too";
 }
 
 TEST(Params, GammaNWinsOverEps) {
