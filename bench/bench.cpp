@@ -26,6 +26,7 @@
 #include "engine/measure.hpp"
 #include "engine/pair_loop.hpp"
 #include "engine/scene.hpp"
+#include "engine/lammps_io.hpp"
 #include "engine/simulation.hpp"
 #include "cli/args.hpp"
 

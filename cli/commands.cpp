@@ -25,7 +25,7 @@ constexpr const char* kRunHelp =
     "SIGINT/SIGTERM/SIGUSR1 checkpoint the running jobs and exit (130/143/138).\n"
     "\n"
     "--shard I/N (0 <= I < N): only the jobs of shard I of N, split by estimated cost\n"
-    "(N_grains sqrt(k_n), twice for mu = 0), the same split whatever has run; the database gets a\n"
+    "(N sqrt(k_n) / dt_factor, twice for mu = 0), the same split whatever has run; the database gets a\n"
     "rollback journal, safe on a network filesystem. With --dry-run it lists the shard's jobs.\n"
     "--manifest FILE: refuse to run if the study's jobs differ from those `slurm submit` recorded.\n"
     "--slurm-requeue MAX (what `granstudy slurm submit` writes into its array script): on SIGUSR1,\n"

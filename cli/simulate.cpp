@@ -12,8 +12,8 @@
 #include "common/files.hpp"
 #include "cli/progress.hpp"
 #include "engine/measure.hpp"
-#include "engine/output.hpp"
 #include "engine/scene.hpp"
+#include "engine/lammps_io.hpp"
 #include "engine/simulation.hpp"
 
 namespace granstudy::cli {
@@ -175,8 +175,7 @@ int cmd_scene(int argc, char** argv) {
     if (!p.start.empty()) bad("scene generates a start; it takes no --start");
     check_writable(out);
     const GrainState s = build_scene(p);
-    write_lammps_data(out + ".tmp", s);
-    std::filesystem::rename(out + ".tmp", out);
+    common::write_atomically(out, lammps_data_text(s));
     std::printf("wrote %s: %zu grains, %zu bed spheres, box %g x %g\n", out.c_str(), s.n_mobile, s.n_bed(), s.Lx,
                 s.Ly);
     return 0;

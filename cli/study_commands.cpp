@@ -15,10 +15,11 @@
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "common/csv.hpp"
 #include "common/files.hpp"
 #include "db/database.hpp"
 #include "db/store.hpp"
-#include "engine/output.hpp"
+#include "engine/lammps_io.hpp"
 #include "cli/sweep_board.hpp"
 #include "runner/runner.hpp"
 #include "runner/slurm.hpp"
@@ -122,17 +123,6 @@ int cmd_status(int argc, char** argv) {
   }
 }
 
-namespace {
-
-std::string csv_quote(const std::string& s, char sep) {
-  if (s.find_first_of(std::string(1, sep) + "\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
-}  // namespace
-
 int cmd_query(int argc, char** argv) {
   try {
     Args a(argc, argv, 2);
@@ -189,13 +179,8 @@ int cmd_query(int argc, char** argv) {
       for (const auto& r : rows) line(r);
     } else {
       const char sep = format == "csv" ? ',' : '\t';
-      auto line = [&](const std::vector<std::string>& r) {
-        for (std::size_t c = 0; c < r.size(); ++c)
-          std::printf("%s%s", c ? std::string(1, sep).c_str() : "", csv_quote(r[c], sep).c_str());
-        std::printf("\n");
-      };
-      line(names);
-      for (const auto& r : rows) line(r);
+      std::fputs(common::csv_line(names, sep).c_str(), stdout);
+      for (const auto& r : rows) std::fputs(common::csv_line(r, sep).c_str(), stdout);
     }
     return 0;
   } catch (const std::exception& e) {

@@ -1,6 +1,7 @@
 #include "db/store.hpp"
 
 #include "engine/params.hpp"
+#include "engine/periodic.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -282,8 +283,8 @@ bool finish_job(Database& db, const Claim& claim, const std::string& owner, cons
           "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
       for (std::size_t i = 0; i < s.size(); ++i) {
         g.reset();
-        const double x = s.x[i].x - s.Lx * std::floor(s.x[i].x / s.Lx);
-        const double y = s.x[i].y - s.Ly * std::floor(s.x[i].y / s.Ly);
+        const double x = wrap_periodic(s.x[i].x, s.Lx);
+        const double y = wrap_periodic(s.x[i].y, s.Ly);
         g.bind(1, claim.job_id).bind(2, static_cast<std::int64_t>(s.tag[i]) + 1).bind(3, s.is_bed(i) ? 2 : 1);
         g.bind(4, x).bind(5, y).bind(6, s.x[i].z).bind(7, s.radius[i]);
         g.bind(8, s.v[i].x).bind(9, s.v[i].y).bind(10, s.v[i].z).run();

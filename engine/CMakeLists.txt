@@ -3,6 +3,7 @@ add_library(granstudy_engine
   params.cpp
   restitution.cpp
   scene.cpp
+  lammps_io.cpp
   neighbor.cpp
   force.cpp
   contact_kernels.cpp
@@ -12,8 +13,7 @@ add_library(granstudy_engine
   stall.cpp
   checkpoint.cpp
   measure.cpp
-  collision.cpp
-  output.cpp)
+  collision.cpp)
 add_library(granstudy::engine ALIAS granstudy_engine)
 target_include_directories(granstudy_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(granstudy_engine

@@ -18,13 +18,13 @@ namespace granstudy {
 
 // The blob is the machine's own bytes, written as they lie in memory: the
 // format says little-endian, so only a little-endian machine may write it.
-static_assert(std::endian::native == std::endian::little, "checkpoints are little-endian: port Writer/Reader first");
+static_assert(std::endian::native == std::endian::little, "checkpoints are little-endian: port BlobWriter/BlobReader first");
 
 namespace {
 
 constexpr char kMagic[8] = {'G', 'R', 'A', 'N', 'S', 'T', 'C', 'K'};
 
-class Writer {
+class BlobWriter {
  public:
   template <class T>
   void pod(const T& v) {
@@ -46,9 +46,9 @@ class Writer {
   std::string out_;
 };
 
-class Reader {
+class BlobReader {
  public:
-  explicit Reader(std::string_view in) : in_(in) {}
+  explicit BlobReader(std::string_view in) : in_(in) {}
   template <class T>
   T pod() {
     T v;
@@ -127,7 +127,7 @@ void validate_restored(const GrainState& s, const NeighborList& nl, bool tangent
 }
 
 struct CheckpointAccess {
-  static void write(const Simulation& sim, Writer& w) {
+  static void write(const Simulation& sim, BlobWriter& w) {
     w.str(params_to_json(sim.params_).dump());
     w.pod(sim.step_);
     const double wall = sim.wall_s_ + (sim.in_run_ ? std::chrono::duration<double>(
@@ -148,7 +148,7 @@ struct CheckpointAccess {
     w.vec(nl.shear); w.vec(nl.x_at_build);
     w.pod(nl.builds);
   }
-  static void read(Simulation& sim, Reader& r, std::uint32_t version) {
+  static void read(Simulation& sim, BlobReader& r, std::uint32_t version) {
     sim.step_ = r.pod<std::int64_t>();
     sim.wall_s_ = r.pod<double>();
     if (version == 1) {
@@ -188,9 +188,9 @@ struct CheckpointAccess {
 };
 
 std::string Simulation::checkpoint() const {
-  Writer body;
+  BlobWriter body;
   CheckpointAccess::write(*this, body);
-  Writer all;
+  BlobWriter all;
   all.bytes().append(kMagic, sizeof kMagic);
   all.pod(kCheckpointVersion);
   all.pod<std::uint64_t>(body.bytes().size());
@@ -211,7 +211,7 @@ struct Payload {
 Payload checked_payload(std::string_view blob) {
   if (blob.size() < kHeadBytes + sizeof(std::uint64_t) || std::memcmp(blob.data(), kMagic, sizeof kMagic) != 0)
     throw CheckpointError("not a granstudy checkpoint");
-  Reader hdr(blob.substr(sizeof kMagic));
+  BlobReader hdr(blob.substr(sizeof kMagic));
   const auto version = hdr.pod<std::uint32_t>();
   if (version < 1 || version > kCheckpointVersion)
     throw CheckpointError("checkpoint version " + std::to_string(version) + ", this build reads 1 to " +
@@ -235,7 +235,7 @@ std::string checkpoint_state_bytes(std::string_view blob) {
   constexpr std::size_t head = kHeadBytes;
   const std::size_t len = checked_payload(blob).length;
   // Payload: params (u64 length + JSON), step (u64), wall time (double), then the state.
-  Reader r(blob.substr(head, len));
+  BlobReader r(blob.substr(head, len));
   r.str();
   r.pod<std::int64_t>();
   const std::size_t wall_at = head + (len - r.remaining());
@@ -251,7 +251,7 @@ Simulation Simulation::restore(const SimParams& p, std::string_view blob) {
   std::uint64_t sum;
   std::memcpy(&sum, blob.data() + head + len, sizeof sum);
   if (sum != fnv1a64(blob.substr(0, head + len))) throw CheckpointError("checkpoint checksum mismatch");
-  Reader r(blob.substr(head, len));
+  BlobReader r(blob.substr(head, len));
   const std::string stored = r.str();
   if (stored_params_canonical(stored) != params_to_json(p).dump())
     throw CheckpointError("checkpoint was written for other parameters");

@@ -25,7 +25,7 @@ struct ContactInput {
   double radi, radj;  // Ri, Rj
   double meff;        // m_i m_j / (m_i + m_j), or m_i against a bed sphere
   Vec3 dv;            // v_i - v_j
-  Vec3 rw;            // R_i omega_i + R_j omega_j (unused when Friction is false)
+  Vec3 rw;            // R_i omega_i + R_j omega_j (unused when Tangential is false)
 };
 
 struct ContactForce {
@@ -43,12 +43,12 @@ struct ContactForce {
 // k_t sqrt(delta R_eff), but the spring energy k_t |s|^2 / 2 no longer changes
 // when delta does at fixed s: with F_t = -k_t sqrt(delta R_eff) s on the
 // displacement, a contact whose overlap breathes while it sticks gains energy
-// (docs/model.md "Contact law"; tests/test_energy.cpp). With Friction = false there is no tangential
+// (docs/model.md "Contact law"; tests/test_energy.cpp). With Tangential = false there is no tangential
 // force at all: the frictionless fast path (docs/model.md: "no tangential force,
 // no torque, no rotation"). The arithmetic of the normal part is identical
 // in both instantiations, so the fast path reproduces the general one at
 // mu = 0 bit for bit.
-template <bool Friction>
+template <bool Tangential>
 [[gnu::always_inline]] inline ContactForce spring_dashpot(const ContactParams& p, const ContactInput& c, double kscale,
                                                          double gscale, Vec3* shear, bool update_history) {
   ContactForce out{};
@@ -62,7 +62,7 @@ template <bool Friction>
   const double damp = c.meff * p.gamma_n * vnnr * rsqinv;
   const double ccel = kscale * (p.kn * (radsum - r) * rinv) - gscale * damp;  // F_n = ccel * r_ij
   out.fn_mag = std::fabs(ccel * r);
-  if constexpr (!Friction) {
+  if constexpr (!Tangential) {
     out.force = ccel * c.del;
     return out;
   } else {

@@ -68,7 +68,7 @@ struct ContactBatch {
 // the instruction set holds. With -ffp-contract=off every lane performs the
 // scalar code's IEEE operations in the scalar code's order, so the SSE2, AVX2
 // and AVX-512 instantiations give the same bits (tests/test_simd_paths.cpp).
-template <class Evaluator, bool Friction, bool UpdateHistory, bool Magnitudes, bool Uniform = false>
+template <class Evaluator, bool Tangential, bool UpdateHistory, bool Magnitudes, bool Uniform = false>
 [[gnu::always_inline]] inline void evaluate_batch(const ContactParams& p, ContactBatch& b) {
   const std::size_t n = b.n;
 #pragma omp simd
@@ -81,11 +81,11 @@ template <class Evaluator, bool Friction, bool UpdateHistory, bool Magnitudes, b
     const ContactInput c{Vec3{b.dx[t], b.dy[t], b.dz[t]},    rsq, radi, radj, meff,
                          Vec3{b.dvx[t], b.dvy[t], b.dvz[t]}, Vec3{b.rwx[t], b.rwy[t], b.rwz[t]}};
     Vec3 s{b.sx[t], b.sy[t], b.sz[t]};
-    const ContactForce cf = Evaluator::template evaluate<Friction>(p, c, &s, UpdateHistory);
+    const ContactForce cf = Evaluator::template evaluate<Tangential>(p, c, &s, UpdateHistory);
     b.fx[t] = cf.force.x;
     b.fy[t] = cf.force.y;
     b.fz[t] = cf.force.z;
-    if constexpr (Friction) {
+    if constexpr (Tangential) {
       b.tx[t] = cf.n_cross_ft.x;
       b.ty[t] = cf.n_cross_ft.y;
       b.tz[t] = cf.n_cross_ft.z;

@@ -13,13 +13,13 @@
 namespace granstudy {
 
 struct HertzContact {
-  template <bool Friction>
+  template <bool Tangential>
   [[gnu::always_inline]] static ContactForce evaluate(const ContactParams& p, const ContactInput& c, Vec3* shear, bool update_history) {
     const double radsum = c.radi + c.radj;
     const double delta = radsum - std::sqrt(c.rsq);
     const double reff = c.radi * c.radj / radsum;
     const double stiffness_scale = std::sqrt(delta * reff);
-    return spring_dashpot<Friction>(p, c, stiffness_scale, std::sqrt(stiffness_scale), shear, update_history);
+    return spring_dashpot<Tangential>(p, c, stiffness_scale, std::sqrt(stiffness_scale), shear, update_history);
   }
 };
 

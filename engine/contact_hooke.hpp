@@ -6,9 +6,9 @@
 namespace granstudy {
 
 struct HookeContact {
-  template <bool Friction>
+  template <bool Tangential>
   [[gnu::always_inline]] static ContactForce evaluate(const ContactParams& p, const ContactInput& c, Vec3* shear, bool update_history) {
-    return spring_dashpot<Friction>(p, c, 1.0, 1.0, shear, update_history);
+    return spring_dashpot<Tangential>(p, c, 1.0, 1.0, shear, update_history);
   }
 };
 

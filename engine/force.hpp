@@ -17,12 +17,10 @@ namespace granstudy {
 // branch-free passes (pair_loop.hpp); `automatic` takes two passes for more
 // than kTwoPassPairs tested pairs of which more than kTwoPassOpen are open.
 enum class Detection { automatic, one_pass, two_pass };
-// Where two passes pay (measured on a Zen 4 EPYC, README "Performance"): up
-// to ~20,000 tested pairs (N = 5000) one branchy pass is faster, the branch
-// predictor learning which pairs of a pile touch; from ~32,000 (N = 8000) on
-// two passes are faster where 40 % or more of the tested pairs are open (the
-// whole list of a pile, or the contact candidates of a kicked frictionless
-// one), one pass where 20 % are (the candidates of a frictional pile).
+// Why two thresholds: for few pairs the branch predictor learns which pairs
+// of a pile touch and one branchy pass wins; for many it cannot, and two
+// branch-free passes win where many tested pairs are open (the measurements
+// behind the numbers: docs/performance.md, "Contact detection").
 constexpr std::size_t kTwoPassPairs = 22000;
 constexpr double kTwoPassOpen = 0.3;
 

@@ -83,23 +83,23 @@ void half(GrainState& s, double dt, SimdPath path, const UniformGrains& uniform)
 
 }  // namespace
 
-void initial_integrate(GrainState& s, double dt, bool rotation, SimdPath path, const UniformGrains& u) {
-  if (rotation) half<true, true>(s, dt, path, u);
+void initial_integrate(GrainState& s, double dt, bool tangential, SimdPath path, const UniformGrains& u) {
+  if (tangential) half<true, true>(s, dt, path, u);
   else half<true, false>(s, dt, path, u);
 }
 
-void final_integrate(GrainState& s, double dt, bool rotation, SimdPath path, const UniformGrains& u) {
-  if (rotation) half<false, true>(s, dt, path, u);
+void final_integrate(GrainState& s, double dt, bool tangential, SimdPath path, const UniformGrains& u) {
+  if (tangential) half<false, true>(s, dt, path, u);
   else half<false, false>(s, dt, path, u);
 }
 
-double ke_per_grain(const GrainState& s, bool rotation) {
+double ke_per_grain(const GrainState& s, bool tangential) {
   if (s.n_mobile == 0) return 0.0;
   // A sum: kept in this scalar order (a SIMD reduction would reorder it).
   double ke = 0.0;
   for (std::size_t i = 0; i < s.n_mobile; ++i) {
     ke += 0.5 * s.mass[i] * norm2(s.v[i]);
-    if (rotation) ke += 0.5 * sphere_inertia(s.mass[i], s.radius[i]) * norm2(s.omega[i]);
+    if (tangential) ke += 0.5 * sphere_inertia(s.mass[i], s.radius[i]) * norm2(s.omega[i]);
   }
   return ke / static_cast<double>(s.n_mobile);
 }

@@ -10,14 +10,17 @@
 
 namespace granstudy {
 
-// `path`: the instruction set the loops run on; `uniform` (when on): the
-// monodisperse constants, for flat loops. Every choice gives the same bits.
-void initial_integrate(GrainState& s, double dt, bool rotation, SimdPath path = SimdPath::sse2,
+// `tangential`: the grains rotate (tangential forces are on, so torques act;
+// SimParams::tangential()). `path`: the instruction set the loops run on;
+// `uniform` (when on): the monodisperse constants, for flat loops. Every
+// choice gives the same bits.
+void initial_integrate(GrainState& s, double dt, bool tangential, SimdPath path = SimdPath::sse2,
                        const UniformGrains& uniform = {});
-void final_integrate(GrainState& s, double dt, bool rotation, SimdPath path = SimdPath::sse2,
+void final_integrate(GrainState& s, double dt, bool tangential, SimdPath path = SimdPath::sse2,
                      const UniformGrains& uniform = {});
 
-// Kinetic energy per mobile grain, translational + rotational (docs/model.md "Stopping").
-double ke_per_grain(const GrainState& s, bool rotation);
+// Kinetic energy per mobile grain, translational + rotational when the grains
+// rotate (docs/model.md "Stopping").
+double ke_per_grain(const GrainState& s, bool tangential);
 
 }  // namespace granstudy

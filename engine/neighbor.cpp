@@ -223,7 +223,7 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
     if (q.x >= s.Lx) q.x = 0.0;  // floor rounding at the upper edge
     if (q.y >= s.Ly) q.y = 0.0;
   }
-  const bool have_history = nl.keep_history && !nl.shear.empty();
+  const bool have_history = nl.tangential && !nl.shear.empty();
   if (have_history) gather_history(s, nl, w);
 
   double rmax = 0.0;
@@ -262,7 +262,7 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
         nl.partner.push_back(static_cast<std::int32_t>(j));
         nl.image_x.push_back(sx);
         nl.image_y.push_back(sy);
-        if (nl.keep_history) nl.shear.push_back(have_history ? find_history(w, s.tag[i], s.tag[j]) : Vec3{});
+        if (nl.tangential) nl.shear.push_back(have_history ? find_history(w, s.tag[i], s.tag[j]) : Vec3{});
       }
     };
     for (int oz = -1; oz <= 1; ++oz) {

@@ -17,7 +17,7 @@ namespace granstudy {
 
 struct NeighborList {
   double skin = 0.1;
-  bool keep_history = true;  // false on the frictionless fast path
+  bool tangential = true;  // keep the tangential history (SimParams::tangential(); false on the frictionless fast path)
 
   // CSR: pairs of owner i are k in [offset[i], offset[i+1]).
   std::vector<std::int32_t> offset;

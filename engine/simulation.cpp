@@ -8,6 +8,7 @@
 #include "engine/fpenv.hpp"
 #include "engine/integrate.hpp"
 #include "engine/scene.hpp"
+#include "engine/lammps_io.hpp"
 
 namespace granstudy {
 
@@ -53,7 +54,7 @@ void Simulation::setup(bool build_list) {
   force_.contact.dt = params_.dt();
   nl_.skin = params_.skin;
   force_.simd = default_simd_path();
-  nl_.keep_history = force_.tangential;
+  nl_.tangential = force_.tangential;
   state_.refresh_derived();
   force_.uniform = uniform_grains(state_);
   if (build_list) {

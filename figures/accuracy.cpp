@@ -34,7 +34,7 @@ std::pair<double, double> collision_errors(double dt_factor, double eps, double 
 }  // namespace
 
 bool accuracy(Context& cx) {
-  Table t = run_query(cx.db, query_text("accuracy"), cx.study, cx.also);
+  Table t = run_query(cx.db, query_text("accuracy"), cx.study, cx.second_study);
   if (t.rows() == 0) return false;
   // Add the binary-collision errors of each row's dt_factor (eps = 0.88, k_n = 2e5).
   t.columns.push_back("collision_eps_err");

@@ -20,7 +20,7 @@ namespace {
 struct Figure {
   std::string_view name;
   std::string_view study;  // the study it is drawn from unless --study says otherwise
-  std::string_view also;   // another study whose jobs it needs too ("" for none)
+  std::string_view second_study;   // another study whose jobs it needs too ("" for none)
   bool (*draw)(Context&);
 };
 
@@ -48,7 +48,7 @@ const Figure& find_figure(const std::string& name) {
 std::vector<std::string> studies_needed(const Figure& f, const FigureOptions& opt) {
   if (!opt.study.empty()) return {opt.study};
   std::vector<std::string> out{std::string(f.study)};
-  if (!f.also.empty()) out.emplace_back(f.also);
+  if (!f.second_study.empty()) out.emplace_back(f.second_study);
   return out;
 }
 
@@ -90,15 +90,6 @@ Completeness completeness(db::Database& d, const FigureOptions& opt, const std::
 }
 
 }  // namespace
-
-const std::vector<std::string>& figure_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> v;
-    for (const auto& f : kFigures) v.emplace_back(f.name);
-    return v;
-  }();
-  return names;
-}
 
 std::string query_text(const std::string& name) {
   for (const auto& q : kQueries)

@@ -19,10 +19,7 @@ struct FigureOptions {
   std::FILE* out = stdout;
 };
 
-// Names accepted by draw(): fig1 ... fig9, accuracy.
-const std::vector<std::string>& figure_names();
-
-// Draw one figure. Returns 0 drawn, 1 nothing to draw (no done jobs yet).
+// Draw one figure (fig1 ... fig9, accuracy). Returns 0 drawn, 1 nothing to draw (no done jobs yet).
 int draw(const std::string& name, const FigureOptions& opt);
 // Draw every figure whose jobs are all done; name the others and what they miss.
 int draw_all(const FigureOptions& opt);

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "engine/scene.hpp"
+#include "engine/lammps_io.hpp"
 #include "figures/fit.hpp"
 #include "common/files.hpp"
 

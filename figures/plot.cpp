@@ -5,15 +5,16 @@
 #include <map>
 #include <sstream>
 
+#include "common/csv.hpp"
 #include "common/files.hpp"
 
 namespace granstudy::figures {
 
-Table run_query(db::Database& d, const std::string& sql, const std::string& study, const std::string& also) {
+Table run_query(db::Database& d, const std::string& sql, const std::string& study, const std::string& second_study) {
   Table t;
   db::Stmt st = d.prepare(sql);
   st.bind_named(":study", study);
-  st.bind_named(":also", also.empty() ? study : also);
+  st.bind_named(":second_study", second_study.empty() ? study : second_study);
   for (int c = 0; c < st.columns(); ++c) t.columns.push_back(st.name(c));
   while (st.step()) {
     std::vector<std::optional<double>> n;
@@ -31,14 +32,9 @@ Table run_query(db::Database& d, const std::string& sql, const std::string& stud
 }
 
 void write_csv(const fs::path& path, const Table& t) {
-  std::ostringstream out;
-  for (std::size_t c = 0; c < t.columns.size(); ++c) out << (c ? "," : "") << t.columns[c];
-  out << "\n";
-  for (const auto& row : t.text) {
-    for (std::size_t c = 0; c < row.size(); ++c) out << (c ? "," : "") << row[c];
-    out << "\n";
-  }
-  common::write_atomically(path.string(), out.str());
+  std::string out = common::csv_line(t.columns);
+  for (const auto& row : t.text) out += common::csv_line(row);
+  common::write_atomically(path.string(), out);
 }
 
 void write_dat(const fs::path& path, const std::vector<Series>& series) {
@@ -101,7 +97,7 @@ std::string plot_series(const std::string& dat, const std::vector<Series>& serie
 
 
 Table query_to_csv(Context& cx, const std::string& name) {
-  Table t = run_query(cx.db, query_text(name), cx.study, cx.also);
+  Table t = run_query(cx.db, query_text(name), cx.study, cx.second_study);
   write_csv(cx.dir / (name + ".csv"), t);
   return t;
 }

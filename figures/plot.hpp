@@ -42,9 +42,9 @@ struct Table {
   std::size_t rows() const { return num.size(); }
 };
 
-// Runs a figure's SQL with :study bound, and :also (the other study a figure
+// Runs a figure's SQL with :study bound, and :second_study (the other study a figure
 // reads, or the study itself when there is none).
-Table run_query(db::Database& d, const std::string& sql, const std::string& study, const std::string& also);
+Table run_query(db::Database& d, const std::string& sql, const std::string& study, const std::string& second_study);
 
 struct Series {
   std::string title;
@@ -72,7 +72,7 @@ struct Context {
   const FigureOptions& opt;
   fs::path dir;
   std::string study;  // bound to :study in the queries
-  std::string also;   // bound to :also: the other study the figure needs ("": none)
+  std::string second_study;   // bound to :second_study: the other study the figure needs ("": none)
   nlohmann::json fits = nlohmann::json::object();
 };
 

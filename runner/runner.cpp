@@ -48,7 +48,7 @@ std::string describe(const nlohmann::json& varying) {
 // worker stops, no job is marked failed for it, the process exits 1.
 struct StorageHealth {
   std::atomic<bool> failed{false};
-  std::mutex mu;
+  std::mutex error_mutex;  // guards error and busy
   std::string error;
   bool busy = false;  // the first error was a lock held past the busy timeout, not broken storage
 };
@@ -93,7 +93,7 @@ auto store(Context& cx, F&& fn) {
     return cx.writer.call(std::forward<F>(fn)).get();
   } catch (const db::DbError& e) {
     {
-      std::lock_guard<std::mutex> l(cx.storage.mu);
+      std::lock_guard<std::mutex> l(cx.storage.error_mutex);
       if (cx.storage.error.empty()) {
         cx.storage.error = e.what();
         cx.storage.busy = dynamic_cast<const db::DbBusy*>(&e) != nullptr;

@@ -28,7 +28,5 @@ void restore_default_handlers() {
 }
 
 int stop_signal() { return g_stop.load(); }
-void request_stop(int signo) { g_stop.store(signo); }
-void clear_stop() { g_stop.store(0); }
 
 }  // namespace granstudy::runner

@@ -11,8 +11,5 @@ void install_stop_handlers();
 void restore_default_handlers();
 // 0 while running; the signal number once SIGINT, SIGTERM or SIGUSR1 arrived.
 int stop_signal();
-// For tests and callers that stop a sweep themselves.
-void request_stop(int signo);
-void clear_stop();
 
 }  // namespace granstudy::runner

@@ -7,7 +7,6 @@
 #include <cmath>
 
 #include "engine/pair_loop.hpp"
-#include "engine/scene.hpp"
 #include "helpers.hpp"
 
 namespace granstudy {

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include "engine/checkpoint.hpp"
-#include "engine/scene.hpp"
 #include "helpers.hpp"
 
 namespace granstudy {

@@ -5,7 +5,6 @@
 #include "engine/contact_hertz.hpp"
 #include "engine/contact_hooke.hpp"
 #include "engine/integrate.hpp"
-#include "engine/scene.hpp"
 #include "helpers.hpp"
 
 namespace granstudy {

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <map>
 
-#include "engine/scene.hpp"
 #include "helpers.hpp"
 
 namespace granstudy {

@@ -10,6 +10,7 @@
 #include "engine/integrate.hpp"
 #include "engine/measure.hpp"
 #include "engine/scene.hpp"
+#include "engine/lammps_io.hpp"
 #include "helpers.hpp"
 
 namespace granstudy {

@@ -13,7 +13,6 @@
 #include <cmath>
 
 #include "engine/measure.hpp"
-#include "engine/scene.hpp"
 #include "helpers.hpp"
 
 namespace granstudy {
