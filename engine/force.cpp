@@ -7,7 +7,7 @@
 namespace granstudy {
 
 void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, StageProfile* profile,
-                    std::optional<double> since_candidates2) {
+                    std::optional<double> since_candidates2, History history) {
   StageClock clock(profile);
   const bool chose = refresh_candidates(s, nl, fs.simd, since_candidates2);
   clock.lap(chose ? Stage::candidate_choice : Stage::neighbor_check);
@@ -21,6 +21,7 @@ void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, St
   PairLoopOptions opt;
   opt.profile = profile;
   opt.candidates = true;
+  opt.update_history = history == History::advance;
   if (fs.tangential) {
     for_each_contact(s, nl, fs, opt,
                      [&](std::size_t i, std::size_t j, const ContactInput&, const ContactForce& cf) {

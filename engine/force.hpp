@@ -37,11 +37,17 @@ struct ForceSettings {
   Detection detection = Detection::automatic;
 };
 
+// What the force stage does to the tangential history: advance it by the
+// step just taken (s += v_t dt, projected, put on the Coulomb cone), or hold
+// it, at a start, where no step has been taken yet (as LAMMPS' setup does;
+// tests/test_lammps_reference.cpp).
+enum class History { advance, hold };
+
 // Forces and torques on every mobile grain for the current positions and
-// velocities; advances the tangential history in the list. With a profile,
-// charges its time to the detection, force-law and scatter stages.
-// `since_candidates2`: the step's moved2_since_candidates (neighbor.hpp), if measured.
+// velocities. With a profile, charges its time to the detection, force-law
+// and scatter stages. `since_candidates2`: the step's
+// moved2_since_candidates (neighbor.hpp), if measured.
 void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, StageProfile* profile = nullptr,
-                    std::optional<double> since_candidates2 = std::nullopt);
+                    std::optional<double> since_candidates2 = std::nullopt, History history = History::advance);
 
 }  // namespace granstudy

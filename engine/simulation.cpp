@@ -60,7 +60,9 @@ void Simulation::setup(bool build_list) {
   if (build_list) {
     const FlushSubnormals fp(flush_subnormals_);
     rebuild(state_, nl_, scratch_, true);
-    compute_forces(state_, nl_, force_);
+    // The forces at step 0: no step has been taken, so the tangential
+    // history stays as it starts (zero).
+    compute_forces(state_, nl_, force_, nullptr, std::nullopt, History::hold);
   }
 }
 
@@ -76,9 +78,9 @@ void Simulation::step() {
 
 void Simulation::advance() {
   const double dt = force_.contact.dt;
-  const bool rotation = force_.tangential;
+  const bool tangential = force_.tangential;
   StageClock clock(profile_);
-  initial_integrate(state_, dt, rotation, force_.simd, force_.uniform);
+  initial_integrate(state_, dt, tangential, force_.simd, force_.uniform);
   clock.lap(Stage::integration);
   // One pass over the grains, how far they moved since the contact
   // candidates were chosen, serves the rebuild check (in most steps) and the
@@ -92,7 +94,7 @@ void Simulation::advance() {
   }
   compute_forces(state_, nl_, force_, profile_, rebuild_now ? std::nullopt : std::optional<double>(moved2));
   clock = StageClock(profile_);
-  final_integrate(state_, dt, rotation, force_.simd, force_.uniform);
+  final_integrate(state_, dt, tangential, force_.simd, force_.uniform);
   clock.lap(Stage::integration);
   ++step_;
 }

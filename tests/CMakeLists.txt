@@ -16,7 +16,8 @@ add_executable(granstudy_tests
   test_shard.cpp
   test_threads.cpp
   test_stall.cpp
-  test_energy.cpp)
+  test_energy.cpp
+  test_lammps_reference.cpp)
 target_link_libraries(granstudy_tests PRIVATE granstudy::engine granstudy::db granstudy::study granstudy::runner granstudy::figures
   granstudy::warnings GTest::gtest_main)
 target_compile_definitions(granstudy_tests PRIVATE GRANSTUDY_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -64,7 +64,7 @@ Simulation caged_spinner(ContactLaw law, double dt_factor, double kick, double e
   return Simulation(p, s);
 }
 
-// Energy sampled every step; its maximum over each window of 20 000 steps
+// Energy sampled every step; its maximum over each window of 40 000 steps
 // (about 100 oscillations of a contact) may not exceed the previous window's
 // beyond round-off. (Velocity Verlet's energy oscillates by O((omega dt)^2)
 // within a window; a window's maximum only falls where energy leaves.)
@@ -72,8 +72,14 @@ void expect_energy_never_grows(ContactLaw law) {
   // Nearly elastic normal contacts (eps = 0.999), so that a leak is not
   // hidden by the dashpot; knocked 10x harder than it spins, so that the
   // overlaps breathe while the tangential springs are loaded.
-  Simulation sim = caged_spinner(law, 0.05, 10.0, 0.999);
-  constexpr int steps = 400'000, window = 20'000;
+  // At half the default time step: at dt_factor 0.05 velocity Verlet's
+  // energy envelope, O((omega dt)^2), can still rise by ~1e-5 from one window
+  // to the next (Hertz, 7.5e-6 once in 20 windows since the step-0 forces hold
+  // the history, docs/model.md); at 0.025 and 0.0125 every window falls by
+  // more than 1e-5. A gain of the contact law itself does not shrink with dt:
+  // the unweighted Hertz history gained 0.1-0.3 % per window.
+  Simulation sim = caged_spinner(law, 0.025, 10.0, 0.999);
+  constexpr int steps = 800'000, window = 40'000;
   double window_max = 0, prev_max = 0, first_max = 0;
   for (int n = 1; n <= steps; ++n) {
     sim.step();
