@@ -85,3 +85,15 @@ endif()
 # The layer rule (docs/architecture.md "Layers"), checked on the graph just made.
 include(cmake/layers.cmake)
 granstudy_check_layers()
+
+# cmake --install build --prefix P: the binaries, the docs and the example studies.
+include(GNUInstallDirs)
+install(TARGETS granstudy RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET granstudy-bench)
+  install(TARGETS granstudy-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(FILES README.md CHANGELOG.md LICENSE CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES studies/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/granstudy/studies)
+install(DIRECTORY studies/ DESTINATION ${CMAKE_INSTALL_DATADIR}/granstudy/studies FILES_MATCHING PATTERN "*.json"
+  PATTERN "figures" EXCLUDE PATTERN "results" EXCLUDE)

@@ -24,7 +24,7 @@ bool fig6(Context& cx) {
     s.pts.push_back({t.at(r, "h"), t.at(r, "g"), t.at(r, "g_stderr")});
   }
   // Each series is fitted over two windows: the plotted one, and 1e-3..1e-1,
-  // which shows how far the power law reaches (README "Figure 6").
+  // which shows how far the power law reaches (docs/reproduction.md "Figure 6").
   constexpr std::array<std::array<double, 2>, 2> windows{{{1e-4, 1e-2}, {1e-3, 1e-1}}};
   std::vector<Series> curves;
   nlohmann::json fits = nlohmann::json::array();

@@ -21,8 +21,8 @@ Shard parse_shard(const std::string& text);
 
 // Relative cost of a job, for balancing: steps to settle grow as sqrt(k_n)/dt_factor
 // (dt = dt_factor sqrt(m/k_n)), each step costs about N, and a frictionless
-// pile takes about twice the steps of a frictional one (measured: README
-// "Performance"). Only ratios matter.
+// pile takes about twice the steps of a frictional one (measured:
+// docs/performance.md). Only ratios matter.
 double estimated_cost(const SimParams& p);
 
 // The shard of every job of `jobs` (same order): longest-processing-time

@@ -135,3 +135,10 @@ if(TARGET granstudy-bench)
   set_tests_properties(bench.bad_option PROPERTIES
     PASS_REGULAR_EXPRESSION "unknown option --no-lamps \\(did you mean --no-lammps\\?\\)")
 endif()
+add_test(NAME cli.readme_python_snippet
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_python.sh ${GS} ${PROJECT_SOURCE_DIR}/README.md
+          ${PROJECT_SOURCE_DIR}/studies/results/fig7_tall.db ${CMAKE_CURRENT_BINARY_DIR}/readme_python)
+# cmake --install puts the binary, the docs and the example studies in place, and the installed binary runs.
+add_test(NAME build.install
+  COMMAND bash -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/install' && '${CMAKE_COMMAND}' --install '${PROJECT_BINARY_DIR}' --prefix '${CMAKE_CURRENT_BINARY_DIR}/install' > /dev/null && cd '${CMAKE_CURRENT_BINARY_DIR}/install' && test -x bin/granstudy && test -f share/doc/granstudy/README.md && test -f share/doc/granstudy/model.md && test -f share/doc/granstudy/LICENSE && test -f share/granstudy/studies/quick.json && bin/granstudy run share/granstudy/studies/quick.json --dry-run --db none.db | tail -1")
+set_tests_properties(build.install PROPERTIES PASS_REGULAR_EXPRESSION "4 of 4 jobs would run")

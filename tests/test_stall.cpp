@@ -63,7 +63,7 @@ TEST(Stall, ConstantKineticEnergyStallsAfterStallTime) {
 // velocity), and the model has no twisting torque, so its spin is kept exactly
 // and the job stalls. The reason says so: rotation, two contacts, the spin
 // axis along a contact normal. (A frictional pile's job that would not settle
-// held all of its KE in two such grains: README "Figure 7".)
+// held all of its KE in two such grains: docs/reproduction.md "Figure 7".)
 TEST(Stall, AxialSpinnerKeepsItsSpinAndTheReasonSaysSo) {
   SimParams p = drifting();
   p.bed = true;
