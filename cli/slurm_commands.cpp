@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/text.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "db/database.hpp"
@@ -35,6 +36,17 @@ void check_time(const std::string& t) {
     throw UsageError("option --time = " + t + ": expected HH:MM:SS (or D-HH:MM:SS, as sbatch takes it)");
 }
 
+// An option for one #SBATCH line: it starts with '-', holds no line break and
+// is not one that granstudy writes itself (the array, its signal, its log).
+void check_sbatch_arg(const std::string& arg) {
+  const auto bad = [&](const std::string& why) { throw UsageError("sbatch option '" + arg + "': " + why); };
+  if (arg.empty() || arg[0] != '-') bad("an sbatch option starts with '-' (e.g. --sbatch-arg=--constraint=avx512)");
+  if (arg.find_first_of("\n\r") != std::string::npos) bad("one line, please");
+  for (const char* own : {"--array", "--signal", "--output", "--open-mode", "--requeue", "--cpus-per-task", "--time",
+                          "--partition", "--job-name", "--ntasks"})
+    if (arg.rfind(own, 0) == 0) bad(std::string("granstudy writes ") + own + " itself (see slurm submit --help)");
+}
+
 std::string this_executable() {
   std::error_code ec;
   const fs::path p = fs::read_symlink("/proc/self/exe", ec);
@@ -52,6 +64,10 @@ int slurm_submit_cmd(Args& a) {
   if (auto s = a.value("signal-lead"); !s.empty()) opt.signal_lead_s = option_int("signal-lead", s, 10);
   if (auto r = a.value("max-requeues"); !r.empty()) opt.max_requeues = option_int("max-requeues", r, 0);
   if (auto c = a.value("checkpoint-every"); !c.empty()) opt.checkpoint_every = option_number("checkpoint-every", c, 0);
+  for (const char* name : {"account", "qos", "mem"})
+    if (auto v = a.value(name); !v.empty()) opt.sbatch_args.push_back(std::string("--") + name + "=" + v);
+  for (const auto& arg : a.values("sbatch-arg")) opt.sbatch_args.push_back(arg);
+  for (const auto& arg : opt.sbatch_args) check_sbatch_arg(arg);
   opt.dry_run = a.flag("dry-run");
   const auto pos = a.positionals();
   a.finish();
@@ -132,18 +148,20 @@ int cmd_merge(int argc, char** argv) {
       for (const auto& j : m.at("jobs")) manifest_jobs.push_back(j.at("job_id").get<std::string>());
     }
     const db::MergeStats total = db::merge_files(inputs, into, stderr, opt);
-    std::printf("merged %zu inputs into %s: %zu jobs new, %zu replaced, %zu already there\n", inputs.size(),
-                into.c_str(), total.jobs_added, total.jobs_replaced, total.jobs_same);
+    std::printf("merged %s into %s: %s new, %zu replaced, %zu already there\n",
+                common::count_of(inputs.size(), "input").c_str(), into.c_str(),
+                common::count_of(total.jobs_added, "job").c_str(), total.jobs_replaced, total.jobs_same);
     if (!manifest_jobs.empty()) {
       db::Database out(into, db::OpenMode::read_only);
       const auto missing = db::jobs_not_ended(out, manifest_jobs);
       if (!missing.empty()) {
-        std::printf("%zu of the %zu jobs in %s ended (done or stalled) in no input:\n", missing.size(), manifest_jobs.size(),
-                    manifest.c_str());
+        std::printf("%zu of the %s in %s ended (done or stalled) in no input:\n", missing.size(),
+                    common::count_of(manifest_jobs.size(), "job").c_str(), manifest.c_str());
         for (const auto& id : missing) std::printf("  %s\n", id.c_str());
         return 1;
       }
-      std::printf("all %zu jobs of %s ended (done or stalled)\n", manifest_jobs.size(), manifest.c_str());
+      std::printf("all %s of %s ended (done or stalled)\n", common::count_of(manifest_jobs.size(), "job").c_str(),
+                  manifest.c_str());
     }
     return 0;
   } catch (const std::exception& e) {

@@ -214,7 +214,7 @@ int cmd_export(int argc, char** argv) {
     std::ostringstream os;
     const GrainState& s = fc->state;
     if (format == "csv") {
-      // The dump's columns and order (engine/output.cpp), comma-separated.
+      // The dump's columns and order (engine/lammps_io.cpp), comma-separated.
       os << "id,type,x,y,z,radius,vx,vy,vz\n";
       char buf[512];
       for (std::size_t i = 0; i < s.size(); ++i) {

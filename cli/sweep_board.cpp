@@ -1,3 +1,4 @@
+#include "common/text.hpp"
 #include "cli/sweep_board.hpp"
 
 #include <unistd.h>
@@ -32,11 +33,11 @@ void SweepBoard::sweep_started(const runner::SweepStart& s) {
   counts_ = s.states;
   concurrency_ = static_cast<std::size_t>(std::max(1, s.concurrency));
   if (s.retried > 0)
-    std::fprintf(out_, "study %s: %zu %s job%s made pending, to run again from step 0\n", s.study.c_str(), s.retried,
-                 s.retried_what.c_str(), s.retried == 1 ? "" : "s");
+    std::fprintf(out_, "study %s: %zu %s %s made pending, to run again from step 0\n", s.study.c_str(), s.retried,
+                 s.retried_what.c_str(), s.retried == 1 ? "job" : "jobs");
   const std::size_t stalled = s.states[JobState::stalled];
-  std::fprintf(out_, "study %s: %zu jobs, %zu done, %s%zu failed; running up to %d at once (database %s)\n",
-               s.study.c_str(), s.jobs, s.states[JobState::done],
+  std::fprintf(out_, "study %s: %s, %zu done, %s%zu failed; running up to %d at once (database %s)\n",
+               s.study.c_str(), common::count_of(s.jobs, "job").c_str(), s.states[JobState::done],
                stalled ? (std::to_string(stalled) + " stalled, ").c_str() : "", s.states[JobState::failed],
                s.concurrency, s.db_path.c_str());
   std::fflush(out_);

@@ -1,3 +1,4 @@
+#include "common/text.hpp"
 #include "db/merge.hpp"
 
 #include <filesystem>
@@ -260,8 +261,9 @@ MergeStats merge_files(const std::vector<std::string>& inputs, const std::string
       for (const auto& in : inputs) {
         const MergeStats s = merge_database(out, in, into);
         if (log)
-          std::fprintf(log, "merged %s: %zu jobs new, %zu replaced, %zu identical, %zu kept, %zu runs added\n",
-                       in.c_str(), s.jobs_added, s.jobs_replaced, s.jobs_same, s.jobs_kept, s.runs_added);
+          std::fprintf(log, "merged %s: %s new, %zu replaced, %zu identical, %zu kept, %s added\n", in.c_str(),
+                       common::count_of(s.jobs_added, "job").c_str(), s.jobs_replaced, s.jobs_same, s.jobs_kept,
+                       common::count_of(s.runs_added, "run").c_str());
         total.jobs_added += s.jobs_added;
         total.jobs_replaced += s.jobs_replaced;
         total.jobs_same += s.jobs_same;

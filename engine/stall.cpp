@@ -40,12 +40,12 @@ SpinAxis spin_axis(const GrainState& s, const NeighborList& nl, const ForceSetti
 
 std::string describe_stall(const GrainState& s, const NeighborList& nl, const ForceSettings& fs, const StallWatch& w,
                            std::int64_t step, double ke_per_grain, double window_time) {
-  const bool rotation = fs.tangential;  // off only on the frictionless fast path
+  const bool tangential = fs.tangential;  // the grains rotate; off only on the frictionless fast path
   const std::size_t n = s.n_mobile;
   std::vector<double> ke(n), ke_rot(n, 0.0);
   double total = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (rotation) ke_rot[i] = 0.5 * sphere_inertia(s.mass[i], s.radius[i]) * norm2(s.omega[i]);
+    if (tangential) ke_rot[i] = 0.5 * sphere_inertia(s.mass[i], s.radius[i]) * norm2(s.omega[i]);
     ke[i] = 0.5 * s.mass[i] * norm2(s.v[i]) + ke_rot[i];
     total += ke[i];
   }

@@ -3,6 +3,7 @@
 // that draws it), which jobs a figure still misses, and the two entry points.
 // A figure's query is db/queries/NAME.sql; its drawing lives with its family
 // (packing.cpp, hard_sphere.cpp, pile.cpp, accuracy.cpp; shared tools in plot.*).
+#include "common/text.hpp"
 #include "figures/figures.hpp"
 
 #include <algorithm>
@@ -120,7 +121,7 @@ int draw(const std::string& name, const FigureOptions& opt) {
   save_fits(cx, name);
   std::fprintf(opt.out, "%s: wrote %s/%s.{csv,png,svg}", name.c_str(), opt.out_dir.c_str(), name.c_str());
   if (!c.studies_missing.empty()) {
-    std::fprintf(opt.out, " from %zu of %zu jobs; missing:", c.done, c.total);
+    std::fprintf(opt.out, " from %zu of %s; missing:", c.done, common::count_of(c.total, "job").c_str());
     for (const auto& m : c.studies_missing) std::fprintf(opt.out, " %s", m.c_str());
   }
   print_stalled(opt, c);

@@ -1,3 +1,4 @@
+#include "common/text.hpp"
 #include "runner/runner.hpp"
 
 #include <oneapi/tbb/global_control.h>
@@ -291,8 +292,8 @@ int dry_run(const Study& study, const RunOptions& opt) {
     for (auto& [id, s] : db::states_of(d, ids)) state[id] = s;
   }
   std::size_t would = 0;
-  std::fprintf(opt.out, "study %s%s: %zu jobs (database %s)\n", study.name.c_str(), shard_label(opt).c_str(),
-               study.jobs.size(), opt.db_path.c_str());
+  std::fprintf(opt.out, "study %s%s: %s (database %s)\n", study.name.c_str(), shard_label(opt).c_str(),
+               common::count_of(study.jobs.size(), "job").c_str(), opt.db_path.c_str());
   for (const auto& j : study.jobs) {
     const auto it = state.find(j.id);
     const bool known = it != state.end();
@@ -303,7 +304,7 @@ int dry_run(const Study& study, const RunOptions& opt) {
     std::fprintf(opt.out, "  %s  %-11s %-9s %s\n", j.id.c_str(), known ? std::string(to_string(s)).c_str() : "new",
                  runs ? "would run" : "skip", describe(j.varying).c_str());
   }
-  std::fprintf(opt.out, "%zu of %zu jobs would run\n", would, study.jobs.size());
+  std::fprintf(opt.out, "%zu of %s would run\n", would, common::count_of(study.jobs.size(), "job").c_str());
   return 0;
 }
 
@@ -364,8 +365,8 @@ int report_storage_fault(const Context& cx) {
 int report_end(const Context& cx, const db::StateCounts& c, int sig) {
   using db::JobState;
   const std::size_t jobs = cx.study.jobs.size();
-  std::fprintf(cx.opt.out, "study %s%s: %zu jobs: %zu done, ", cx.study.name.c_str(), shard_label(cx.opt).c_str(), jobs,
-               c[JobState::done]);
+  std::fprintf(cx.opt.out, "study %s%s: %s: %zu done, ", cx.study.name.c_str(), shard_label(cx.opt).c_str(),
+               common::count_of(jobs, "job").c_str(), c[JobState::done]);
   if (c[JobState::stalled] > 0) std::fprintf(cx.opt.out, "%zu stalled, ", c[JobState::stalled]);
   std::fprintf(cx.opt.out, "%zu failed, %zu not finished", c[JobState::failed], jobs - c.ended());
   if (c[JobState::running] > 0) std::fprintf(cx.opt.out, " (%zu running in another process)", c[JobState::running]);

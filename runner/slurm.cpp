@@ -1,3 +1,4 @@
+#include "common/text.hpp"
 #include "runner/slurm.hpp"
 
 #include <csignal>
@@ -74,6 +75,7 @@ std::string array_script(const nlohmann::json& m) {
   if (!o.at("time").get<std::string>().empty()) s << "#SBATCH --time=" << o.at("time").get<std::string>() << "\n";
   if (!o.at("partition").get<std::string>().empty())
     s << "#SBATCH --partition=" << o.at("partition").get<std::string>() << "\n";
+  for (const auto& arg : o.value("extra", nlohmann::json::array())) s << "#SBATCH " << arg.get<std::string>() << "\n";
   s << "#SBATCH --signal=B:USR1@" << o.at("signal_lead_s").get<int>() << "\n"
     << "#SBATCH --requeue\n"
     << "#SBATCH --open-mode=append\n"
@@ -263,7 +265,7 @@ int slurm_submit(const Study& study, const SlurmSubmitOptions& opt, std::FILE* o
   m["sbatch"] = {{"partition", opt.partition},     {"time", opt.time},
                  {"cpus_per_task", opt.cpus_per_task}, {"max_running", opt.max_running},
                  {"signal_lead_s", opt.signal_lead_s}, {"checkpoint_every", opt.checkpoint_every},
-                 {"max_requeues", opt.max_requeues}};
+                 {"max_requeues", opt.max_requeues}, {"extra", opt.sbatch_args}};
   m["jobs"] = nlohmann::json::array();
   for (std::size_t k = 0; k < study.jobs.size(); ++k)
     m["jobs"].push_back({{"job_id", study.jobs[k].id},
@@ -277,10 +279,11 @@ int slurm_submit(const Study& study, const SlurmSubmitOptions& opt, std::FILE* o
   for (double c : cost) total += c;
   std::vector<std::size_t> count(static_cast<std::size_t>(opt.shards), 0);
   for (int s : shard) ++count[static_cast<std::size_t>(s)];
-  std::fprintf(out, "study %s: %zu jobs in %d shards (estimated cost per shard, share of the study):\n",
-               study.name.c_str(), study.jobs.size(), opt.shards);
+  std::fprintf(out, "study %s: %s in %s (estimated cost per shard, share of the study):\n", study.name.c_str(),
+               common::count_of(study.jobs.size(), "job").c_str(),
+               common::count_of(static_cast<std::size_t>(opt.shards), "shard").c_str());
   for (int i = 0; i < opt.shards; ++i)
-    std::fprintf(out, "  shard %d: %zu jobs, %.1f%%\n", i, count[static_cast<std::size_t>(i)],
+    std::fprintf(out, "  shard %d: %s, %.1f%%\n", i, common::count_of(count[static_cast<std::size_t>(i)], "job").c_str(),
                  total > 0 ? 100.0 * cost[static_cast<std::size_t>(i)] / total : 0.0);
   const std::string script = array_script(m);
   if (opt.dry_run) {
@@ -324,8 +327,10 @@ int slurm_status(const std::string& dir, std::FILE* out) {
   for (const auto& s : m.value("submissions", nlohmann::json::array()))
     ids += (ids.empty() ? "" : ", ") + s.at("array_job_id").get<std::string>() + " (" +
            s.at("tasks").get<std::string>() + ")";
-  std::fprintf(out, "study %s: %zu jobs in %d shards, %s; array jobs: %s\n", m.at("study").get<std::string>().c_str(),
-               m.at("jobs").size(), m.at("shards").get<int>(), dir.c_str(), ids.empty() ? "none" : ids.c_str());
+  std::fprintf(out, "study %s: %s in %s, %s; array jobs: %s\n", m.at("study").get<std::string>().c_str(),
+               common::count_of(m.at("jobs").size(), "job").c_str(),
+               common::count_of(m.at("shards").get<std::size_t>(), "shard").c_str(), dir.c_str(),
+               ids.empty() ? "none" : ids.c_str());
   std::fprintf(out, "%5s %5s %5s %7s %8s %8s %7s  %s\n", "shard", "jobs", "done", "stalled", "running", "pending",
                "failed", "slurm");
   ShardState total;

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -38,6 +39,9 @@ struct SlurmSubmitOptions {
   int signal_lead_s = 300;      // USR1 this many seconds before the time limit
   double checkpoint_every = 60;
   int max_requeues = 100;       // self-requeues per task at the time limit
+  // More sbatch options, each one "#SBATCH" line as given: --account=A,
+  // --qos=Q, --mem=M, and every --sbatch-arg (checked: an option, one line).
+  std::vector<std::string> sbatch_args;
   bool dry_run = false;
 };
 

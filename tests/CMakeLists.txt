@@ -142,3 +142,7 @@ add_test(NAME cli.readme_python_snippet
 add_test(NAME build.install
   COMMAND bash -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/install' && '${CMAKE_COMMAND}' --install '${PROJECT_BINARY_DIR}' --prefix '${CMAKE_CURRENT_BINARY_DIR}/install' > /dev/null && cd '${CMAKE_CURRENT_BINARY_DIR}/install' && test -x bin/granstudy && test -f share/doc/granstudy/README.md && test -f share/doc/granstudy/model.md && test -f share/doc/granstudy/LICENSE && test -f share/granstudy/studies/quick.json && bin/granstudy run share/granstudy/studies/quick.json --dry-run --db none.db | tail -1")
 set_tests_properties(build.install PROPERTIES PASS_REGULAR_EXPRESSION "4 of 4 jobs would run")
+# Counts in what granstudy prints agree in number ("1 job", not "1 jobs").
+add_test(NAME cli.one_job_is_singular
+  COMMAND ${GS} run ${CMAKE_CURRENT_SOURCE_DIR}/data/one_job.json --dry-run --db ${CMAKE_CURRENT_BINARY_DIR}/one_job_none.db)
+set_tests_properties(cli.one_job_is_singular PROPERTIES PASS_REGULAR_EXPRESSION "study one: 1 job \\(database.*1 of 1 job would run")

@@ -91,9 +91,22 @@ cat > study.json <<'JSON'
  "ke_stop": 1e-8}, "grid": {"mu": [0, 0.5], "seed": [1, 2, 3]}}
 JSON
 D=$DIR/array
+# Extra sbatch options: --account/--qos/--mem and --sbatch-arg become #SBATCH lines; one granstudy writes itself is refused.
+"$GS" slurm submit study.json --dir "$DIR/dry" --shards 3 --account proj42 --qos long --mem 2G \
+  --sbatch-arg=--constraint=avx512 --dry-run > dry.txt
+for line in "--account=proj42" "--qos=long" "--mem=2G" "--constraint=avx512"; do
+  grep -qx -- "#SBATCH $line" dry.txt || fail "the dry run's script lacks #SBATCH $line"
+done
+[[ ! -e $DIR/dry ]] || fail "a dry run wrote $DIR/dry"
+set +e
+"$GS" slurm submit study.json --dir "$DIR/dry" --shards 3 --sbatch-arg=--array=0-9 > bad.txt 2>&1
+rc=$?
+set -e
+[[ $rc -eq 2 ]] && grep -q "granstudy writes --array itself" bad.txt || fail "--sbatch-arg=--array=0-9: exit $rc, $(cat bad.txt)"
 "$GS" slurm submit study.json --dir "$D" --shards 3 --cpus-per-task 1 --max-running 2 --time 00:20:00 \
-  --signal-lead 30 --checkpoint-every 1 > submit.txt
+  --signal-lead 30 --checkpoint-every 1 --sbatch-arg=--comment=granstudy-test > submit.txt
 cat submit.txt
+grep -qx -- "#SBATCH --comment=granstudy-test" "$D/array.sbatch" || fail "array.sbatch lacks the --sbatch-arg line"
 ARRAY=$(sed -n 's/^submitted array job \([0-9]*\) .*/\1/p' submit.txt)
 [[ -n "$ARRAY" ]] || fail "no array job id in the output of slurm submit"
 
