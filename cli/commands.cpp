@@ -102,7 +102,7 @@ constexpr const char* kFigureHelp =
 
 constexpr const char* kSimulateHelp =
     "usage: granstudy simulate [--start FILE.data] [--set KEY=VALUE]... [--steps N] [--dump FILE] [--json FILE]\n"
-    "                          [--quiet]\n"
+    "                          [--log FILE] [--quiet]\n"
     "\n"
     "Runs one simulation of the paper's protocol (pour onto a rough bed, settle until the\n"
     "kinetic energy per grain is below ke_stop) and prints the measurements of the packing.\n"
@@ -115,7 +115,8 @@ constexpr const char* kSimulateHelp =
     "                 at step N is measured and dumped, exit 0; without it the step budget\n"
     "                 (max_steps) must cover the pour (docs/model.md \"Stopping\")\n"
     "  --dump FILE    write the final configuration as a LAMMPS dump (%.17g)\n"
-    "  --json FILE    write parameters, run statistics and measurements as JSON\n"
+    "  --json FILE    write parameters, run statistics and measurements as JSON\n"    "  --log FILE     write the run's history as a text table (the KE checks a study job's history\n"
+    "                 keeps: step, time, KE per grain, rotational share, contacts per grain, list builds)\n"
     "  --quiet        no progress line\n"
     "\n"
     "Exit status: 0 converged (or N steps run with --steps), 1 not converged (max_steps),\n"
@@ -156,6 +157,22 @@ constexpr const char* kParamsHelp =
     "Lists every parameter key a study or `--set` takes: its name, type and meaning with its\n"
     "default. --json prints the defaults as one JSON object (every key), as a study's jobs store them.\n";
 
+constexpr const char* kPlotHelp =
+    "usage: granstudy plot JOB [--db FILE] [--out PATH]\n"
+    "       granstudy plot --study S --x KEY --y COLUMN [--by KEY] [--db FILE] [--out PATH]\n"
+    "\n"
+    "JOB: a job's history, kinetic energy per grain against time (log y) with ke_stop and the\n"
+    "stall window marked, and the contacts per grain (JOB: its identity or a unique prefix;\n"
+    "`run --dry-run` lists them). The history holds the engine's state at the KE checks (every\n"
+    "one of the first 256, then 128 per octave of steps, and the last): the job_history table.\n"
+    "--study: a result column (coordination_number, phi_final, ... : the results table) against a\n"
+    "parameter KEY over the study's done jobs, one series per value of --by; each point the mean\n"
+    "and standard error over seeds (the jobs of a point must agree in every other parameter).\n"
+    "Writes PATH.csv, PATH.png and PATH.svg (and PATH.gp, the gnuplot script); PATH defaults to\n"
+    "history-JOB or STUDY-COLUMN-KEY in this directory.\n"
+    "\n"
+    "Exit status: 0 drawn, 1 nothing to draw yet, 2 bad input.\n";
+
 const std::vector<Command> kCommands = {
     {"run", "run a study (a grid of simulations) into the SQLite database, resumably", kRunHelp, cmd_run},
     {"status", "jobs by state, per study, and why failed or stalled ones ended", kStatusHelp, cmd_status},
@@ -163,6 +180,7 @@ const std::vector<Command> kCommands = {
     {"export", "a job's final configuration as a LAMMPS dump or CSV", kExportHelp, cmd_export},
     {"slurm", "run a study on a Slurm cluster as a job array: submit, status, resubmit", kSlurmHelp, cmd_slurm},
     {"merge", "merge databases (a Slurm array's shard files) into one, by job identity", kMergeHelp, cmd_merge},
+    {"plot", "plot a job's history (KE against time) or your own study (a result against a parameter)", kPlotHelp, cmd_plot},
     {"figure", "regenerate a figure of the paper (CSV, PNG, SVG) from the database", kFigureHelp, cmd_figure},
     {"simulate", "run one pour-and-settle simulation and print its measurements", kSimulateHelp, cmd_simulate},
     {"scene", "write the generated start of a simulation as a LAMMPS data file", kSceneHelp, cmd_scene},

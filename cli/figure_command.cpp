@@ -1,4 +1,5 @@
-// granstudy figure: a figure of the paper from the database (figures/).
+// granstudy figure: a figure of the paper from the database (figures/);
+// granstudy plot: a job's history, or a user's own study.
 #include <cstdio>
 #include <exception>
 
@@ -23,6 +24,40 @@ int cmd_figure(int argc, char** argv) {
     if (pos.size() != 1) throw UsageError("figure needs one NAME (fig1 ... fig9, accuracy) or all");
     if (pos[0] == "all") return figures::draw_all(opt);
     return figures::draw(pos[0], opt);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "granstudy: error: %s\n", e.what());
+    return 2;
+  }
+}
+
+int cmd_plot(int argc, char** argv) {
+  try {
+    Args a(argc, argv, 2);
+    if (a.flag("help")) return show_help("plot");
+    const std::string db_path = a.value("db", db::default_db_path());
+    const std::string out = a.value("out"), study = a.value("study");
+    const std::string x = a.value("x"), y = a.value("y"), by = a.value("by");
+    const auto pos = a.positionals();
+    a.finish();
+    if (!study.empty()) {
+      if (!pos.empty()) throw UsageError("plot --study draws a study, not a job: no JOB with it");
+      if (x.empty() || y.empty()) throw UsageError("plot --study needs --x KEY and --y COLUMN");
+      figures::StudyPlotOptions opt;
+      opt.db_path = db_path;
+      opt.study = study;
+      opt.x = x;
+      opt.y = y;
+      opt.by = by;
+      opt.out_path = out;
+      return figures::plot_study(opt);
+    }
+    if (pos.size() != 1) throw UsageError("plot needs one JOB (its identity or a unique prefix), or --study S");
+    if (!x.empty() || !y.empty() || !by.empty()) throw UsageError("--x, --y and --by go with --study");
+    figures::HistoryPlotOptions opt;
+    opt.db_path = db_path;
+    opt.job = pos[0];
+    opt.out_path = out;
+    return figures::plot_history(opt);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granstudy: error: %s\n", e.what());
     return 2;

@@ -22,6 +22,18 @@ namespace {
 
 [[noreturn]] void bad(const std::string& why) { throw UsageError(why); }
 
+// The history as a text table, the columns of the job_history table.
+std::string history_table(const std::vector<Thermo>& rows) {
+  std::string out = "# step time ke_per_grain rotational_share contacts_per_grain neighbor_builds\n";
+  char buf[256];
+  for (const Thermo& t : rows) {
+    std::snprintf(buf, sizeof buf, "%lld %.10g %.10g %.6g %.6g %lld\n", static_cast<long long>(t.step), t.time,
+                  t.ke_per_grain, t.rotational_share, t.contacts_per_grain, static_cast<long long>(t.neighbor_builds));
+    out += buf;
+  }
+  return out;
+}
+
 // Every --set KEY=VALUE applied to the defaults.
 SimParams params_from_set(Args& a) {
   SimParams p;
@@ -82,7 +94,7 @@ int cmd_simulate(int argc, char** argv) {
     if (a.flag("help")) return show_help("simulate");
     SimParams p = params_from(a);
     const std::string steps_text = a.value("steps");
-    const std::string dump = a.value("dump"), json_out = a.value("json");
+    const std::string dump = a.value("dump"), json_out = a.value("json"), log = a.value("log");
     const bool quiet = a.flag("quiet");
     a.finish();
     const bool fixed_steps = !steps_text.empty();
@@ -100,19 +112,23 @@ int cmd_simulate(int argc, char** argv) {
     }
     check_writable(dump);
     check_writable(json_out);
+    check_writable(log);
 
     Simulation sim(p);
     ProgressLine progress;
     RunControl control;
-    if (!quiet)
-      control.on_check = [&](const RunProgress& pr) {
+    std::vector<Thermo> history;  // the rows a study job's history keeps (engine/thermo.hpp)
+    control.on_check = [&](const RunProgress& pr) {
+      if (history_keeps(pr.step / p.ke_check_every)) history.push_back(pr.thermo);
+      if (!quiet)
         progress.update("step " + std::to_string(pr.step) + "  KE/grain " + fmt("%.3e", pr.ke_per_grain) +
                         " (stop < " + fmt("%.1e", pr.ke_stop) + ")  " + fmt("%.0f", pr.steps_per_second) +
                         " steps/s");
-        return true;
-      };
+      return true;
+    };
     RunResult r = sim.run(control);
     progress.done();
+    if (history.empty() || history.back().step != sim.steps()) history.push_back(sim.thermo());
     const Measurements m = measure(sim);
     std::string status(to_string(r.status));
     if (fixed_steps && r.status == RunStatus::not_converged) {
@@ -158,6 +174,7 @@ int cmd_simulate(int argc, char** argv) {
       common::write_atomically(dump, os.str());
     }
     if (!json_out.empty()) common::write_atomically(json_out, j.dump(1) + "\n");
+    if (!log.empty()) common::write_atomically(log, history_table(history));
     return ok ? 0 : 1;
   } catch (const std::exception& e) {
     return report_error(e);

@@ -84,6 +84,35 @@ int cmd_run(int argc, char** argv) {
   }
 }
 
+namespace {
+
+// Running jobs as their owners last wrote them (with each checkpoint), and
+// jobs paused at a checkpoint.
+void print_live_jobs(const std::vector<db::LiveJob>& live) {
+  bool running = false, paused = false;
+  for (const auto& l : live) {
+    if (!l.running) continue;
+    if (!running) std::printf("\nrunning jobs (as their owners last wrote them, with each checkpoint):\n");
+    running = true;
+    if (!l.progress) {
+      std::printf("  %s  started, no checkpoint written yet\n", l.job_id.c_str());
+      continue;
+    }
+    const db::JobProgress& p = *l.progress;
+    std::printf("  %s  step %-10lld KE/grain %.2e -> %.0e  %6.0f steps/s  ETA ~%s  (at %s)\n", l.job_id.c_str(),
+                static_cast<long long>(p.step), p.ke_per_grain, p.ke_stop, p.steps_per_s,
+                short_duration(p.eta_s ? *p.eta_s : NAN).c_str(), l.written_at.c_str());
+  }
+  for (const auto& l : live) {
+    if (l.running) continue;
+    if (!paused) std::printf("\npaused jobs (pending, resume from their checkpoint):\n");
+    paused = true;
+    std::printf("  %s  paused at step %lld\n", l.job_id.c_str(), static_cast<long long>(l.paused_at));
+  }
+}
+
+}  // namespace
+
 int cmd_status(int argc, char** argv) {
   try {
     Args a(argc, argv, 2);
@@ -109,6 +138,7 @@ int cmd_status(int argc, char** argv) {
       }
       std::printf("  %-10s %lld\n", std::string(to_string(r.state)).c_str(), static_cast<long long>(r.count));
     }
+    print_live_jobs(db::live_jobs(d, name));
     for (const db::JobState ended : {db::JobState::stalled, db::JobState::failed}) {
       bool header = false;
       for (const auto& f : db::jobs_ended_as(d, ended, name)) {

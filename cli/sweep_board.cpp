@@ -63,9 +63,8 @@ void SweepBoard::job_checked(std::size_t worker, const RunProgress& p) {
   s.ke = p.ke_per_grain;
   s.ke_stop = p.ke_stop;
   s.steps_per_s = p.steps_per_second;
-  if (p.ke_per_grain > 0) s.history.emplace_back(static_cast<double>(p.step), std::log(p.ke_per_grain));
-  while (s.history.size() > 50) s.history.pop_front();
-  s.eta_s = eta_guess(s);
+  s.trend.add(p.step, p.ke_per_grain);
+  s.eta_s = s.trend.eta_s(p.ke_per_grain, p.ke_stop, p.steps_per_second);
 }
 
 void SweepBoard::job_restarted(std::size_t worker, const std::string& why) {
@@ -118,22 +117,6 @@ void SweepBoard::tick() {
 void SweepBoard::sweep_ended() {
   std::lock_guard<std::mutex> l(mu_);
   drawn_ = 0;
-}
-
-// ETA guess: extrapolate log KE linearly in steps to log ke_stop over the
-// recent checks. KE falls roughly exponentially once the pile is dense.
-double SweepBoard::eta_guess(const Slot& s) {
-  if (s.history.size() < 5 || s.steps_per_s <= 0) return NAN;
-  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (const auto& [x, y] : s.history) {
-    n += 1; sx += x; sy += y; sxx += x * x; sxy += x * y;
-  }
-  const double den = n * sxx - sx * sx;
-  if (den <= 0) return NAN;
-  const double slope = (n * sxy - sx * sy) / den;
-  if (slope >= 0) return NAN;
-  const double steps = (std::log(s.ke) - std::log(s.ke_stop)) / -slope;
-  return steps / s.steps_per_s;
 }
 
 void SweepBoard::line_locked(const std::string& text) {

@@ -7,12 +7,12 @@
 
 #include <chrono>
 #include <cstdio>
-#include <deque>
 #include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "runner/ke_trend.hpp"
 #include "runner/sweep_progress.hpp"
 
 namespace granstudy::cli {
@@ -40,9 +40,8 @@ class SweepBoard final : public runner::SweepProgress {
     std::int64_t step = 0;
     double ke = 0, ke_stop = 0, steps_per_s = 0;
     double eta_s = 0;
-    std::deque<std::pair<double, double>> history;  // (step, log KE) of recent checks
+    runner::KeTrend trend;
   };
-  static double eta_guess(const Slot& s);
   Slot& slot(std::size_t worker);  // (grows: a worker index past the count given is shown too)
   void line_locked(const std::string& text);
   void clear_locked();

@@ -3,8 +3,9 @@ find_package(SQLite3 REQUIRED)
 # The schema (a new database) and each migration (an older one), embedded.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/schema.sql GRANSTUDY_SCHEMA_SQL)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/migrations/2.sql GRANSTUDY_MIGRATION_2_SQL)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/migrations/3.sql GRANSTUDY_MIGRATION_3_SQL)
 configure_file(schema_sql.hpp.in ${PROJECT_BINARY_DIR}/generated/db/schema_sql.hpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS schema.sql migrations/2.sql)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS schema.sql migrations/2.sql migrations/3.sql)
 
 add_library(granstudy_db database.cpp job_state.cpp store.cpp merge.cpp host.cpp)
 add_library(granstudy::db ALIAS granstudy_db)

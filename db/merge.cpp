@@ -20,8 +20,11 @@ int progress_rank(const std::string& text) {
   return 1;  // pending, running (a stale lease in a copied file)
 }
 
-// The science tables of a job, besides its row in `jobs`.
-constexpr const char* kJobTables[] = {"results", "distributions", "final_grains", "checkpoints"};
+// The tables of a job, besides its row in `jobs`: they travel together from
+// the input that got furthest. (job_history is not compared between two
+// inputs that both finished a job: it is the same for the same bits, and a
+// job finished before schema 3 has none.)
+constexpr const char* kJobTables[] = {"results", "distributions", "final_grains", "checkpoints", "job_history"};
 
 // Columns of a table, in schema order, but those that are provenance, not science.
 std::string science_columns(Database& db, const std::string& table) {
@@ -83,6 +86,15 @@ void copy_job_rows(Database& db, const std::string& job_id) {
     Stmt ins = db.prepare(std::string("INSERT INTO main.") + t + " SELECT * FROM src." + t + " WHERE job_id = ?1");
     ins.bind(1, job_id).run();
   }
+}
+
+// A job kept from main that has no history where the input has one (a job
+// finished before schema 3 in main, again since): the input's history.
+void copy_history_if_missing(Database& db, const std::string& job_id) {
+  Stmt st = db.prepare(
+      "INSERT INTO main.job_history SELECT * FROM src.job_history WHERE job_id = ?1 AND NOT EXISTS "
+      "(SELECT 1 FROM main.job_history WHERE job_id = ?1)");
+  st.bind(1, job_id).run();
 }
 
 }  // namespace
@@ -157,6 +169,7 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
                                   " with different results");
             // The same job, and only the input holds its state: take it.
             take = state_in && !state_out;
+            if (!take) copy_history_if_missing(out, id);
             ++(take ? stats.jobs_replaced : stats.jobs_same);
           } else if (r_in == r_out && r_in == 1) {
             // Both still to run: keep the checkpoint that got further.

@@ -1,6 +1,7 @@
--- granstudy results database, schema version 2 (PRAGMA user_version = 2).
+-- granstudy results database, schema version 3 (PRAGMA user_version = 3).
 -- A new database is created from this file; an older one is migrated by
--- db/migrations/ (version 1 -> 2: the stall rule, db/migrations/2.sql).
+-- db/migrations/ (1 -> 2: the stall rule, 2.sql; 2 -> 3: job history and
+-- progress, 3.sql).
 -- One row per job (a complete parameter set, identified by the hash of its
 -- canonical parameters); studies name sets of jobs; runs record every attempt;
 -- results, distributions and final_grains hold what a finished job measured.
@@ -116,3 +117,41 @@ CREATE TABLE final_grains (
   vx REAL NOT NULL, vy REAL NOT NULL, vz REAL NOT NULL,
   PRIMARY KEY (job_id, id)
 );
+
+-- A job's history: the engine's thermo at its KE checks, decimated so that
+-- each octave of steps keeps at most 128 rows (engine/thermo.hpp), and the
+-- last check. Written with each checkpoint and at the end.
+CREATE TABLE job_history (
+  job_id             TEXT NOT NULL REFERENCES jobs(job_id),
+  step               INTEGER NOT NULL,
+  time               REAL NOT NULL,     -- step dt, sqrt(d/g)
+  ke_per_grain       REAL NOT NULL,     -- mgd
+  rotational_share   REAL NOT NULL,     -- of the KE; 0 on the frictionless fast path
+  contacts_per_grain REAL NOT NULL,     -- touching pairs (bed contacts included) per mobile grain
+  neighbor_builds    INTEGER NOT NULL,  -- Verlet list builds so far
+  PRIMARY KEY (job_id, step)
+) WITHOUT ROWID;
+-- A running job's progress as its owner last wrote it (with each checkpoint);
+-- gone once the job ends or is paused.
+CREATE TABLE job_progress (
+  job_id        TEXT PRIMARY KEY REFERENCES jobs(job_id),
+  step          INTEGER NOT NULL,
+  ke_per_grain  REAL NOT NULL,
+  ke_stop       REAL NOT NULL,
+  steps_per_s   REAL NOT NULL,
+  eta_s         REAL,                    -- NULL: no estimate yet
+  written_at    TEXT NOT NULL
+);
+
+-- Each done or stalled job of each study with every parameter and every
+-- result, one row per (study, job): the join a user's own plot needs
+-- (`granstudy plot --study`). Figures use done jobs only (state = 'done').
+CREATE VIEW study_results AS
+  SELECT s.name AS study, j.job_id, j.N, j.Lx, j.Ly, j.phi_i, j.seed, j.init_ke, j.bed, j.gravity, j.start,
+         j.contact, j.kn, j.kt_ratio, j.eps, j.gamma_n AS gamma_n_given, j.gamma_t, j.mu, j.dt_factor, j.ke_stop,
+         j.max_steps, j.ke_check_every, j.stall_time, j.skin, j.fast_path, j.bulk_bottom, j.bulk_top, j.state,
+         r.coordination_number, r.phi_final, r.n_bulk, r.surface_height, r.bulk_lo, r.bulk_hi, r.contacts,
+         r.bulk_contacts, r.mean_overlap, r.max_overlap, r.sliding_fraction, r.steps, r.ke_per_grain, r.wall_s,
+         r.n_mobile, r.n_bed, r.box_x, r.box_y, r.dt, r.gamma_n
+  FROM studies s JOIN study_jobs sj USING (study_id) JOIN jobs j USING (job_id) JOIN results r USING (job_id)
+  WHERE j.state IN ('done', 'stalled');

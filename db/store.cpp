@@ -147,6 +147,14 @@ std::optional<Claim> claim_next(Database& db, std::int64_t study_id, const std::
       }
     }
     {
+      // The history goes on from where the job resumes; rows past it were
+      // written by a run whose checkpoint is not the one resumed.
+      Stmt h = db.prepare("DELETE FROM job_history WHERE job_id = ?1 AND step > ?2");
+      h.bind(1, claim->job_id).bind(2, claim->start_step).run();
+      Stmt pr = db.prepare("DELETE FROM job_progress WHERE job_id = ?1");
+      pr.bind(1, claim->job_id).run();
+    }
+    {
       // A job that died while running left its run row open: close it.
       Stmt close = db.prepare(
           "UPDATE runs SET status = 'interrupted', reason = 'owner died or lease expired', ended_at = ?2 "
@@ -195,6 +203,42 @@ bool save_checkpoint(Database& db, const std::string& job_id, const std::string&
 }
 
 namespace {
+void insert_history(Database& db, const std::string& job_id, const std::vector<Thermo>& rows) {
+  Stmt st = db.prepare(
+      "INSERT OR REPLACE INTO job_history(job_id, step, time, ke_per_grain, rotational_share, contacts_per_grain, "
+      "neighbor_builds) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+  for (const Thermo& t : rows) {
+    st.reset();
+    st.bind(1, job_id).bind(2, t.step).bind(3, t.time).bind(4, t.ke_per_grain).bind(5, t.rotational_share);
+    st.bind(6, t.contacts_per_grain).bind(7, t.neighbor_builds).run();
+  }
+}
+
+void clear_progress(Database& db, const std::string& job_id) {
+  Stmt st = db.prepare("DELETE FROM job_progress WHERE job_id = ?1");
+  st.bind(1, job_id).run();
+}
+}  // namespace
+
+bool record_progress(Database& db, const std::string& job_id, const std::string& owner,
+                     const std::vector<Thermo>& rows, const JobProgress& now) {
+  bool ours = false;
+  db.transaction([&] {
+    ours = holds_claim(db, job_id, owner);
+    if (!ours) return;
+    insert_history(db, job_id, rows);
+    Stmt st = db.prepare(
+        "INSERT OR REPLACE INTO job_progress(job_id, step, ke_per_grain, ke_stop, steps_per_s, eta_s, written_at) "
+        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+    st.bind(1, job_id).bind(2, now.step).bind(3, now.ke_per_grain).bind(4, now.ke_stop).bind(5, now.steps_per_s);
+    if (now.eta_s && std::isfinite(*now.eta_s)) st.bind(6, *now.eta_s);
+    else st.bind_null(6);
+    st.bind(7, now_iso8601()).run();
+  });
+  return ours;
+}
+
+namespace {
 void close_run(Database& db, std::int64_t run_id, const Attempt& a) {
   Stmt st = db.prepare(
       "UPDATE runs SET status = ?2, reason = ?3, ended_at = ?4, steps = ?5, wall_s = ?6, "
@@ -215,6 +259,7 @@ bool release_job(Database& db, const Claim& claim, const std::string& owner, con
     ours = holds_claim(db, claim.job_id, owner);
     if (!ours) return;
     close_run(db, claim.run_id, attempt);
+    clear_progress(db, claim.job_id);
     Stmt st = db.prepare(
         "UPDATE jobs SET state = 'pending', claimed_by = NULL, lease_expires = NULL "
         "WHERE job_id = ?1 AND claimed_by = ?2");
@@ -229,6 +274,8 @@ bool finish_job(Database& db, const Claim& claim, const std::string& owner, cons
     ours = holds_claim(db, claim.job_id, owner);
     if (!ours) return;
     close_run(db, claim.run_id, f.attempt);
+    insert_history(db, claim.job_id, f.history);
+    clear_progress(db, claim.job_id);
     const JobState state = job_state_after(f.attempt.status);
     {
       Stmt st = db.prepare(
@@ -392,6 +439,71 @@ std::vector<EndedJob> jobs_ended_as(Database& db, JobState state, const std::opt
   else st.bind_null(1);
   st.bind(2, std::string(to_string(state)));
   while (st.step()) out.push_back({st.text(0), st.text(1)});
+  return out;
+}
+
+namespace {
+// A table of a newer schema is absent from an older database opened read-only.
+bool has_table(Database& db, const char* name) {
+  Stmt st = db.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?1");
+  st.bind(1, std::string(name));
+  st.step();
+  return st.int64(0) != 0;
+}
+}  // namespace
+
+std::vector<Thermo> job_history(Database& db, const std::string& job_id) {
+  std::vector<Thermo> out;
+  if (!has_table(db, "job_history")) return out;
+  Stmt st = db.prepare(
+      "SELECT step, time, ke_per_grain, rotational_share, contacts_per_grain, neighbor_builds FROM job_history "
+      "WHERE job_id = ?1 ORDER BY step");
+  st.bind(1, job_id);
+  while (st.step())
+    out.push_back({st.int64(0), st.real(1), st.real(2), st.real(3), st.real(4), st.int64(5)});
+  return out;
+}
+
+std::vector<LiveJob> live_jobs(Database& db, const std::optional<std::string>& study) {
+  std::vector<LiveJob> out;
+  const std::string in_study =
+      "(?1 IS NULL OR j.job_id IN (SELECT job_id FROM study_jobs sj JOIN studies s USING (study_id) WHERE s.name = ?1))";
+  {
+    const bool progress = has_table(db, "job_progress");
+    Stmt st = db.prepare(std::string("SELECT j.job_id, ") +
+                         (progress ? "p.step, p.ke_per_grain, p.ke_stop, p.steps_per_s, p.eta_s, p.written_at "
+                                     "FROM jobs j LEFT JOIN job_progress p USING (job_id) "
+                                   : "NULL, NULL, NULL, NULL, NULL, NULL FROM jobs j ") +
+                         "WHERE j.state = 'running' AND " + in_study + " ORDER BY j.job_id");
+    if (study) st.bind(1, *study);
+    else st.bind_null(1);
+    while (st.step()) {
+      LiveJob l;
+      l.job_id = st.text(0);
+      l.running = true;
+      if (!st.is_null(1)) {
+        JobProgress p;
+        p.step = st.int64(1);
+        p.ke_per_grain = st.real(2);
+        p.ke_stop = st.real(3);
+        p.steps_per_s = st.real(4);
+        if (!st.is_null(5)) p.eta_s = st.real(5);
+        l.progress = p;
+        l.written_at = st.text(6);
+      }
+      out.push_back(std::move(l));
+    }
+  }
+  Stmt st = db.prepare("SELECT j.job_id, c.step FROM jobs j JOIN checkpoints c USING (job_id) "
+                       "WHERE j.state = 'pending' AND c.final = 0 AND " + in_study + " ORDER BY j.job_id");
+  if (study) st.bind(1, *study);
+  else st.bind_null(1);
+  while (st.step()) {
+    LiveJob l;
+    l.job_id = st.text(0);
+    l.paused_at = st.int64(1);
+    out.push_back(std::move(l));
+  }
   return out;
 }
 

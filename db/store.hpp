@@ -15,6 +15,7 @@
 #include "engine/measure.hpp"
 #include "engine/params.hpp"
 #include "engine/state.hpp"
+#include "engine/thermo.hpp"
 
 namespace granstudy::db {
 
@@ -49,6 +50,7 @@ struct Attempt {
 
 struct Finished {
   Attempt attempt;
+  std::vector<Thermo> history;               // rows not yet written, the last check included
   double total_wall_s = 0.0;
   double ke_per_grain = 0.0, dt = 0.0, gamma_n = 0.0;
   std::optional<Measurements> measurements;  // for converged and stalled jobs
@@ -83,6 +85,33 @@ std::optional<Claim> claim_next(Database& db, std::int64_t study_id, const std::
 // Store a checkpoint and renew the lease; false if the job is no longer ours.
 bool save_checkpoint(Database& db, const std::string& job_id, const std::string& owner, std::int64_t step,
                      const std::string& blob, double lease_s);
+
+// A running job's progress, as its owner writes it with each checkpoint.
+struct JobProgress {
+  std::int64_t step = 0;
+  double ke_per_grain = 0.0, ke_stop = 0.0, steps_per_s = 0.0;
+  std::optional<double> eta_s;  // none: no estimate yet
+};
+
+// Append history rows (job_history) and set the job's progress, in one
+// transaction; false, and nothing written, if the job is no longer ours.
+bool record_progress(Database& db, const std::string& job_id, const std::string& owner,
+                     const std::vector<Thermo>& rows, const JobProgress& now);
+
+// A job's history, by step (empty for a job without one, or a database of
+// schema 2 opened read-only).
+std::vector<Thermo> job_history(Database& db, const std::string& job_id);
+
+// The jobs that are running (with the progress their owners last wrote, if
+// any yet) or paused (pending with a checkpoint), of one study or of all.
+struct LiveJob {
+  std::string job_id;
+  bool running = false;
+  std::optional<JobProgress> progress;  // running: as written at written_at
+  std::string written_at;
+  std::int64_t paused_at = 0;           // not running: the checkpoint's step
+};
+std::vector<LiveJob> live_jobs(Database& db, const std::optional<std::string>& study);
 
 // Give a paused job back (pending), closing its run row as interrupted.
 // False, and nothing written, if the job is no longer ours.

@@ -104,4 +104,11 @@ double ke_per_grain(const GrainState& s, bool tangential) {
   return ke / static_cast<double>(s.n_mobile);
 }
 
+double rotational_ke_per_grain(const GrainState& s) {
+  if (s.n_mobile == 0) return 0.0;
+  double ke = 0.0;
+  for (std::size_t i = 0; i < s.n_mobile; ++i) ke += 0.5 * sphere_inertia(s.mass[i], s.radius[i]) * norm2(s.omega[i]);
+  return ke / static_cast<double>(s.n_mobile);
+}
+
 }  // namespace granstudy

@@ -22,5 +22,7 @@ void final_integrate(GrainState& s, double dt, bool tangential, SimdPath path = 
 // Kinetic energy per mobile grain, translational + rotational when the grains
 // rotate (docs/model.md "Stopping").
 double ke_per_grain(const GrainState& s, bool tangential);
+// Its rotational part alone.
+double rotational_ke_per_grain(const GrainState& s);
 
 }  // namespace granstudy

@@ -1,5 +1,6 @@
 #include "engine/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -101,6 +102,19 @@ void Simulation::advance() {
 
 double Simulation::ke_per_grain() const { return granstudy::ke_per_grain(state_, force_.tangential); }
 
+Thermo Simulation::thermo() const {
+  Thermo t;
+  t.step = step_;
+  t.time = static_cast<double>(step_) * force_.contact.dt;
+  t.ke_per_grain = ke_per_grain();
+  const double n = static_cast<double>(std::max<std::size_t>(state_.n_mobile, 1));
+  if (force_.tangential && t.ke_per_grain > 0.0)
+    t.rotational_share = rotational_ke_per_grain(state_) / t.ke_per_grain;
+  t.contacts_per_grain = static_cast<double>(nl_.touching) / n;
+  t.neighbor_builds = nl_.builds;
+  return t;
+}
+
 std::string Simulation::failure_reason() const {
   for (std::size_t i = 0; i < state_.n_mobile; ++i) {
     const Vec3& q = state_.x[i];
@@ -160,6 +174,7 @@ RunResult Simulation::run(const RunControl& control) {
       pr.ke_stop = params_.ke_stop;
       pr.elapsed_s = std::chrono::duration<double>(clock::now() - t0).count();
       pr.steps_per_second = pr.elapsed_s > 0 ? static_cast<double>(step_ - step0) / pr.elapsed_s : 0.0;
+      pr.thermo = thermo();
       if (!control.on_check(pr)) return finish(RunStatus::interrupted, "paused");
     }
   }

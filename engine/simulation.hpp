@@ -20,6 +20,7 @@
 #include "engine/simd.hpp"
 #include "engine/stall.hpp"
 #include "engine/state.hpp"
+#include "engine/thermo.hpp"
 
 namespace granstudy {
 
@@ -32,6 +33,7 @@ struct RunProgress {
   double ke_stop = 0.0;
   double steps_per_second = 0.0;  // over this call of run()
   double elapsed_s = 0.0;         // over this call of run()
+  Thermo thermo;                  // the check's row of the job's history
 };
 
 struct RunControl {
@@ -84,6 +86,8 @@ class Simulation {
   // Charge each stage's time to `profile` from now on (nullptr: stop; the default).
   void set_profile(StageProfile* profile) { profile_ = profile; }
   double ke_per_grain() const;
+  // The thermo of the current state (a history row; engine/thermo.hpp).
+  Thermo thermo() const;
   double wall_seconds() const { return wall_s_; }
 
   // The complete state as a versioned, checksummed binary blob, and back.

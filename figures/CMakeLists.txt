@@ -11,7 +11,8 @@ foreach(q ${query_files})
 endforeach()
 configure_file(queries_sql.hpp.in ${PROJECT_BINARY_DIR}/generated/figures/queries_sql.hpp @ONLY)
 
-add_library(granstudy_figures figures.cpp plot.cpp packing.cpp hard_sphere.cpp pile.cpp accuracy.cpp fit.cpp)
+add_library(granstudy_figures figures.cpp plot.cpp packing.cpp hard_sphere.cpp pile.cpp accuracy.cpp fit.cpp
+  user_plots.cpp)
 add_library(granstudy::figures ALIAS granstudy_figures)
 target_include_directories(granstudy_figures PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(granstudy_figures PUBLIC granstudy::engine granstudy::common granstudy::study granstudy::db Eigen3::Eigen

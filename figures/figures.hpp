@@ -24,6 +24,28 @@ int draw(const std::string& name, const FigureOptions& opt);
 // Draw every figure whose jobs are all done; name the others and what they miss.
 int draw_all(const FigureOptions& opt);
 
+// `granstudy plot JOB`: a job's history, KE per grain against time (log y),
+// with ke_stop and the stall window marked: OUT.csv, OUT.png, OUT.svg.
+struct HistoryPlotOptions {
+  std::string db_path, job;  // job: its identity or a unique prefix
+  std::string out_path;      // without extension; default history-<job>
+  std::string gnuplot = "gnuplot";
+  std::FILE* out = stdout;
+};
+int plot_history(const HistoryPlotOptions& opt);
+
+// `granstudy plot --study S --x KEY --y COLUMN [--by KEY]`: a result against a
+// parameter over a study's done jobs, one series per value of --by, each
+// point the mean ± standard error over seeds (the other parameters must agree
+// within a point): OUT.csv, OUT.png, OUT.svg.
+struct StudyPlotOptions {
+  std::string db_path, study, x, y, by;
+  std::string out_path;  // without extension; default <study>-<y>-<x>
+  std::string gnuplot = "gnuplot";
+  std::FILE* out = stdout;
+};
+int plot_study(const StudyPlotOptions& opt);
+
 // The embedded SQL of a figure's query.
 std::string query_text(const std::string& name);
 

@@ -56,8 +56,9 @@ void write_dat(const fs::path& path, const std::vector<Series>& series);
 std::string fmt(double x, const char* f = "%.4g");
 std::string quote(const std::string& s);
 // A gnuplot script drawing the same body to PNG and to SVG, run.
+// `made_by`: the command the script's first line names (default `granstudy figure NAME`).
 void write_and_plot(const FigureOptions& opt, const std::string& name, const std::string& body,
-                    const std::string& size = "900,650");
+                    const std::string& size = "900,650", const std::string& made_by = "");
 // Plot commands for every series of a .dat file.
 std::string plot_series(const std::string& dat, const std::vector<Series>& series, const std::string& with,
                         bool errors);

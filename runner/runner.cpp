@@ -23,6 +23,7 @@
 #include "engine/checkpoint.hpp"
 #include "engine/measure.hpp"
 #include "engine/simulation.hpp"
+#include "runner/ke_trend.hpp"
 #include "runner/signals.hpp"
 #include "runner/sweep_progress.hpp"
 #include "runner/writer.hpp"
@@ -163,24 +164,42 @@ class JobRun {
     return Simulation(p);
   }
 
-  // At each KE check: show it, stop on a signal or a storage fault, checkpoint when due.
+  // At each KE check: keep its history row if the history keeps it (and
+  // the last one, for the end), show it, stop on a signal or a storage
+  // fault, checkpoint when due: the checkpoint, the history rows since the
+  // last one and the job's progress in the database.
   bool on_check(const Simulation& sim, const RunProgress& pr) {
+    if (history_keeps(pr.step / every_)) rows_.push_back(pr.thermo);
+    trend_.add(pr.step, pr.ke_per_grain);
+    progress_ = {pr.step, pr.ke_per_grain, pr.ke_stop, pr.steps_per_second,
+                 trend_.eta_s(pr.ke_per_grain, pr.ke_stop, pr.steps_per_second)};
     cx_.progress.job_checked(worker_, pr);
     if (stop_signal() != 0 || cx_.storage.failed) return false;
     if (std::chrono::duration<double>(clock_type::now() - last_checkpoint_).count() < cx_.opt.checkpoint_every)
       return true;
     const std::string blob = sim.checkpoint();
     const bool ours = store(cx_, [&](db::Database& d) {
-      return db::save_checkpoint(d, claim_.job_id, cx_.owner, sim.steps(), blob, cx_.lease_s);
+      return db::record_progress(d, claim_.job_id, cx_.owner, rows_, progress_) &&
+             db::save_checkpoint(d, claim_.job_id, cx_.owner, sim.steps(), blob, cx_.lease_s);
     });
+    rows_.clear();
     last_checkpoint_ = clock_type::now();
     lost_ = !ours;
     return ours;
   }
 
+  // The rows still to write, with the job's last state (its final check) at the end.
+  std::vector<Thermo> rows_with(const Thermo& last) const {
+    std::vector<Thermo> rows = rows_;
+    if (rows.empty() || rows.back().step != last.step) rows.push_back(last);
+    return rows;
+  }
+
   Exit run() {
     start_step_ = claim_.start_step;
-    Simulation sim = start(params_from_json(claim_.params));
+    const SimParams p = params_from_json(claim_.params);
+    every_ = std::max<std::int64_t>(p.ke_check_every, 1);
+    Simulation sim = start(p);
     last_checkpoint_ = clock_type::now();
     RunControl control;
     control.on_check = [&](const RunProgress& pr) { return on_check(sim, pr); };
@@ -206,7 +225,8 @@ class JobRun {
     const std::string blob = sim.checkpoint();
     const bool ours = store(cx_, [&](db::Database& d) {
       f_.attempt.reason = "stopped by signal " + std::to_string(stop_signal());
-      return db::save_checkpoint(d, claim_.job_id, cx_.owner, sim.steps(), blob, cx_.lease_s) &&
+      return db::record_progress(d, claim_.job_id, cx_.owner, rows_, progress_) &&
+             db::save_checkpoint(d, claim_.job_id, cx_.owner, sim.steps(), blob, cx_.lease_s) &&
              db::release_job(d, claim_, cx_.owner, f_.attempt);
     });
     paused_at_ = sim.steps();
@@ -232,6 +252,7 @@ class JobRun {
         f_.final_state = nullptr;
       }
     f_.final_checkpoint = sim.checkpoint();
+    f_.history = rows_with(sim.thermo());
     // False: our lease ran out (this process was stopped) and another took
     // the job over; its holder writes the results, not us.
     const bool ours = store(cx_, [&](db::Database& d) { return db::finish_job(d, claim_, cx_.owner, f_); });
@@ -258,6 +279,10 @@ class JobRun {
   const db::Claim& claim_;
   clock_type::time_point t0_, last_checkpoint_{};
   db::Finished f_;
+  std::vector<Thermo> rows_;  // history rows not yet written
+  KeTrend trend_;
+  db::JobProgress progress_;
+  std::int64_t every_ = 1;
   std::string restarted_;
   std::int64_t start_step_ = 0, paused_at_ = 0;
   bool lost_ = false;

@@ -146,3 +146,7 @@ set_tests_properties(build.install PROPERTIES PASS_REGULAR_EXPRESSION "4 of 4 jo
 add_test(NAME cli.one_job_is_singular
   COMMAND ${GS} run ${CMAKE_CURRENT_SOURCE_DIR}/data/one_job.json --dry-run --db ${CMAKE_CURRENT_BINARY_DIR}/one_job_none.db)
 set_tests_properties(cli.one_job_is_singular PROPERTIES PASS_REGULAR_EXPRESSION "study one: 1 job \\(database.*1 of 1 job would run")
+# A job's history and progress: status while running and paused, simulate --log, plot JOB and plot --study.
+add_test(NAME run.history_and_progress
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_history.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_history)
+set_tests_properties(run.history_and_progress PROPERTIES TIMEOUT 300)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Kill a sweep with SIGKILL mid-run (twice), stop it with SIGTERM once, resume,
-# and check that the results equal an uninterrupted run's bit for bit and that
+# and check that the results (and each job's history) equal an uninterrupted
+# run's bit for bit and that
 # the database is intact.
 set -euo pipefail
 GS=$1
@@ -15,6 +16,7 @@ fingerprint() {
   q "$1" "SELECT job_id, coordination_number, phi_final, n_bulk, steps, contacts, mean_overlap FROM results ORDER BY job_id"
   q "$1" "SELECT job_id, id, x, y, z, vx, vy, vz FROM final_grains ORDER BY job_id, id"
   q "$1" "SELECT job_id, kind, bin, value FROM distributions ORDER BY job_id, kind, bin"
+  q "$1" "SELECT job_id, step, time, ke_per_grain, rotational_share, contacts_per_grain, neighbor_builds FROM job_history ORDER BY job_id, step"
 }
 
 "$GS" run tiny.json --db straight.db --jobs 2 --quiet > /dev/null

@@ -44,7 +44,11 @@ before=$(sqlite3 merged.db .dump | md5sum)  # (with the one-process run's runs a
 "$GS" merge merged.db --into slim.db --results-only > /dev/null 2>&1 || fail "results-only merge failed"
 [[ $(sqlite3 slim.db "SELECT (SELECT count(*) FROM checkpoints) + (SELECT count(*) FROM final_grains)") == 0 ]] ||
   fail "a results-only file holds states"
-[[ $(stat -c %s slim.db) -lt $(( $(stat -c %s merged.db) / 2 )) ]] || fail "the results-only file is not smaller"
+# (It keeps results, distributions and each job's history: 0.55 of the full
+# file for these 300-grain jobs, whose states are small; ~0.1 for the paper's.)
+[[ $(stat -c %s slim.db) -lt $(( $(stat -c %s merged.db) * 6 / 10 )) ]] || fail "the results-only file is not smaller"
+[[ $(sqlite3 slim.db "SELECT count(*) FROM job_history") == $(sqlite3 merged.db "SELECT count(*) FROM job_history") ]] ||
+  fail "the results-only file lost the jobs' history"
 bash "$SRC/tests/science_tables.sh" slim.db | grep -v '^grain|\|^final_state|' > slim.txt
 grep -v '^grain|\|^final_state|' single.txt > single_results.txt
 cmp -s slim.txt single_results.txt || fail "the results-only file's results differ from a one-process run"

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The science tables of a granstudy database as sorted text, for comparing a
-# merged database with a one-process run: everything a job computed, none of
+# merged database with a one-process run: everything a job computed (its
+# history too), none of
 # the provenance (creation times, wall times, owners, leases, the runs table).
 #   tests/science_tables.sh FILE.db
 set -euo pipefail
@@ -16,6 +17,8 @@ SELECT 'result', job_id, coordination_number, phi_final, n_bulk, surface_height,
        dt, gamma_n FROM results ORDER BY job_id;
 SELECT 'dist', job_id, kind, bin, lo, hi, value FROM distributions ORDER BY job_id, kind, bin;
 SELECT 'grain', job_id, id, type, x, y, z, radius, vx, vy, vz FROM final_grains ORDER BY job_id, id;
+SELECT 'history', job_id, step, time, ke_per_grain, rotational_share, contacts_per_grain, neighbor_builds
+FROM job_history ORDER BY job_id, step;
 -- The final state without the wall time in it (engine/checkpoint.hpp: 20 header bytes, then the
 -- parameters' u64 length L and JSON, the step, the wall time, the state; an 8-byte checksum last).
 WITH c AS (

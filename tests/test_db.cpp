@@ -113,7 +113,9 @@ TEST(Database, MigratesAVersionOneDatabase) {
     EXPECT_EQ(count(v1, "PRAGMA user_version"), 1);
   }
   Database d(t.path, OpenMode::read_write);
-  EXPECT_EQ(count(d, "PRAGMA user_version"), 2);
+  EXPECT_EQ(count(d, "PRAGMA user_version"), kSchemaVersion);
+  EXPECT_EQ(count(d, "SELECT count(*) FROM job_history"), 0);  // version 3: the tables exist, no history yet
+  EXPECT_EQ(count(d, "SELECT count(*) FROM job_progress"), 0);
   EXPECT_EQ(count(d, "SELECT count(*) FROM jobs WHERE state = 'done' AND stall_time = 100"), 2);
   EXPECT_EQ(count(d, "SELECT count(*) FROM runs WHERE status = 'converged'"), 2);
   EXPECT_EQ(count(d, "SELECT count(*) FROM results"), 2);

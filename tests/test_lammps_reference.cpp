@@ -239,7 +239,7 @@ TEST_P(LammpsReference, ForcesTorquesAndHistoryAreLammps) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, LammpsReference, ::testing::ValuesIn(kCases),
-                         [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
+                         [](const ::testing::TestParamInfo<Case>& param) { return std::string(param.param.name); });
 
 }  // namespace
 }  // namespace granstudy

@@ -188,3 +188,37 @@ TEST(Stall, CheckpointWithAnImpossibleWatchIsRejected) {
 
 }  // namespace
 }  // namespace granstudy
+
+namespace granstudy {
+namespace {
+
+// A job's history keeps every one of its first 256 KE checks, then 128 per
+// octave of checks, evenly spaced: bounded, and the same rows however the
+// job was interrupted (the rule looks only at the check's number).
+TEST(History, KeepsEveryEarlyCheckThen128PerOctave) {
+  std::int64_t kept = 0;
+  for (std::int64_t k = 0; k < 256; ++k) EXPECT_TRUE(history_keeps(k)) << k;
+  for (int octave = 0; octave < 12; ++octave) {
+    const std::int64_t lo = 256LL << octave, hi = 512LL << octave;
+    std::int64_t in_octave = 0, last = -1;
+    for (std::int64_t k = lo; k < hi; ++k) {
+      if (!history_keeps(k)) continue;
+      ++in_octave;
+      if (last >= 0) {
+        EXPECT_EQ(k - last, 2LL << octave) << "uneven spacing in octave " << octave;
+      }
+      last = k;
+    }
+    EXPECT_EQ(in_octave, 128) << "octave " << octave;
+    kept += in_octave;
+  }
+  EXPECT_EQ(kept, 12 * 128);
+  // 10^5 checks (10^8 steps at the default ke_check_every): ~1300 rows.
+  std::int64_t rows = 0;
+  for (std::int64_t k = 0; k <= 100000; ++k) rows += history_keeps(k);
+  EXPECT_LE(rows, 256 + 128 * 9);
+  EXPECT_GE(rows, 256 + 128 * 8);
+}
+
+}  // namespace
+}  // namespace granstudy

@@ -1,0 +1,37 @@
+// An ETA for a settling job: log KE extrapolated linearly in steps to
+// log ke_stop over the recent KE checks (KE falls roughly exponentially once
+// a pile is dense). The board shows it; the owner writes it to job_progress.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <deque>
+#include <utility>
+
+namespace granstudy::runner {
+
+class KeTrend {
+ public:
+  void add(std::int64_t step, double ke) {
+    if (ke > 0) history_.emplace_back(static_cast<double>(step), std::log(ke));
+    while (history_.size() > 50) history_.pop_front();
+  }
+  // Seconds to ke_stop at steps_per_s; NaN when there is no falling trend yet.
+  double eta_s(double ke, double ke_stop, double steps_per_s) const {
+    if (history_.size() < 5 || steps_per_s <= 0 || ke <= 0 || ke_stop <= 0) return NAN;
+    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (const auto& [x, y] : history_) {
+      n += 1; sx += x; sy += y; sxx += x * x; sxy += x * y;
+    }
+    const double den = n * sxx - sx * sx;
+    if (den <= 0) return NAN;
+    const double slope = (n * sxy - sx * sy) / den;
+    if (slope >= 0) return NAN;
+    return (std::log(ke) - std::log(ke_stop)) / -slope / steps_per_s;
+  }
+
+ private:
+  std::deque<std::pair<double, double>> history_;  // (step, log KE)
+};
+
+}  // namespace granstudy::runner
