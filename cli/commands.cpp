@@ -157,6 +157,27 @@ constexpr const char* kParamsHelp =
     "Lists every parameter key a study or `--set` takes: its name, type and meaning with its\n"
     "default. --json prints the defaults as one JSON object (every key), as a study's jobs store them.\n";
 
+constexpr const char* kStudiesHelp =
+    "usage: granstudy studies [--db FILE]\n"
+    "\n"
+    "Every study in the database: its jobs by state (done, stalled, failed, still to run), the CPU\n"
+    "hours of every attempt at them (one core per job), how many jobs left it since (an edited\n"
+    "study file: they are kept in the study_jobs_left table) and when it last ran.\n";
+
+constexpr const char* kForgetHelp =
+    "usage: granstudy forget STUDY [--db FILE]\n"
+    "\n"
+    "Removes a study (by name) and its membership from the database; its jobs and their results\n"
+    "stay, in any other study that shares them, else as jobs of no study until `granstudy gc`.\n"
+    "Says how many jobs it unlinked.\n";
+
+constexpr const char* kGcHelp =
+    "usage: granstudy gc [--db FILE] [--dry-run]\n"
+    "\n"
+    "Deletes the jobs that belong to no study (forgotten, or left by an edited study file) and are\n"
+    "not running, with their runs, results, distributions, final grains, checkpoints and history.\n"
+    "Says what it deletes; --dry-run says what it would delete and deletes nothing.\n";
+
 constexpr const char* kPlotHelp =
     "usage: granstudy plot JOB [--db FILE] [--out PATH]\n"
     "       granstudy plot --study S --x KEY --y COLUMN [--by KEY] [--db FILE] [--out PATH]\n"
@@ -176,6 +197,9 @@ constexpr const char* kPlotHelp =
 const std::vector<Command> kCommands = {
     {"run", "run a study (a grid of simulations) into the SQLite database, resumably", kRunHelp, cmd_run},
     {"status", "jobs by state, per study, and why failed or stalled ones ended", kStatusHelp, cmd_status},
+    {"studies", "every study with its jobs by state and CPU hours", kStudiesHelp, cmd_studies},
+    {"forget", "remove a study and its membership (its jobs stay until gc)", kForgetHelp, cmd_forget},
+    {"gc", "delete the jobs that belong to no study, and say what goes", kGcHelp, cmd_gc},
     {"query", "one read-only SQL statement on the database, as csv, tsv, json or a table", kQueryHelp, cmd_query},
     {"export", "a job's final configuration as a LAMMPS dump or CSV", kExportHelp, cmd_export},
     {"slurm", "run a study on a Slurm cluster as a job array: submit, status, resubmit", kSlurmHelp, cmd_slurm},

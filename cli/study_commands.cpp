@@ -16,6 +16,7 @@
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "common/csv.hpp"
+#include "common/text.hpp"
 #include "common/files.hpp"
 #include "db/database.hpp"
 #include "db/store.hpp"
@@ -261,6 +262,75 @@ int cmd_export(int argc, char** argv) {
       common::write_atomically(out_path, os.str());
       std::fprintf(stderr, "wrote %s (%zu grains of job %s)\n", out_path.c_str(), s.size(), job.c_str());
     }
+    return 0;
+  } catch (const std::exception& e) {
+    return error(e);
+  }
+}
+
+int cmd_studies(int argc, char** argv) {
+  try {
+    Args a(argc, argv, 2);
+    if (a.flag("help")) return show_help("studies");
+    const std::string path = a.value("db", db::default_db_path());
+    a.finish();
+    db::Database d(path, db::OpenMode::read_only);
+    const auto all = db::study_summaries(d);
+    if (all.empty()) {
+      std::printf("%s: no studies\n", path.c_str());
+      return 0;
+    }
+    using db::JobState;
+    std::printf("%-24s %6s %6s %7s %6s %7s %8s  %-10s %s\n", "study", "jobs", "done", "stalled", "failed", "to run",
+                "CPU h", "left it", "last run");
+    for (const auto& s : all) {
+      const std::size_t to_run = s.states.total() - s.states.ended();
+      std::printf("%-24s %6zu %6zu %7zu %6zu %7zu %8.2f  %-10zu %s\n", s.name.c_str(), s.states.total(),
+                  s.states[JobState::done], s.states[JobState::stalled], s.states[JobState::failed], to_run,
+                  s.cpu_hours, s.left, s.updated_at.c_str());
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    return error(e);
+  }
+}
+
+int cmd_forget(int argc, char** argv) {
+  try {
+    Args a(argc, argv, 2);
+    if (a.flag("help")) return show_help("forget");
+    const std::string path = a.value("db", db::default_db_path());
+    const auto pos = a.positionals();
+    a.finish();
+    if (pos.size() != 1) throw UsageError("forget needs one STUDY (its name, as `granstudy studies` lists it)");
+    db::check_database_path(path);
+    if (!std::filesystem::exists(path)) throw UsageError("no database " + path);
+    db::Database d(path, db::OpenMode::read_write);
+    const std::size_t n = db::forget_study(d, pos[0]);
+    std::printf("forgot study %s: %s unlinked from it; their results stay (shared ones stay in their other "
+                "studies; `granstudy gc` removes jobs of no study)\n",
+                pos[0].c_str(), common::count_of(n, "job").c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    return error(e);
+  }
+}
+
+int cmd_gc(int argc, char** argv) {
+  try {
+    Args a(argc, argv, 2);
+    if (a.flag("help")) return show_help("gc");
+    const std::string path = a.value("db", db::default_db_path());
+    const bool dry = a.flag("dry-run");
+    a.finish();
+    db::check_database_path(path);
+    if (!std::filesystem::exists(path)) throw UsageError("no database " + path);
+    db::Database d(path, dry ? db::OpenMode::read_only : db::OpenMode::read_write);
+    const db::GcReport r = db::collect_orphans(d, dry);
+    std::printf("%s %s of no study: %s, %s, %s, %zu history rows%s\n", dry ? "would delete" : "deleted",
+                common::count_of(r.jobs, "job").c_str(), common::count_of(r.runs, "run").c_str(),
+                common::count_of(r.results, "result").c_str(), common::count_of(r.checkpoints, "checkpoint").c_str(),
+                r.history_rows, dry ? " (dry run: nothing deleted)" : "");
     return 0;
   } catch (const std::exception& e) {
     return error(e);

@@ -32,6 +32,8 @@ void SweepBoard::sweep_started(const runner::SweepStart& s) {
   total_ = s.jobs;
   counts_ = s.states;
   concurrency_ = static_cast<std::size_t>(std::max(1, s.concurrency));
+  if (const std::string changed = runner::describe_change(s.study, s.change); !changed.empty())
+    std::fprintf(out_, "%s\n", changed.c_str());
   if (s.retried > 0)
     std::fprintf(out_, "study %s: %zu %s %s made pending, to run again from step 0\n", s.study.c_str(), s.retried,
                  s.retried_what.c_str(), s.retried == 1 ? "job" : "jobs");

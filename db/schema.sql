@@ -155,3 +155,12 @@ CREATE VIEW study_results AS
          r.n_mobile, r.n_bed, r.box_x, r.box_y, r.dt, r.gamma_n
   FROM studies s JOIN study_jobs sj USING (study_id) JOIN jobs j USING (job_id) JOIN results r USING (job_id)
   WHERE j.state IN ('done', 'stalled');
+
+-- Jobs that left a study (its file no longer holds them), with when: the old
+-- membership stays queryable; a job that comes back joins again.
+CREATE TABLE study_jobs_left (
+  study_id  INTEGER NOT NULL REFERENCES studies(study_id),
+  job_id    TEXT NOT NULL REFERENCES jobs(job_id),
+  left_at   TEXT NOT NULL,
+  PRIMARY KEY (study_id, job_id)
+) WITHOUT ROWID;

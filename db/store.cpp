@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <set>
 #include <unordered_map>
 #include <unordered_set>
@@ -31,10 +32,49 @@ void bind_json(Stmt& st, int i, const nlohmann::json& v) {
 
 }  // namespace
 
-std::int64_t register_study(Database& db, const StudyRecord& study, const std::vector<JobRecord>& jobs, bool whole) {
+namespace {
+
+// A job's parameters without its step budget, as JSON text: jobs that differ
+// in max_steps alone are the same physics run for longer.
+std::string without_budget(nlohmann::json params) {
+  params.erase("max_steps");
+  return params.dump();
+}
+
+// The jobs that ran out of steps (failed "not_converged") and kept their final
+// state at a KE check, by their parameters without max_steps.
+struct OutOfSteps {
+  std::string job_id;
+  std::int64_t max_steps = 0;
+};
+std::map<std::string, OutOfSteps> out_of_steps(Database& db) {
+  std::map<std::string, OutOfSteps> out;
+  Stmt st = db.prepare(
+      "SELECT j.job_id, j.params_json, j.max_steps FROM jobs j JOIN checkpoints c USING (job_id) "
+      "WHERE j.state = 'failed' AND j.reason LIKE 'not_converged:%' AND c.final = 1 AND c.step = j.max_steps "
+      "AND c.step % j.ke_check_every = 0");
+  while (st.step()) {
+    const std::string key = without_budget(nlohmann::json::parse(st.text(1)));
+    auto& o = out[key];
+    if (st.int64(2) > o.max_steps) o = {st.text(0), st.int64(2)};
+  }
+  return out;
+}
+
+}  // namespace
+
+std::int64_t register_study(Database& db, const StudyRecord& study, const std::vector<JobRecord>& jobs, bool whole,
+                            MembershipChange* change) {
   std::int64_t study_id = 0;
+  MembershipChange ch;
   db.transaction([&] {
     const std::string now = now_iso8601();
+    {
+      Stmt ex = db.prepare("SELECT count(*) FROM studies WHERE name = ?1");
+      ex.bind(1, study.name);
+      ex.step();
+      ch.existed = ex.int64(0) != 0;
+    }
     {
       Stmt st = db.prepare(
           "INSERT INTO studies(name, title, spec_json, created_at, updated_at) VALUES (?1, ?2, ?3, ?4, ?4) "
@@ -58,6 +98,14 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
     sql += ")";
     Stmt ins = db.prepare(sql);
     Stmt link = db.prepare("INSERT OR IGNORE INTO study_jobs(study_id, job_id) VALUES (?1, ?2)");
+    Stmt back = db.prepare("DELETE FROM study_jobs_left WHERE study_id = ?1 AND job_id = ?2");
+    // A new job that is an old one with a larger step budget goes on from
+    // where the old one ran out (its final state, at a KE check: the same
+    // bits as one run with the larger budget).
+    const auto ran_out = out_of_steps(db);
+    Stmt carry = db.prepare(
+        "INSERT INTO checkpoints(job_id, step, final, blob, saved_at) SELECT ?1, step, 0, blob, ?3 "
+        "FROM checkpoints WHERE job_id = ?2 AND final = 1");
     for (const auto& j : jobs) {
       const nlohmann::json params = params_to_json(j.params);
       ins.reset();
@@ -65,8 +113,21 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
       for (std::size_t k = 0; k < table.size(); ++k)
         bind_json(ins, static_cast<int>(k + 4), params.at(std::string(table[k].name)));
       ins.run();
+      if (db.changes() == 1 && !ran_out.empty()) {
+        const auto it = ran_out.find(without_budget(params));
+        if (it != ran_out.end() && it->second.max_steps < j.params.max_steps) {
+          carry.reset();
+          carry.bind(1, j.job_id).bind(2, it->second.job_id).bind(3, now).run();
+          ++ch.continued;
+        }
+      }
       link.reset();
       link.bind(1, study_id).bind(2, j.job_id).run();
+      if (db.changes() == 1) {
+        ++ch.joined;
+        back.reset();
+        back.bind(1, study_id).bind(2, j.job_id).run();
+      }
     }
     if (whole) {
       std::set<std::string> current;
@@ -79,13 +140,117 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
           if (!current.count(linked.text(0))) dropped.push_back(linked.text(0));
       }
       Stmt unlink = db.prepare("DELETE FROM study_jobs WHERE study_id = ?1 AND job_id = ?2");
+      Stmt keep = db.prepare(
+          "INSERT OR REPLACE INTO study_jobs_left(study_id, job_id, left_at) VALUES (?1, ?2, ?3)");
       for (const auto& id : dropped) {
         unlink.reset();
         unlink.bind(1, study_id).bind(2, id).run();
+        keep.reset();
+        keep.bind(1, study_id).bind(2, id).bind(3, now).run();
       }
+      ch.left = dropped.size();
     }
   });
+  if (change) *change = ch;
   return study_id;
+}
+
+MembershipChange membership_change(Database& db, const std::string& study, const std::vector<std::string>& job_ids) {
+  MembershipChange ch;
+  Stmt st = db.prepare("SELECT sj.job_id FROM study_jobs sj JOIN studies s USING (study_id) WHERE s.name = ?1");
+  st.bind(1, study);
+  std::set<std::string> linked;
+  while (st.step()) linked.insert(st.text(0));
+  Stmt ex = db.prepare("SELECT count(*) FROM studies WHERE name = ?1");
+  ex.bind(1, study);
+  ex.step();
+  ch.existed = ex.int64(0) != 0;
+  const std::set<std::string> now(job_ids.begin(), job_ids.end());
+  for (const auto& id : now) ch.joined += !linked.count(id);
+  for (const auto& id : linked) ch.left += !now.count(id);
+  return ch;
+}
+
+std::size_t forget_study(Database& db, const std::string& study) {
+  std::size_t n = 0;
+  db.transaction([&] {
+    Stmt id = db.prepare("SELECT study_id FROM studies WHERE name = ?1");
+    id.bind(1, study);
+    if (!id.step()) throw DbError(db.path() + ": no study " + study + " (granstudy studies lists them)");
+    const std::int64_t sid = id.int64(0);
+    Stmt count = db.prepare("SELECT count(*) FROM study_jobs WHERE study_id = ?1");
+    count.bind(1, sid);
+    count.step();
+    n = static_cast<std::size_t>(count.int64(0));
+    for (const char* t : {"study_jobs", "study_jobs_left", "studies"}) {
+      Stmt del = db.prepare(std::string("DELETE FROM ") + t + " WHERE study_id = ?1");
+      del.bind(1, sid).run();
+    }
+  });
+  return n;
+}
+
+GcReport collect_orphans(Database& db, bool dry_run) {
+  GcReport r;
+  // Jobs in no study, and not running (a job some process holds right now).
+  const char* orphans = "SELECT job_id FROM jobs WHERE state <> 'running' AND job_id NOT IN (SELECT job_id FROM study_jobs)";
+  const auto count = [&](const std::string& table) {
+    Stmt st = db.prepare("SELECT count(*) FROM " + table + " WHERE job_id IN (" + orphans + ")");
+    st.step();
+    return static_cast<std::size_t>(st.int64(0));
+  };
+  db.transaction([&] {
+    r.jobs = count("jobs");
+    r.runs = count("runs");
+    r.results = count("results");
+    r.checkpoints = count("checkpoints");
+    r.history_rows = count("job_history");
+    if (dry_run || r.jobs == 0) return;
+    // The orphans' ids first: deleting their rows one table after another
+    // must not change which jobs they are.
+    db.exec(std::string("CREATE TEMP TABLE gc_jobs AS ") + orphans);
+    for (const char* t : {"job_history", "job_progress", "checkpoints", "final_grains", "distributions", "results",
+                          "runs", "study_jobs_left", "jobs"})
+      db.exec(std::string("DELETE FROM ") + t + " WHERE job_id IN (SELECT job_id FROM temp.gc_jobs)");
+    db.exec("DROP TABLE temp.gc_jobs");
+  });
+  return r;
+}
+
+std::vector<StudySummary> study_summaries(Database& db) {
+  std::vector<StudySummary> out;
+  Stmt st = db.prepare("SELECT study_id, name, coalesce(title, ''), updated_at FROM studies ORDER BY name");
+  Stmt states = db.prepare(
+      "SELECT j.state, count(*) FROM study_jobs sj JOIN jobs j USING (job_id) WHERE sj.study_id = ?1 GROUP BY j.state");
+  Stmt cpu = db.prepare(
+      "SELECT coalesce(sum(r.wall_s), 0) FROM runs r WHERE r.job_id IN (SELECT job_id FROM study_jobs WHERE study_id = ?1)");
+  const bool left_table = [&] {
+    Stmt t = db.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'study_jobs_left'");
+    t.step();
+    return t.int64(0) != 0;
+  }();
+  while (st.step()) {
+    StudySummary s;
+    const std::int64_t sid = st.int64(0);
+    s.name = st.text(1);
+    s.title = st.text(2);
+    s.updated_at = st.text(3);
+    states.reset();
+    states.bind(1, sid);
+    while (states.step()) s.states.add(stored_state(states.text(0)), static_cast<std::size_t>(states.int64(1)));
+    cpu.reset();
+    cpu.bind(1, sid);
+    cpu.step();
+    s.cpu_hours = cpu.real(0) / 3600.0;
+    if (left_table) {
+      Stmt left = db.prepare("SELECT count(*) FROM study_jobs_left WHERE study_id = ?1");
+      left.bind(1, sid);
+      left.step();
+      s.left = static_cast<std::size_t>(left.int64(0));
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
 }
 
 std::size_t retry_ended_jobs(Database& db, std::int64_t study_id, bool failed, bool stalled) {

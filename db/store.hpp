@@ -60,11 +60,43 @@ struct Finished {
 
 // Insert the study (or update its title and spec) and its jobs; returns study_id.
 // With `whole` (the study's complete job list, not a shard's), jobs of an
-// earlier version of the study that the list no longer holds are unlinked
-// from it (their rows and results stay: another study may share them), so
-// that an edited study neither runs nor draws a case it dropped.
+// earlier version of the study that the list no longer holds leave it: they
+// move to study_jobs_left (their rows and results stay: another study may
+// share them; `gc` removes jobs of no study), so that an edited study neither
+// runs nor draws a case it dropped.
+// How a study's job set changed when it was registered (or would change:
+// membership_change, for --dry-run). `continued`: new jobs that are an old
+// job with a larger max_steps, which ran out of steps: they resume from its
+// final state.
+struct MembershipChange {
+  bool existed = false;  // the study was in the database before
+  std::size_t joined = 0, left = 0, continued = 0;
+};
 std::int64_t register_study(Database& db, const StudyRecord& study, const std::vector<JobRecord>& jobs,
-                            bool whole = true);
+                            bool whole = true, MembershipChange* change = nullptr);
+MembershipChange membership_change(Database& db, const std::string& study, const std::vector<std::string>& job_ids);
+
+// `granstudy forget STUDY`: the study and its membership (study_jobs and
+// study_jobs_left) go; its jobs stay, shared or orphaned (gc). Returns how
+// many jobs were its members; DbError for an unknown study.
+std::size_t forget_study(Database& db, const std::string& study);
+
+// `granstudy gc`: the jobs that belong to no study (and are not running),
+// with every row of theirs; with dry_run only counted.
+struct GcReport {
+  std::size_t jobs = 0, runs = 0, results = 0, checkpoints = 0, history_rows = 0;
+};
+GcReport collect_orphans(Database& db, bool dry_run);
+
+// `granstudy studies`: each study with its jobs by state and the CPU time of
+// every attempt at them (hours, one core per job).
+struct StudySummary {
+  std::string name, title, updated_at;
+  StateCounts states;
+  double cpu_hours = 0.0;
+  std::size_t left = 0;  // jobs that left it (study_jobs_left)
+};
+std::vector<StudySummary> study_summaries(Database& db);
 
 // Make the study's failed jobs (and/or its stalled ones) pending again, to run
 // afresh from step 0: their checkpoints go, and a stalled job's measurements

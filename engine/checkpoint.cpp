@@ -223,9 +223,13 @@ Payload checked_payload(std::string_view blob) {
 
 // The parameters a checkpoint was written for, read back through the
 // parameter table: a key added since it was written takes its default.
-std::string stored_params_canonical(const std::string& stored) {
+// The step budget is not the state's: a job that ran out of steps continues
+// from its final state under a larger one (db/store.cpp, register_study).
+std::string stored_params_canonical(const std::string& stored, std::int64_t max_steps) {
   try {
-    return params_to_json(params_from_json(nlohmann::json::parse(stored))).dump();
+    SimParams q = params_from_json(nlohmann::json::parse(stored));
+    q.max_steps = max_steps;
+    return params_to_json(q).dump();
   } catch (const std::exception&) {
     throw CheckpointError("checkpoint parameters are unreadable");
   }
@@ -253,7 +257,7 @@ Simulation Simulation::restore(const SimParams& p, std::string_view blob) {
   if (sum != fnv1a64(blob.substr(0, head + len))) throw CheckpointError("checkpoint checksum mismatch");
   BlobReader r(blob.substr(head, len));
   const std::string stored = r.str();
-  if (stored_params_canonical(stored) != params_to_json(p).dump())
+  if (stored_params_canonical(stored, p.max_steps) != params_to_json(p).dump())
     throw CheckpointError("checkpoint was written for other parameters");
   Simulation sim(p, GrainState{}, false);
   CheckpointAccess::read(sim, r, version);

@@ -303,6 +303,22 @@ void worker(Context& cx, std::size_t worker_index) {
   }
 }
 
+}  // namespace
+
+std::string describe_change(const std::string& study, const db::MembershipChange& c) {
+  if (!c.existed || (c.joined == 0 && c.left == 0)) return "";
+  std::string s = "study " + study + " changed since its last run: ";
+  if (c.left > 0) s += common::count_of(c.left, "job") + " left it (kept in study_jobs_left; `granstudy gc` removes jobs of no study)";
+  if (c.left > 0 && c.joined > 0) s += ", ";
+  if (c.joined > 0) s += std::to_string(c.joined) + " new";
+  if (c.continued > 0)
+    s += " (" + std::to_string(c.continued) + " of them " + (c.continued == 1 ? "continues" : "continue") +
+         " an earlier job that ran out of steps, from its final state)";
+  return s;
+}
+
+namespace {
+
 std::string shard_label(const RunOptions& opt) {
   if (!opt.shard) return "";
   return " shard " + std::to_string(opt.shard->index) + "/" + std::to_string(opt.shard->count);
@@ -310,12 +326,15 @@ std::string shard_label(const RunOptions& opt) {
 
 int dry_run(const Study& study, const RunOptions& opt) {
   std::unordered_map<std::string, db::JobState> state;
+  std::string changed;
   if (std::filesystem::exists(opt.db_path)) {
     db::Database d(opt.db_path, db::OpenMode::read_only);
     std::vector<std::string> ids;
     for (const auto& j : study.jobs) ids.push_back(j.id);
     for (auto& [id, s] : db::states_of(d, ids)) state[id] = s;
+    if (!opt.shard) changed = describe_change(study.name, db::membership_change(d, study.name, ids));
   }
+  if (!changed.empty()) std::fprintf(opt.out, "%s\n", changed.c_str());
   std::size_t would = 0;
   std::fprintf(opt.out, "study %s%s: %s (database %s)\n", study.name.c_str(), shard_label(opt).c_str(),
                common::count_of(study.jobs.size(), "job").c_str(), opt.db_path.c_str());
@@ -434,7 +453,7 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
   try {
     study_id = writer->call([&](db::Database& d) {
                        const std::int64_t id = db::register_study(d, {study.name, study.title, study.spec}, records,
-                                                                   !opt.shard.has_value());
+                                                                   !opt.shard.has_value(), &start.change);
                        if (opt.retry_failed || opt.retry_stalled)
                          start.retried = db::retry_ended_jobs(d, id, opt.retry_failed, opt.retry_stalled);
                        return id;

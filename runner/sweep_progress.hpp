@@ -22,7 +22,12 @@ struct SweepStart {
   std::string retried_what; // "failed", "stalled", "failed or stalled"
   int concurrency = 1;      // jobs run at once
   std::string db_path;
+  db::MembershipChange change;  // how the study's job set changed since its last run
 };
+
+// "study X changed since its last run: 6 jobs left it (kept in
+// study_jobs_left), 6 new", or "" when nothing changed (or it is new).
+std::string describe_change(const std::string& study, const db::MembershipChange& c);
 
 struct JobStart {
   std::string job_id;

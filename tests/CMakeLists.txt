@@ -150,3 +150,6 @@ set_tests_properties(cli.one_job_is_singular PROPERTIES PASS_REGULAR_EXPRESSION 
 add_test(NAME run.history_and_progress
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_history.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_history)
 set_tests_properties(run.history_and_progress PROPERTIES TIMEOUT 300)
+add_test(NAME run.study_life_cycle
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_life_cycle.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_life_cycle)
+set_tests_properties(run.study_life_cycle PROPERTIES TIMEOUT 300)

@@ -1,5 +1,5 @@
--- Schema version 2 -> 3: a job's history and its live progress, and the
--- study_results view. Nothing else changes; jobs of an older database have no history rows (those resumed
+-- Schema version 2 -> 3: a job's history and its live progress, the
+-- study_results view, and the jobs that left a study (study_jobs_left). Nothing else changes; jobs of an older database have no history rows (those resumed
 -- here get them from their resumed step on).
 CREATE TABLE job_history (
   job_id             TEXT NOT NULL REFERENCES jobs(job_id),
@@ -33,3 +33,12 @@ CREATE VIEW study_results AS
          r.n_mobile, r.n_bed, r.box_x, r.box_y, r.dt, r.gamma_n
   FROM studies s JOIN study_jobs sj USING (study_id) JOIN jobs j USING (job_id) JOIN results r USING (job_id)
   WHERE j.state IN ('done', 'stalled');
+
+-- Jobs that left a study (its file no longer holds them), with when: the old
+-- membership stays queryable; a job that comes back joins again.
+CREATE TABLE study_jobs_left (
+  study_id  INTEGER NOT NULL REFERENCES studies(study_id),
+  job_id    TEXT NOT NULL REFERENCES jobs(job_id),
+  left_at   TEXT NOT NULL,
+  PRIMARY KEY (study_id, job_id)
+) WITHOUT ROWID;
