@@ -15,6 +15,14 @@ namespace granstudy::db {
 
 namespace {
 
+// A table of a newer schema is absent from an older database opened read-only.
+bool has_table(Database& db, const std::string& name) {
+  Stmt st = db.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?1");
+  st.bind(1, name);
+  st.step();
+  return st.int64(0) != 0;
+}
+
 // A state as stored: the schema's CHECK admits only JobState's names.
 JobState stored_state(const std::string& text) {
   if (const auto s = parse_job_state(text)) return *s;
@@ -194,7 +202,8 @@ GcReport collect_orphans(Database& db, bool dry_run) {
   GcReport r;
   // Jobs in no study, and not running (a job some process holds right now).
   const char* orphans = "SELECT job_id FROM jobs WHERE state <> 'running' AND job_id NOT IN (SELECT job_id FROM study_jobs)";
-  const auto count = [&](const std::string& table) {
+  const auto count = [&](const std::string& table) -> std::size_t {
+    if (!has_table(db, table)) return 0;  // (a version-2 database, read for a dry run)
     Stmt st = db.prepare("SELECT count(*) FROM " + table + " WHERE job_id IN (" + orphans + ")");
     st.step();
     return static_cast<std::size_t>(st.int64(0));
@@ -606,16 +615,6 @@ std::vector<EndedJob> jobs_ended_as(Database& db, JobState state, const std::opt
   while (st.step()) out.push_back({st.text(0), st.text(1)});
   return out;
 }
-
-namespace {
-// A table of a newer schema is absent from an older database opened read-only.
-bool has_table(Database& db, const char* name) {
-  Stmt st = db.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?1");
-  st.bind(1, std::string(name));
-  st.step();
-  return st.int64(0) != 0;
-}
-}  // namespace
 
 std::vector<Thermo> job_history(Database& db, const std::string& job_id) {
   std::vector<Thermo> out;

@@ -29,5 +29,6 @@ while read -r results fig study name; do
 done <<'LIST'
 fig7_tall fig7 fig7_tall fig7
 fig7_tall fig6 fig7_tall fig6_tall
+fig7b_tall fig7 fig7b_tall fig7b_tall
 LIST
 echo "committed results: $n committed files redrawn byte for byte"
