@@ -233,11 +233,7 @@ std::vector<StudySummary> study_summaries(Database& db) {
       "SELECT j.state, count(*) FROM study_jobs sj JOIN jobs j USING (job_id) WHERE sj.study_id = ?1 GROUP BY j.state");
   Stmt cpu = db.prepare(
       "SELECT coalesce(sum(r.wall_s), 0) FROM runs r WHERE r.job_id IN (SELECT job_id FROM study_jobs WHERE study_id = ?1)");
-  const bool left_table = [&] {
-    Stmt t = db.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'study_jobs_left'");
-    t.step();
-    return t.int64(0) != 0;
-  }();
+  const bool left_table = has_table(db, "study_jobs_left");
   while (st.step()) {
     StudySummary s;
     const std::int64_t sid = st.int64(0);
