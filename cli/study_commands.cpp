@@ -305,7 +305,7 @@ int cmd_forget(int argc, char** argv) {
     if (pos.size() != 1) throw UsageError("forget needs one STUDY (its name, as `granstudy studies` lists it)");
     db::check_database_path(path);
     if (!std::filesystem::exists(path)) throw UsageError("no database " + path);
-    db::Database d(path, db::OpenMode::read_write);
+    db::Database d(path, db::OpenMode::read_write, db::journal_of(path));  // a shard file keeps its journal
     const std::size_t n = db::forget_study(d, pos[0]);
     std::printf("forgot study %s: %s unlinked from it; their results stay (shared ones stay in their other "
                 "studies; `granstudy gc` removes jobs of no study)\n",
@@ -325,7 +325,8 @@ int cmd_gc(int argc, char** argv) {
     a.finish();
     db::check_database_path(path);
     if (!std::filesystem::exists(path)) throw UsageError("no database " + path);
-    db::Database d(path, dry ? db::OpenMode::read_only : db::OpenMode::read_write);
+    db::Database d(path, dry ? db::OpenMode::read_only : db::OpenMode::read_write,
+                   dry ? db::Journal::wal : db::journal_of(path));  // a shard file keeps its journal
     const db::GcReport r = db::collect_orphans(d, dry);
     std::printf("%s %s of no study: %s, %s, %s, %zu history rows%s\n", dry ? "would delete" : "deleted",
                 common::count_of(r.jobs, "job").c_str(), common::count_of(r.runs, "run").c_str(),

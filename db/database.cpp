@@ -472,6 +472,13 @@ Stmt prepare_read_only_query(Database& db, const std::string& sql) {
   return db.prepare(std::string_view(sql.c_str(), static_cast<std::size_t>(tail - sql.c_str())));
 }
 
+Journal journal_of(const std::string& path) {
+  Database d(path, OpenMode::read_only);
+  Stmt st = d.prepare("PRAGMA journal_mode");
+  st.step();
+  return st.text(0) == "wal" ? Journal::wal : Journal::rollback;
+}
+
 std::string default_db_path() {
   if (const char* env = std::getenv("GRANSTUDY_DB"); env && *env) return env;
   return "granstudy.db";

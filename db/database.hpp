@@ -136,6 +136,10 @@ void check_database_path(const std::string& path);
 
 std::string now_iso8601();
 
+// The journal an existing database file has (a shard file's rollback
+// journal, else WAL), so that a command that writes to it keeps it.
+Journal journal_of(const std::string& path);
+
 // The database a command uses without --db: $GRANSTUDY_DB, else ./granstudy.db.
 std::string default_db_path();
 double now_unix();

@@ -29,8 +29,10 @@ grep -q "forgot study life: 4 jobs unlinked" forget.txt || fail "forget: $(cat f
 "$GS" gc --db l.db --dry-run > gcdry.txt
 grep -q "would delete 6 jobs of no study: 6 runs, 6 results, 6 checkpoints" gcdry.txt || fail "gc --dry-run: $(cat gcdry.txt)"
 [[ $(q l.db "SELECT count(*) FROM jobs") == 6 ]] || fail "gc --dry-run deleted something"
+sqlite3 l.db "PRAGMA journal_mode = delete" > /dev/null  # as a shard file has it
 "$GS" gc --db l.db > gc.txt
 grep -q "deleted 6 jobs of no study" gc.txt || fail "gc: $(cat gc.txt)"
+[[ $(sqlite3 l.db "PRAGMA journal_mode") == delete ]] || fail "gc changed the file's journal"
 for t in jobs runs results distributions final_grains checkpoints job_history study_jobs study_jobs_left studies; do
   [[ $(q l.db "SELECT count(*) FROM $t") == 0 ]] || fail "gc left rows in $t"
 done
