@@ -10,6 +10,8 @@
 //           file (for particle-steps per second against N, where a settle is
 //           too long to wait for).
 // Not part of ctest: run it on purpose.
+#include <atomic>
+#include <new>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -32,6 +34,25 @@
 
 using namespace granstudy;
 namespace fs = std::filesystem;
+
+// Heap allocations, counted by the replaced global operator new below, so
+// that the benchmark can say whether the dense loop allocates (it must not).
+// A counter of this executable's own; the engine keeps no global state.
+namespace {
+std::atomic<std::uint64_t> g_allocations{0};
+}  // namespace
+
+// (GCC cannot see that this operator new takes its memory from malloc.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n > 0 ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace {
 
@@ -219,13 +240,23 @@ void print_profile(const StageProfile& prof, std::int64_t steps, std::size_t n, 
 
 // The dense phase: `pile` written to one data file and continued by both
 // codes for --dense-steps (best of --dense-repeat each, taking turns); granstudy's time by stage.
+// The resident set of this process, bytes (/proc/self/status VmRSS; 0 without /proc).
+std::size_t resident_bytes() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return static_cast<std::size_t>(std::stoull(line.substr(6))) * 1024;
+  return 0;
+}
+
 void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, const GrainState& pile,
                  double checkpoint_ns) {
   const std::string dense_data = (dir / "dense.data").string();
   write_lammps_data(dense_data, pile);
   SimParams dp = p;
   dp.start = dense_data;
+  const std::size_t rss_before = resident_bytes();
   Simulation dense(dp);
+  const std::size_t rss_engine = resident_bytes() - std::min(rss_before, resident_bytes());
   if (!o.simd.empty()) dense.set_simd_path(simd_path_from_string(o.simd));
   dense.set_flush_subnormals(!o.keep_subnormals);
   Simulation dense_profiled = dense;
@@ -234,9 +265,12 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
   // both see the same slow and fast spells of the machine.
   Timing dt, ld;
   std::string final_data;
+  std::uint64_t allocations = 0;  // during the timed steps of the runs
   for (int rep = 0; rep < o.dense_repeat; ++rep) {
     Simulation copy = dense;
+    const std::uint64_t a0 = g_allocations.load();
     const Timing t = run_fixed(copy, o.dense_steps, nullptr);
+    allocations += g_allocations.load() - a0;
     if (rep == 0 || t.seconds < dt.seconds) dt = t;
     if (rep == o.dense_repeat - 1) dense = std::move(copy);
     if (o.lammps) {
@@ -260,6 +294,10 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
               static_cast<double>(dense.neighbors().pairs()) / nd,
               static_cast<double>(dense.neighbors().candidate.size()) / nd, static_cast<double>(touching) / nd,
               static_cast<long long>(dense.neighbors().candidate_choices));
+  std::printf("  memory: %.0f resident bytes per grain for the engine (the set before and after it was made); "
+              "heap allocations in %lld timed steps: %llu\n",
+              static_cast<double>(rss_engine) / static_cast<double>(nd),
+              static_cast<long long>(o.dense_steps) * o.dense_repeat, static_cast<unsigned long long>(allocations));
   print_profile(prof, dtp.steps, nd, checkpoint_ns);
   std::printf("    (profiled run %.2f s: the clock reads cost %.0f%%)\n", dtp.seconds,
               100.0 * (dtp.seconds - dt.seconds) / dt.seconds);
