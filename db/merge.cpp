@@ -1,9 +1,9 @@
-#include "common/text.hpp"
 #include "db/merge.hpp"
 
 #include <filesystem>
 #include <optional>
 
+#include "common/text.hpp"
 #include "db/job_state.hpp"
 #include "engine/checkpoint.hpp"
 
@@ -148,7 +148,12 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
           take = true;
           ++stats.jobs_added;
         } else {
-          if (mine.text(0) != params)
+          // Compared as the engine reads them: a job written before a key
+          // existed holds no such key, and takes its default.
+          const auto canonical = [](const std::string& text) {
+            return params_to_json(params_from_json(nlohmann::json::parse(text))).dump();
+          };
+          if (mine.text(0) != params && canonical(mine.text(0)) != canonical(params))
             throw MergeConflict("job " + id + ": different parameters in " + input_path + " and in " + out_name);
           const std::string have = mine.text(1);
           const int r_in = progress_rank(state), r_out = progress_rank(have);

@@ -27,7 +27,7 @@ CREATE TABLE jobs (
   N INTEGER, Lx REAL, Ly REAL, phi_i REAL, seed INTEGER, init_ke REAL, bed INTEGER, gravity REAL,
   start TEXT, contact TEXT, kn REAL, kt_ratio REAL, eps REAL, gamma_n REAL, gamma_t REAL, mu REAL,
   dt_factor REAL, ke_stop REAL, max_steps INTEGER, ke_check_every INTEGER, stall_time REAL, skin REAL,
-  fast_path INTEGER, bulk_bottom REAL, bulk_top REAL,
+  fast_path INTEGER, bulk_bottom REAL, bulk_top REAL, tilt REAL, flow_tilt REAL, flow_time REAL,
   -- done: reached ke_stop; stalled: its KE stopped falling (engine/stall.hpp),
   -- measured and kept, left out of the figures; failed: see reason
   state          TEXT NOT NULL DEFAULT 'pending'
@@ -149,7 +149,8 @@ CREATE TABLE job_progress (
 CREATE VIEW study_results AS
   SELECT s.name AS study, j.job_id, j.N, j.Lx, j.Ly, j.phi_i, j.seed, j.init_ke, j.bed, j.gravity, j.start,
          j.contact, j.kn, j.kt_ratio, j.eps, j.gamma_n AS gamma_n_given, j.gamma_t, j.mu, j.dt_factor, j.ke_stop,
-         j.max_steps, j.ke_check_every, j.stall_time, j.skin, j.fast_path, j.bulk_bottom, j.bulk_top, j.state,
+         j.max_steps, j.ke_check_every, j.stall_time, j.skin, j.fast_path, j.bulk_bottom, j.bulk_top, j.tilt,
+         j.flow_tilt, j.flow_time, j.state,
          r.coordination_number, r.phi_final, r.n_bulk, r.surface_height, r.bulk_lo, r.bulk_hi, r.contacts,
          r.bulk_contacts, r.mean_overlap, r.max_overlap, r.sliding_fraction, r.steps, r.ke_per_grain, r.wall_s,
          r.n_mobile, r.n_bed, r.box_x, r.box_y, r.dt, r.gamma_n

@@ -262,6 +262,7 @@ Simulation Simulation::restore(const SimParams& p, std::string_view blob) {
   Simulation sim(p, GrainState{}, false);
   CheckpointAccess::read(sim, r, version);
   if (!r.done()) throw CheckpointError("checkpoint has trailing bytes");
+  sim.set_incline();  // the incline of the restored step (a flow stage may be over)
   return sim;
 }
 

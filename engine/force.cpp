@@ -39,9 +39,16 @@ void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, St
   }
 
   clock = StageClock(profile);
-  // Gravity -m g z on mobile grains only.
-  if (fs.gravity != 0.0)
+  // Gravity -m g z on mobile grains only; on an incline m g (sin θ, 0, -cos θ).
+  if (fs.gravity != 0.0 && fs.gravity_sin == 0.0) {
     for (std::size_t i = 0; i < s.n_mobile; ++i) s.f[i].z -= s.mass[i] * fs.gravity;
+  } else if (fs.gravity != 0.0) {
+    const double gx = fs.gravity * fs.gravity_sin, gz = fs.gravity * fs.gravity_cos;
+    for (std::size_t i = 0; i < s.n_mobile; ++i) {
+      s.f[i].x += s.mass[i] * gx;
+      s.f[i].z -= s.mass[i] * gz;
+    }
+  }
   clock.lap(Stage::force_scatter);
 }
 

@@ -31,6 +31,9 @@ struct ForceSettings {
   // only on the frictionless fast path (mu = 0 with fast_path).
   bool tangential = true;
   double gravity = 1.0;
+  // Gravity's direction, (sin θ, 0, -cos θ) for an incline θ; at θ = 0 the
+  // force is -m g z exactly as without an incline.
+  double gravity_sin = 0.0, gravity_cos = 1.0;
   SimdPath simd = SimdPath::sse2;  // which compiled force-law kernel runs (same bits on every path)
   UniformGrains uniform;           // set from the state by Simulation (off: per-grain radii and masses)
   // How contact detection runs (pair_loop.hpp); every choice gives the same bits.

@@ -32,6 +32,10 @@ double SimParams::gamma_t_effective() const {
 // time step"): Hooke's sqrt(m/k_n); Hertz's (m/(k_n sqrt(d)))^(2/5) (d/g)^(1/10),
 // the length of a Hertz collision of two grains at impact speed sqrt(gd) over
 // its dimensionless duration (~3.2), which sqrt(m/k_n) would underrate ~3x.
+std::int64_t SimParams::flow_steps() const {
+  return flow_time > 0.0 ? static_cast<std::int64_t>(std::ceil(flow_time / dt())) : 0;
+}
+
 double SimParams::dt() const {
   return dt_factor * (contact == ContactLaw::hertz ? std::pow(kn, -0.4) : std::sqrt(1.0 / kn));
 }
@@ -195,6 +199,19 @@ const std::vector<Entry>& entries() {
     t.boolean("bed", &SimParams::bed, true, "rough bed of fixed spheres at z = 0", R::scene);
     t.number("gravity", &SimParams::gravity, 1.0, "gravitational acceleration, g",
              [](double x) { return x >= 0 && x <= 1e6; }, "must be between 0 and 1e6");
+    // The flow-arrest protocol (docs/model.md "Flow arrest"); new keys, so
+    // out of the identity at their defaults.
+    auto angle = [](double x) { return x >= 0 && x < 90; };
+    t.number("tilt", &SimParams::tilt, 0.0,
+             "incline: gravity tilted by this angle from -z towards +x, degrees (after flow_time, if any)", angle,
+             "must satisfy 0 <= tilt < 90", R::unless_default);
+    t.number("flow_tilt", &SimParams::flow_tilt, 0.0,
+             "the incline of the flow stage, degrees: the pile flows down it for flow_time, then stops at tilt",
+             angle, "must satisfy 0 <= flow_tilt < 90", R::unless_default);
+    t.number("flow_time", &SimParams::flow_time, 0.0,
+             "duration of the flow stage at flow_tilt, sqrt(d/g); ke_stop and the stall rule wait for its end "
+             "(0: no flow stage)",
+             [](double x) { return x >= 0 && x <= 1e9; }, "must be between 0 and 1e9", R::unless_default);
     t.other({{"start", "string", "LAMMPS data file to start from (atom_style sphere; type 2 = bed); its content, not "
                                  "its path, enters the identity",
               "none", R::always},
@@ -366,6 +383,10 @@ void validate(const SimParams& p) {
 }
 
 void validate_budget(const SimParams& p) {
+  if (p.flow_time > 0.0 && !(static_cast<double>(p.flow_steps()) < static_cast<double>(p.max_steps)))
+    throw ParamError("max_steps", std::to_string(p.max_steps),
+                     "the flow stage alone takes " + std::to_string(p.flow_steps()) + " steps (flow_time = " +
+                         fmt_g(p.flow_time) + "): raise max_steps");
   // The pour must be able to finish within the step budget (docs/model.md
   // "Stopping"): the top of the slab falls to the bed in sqrt(2 h / g).
   if (const double t_fall = pour_time(p); t_fall > 0.0) {

@@ -29,6 +29,9 @@ struct SimParams {
   double init_ke;       // mean initial kinetic energy per grain, mgd
   bool bed;             // rough bed at z = 0
   double gravity;       // g, in units of g
+  double tilt;          // incline: gravity tilted by this angle from -z towards +x, degrees
+  double flow_tilt;     // the incline during the first flow_time (a chute flow, to be arrested at tilt)
+  double flow_time;     // sqrt(d/g); 0: no flow stage
   std::string start;    // LAMMPS data file to start from ("" = generate)
 
   // Contact law (docs/model.md "Contact law").
@@ -56,6 +59,8 @@ struct SimParams {
   // Tangential forces (history, torque, rotation) are on: mu > 0, or the
   // general path forced (docs/model.md "The frictionless fast path").
   bool tangential() const { return mu > 0.0 || !fast_path; }
+  // The steps of the flow stage (docs/model.md "Flow arrest"): ceil(flow_time / dt).
+  std::int64_t flow_steps() const;
 
   // Derived quantities.
   double kt() const { return kt_ratio * kn; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <numbers>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -47,6 +48,8 @@ void Simulation::setup(bool build_list) {
   force_.tangential = params_.tangential();
   force_.law = params_.contact;
   force_.gravity = params_.gravity;
+  flow_steps_ = params_.flow_steps();
+  set_incline();
   force_.contact.kn = params_.kn;
   force_.contact.kt = params_.kt();
   force_.contact.gamma_n = params_.gamma_n_effective();
@@ -65,6 +68,15 @@ void Simulation::setup(bool build_list) {
     // history stays as it starts (zero).
     compute_forces(state_, nl_, force_, nullptr, std::nullopt, History::hold);
   }
+}
+
+// The incline of the force computed at the end of step step_ + 1 (and at
+// step 0): flow_tilt during the flow stage, tilt after it.
+void Simulation::set_incline() {
+  const double degrees = step_ + 1 < flow_steps_ || (step_ == 0 && flow_steps_ > 0) ? params_.flow_tilt : params_.tilt;
+  const double rad = degrees * (std::numbers::pi / 180.0);
+  force_.gravity_sin = degrees == 0.0 ? 0.0 : std::sin(rad);
+  force_.gravity_cos = degrees == 0.0 ? 1.0 : std::cos(rad);
 }
 
 void Simulation::set_simd_path(SimdPath path) {
@@ -93,6 +105,7 @@ void Simulation::advance() {
     rebuild(state_, nl_, scratch_, true);
     clock.lap(Stage::neighbor_rebuild);
   }
+  if (flow_steps_ > 0) set_incline();
   compute_forces(state_, nl_, force_, profile_, rebuild_now ? std::nullopt : std::optional<double>(moved2));
   clock = StageClock(profile_);
   final_integrate(state_, dt, tangential, force_.simd, force_.uniform);
@@ -160,8 +173,11 @@ RunResult Simulation::run(const RunControl& control) {
     if (!std::isfinite(ke)) return finish(RunStatus::failed, "non-finite kinetic energy (NaN)");
     if (std::string why = failure_reason(); !why.empty()) return finish(RunStatus::failed, why);
     check_clock.lap(Stage::ke_check);
-    if (ke < params_.ke_stop && stall_.pour_over(ke)) return finish(RunStatus::converged, {});
-    if (stall_.observe(ke, step_, stall_steps))
+    // During a flow stage the pile is meant to move: the stop and the stall
+    // rule start at its end (docs/model.md "Flow arrest").
+    const bool flowing = step_ < flow_steps_;
+    if (!flowing && ke < params_.ke_stop && stall_.pour_over(ke)) return finish(RunStatus::converged, {});
+    if (!flowing && stall_.observe(ke, step_, stall_steps))
       return finish(RunStatus::stalled,
                     describe_stall(state_, nl_, force_, stall_, step_, ke, params_.stall_time));
     if (step_ >= params_.max_steps)

@@ -98,6 +98,7 @@ class Simulation {
   Simulation(const SimParams& p, GrainState initial, bool build_list);
   void setup(bool build_list);
   void advance();  // one step, without the floating-point guard
+  void set_incline();  // gravity's direction for the next force computation (flow_tilt, then tilt)
   std::string failure_reason() const;
 
   SimParams params_;
@@ -107,6 +108,7 @@ class Simulation {
   ForceSettings force_;
   StallWatch stall_;
   std::int64_t step_ = 0;
+  std::int64_t flow_steps_ = 0;  // the flow stage's steps (SimParams::flow_steps)
   double wall_s_ = 0.0;  // finished run() calls; checkpoint() adds the one in progress
   std::chrono::steady_clock::time_point run_start_{};
   bool in_run_ = false;

@@ -49,7 +49,10 @@ TEST(Params, DefaultsAreThePapers) {
   EXPECT_TRUE(p.tangential());
   EXPECT_EQ(p.bulk_bottom, 4.0);
   EXPECT_EQ(p.bulk_top, 4.0);
-  EXPECT_EQ(param_table().size(), 25u) << "a new key: add it here too";
+  EXPECT_EQ(p.tilt, 0.0);
+  EXPECT_EQ(p.flow_tilt, 0.0);
+  EXPECT_EQ(p.flow_time, 0.0);
+  EXPECT_EQ(param_table().size(), 28u) << "a new key: add it here too";
 }
 
 TEST(Params, GammaNWinsOverEps) {

@@ -152,3 +152,84 @@ TEST(Settle, TooLargeTimeStepFailsWithNaNOrLostGrain) {
 
 }  // namespace
 }  // namespace granstudy
+
+namespace granstudy {
+namespace {
+
+// One free grain on an incline: a constant force m g (sin θ, 0, -cos θ), which
+// velocity Verlet integrates exactly: v = g t (sin θ, 0, -cos θ). With a flow
+// stage the incline is flow_tilt for exactly flow_steps steps, then tilt;
+// a restore in the middle gives the same bits.
+TEST(Incline, GravityTiltsAndTheFlowStageEndsOnItsStep) {
+  SimParams p = test::free_space_params();
+  p.gravity = 1.0;
+  p.flow_tilt = 30.0;
+  p.tilt = 10.0;
+  p.stall_time = 0;
+  Simulation probe(p, test::grains({{{5, 5, 5}, {}}}));
+  const double dt = probe.dt();
+  p.flow_time = 400.5 * dt;  // ceil: 401 steps
+  ASSERT_EQ(p.flow_steps(), 401);
+  Simulation sim(p, test::grains({{{5, 5, 5}, {}}}));
+  for (int k = 0; k < 401; ++k) sim.step();
+  // The force switches at t1 = 401 dt: up to it the positions are the
+  // constant force's exactly; the velocity at a step is Verlet's mean of
+  // the two half kicks, so at t1 it holds half a step of the new incline.
+  const double pi = std::acos(-1.0), s30 = std::sin(pi / 6), c30 = std::cos(pi / 6);
+  const double s10 = std::sin(pi / 18), c10 = std::cos(pi / 18);
+  const double t1 = 401 * dt;
+  EXPECT_NEAR(sim.state().v[0].x, s30 * (t1 - dt / 2) + s10 * dt / 2, 1e-12);
+  EXPECT_NEAR(sim.state().v[0].z, -c30 * (t1 - dt / 2) - c10 * dt / 2, 1e-12);
+  EXPECT_NEAR(sim.state().x[0].x, 5 + s30 * t1 * t1 / 2, 1e-12);
+  const std::string blob = sim.checkpoint();
+  for (int k = 0; k < 600; ++k) sim.step();
+  const double t2 = 600 * dt;
+  EXPECT_NEAR(sim.state().v[0].x, s30 * (t1 - dt / 2) + s10 * (t2 + dt / 2), 1e-12);
+  EXPECT_NEAR(sim.state().v[0].z, -c30 * (t1 - dt / 2) - c10 * (t2 + dt / 2), 1e-12);
+  Simulation back = Simulation::restore(p, blob);
+  for (int k = 0; k < 600; ++k) back.step();
+  EXPECT_EQ(back.state().x, sim.state().x);  // restored after the switch: the same bits
+  EXPECT_EQ(back.state().v, sim.state().v);
+  // Without an incline the force is -m g z to the bit (the golden dumps rest on it).
+  SimParams flat = test::free_space_params();
+  flat.gravity = 1.0;
+  Simulation a(flat, test::grains({{{5, 5, 5}, {0.1, 0, 0}}}));
+  a.step();
+  EXPECT_EQ(a.state().f[0].x, 0.0);
+  EXPECT_EQ(a.state().f[0].z, -1.0);
+}
+
+// A small pile that flows down an incline, then is arrested below the angle
+// of repose: the KE stays high while it flows (ke_stop and the stall rule
+// wait), then the pile comes to rest as a packing.
+TEST(Incline, AFlowingPileIsArrestedIntoAPacking) {
+  SimParams p;
+  p.N = 300;
+  p.Lx = p.Ly = 5.0;
+  p.phi_i = 0.3;
+  p.mu = 0.5;
+  p.bulk_bottom = 1.5;
+  p.bulk_top = 1.5;
+  p.flow_tilt = 30.0;  // well above a pile's angle of repose (~20 degrees)
+  p.flow_time = 40.0;
+  p.tilt = 10.0;       // below it: the flow stops
+  p.max_steps = 3'000'000;
+  Simulation sim(p);
+  double ke_in_flow = 0.0;
+  RunControl c;
+  c.on_check = [&](const RunProgress& pr) {
+    if (pr.step > p.flow_steps() / 2 && pr.step < p.flow_steps()) ke_in_flow = std::max(ke_in_flow, pr.ke_per_grain);
+    return true;
+  };
+  const RunResult r = sim.run(c);
+  EXPECT_EQ(r.status, RunStatus::converged) << r.reason;
+  EXPECT_GT(r.steps, p.flow_steps());
+  EXPECT_GT(ke_in_flow, 1e-2) << "the pile did not flow at 30 degrees";
+  const Measurements m = measure(sim);
+  EXPECT_EQ(not_a_packing(m), "");
+  EXPECT_GT(m.coordination_number, 3.5);
+  EXPECT_LT(m.coordination_number, 5.5);
+}
+
+}  // namespace
+}  // namespace granstudy

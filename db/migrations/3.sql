@@ -1,6 +1,13 @@
 -- Schema version 2 -> 3: a job's history and its live progress, the
--- study_results view, and the jobs that left a study (study_jobs_left). Nothing else changes; jobs of an older database have no history rows (those resumed
+-- study_results view, the jobs that left a study (study_jobs_left), and the
+-- incline parameters (tilt, flow_tilt, flow_time). Nothing else changes; jobs of an older database have no history rows (those resumed
 -- here get them from their resumed step on).
+-- The flow-arrest parameters (docs/model.md "Flow arrest"): jobs of an older
+-- database ran without an incline, their defaults.
+ALTER TABLE jobs ADD COLUMN tilt REAL NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN flow_tilt REAL NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN flow_time REAL NOT NULL DEFAULT 0;
+
 CREATE TABLE job_history (
   job_id             TEXT NOT NULL REFERENCES jobs(job_id),
   step               INTEGER NOT NULL,
@@ -27,7 +34,8 @@ CREATE TABLE job_progress (
 CREATE VIEW study_results AS
   SELECT s.name AS study, j.job_id, j.N, j.Lx, j.Ly, j.phi_i, j.seed, j.init_ke, j.bed, j.gravity, j.start,
          j.contact, j.kn, j.kt_ratio, j.eps, j.gamma_n AS gamma_n_given, j.gamma_t, j.mu, j.dt_factor, j.ke_stop,
-         j.max_steps, j.ke_check_every, j.stall_time, j.skin, j.fast_path, j.bulk_bottom, j.bulk_top, j.state,
+         j.max_steps, j.ke_check_every, j.stall_time, j.skin, j.fast_path, j.bulk_bottom, j.bulk_top, j.tilt,
+         j.flow_tilt, j.flow_time, j.state,
          r.coordination_number, r.phi_final, r.n_bulk, r.surface_height, r.bulk_lo, r.bulk_hi, r.contacts,
          r.bulk_contacts, r.mean_overlap, r.max_overlap, r.sliding_fraction, r.steps, r.ke_per_grain, r.wall_s,
          r.n_mobile, r.n_bed, r.box_x, r.box_y, r.dt, r.gamma_n
