@@ -115,11 +115,13 @@ void Simulation::advance() {
 
 double Simulation::ke_per_grain() const { return granstudy::ke_per_grain(state_, force_.tangential); }
 
-Thermo Simulation::thermo() const {
+Thermo Simulation::thermo() const { return thermo_with(ke_per_grain()); }
+
+Thermo Simulation::thermo_with(double ke) const {
   Thermo t;
   t.step = step_;
   t.time = static_cast<double>(step_) * force_.contact.dt;
-  t.ke_per_grain = ke_per_grain();
+  t.ke_per_grain = ke;
   const double n = static_cast<double>(std::max<std::size_t>(state_.n_mobile, 1));
   if (force_.tangential && t.ke_per_grain > 0.0)
     t.rotational_share = rotational_ke_per_grain(state_) / t.ke_per_grain;
@@ -190,7 +192,7 @@ RunResult Simulation::run(const RunControl& control) {
       pr.ke_stop = params_.ke_stop;
       pr.elapsed_s = std::chrono::duration<double>(clock::now() - t0).count();
       pr.steps_per_second = pr.elapsed_s > 0 ? static_cast<double>(step_ - step0) / pr.elapsed_s : 0.0;
-      pr.thermo = thermo();
+      pr.thermo = thermo_with(ke);  // (the check's KE, not summed again)
       if (!control.on_check(pr)) return finish(RunStatus::interrupted, "paused");
     }
   }

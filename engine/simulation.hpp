@@ -98,6 +98,7 @@ class Simulation {
   Simulation(const SimParams& p, GrainState initial, bool build_list);
   void setup(bool build_list);
   void advance();  // one step, without the floating-point guard
+  Thermo thermo_with(double ke) const;  // thermo() for a KE already summed
   void set_incline();  // gravity's direction for the next force computation (flow_tilt, then tilt)
   std::string failure_reason() const;
 
