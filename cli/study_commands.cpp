@@ -96,7 +96,9 @@ void print_live_jobs(const std::vector<db::LiveJob>& live) {
     if (!running) std::printf("\nrunning jobs (as their owners last wrote them, with each checkpoint):\n");
     running = true;
     if (!l.progress) {
-      std::printf("  %s  started, no checkpoint written yet\n", l.job_id.c_str());
+      std::printf("  %s  %s\n", l.job_id.c_str(),
+                  l.recorded ? "started, no checkpoint written yet"
+                             : "running (a schema-2 database: its writer, an older granstudy, records no progress)");
       continue;
     }
     const db::JobProgress& p = *l.progress;

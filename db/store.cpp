@@ -641,6 +641,7 @@ std::vector<LiveJob> live_jobs(Database& db, const std::optional<std::string>& s
       LiveJob l;
       l.job_id = st.text(0);
       l.running = true;
+      l.recorded = progress;
       if (!st.is_null(1)) {
         JobProgress p;
         p.step = st.int64(1);

@@ -141,6 +141,7 @@ struct LiveJob {
   bool running = false;
   std::optional<JobProgress> progress;  // running: as written at written_at
   std::string written_at;
+  bool recorded = true;                 // false: a schema-2 database, whose writer records no progress
   std::int64_t paused_at = 0;           // not running: the checkpoint's step
 };
 std::vector<LiveJob> live_jobs(Database& db, const std::optional<std::string>& study);
