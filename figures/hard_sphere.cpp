@@ -141,11 +141,21 @@ bool fig7(Context& cx) {
       row["per_point_weights"] = fit_approach(k, z, e, key.first == 0.0).json;
       const Fit& f = fit.fit;
       const ExponentInterval& pi = fit.interval;
-      fit_lines += ", \\\n     " + fmt(f.value[0], "%.10g") + " + " + fmt(f.value[1], "%.10g") + "*x**(-" +
-                   fmt(f.value[2], "%.10g") + ") with lines dt 2 lc " + std::to_string(lt) + " notitle";
-      s.title += ": z_∞ = " + fmt(f.value[0], "%.3f") + " ± " + fmt(f.error[0], "%.3f") + ", {/Symbol a} = " +
-                 fmt(f.value[2], "%.3f") + " (Δχ^2 = 1: " + (pi.bounded_lo ? "" : "≤ ") + fmt(pi.lo, "%.2f") +
-                 " … " + (pi.bounded_hi ? fmt(pi.hi, "%.2f") : "∞") + ")";
+      // A fit whose exponent the data do not bound (the Δχ² = 1 interval
+      // reaches the end of the search on either side) says nothing about
+      // z_∞: it is not drawn as a curve, and the legend says so.
+      const bool constrained = pi.bounded_lo && pi.bounded_hi;
+      row["constrained"] = constrained;
+      const std::string interval = std::string("Δχ^2 = 1: ") + (pi.bounded_lo ? "" : "≤ ") + fmt(pi.lo, "%.2f") +
+                                   " … " + (pi.bounded_hi ? fmt(pi.hi, "%.2f") : "∞");
+      if (constrained) {
+        fit_lines += ", \\\n     " + fmt(f.value[0], "%.10g") + " + " + fmt(f.value[1], "%.10g") + "*x**(-" +
+                     fmt(f.value[2], "%.10g") + ") with lines dt 2 lc " + std::to_string(lt) + " notitle";
+        s.title += ": z_∞ = " + fmt(f.value[0], "%.3f") + " ± " + fmt(f.error[0], "%.3f") + ", {/Symbol a} = " +
+                   fmt(f.value[2], "%.3f") + " (" + interval + ")";
+      } else {
+        s.title += ": fit unconstrained, not drawn ({/Symbol a}: " + interval + ")";
+      }
       fits.push_back(row);
       std::string paper;
       if (row.contains("paper_curve_delta_chi2"))
