@@ -84,18 +84,21 @@ bool fig5(Context& cx) {
 bool fig8(Context& cx) {
   const Table t = query_to_csv(cx, "fig8");
   if (t.rows() == 0) return false;
-  auto zeta = group(t, "mu", "x", "p_over_max", "", mu_title, [&](std::size_t r) { return t.str(r, "kind") == "zeta"; });
-  auto ratio = group(t, "mu", "x", "p", "", mu_title, [&](std::size_t r) { return t.str(r, "kind") == "ft_over_fn"; });
+  // Error bars: the standard error over seeds of each bin.
+  auto zeta = group(t, "mu", "x", "p_over_max", "p_over_max_stderr", mu_title,
+                    [&](std::size_t r) { return t.str(r, "kind") == "zeta"; });
+  auto ratio = group(t, "mu", "x", "p", "p_stderr", mu_title,
+                     [&](std::size_t r) { return t.str(r, "kind") == "ft_over_fn"; });
   write_dat(cx.dir / "fig8.dat", zeta);
   write_dat(cx.dir / "fig8_ratio.dat", ratio);
   std::ostringstream b;
   b << "set multiplot layout 1,2\nset grid\nset key top left\n"
     << "set xlabel '{/Symbol z} = F_t / ({/Symbol m} F_n)'\nset ylabel 'P({/Symbol z}) / max'\nset xrange [0:1.02]\n"
     << "set title 'almost all contacts below {/Symbol z} = 1'\n"
-    << "plot " << plot_series("fig8.dat", zeta, "lines", false) << "\n"
+    << "plot " << plot_series("fig8.dat", zeta, "yerrorlines", true) << "\n"
     << "set xlabel 'F_t / F_n'\nset ylabel 'fraction of bulk contacts'\nset xrange [0:2]\nset key top right\n"
     << "set title 'F_t / F_n: independent of {/Symbol m} for {/Symbol m} ≥ 1'\n"
-    << "plot " << plot_series("fig8_ratio.dat", ratio, "lines", false) << "\nunset multiplot";
+    << "plot " << plot_series("fig8_ratio.dat", ratio, "yerrorlines", true) << "\nunset multiplot";
   write_and_plot(cx.opt, "fig8", b.str(), "1300,550");
   return true;
 }

@@ -305,6 +305,10 @@ TEST_F(Queries, DistributionFigures) {
   EXPECT_NEAR(zeta[0].at("p"), 0.3, 1e-12);
   EXPECT_NEAR(zeta[0].at("p_over_max"), 0.75, 1e-12);
   EXPECT_NEAR(zeta[1].at("p_over_max"), 1.0, 1e-12);
+  // and their errors over the two seeds: (0.2, 0.4) gives 0.1, (0.4, 0.4) none.
+  EXPECT_NEAR(zeta[0].at("p_stderr"), 0.1, 1e-9);
+  EXPECT_NEAR(zeta[0].at("p_over_max_stderr"), 0.25, 1e-9);
+  EXPECT_NEAR(zeta[1].at("p_stderr"), 0.0, 1e-9);
 }
 
 TEST_F(Queries, Fig7Fig9AndAccuracy) {
