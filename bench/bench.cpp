@@ -114,6 +114,7 @@ std::string cpu_model() {
 struct Timing {
   std::int64_t steps = 0;
   double seconds = 0.0;
+  std::uint64_t allocations = 0, allocations_late = 0;  // heap allocations in the run, and in its second half
   double ps_per_s(std::size_t n) const { return seconds > 0 ? static_cast<double>(steps) * n / seconds : 0.0; }
 };
 
@@ -221,11 +222,17 @@ std::size_t count_subnormals(const Simulation& sim) {
 // Steps a simulation for a fixed number of steps (no ke_stop), optionally profiled.
 Timing run_fixed(Simulation& sim, std::int64_t steps, StageProfile* prof) {
   sim.set_profile(prof);
+  const std::uint64_t a0 = g_allocations.load();
+  std::uint64_t a_half = a0;
   const auto t0 = std::chrono::steady_clock::now();
-  for (std::int64_t k = 0; k < steps; ++k) sim.step();
+  for (std::int64_t k = 0; k < steps; ++k) {
+    if (k == steps / 2) a_half = g_allocations.load();  // (one load: nothing measurable in the time)
+    sim.step();
+  }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   sim.set_profile(nullptr);
-  return {steps, s};
+  const std::uint64_t a1 = g_allocations.load();
+  return {steps, s, a1 - a0, a1 - a_half};
 }
 
 void print_profile(const StageProfile& prof, std::int64_t steps, std::size_t n, double checkpoint_ns) {
@@ -265,12 +272,12 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
   // both see the same slow and fast spells of the machine.
   Timing dt, ld;
   std::string final_data;
-  std::uint64_t allocations = 0;  // during the timed steps of the runs
+  std::uint64_t allocations = 0, allocations_late = 0;  // during the timed steps of the runs, and their second halves
   for (int rep = 0; rep < o.dense_repeat; ++rep) {
     Simulation copy = dense;
-    const std::uint64_t a0 = g_allocations.load();
     const Timing t = run_fixed(copy, o.dense_steps, nullptr);
-    allocations += g_allocations.load() - a0;
+    allocations += t.allocations;
+    allocations_late += t.allocations_late;
     if (rep == 0 || t.seconds < dt.seconds) dt = t;
     if (rep == o.dense_repeat - 1) dense = std::move(copy);
     if (o.lammps) {
@@ -295,9 +302,10 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
               static_cast<double>(dense.neighbors().candidate.size()) / nd, static_cast<double>(touching) / nd,
               static_cast<long long>(dense.neighbors().candidate_choices));
   std::printf("  memory: %.0f resident bytes per grain for the engine (the set before and after it was made); "
-              "heap allocations in %lld timed steps: %llu\n",
+              "heap allocations in %lld timed steps: %llu, %llu of them in the second half of each run\n",
               static_cast<double>(rss_engine) / static_cast<double>(nd),
-              static_cast<long long>(o.dense_steps) * o.dense_repeat, static_cast<unsigned long long>(allocations));
+              static_cast<long long>(o.dense_steps) * o.dense_repeat, static_cast<unsigned long long>(allocations),
+              static_cast<unsigned long long>(allocations_late));
   print_profile(prof, dtp.steps, nd, checkpoint_ns);
   std::printf("    (profiled run %.2f s: the clock reads cost %.0f%%)\n", dtp.seconds,
               100.0 * (dtp.seconds - dt.seconds) / dt.seconds);
