@@ -23,6 +23,12 @@ bool has_table(Database& db, const std::string& name) {
   return st.int64(0) != 0;
 }
 
+// ?1 of a query over one study or all (NULL: every study).
+void bind_study(Stmt& st, const std::optional<std::string>& study) {
+  if (study) st.bind(1, *study);
+  else st.bind_null(1);
+}
+
 // A state as stored: the schema's CHECK admits only JobState's names.
 JobState stored_state(const std::string& text) {
   if (const auto s = parse_job_state(text)) return *s;
@@ -524,8 +530,7 @@ std::vector<StateCount> job_states(Database& db, const std::optional<std::string
       "SELECT s.name, j.state, count(*) FROM studies s JOIN study_jobs sj ON sj.study_id = s.study_id "
       "JOIN jobs j ON j.job_id = sj.job_id WHERE ?1 IS NULL OR s.name = ?1 GROUP BY s.name, j.state "
       "ORDER BY s.name, j.state");
-  if (study) st.bind(1, *study);
-  else st.bind_null(1);
+  bind_study(st, study);
   while (st.step()) out.push_back({st.text(0), stored_state(st.text(1)), st.int64(2)});
   return out;
 }
@@ -605,8 +610,7 @@ std::vector<EndedJob> jobs_ended_as(Database& db, JobState state, const std::opt
       "SELECT j.job_id, coalesce(j.reason, '') FROM jobs j WHERE j.state = ?2 AND (?1 IS NULL OR j.job_id IN "
       "(SELECT job_id FROM study_jobs sj JOIN studies s ON s.study_id = sj.study_id WHERE s.name = ?1)) "
       "ORDER BY j.job_id");
-  if (study) st.bind(1, *study);
-  else st.bind_null(1);
+  bind_study(st, study);
   st.bind(2, std::string(to_string(state)));
   while (st.step()) out.push_back({st.text(0), st.text(1)});
   return out;
@@ -635,8 +639,7 @@ std::vector<LiveJob> live_jobs(Database& db, const std::optional<std::string>& s
                                      "FROM jobs j LEFT JOIN job_progress p USING (job_id) "
                                    : "NULL, NULL, NULL, NULL, NULL, NULL FROM jobs j ") +
                          "WHERE j.state = 'running' AND " + in_study + " ORDER BY j.job_id");
-    if (study) st.bind(1, *study);
-    else st.bind_null(1);
+    bind_study(st, study);
     while (st.step()) {
       LiveJob l;
       l.job_id = st.text(0);
@@ -657,8 +660,7 @@ std::vector<LiveJob> live_jobs(Database& db, const std::optional<std::string>& s
   }
   Stmt st = db.prepare("SELECT j.job_id, c.step FROM jobs j JOIN checkpoints c USING (job_id) "
                        "WHERE j.state = 'pending' AND c.final = 0 AND " + in_study + " ORDER BY j.job_id");
-  if (study) st.bind(1, *study);
-  else st.bind_null(1);
+  bind_study(st, study);
   while (st.step()) {
     LiveJob l;
     l.job_id = st.text(0);

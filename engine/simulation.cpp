@@ -105,7 +105,7 @@ void Simulation::advance() {
     rebuild(state_, nl_, scratch_, true);
     clock.lap(Stage::neighbor_rebuild);
   }
-  if (flow_steps_ > 0) set_incline();
+  if (step_ + 1 == flow_steps_) set_incline();  // the flow stage ends with this step's force
   compute_forces(state_, nl_, force_, profile_, rebuild_now ? std::nullopt : std::optional<double>(moved2));
   clock = StageClock(profile_);
   final_integrate(state_, dt, tangential, force_.simd, force_.uniform);
