@@ -71,6 +71,7 @@ add_subdirectory(study)
 add_subdirectory(db)
 add_subdirectory(runner)
 add_subdirectory(figures)
+add_subdirectory(report)
 add_subdirectory(cli)
 
 if(GRANSTUDY_BUILD_BENCH)

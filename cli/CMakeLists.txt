@@ -9,6 +9,6 @@ target_link_libraries(granstudy_cli_args PUBLIC granstudy::engine PRIVATE granst
 add_executable(granstudy main.cpp commands.cpp progress.cpp sweep_board.cpp simulate.cpp study_commands.cpp
   figure_command.cpp slurm_commands.cpp)
 target_link_libraries(granstudy PRIVATE granstudy::cli_args granstudy::engine granstudy::common granstudy::db
-  granstudy::study granstudy::runner granstudy::figures granstudy::warnings)
+  granstudy::study granstudy::runner granstudy::figures granstudy::report granstudy::warnings)
 target_compile_definitions(granstudy PRIVATE
   GRANSTUDY_VERSION="${PROJECT_VERSION}" GRANSTUDY_GIT_REV="${GRANSTUDY_GIT_REV}")

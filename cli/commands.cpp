@@ -194,6 +194,18 @@ constexpr const char* kPlotHelp =
     "\n"
     "Exit status: 0 drawn, 1 nothing to draw yet, 2 bad input.\n";
 
+constexpr const char* kReportHelp =
+    "usage: granstudy report [--db FILE]... [--out DIR]\n\n"
+    "Judges every claim of the paper from the databases' done jobs (per-seed rows; the claims\n"
+    "table is report/claims.cpp: the paper's value, the test and its bar, fixed before the\n"
+    "numbers) and writes DIR/report.md, a self-contained DIR/report.html (figures inlined as\n"
+    "SVG: no script, style sheet or font from elsewhere) and DIR/figures/*.svg. Verdicts:\n"
+    "reproduced, not reproduced, open (the data cannot decide yet), not run. --db may be given\n"
+    "more than once (a job in two files is read once); without it, every studies/results/*.db.\n"
+    "--out defaults to report. The committed page: granstudy report --out studies/report\n"
+    "(regenerated from the committed results it is the same, byte for byte).\n\n"
+    "Exit status: 0 written, 2 bad input (a file that is not a granstudy database, a bad option).\n";
+
 const std::vector<Command> kCommands = {
     {"run", "run a study (a grid of simulations) into the SQLite database, resumably", kRunHelp, cmd_run},
     {"status", "jobs by state, per study, and why failed or stalled ones ended", kStatusHelp, cmd_status},
@@ -206,6 +218,7 @@ const std::vector<Command> kCommands = {
     {"merge", "merge databases (a Slurm array's shard files) into one, by job identity", kMergeHelp, cmd_merge},
     {"plot", "plot a job's history (KE against time) or your own study (a result against a parameter)", kPlotHelp, cmd_plot},
     {"figure", "regenerate a figure of the paper (CSV, PNG, SVG) from the database", kFigureHelp, cmd_figure},
+    {"report", "judge every claim of the paper from the database: report.md and a self-contained report.html", kReportHelp, cmd_report},
     {"simulate", "run one pour-and-settle simulation and print its measurements", kSimulateHelp, cmd_simulate},
     {"scene", "write the generated start of a simulation as a LAMMPS data file", kSceneHelp, cmd_scene},
     {"measure", "measure a static packing from a LAMMPS dump or data file (any code's)", kMeasureHelp, cmd_measure},

@@ -41,6 +41,7 @@ int cmd_query(int argc, char** argv);
 int cmd_export(int argc, char** argv);
 int cmd_figure(int argc, char** argv);
 int cmd_plot(int argc, char** argv);
+int cmd_report(int argc, char** argv);
 int cmd_slurm(int argc, char** argv);
 int cmd_merge(int argc, char** argv);
 

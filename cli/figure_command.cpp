@@ -1,11 +1,14 @@
 // granstudy figure: a figure of the paper from the database (figures/);
 // granstudy plot: a job's history, or a user's own study.
 #include <cstdio>
+#include <algorithm>
 #include <exception>
+#include <filesystem>
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "figures/figures.hpp"
+#include "report/report.hpp"
 #include "db/database.hpp"
 
 namespace granstudy::cli {
@@ -58,6 +61,32 @@ int cmd_plot(int argc, char** argv) {
     opt.job = pos[0];
     opt.out_path = out;
     return figures::plot_history(opt);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "granstudy: error: %s\n", e.what());
+    return 2;
+  }
+}
+
+int cmd_report(int argc, char** argv) {
+  try {
+    Args a(argc, argv, 2);
+    if (a.flag("help")) return show_help("report");
+    report::ReportOptions opt;
+    opt.db_paths = a.values("db");
+    opt.out_dir = a.value("out", opt.out_dir);
+    const auto pos = a.positionals();
+    a.finish();
+    if (!pos.empty()) throw UsageError("report takes no positional arguments (databases go with --db FILE)");
+    if (opt.db_paths.empty()) {
+      // The committed results-only files, in name order.
+      const std::filesystem::path dir = "studies/results";
+      if (std::filesystem::is_directory(dir))
+        for (const auto& e : std::filesystem::directory_iterator(dir))
+          if (e.path().extension() == ".db") opt.db_paths.push_back(e.path().string());
+      std::sort(opt.db_paths.begin(), opt.db_paths.end());
+      if (opt.db_paths.empty()) throw UsageError("no --db FILE given and no studies/results/*.db here");
+    }
+    return report::write_report(opt);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granstudy: error: %s\n", e.what());
     return 2;

@@ -12,12 +12,13 @@ function(granstudy_layer_rules)
   set(GS_ALLOW_granstudy_study   "granstudy_engine;granstudy_common" PARENT_SCOPE)
   set(GS_ALLOW_granstudy_db      "granstudy_engine;granstudy_common;SQLite::SQLite3" PARENT_SCOPE)
   set(GS_ALLOW_granstudy_figures "granstudy_engine;granstudy_common;granstudy_study;granstudy_db;SQLite::SQLite3;Eigen3::Eigen" PARENT_SCOPE)
+  set(GS_ALLOW_granstudy_report  "granstudy_engine;granstudy_common;granstudy_study;granstudy_db;granstudy_figures;SQLite::SQLite3;Eigen3::Eigen" PARENT_SCOPE)
   set(GS_ALLOW_granstudy_runner  "granstudy_engine;granstudy_common;granstudy_study;granstudy_db;SQLite::SQLite3;TBB::tbb;Threads::Threads" PARENT_SCOPE)
   set(GS_ALLOW_granstudy-bench   "granstudy_engine;granstudy_cli_args" PARENT_SCOPE)
   set(GS_ALLOW_granstudy_cli_args "granstudy_engine" PARENT_SCOPE)
   # What counts as a layer: a link to anything else (nlohmann_json, the
   # warning and option targets) is not policed.
-  set(GS_LAYERS "granstudy_engine;granstudy_common;granstudy_study;granstudy_db;granstudy_figures;granstudy_runner;granstudy_cli_args;TBB::tbb;Eigen3::Eigen;SQLite::SQLite3;Threads::Threads" PARENT_SCOPE)
+  set(GS_LAYERS "granstudy_engine;granstudy_common;granstudy_study;granstudy_db;granstudy_figures;granstudy_report;granstudy_runner;granstudy_cli_args;TBB::tbb;Eigen3::Eigen;SQLite::SQLite3;Threads::Threads" PARENT_SCOPE)
 endfunction()
 
 # The name a link item stands for: aliases resolved, $<LINK_ONLY:x> unwrapped.
@@ -76,7 +77,7 @@ endfunction()
 function(granstudy_check_layers)
   granstudy_layer_rules()
   set(broken "")
-  foreach(var IN ITEMS granstudy_engine granstudy_common granstudy_study granstudy_db granstudy_figures
+  foreach(var IN ITEMS granstudy_engine granstudy_common granstudy_study granstudy_db granstudy_figures granstudy_report
                        granstudy_runner granstudy_cli_args granstudy-bench)
     if(NOT TARGET "${var}")
       continue()

@@ -25,6 +25,10 @@ void set_errors(Fit& fit, const Eigen::MatrixXd& JtWJ) {
   fit.error.assign(np, kNaN);
   if (fit.dof <= 0) return;
   const Eigen::MatrixXd cov = JtWJ.inverse() * (fit.chi2 / fit.dof);
+  fit.covariance.resize(np * np);
+  for (std::size_t r = 0; r < np; ++r)
+    for (std::size_t c = 0; c < np; ++c)
+      fit.covariance[r * np + c] = cov(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
   for (std::size_t k = 0; k < np; ++k) {
     const double v = cov(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
     fit.error[k] = v >= 0 ? std::sqrt(v) : kNaN;

@@ -15,6 +15,7 @@ namespace granstudy::figures {
 
 struct Fit {
   std::vector<double> value, error;  // parameters and standard errors
+  std::vector<double> covariance;    // np x np, row-major, scaled as the errors (empty with dof = 0)
   double chi2 = 0.0;
   int dof = 0;
   bool converged = false;

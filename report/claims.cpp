@@ -1,0 +1,676 @@
+// The claims table and the judges. Each judge reads done jobs by their
+// parameters (report/data.hpp `select`): a job's identity is its parameters,
+// so fig2's jobs and fig7_tall's jobs at k_n = 2e5 are the same jobs, read
+// once. Bars are fixed here and do not move with the numbers.
+#include "report/claims.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <set>
+
+#include "figures/fit.hpp"
+#include "report/analysis.hpp"
+#include "report/stats.hpp"
+
+namespace granstudy::report {
+
+namespace {
+
+using nlohmann::json;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// At least `digits` decimals, and enough that the error shows one significant figure.
+std::string pm(double v, double e, int digits) {
+  if (std::isfinite(e) && e > 0) digits = std::max(digits, std::min(8, -static_cast<int>(std::floor(std::log10(e)))));
+  char b[96];
+  if (std::isfinite(e)) std::snprintf(b, sizeof b, "%.*f ± %.*f", digits, v, digits, e);
+  else std::snprintf(b, sizeof b, "%.*f (one seed)", digits, v);
+  return b;
+}
+
+std::string sig(double s) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.1fσ", std::abs(s));
+  return (s < 0 ? "−" : "") + std::string(b);
+}
+
+Outcome not_run(const std::string& what) {
+  Outcome o;
+  o.verdict = Verdict::not_run;
+  o.note = "no done jobs: " + what;
+  return o;
+}
+
+Verdict by(bool ok) { return ok ? Verdict::reproduced : Verdict::not_reproduced; }
+
+// z = a value within 2σ of the paper's, the errors combined.
+Outcome agree(const Point& p, double paper, double paper_err, int digits, const std::string& what) {
+  if (p.seeds() == 0) return not_run(what);
+  Outcome o;
+  o.ours = pm(p.mean, p.stderr_, digits);
+  o.scale = scale_of(p.jobs);
+  if (p.seeds() < 2) {
+    o.verdict = Verdict::open;
+    o.note = "one seed: no error yet";
+    return o;
+  }
+  const double s = sigmas_apart(p.mean, p.stderr_, paper, paper_err);
+  o.statistic = sig(s);
+  o.verdict = by(std::abs(s) <= 2);
+  return o;
+}
+
+// A difference of two points against 0 (within 2σ: `zero`) or above it (by 2σ: `positive`).
+Outcome difference(const Point& a, const Point& b, bool zero, int digits, const std::string& what,
+                   const std::string& label) {
+  if (a.seeds() == 0 || b.seeds() == 0) return not_run(what);
+  Outcome o;
+  const double d = a.mean - b.mean, e = std::hypot(a.stderr_, b.stderr_);
+  o.ours = label + " = " + pm(d, e, digits);
+  std::vector<const Job*> all = a.jobs;
+  all.insert(all.end(), b.jobs.begin(), b.jobs.end());
+  o.scale = scale_of(all);
+  if (a.seeds() < 2 || b.seeds() < 2) {
+    o.verdict = Verdict::open;
+    o.note = "one seed at a point: no error yet";
+    return o;
+  }
+  o.statistic = sig(d / e);
+  o.verdict = by(zero ? std::abs(d / e) <= 2 : d / e >= 2);
+  return o;
+}
+
+json fig2_scene(double mu, double eps) { return scene({{"mu", mu}, {"eps", eps}, {"kn", 2e5}, {"ke_stop", 1e-8}}); }
+
+Point z_at(const Data& d, const json& where) { return point_of(select(d, where), coordination_number); }
+Point phi_at(const Data& d, const json& where) { return point_of(select(d, where), phi_final); }
+
+// --- figures 2 and 3 -------------------------------------------------------
+
+Outcome z_frictionless(const Data& d, double eps) {
+  return agree(z_at(d, fig2_scene(0, eps)), 6.144, 0.002, 3, "fig2, mu = 0");
+}
+
+Outcome saturation(const Data& d, double eps, bool phi) {
+  const auto q = phi ? phi_final : coordination_number;
+  const Point a = point_of(select(d, fig2_scene(10, eps)), q), b = point_of(select(d, fig2_scene(1, eps)), q);
+  return difference(a, b, true, phi ? 4 : 3, "fig2, mu = 1 and 10", phi ? "φ(10) − φ(1)" : "z(10) − z(1)");
+}
+
+// --- figure 4 --------------------------------------------------------------
+
+Outcome two_contacts(const Data& d) {
+  const auto jobs = select(d, fig2_scene(0.5, 0.88));
+  if (jobs.empty()) return not_run("fig2, mu = 0.5");
+  const Point p = point_of(jobs, grains_with_two_contacts);
+  Outcome o;
+  o.ours = pm(p.mean, p.stderr_, 1) + " bulk grains with z = 2 per pile";
+  o.scale = scale_of(jobs);
+  o.statistic = "fewest in a pile: " + std::to_string(static_cast<int>(std::lround(
+                    grains_with_two_contacts(**std::min_element(jobs.begin(), jobs.end(), [](const Job* a, const Job* b) {
+                      return grains_with_two_contacts(*a) < grains_with_two_contacts(*b);
+                    })))));
+  bool every = true;
+  for (const Job* j : jobs) every = every && grains_with_two_contacts(*j) >= 0.5;
+  o.verdict = by(every);
+  return o;
+}
+
+Outcome fewer_high_z(const Data& d) {
+  const Point a = point_of(select(d, fig2_scene(0, 0.88)), share_z_at_least_8);
+  const Point b = point_of(select(d, fig2_scene(1, 0.88)), share_z_at_least_8);
+  return difference(a, b, false, 4, "fig2, mu = 0 and 1", "P(z ≥ 8) at μ = 0 − at μ = 1");
+}
+
+Outcome shape_kept(const Data& d) {
+  const Point a = point_of(select(d, fig2_scene(0, 0.88)), width_of_pz);
+  const Point b = point_of(select(d, fig2_scene(1, 0.88)), width_of_pz);
+  if (a.seeds() == 0 || b.seeds() == 0) return not_run("fig2, mu = 0 and 1");
+  Outcome o;
+  const double r = b.mean / a.mean;
+  o.ours = "width of P(z): " + pm(a.mean, a.stderr_, 3) + " (μ = 0), " + pm(b.mean, b.stderr_, 3) + " (μ = 1); ratio " +
+           pm(r, r * std::hypot(a.stderr_ / a.mean, b.stderr_ / b.mean), 3);
+  std::vector<const Job*> all = a.jobs;
+  all.insert(all.end(), b.jobs.begin(), b.jobs.end());
+  o.scale = scale_of(all);
+  o.statistic = "|ratio − 1| = " + fmt3(std::abs(r - 1));
+  o.verdict = by(std::abs(r - 1) <= 0.1);
+  return o;
+}
+
+// --- figure 5 --------------------------------------------------------------
+
+Outcome split_peak(const Data& d) {
+  Outcome o;
+  std::vector<const Job*> all;
+  std::string found;
+  bool every = true, any = false;
+  for (double mu : {0.0, 0.1, 0.2, 0.5, 1.0, 10.0}) {
+    const auto jobs = select(d, fig2_scene(mu, 0.88));
+    if (jobs.empty()) continue;
+    any = true;
+    all.insert(all.end(), jobs.begin(), jobs.end());
+    const SplitPeak s = split_second_peak(jobs);
+    every = every && s.both;
+    char b[96];
+    std::snprintf(b, sizeof b, "%sμ = %g: %s", found.empty() ? "" : "; ", mu,
+                  s.both ? (std::string("at ") + fmt3(s.r1) + " and " + fmt3(s.r2)).c_str() : "not both");
+    found += b;
+  }
+  if (!any) return not_run("fig2, eps = 0.88");
+  o.ours = found;
+  o.scale = scale_of(all);
+  o.statistic = every ? "both sub-peaks at every μ" : "a sub-peak missing";
+  o.verdict = by(every);
+  return o;
+}
+
+Outcome peaks_weaken(const Data& d) {
+  const Point a = point_of(select(d, fig2_scene(0, 0.88)), g_at_root3_peak);
+  const Point b = point_of(select(d, fig2_scene(10, 0.88)), g_at_root3_peak);
+  return difference(a, b, false, 3, "fig2, mu = 0 and 10", "g(√3 d) at μ = 0 − at μ = 10");
+}
+
+// --- figure 6 --------------------------------------------------------------
+
+Outcome near_contact_exponent(const Data& d, double mu, double kn) {
+  const auto jobs = select(d, scene({{"mu", mu}, {"eps", 0.88}, {"kn", kn}}));
+  const std::string what = "mu = " + fmt_g(mu) + ", k_n = " + fmt_e(kn);
+  if (jobs.empty()) return not_run(what);
+  Outcome o = agree(point_of(jobs, [](const Job& j) { return near_contact_alpha(j, 1e-4, 1e-2); }), 0.52, 0.03, 2, what);
+  o.ours = "α = " + o.ours + " (10⁻⁴ ≤ h ≤ 10⁻², mean over seeds)";
+  const Outcome wide = agree(point_of(jobs, [](const Job& j) { return near_contact_alpha(j, 1e-3, 1e-1); }), 0.52, 0.03, 2, what);
+  o.sensitivity.push_back("fit window 10⁻³ ≤ h ≤ 10⁻¹: α = " + wide.ours + ", " + wide.statistic + ": " +
+                          to_string(wide.verdict));
+  return o;
+}
+
+// The stiffest k_n with at least two done seeds in a series.
+double stiffest(const std::map<double, Point>& pts) {
+  double k = kNaN;
+  for (const auto& [kn, p] : pts)
+    if (p.seeds() >= 2) k = kn;
+  return k;
+}
+
+Outcome stiff_near_contact_exponent(const Data& d, double mu) {
+  const auto pts = points_by(select(d, scene({{"mu", mu}, {"eps", 0.88}})), "kn", coordination_number);
+  const double k = stiffest(pts);
+  if (!std::isfinite(k)) return not_run("fig7_tall, mu = " + fmt_g(mu));
+  Outcome o = near_contact_exponent(d, mu, k);
+  o.note = "at the stiffest k_n with two seeds, " + fmt_e(k);
+  return o;
+}
+
+// --- figure 7 --------------------------------------------------------------
+
+std::string approach_text(const Approach& a) {
+  return "z_∞ = " + pm(a.z_inf, a.z_inf_err, 3) + ", α = " + pm(a.alpha, a.alpha_err, 2) + " (Δχ² = 1: " +
+         (a.bounded_lo ? "" : "≤ ") + fmt3(a.alpha_lo) + " … " + (a.bounded_hi ? fmt3(a.alpha_hi) : "∞") + ")";
+}
+
+Outcome frictionless_limit(const Data& d, bool pooled) {
+  const auto a = hard_sphere_approach(d, 0.0, 0.88, pooled);
+  if (!a) return not_run("fig7_tall, mu = 0, four k_n with two seeds");
+  Outcome o;
+  o.ours = approach_text(*a);
+  o.scale = a->scale;
+  if (!a->constrained) {
+    o.verdict = Verdict::open;
+    o.note = "the exponent is not bounded by the points";
+    return o;
+  }
+  const double joint = report::joint_chi2({a->z_inf, a->alpha}, a->cov_z_alpha, {6.01, 0.498}, {0.02, 0.002});
+  const double p_joint = chi2_survival(joint, 2), p_curve = chi2_survival(a->paper_curve_chi2, a->points - 1);
+  o.statistic = "joint (z_∞, α) against (6.01, 0.498): χ² = " + fmt3(joint) + ", p = " + fmt_p(p_joint) +
+                "; the paper's curve (ã at its best): χ² = " + fmt3(a->paper_curve_chi2) + " on " +
+                std::to_string(a->points - 1) + " dof, p = " + fmt_p(p_curve);
+  o.verdict = by(p_joint >= 0.05 && p_curve >= 0.05);
+  o.note = std::string("weights: ") + (pooled ? "the seed scatter pooled over the series" : "each point's own seed error");
+  return o;
+}
+
+Outcome frictionless_limit_with_sensitivity(const Data& d) {
+  Outcome o = frictionless_limit(d, true);
+  if (o.verdict == Verdict::not_run) return o;
+  const Outcome per = frictionless_limit(d, false);
+  o.sensitivity.push_back("per-point seed weights: " + per.ours + "; " + per.statistic + ": " + to_string(per.verdict));
+  return o;
+}
+
+Outcome isostatic_limit(const Data& d) {
+  const auto a = hard_sphere_approach(d, 0.0, 0.88, true);
+  if (!a) return not_run("fig7_tall, mu = 0");
+  Outcome o;
+  o.ours = "z_∞ = " + pm(a->z_inf, a->z_inf_err, 3);
+  o.scale = a->scale;
+  if (!a->constrained) {
+    o.verdict = Verdict::open;
+    o.note = "the exponent is not bounded by the points";
+    return o;
+  }
+  const double s = (a->z_inf - 6.0) / a->z_inf_err;
+  o.statistic = sig(s);
+  o.verdict = by(std::abs(s) <= 2);
+  const auto per = hard_sphere_approach(d, 0.0, 0.88, false);
+  if (per && per->constrained)
+    o.sensitivity.push_back("per-point seed weights: z_∞ = " + pm(per->z_inf, per->z_inf_err, 3) + ", " +
+                            sig((per->z_inf - 6.0) / per->z_inf_err) + ": " +
+                            to_string(by(std::abs((per->z_inf - 6.0) / per->z_inf_err) <= 2)));
+  return o;
+}
+
+Outcome exponent_identity(const Data& d) {
+  const auto a = hard_sphere_approach(d, 0.0, 0.88, true);
+  if (!a) return not_run("fig7_tall, mu = 0");
+  const auto pts = points_by(select(d, scene({{"mu", 0.0}, {"eps", 0.88}})), "kn", coordination_number);
+  const double k = stiffest(pts);
+  const auto jobs = select(d, scene({{"mu", 0.0}, {"eps", 0.88}, {"kn", k}}));
+  const Point g = point_of(jobs, [](const Job& j) { return near_contact_alpha(j, 1e-4, 1e-2); });
+  Outcome o;
+  const double v = a->alpha + g.mean - 1, e = std::hypot(a->alpha_err, g.stderr_);
+  o.ours = "α_n + α − 1 = " + pm(v, e, 2) + " (α_n = " + fmt3(a->alpha) + " from fig 7, α = " + fmt3(g.mean) +
+           " from g near contact at k_n = " + fmt_e(k) + ")";
+  o.scale = a->scale;
+  if (!a->constrained || g.seeds() < 2) {
+    o.verdict = Verdict::open;
+    o.note = "the exponent is not bounded, or one seed";
+    return o;
+  }
+  o.statistic = sig(v / e);
+  o.verdict = by(std::abs(v / e) <= 2);
+  return o;
+}
+
+Outcome hyperstatic(const Data& d, double mu, double eps) {
+  const auto a = hard_sphere_approach(d, mu, eps, true);
+  if (!a) return not_run("[mu, eps] = [" + fmt_g(mu) + ", " + fmt_g(eps) + "], four k_n with two seeds");
+  Outcome o;
+  o.ours = approach_text(*a);
+  o.scale = a->scale;
+  if (!a->constrained) {
+    o.verdict = Verdict::open;
+    o.note = "the exponent is not bounded by the points (k_n to " + fmt_e(a->k_max) + "): no z_∞ yet";
+    return o;
+  }
+  const double s = (a->z_inf - 4.0) / a->z_inf_err;
+  o.statistic = "z_∞ − 4 = " + sig(s);
+  o.verdict = by(s >= 2);
+  return o;
+}
+
+const std::vector<std::pair<double, double>> kFrictionalSets = {{0.5, 0.88}, {0.5, 0.5}, {0.5, 0.26}, {10.0, 0.26}};
+
+Outcome frictional_exponent(const Data& d) {
+  Outcome o;
+  double total = 0;
+  int sets = 0;
+  std::string open, parts;
+  for (const auto& [mu, eps] : kFrictionalSets) {
+    const auto a = hard_sphere_approach(d, mu, eps, true);
+    if (!a) continue;
+    const std::string name = "[" + fmt_g(mu) + ", " + fmt_g(eps) + "]";
+    parts += (parts.empty() ? "" : "; ") + name + ": α = " + fmt3(a->alpha) + ", Δχ²(¼) = " + fmt3(a->delta_chi2_quarter);
+    if (!a->constrained) open += (open.empty() ? "" : ", ") + name;
+    total += a->delta_chi2_quarter;
+    ++sets;
+    o.scale = a->scale;
+  }
+  if (sets == 0) return not_run("fig7_tall, fig7b_tall");
+  o.ours = parts;
+  const double p = chi2_survival(total, sets);
+  o.statistic = "Σ Δχ² = " + fmt3(total) + " on " + std::to_string(sets) + " dof, p = " + fmt_p(p);
+  if (!open.empty() || sets < 4) {
+    o.verdict = Verdict::open;
+    o.note = (open.empty() ? "" : "exponent not bounded for " + open + "; ") + std::to_string(sets) + " of 4 sets fitted";
+    return o;
+  }
+  o.verdict = by(p >= 0.05);
+  return o;
+}
+
+Outcome slower_than_frictionless(const Data& d) {
+  const auto n = hard_sphere_approach(d, 0.0, 0.88, true), f = hard_sphere_approach(d, 0.5, 0.88, true);
+  if (!n || !f) return not_run("fig7_tall");
+  Outcome o;
+  const double v = n->alpha - f->alpha, e = std::hypot(n->alpha_err, f->alpha_err);
+  o.ours = "α_n − α_f = " + pm(v, e, 2) + " ([0.5, 0.88])";
+  o.scale = f->scale;
+  if (!n->constrained || !f->constrained) {
+    o.verdict = Verdict::open;
+    o.note = "an exponent not bounded";
+    return o;
+  }
+  o.statistic = sig(v / e);
+  o.verdict = by(v / e >= 2);
+  return o;
+}
+
+Outcome limits_vary(const Data& d) {
+  // At the stiffest k_n where all four sets have two seeds: z in the order of
+  // the caption, each step down by 2σ.
+  std::vector<std::map<double, Point>> sets;
+  for (const auto& [mu, eps] : kFrictionalSets)
+    sets.push_back(points_by(select(d, scene({{"mu", mu}, {"eps", eps}})), "kn", coordination_number));
+  double k = kNaN;
+  for (const auto& [kn, p] : sets[0]) {
+    bool all = true;
+    for (const auto& s : sets) all = all && s.count(kn) && s.at(kn).seeds() >= 2;
+    if (all) k = kn;
+  }
+  if (!std::isfinite(k)) return not_run("fig7b_tall: all four sets at one k_n");
+  Outcome o;
+  std::vector<const Job*> all;
+  double least = std::numeric_limits<double>::infinity();
+  std::string text;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const Point& p = sets[i].at(k);
+    all.insert(all.end(), p.jobs.begin(), p.jobs.end());
+    text += (i ? ", " : "") + pm(p.mean, p.stderr_, 3);
+    if (i > 0) {
+      const Point& q = sets[i - 1].at(k);
+      least = std::min(least, (q.mean - p.mean) / std::hypot(p.stderr_, q.stderr_));
+    }
+  }
+  o.ours = "z at k_n = " + fmt_e(k) + ": " + text;
+  o.scale = scale_of(all);
+  o.statistic = "smallest step " + sig(least);
+  o.verdict = by(least >= 2);
+  o.note = "a proxy at finite k_n until every set's z_∞ is bounded";
+  return o;
+}
+
+// --- flow arrest -----------------------------------------------------------
+
+json arrested() {
+  return scene({{"mu", 0.5}, {"eps", 0.88}, {"kn", 2e5}, {"ke_stop", 1e-8}, {"flow_tilt", 24.0}, {"flow_time", 500.0},
+                {"tilt", 18.0}});
+}
+
+// --- figure 8 --------------------------------------------------------------
+
+Outcome few_sliding(const Data& d) {
+  Outcome o;
+  std::vector<const Job*> all;
+  double worst = -1;
+  std::string text;
+  for (double mu : {0.1, 0.2, 0.5, 1.0, 10.0}) {
+    const auto jobs = select(d, fig2_scene(mu, 0.88));
+    if (jobs.empty()) continue;
+    all.insert(all.end(), jobs.begin(), jobs.end());
+    const Point p = point_of(jobs, [](const Job& j) { return 100 * j.sliding_fraction; });
+    text += (text.empty() ? "" : ", ") + pm(p.mean, p.stderr_, 2) + " % (μ = " + fmt_g(mu) + ")";
+    worst = std::max(worst, p.mean + 2 * (std::isfinite(p.stderr_) ? p.stderr_ : 0));
+  }
+  if (all.empty()) return not_run("fig2, mu > 0");
+  o.ours = text;
+  o.scale = scale_of(all);
+  o.statistic = "largest mean + 2 SE: " + fmt3(worst) + " %";
+  o.verdict = by(worst < 1.0);
+  return o;
+}
+
+Outcome force_ratio_collapse(const Data& d) {
+  const auto a = select(d, fig2_scene(1, 0.88)), b = select(d, fig2_scene(10, 0.88));
+  if (a.empty() || b.empty()) return not_run("fig2, mu = 1 and 10");
+  const Histogram ha = mean_histogram(a, "ft_over_fn"), hb = mean_histogram(b, "ft_over_fn");
+  Outcome o;
+  std::vector<const Job*> all = a;
+  all.insert(all.end(), b.begin(), b.end());
+  o.scale = scale_of(all);
+  double chi2 = 0;
+  int bins = 0;
+  for (std::size_t i = 0; i < std::min(ha.mean.size(), hb.mean.size()); ++i) {
+    const double v = ha.err[i] * ha.err[i] + hb.err[i] * hb.err[i];
+    if (!(v > 0)) continue;
+    chi2 += (ha.mean[i] - hb.mean[i]) * (ha.mean[i] - hb.mean[i]) / v;
+    ++bins;
+  }
+  o.ours = "P(F_t/F_n) at μ = 1 and 10, " + std::to_string(bins) + " bins with a seed error";
+  if (bins == 0) {
+    o.verdict = Verdict::open;
+    o.note = "one seed: no error yet";
+    return o;
+  }
+  const double p = chi2_survival(chi2, bins);
+  o.statistic = "χ² = " + fmt3(chi2) + " on " + std::to_string(bins) + " dof, p = " + fmt_p(p);
+  o.verdict = by(p >= 0.05);
+  return o;
+}
+
+// --- figure 9 --------------------------------------------------------------
+
+Outcome fig9_fit(const Data& d, bool pooled) {
+  const auto f = packing_against_phi_i(d, pooled);
+  if (!f) return not_run("fig9_tall, four phi_i with two seeds");
+  Outcome o;
+  o.ours = "φᶠ = " + pm(f->A, f->A_err, 4) + " + " + pm(f->B, f->B_err, 4) + " exp(−(" + pm(f->C, f->C_err, 1) + ") φⁱ)";
+  o.scale = f->scale;
+  const double joint = report::joint_chi2({f->A, f->B, f->C}, f->cov, {0.5778, 0.0567, 4.3}, {5e-5, 5e-5, 0.05});
+  const double pj = chi2_survival(joint, 3), pc = chi2_survival(f->paper_curve_chi2, f->points);
+  o.statistic = "joint (A, B, C): χ² = " + fmt3(joint) + ", p = " + fmt_p(pj) + "; the paper's curve: χ² = " +
+                fmt3(f->paper_curve_chi2) + " on " + std::to_string(f->points) + " dof, p = " + fmt_p(pc) +
+                "; largest |ours − paper's| at a point " + fmt3(f->largest_gap);
+  o.verdict = by(pj >= 0.05 && pc >= 0.05);
+  return o;
+}
+
+Outcome fig9_fit_with_sensitivity(const Data& d) {
+  Outcome o = fig9_fit(d, true);
+  if (o.verdict == Verdict::not_run) return o;
+  const Outcome per = fig9_fit(d, false);
+  o.sensitivity.push_back("per-point seed weights: " + per.statistic + ": " + to_string(per.verdict));
+  return o;
+}
+
+Outcome dilute_denser(const Data& d) {
+  const auto pts = points_by(select(d, fig9_scene()), "phi_i", phi_final);
+  if (pts.size() < 2) return not_run("fig9_tall");
+  return difference(pts.begin()->second, pts.rbegin()->second, false, 4, "fig9_tall",
+                    "φᶠ(φⁱ = " + fmt_g(pts.begin()->first) + ") − φᶠ(φⁱ = " + fmt_g(pts.rbegin()->first) + ")");
+}
+
+Outcome extrapolated_not_isostatic(const Data& d) {
+  const auto e = z_extrapolated_to_phi_f(d, false);
+  if (!e) return not_run("fig9_tall, four phi_i with two seeds");
+  Outcome o;
+  o.ours = "z(φⁱ = φᶠ = " + fmt3(e->phi) + ") = " + pm(e->z, e->z_err, 3) + " (a line through z(φⁱ), " +
+           std::to_string(e->points) + " points)";
+  o.scale = e->scale;
+  const double s = (e->z - 4.0) / e->z_err;
+  o.statistic = "z − 4 = " + sig(s);
+  o.verdict = by(s >= 2);
+  o.note = "extrapolated from φⁱ ≤ " + fmt_g(e->phi_i_max) + "; the error is the line's alone (φᶠ's is smaller)";
+  const auto dense = z_extrapolated_to_phi_f(d, true);
+  if (dense)
+    o.sensitivity.push_back("a line through the densest half of the starts: " + pm(dense->z, dense->z_err, 3) + ", " +
+                            sig((dense->z - 4) / dense->z_err) + ": " + to_string(by((dense->z - 4) / dense->z_err >= 2)));
+  return o;
+}
+
+// --- the preparation: initial KE and Hertz ---------------------------------
+
+Outcome same_packing(const Data& d, const json& change, const std::string& what) {
+  Outcome o;
+  std::vector<const Job*> all;
+  double worst = 0;
+  std::string text;
+  bool any = false, open = false;
+  for (double mu : {0.0, 0.5}) {
+    json w = fig2_scene(mu, 0.88);
+    for (const auto& [k, v] : change.items()) w[k] = v;
+    const auto jobs = select(d, w), base = select(d, fig2_scene(mu, 0.88));
+    if (jobs.empty() || base.empty()) continue;
+    any = true;
+    all.insert(all.end(), jobs.begin(), jobs.end());
+    for (bool phi : {false, true}) {
+      const auto q = phi ? phi_final : coordination_number;
+      const Point a = point_of(jobs, q), b = point_of(base, q);
+      const double diff = a.mean - b.mean, e = std::hypot(a.stderr_, b.stderr_);
+      text += (text.empty() ? "" : "; ") + std::string(phi ? "Δφ" : "Δz") + "(μ = " + fmt_g(mu) + ") = " +
+              pm(diff, e, phi ? 4 : 3);
+      if (a.seeds() < 2 || b.seeds() < 2) open = true;
+      else worst = std::max(worst, std::abs(diff / e));
+    }
+  }
+  if (!any) return not_run(what);
+  o.ours = text;
+  o.scale = scale_of(all);
+  if (open) {
+    o.verdict = Verdict::open;
+    o.note = "one seed at a point";
+    return o;
+  }
+  o.statistic = "largest |Δ| " + sig(worst);
+  o.verdict = by(worst <= 2);
+  return o;
+}
+
+Outcome hertz_conclusion(const Data& d) {
+  json w0 = fig2_scene(0, 0.88), w5 = fig2_scene(0.5, 0.88);
+  w0["contact"] = "hertz";
+  w5["contact"] = "hertz";
+  const Point a = z_at(d, w0), b = z_at(d, w5);
+  if (a.seeds() == 0 || b.seeds() == 0) return not_run("preparation, contact = hertz");
+  Outcome o = difference(a, b, false, 3, "preparation", "Hertz: z(μ = 0) − z(μ = 0.5)");
+  o.ours += "; z(μ = 0.5) = " + pm(b.mean, b.stderr_, 3);
+  if (o.verdict == Verdict::reproduced && !((b.mean - 4) / b.stderr_ >= 2)) o.verdict = Verdict::not_reproduced;
+  return o;
+}
+
+std::vector<Claim> make_claims() {
+  const std::string two_sigma = "reproduced when ours is within 2σ of the paper's (errors combined)";
+  std::vector<Claim> c;
+  c.push_back({"fig2-z-frictionless-088", "fig 2", "z = 6.144 ± 0.002 for frictionless packings, for both ε", "6.144 ± 0.002",
+               "fig2", "z at μ = 0, ε = 0.88, k_n = 2·10⁵: " + two_sigma,
+               [](const Data& d) { return z_frictionless(d, 0.88); }});
+  c.push_back({"fig2-z-frictionless-026", "fig 2", "the same at ε = 0.26", "6.144 ± 0.002", "fig2",
+               "z at μ = 0, ε = 0.26: " + two_sigma, [](const Data& d) { return z_frictionless(d, 0.26); }});
+  c.push_back({"fig2-z-frictional", "fig 2", "z = 4.90 for the packings of this study (μ = 0.5, ε = 0.88, k_n = 2·10⁵)",
+               "4.90 ± 0.005 (its digits)", "fig2", "z at μ = 0.5, ε = 0.88: " + two_sigma,
+               [](const Data& d) { return agree(z_at(d, fig2_scene(0.5, 0.88)), 4.90, 0.005, 3, "fig2, mu = 0.5"); }});
+  c.push_back({"fig2-saturation-088", "fig 2", "z saturates for μ ≳ 1", "z(10) − z(1) = 0", "fig2",
+               "proxy z(μ = 10) − z(μ = 1) at ε = 0.88: reproduced when within 2σ of 0",
+               [](const Data& d) { return saturation(d, 0.88, false); }});
+  c.push_back({"fig2-saturation-026", "fig 2", "z saturates for μ ≳ 1 (the ε = 0.26 curve)", "z(10) − z(1) = 0",
+               "fig2, fig2_saturation", "the same at ε = 0.26, every seed of both studies",
+               [](const Data& d) { return saturation(d, 0.26, false); }});
+  c.push_back({"fig3-phi-frictionless", "fig 3", "φᶠ ≈ 0.64 at μ = 0 (random close packing)", "0.64 ± 0.005 (its digits)",
+               "fig2", "φᶠ at μ = 0, ε = 0.88: " + two_sigma,
+               [](const Data& d) { return agree(phi_at(d, fig2_scene(0, 0.88)), 0.64, 0.005, 4, "fig2, mu = 0"); }});
+  c.push_back({"fig3-phi-frictional", "fig 3", "φ = 0.61 for the packings of this study (μ = 0.5, ε = 0.88)",
+               "0.61 ± 0.005 (its digits)", "fig2", "φᶠ at μ = 0.5, ε = 0.88: " + two_sigma,
+               [](const Data& d) { return agree(phi_at(d, fig2_scene(0.5, 0.88)), 0.61, 0.005, 4, "fig2, mu = 0.5"); }});
+  c.push_back({"fig3-saturation", "fig 3", "φᶠ saturates for μ ≳ 1", "φ(10) − φ(1) = 0", "fig2",
+               "proxy φᶠ(μ = 10) − φᶠ(μ = 1) at ε = 0.88: reproduced when within 2σ of 0",
+               [](const Data& d) { return saturation(d, 0.88, true); }});
+  c.push_back({"fig4-two-contacts", "fig 4", "particles with as few as two contacts start to appear at μ = 0.5",
+               "z = 2 present", "fig2", "proxy: at least one bulk grain with z = 2 in every μ = 0.5 pile",
+               two_contacts});
+  c.push_back({"fig4-fewer-eight", "fig 4", "the frequency of particles with eight or more neighbours reduces as μ increases",
+               "P(z ≥ 8) falls", "fig2", "proxy P(z ≥ 8) at μ = 0 minus at μ = 1: reproduced when above 0 by 2σ",
+               fewer_high_z});
+  c.push_back({"fig4-shape", "fig 4", "the decrease in z is a shift of P(z), not a change of its shape and width",
+               "width kept", "fig2", "proxy: the standard deviation of P(z) at μ = 1 within 10 % of μ = 0's", shape_kept});
+  c.push_back({"fig5-split-peak", "fig 5", "the characteristic split second peak of g(r)", "sub-peaks at √3 d and 2 d",
+               "fig2", "proxy: the seed-mean g(r) has a local maximum inside 1.65–1.80 d and inside 1.93–2.07 d at every μ",
+               split_peak});
+  c.push_back({"fig5-peaks-weaken", "fig 5", "as μ increases, the secondary peaks in g(r) diminish", "g(√3 d) falls",
+               "fig2", "proxy: the √3 d sub-peak's height at μ = 0 minus at μ = 10: reproduced when above 0 by 2σ",
+               peaks_weaken});
+  c.push_back({"fig6-alpha-frictional", "fig 6", "g(r) ∝ (r/d − 1)^−α near contact, α = 0.52 ± 0.03 (frictional)",
+               "0.52 ± 0.03", "fig7_tall", "α fitted per seed over 10⁻⁴ ≤ h ≤ 10⁻² at μ = 0.5, k_n = 2·10⁵: " + two_sigma,
+               [](const Data& d) { return near_contact_exponent(d, 0.5, 2e5); }});
+  c.push_back({"fig6-alpha-frictionless", "fig 6", "the same power law for frictionless spheres", "0.52 ± 0.03",
+               "fig7_tall", "the same at μ = 0", [](const Data& d) { return near_contact_exponent(d, 0.0, 2e5); }});
+  c.push_back({"fig6-alpha-stiff", "fig 6", "the same power law up to the largest k_n studied (frictional)", "0.52 ± 0.03",
+               "fig7_tall", "the same at μ = 0.5 and the stiffest k_n with two seeds",
+               [](const Data& d) { return stiff_near_contact_exponent(d, 0.5); }});
+  c.push_back({"fig6-alpha-stiff-frictionless", "fig 6", "the same power law up to the largest k_n (frictionless)",
+               "0.52 ± 0.03", "fig7_tall", "the same at μ = 0", [](const Data& d) { return stiff_near_contact_exponent(d, 0.0); }});
+  c.push_back({"fig7a-fit", "fig 7a", "a fit of z = z_∞ + ã k_n^−α_n gives α_n = 0.498 ± 0.002 and z_∞ = 6.01 ± 0.02",
+               "z_∞ = 6.01 ± 0.02, α_n = 0.498 ± 0.002", "fig7_tall",
+               "μ = 0, the seed scatter pooled over the series: reproduced when the joint test of (z_∞, α_n) with the "
+               "fit's covariance and the paper's curve's χ² (ã at its best) both give p ≥ 0.05",
+               frictionless_limit_with_sensitivity});
+  c.push_back({"fig7a-isostatic", "fig 7a", "the isostatic value z = 6 is obtained in the hard-sphere limit", "z_∞ = 6",
+               "fig7_tall", "our z_∞ within 2σ of 6", isostatic_limit});
+  c.push_back({"fig7a-identity", "fig 7a", "the exponent relation α_n = 1 − α", "α_n + α − 1 = 0", "fig7_tall",
+               "α_n from fig 7a, α from g near contact at the stiffest frictionless k_n: within 2σ of 0", exponent_identity});
+  for (const auto& [mu, eps] : kFrictionalSets) {
+    const std::string set = "[" + fmt_g(mu) + ", " + fmt_g(eps) + "]";
+    c.push_back({"fig7b-hyperstatic-" + fmt_g(mu) + "-" + fmt_g(eps), "fig 7b",
+                 "[μ, ε] = " + set + ": the hard-sphere limit remains firmly above the isostatic value of four", "z_∞ > 4",
+                 mu == 0.5 && eps == 0.88 ? "fig7_tall" : "fig7b_tall",
+                 "z_∞ from the fit (pooled weights): reproduced when above 4 by 2σ; open while the exponent is unbounded",
+                 [mu = mu, eps = eps](const Data& d) { return hyperstatic(d, mu, eps); }});
+  }
+  c.push_back({"fig7b-vary", "fig 7b", "the hard-sphere limits vary as a function of μ and ε", "four distinct limits",
+               "fig7b_tall", "proxy: z at the stiffest k_n all four sets share falls in the caption's order, "
+               "[0.5, 0.88] > [0.5, 0.5] > [0.5, 0.26] > [10, 0.26], each step by 2σ",
+               limits_vary});
+  c.push_back({"fig7b-exponent", "fig 7b", "the fit yields a different exponent α_f ≈ 1/4 (the paper prints −1/4)",
+               "α_f ≈ 0.25", "fig7_tall, fig7b_tall",
+               "Δχ² of α = 1/4 in each set's profile, summed: reproduced when p ≥ 0.05; open while a set's exponent is unbounded",
+               frictional_exponent});
+  c.push_back({"fig7b-slower", "fig 7b", "a slower approach to the hard-sphere limit than without friction", "α_f < α_n",
+               "fig7_tall", "α_n − α_f ([0.5, 0.88]): reproduced when above 0 by 2σ", slower_than_frictionless});
+  c.push_back({"arrest-z", "flow arrest", "packings from the cessation of flow down an incline gave z = 4.69",
+               "4.69 ± 0.005 (its digits)", "flow_arrest", "bulk z of the arrested piles: " + two_sigma,
+               [](const Data& d) { return agree(z_at(d, arrested()), 4.69, 0.005, 3, "flow_arrest"); }});
+  c.push_back({"arrest-phi", "flow arrest", "… and φ = 0.594", "0.594 ± 0.0005 (its digits)", "flow_arrest",
+               "bulk φ of the arrested piles: " + two_sigma,
+               [](const Data& d) { return agree(phi_at(d, arrested()), 0.594, 0.0005, 4, "flow_arrest"); }});
+  c.push_back({"arrest-below-poured", "flow arrest", "compared to z = 4.90 for the poured packings", "4.69 < 4.90",
+               "flow_arrest, fig2", "z poured − z arrested: reproduced when above 0 by 2σ", [](const Data& d) {
+                 return difference(z_at(d, fig2_scene(0.5, 0.88)), z_at(d, arrested()), false, 3, "flow_arrest",
+                                   "z poured − z arrested");
+               }});
+  c.push_back({"fig8-below-threshold", "fig 8", "almost all contacts are below their frictional threshold ζ = 1",
+               "sliding share ≪ 1", "fig2", "the bulk share of contacts with ζ > 0.999: mean + 2 SE below 1 % at every μ > 0",
+               few_sliding});
+  c.push_back({"fig8-collapse", "fig 8", "for μ ≥ 1 the distribution of F_t/F_n becomes independent of μ",
+               "P(F_t/F_n) at μ = 1 = at μ = 10", "fig2",
+               "χ² of the two seed-mean histograms over bins with a seed error: reproduced when p ≥ 0.05",
+               force_ratio_collapse});
+  c.push_back({"fig9-fit", "fig 9", "an empirical fit φᶠ = 0.5778 + 0.0567 exp(−4.3 φⁱ)",
+               "A = 0.5778, B = 0.0567, C = 4.3 (their digits)", "fig9_tall",
+               "pooled seed weights: reproduced when the joint test of (A, B, C) with the fit's covariance and the paper's "
+               "curve's χ² against our points both give p ≥ 0.05",
+               fig9_fit_with_sensitivity});
+  c.push_back({"fig9-dilute-denser", "fig 9", "more dilute starting states lead to more compact final states",
+               "φᶠ falls with φⁱ", "fig9_tall", "φᶠ at the most dilute start minus at the densest: above 0 by 2σ", dilute_denser});
+  c.push_back({"fig9-not-isostatic", "fig 9", "extrapolating z to the limit φⁱ = φᶠ does not result in isostaticity",
+               "z ≠ 4", "fig9_tall", "z(φⁱ) on a weighted line, taken to φⁱ = φᶠ(φⁱ) of our fit: above 4 by 2σ",
+               extrapolated_not_isostatic});
+  c.push_back({"prep-init-ke-20", "method", "an initial KE per particle of 20 mgd gave identical results within sample-to-sample fluctuations",
+               "Δz = Δφ = 0", "preparation", "z and φᶠ at init_ke = 20 minus at rest, μ = 0 and 0.5: every difference within 2σ",
+               [](const Data& d) { return same_packing(d, {{"init_ke", 20.0}}, "preparation, init_ke = 20"); }});
+  c.push_back({"prep-init-ke-100", "method", "… and of 100 mgd", "Δz = Δφ = 0", "preparation", "the same at init_ke = 100",
+               [](const Data& d) { return same_packing(d, {{"init_ke", 100.0}}, "preparation, init_ke = 100"); }});
+  c.push_back({"prep-hertz", "method", "with Hertzian contacts, z still reduces smoothly from six with friction",
+               "z(0) > z(0.5) > 4", "preparation",
+               "Hertz (default γ_t): z(μ = 0) − z(μ = 0.5) above 0 by 2σ and z(μ = 0.5) above 4 by 2σ", hertz_conclusion});
+  return c;
+}
+
+}  // namespace
+
+const char* to_string(Verdict v) {
+  switch (v) {
+    case Verdict::reproduced: return "reproduced";
+    case Verdict::not_reproduced: return "not reproduced";
+    case Verdict::open: return "open";
+    case Verdict::not_run: return "not run";
+  }
+  return "?";
+}
+
+const std::vector<Claim>& claims() {
+  static const std::vector<Claim> table = make_claims();
+  return table;
+}
+
+}  // namespace granstudy::report

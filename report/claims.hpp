@@ -1,0 +1,46 @@
+// The claims of the paper, kept once: each row says what the paper states,
+// its value and stated error, the jobs (study) it is computed from, the test
+// and its bar — written before any number was looked at — and the function
+// that judges it from per-seed rows (docs/reproduction.md "How a claim is
+// judged").
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "report/data.hpp"
+
+namespace granstudy::report {
+
+enum class Verdict {
+  reproduced,
+  not_reproduced,
+  open,     // the data are in but do not decide the test yet (a fit the points do not bound, one seed)
+  not_run,  // no done job the claim needs
+};
+const char* to_string(Verdict v);
+
+struct Outcome {
+  Verdict verdict = Verdict::not_run;
+  std::string ours;       // our value ± error, as the test reads it
+  std::string statistic;  // the test's outcome: "0.9σ", "p = 0.21"
+  std::string scale;      // N, box, pile height, seeds; where ours differs from the paper's scale it says so
+  std::string note;       // why open or not run, what else a reader needs
+  std::vector<std::string> sensitivity;  // the same test under another stated choice
+};
+
+struct Claim {
+  std::string id;         // stable: tests and the report's anchors use it
+  std::string figure;     // "fig 2", "flow arrest"
+  std::string statement;  // what the paper says, in its words where short
+  std::string paper;      // the paper's value and stated error (or the error its digits imply)
+  std::string study;      // the study file whose jobs it reads
+  std::string test;       // what is computed and the bar
+  std::function<Outcome(const Data&)> judge;
+};
+
+// Every claim, in the paper's order.
+const std::vector<Claim>& claims();
+
+}  // namespace granstudy::report

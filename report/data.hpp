@@ -1,0 +1,64 @@
+// What the report reads: every done job of the databases it is given, one row
+// per job with its parameters and results, and the distributions the claims
+// need. Per-seed rows only: a figure's CSV is never read (the report judges
+// the data, not a drawing of it).
+#pragma once
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace granstudy::report {
+
+struct Bin {
+  double lo = 0, hi = 0, value = 0;
+};
+
+// One done job: its canonical parameters (defaults filled in) and what it measured.
+struct Job {
+  std::string job_id;
+  std::vector<std::string> studies;  // every study of every database that holds it
+  nlohmann::json params;
+  double coordination_number = 0, phi_final = 0, surface_height = 0, sliding_fraction = 0;
+  double box_x = 0, box_y = 0;
+  int n_mobile = 0, n_bulk = 0;
+  std::map<std::string, std::vector<Bin>> distributions;  // by kind, in bin order
+
+  double num(const std::string& key) const;  // a numeric parameter
+  int seed() const { return static_cast<int>(num("seed")); }
+};
+
+struct Data {
+  std::vector<std::string> sources;  // the database files read, as given
+  std::vector<Job> jobs;             // by job id
+};
+
+// Every done job (state 'done'; stalled jobs are left out, as in the figures)
+// of each database, read-only. A job in two files is read once (the first);
+// its study lists are joined.
+Data load(const std::vector<std::string>& db_paths);
+
+// The jobs a claim is computed from: every parameter in `where` as given
+// (numbers compared to 1e-9 relative, strings exactly), and otherwise the
+// paper's scene where not named: see claims.cpp `scene`.
+using Where = nlohmann::json;
+std::vector<const Job*> select(const Data& data, const Where& where);
+
+// A point: the jobs that differ only by seed, with the mean over seeds and
+// its standard error (NaN with one seed).
+struct Point {
+  std::vector<const Job*> jobs;
+  double mean = 0, stderr_ = 0;
+  int seeds() const { return static_cast<int>(jobs.size()); }
+};
+// Jobs grouped into points by the value of `key` (ascending); within a point
+// every parameter other than the seed must agree, or std::runtime_error names
+// the two jobs and the parameter.
+std::map<double, Point> points_by(const std::vector<const Job*>& jobs, const std::string& key,
+                                  const std::function<double(const Job&)>& value);
+Point point_of(const std::vector<const Job*>& jobs, const std::function<double(const Job&)>& value);
+
+}  // namespace granstudy::report

@@ -1,0 +1,205 @@
+#include "report/report.hpp"
+
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "common/files.hpp"
+#include "report/claims.hpp"
+#include "report/plots.hpp"
+
+namespace granstudy::report {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Judged {
+  const Claim* claim;
+  Outcome outcome;
+};
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '&') o += "&amp;";
+    else if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '"') o += "&quot;";
+    else o += c;
+  }
+  return o;
+}
+
+std::string md_cell(const std::string& s) {
+  std::string o;
+  for (char c : s) o += c == '|' ? std::string("\\|") : std::string(1, c);
+  return o;
+}
+
+const char* kRules =
+    "Each claim's test and bar were written into the claims table (`report/claims.cpp`) before its number was "
+    "looked at, and they do not move when a number moves. A value is compared with the paper's by the difference "
+    "in standard errors, ours (the standard error over seeds) and the paper's combined; where the paper states no "
+    "error, the error its digits imply (half a unit of the last digit) is used and said so. A fit is judged by "
+    "the χ² of the paper's curve against our points and by the joint test of the fitted parameters against the "
+    "paper's with the fit's covariance, both at p ≥ 0.05 — never one parameter at a time. A qualitative statement "
+    "is judged through the stated proxy. Verdicts: **reproduced** (the bar is met), **not reproduced** (it is "
+    "not), **open** (the data are in but cannot decide yet: a fit whose exponent the points do not bound, one "
+    "seed), **not run** (no done job the claim needs). Every number is read from per-seed rows of the databases "
+    "named below (done jobs only; stalled jobs are left out as in the figures); a job's identity is its "
+    "parameters, so a job shared by two studies is read once.";
+
+std::string sources_text(const Data& d) {
+  std::map<std::string, int> per_study;
+  for (const auto& j : d.jobs)
+    for (const auto& s : j.studies) ++per_study[s];
+  std::string o = "Read from ";
+  for (std::size_t i = 0; i < d.sources.size(); ++i)
+    o += (i ? ", " : "") + std::string("`") + fs::path(d.sources[i]).filename().string() + "`";
+  o += ": " + std::to_string(d.jobs.size()) + " done jobs (";
+  bool first = true;
+  for (const auto& [s, n] : per_study) {
+    o += (first ? "" : ", ") + s + " " + std::to_string(n);
+    first = false;
+  }
+  return o + ").";
+}
+
+std::string counts_text(const std::vector<Judged>& js) {
+  std::map<Verdict, int> n;
+  for (const auto& j : js) ++n[j.outcome.verdict];
+  std::string o = std::to_string(js.size()) + " claims: ";
+  bool first = true;
+  for (Verdict v : {Verdict::reproduced, Verdict::not_reproduced, Verdict::open, Verdict::not_run}) {
+    o += (first ? "" : ", ") + std::to_string(n[v]) + " " + to_string(v);
+    first = false;
+  }
+  return o + ".";
+}
+
+std::string markdown(const Data& d, const std::vector<Judged>& js, const std::vector<ReportFigure>& figs) {
+  std::ostringstream o;
+  o << "# The paper, judged by the data\n\n"
+    << "Silbert, Ertaş, Grest, Halsey, Levine, \"Geometry of frictionless and frictional sphere packings\", "
+       "PRE 65, 031304 (2002), against granstudy's jobs. Written by `granstudy report`; do not edit by hand.\n\n"
+    << sources_text(d) << "\n\n**" << counts_text(js) << "**\n\n## How a claim is judged\n\n" << kRules << "\n\n"
+    << "## Claims\n\n| claim | the paper | ours | test → outcome | verdict |\n| --- | --- | --- | --- | --- |\n";
+  for (const auto& j : js) {
+    const Claim& c = *j.claim;
+    o << "| " << md_cell(c.figure + ": " + c.statement) << " [›](#" << c.id << ") | " << md_cell(c.paper) << " | "
+      << md_cell(j.outcome.ours.empty() ? "—" : j.outcome.ours) << " | "
+      << md_cell(j.outcome.statistic.empty() ? "—" : j.outcome.statistic) << " | **" << to_string(j.outcome.verdict)
+      << "** |\n";
+  }
+  o << "\n## Each claim\n\n";
+  for (const auto& j : js) {
+    const Claim& c = *j.claim;
+    const Outcome& r = j.outcome;
+    o << "### <a id=\"" << c.id << "\"></a>" << c.id << " — " << to_string(r.verdict) << "\n\n"
+      << "- **The paper** (" << c.figure << "): " << c.statement << "; " << c.paper << ".\n"
+      << "- **Test** (study `" << c.study << "`): " << c.test << ".\n";
+    if (!r.ours.empty()) o << "- **Ours**: " << r.ours << ".\n";
+    if (!r.statistic.empty()) o << "- **Outcome**: " << r.statistic << ".\n";
+    if (!r.scale.empty()) o << "- **Scale**: " << r.scale << ".\n";
+    if (!r.note.empty()) o << "- **Note**: " << r.note << ".\n";
+    for (const auto& s : r.sensitivity) o << "- **Sensitivity**: " << s << ".\n";
+    o << "\n";
+  }
+  o << "## Figures\n\n";
+  for (const auto& f : figs) o << "![" << f.name << "](figures/" << f.name << ".svg)\n\n" << f.caption << "\n\n";
+  return o.str();
+}
+
+const char* kStyle =
+    "body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;line-height:1.4;color:#111}"
+    "table{border-collapse:collapse;font-size:90%}td,th{border:1px solid #bbb;padding:4px 6px;vertical-align:top}"
+    "th{background:#eee}.reproduced{background:#e3f4e3}.not-reproduced{background:#fbe0dc}"
+    ".open{background:#fff4d6}.not-run{background:#eee}figure{margin:1.5em 0}figcaption{font-size:90%}"
+    "ul{padding-left:1.2em}";
+
+std::string css_class(Verdict v) {
+  std::string s = to_string(v);
+  for (char& c : s)
+    if (c == ' ') c = '-';
+  return s;
+}
+
+std::string html(const Data& d, const std::vector<Judged>& js, const std::vector<ReportFigure>& figs) {
+  std::ostringstream o;
+  o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+    << "<title>The paper, judged by the data</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n"
+    << "<h1>The paper, judged by the data</h1>\n"
+    << "<p>Silbert, Ertaş, Grest, Halsey, Levine, “Geometry of frictionless and frictional sphere packings”, PRE 65, "
+       "031304 (2002), against granstudy’s jobs. Written by <code>granstudy report</code>.</p>\n"
+    << "<p>" << html_escape(sources_text(d)) << "</p>\n<p><strong>" << html_escape(counts_text(js))
+    << "</strong></p>\n<h2>How a claim is judged</h2>\n<p>";
+  // The rules, with the markdown's bold and code marks as HTML.
+  std::string rules = html_escape(kRules);
+  for (const auto& [from, open, close] : {std::tuple{std::string("**"), "<strong>", "</strong>"},
+                                          std::tuple{std::string("`"), "<code>", "</code>"}}) {
+    bool in = false;
+    for (std::size_t at = rules.find(from); at != std::string::npos; at = rules.find(from, at)) {
+      const std::string tag = in ? close : open;
+      rules.replace(at, from.size(), tag);
+      at += tag.size();
+      in = !in;
+    }
+  }
+  o << rules << "</p>\n<h2>Claims</h2>\n<table>\n<tr><th>claim</th><th>the paper</th><th>ours</th>"
+    << "<th>test → outcome</th><th>verdict</th></tr>\n";
+  for (const auto& j : js) {
+    const Claim& c = *j.claim;
+    o << "<tr class=\"" << css_class(j.outcome.verdict) << "\"><td><a href=\"#" << c.id << "\">"
+      << html_escape(c.figure) << "</a>: " << html_escape(c.statement) << "</td><td>" << html_escape(c.paper)
+      << "</td><td>" << html_escape(j.outcome.ours.empty() ? "—" : j.outcome.ours) << "</td><td>"
+      << html_escape(j.outcome.statistic.empty() ? "—" : j.outcome.statistic) << "</td><td><strong>"
+      << to_string(j.outcome.verdict) << "</strong></td></tr>\n";
+  }
+  o << "</table>\n<h2>Each claim</h2>\n";
+  for (const auto& j : js) {
+    const Claim& c = *j.claim;
+    const Outcome& r = j.outcome;
+    o << "<h3 id=\"" << c.id << "\">" << c.id << " — " << to_string(r.verdict) << "</h3>\n<ul>\n"
+      << "<li><strong>The paper</strong> (" << html_escape(c.figure) << "): " << html_escape(c.statement) << "; "
+      << html_escape(c.paper) << ".</li>\n"
+      << "<li><strong>Test</strong> (study <code>" << html_escape(c.study) << "</code>): " << html_escape(c.test)
+      << ".</li>\n";
+    if (!r.ours.empty()) o << "<li><strong>Ours</strong>: " << html_escape(r.ours) << ".</li>\n";
+    if (!r.statistic.empty()) o << "<li><strong>Outcome</strong>: " << html_escape(r.statistic) << ".</li>\n";
+    if (!r.scale.empty()) o << "<li><strong>Scale</strong>: " << html_escape(r.scale) << ".</li>\n";
+    if (!r.note.empty()) o << "<li><strong>Note</strong>: " << html_escape(r.note) << ".</li>\n";
+    for (const auto& s : r.sensitivity) o << "<li><strong>Sensitivity</strong>: " << html_escape(s) << ".</li>\n";
+    o << "</ul>\n";
+  }
+  o << "<h2>Figures</h2>\n";
+  for (const auto& f : figs)
+    o << "<figure id=\"figure-" << f.name << "\">\n" << f.svg << "<figcaption>" << html_escape(f.caption)
+      << "</figcaption>\n</figure>\n";
+  o << "</body>\n</html>\n";
+  return o.str();
+}
+
+}  // namespace
+
+int write_report(const ReportOptions& opt) {
+  if (opt.db_paths.empty()) throw std::runtime_error("report needs at least one database (--db FILE)");
+  const Data d = load(opt.db_paths);
+  std::vector<Judged> js;
+  for (const Claim& c : claims()) {
+    js.push_back({&c, c.judge(d)});
+    std::fprintf(opt.out, "%-32s %-15s %s\n", c.id.c_str(), to_string(js.back().outcome.verdict),
+                 js.back().outcome.statistic.c_str());
+  }
+  const auto figs = report_figures(d);
+  const fs::path dir(opt.out_dir);
+  fs::create_directories(dir / "figures");
+  for (const auto& f : figs) common::write_atomically((dir / "figures" / (f.name + ".svg")).string(), f.svg);
+  common::write_atomically((dir / "report.md").string(), markdown(d, js, figs));
+  common::write_atomically((dir / "report.html").string(), html(d, js, figs));
+  std::fprintf(opt.out, "report: %s, %s and %zu figures in %s\n", (dir / "report.md").string().c_str(),
+               (dir / "report.html").string().c_str(), figs.size(), (dir / "figures").string().c_str());
+  return 0;
+}
+
+}  // namespace granstudy::report
