@@ -17,9 +17,10 @@ add_executable(granstudy_tests
   test_threads.cpp
   test_stall.cpp
   test_energy.cpp
-  test_lammps_reference.cpp)
+  test_lammps_reference.cpp
+  test_report.cpp)
 target_link_libraries(granstudy_tests PRIVATE granstudy::engine granstudy::db granstudy::study granstudy::runner granstudy::figures
-  granstudy::warnings GTest::gtest_main)
+  granstudy::report granstudy::warnings GTest::gtest_main)
 target_compile_definitions(granstudy_tests PRIVATE GRANSTUDY_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(granstudy_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
@@ -73,6 +74,16 @@ set_tests_properties(figure.on_the_quick_study PROPERTIES TIMEOUT 900)
 add_test(NAME figure.committed_results
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/committed_results.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/committed_results
           ${PROJECT_SOURCE_DIR})
+
+# granstudy report: the committed page regenerates byte for byte, its HTML is
+# self-contained, and a doctored database turns claims "not reproduced".
+add_test(NAME report.regenerates_committed
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_committed.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/report_committed
+          ${PROJECT_SOURCE_DIR})
+add_test(NAME report.doctored_database
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_doctored.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/report_doctored
+          ${PROJECT_SOURCE_DIR})
+add_test(NAME report.help COMMAND ${GS} report --help)
 
 # Every SIMD path this CPU has gives the scalar engine's bits (golden MD5s).
 add_test(NAME engine.simd_paths_same_bits

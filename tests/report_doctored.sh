@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# A claim turns "not reproduced" when the data say so: fig7_tall's committed
+# results, then the same file with every frictionless z lowered by 0.05 (a
+# doctored database). The frictionless z at k_n = 2e5 and the isostatic limit
+# are reproduced by the first and not by the second.
+#   tests/report_doctored.sh GRANSTUDY WORKDIR SOURCE_DIR
+set -euo pipefail
+GS=$1
+DIR=$2
+SRC=$(cd "$3" && pwd)
+rm -rf "$DIR" && mkdir -p "$DIR"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+verdict() { awk -v id="$1" '$1 == id { $1 = ""; sub(/^ +/, ""); print; exit }' "$2"; }
+cp "$SRC/studies/results/fig7_tall.db" "$DIR/honest.db"
+cp "$SRC/studies/results/fig7_tall.db" "$DIR/doctored.db"
+sqlite3 "$DIR/doctored.db" "UPDATE results SET coordination_number = coordination_number - 0.05
+  WHERE job_id IN (SELECT job_id FROM jobs WHERE mu = 0)"
+"$GS" report --db "$DIR/honest.db" --out "$DIR/honest" > "$DIR/honest.log"
+"$GS" report --db "$DIR/doctored.db" --out "$DIR/doctored" > "$DIR/doctored.log"
+for id in fig2-z-frictionless-088 fig7a-isostatic; do
+  [[ $(verdict $id "$DIR/honest.log") == reproduced* ]] || fail "$id on the honest file: $(verdict $id "$DIR/honest.log")"
+  [[ $(verdict $id "$DIR/doctored.log") == "not reproduced"* ]] ||
+    fail "$id on the doctored file: $(verdict $id "$DIR/doctored.log")"
+  grep -q "id=\"$id\">$id — not reproduced<" "$DIR/doctored/report.html" || fail "$id's verdict is not in the doctored report.html"
+done
+# A claim without its jobs is "not run", never a verdict.
+[[ $(verdict arrest-z "$DIR/honest.log") == "not run"* ]] || fail "arrest-z without jobs: $(verdict arrest-z "$DIR/honest.log")"
+echo "doctored database: two claims turn not reproduced; a claim without jobs is not run"
