@@ -332,7 +332,10 @@ void Database::migrate() {
       if (version > kSchemaVersion)
         throw DbError(path_ + ": database schema version " + std::to_string(version) +
                       " is newer than this granstudy's (" + std::to_string(kSchemaVersion) + "); upgrade granstudy");
-      if (version == kSchemaVersion) return;
+      if (version == kSchemaVersion) {
+        repair_first_schema_3();
+        return;
+      }
       if (version == 0) {
         // Refuse to take over a database that holds someone else's tables.
         if (tables > 0) throw DbError(path_ + ": not a granstudy database (it has tables but no schema version)");
@@ -349,6 +352,27 @@ void Database::migrate() {
     throw;
   }
   exec("PRAGMA foreign_keys = ON");
+}
+
+// Schema 3 as first written (2026-12-17, before the flow-arrest keys) had no
+// tilt, flow_tilt, flow_time columns, and its study_results view none either;
+// files written then say user_version 3 all the same. Give them the columns
+// (jobs of that time ran without an incline: the defaults) and today's view.
+void Database::repair_first_schema_3() {
+  {
+    Stmt has(db_, "SELECT count(*) FROM pragma_table_info('jobs') WHERE name = 'tilt'");
+    has.step();
+    if (has.int64(0) != 0) return;
+  }
+  const std::string m3 = kMigration3Sql;
+  const auto view = m3.find("CREATE VIEW study_results");
+  const auto end = m3.find(";", view);
+  if (view == std::string::npos || end == std::string::npos) throw DbError("migration 3 has no study_results view");
+  exec("ALTER TABLE jobs ADD COLUMN tilt REAL NOT NULL DEFAULT 0; "
+       "ALTER TABLE jobs ADD COLUMN flow_tilt REAL NOT NULL DEFAULT 0; "
+       "ALTER TABLE jobs ADD COLUMN flow_time REAL NOT NULL DEFAULT 0; "
+       "DROP VIEW IF EXISTS study_results;");
+  exec(m3.substr(view, end - view + 1));
 }
 
 void require_database_file(const std::string& path) {

@@ -115,6 +115,7 @@ class Database {
  private:
   void configure(OpenMode mode, Journal journal);
   void migrate();
+  void repair_first_schema_3();
   sqlite3* db_ = nullptr;
   std::string path_;
 };

@@ -1,5 +1,6 @@
 #include "db/merge.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <optional>
 
@@ -79,22 +80,63 @@ bool same_final_state(Database& db, const std::string& job_id, const std::string
   return blobs[0] == blobs[1];
 }
 
+// Copy the rows of `table` for job ?1 from src to main by column name, over
+// the columns main has: two files of one schema version may order their
+// columns differently (a migrated file has ALTER TABLE's columns at the end,
+// a new one has them where schema.sql puts them), so `SELECT *` could put a
+// value in the wrong column. A column the input lacks (a file of the first
+// schema 3 has no incline columns) takes its default: the column's own, or
+// for a parameter column of jobs the parameter's.
+void copy_rows(Database& db, const std::string& table, const std::string& job_id, const std::string& extra_where = "") {
+  std::vector<std::string> src_cols;
+  {
+    Stmt st = db.prepare("SELECT name FROM pragma_table_info(?1, 'src')");
+    st.bind(1, table);
+    while (st.step()) src_cols.push_back(st.text(0));
+  }
+  const nlohmann::json defaults = params_to_json(SimParams{});
+  std::string cols, values;
+  std::vector<nlohmann::json> literals;
+  Stmt st = db.prepare("SELECT name, dflt_value FROM pragma_table_info(?1, 'main')");
+  st.bind(1, table);
+  while (st.step()) {
+    const std::string c = st.text(0);
+    const bool in_src = std::find(src_cols.begin(), src_cols.end(), c) != src_cols.end();
+    if (!in_src && (!st.is_null(1) || table != "jobs" || !defaults.contains(c) || defaults[c].is_null())) continue;
+    cols += (cols.empty() ? "" : ", ") + c;
+    if (in_src) {
+      values += (values.empty() ? "" : ", ") + c;
+    } else {
+      literals.push_back(defaults[c]);
+      values += (values.empty() ? "" : ", ") + std::string("?") + std::to_string(literals.size() + 1);
+    }
+  }
+  Stmt ins = db.prepare("INSERT INTO main." + table + " (" + cols + ") SELECT " + values + " FROM src." + table +
+                        " WHERE job_id = ?1" + extra_where);
+  ins.bind(1, job_id);
+  for (std::size_t k = 0; k < literals.size(); ++k) {
+    const auto& v = literals[k];
+    const int i = static_cast<int>(k) + 2;
+    if (v.is_boolean()) ins.bind(i, v.get<bool>() ? 1 : 0);
+    else if (v.is_number_integer()) ins.bind(i, v.get<std::int64_t>());
+    else if (v.is_number()) ins.bind(i, v.get<double>());
+    else ins.bind(i, v.get<std::string>());
+  }
+  ins.run();
+}
+
 void copy_job_rows(Database& db, const std::string& job_id) {
   for (const char* t : kJobTables) {
     Stmt del = db.prepare(std::string("DELETE FROM main.") + t + " WHERE job_id = ?1");
     del.bind(1, job_id).run();
-    Stmt ins = db.prepare(std::string("INSERT INTO main.") + t + " SELECT * FROM src." + t + " WHERE job_id = ?1");
-    ins.bind(1, job_id).run();
+    copy_rows(db, t, job_id);
   }
 }
 
 // A job kept from main that has no history where the input has one (a job
 // finished before schema 3 in main, again since): the input's history.
 void copy_history_if_missing(Database& db, const std::string& job_id) {
-  Stmt st = db.prepare(
-      "INSERT INTO main.job_history SELECT * FROM src.job_history WHERE job_id = ?1 AND NOT EXISTS "
-      "(SELECT 1 FROM main.job_history WHERE job_id = ?1)");
-  st.bind(1, job_id).run();
+  copy_rows(db, "job_history", job_id, " AND NOT EXISTS (SELECT 1 FROM main.job_history WHERE job_id = ?1)");
 }
 
 }  // namespace
@@ -143,8 +185,7 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
         mine.bind(1, id);
         bool take = false;
         if (!mine.step()) {
-          Stmt ins = out.prepare("INSERT INTO main.jobs SELECT * FROM src.jobs WHERE job_id = ?1");
-          ins.bind(1, id).run();
+          copy_rows(out, "jobs", id);
           take = true;
           ++stats.jobs_added;
         } else {

@@ -1,6 +1,7 @@
 // The accuracy figure: packing and binary-collision errors against the time step, skin and KE-check interval.
 #include "figures/plot.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <utility>
@@ -53,6 +54,11 @@ bool accuracy(Context& cx) {
   packing[0].title = "|z - z_{finest}|";
   packing[1].title = "|{/Symbol f}^f - {/Symbol f}^f_{finest}| × 10";
   std::ostringstream labels;
+  struct Tag {
+    double w, dz;
+    std::string text;
+  };
+  std::vector<Tag> tags;
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const double w = t.at(r, "wall_s");
     const bool dt_row = t.at(r, "skin") == 0.1 && t.at(r, "ke_check_every") == 1000;
@@ -67,8 +73,16 @@ bool accuracy(Context& cx) {
     std::string lab = dt_row ? "dt " + fmt(t.at(r, "dt_factor"), "%g")
                       : t.at(r, "skin") != 0.1 ? "skin " + fmt(t.at(r, "skin"), "%g")
                                                : "check " + fmt(t.at(r, "ke_check_every"), "%g");
-    labels << "set label " << quote(lab) << " at " << w << "," << std::max(std::fabs(t.at(r, "dz")), 1e-4)
-           << " offset 0.5,0.5 font ',8'\n";
+    tags.push_back({w, std::max(std::fabs(t.at(r, "dz")), 1e-4), lab});
+  }
+  // Settings whose wall times are close would print over each other: stack
+  // their labels a line apart (in order of wall time), with a thin leader.
+  std::sort(tags.begin(), tags.end(), [](const Tag& a, const Tag& b) { return a.w < b.w; });
+  int stacked = 0;
+  for (std::size_t i = 0; i < tags.size(); ++i) {
+    stacked = i > 0 && tags[i].w < 1.25 * tags[i - 1].w ? stacked + 1 : 0;
+    labels << "set label " << quote(tags[i].text) << " at " << tags[i].w << "," << tags[i].dz << " offset 0.6,"
+           << fmt(0.6 + 1.1 * stacked, "%.1f") << " font ',9' front\n";
   }
   write_dat(cx.dir / "accuracy_collision.dat", collision);
   write_dat(cx.dir / "accuracy_packing.dat", packing);

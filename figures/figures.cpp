@@ -33,7 +33,7 @@ constexpr Figure kFigures[] = {
     {"fig4", "fig2", "", fig4},
     {"fig5", "fig2", "", fig5},
     {"fig6", "fig2", "fig7_tall", fig6},  // the near-contact g of both studies' k_n
-    {"fig7", "fig7_tall", "", fig7},  // the paper's pile height (studies/fig7.json: a 17 d pile, --study fig7)
+    {"fig7", "fig7_tall", "fig7b_tall", fig7},  // the paper's pile height, both panels (a 17 d pile: --study fig7)
     {"fig8", "fig2", "", fig8},
     {"fig9", "fig9", "", fig9},
     {"accuracy", "accuracy", "", accuracy},

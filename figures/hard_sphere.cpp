@@ -50,11 +50,27 @@ bool fig6(Context& cx) {
   cx.fits["fig6"] = fits;
   write_dat(cx.dir / "fig6.dat", curves);
   std::ostringstream b;
-  b << "set logscale xy\nset xlabel '(r - d) / d'\nset ylabel 'g'\nset xrange [1e-5:0.1]\nset grid\nset key bottom left\n"
+  b << "set logscale xy\nset xlabel '(r - d) / d'\nset ylabel 'g'\nset xrange [1e-5:0.1]\nset grid\nset key outside right top font ',9'\nset bars small\n"
     << "set format x '10^{%L}'\nset title 'g near contact; fits over 10^{-4} ≤ h ≤ 10^{-2}; paper: {/Symbol a} = 0.52 ± 0.03'\n"
-    << "plot " << plot_series("fig6.dat", curves, "linespoints", false)
-    << ", \\\n     0.3*x**(-0.5) with lines dt 2 lw 2 lc 'black' title 'slope -1/2'";
-  write_and_plot(cx.opt, "fig6", b.str());
+    << "plot ";
+  // Frictionless dashed with hollow circles, frictional solid with filled
+  // ones; one colour per k_n, light to dark with stiffness, the same in both.
+  std::vector<double> kns;
+  for (const auto& [key, s] : by)
+    if (std::find(kns.begin(), kns.end(), key.second) == kns.end()) kns.push_back(key.second);
+  std::sort(kns.begin(), kns.end());
+  const char* shades[] = {"#9ecae1", "#6baed6", "#4292c6", "#2171b5", "#08519c", "#08306b", "#041e42"};
+  std::size_t index = 0;
+  for (const auto& [key, s] : by) {
+    const auto k = static_cast<std::size_t>(std::find(kns.begin(), kns.end(), key.second) - kns.begin());
+    const bool frictionless = key.first == 0.0;
+    b << (index ? ", \\\n     " : "") << "'fig6.dat' index " << index << " using 1:2:3 with yerrorlines lw 1.5 dt "
+      << (frictionless ? "2" : "1") << " pt " << (frictionless ? "6" : "7") << " ps 0.7 lc rgb '"
+      << shades[std::min<std::size_t>(k, 6)] << "' title " << quote(s.title);
+    ++index;
+  }
+  b << ", \\\n     0.3*x**(-0.5) with lines dt 4 lw 2 lc 'black' title 'slope -1/2'";
+  write_and_plot(cx.opt, "fig6", b.str(), "1250,650");
   return true;
 }
 
@@ -113,11 +129,23 @@ bool fig7(Context& cx) {
     s.pts.push_back({t.at(r, "kn"), t.at(r, "z"), t.at(r, "z_stderr")});
     seeds_of[key].push_back(t.at(r, "seeds"));
   }
-  std::vector<Series> curves;
-  std::string fit_lines;
+  // The paper's two panels: (a) frictionless, also as z - z_inf on log axes;
+  // (b) the frictional sets, one colour and the caption's symbol each
+  // (circles, triangles, squares, diamonds).
+  std::vector<Series> panel_a, panel_b, panel_log;
+  std::string lines_a, lines_b, lines_log;
   nlohmann::json fits = nlohmann::json::array();
-  int lt = 1;
+  // The caption's sets and symbols; another set gets the next colour and a hollow circle.
+  const std::vector<std::pair<double, double>> caption = {{0.5, 0.88}, {0.5, 0.5}, {0.5, 0.26}, {10.0, 0.26}};
+  const char* symbols[] = {"7", "9", "5", "13", "6"};
+  int others = 0;
   for (auto& [key, s] : by) {
+    const bool frictionless = key.first == 0.0;
+    const auto at = std::find(caption.begin(), caption.end(), key);
+    const int set = at != caption.end() ? static_cast<int>(at - caption.begin()) : 4 + others++;
+    // Okabe-Ito colours (told apart by colour-blind readers too), one per set.
+    const char* colours[] = {"'#0072B2'", "'#D55E00'", "'#009E73'", "'#CC79A7'", "'#E69F00'"};
+    const std::string colour = frictionless ? "rgb '#0072B2'" : std::string("rgb ") + colours[std::min(set, 4)];
     std::vector<double> k, z, e;
     const std::vector<double>& seeds = seeds_of[key];
     for (const auto& p : s.pts) {
@@ -125,20 +153,21 @@ bool fig7(Context& cx) {
       z.push_back(p[1]);
       e.push_back(p[2]);
     }
+    std::string curve, after;  // this series' fit curve; the paper's curve after it
     if (k.size() >= 4) {
       // Weights: the seed scatter pooled over the series' k_n (each point's
       // own standard error comes from four to eight seeds and is itself
       // uncertain by 25-40 %: a point whose seeds happen to agree would
       // outweigh all others). The per-point weighting is kept beside it.
       const std::vector<double> pooled = pooled_seed_errors(e, seeds);
-      const Approach fit = fit_approach(k, z, pooled, key.first == 0.0);
+      const Approach fit = fit_approach(k, z, pooled, frictionless);
       nlohmann::json row = fit.json;
       row["mu"] = key.first;
       row["eps"] = key.second;
       row["points"] = k.size();
       row["weights"] = "pooled seed scatter";
       row["pooled_stderr"] = pooled;
-      row["per_point_weights"] = fit_approach(k, z, e, key.first == 0.0).json;
+      row["per_point_weights"] = fit_approach(k, z, e, frictionless).json;
       const Fit& f = fit.fit;
       const ExponentInterval& pi = fit.interval;
       // A fit whose exponent the data do not bound (the Δχ² = 1 interval
@@ -149,12 +178,31 @@ bool fig7(Context& cx) {
       const std::string interval = std::string("Δχ^2 = 1: ") + (pi.bounded_lo ? "" : "≤ ") + fmt(pi.lo, "%.2f") +
                                    " … " + (pi.bounded_hi ? fmt(pi.hi, "%.2f") : "∞");
       if (constrained) {
-        fit_lines += ", \\\n     " + fmt(f.value[0], "%.10g") + " + " + fmt(f.value[1], "%.10g") + "*x**(-" +
-                     fmt(f.value[2], "%.10g") + ") with lines dt 2 lc " + std::to_string(lt) + " notitle";
+        curve = ", \\\n     [" + fmt(k.front(), "%g") + ":2e9] " + fmt(f.value[0], "%.10g") + " + " +
+                fmt(f.value[1], "%.10g") + "*x**(-" + fmt(f.value[2], "%.10g") + ") with lines dt 2 lw 1.5 lc " + colour + " notitle";
         s.title += ": z_∞ = " + fmt(f.value[0], "%.3f") + " ± " + fmt(f.error[0], "%.3f") + ", {/Symbol a} = " +
                    fmt(f.value[2], "%.3f") + " (" + interval + ")";
+        if (frictionless) {
+          // The log panel: z - z_inf with our power law and the paper's slope through our softest point.
+          Series lg;
+          lg.title = "z - " + fmt(f.value[0], "%.3f") + " (ours)";
+          for (const auto& p : s.pts) lg.pts.push_back({p[0], p[1] - f.value[0], p[2]});
+          panel_log.push_back(lg);
+          const double y0 = f.value[1] * std::pow(k.front(), -f.value[2]);
+          lines_log += ", \\\n     [" + fmt(k.front(), "%g") + ":2e9] " + fmt(f.value[1], "%.10g") + "*x**(-" +
+                       fmt(f.value[2], "%.10g") + ") with lines dt 2 lw 1.5 lc rgb '#0072B2' title 'our fit'" + ", \\\n     [" +
+                       fmt(k.front(), "%g") + ":2e9] " + fmt(y0, "%.10g") + "*(x/" + fmt(k.front(), "%g") +
+                       ")**(-0.498) with lines dt 4 lw 1.5 lc 'black' title \"the paper's slope −0.498\"";
+          // The paper's curve, z_inf = 6.01, alpha = 0.498, its a fitted to our points.
+          double a_paper = 0;
+          hard_sphere_chi2(k, z, pooled, 6.01, 0.498, &a_paper);
+          after += ", \\\n     [" + fmt(k.front(), "%g") + ":2e9] 6.01 + " + fmt(a_paper, "%.10g") +
+                     "*x**(-0.498) with lines dt 4 lw 1.5 lc 'black' title \"the paper: z_∞ = 6.01, {/Symbol a} = "
+                     "0.498 (ã fitted to ours)\"";
+        }
       } else {
         s.title += ": fit unconstrained, not drawn ({/Symbol a}: " + interval + ")";
+        if (!frictionless) s.title = s.title.substr(0, s.title.find(':')) + ": unconstrained fit, not drawn";
       }
       fits.push_back(row);
       std::string paper;
@@ -171,18 +219,35 @@ bool fig7(Context& cx) {
                    *std::max_element(pooled.begin(), pooled.end()), describe(f, {"z_inf", "a", "alpha"}).c_str(),
                    pi.bounded_lo ? "" : "<= ", pi.lo, pi.hi, pi.bounded_hi ? "" : " (not bounded above)", paper.c_str());
     }
-    curves.push_back(s);
-    ++lt;
+    auto& panel = frictionless ? panel_a : panel_b;
+    auto& lines = frictionless ? lines_a : lines_b;
+    const std::string points = "'" + std::string(frictionless ? "fig7a.dat" : "fig7b.dat") + "' index " +
+                               std::to_string(panel.size()) + " using 1:2:3 with yerrorbars lw 1.5 pt " +
+                               (frictionless ? "7" : symbols[std::min(set, 4)]) + " ps 1.1 lc " + colour +
+                               " title " + quote(s.title);
+    lines += (lines.empty() ? "" : ", \\\n     ") + points + curve + after;
+    panel.push_back(s);
   }
   cx.fits["fig7"] = fits;
-  write_dat(cx.dir / "fig7.dat", curves);
+  write_dat(cx.dir / "fig7a.dat", panel_a);
+  write_dat(cx.dir / "fig7b.dat", panel_b);
+  write_dat(cx.dir / "fig7a_log.dat", panel_log);
   std::ostringstream b;
-  b << "set logscale x\nset xlabel 'k_n (mg/d)'\nset ylabel 'z'\nset grid\nset key outside bottom center vertical\n"
-    << "set format x '10^{%L}'\nset title 'z = z_∞ + a k_n^{-{/Symbol a}}; paper, frictionless: "
-       "z_∞ = 6.01 ± 0.02, {/Symbol a} = 0.498 ± 0.002'\n"
-    << "plot " << plot_series("fig7.dat", curves, "yerrorbars", true) << fit_lines
-    << ", \\\n     6.0 with lines dt 3 lc 'black' title 'isostatic z = 6', 4.0 with lines dt 4 lc 'gray' title 'z = 4'";
-  write_and_plot(cx.opt, "fig7", b.str(), "900,800");
+  b << "set multiplot layout 1,3\nset logscale x\nset xrange [1e5:1e10]\nset xlabel 'k_n (mg/d)'\nset grid\n"
+    << "set key outside bottom center vertical Left reverse maxrows 8 font ',9'\nset format x '10^{%L}'\nset bars small\n"
+    << "set title '(a) frictionless: z = z_∞ + a k_n^{-{/Symbol a}}'\nset ylabel 'z'\n";
+  if (panel_a.empty()) b << "plot 6.0 with lines dt 3 lc 'gray' title 'isostatic z = 6 (no frictionless series)'\n";
+  else b << "plot " << lines_a << ", \\\n     6.0 with lines dt 3 lc 'gray' title 'isostatic z = 6'\n";
+  b << "set title '(a) on log axes: z - z_∞'\nset logscale y\nset ylabel 'z - z_∞'\nset format y '10^{%L}'\n";
+  if (panel_log.empty()) b << "plot 1 with lines lc 'white' title 'no constrained frictionless fit'\n";
+  else b << "plot 'fig7a_log.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "
+         << quote(panel_log[0].title) << lines_log << "\n";
+  b << "unset logscale y\nset format y '%g'\nset title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'\n"
+    << "set ylabel 'z'\n";
+  if (panel_b.empty()) b << "plot 4.0 with lines dt 4 lc 'gray' title 'z = 4 (no frictional series)'\n";
+  else b << "plot " << lines_b << ", \\\n     4.0 with lines dt 4 lc 'gray' title 'z = 4'\n";
+  b << "unset multiplot";
+  write_and_plot(cx.opt, "fig7", b.str(), "1800,720");
   return true;
 }
 

@@ -11,15 +11,27 @@ SRC=$3
 rm -rf "$DIR" && mkdir -p "$DIR"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 n=0
-# results file (studies/results/NAME.db), figure, study, the committed name (studies/figures/NAME.*)
+# results file (studies/results/NAME.db, or A+B merged), figure, study (-: the figure's own), the committed name (studies/figures/NAME.*)
 while read -r results fig study name; do
   [[ -z $results || $results == \#* ]] && continue
-  db="$SRC/studies/results/$results.db"
-  [[ -f $db ]] || fail "$db is missing"
-  before=$(md5sum < "$db")
+  # a+b: the results files merged first (a figure drawn from two studies' files).
+  inputs=()
+  for r in ${results//+/ }; do
+    [[ -f "$SRC/studies/results/$r.db" ]] || fail "$SRC/studies/results/$r.db is missing"
+    inputs+=("$SRC/studies/results/$r.db")
+  done
+  before=$(cat "${inputs[@]}" | md5sum)
+  if (( ${#inputs[@]} == 1 )); then
+    db=${inputs[0]}
+  else
+    db="$DIR/$results.db"
+    "$GS" merge "${inputs[@]}" --into "$db" --results-only > /dev/null
+  fi
   out="$DIR/$results-$fig"
-  "$GS" figure "$fig" --db "$db" --study "$study" --studies "$SRC/studies" --out "$out" > /dev/null
-  [[ $(md5sum < "$db") == "$before" ]] || fail "drawing $fig changed $db"
+  args=()
+  [[ $study == - ]] || args=(--study "$study")
+  "$GS" figure "$fig" --db "$db" "${args[@]}" --studies "$SRC/studies" --out "$out" > /dev/null
+  [[ $(cat "${inputs[@]}" | md5sum) == "$before" ]] || fail "drawing $fig changed ${inputs[*]}"
   for ext in csv fits.json; do
     [[ -f "$SRC/studies/figures/$name.$ext" ]] || continue
     cmp -s "$out/$fig.$ext" "$SRC/studies/figures/$name.$ext" ||
@@ -27,8 +39,7 @@ while read -r results fig study name; do
     n=$((n + 1))
   done
 done <<'LIST'
-fig7_tall fig7 fig7_tall fig7
+fig7_tall+fig7b_tall fig7 - fig7
 fig7_tall fig6 fig7_tall fig6_tall
-fig7b_tall fig7 fig7b_tall fig7b_tall
 LIST
 echo "committed results: $n committed files redrawn byte for byte"

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "db/database.hpp"
+#include "db/merge.hpp"
 #include "db/store.hpp"
 #include "engine/measure.hpp"
 #include "engine/simulation.hpp"
@@ -141,6 +142,60 @@ TEST(Database, MigratesAVersionOneDatabase) {
   d.exec("UPDATE runs SET status = 'stalled' WHERE job_id IN (SELECT job_id FROM jobs WHERE mu = 0)");
   EXPECT_THROW(d.exec("INSERT INTO study_jobs(study_id, job_id) VALUES (1, 'no-such-job')"), DbError);
   EXPECT_THROW(d.exec("UPDATE jobs SET state = 'lost'"), DbError);
+}
+
+// Files of one schema version can order their columns differently: a file
+// migrated from version 2 has the incline columns at the end of jobs (ALTER
+// TABLE), a new one has them where schema.sql puts them; a file of the first
+// schema 3 (2026-12-17, as the committed studies/results/*.db were written)
+// has none. Merge copies by column name, so every value lands in its column,
+// and a read-write open gives the first schema 3 its columns and view.
+TEST(Database, MergeCopiesByColumnNameAndTheFirstSchema3IsRepaired) {
+  TempDb migrated, first3, fresh, fresh2;
+  auto load_v1 = [](const std::string& path) {
+    std::ifstream in(std::string(GRANSTUDY_TEST_DATA_DIR) + "/database_v1.sql");
+    const std::string sql((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(raw);
+  };
+  load_v1(migrated.path);
+  load_v1(first3.path);
+  auto rows = [](Database& d, const std::string& schema) {
+    Stmt st = d.prepare("SELECT job_id, N, kn, mu, seed, state, stall_time, created_at, tilt, flow_time FROM " + schema +
+                        ".jobs ORDER BY job_id");
+    std::vector<std::string> out;
+    while (st.step()) {
+      std::string r;
+      for (int c = 0; c < st.columns(); ++c) r += st.cell_text(c) + "|";
+      out.push_back(r);
+    }
+    return out;
+  };
+  std::vector<std::string> want;
+  {
+    Database d(migrated.path, OpenMode::read_write);  // 1 -> 3: tilt, flow_tilt, flow_time at the end
+    want = rows(d, "main");
+    Database f(first3.path, OpenMode::read_write);
+    // The first schema 3: no incline columns, a view without them.
+    f.exec("DROP VIEW study_results; ALTER TABLE jobs DROP COLUMN tilt; ALTER TABLE jobs DROP COLUMN flow_tilt; "
+           "ALTER TABLE jobs DROP COLUMN flow_time; CREATE VIEW study_results AS SELECT job_id FROM jobs");
+  }
+  ASSERT_EQ(want.size(), 2u);
+  merge_files({migrated.path}, fresh.path, nullptr);
+  merge_files({first3.path}, fresh2.path, nullptr);  // read as it is: merge never writes an input
+  for (const auto* out : {&fresh, &fresh2}) {
+    Database d(out->path, OpenMode::read_only);
+    EXPECT_EQ(rows(d, "main"), want) << out->path;
+  }
+  {
+    Database d(first3.path, OpenMode::read_write);
+    EXPECT_EQ(rows(d, "main"), want);
+    Stmt v = d.prepare("SELECT count(*) FROM study_results WHERE tilt = 0 AND flow_tilt = 0");
+    v.step();
+    EXPECT_EQ(v.int64(0), 2);
+  }
 }
 
 TEST(Database, NewerSchemaAndForeignFilesAreRefused) {

@@ -1,5 +1,6 @@
 -- Figure 7: z against k_n (the approach to the hard-sphere limit), one set per
--- (mu, eps) of study fig7. Mean and standard error over seeds.
+-- (mu, eps) of studies fig7_tall and fig7b_tall (or the one study of --study).
+-- Mean and standard error over seeds.
 SELECT j.mu, j.eps, j.kn, count(*) AS seeds,
        avg(r.coordination_number) AS z,
        sqrt(max(avg(r.coordination_number * r.coordination_number)
@@ -8,7 +9,7 @@ SELECT j.mu, j.eps, j.kn, count(*) AS seeds,
        avg(r.mean_overlap) AS mean_overlap,
        sum(r.wall_s) AS cpu_s
 FROM jobs j JOIN results r USING (job_id)
-WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
+WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name IN (:study, :second_study))
   AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)
 GROUP BY j.mu, j.eps, j.kn
 ORDER BY j.mu, j.eps DESC, j.kn;
