@@ -303,8 +303,8 @@ std::string fmt_e(double x) {
 std::string fmt_p(double p) {
   if (!std::isfinite(p)) return "—";
   char b[32];
-  if (p >= 0.01) {
-    std::snprintf(b, sizeof b, "%.2f", p);
+  if (p >= 0.01) {  // three decimals near the bars (0.05), two above
+    std::snprintf(b, sizeof b, p < 0.1 ? "%.3f" : "%.2f", p);
     return b;
   }
   if (p <= 0) return "< 10" + superscript("-300");

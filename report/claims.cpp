@@ -115,6 +115,7 @@ Outcome two_contacts(const Data& d) {
   bool every = true;
   for (const Job* j : jobs) every = every && grains_with_two_contacts(*j) >= 0.5;
   o.verdict = by(every);
+  o.note = "the count grows with the bulk: the paper's piles have about four times our bulk grains";
   return o;
 }
 

@@ -41,5 +41,6 @@ while read -r results fig study name; do
 done <<'LIST'
 fig7_tall+fig7b_tall fig7 - fig7
 fig7_tall fig6 fig7_tall fig6_tall
+accuracy accuracy accuracy accuracy
 LIST
 echo "committed results: $n committed files redrawn byte for byte"

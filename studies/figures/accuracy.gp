@@ -13,14 +13,14 @@ plot 'accuracy_collision.dat' index 0 using 1:2 with linespoints lw 2 pt 7 ps 0.
      'accuracy_collision.dat' index 1 using 1:2 with linespoints lw 2 pt 7 ps 0.8 title "|t_{col} error| (binary collision)"
 set ylabel 'deviation from the finest setting'
 set title 'pile: error bars = seed standard error'
-set label "skin 0.05" at 10.6729,0.0896789 offset 0.5,0.5 font ',8'
-set label "check 100" at 7.37438,0.0945407 offset 0.5,0.5 font ',8'
-set label "dt 0.02" at 18.3241,0.113783 offset 0.5,0.5 font ',8'
-set label "dt 0.05" at 7.74397,0.0945319 offset 0.5,0.5 font ',8'
-set label "dt 0.1" at 5.07079,0.088422 offset 0.5,0.5 font ',8'
-set label "dt 0.2" at 2.53511,0.0241004 offset 0.5,0.5 font ',8'
-set label "check 10000" at 8.05263,0.0964415 offset 0.5,0.5 font ',8'
-set label "skin 0.3" at 10.7747,0.030683 offset 0.5,0.5 font ',8'
+set label "dt 0.2" at 2.41676,0.0241004 offset 0.6,0.6 font ',9' front
+set label "dt 0.1" at 4.5099,0.088422 offset 0.6,0.6 font ',9' front
+set label "check 100" at 6.6814,0.0945407 offset 0.6,0.6 font ',9' front
+set label "dt 0.05" at 6.86425,0.0945319 offset 0.6,1.7 font ',9' front
+set label "check 10000" at 7.361,0.0964415 offset 0.6,2.8 font ',9' front
+set label "skin 0.3" at 8.89182,0.030683 offset 0.6,3.9 font ',9' front
+set label "skin 0.05" at 9.51623,0.0896789 offset 0.6,5.0 font ',9' front
+set label "dt 0.02" at 15.5848,0.113783 offset 0.6,0.6 font ',9' front
 plot 'accuracy_packing.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "|z - z_{finest}|", \
      'accuracy_packing.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "|{/Symbol f}^f - {/Symbol f}^f_{finest}| × 10"
 unset multiplot
@@ -40,14 +40,14 @@ plot 'accuracy_collision.dat' index 0 using 1:2 with linespoints lw 2 pt 7 ps 0.
      'accuracy_collision.dat' index 1 using 1:2 with linespoints lw 2 pt 7 ps 0.8 title "|t_{col} error| (binary collision)"
 set ylabel 'deviation from the finest setting'
 set title 'pile: error bars = seed standard error'
-set label "skin 0.05" at 10.6729,0.0896789 offset 0.5,0.5 font ',8'
-set label "check 100" at 7.37438,0.0945407 offset 0.5,0.5 font ',8'
-set label "dt 0.02" at 18.3241,0.113783 offset 0.5,0.5 font ',8'
-set label "dt 0.05" at 7.74397,0.0945319 offset 0.5,0.5 font ',8'
-set label "dt 0.1" at 5.07079,0.088422 offset 0.5,0.5 font ',8'
-set label "dt 0.2" at 2.53511,0.0241004 offset 0.5,0.5 font ',8'
-set label "check 10000" at 8.05263,0.0964415 offset 0.5,0.5 font ',8'
-set label "skin 0.3" at 10.7747,0.030683 offset 0.5,0.5 font ',8'
+set label "dt 0.2" at 2.41676,0.0241004 offset 0.6,0.6 font ',9' front
+set label "dt 0.1" at 4.5099,0.088422 offset 0.6,0.6 font ',9' front
+set label "check 100" at 6.6814,0.0945407 offset 0.6,0.6 font ',9' front
+set label "dt 0.05" at 6.86425,0.0945319 offset 0.6,1.7 font ',9' front
+set label "check 10000" at 7.361,0.0964415 offset 0.6,2.8 font ',9' front
+set label "skin 0.3" at 8.89182,0.030683 offset 0.6,3.9 font ',9' front
+set label "skin 0.05" at 9.51623,0.0896789 offset 0.6,5.0 font ',9' front
+set label "dt 0.02" at 15.5848,0.113783 offset 0.6,0.6 font ',9' front
 plot 'accuracy_packing.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "|z - z_{finest}|", \
      'accuracy_packing.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title "|{/Symbol f}^f - {/Symbol f}^f_{finest}| × 10"
 unset multiplot
