@@ -313,7 +313,7 @@ int Database::changes() const { return sqlite3_changes(db_); }
 // the current version; an older one is migrated a version at a time:
 // migrations[v] takes version v to v + 1 (db/migrations/).
 void Database::migrate() {
-  static constexpr const char* migrations[kSchemaVersion] = {nullptr, kMigration2Sql, kMigration3Sql};
+  static constexpr const char* migrations[kSchemaVersion] = {nullptr, kMigration2Sql, kMigration3Sql, kMigration4Sql};
   // A migration rebuilds tables that others refer to: foreign keys are off
   // meanwhile (a no-op inside a transaction, so set here) and checked at the end.
   exec("PRAGMA foreign_keys = OFF");
@@ -332,16 +332,16 @@ void Database::migrate() {
       if (version > kSchemaVersion)
         throw DbError(path_ + ": database schema version " + std::to_string(version) +
                       " is newer than this granstudy's (" + std::to_string(kSchemaVersion) + "); upgrade granstudy");
-      if (version == kSchemaVersion) {
-        repair_first_schema_3();
-        return;
-      }
+      if (version == kSchemaVersion) return;
       if (version == 0) {
         // Refuse to take over a database that holds someone else's tables.
         if (tables > 0) throw DbError(path_ + ": not a granstudy database (it has tables but no schema version)");
         exec(kSchemaSql);
       } else {
-        for (; version < kSchemaVersion; ++version) exec(migrations[version]);
+        for (; version < kSchemaVersion; ++version) {
+          if (version == 3) repair_first_schema_3();
+          exec(migrations[version]);
+        }
         Stmt fk(db_, "PRAGMA foreign_key_check");
         if (fk.step()) throw DbError(path_ + ": migration left a broken reference in table " + fk.text(0));
       }

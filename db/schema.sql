@@ -1,7 +1,7 @@
--- granstudy results database, schema version 3 (PRAGMA user_version = 3).
+-- granstudy results database, schema version 4 (PRAGMA user_version = 4).
 -- A new database is created from this file; an older one is migrated by
 -- db/migrations/ (1 -> 2: the stall rule, 2.sql; 2 -> 3: job history and
--- progress, 3.sql).
+-- progress, 3.sql; 3 -> 4: the arithmetic revision of each attempt, 4.sql).
 -- One row per job (a complete parameter set, identified by the hash of its
 -- canonical parameters); studies name sets of jobs; runs record every attempt;
 -- results, distributions and final_grains hold what a finished job measured.
@@ -62,7 +62,8 @@ CREATE TABLE runs (
   granstudy_version    TEXT NOT NULL,
   git_rev              TEXT NOT NULL,
   compiler             TEXT NOT NULL,
-  build_type           TEXT NOT NULL
+  build_type           TEXT NOT NULL,
+  arithmetic_revision  INTEGER                      -- engine/arithmetic.hpp; NULL: an attempt before schema 4
 );
 CREATE INDEX runs_job ON runs(job_id);
 

@@ -1,10 +1,14 @@
 #include "db/store.hpp"
 
+#include "common/text.hpp"
+#include "engine/arithmetic.hpp"
+
 #include "engine/params.hpp"
 #include "engine/periodic.hpp"
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -342,9 +346,10 @@ std::optional<Claim> claim_next(Database& db, std::int64_t study_id, const std::
     up.bind(1, claim->job_id).bind(2, owner).bind(3, now + lease_s).run();
     Stmt run = db.prepare(
         "INSERT INTO runs(job_id, status, started_at, start_step, host, granstudy_version, git_rev, compiler, "
-        "build_type) VALUES (?1, 'running', ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+        "build_type, arithmetic_revision) VALUES (?1, 'running', ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
     run.bind(1, claim->job_id).bind(2, now_iso8601()).bind(3, claim->start_step).bind(4, build.host);
-    run.bind(5, build.version).bind(6, build.git_rev).bind(7, build.compiler).bind(8, build.build_type).run();
+    run.bind(5, build.version).bind(6, build.git_rev).bind(7, build.compiler).bind(8, build.build_type);
+    run.bind(9, static_cast<std::int64_t>(kArithmeticRevision)).run();
     claim->run_id = db.last_insert_rowid();
   });
   return claim;
@@ -670,4 +675,39 @@ std::vector<LiveJob> live_jobs(Database& db, const std::optional<std::string>& s
   return out;
 }
 
+OtherArithmetic checkpoints_of_other_arithmetic(Database& db, const std::vector<std::string>& job_ids) {
+  const std::set<std::string> wanted(job_ids.begin(), job_ids.end());
+  OtherArithmetic o;
+  // The header alone (engine/checkpoint.hpp): magic, u32 version, u32 revision from version 3 on.
+  Stmt st = db.prepare(
+      "SELECT c.job_id, substr(c.blob, 1, 16), (SELECT git_rev FROM runs r WHERE r.job_id = c.job_id "
+      "ORDER BY r.run_id DESC LIMIT 1) FROM checkpoints c JOIN jobs j USING (job_id) "
+      "WHERE j.state IN ('pending', 'running') ORDER BY c.job_id");
+  while (st.step()) {
+    if (!wanted.count(st.text(0))) continue;
+    const std::string head = st.blob(1);
+    if (head.size() < 16) continue;
+    std::uint32_t version = 0, revision = 1;
+    std::memcpy(&version, head.data() + 8, 4);
+    if (version >= 3) std::memcpy(&revision, head.data() + 12, 4);
+    if (revision == kArithmeticRevision) continue;
+    ++o.jobs;
+    o.revisions.insert(revision);
+    if (!st.is_null(2)) o.git_revs.insert(st.text(2));
+  }
+  return o;
+}
+
+std::string describe_other_arithmetic(const OtherArithmetic& o) {
+  if (o.jobs == 0) return "";
+  std::string revs, gits;
+  for (auto r : o.revisions) revs += (revs.empty() ? "" : ", ") + std::to_string(r);
+  for (const auto& g : o.git_revs) gits += (gits.empty() ? "" : ", ") + g;
+  return common::count_of(o.jobs, "job") + (o.jobs == 1 ? " has a checkpoint" : " have checkpoints") +
+         " of engine arithmetic revision " + revs + (gits.empty() ? "" : " (last run by git " + gits + ")") +
+         "; this binary's is " + std::to_string(kArithmeticRevision) +
+         " and restarts them from step 0. To continue them, run the binary that wrote them.";
+}
+
 }  // namespace granstudy::db
+

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -168,6 +169,19 @@ std::vector<StateCount> job_states(Database& db, const std::optional<std::string
 // The state of each of these jobs (absent ones are not listed); a running
 // job whose lease ran out or whose owner is gone reads as interrupted.
 std::vector<std::pair<std::string, JobState>> states_of(Database& db, const std::vector<std::string>& job_ids);
+
+// Jobs among `job_ids`, not ended, whose checkpoint another engine arithmetic
+// revision wrote (engine/arithmetic.hpp): this binary restarts them from step
+// 0. `git_revs`: the builds that last ran them, to name the binary that
+// would continue them.
+struct OtherArithmetic {
+  std::size_t jobs = 0;
+  std::set<std::uint32_t> revisions;
+  std::set<std::string> git_revs;
+};
+OtherArithmetic checkpoints_of_other_arithmetic(Database& db, const std::vector<std::string>& job_ids);
+// "2 jobs have checkpoints of engine arithmetic revision 2 (git 1a2b3c4): ...", or "" for none.
+std::string describe_other_arithmetic(const OtherArithmetic& o);
 
 // The ids of the jobs whose id starts with `prefix`, in order.
 std::vector<std::string> jobs_with_prefix(Database& db, const std::string& prefix);

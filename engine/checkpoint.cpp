@@ -11,6 +11,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "engine/arithmetic.hpp"
 #include "engine/hash.hpp"
 #include "engine/simulation.hpp"
 
@@ -193,6 +194,7 @@ std::string Simulation::checkpoint() const {
   BlobWriter all;
   all.bytes().append(kMagic, sizeof kMagic);
   all.pod(kCheckpointVersion);
+  all.pod(kArithmeticRevision);
   all.pod<std::uint64_t>(body.bytes().size());
   all.bytes().append(body.bytes());
   const std::uint64_t sum = fnv1a64(all.bytes());
@@ -200,25 +202,29 @@ std::string Simulation::checkpoint() const {
   return std::move(all.bytes());
 }
 
-// The header of a checkpoint (magic, version, payload length) checked; the
-// payload's length and the format version. The checksum is checked by
-// restore() only. Version 1 (before the stall watch) is still read.
-constexpr std::size_t kHeadBytes = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
+// The header of a checkpoint (magic, version, arithmetic revision, payload
+// length) checked; the payload's place and length, the format version and
+// the revision. The checksum is checked by restore() only. Versions 1
+// (before the stall watch) and 2 (before the revision) are still read.
+constexpr std::size_t kHeadBytesV2 = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
 struct Payload {
-  std::size_t length;
-  std::uint32_t version;
+  std::size_t head, length;
+  std::uint32_t version, arithmetic;
 };
 Payload checked_payload(std::string_view blob) {
-  if (blob.size() < kHeadBytes + sizeof(std::uint64_t) || std::memcmp(blob.data(), kMagic, sizeof kMagic) != 0)
+  if (blob.size() < kHeadBytesV2 + sizeof(std::uint64_t) || std::memcmp(blob.data(), kMagic, sizeof kMagic) != 0)
     throw CheckpointError("not a granstudy checkpoint");
   BlobReader hdr(blob.substr(sizeof kMagic));
   const auto version = hdr.pod<std::uint32_t>();
   if (version < 1 || version > kCheckpointVersion)
     throw CheckpointError("checkpoint version " + std::to_string(version) + ", this build reads 1 to " +
                           std::to_string(kCheckpointVersion));
+  const std::size_t head = kHeadBytesV2 + (version >= 3 ? sizeof(std::uint32_t) : 0);
+  if (blob.size() < head + sizeof(std::uint64_t)) throw CheckpointError("checkpoint truncated");
+  const std::uint32_t arithmetic = version >= 3 ? hdr.pod<std::uint32_t>() : 1;
   const auto len = hdr.pod<std::uint64_t>();
-  if (len != blob.size() - kHeadBytes - sizeof(std::uint64_t)) throw CheckpointError("checkpoint truncated");
-  return {len, version};
+  if (len != blob.size() - head - sizeof(std::uint64_t)) throw CheckpointError("checkpoint truncated");
+  return {head, len, version, arithmetic};
 }
 
 // The parameters a checkpoint was written for, read back through the
@@ -235,9 +241,10 @@ std::string stored_params_canonical(const std::string& stored, std::int64_t max_
   }
 }
 
+std::uint32_t checkpoint_arithmetic(std::string_view blob) { return checked_payload(blob).arithmetic; }
+
 std::string checkpoint_state_bytes(std::string_view blob) {
-  constexpr std::size_t head = kHeadBytes;
-  const std::size_t len = checked_payload(blob).length;
+  const auto [head, len, version, arithmetic] = checked_payload(blob);
   // Payload: params (u64 length + JSON), step (u64), wall time (double), then the state.
   BlobReader r(blob.substr(head, len));
   r.str();
@@ -250,11 +257,15 @@ std::string checkpoint_state_bytes(std::string_view blob) {
 }
 
 Simulation Simulation::restore(const SimParams& p, std::string_view blob) {
-  constexpr std::size_t head = kHeadBytes;
-  const auto [len, version] = checked_payload(blob);
+  const auto [head, len, version, arithmetic] = checked_payload(blob);
   std::uint64_t sum;
   std::memcpy(&sum, blob.data() + head + len, sizeof sum);
   if (sum != fnv1a64(blob.substr(0, head + len))) throw CheckpointError("checkpoint checksum mismatch");
+  // Another arithmetic's state, continued here, would be a trajectory of neither.
+  if (arithmetic != kArithmeticRevision)
+    throw CheckpointError("checkpoint written by engine arithmetic revision " + std::to_string(arithmetic) +
+                          ", this engine's is " + std::to_string(kArithmeticRevision) +
+                          " (its continuation would not be the job's trajectory)");
   BlobReader r(blob.substr(head, len));
   const std::string stored = r.str();
   if (stored_params_canonical(stored, p.max_steps) != params_to_json(p).dump())

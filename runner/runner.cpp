@@ -333,6 +333,9 @@ int dry_run(const Study& study, const RunOptions& opt) {
     for (const auto& j : study.jobs) ids.push_back(j.id);
     for (auto& [id, s] : db::states_of(d, ids)) state[id] = s;
     if (!opt.shard) changed = describe_change(study.name, db::membership_change(d, study.name, ids));
+    if (const std::string other = db::describe_other_arithmetic(db::checkpoints_of_other_arithmetic(d, ids));
+        !other.empty())
+      changed += (changed.empty() ? "" : "\n") + other;
   }
   if (!changed.empty()) std::fprintf(opt.out, "%s\n", changed.c_str());
   std::size_t would = 0;
@@ -450,18 +453,23 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
   } sigxfsz_default;
   SweepStart start;
   std::int64_t study_id = 0;
+  std::string other_arithmetic;  // checkpoints this binary will not continue
   try {
     study_id = writer->call([&](db::Database& d) {
                        const std::int64_t id = db::register_study(d, {study.name, study.title, study.spec}, records,
                                                                    !opt.shard.has_value(), &start.change);
                        if (opt.retry_failed || opt.retry_stalled)
                          start.retried = db::retry_ended_jobs(d, id, opt.retry_failed, opt.retry_stalled);
+                       std::vector<std::string> ids;
+                       for (const auto& r : records) ids.push_back(r.job_id);
+                       other_arithmetic = db::describe_other_arithmetic(db::checkpoints_of_other_arithmetic(d, ids));
                        return id;
                      }).get();
   } catch (const db::DbError& e) {
     std::fprintf(stderr, "granstudy: error: %s (nothing was run)\n", e.what());
     return 1;
   }
+  if (!other_arithmetic.empty()) std::fprintf(opt.out, "%s\n", other_arithmetic.c_str());
 
   NoProgress silent;
   StorageHealth storage;

@@ -60,6 +60,8 @@ add_test(NAME db.readers_and_paths
 add_test(NAME run.busy_database_is_busy
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_busy_database.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_busy_database)
 set_tests_properties(run.busy_database_is_busy PROPERTIES TIMEOUT 180)
+add_test(NAME run.other_arithmetic_restarts
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_other_arithmetic.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_other_arithmetic)
 add_test(NAME run.bad_input
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_input.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_bad_input)
 set_tests_properties(run.resume_after_sigkill run.two_processes_one_database PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

@@ -147,9 +147,9 @@ TEST(Database, MigratesAVersionOneDatabase) {
 // Files of one schema version can order their columns differently: a file
 // migrated from version 2 has the incline columns at the end of jobs (ALTER
 // TABLE), a new one has them where schema.sql puts them; a file of the first
-// schema 3 (2026-12-17, as the committed studies/results/*.db were written)
-// has none. Merge copies by column name, so every value lands in its column,
-// and a read-write open gives the first schema 3 its columns and view.
+// schema 3 (2026-12-17, as the committed studies/results/*.db were first
+// written) has none. Merge copies by column name, so every value lands in its
+// column, and a read-write open gives the first schema 3 its columns and view.
 TEST(Database, MergeCopiesByColumnNameAndTheFirstSchema3IsRepaired) {
   TempDb migrated, first3, fresh, fresh2;
   auto load_v1 = [](const std::string& path) {
@@ -178,23 +178,25 @@ TEST(Database, MergeCopiesByColumnNameAndTheFirstSchema3IsRepaired) {
     Database d(migrated.path, OpenMode::read_write);  // 1 -> 3: tilt, flow_tilt, flow_time at the end
     want = rows(d, "main");
     Database f(first3.path, OpenMode::read_write);
-    // The first schema 3: no incline columns, a view without them.
+    // The first schema 3: no incline columns, a view without them (and schema 4's runs column not yet).
     f.exec("DROP VIEW study_results; ALTER TABLE jobs DROP COLUMN tilt; ALTER TABLE jobs DROP COLUMN flow_tilt; "
-           "ALTER TABLE jobs DROP COLUMN flow_time; CREATE VIEW study_results AS SELECT job_id FROM jobs");
+           "ALTER TABLE jobs DROP COLUMN flow_time; ALTER TABLE runs DROP COLUMN arithmetic_revision; "
+           "CREATE VIEW study_results AS SELECT job_id FROM jobs; PRAGMA user_version = 3");
   }
   ASSERT_EQ(want.size(), 2u);
-  merge_files({migrated.path}, fresh.path, nullptr);
-  merge_files({first3.path}, fresh2.path, nullptr);  // read as it is: merge never writes an input
-  for (const auto* out : {&fresh, &fresh2}) {
-    Database d(out->path, OpenMode::read_only);
-    EXPECT_EQ(rows(d, "main"), want) << out->path;
-  }
   {
+    // Opened for writing, it gets its columns and today's view, then schema 4.
     Database d(first3.path, OpenMode::read_write);
     EXPECT_EQ(rows(d, "main"), want);
     Stmt v = d.prepare("SELECT count(*) FROM study_results WHERE tilt = 0 AND flow_tilt = 0");
     v.step();
     EXPECT_EQ(v.int64(0), 2);
+  }
+  merge_files({migrated.path}, fresh.path, nullptr);  // tilt at the end of jobs, into a file with it in the middle
+  merge_files({first3.path}, fresh2.path, nullptr);
+  for (const auto* out : {&fresh, &fresh2}) {
+    Database d(out->path, OpenMode::read_only);
+    EXPECT_EQ(rows(d, "main"), want) << out->path;
   }
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "engine/arithmetic.hpp"
 #include "engine/checkpoint.hpp"
 #include "engine/hash.hpp"
 #include "engine/stall.hpp"
@@ -137,31 +138,56 @@ TEST(Stall, RestoredJobStallsAtTheSameStep) {
   EXPECT_EQ(r.steps, 10000);
 }
 
-// A version-1 blob: the same payload with 32 bytes of generator state where
-// version 2 has the stall watch (24 bytes).
-std::string as_version_1(const std::string& v2) {
-  constexpr std::size_t head = 8 + 4 + 8;
-  std::uint64_t params_len;
-  std::memcpy(&params_len, v2.data() + head, 8);
-  const std::size_t watch_at = head + 8 + params_len + 8 + 8;  // params, step, wall time
-  std::string payload = v2.substr(head, watch_at - head) + std::string(32, '\0') +
-                        v2.substr(watch_at + 24, v2.size() - 8 - (watch_at + 24));
-  std::string out = v2.substr(0, 8);
-  const std::uint32_t version = 1;
+constexpr std::size_t kHead = 8 + 4 + 4 + 8;  // magic, version, arithmetic revision, payload length
+
+// A blob of format `version` (1 or 2: no revision field; 3: `arithmetic`) around a payload.
+std::string blob_of(const std::string& payload, std::uint32_t version, std::uint32_t arithmetic = 1) {
+  std::string out("GRANSTCK", 8);
   const std::uint64_t len = payload.size();
   out.append(reinterpret_cast<const char*>(&version), 4);
+  if (version >= 3) out.append(reinterpret_cast<const char*>(&arithmetic), 4);
   out.append(reinterpret_cast<const char*>(&len), 8);
   out += payload;
   const std::uint64_t sum = fnv1a64(out);
   out.append(reinterpret_cast<const char*>(&sum), 8);
   return out;
 }
+std::string payload_of(const std::string& v3) { return v3.substr(kHead, v3.size() - kHead - 8); }
+
+// A version-1 blob: the same payload with 32 bytes of generator state where
+// version 2 has the stall watch (24 bytes).
+std::string as_version_1(const std::string& v3) {
+  const std::string p3 = payload_of(v3);
+  std::uint64_t params_len;
+  std::memcpy(&params_len, p3.data(), 8);
+  const std::size_t watch_at = 8 + params_len + 8 + 8;  // params, step, wall time
+  return blob_of(p3.substr(0, watch_at) + std::string(32, '\0') + p3.substr(watch_at + 24), 1);
+}
+
+TEST(Stall, CheckpointCarriesTheArithmeticRevisionAndAnotherIsRefused) {
+  const SimParams p = drifting();
+  Simulation paused = paused_at(p, 5000);
+  const std::string v3 = paused.checkpoint();
+  EXPECT_EQ(checkpoint_arithmetic(v3), kArithmeticRevision);
+  // Version 2 (no revision field) is of revision 1, today's: it resumes.
+  const std::string v2 = blob_of(payload_of(v3), 2);
+  EXPECT_EQ(checkpoint_arithmetic(v2), 1u);
+  EXPECT_EQ(Simulation::restore(p, v2).state().x, paused.state().x);
+  // Another revision's state is never continued.
+  try {
+    Simulation::restore(p, blob_of(payload_of(v3), 3, kArithmeticRevision + 1));
+    ADD_FAILURE() << "a checkpoint of another arithmetic revision restored";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("arithmetic revision " + std::to_string(kArithmeticRevision + 1)),
+              std::string::npos)
+        << e.what();
+  }
+}
 
 TEST(Stall, VersionOneCheckpointIsReadAndItsWatchStartsAfresh) {
   const SimParams p = drifting();
   Simulation paused = paused_at(p, 5000);
-  const std::string v2 = paused.checkpoint();
-  Simulation old = Simulation::restore(p, as_version_1(v2));
+  Simulation old = Simulation::restore(p, as_version_1(paused.checkpoint()));
   EXPECT_EQ(old.steps(), 5000);
   EXPECT_EQ(old.state().x, paused.state().x);
   EXPECT_EQ(old.state().v, paused.state().v);
@@ -175,10 +201,9 @@ TEST(Stall, CheckpointWithAnImpossibleWatchIsRejected) {
   const SimParams p = drifting();
   std::string blob = paused_at(p, 5000).checkpoint();
   // min_step (the third field of the watch) after the step: impossible.
-  constexpr std::size_t head = 8 + 4 + 8;
   std::uint64_t params_len;
-  std::memcpy(&params_len, blob.data() + head, 8);
-  const std::size_t min_step_at = head + 8 + params_len + 8 + 8 + 16;
+  std::memcpy(&params_len, blob.data() + kHead, 8);
+  const std::size_t min_step_at = kHead + 8 + params_len + 8 + 8 + 16;
   const std::int64_t later = 999'999;
   std::memcpy(blob.data() + min_step_at, &later, 8);
   const std::uint64_t sum = fnv1a64(std::string_view(blob).substr(0, blob.size() - 8));

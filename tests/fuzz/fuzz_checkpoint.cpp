@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/arithmetic.hpp"
 #include "engine/checkpoint.hpp"
 #include "engine/hash.hpp"
 #include "engine/params.hpp"
@@ -36,9 +37,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   std::string blob("GRANSTCK", 8);
-  const std::uint32_t version = kCheckpointVersion;
+  const std::uint32_t version = kCheckpointVersion, arithmetic = kArithmeticRevision;
   const std::uint64_t n = payload.size();
   blob.append(reinterpret_cast<const char*>(&version), 4);
+  blob.append(reinterpret_cast<const char*>(&arithmetic), 4);
   blob.append(reinterpret_cast<const char*>(&n), 8);
   blob += payload;
   const std::uint64_t sum = fnv1a64(blob);
