@@ -7,6 +7,7 @@
 #include "common/files.hpp"
 #include "report/claims.hpp"
 #include "report/plots.hpp"
+#include "report/svg.hpp"
 
 namespace granstudy::report {
 
@@ -19,17 +20,7 @@ struct Judged {
   Outcome outcome;
 };
 
-std::string html_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '&') o += "&amp;";
-    else if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
+std::string html_escape(const std::string& s) { return xml_escape(s); }
 
 std::string md_cell(const std::string& s) {
   std::string o;

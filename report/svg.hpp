@@ -31,4 +31,7 @@ struct SvgPlot {
 
 std::string render_svg(const SvgPlot& plot);
 
+// Text for XML or HTML: & < > " escaped.
+std::string xml_escape(const std::string& s);
+
 }  // namespace granstudy::report

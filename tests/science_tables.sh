@@ -19,15 +19,15 @@ SELECT 'dist', job_id, kind, bin, lo, hi, value FROM distributions ORDER BY job_
 SELECT 'grain', job_id, id, type, x, y, z, radius, vx, vy, vz FROM final_grains ORDER BY job_id, id;
 SELECT 'history', job_id, step, time, ke_per_grain, rotational_share, contacts_per_grain, neighbor_builds
 FROM job_history ORDER BY job_id, step;
--- The final state without the wall time in it (engine/checkpoint.hpp: 20 header bytes, then the
+-- The final state without the wall time in it (engine/checkpoint.hpp, format 3: 24 header bytes, then the
 -- parameters' u64 length L and JSON, the step, the wall time, the state; an 8-byte checksum last).
 WITH c AS (
-  SELECT job_id, step, blob, hex(substr(blob, 21, 2)) AS h FROM checkpoints WHERE final = 1),
+  SELECT job_id, step, blob, hex(substr(blob, 25, 2)) AS h FROM checkpoints WHERE final = 1),
 l AS (
   SELECT job_id, step, blob,
          ((instr('0123456789ABCDEF', substr(h, 1, 1)) - 1) * 16 + instr('0123456789ABCDEF', substr(h, 2, 1)) - 1) +
          256 * ((instr('0123456789ABCDEF', substr(h, 3, 1)) - 1) * 16 + instr('0123456789ABCDEF', substr(h, 4, 1)) - 1)
          AS L FROM c)
-SELECT 'final_state', job_id, step, hex(substr(blob, 1, 36 + L)), hex(substr(blob, 45 + L, length(blob) - 52 - L))
+SELECT 'final_state', job_id, step, hex(substr(blob, 1, 40 + L)), hex(substr(blob, 49 + L, length(blob) - 56 - L))
 FROM l ORDER BY job_id;
 SQL
