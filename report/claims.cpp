@@ -25,9 +25,11 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 std::string pm(double v, double e, int digits) {
   if (std::isfinite(e) && e > 0) digits = std::max(digits, std::min(8, -static_cast<int>(std::floor(std::log10(e)))));
   char b[96];
-  if (std::isfinite(e)) std::snprintf(b, sizeof b, "%.*f ± %.*f", digits, v, digits, e);
-  else std::snprintf(b, sizeof b, "%.*f (one seed)", digits, v);
-  return b;
+  if (std::isfinite(e)) std::snprintf(b, sizeof b, "%.*f ± %.*f", digits, std::abs(v), digits, e);
+  else std::snprintf(b, sizeof b, "%.*f (one seed)", digits, std::abs(v));
+  const std::string text = b, number = text.substr(0, text.find(' '));
+  const bool negative = v < 0 && number.find_first_not_of("0.") != std::string::npos;  // never "−0.000"
+  return (negative ? "−" : "") + text;
 }
 
 std::string sig(double s) {
