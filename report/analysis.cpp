@@ -231,6 +231,7 @@ std::optional<Approach> hard_sphere_approach(const Data& d, double mu, double ep
   a.k_max = s.x.back();
   a.points = static_cast<int>(s.x.size());
   a.scale = scale_of(s.jobs);
+  a.jobs = s.jobs;
   return a;
 }
 

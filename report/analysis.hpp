@@ -56,6 +56,7 @@ struct Approach {
   double k_max = 0;
   int points = 0;
   std::string scale;
+  std::vector<const Job*> jobs;  // every job of the points fitted
 };
 // At least four points with two seeds each, else nothing. pooled: the seed
 // scatter pooled over the series (fit.hpp pooled_seed_errors), else each

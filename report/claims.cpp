@@ -311,6 +311,7 @@ Outcome frictional_exponent(const Data& d) {
   double total = 0;
   int sets = 0;
   std::string open, parts;
+  std::vector<const Job*> all;
   for (const auto& [mu, eps] : kFrictionalSets) {
     const auto a = hard_sphere_approach(d, mu, eps, true);
     if (!a) continue;
@@ -319,8 +320,9 @@ Outcome frictional_exponent(const Data& d) {
     if (!a->constrained) open += (open.empty() ? "" : ", ") + name;
     total += a->delta_chi2_quarter;
     ++sets;
-    o.scale = a->scale;
+    all.insert(all.end(), a->jobs.begin(), a->jobs.end());
   }
+  o.scale = scale_of(all);
   if (sets == 0) return not_run("fig7_tall, fig7b_tall");
   o.ours = parts;
   const double p = chi2_survival(total, sets);
@@ -340,7 +342,9 @@ Outcome slower_than_frictionless(const Data& d) {
   Outcome o;
   const double v = n->alpha - f->alpha, e = std::hypot(n->alpha_err, f->alpha_err);
   o.ours = "α_n − α_f = " + pm(v, e, 2) + " ([0.5, 0.88])";
-  o.scale = f->scale;
+  std::vector<const Job*> both = n->jobs;
+  both.insert(both.end(), f->jobs.begin(), f->jobs.end());
+  o.scale = scale_of(both);
   if (!n->constrained || !f->constrained) {
     o.verdict = Verdict::open;
     o.note = "an exponent not bounded";
