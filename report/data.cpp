@@ -109,6 +109,15 @@ std::vector<const Job*> select(const Data& data, const Where& where) {
 }
 
 Point point_of(const std::vector<const Job*>& jobs, const std::function<double(const Job&)>& value) {
+  // The jobs of a point may differ only by their seed.
+  for (const Job* j : jobs)
+    for (auto it = j->params.begin(); it != j->params.end(); ++it) {
+      if (it.key() == "seed") continue;
+      const auto other = jobs.front()->params.find(it.key());
+      if (other == jobs.front()->params.end() || !same_value(*other, it.value()))
+        throw std::runtime_error("jobs " + jobs.front()->job_id + " and " + j->job_id + " differ in " + it.key() +
+                                 ", not only by seed");
+    }
   Point p;
   p.jobs = jobs;
   std::sort(p.jobs.begin(), p.jobs.end(), [](const Job* a, const Job* b) { return a->seed() < b->seed(); });
@@ -126,18 +135,7 @@ std::map<double, Point> points_by(const std::vector<const Job*>& jobs, const std
   std::map<double, std::vector<const Job*>> groups;
   for (const Job* j : jobs) groups[j->num(key)].push_back(j);
   std::map<double, Point> out;
-  for (auto& [k, list] : groups) {
-    // The jobs of a point may differ only by their seed.
-    for (const Job* j : list)
-      for (auto it = j->params.begin(); it != j->params.end(); ++it) {
-        if (it.key() == "seed") continue;
-        const auto other = list.front()->params.find(it.key());
-        if (other == list.front()->params.end() || !same_value(*other, it.value()))
-          throw std::runtime_error("jobs " + list.front()->job_id + " and " + j->job_id + " at " + key + " = " +
-                                   std::to_string(k) + " differ in " + it.key() + ", not only by seed");
-      }
-    out[k] = point_of(list, value);
-  }
+  for (auto& [k, list] : groups) out[k] = point_of(list, value);
   return out;
 }
 

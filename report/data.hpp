@@ -54,9 +54,9 @@ struct Point {
   double mean = 0, stderr_ = 0;
   int seeds() const { return static_cast<int>(jobs.size()); }
 };
-// Jobs grouped into points by the value of `key` (ascending); within a point
+// Jobs grouped into points by the value of `key` (ascending). Within a point
 // every parameter other than the seed must agree, or std::runtime_error names
-// the two jobs and the parameter.
+// the two jobs and the parameter (point_of too).
 std::map<double, Point> points_by(const std::vector<const Job*>& jobs, const std::string& key,
                                   const std::function<double(const Job&)>& value);
 Point point_of(const std::vector<const Job*>& jobs, const std::function<double(const Job&)>& value);

@@ -1,6 +1,7 @@
 #include "report/plots.hpp"
 
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "report/analysis.hpp"
@@ -181,9 +182,17 @@ std::optional<ReportFigure> initial_density(const Data& d) {
 
 std::vector<ReportFigure> report_figures(const Data& d) {
   std::vector<ReportFigure> out;
-  for (auto f : {friction_sweep(d), near_contact(d), frictionless_limit(d, false), frictionless_limit(d, true),
-                 frictional_limits(d), initial_density(d)})
-    if (f) out.push_back(std::move(*f));
+  const std::vector<std::function<std::optional<ReportFigure>()>> makers = {
+      [&] { return friction_sweep(d); },           [&] { return near_contact(d); },
+      [&] { return frictionless_limit(d, false); }, [&] { return frictionless_limit(d, true); },
+      [&] { return frictional_limits(d); },         [&] { return initial_density(d); }};
+  for (const auto& make : makers) {
+    try {
+      if (auto f = make()) out.push_back(std::move(*f));
+    } catch (const std::exception&) {
+      // (The claims that read the same jobs say why they are open.)
+    }
+  }
   return out;
 }
 

@@ -178,7 +178,17 @@ int write_report(const ReportOptions& opt) {
   const Data d = load(opt.db_paths);
   std::vector<Judged> js;
   for (const Claim& c : claims()) {
-    js.push_back({&c, c.judge(d)});
+    // A claim whose jobs cannot be read as points (two jobs of one point that
+    // differ in more than the seed) is open, with why; the others still stand.
+    Outcome o;
+    try {
+      o = c.judge(d);
+    } catch (const std::exception& e) {
+      o = Outcome{};
+      o.verdict = Verdict::open;
+      o.note = std::string("the jobs do not make points: ") + e.what();
+    }
+    js.push_back({&c, o});
     std::fprintf(opt.out, "%-32s %-15s %s\n", c.id.c_str(), to_string(js.back().outcome.verdict),
                  js.back().outcome.statistic.c_str());
   }

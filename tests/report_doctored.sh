@@ -23,6 +23,17 @@ for id in fig2-z-frictionless-088 fig7a-isostatic; do
     fail "$id on the doctored file: $(verdict $id "$DIR/doctored.log")"
   grep -q "id=\"$id\">$id — not reproduced<" "$DIR/doctored/report.html" || fail "$id's verdict is not in the doctored report.html"
 done
+# Two jobs of one point that differ in more than the seed (here stall_time)
+# are no point: the claim is open and says which jobs and which parameter,
+# and the rest of the report stands.
+cp "$SRC/studies/results/fig7_tall.db" "$DIR/mixed.db"
+sqlite3 "$DIR/mixed.db" "UPDATE jobs SET params_json = json_set(params_json, '\$.stall_time', 50.0)
+  WHERE job_id = (SELECT job_id FROM jobs WHERE mu = 0 AND kn = 200000 AND seed = 2)"
+"$GS" report --db "$DIR/mixed.db" --out "$DIR/mixed" > "$DIR/mixed.log"
+[[ $(verdict fig2-z-frictionless-088 "$DIR/mixed.log") == open* ]] ||
+  fail "a mixed point: $(verdict fig2-z-frictionless-088 "$DIR/mixed.log")"
+grep -q "differ in stall_time, not only by seed" "$DIR/mixed/report.md" || fail "the mixed point's note does not say why"
+[[ $(verdict fig2-z-frictional "$DIR/mixed.log") == reproduced* ]] || fail "the rest of the report did not stand"
 # A claim without its jobs is "not run", never a verdict.
 [[ $(verdict arrest-z "$DIR/honest.log") == "not run"* ]] || fail "arrest-z without jobs: $(verdict arrest-z "$DIR/honest.log")"
-echo "doctored database: two claims turn not reproduced; a claim without jobs is not run"
+echo "doctored database: two claims turn not reproduced; a mixed point is open, saying why; a claim without jobs is not run"
