@@ -50,6 +50,7 @@ bool fig4(Context& cx) {
   const Table t = query_to_csv(cx, "fig4");
   if (t.rows() == 0) return false;
   auto curves = group(t, "mu", "contacts", "P", "P_stderr", mu_title);
+  colour_by_mu(curves);
   write_dat(cx.dir / "fig4.dat", curves);
   std::ostringstream b;
   b << "set xlabel 'contacts z of a bulk grain'\nset ylabel 'P(z)'\nset xrange [-0.5:12.5]\nset xtics 1\n"
@@ -64,6 +65,7 @@ bool fig5(Context& cx) {
   const Table t = query_to_csv(cx, "fig5");
   if (t.rows() == 0) return false;
   auto curves = group(t, "mu", "r", "g", "", mu_title);
+  colour_by_mu(curves);
   // Offset the curves by 2 per mu for readability, as such plots usually are.
   for (std::size_t s = 0; s < curves.size(); ++s) {
     for (auto& p : curves[s].pts) p[1] += 2.0 * static_cast<double>(s);
@@ -89,17 +91,19 @@ bool fig8(Context& cx) {
                     [&](std::size_t r) { return t.str(r, "kind") == "zeta"; });
   auto ratio = group(t, "mu", "x", "p", "p_stderr", mu_title,
                      [&](std::size_t r) { return t.str(r, "kind") == "ft_over_fn"; });
+  colour_by_mu(zeta);
+  colour_by_mu(ratio);
   write_dat(cx.dir / "fig8.dat", zeta);
   write_dat(cx.dir / "fig8_ratio.dat", ratio);
   std::ostringstream b;
-  b << "set multiplot layout 1,2\nset grid\nset key top left\n"
+  b << "set multiplot layout 1,2\nset grid\nset key outside bottom center horizontal\nset bars small\n"
     << "set xlabel '{/Symbol z} = F_t / ({/Symbol m} F_n)'\nset ylabel 'P({/Symbol z}) / max'\nset xrange [0:1.02]\n"
     << "set title 'almost all contacts below {/Symbol z} = 1'\n"
     << "plot " << plot_series("fig8.dat", zeta, "yerrorlines", true) << "\n"
-    << "set xlabel 'F_t / F_n'\nset ylabel 'fraction of bulk contacts'\nset xrange [0:2]\nset key top right\n"
+    << "set xlabel 'F_t / F_n'\nset ylabel 'fraction of bulk contacts'\nset xrange [0:2]\n"
     << "set title 'F_t / F_n: independent of {/Symbol m} for {/Symbol m} ≥ 1'\n"
     << "plot " << plot_series("fig8_ratio.dat", ratio, "yerrorlines", true) << "\nunset multiplot";
-  write_and_plot(cx.opt, "fig8", b.str(), "1300,550");
+  write_and_plot(cx.opt, "fig8", b.str(), "1300,600");
   return true;
 }
 

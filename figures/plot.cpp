@@ -1,5 +1,6 @@
 #include "figures/plot.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -88,7 +89,8 @@ std::string plot_series(const std::string& dat, const std::vector<Series>& serie
   for (std::size_t i = 0; i < series.size(); ++i) {
     if (!s.empty()) s += ", \\\n     ";
     s += "'" + dat + "' index " + std::to_string(i) + (errors ? " using 1:2:3" : " using 1:2") + " with " + with +
-         " lw 2 pt 7 ps 0.8 title " + quote(series[i].title);
+         " lw 2 pt 7 ps 0.8" + (series[i].colour.empty() ? "" : " lc " + series[i].colour) + " title " +
+         quote(series[i].title);
   }
   return s;
 }
@@ -119,7 +121,7 @@ std::vector<Series> group(const Table& t, const std::string& key, const std::str
     const double k = t.at(r, key);
     if (!index.count(k)) {
       index[k] = out.size();
-      out.push_back({title(k), {}});
+      out.push_back({title(k), {}, k, ""});
     }
     out[index[k]].pts.push_back({t.at(r, x), t.at(r, y), yerr.empty() ? NAN : t.at(r, yerr)});
   }
@@ -127,5 +129,17 @@ std::vector<Series> group(const Table& t, const std::string& key, const std::str
 }
 
 std::string mu_title(double mu) { return "{/Symbol m} = " + fmt(mu, "%g"); }
+
+std::string mu_colour(double mu) {
+  const std::pair<double, const char*> table[] = {{0.0, "#000000"}, {0.1, "#56B4E9"}, {0.2, "#0072B2"},
+                                                  {0.5, "#009E73"}, {1.0, "#E69F00"}, {10.0, "#D55E00"}};
+  for (const auto& [m, c] : table)
+    if (std::abs(mu - m) < 1e-9) return std::string("rgb '") + c + "'";
+  return "rgb '#CC79A7'";
+}
+
+void colour_by_mu(std::vector<Series>& series) {
+  for (auto& s : series) s.colour = mu_colour(s.key);
+}
 
 }  // namespace granstudy::figures

@@ -49,6 +49,8 @@ Table run_query(db::Database& d, const std::string& sql, const std::string& stud
 struct Series {
   std::string title;
   std::vector<std::array<double, 3>> pts;  // x, y, y error (NaN: none)
+  double key = NAN;                        // the grouping value (group())
+  std::string colour;                      // gnuplot colour spec ("": gnuplot's cycle)
 };
 
 void write_csv(const fs::path& path, const Table& t);
@@ -67,6 +69,11 @@ std::vector<Series> group(const Table& t, const std::string& key, const std::str
                           const std::string& yerr, const std::function<std::string(double)>& title,
                           const std::function<bool(std::size_t)>& keep = {});
 std::string mu_title(double mu);
+// One colour per friction coefficient, the same in every figure (Okabe-Ito,
+// told apart by colour-blind readers; black for the frictionless series).
+std::string mu_colour(double mu);
+// Colour each series by its key as a friction coefficient.
+void colour_by_mu(std::vector<Series>& series);
 
 struct Context {
   db::Database& db;
