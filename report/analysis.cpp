@@ -308,7 +308,7 @@ std::string fmt_p(double p) {
     std::snprintf(b, sizeof b, p < 0.1 ? "%.3f" : "%.2f", p);
     return b;
   }
-  if (p <= 0) return "< 10" + superscript("-300");
+  if (p <= 0) return "0 (below 10" + superscript("-300") + ")";
   const int e = static_cast<int>(std::floor(std::log10(p)));
   std::snprintf(b, sizeof b, "%.1f", p / std::pow(10.0, e));
   return std::string(b) + "·10" + superscript(std::to_string(e));

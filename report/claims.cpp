@@ -427,15 +427,27 @@ Outcome force_ratio_collapse(const Data& d) {
   std::vector<const Job*> all = a;
   all.insert(all.end(), b.begin(), b.end());
   o.scale = scale_of(all);
-  double chi2 = 0;
+  // chi2 over the bins with a seed error, those below x_max.
+  const auto chi2_below = [&](double x_max, int& bins) {
+    double chi2 = 0;
+    bins = 0;
+    for (std::size_t i = 0; i < std::min(ha.mean.size(), hb.mean.size()); ++i) {
+      const double v = ha.err[i] * ha.err[i] + hb.err[i] * hb.err[i];
+      if (!(v > 0) || ha.x[i] >= x_max) continue;
+      chi2 += (ha.mean[i] - hb.mean[i]) * (ha.mean[i] - hb.mean[i]) / v;
+      ++bins;
+    }
+    return chi2;
+  };
   int bins = 0;
+  const double chi2 = chi2_below(std::numeric_limits<double>::infinity(), bins);
+  double gap = 0, peak = 0;
   for (std::size_t i = 0; i < std::min(ha.mean.size(), hb.mean.size()); ++i) {
-    const double v = ha.err[i] * ha.err[i] + hb.err[i] * hb.err[i];
-    if (!(v > 0)) continue;
-    chi2 += (ha.mean[i] - hb.mean[i]) * (ha.mean[i] - hb.mean[i]) / v;
-    ++bins;
+    gap = std::max(gap, std::abs(ha.mean[i] - hb.mean[i]));
+    peak = std::max({peak, ha.mean[i], hb.mean[i]});
   }
-  o.ours = "P(F_t/F_n) at μ = 1 and 10, " + std::to_string(bins) + " bins with a seed error";
+  o.ours = "P(F_t/F_n) at μ = 1 and 10, " + std::to_string(bins) + " bins with a seed error; largest difference " +
+           fmt3(gap) + " of contacts in a bin (the peak: " + fmt3(peak) + ")";
   if (bins == 0) {
     o.verdict = Verdict::open;
     o.note = "one seed: no error yet";
@@ -444,6 +456,14 @@ Outcome force_ratio_collapse(const Data& d) {
   const double p = chi2_survival(chi2, bins);
   o.statistic = "χ² = " + fmt3(chi2) + " on " + std::to_string(bins) + " dof, p = " + fmt_p(p);
   o.verdict = by(p >= 0.05);
+  o.note = "each bin's error is the standard error of its seeds; with few seeds a bin whose seeds happen to agree "
+           "weighs very much, and above F_t/F_n = 1 the μ = 1 cone allows no contact while μ = 10 has a tail";
+  int below = 0;
+  const double chi2_cone = chi2_below(1.0, below);
+  if (below > 0)
+    o.sensitivity.push_back("bins below F_t/F_n = 1 only (where both cones allow contacts): χ² = " + fmt3(chi2_cone) +
+                            " on " + std::to_string(below) + " dof, p = " + fmt_p(chi2_survival(chi2_cone, below)) +
+                            ": " + to_string(by(chi2_survival(chi2_cone, below) >= 0.05)));
   return o;
 }
 

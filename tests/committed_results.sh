@@ -42,5 +42,10 @@ done <<'LIST'
 fig7_tall+fig7b_tall fig7 - fig7
 fig7_tall fig6 fig7_tall fig6_tall
 accuracy accuracy accuracy accuracy
+fig2 fig2 fig2 fig2
+fig2 fig3 fig2 fig3
+fig2 fig4 fig2 fig4
+fig2 fig5 fig2 fig5
+fig2 fig8 fig2 fig8
 LIST
 echo "committed results: $n committed files redrawn byte for byte"

@@ -9,12 +9,12 @@ set xtics 1
 set grid
 set key top right
 set title 'P(z), k_n = 2·10^5, {/Symbol e} = 0.88 (paper: shifts to lower z with {/Symbol m}, shape kept; z = 2 appears at {/Symbol m} = 0.5)'
-plot 'fig4.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 0", \
-     'fig4.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 0.1", \
-     'fig4.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 0.2", \
-     'fig4.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 0.5", \
-     'fig4.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 1", \
-     'fig4.dat' index 5 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 10"
+plot 'fig4.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#000000' title "{/Symbol m} = 0", \
+     'fig4.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title "{/Symbol m} = 0.1", \
+     'fig4.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title "{/Symbol m} = 0.2", \
+     'fig4.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title "{/Symbol m} = 0.5", \
+     'fig4.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title "{/Symbol m} = 1", \
+     'fig4.dat' index 5 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#D55E00' title "{/Symbol m} = 10"
 unset output
 reset
 set encoding utf8
@@ -27,10 +27,10 @@ set xtics 1
 set grid
 set key top right
 set title 'P(z), k_n = 2·10^5, {/Symbol e} = 0.88 (paper: shifts to lower z with {/Symbol m}, shape kept; z = 2 appears at {/Symbol m} = 0.5)'
-plot 'fig4.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 0", \
-     'fig4.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 0.1", \
-     'fig4.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 0.2", \
-     'fig4.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 0.5", \
-     'fig4.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 1", \
-     'fig4.dat' index 5 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 10"
+plot 'fig4.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#000000' title "{/Symbol m} = 0", \
+     'fig4.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title "{/Symbol m} = 0.1", \
+     'fig4.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title "{/Symbol m} = 0.2", \
+     'fig4.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title "{/Symbol m} = 0.5", \
+     'fig4.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title "{/Symbol m} = 1", \
+     'fig4.dat' index 5 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#D55E00' title "{/Symbol m} = 10"
 unset output

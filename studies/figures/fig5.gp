@@ -11,12 +11,12 @@ set arrow from 2, graph 0 to 2, graph 1 nohead dt 3 lc 'gray'
 set label '√3 d' at sqrt(3), graph 0.95 offset -4,0
 set label '2 d' at 2, graph 0.95 offset 0.5,0
 set title 'g(r): split second peak at √3 d and 2 d; secondary peaks weaken with {/Symbol m}'
-plot 'fig5.dat' index 0 using 1:2 with lines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 0", \
-     'fig5.dat' index 1 using 1:2 with lines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 0.1 (+2)", \
-     'fig5.dat' index 2 using 1:2 with lines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 0.2 (+4)", \
-     'fig5.dat' index 3 using 1:2 with lines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 0.5 (+6)", \
-     'fig5.dat' index 4 using 1:2 with lines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 1 (+8)", \
-     'fig5.dat' index 5 using 1:2 with lines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 10 (+10)"
+plot 'fig5.dat' index 0 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#000000' title "{/Symbol m} = 0", \
+     'fig5.dat' index 1 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title "{/Symbol m} = 0.1 (+2)", \
+     'fig5.dat' index 2 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title "{/Symbol m} = 0.2 (+4)", \
+     'fig5.dat' index 3 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title "{/Symbol m} = 0.5 (+6)", \
+     'fig5.dat' index 4 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title "{/Symbol m} = 1 (+8)", \
+     'fig5.dat' index 5 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#D55E00' title "{/Symbol m} = 10 (+10)"
 unset output
 reset
 set encoding utf8
@@ -31,10 +31,10 @@ set arrow from 2, graph 0 to 2, graph 1 nohead dt 3 lc 'gray'
 set label '√3 d' at sqrt(3), graph 0.95 offset -4,0
 set label '2 d' at 2, graph 0.95 offset 0.5,0
 set title 'g(r): split second peak at √3 d and 2 d; secondary peaks weaken with {/Symbol m}'
-plot 'fig5.dat' index 0 using 1:2 with lines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 0", \
-     'fig5.dat' index 1 using 1:2 with lines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 0.1 (+2)", \
-     'fig5.dat' index 2 using 1:2 with lines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 0.2 (+4)", \
-     'fig5.dat' index 3 using 1:2 with lines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 0.5 (+6)", \
-     'fig5.dat' index 4 using 1:2 with lines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 1 (+8)", \
-     'fig5.dat' index 5 using 1:2 with lines lw 2 pt 7 ps 0.8 title "{/Symbol m} = 10 (+10)"
+plot 'fig5.dat' index 0 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#000000' title "{/Symbol m} = 0", \
+     'fig5.dat' index 1 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title "{/Symbol m} = 0.1 (+2)", \
+     'fig5.dat' index 2 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title "{/Symbol m} = 0.2 (+4)", \
+     'fig5.dat' index 3 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title "{/Symbol m} = 0.5 (+6)", \
+     'fig5.dat' index 4 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title "{/Symbol m} = 1 (+8)", \
+     'fig5.dat' index 5 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#D55E00' title "{/Symbol m} = 10 (+10)"
 unset output
