@@ -651,7 +651,7 @@ std::vector<Claim> make_claims() {
                "bulk φ of the arrested piles: " + two_sigma,
                [](const Data& d) { return agree(phi_at(d, arrested()), 0.594, 0.0005, 4, "flow_arrest"); }});
   c.push_back({"arrest-below-poured", "flow arrest", "compared to z = 4.90 for the poured packings", "4.69 < 4.90",
-               "flow_arrest, fig2", "z poured − z arrested: reproduced when above 0 by 2σ", [](const Data& d) {
+               "flow_arrest", "z poured (fig2's μ = 0.5 jobs) − z arrested: reproduced when above 0 by 2σ", [](const Data& d) {
                  return difference(z_at(d, fig2_scene(0.5, 0.88)), z_at(d, arrested()), false, 3, "flow_arrest",
                                    "z poured − z arrested");
                }});

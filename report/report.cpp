@@ -1,5 +1,6 @@
 #include "report/report.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -69,12 +70,41 @@ std::string counts_text(const std::vector<Judged>& js) {
   return o + ".";
 }
 
+// The studies whose jobs the "not run" claims wait for, in claim order, and how to bring them in.
+std::vector<std::string> missing_studies(const std::vector<Judged>& js) {
+  std::vector<std::string> out;
+  for (const auto& j : js) {
+    if (j.outcome.verdict != Verdict::not_run) continue;
+    std::string list = j.claim->study;
+    for (std::size_t at = 0; at <= list.size();) {
+      const auto comma = list.find(", ", at);
+      const std::string name = list.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+      if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
+      if (comma == std::string::npos) break;
+      at = comma + 2;
+    }
+  }
+  return out;
+}
+
+std::string completing_text(const std::vector<Judged>& js) {
+  const auto names = missing_studies(js);
+  if (names.empty()) return "";
+  std::string o = "Claims not run wait for the done jobs of ";
+  for (std::size_t i = 0; i < names.size(); ++i) o += (i ? ", " : "") + std::string("`") + names[i] + "`";
+  return o + ". To bring a study in: `granstudy run studies/NAME.json`, then "
+             "`granstudy merge granstudy.db --into studies/results/NAME.db --results-only` and "
+             "`granstudy report --out studies/report`.";
+}
+
 std::string markdown(const Data& d, const std::vector<Judged>& js, const std::vector<ReportFigure>& figs) {
   std::ostringstream o;
   o << "# The paper, judged by the data\n\n"
     << "Silbert, Ertaş, Grest, Halsey, Levine, \"Geometry of frictionless and frictional sphere packings\", "
        "PRE 65, 031304 (2002), against granstudy's jobs. Written by `granstudy report`; do not edit by hand.\n\n"
-    << sources_text(d) << "\n\n**" << counts_text(js) << "**\n\n## How a claim is judged\n\n" << kRules << "\n\n"
+    << sources_text(d) << "\n\n**" << counts_text(js) << "**";
+  if (const std::string c = completing_text(js); !c.empty()) o << " " << c;
+  o << "\n\n## How a claim is judged\n\n" << kRules << "\n\n"
     << "## Claims\n\n| claim | the paper | ours | test → outcome | verdict |\n| --- | --- | --- | --- | --- |\n";
   for (const auto& j : js) {
     const Claim& c = *j.claim;
@@ -124,7 +154,19 @@ std::string html(const Data& d, const std::vector<Judged>& js, const std::vector
     << "<p>Silbert, Ertaş, Grest, Halsey, Levine, “Geometry of frictionless and frictional sphere packings”, PRE 65, "
        "031304 (2002), against granstudy’s jobs. Written by <code>granstudy report</code>.</p>\n"
     << "<p>" << html_escape(sources_text(d)) << "</p>\n<p><strong>" << html_escape(counts_text(js))
-    << "</strong></p>\n<h2>How a claim is judged</h2>\n<p>";
+    << "</strong>";
+  if (std::string c = completing_text(js); !c.empty()) {
+    c = html_escape(c);
+    bool in = false;
+    for (std::size_t at = c.find('`'); at != std::string::npos; at = c.find('`', at)) {
+      const std::string tag = in ? "</code>" : "<code>";
+      c.replace(at, 1, tag);
+      at += tag.size();
+      in = !in;
+    }
+    o << " " << c;
+  }
+  o << "</p>\n<h2>How a claim is judged</h2>\n<p>";
   // The rules, with the markdown's bold and code marks as HTML.
   std::string rules = html_escape(kRules);
   for (const auto& [from, open, close] : {std::tuple{std::string("**"), "<strong>", "</strong>"},
