@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <set>
 
 #include "figures/fit.hpp"
 #include "report/analysis.hpp"
