@@ -392,7 +392,7 @@ Outcome limits_vary(const Data& d) {
 
 json arrested() {
   return scene({{"mu", 0.5}, {"eps", 0.88}, {"kn", 2e5}, {"ke_stop", 1e-8}, {"flow_tilt", 24.0}, {"flow_time", 500.0},
-                {"tilt", 18.0}});
+                {"tilt", 15.0}});
 }
 
 // --- figure 8 --------------------------------------------------------------
