@@ -141,8 +141,8 @@ bool fig7(Context& cx) {
   int others = 0;
   for (auto& [key, s] : by) {
     const bool frictionless = key.first == 0.0;
-    const auto at = std::find(caption.begin(), caption.end(), key);
-    const int set = at != caption.end() ? static_cast<int>(at - caption.begin()) : 4 + others++;
+    const auto in_caption = std::find(caption.begin(), caption.end(), key);
+    const int set = in_caption != caption.end() ? static_cast<int>(in_caption - caption.begin()) : 4 + others++;
     // Okabe-Ito colours (told apart by colour-blind readers too), one per set.
     const char* colours[] = {"'#0072B2'", "'#D55E00'", "'#009E73'", "'#CC79A7'", "'#E69F00'"};
     const std::string colour = frictionless ? "rgb '#0072B2'" : std::string("rgb ") + colours[std::min(set, 4)];
@@ -221,10 +221,10 @@ bool fig7(Context& cx) {
     }
     auto& panel = frictionless ? panel_a : panel_b;
     auto& lines = frictionless ? lines_a : lines_b;
-    const std::string points = "'" + std::string(frictionless ? "fig7a.dat" : "fig7b.dat") + "' index " +
-                               std::to_string(panel.size()) + " using 1:2:3 with yerrorbars lw 1.5 pt " +
-                               (frictionless ? "7" : symbols[std::min(set, 4)]) + " ps 1.1 lc " + colour +
-                               " title " + quote(s.title);
+    // (Built by appends: GCC 12 warns falsely on "literal" + std::string here.)
+    std::string points = frictionless ? "'fig7a.dat' index " : "'fig7b.dat' index ";
+    points += std::to_string(panel.size()) + " using 1:2:3 with yerrorbars lw 1.5 pt " +
+              (frictionless ? "7" : symbols[std::min(set, 4)]) + " ps 1.1 lc " + colour + " title " + quote(s.title);
     lines += (lines.empty() ? "" : ", \\\n     ") + points + curve + after;
     panel.push_back(s);
   }

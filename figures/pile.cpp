@@ -13,7 +13,9 @@ namespace granstudy::figures {
 bool fig9(Context& cx) {
   const Table t = query_to_csv(cx, "fig9");
   if (t.rows() == 0) return false;
-  Series phi{"ours, {/Symbol f}^f", {}}, z{"ours, z", {}};
+  Series phi, z;
+  phi.title = "ours, {/Symbol f}^f";
+  z.title = "ours, z";
   std::vector<double> x, y, e;
   for (std::size_t r = 0; r < t.rows(); ++r) {
     phi.pts.push_back({t.at(r, "phi_i"), t.at(r, "phi_f"), t.at(r, "phi_f_stderr")});

@@ -314,8 +314,10 @@ Outcome frictional_exponent(const Data& d) {
   for (const auto& [mu, eps] : kFrictionalSets) {
     const auto a = hard_sphere_approach(d, mu, eps, true);
     if (!a) continue;
-    const std::string name = "[" + fmt_g(mu) + ", " + fmt_g(eps) + "]";
-    parts += (parts.empty() ? "" : "; ") + name + ": α = " + fmt3(a->alpha) + ", Δχ²(¼) = " + fmt3(a->delta_chi2_quarter);
+    std::string name = "[";  // (built by appends: GCC 12 warns falsely on "literal" + string here)
+    name += fmt_g(mu) + ", " + fmt_g(eps) + "]";
+    if (!parts.empty()) parts += "; ";
+    parts += name + ": α = " + fmt3(a->alpha) + ", Δχ²(¼) = " + fmt3(a->delta_chi2_quarter);
     if (!a->constrained) open += (open.empty() ? "" : ", ") + name;
     total += a->delta_chi2_quarter;
     ++sets;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <sstream>
 
 #include "report/analysis.hpp"
 #include "report/svg.hpp"
@@ -115,9 +116,12 @@ std::optional<ReportFigure> frictional_limits(const Data& d) {
     if (s.pts.empty()) continue;
     any = true;
     const auto a = hard_sphere_approach(d, mu, eps, true);
-    const std::string set = "[" + fmt_g(mu) + ", " + fmt_g(eps) + "]";
-    s.name = set + (a && a->constrained ? ": z_∞ = " + fmt3(a->z_inf) + " ± " + fmt3(a->z_inf_err)
-                                        : ": fit unconstrained, not drawn");
+    // (A stream: GCC 12 warns falsely, -Wrestrict, on the string concatenation here.)
+    std::ostringstream name;
+    name << "[" << fmt_g(mu) << ", " << fmt_g(eps) << "]";
+    if (a && a->constrained) name << ": z_∞ = " << fmt3(a->z_inf) << " ± " << fmt3(a->z_inf_err);
+    else name << ": fit unconstrained, not drawn";
+    s.name = name.str();
     p.series.push_back(s);
     if (a && a->constrained)
       p.series.push_back({"", curve(a->pts.front()[0], 2e9, true, [&](double k) { return a->z_inf + a->a * std::pow(k, -a->alpha); }),
