@@ -47,5 +47,6 @@ fig2 fig3 fig2 fig3
 fig2 fig4 fig2 fig4
 fig2 fig5 fig2 fig5
 fig2 fig8 fig2 fig8
+fig2 fig9 fig9_tall fig9_tall
 LIST
 echo "committed results: $n committed files redrawn byte for byte"
