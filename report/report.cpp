@@ -139,6 +139,21 @@ const char* kStyle =
     ".open{background:#fff4d6}.not-run{background:#eee}figure{margin:1.5em 0}figcaption{font-size:90%}"
     "ul{padding-left:1.2em}";
 
+// The markdown's bold (**) and code (`) marks of an escaped text as HTML.
+std::string inline_marks_to_html(std::string text) {
+  for (const auto& [from, open, close] : {std::tuple{std::string("**"), "<strong>", "</strong>"},
+                                          std::tuple{std::string("`"), "<code>", "</code>"}}) {
+    bool in = false;
+    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at)) {
+      const std::string tag = in ? close : open;
+      text.replace(at, from.size(), tag);
+      at += tag.size();
+      in = !in;
+    }
+  }
+  return text;
+}
+
 std::string css_class(Verdict v) {
   std::string s = to_string(v);
   for (char& c : s)
@@ -155,30 +170,11 @@ std::string html(const Data& d, const std::vector<Judged>& js, const std::vector
        "031304 (2002), against granstudy’s jobs. Written by <code>granstudy report</code>.</p>\n"
     << "<p>" << html_escape(sources_text(d)) << "</p>\n<p><strong>" << html_escape(counts_text(js))
     << "</strong>";
-  if (std::string c = completing_text(js); !c.empty()) {
-    c = html_escape(c);
-    bool in = false;
-    for (std::size_t at = c.find('`'); at != std::string::npos; at = c.find('`', at)) {
-      const std::string tag = in ? "</code>" : "<code>";
-      c.replace(at, 1, tag);
-      at += tag.size();
-      in = !in;
-    }
-    o << " " << c;
+  if (const std::string c = completing_text(js); !c.empty()) {
+    o << " " << inline_marks_to_html(html_escape(c));
   }
   o << "</p>\n<h2>How a claim is judged</h2>\n<p>";
-  // The rules, with the markdown's bold and code marks as HTML.
-  std::string rules = html_escape(kRules);
-  for (const auto& [from, open, close] : {std::tuple{std::string("**"), "<strong>", "</strong>"},
-                                          std::tuple{std::string("`"), "<code>", "</code>"}}) {
-    bool in = false;
-    for (std::size_t at = rules.find(from); at != std::string::npos; at = rules.find(from, at)) {
-      const std::string tag = in ? close : open;
-      rules.replace(at, from.size(), tag);
-      at += tag.size();
-      in = !in;
-    }
-  }
+  const std::string rules = inline_marks_to_html(html_escape(kRules));
   o << rules << "</p>\n<h2>Claims</h2>\n<table>\n<tr><th>claim</th><th>the paper</th><th>ours</th>"
     << "<th>test → outcome</th><th>verdict</th></tr>\n";
   for (const auto& j : js) {
