@@ -211,6 +211,25 @@ Vec3 find_history(const NeighborScratch& w, std::int32_t ti, std::int32_t tj) {
   return {};
 }
 
+// The median over owners with a mobile partner of the largest partner index
+// less the owner's (NeighborList::lead): in the bulk of a pile, the grains one
+// layer of cells up.
+std::size_t lead_distance(const NeighborList& nl, std::size_t n_mobile, std::vector<std::int32_t>& reach) {
+  reach.clear();
+  for (std::size_t i = 0; i < n_mobile; ++i) {
+    std::size_t far = 0;
+    for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const auto j = static_cast<std::size_t>(nl.partner[static_cast<std::size_t>(k)]);
+      if (j < n_mobile) far = std::max(far, j - i);
+    }
+    if (far > 0) reach.push_back(static_cast<std::int32_t>(far));
+  }
+  if (reach.empty()) return 0;
+  const auto mid = reach.begin() + static_cast<std::ptrdiff_t>(reach.size() / 2);
+  std::nth_element(reach.begin(), mid, reach.end());
+  return static_cast<std::size_t>(*mid);
+}
+
 }  // namespace
 
 void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
@@ -286,6 +305,7 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
     }
     nl.offset[i + 1] = static_cast<std::int32_t>(nl.partner.size());
   }
+  nl.lead = s.n_mobile >= kLeadGrains ? lead_distance(nl, s.n_mobile, w.tmp_int) : 0;
   nl.x_at_build.assign(s.x.begin(), s.x.begin() + static_cast<std::ptrdiff_t>(s.n_mobile));
   ++nl.builds;
 }

@@ -54,9 +54,22 @@ struct NeighborList {
   // Pairs that touched in the last force stage: it picks how contact
   // detection runs (pair_loop.hpp), which changes no result.
   std::size_t touching = 0;
+  // How far ahead in the grain order an owner's partners reach, on average
+  // the largest partner index less the owner's (about one layer of cells in
+  // the cells' row-major order: the grains one layer up). There the pair
+  // loop meets grains it has not touched yet in this step, and asks the
+  // memory for them that far ahead (pair_loop.hpp). 0 for a pile whose grains
+  // fit the caches (under kLeadGrains), which gains nothing from it. Derived
+  // at each build; changes no result.
+  std::size_t lead = 0;
 
   std::size_t pairs() const { return partner.size(); }
 };
+
+// Mobile grains from which the pair loop fetches its leading partners ahead
+// (NeighborList::lead): below it the grains' arrays fit the L2 cache
+// (measured, docs/performance.md "Cost against N").
+constexpr std::size_t kLeadGrains = 6000;
 
 // Scratch memory of the builder, reused between builds (no allocation in steady state).
 struct NeighborScratch {

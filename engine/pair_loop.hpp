@@ -30,6 +30,11 @@
 
 namespace granstudy {
 
+// How far beyond NeighborList::lead the pair loop asks for grains (the
+// median reach falls short of the pairs that reach furthest; measured at
+// N = 98,000: docs/performance.md "Cost against N").
+constexpr std::size_t kLeadAhead = 256;
+
 struct PairLoopOptions {
   bool update_history = true;       // false: read-only, the list's history is left as it is
   // Fill ContactForce::fn_mag and ft_mag. Without it (the force stage of a
@@ -155,7 +160,23 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
     Vec3 touch_del[chunk];
   };
   [[maybe_unused]] Compacted cmp;
+  // The grains the loop meets first in this step lie about `lead` owners
+  // ahead (neighbor.hpp): ask for their state and the force sums the scatter
+  // will add to, while the owners before them are worked on.
+  const std::size_t lead = nl.lead + kLeadAhead;
+  const Vec3* fsum = s.f.data();
+  const Vec3* tsum = s.torque.data();
   for (std::size_t i = 0; i < n_mobile; ++i) {
+    if (nl.lead != 0 && i + lead < n_mobile) {
+      const std::size_t p = i + lead;
+      __builtin_prefetch(&x[p]);
+      __builtin_prefetch(&v[p]);
+      __builtin_prefetch(&fsum[p], 1);
+      if constexpr (Tangential) {
+        __builtin_prefetch(&w[p]);
+        __builtin_prefetch(&tsum[p], 1);
+      }
+    }
     const Vec3 xi = x[i];
     const double ri = Uniform ? radius_u : rad[i], mi = Uniform ? mass_u : mass[i];
     // Tested pair c (a candidate, or list index c) with partner j.

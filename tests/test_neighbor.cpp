@@ -3,8 +3,11 @@
 // tangential history across rebuilds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
+#include <vector>
 
 #include "helpers.hpp"
 
@@ -186,6 +189,73 @@ TEST(Neighbor, HistorySurvivesARebuildWithSorting) {
       ++found;
     }
   EXPECT_EQ(found, before.size());
+}
+
+// A block of touching grains past kLeadGrains: a 10 x 10 lattice of grains
+// 1.01 apart in 10 d x 10 d (every neighbour overlaps), with random velocities
+// and spins, so that every contact has normal, tangential and rolling terms.
+GrainState overlapping_block(int layers) {
+  GrainState s;
+  s.Lx = s.Ly = 10.0;
+  s.resize(static_cast<std::size_t>(100 * layers));
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> u(-0.1, 0.1);
+  std::size_t i = 0;
+  for (int z = 0; z < layers; ++z)
+    for (int y = 0; y < 10; ++y)
+      for (int x = 0; x < 10; ++x, ++i) {
+        s.x[i] = {x + 0.5 + 0.01 * u(gen), y + 0.5 + 0.01 * u(gen), z + 0.5 + 0.01 * u(gen)};
+        s.v[i] = {u(gen), u(gen), u(gen)};
+        s.omega[i] = {u(gen), u(gen), u(gen)};
+        s.radius[i] = 0.505;
+        s.mass[i] = 1.0;
+        s.tag[i] = static_cast<std::int32_t>(i);
+      }
+  s.n_mobile = s.size();
+  s.refresh_derived();
+  return s;
+}
+
+TEST(Neighbor, TheLeadIsTheMedianReachAndFetchingAheadChangesNoBit) {
+  GrainState s = overlapping_block(static_cast<int>(kLeadGrains / 100) + 4);
+  NeighborList nl;
+  NeighborScratch scratch;
+  rebuild(s, nl, scratch, true);
+  // The median over owners of the furthest partner ahead, counted here.
+  std::vector<std::size_t> reach;
+  for (std::size_t i = 0; i < s.n_mobile; ++i) {
+    std::size_t far = 0;
+    for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k)
+      far = std::max(far, static_cast<std::size_t>(nl.partner[static_cast<std::size_t>(k)]) - i);
+    if (far > 0) reach.push_back(far);
+  }
+  std::nth_element(reach.begin(), reach.begin() + static_cast<std::ptrdiff_t>(reach.size() / 2), reach.end());
+  ASSERT_GT(nl.lead, 0u);
+  EXPECT_EQ(nl.lead, reach[reach.size() / 2]);
+  // About one layer of 100 grains up (row-major cells: the grains one layer on).
+  EXPECT_GT(nl.lead, 80u);
+  EXPECT_LT(nl.lead, 250u);
+
+  ForceSettings fs;
+  fs.tangential = true;
+  fs.gravity = 1.0;
+  fs.contact.kn = 2e5;
+  fs.contact.kt = 2e5 * 2.0 / 7.0;
+  fs.contact.gamma_n = 50.0;
+  fs.contact.mu = 0.5;
+  fs.contact.dt = 1e-4;
+  fs.uniform = uniform_grains(s);
+  GrainState without = s;
+  NeighborList nl_without = nl;
+  nl_without.lead = 0;
+  for (int k = 0; k < 3; ++k) {  // three force stages: the history advances
+    compute_forces(s, nl, fs);
+    compute_forces(without, nl_without, fs);
+  }
+  ASSERT_GT(nl.touching, 2 * s.n_mobile) << "the block is in contact";
+  EXPECT_EQ(s.f, without.f);
+  EXPECT_EQ(s.torque, without.torque);
+  EXPECT_EQ(nl.shear, nl_without.shear);
 }
 
 }  // namespace
