@@ -261,12 +261,19 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
   write_lammps_data(dense_data, pile);
   SimParams dp = p;
   dp.start = dense_data;
+  // Each run gets a Simulation made from the data file, not a copy of one:
+  // a copy's arrays have no room to grow, so its first steps would allocate
+  // where a job's never do (a job makes its Simulation once).
+  const auto make = [&]() {
+    Simulation s(dp);
+    if (!o.simd.empty()) s.set_simd_path(simd_path_from_string(o.simd));
+    s.set_flush_subnormals(!o.keep_subnormals);
+    return s;
+  };
   const std::size_t rss_before = resident_bytes();
-  Simulation dense(dp);
+  Simulation dense = make();
   const std::size_t rss_engine = resident_bytes() - std::min(rss_before, resident_bytes());
-  if (!o.simd.empty()) dense.set_simd_path(simd_path_from_string(o.simd));
-  dense.set_flush_subnormals(!o.keep_subnormals);
-  Simulation dense_profiled = dense;
+  Simulation dense_profiled = make();
   // Best of --dense-repeat (from the same state each time): a shared
   // machine's noise only ever adds time. The two codes take turns, so that
   // both see the same slow and fast spells of the machine.
@@ -274,7 +281,7 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
   std::string final_data;
   std::uint64_t allocations = 0, allocations_late = 0;  // during the timed steps of the runs, and their second halves
   for (int rep = 0; rep < o.dense_repeat; ++rep) {
-    Simulation copy = dense;
+    Simulation copy = make();
     const Timing t = run_fixed(copy, o.dense_steps, nullptr);
     allocations += t.allocations;
     allocations_late += t.allocations_late;
