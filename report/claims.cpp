@@ -558,8 +558,12 @@ Outcome same_packing(const Data& d, const json& change, const std::string& what)
 
 Outcome hertz_conclusion(const Data& d) {
   json w0 = fig2_scene(0, 0.88), w5 = fig2_scene(0.5, 0.88);
-  w0["contact"] = "hertz";
-  w5["contact"] = "hertz";
+  // At the stall rule's default 100 sqrt(d/g) the Hertz piles' slow surfaces
+  // stalled (studies/preparation.json): the study runs them at 300.
+  for (json* w : {&w0, &w5}) {
+    (*w)["contact"] = "hertz";
+    (*w)["stall_time"] = 300.0;
+  }
   const Point a = z_at(d, w0), b = z_at(d, w5);
   if (a.seeds() == 0 || b.seeds() == 0) return not_run("preparation, contact = hertz");
   Outcome o = difference(a, b, false, 3, "preparation", "Hertz: z(μ = 0) − z(μ = 0.5)");
@@ -680,7 +684,7 @@ std::vector<Claim> make_claims() {
                [](const Data& d) { return same_packing(d, {{"init_ke", 100.0}}, "preparation, init_ke = 100"); }});
   c.push_back({"prep-hertz", "method", "with Hertzian contacts, z still reduces smoothly from six with friction",
                "z(0) > z(0.5) > 4", "preparation",
-               "Hertz (default γ_t): z(μ = 0) − z(μ = 0.5) above 0 by 2σ and z(μ = 0.5) above 4 by 2σ", hertz_conclusion});
+               "Hertz (default γ_t, stall time 300 √(d/g)): z(μ = 0) − z(μ = 0.5) above 0 by 2σ and z(μ = 0.5) above 4 by 2σ", hertz_conclusion});
   return c;
 }
 
