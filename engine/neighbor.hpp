@@ -54,8 +54,8 @@ struct NeighborList {
   // Pairs that touched in the last force stage: it picks how contact
   // detection runs (pair_loop.hpp), which changes no result.
   std::size_t touching = 0;
-  // How far ahead in the grain order an owner's partners reach, on average
-  // the largest partner index less the owner's (about one layer of cells in
+  // How far ahead in the grain order an owner's partners reach: the median
+  // over owners of the largest partner index less the owner's (one layer of cells in
   // the cells' row-major order: the grains one layer up). There the pair
   // loop meets grains it has not touched yet in this step, and asks the
   // memory for them that far ahead (pair_loop.hpp). 0 for a pile whose grains
