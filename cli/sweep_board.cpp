@@ -65,8 +65,9 @@ void SweepBoard::job_checked(std::size_t worker, const RunProgress& p) {
   s.ke = p.ke_per_grain;
   s.ke_stop = p.ke_stop;
   s.steps_per_s = p.steps_per_second;
-  s.trend.add(p.step, p.ke_per_grain);
+  s.trend.add(p.step, p.ke_per_grain, p.flow_steps_left > 0);
   s.eta_s = s.trend.eta_s(p.ke_per_grain, p.ke_stop, p.steps_per_second);
+  s.flow_steps_left = p.flow_steps_left;
 }
 
 void SweepBoard::job_restarted(std::size_t worker, const std::string& why) {
@@ -144,10 +145,17 @@ void SweepBoard::draw_locked() {
       std::snprintf(ke, sizeof ke, "%.2e", s.ke);
       std::snprintf(rate, sizeof rate, "%6.0f", s.steps_per_s);
     }
+    // In a flow stage: how long until the arrest starts (the stop's ETA
+    // comes from the KE once the flow has ended).
+    const std::string eta =
+        s.flow_steps_left > 0
+            ? "flowing, arrest in ~" +
+                  short_duration(s.steps_per_s > 0 ? static_cast<double>(s.flow_steps_left) / s.steps_per_s : NAN)
+            : "ETA ~" + short_duration(s.eta_s);
     char buf[512];
-    std::snprintf(buf, sizeof buf, "  %s  %-34s step %-9lld KE/grain %s -> %.0e  %s steps/s  ETA ~%s",
+    std::snprintf(buf, sizeof buf, "  %s  %-34s step %-9lld KE/grain %s -> %.0e  %s steps/s  %s",
                   s.job_id.substr(0, 8).c_str(), s.label.c_str(), static_cast<long long>(s.step), ke, s.ke_stop, rate,
-                  short_duration(s.eta_s).c_str());
+                  eta.c_str());
     lines.push_back(buf);
   }
   const std::size_t ended = counts_.ended();

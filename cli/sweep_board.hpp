@@ -40,6 +40,7 @@ class SweepBoard final : public runner::SweepProgress {
     std::int64_t step = 0;
     double ke = 0, ke_stop = 0, steps_per_s = 0;
     double eta_s = 0;
+    std::int64_t flow_steps_left = 0;  // RunProgress::flow_steps_left at the last check
     runner::KeTrend trend;
   };
   Slot& slot(std::size_t worker);  // (grows: a worker index past the count given is shown too)

@@ -193,6 +193,7 @@ RunResult Simulation::run(const RunControl& control) {
       pr.elapsed_s = std::chrono::duration<double>(clock::now() - t0).count();
       pr.steps_per_second = pr.elapsed_s > 0 ? static_cast<double>(step_ - step0) / pr.elapsed_s : 0.0;
       pr.thermo = thermo_with(ke);  // (the check's KE, not summed again)
+      pr.flow_steps_left = flowing ? flow_steps_ - step_ : 0;
       if (!control.on_check(pr)) return finish(RunStatus::interrupted, "paused");
     }
   }

@@ -34,6 +34,10 @@ struct RunProgress {
   double steps_per_second = 0.0;  // over this call of run()
   double elapsed_s = 0.0;         // over this call of run()
   Thermo thermo;                  // the check's row of the job's history
+  // Steps of the flow stage still to run (docs/model.md "Flow arrest"); 0
+  // once it has ended, or without one. While it runs the KE is meant to
+  // stay high: no ETA to ke_stop can be read from it.
+  std::int64_t flow_steps_left = 0;
 };
 
 struct RunControl {

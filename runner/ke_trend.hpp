@@ -1,6 +1,8 @@
 // An ETA for a settling job: log KE extrapolated linearly in steps to
 // log ke_stop over the recent KE checks (KE falls roughly exponentially once
 // a pile is dense). The board shows it; the owner writes it to job_progress.
+// A flow stage's checks are not part of the trend (its KE is meant to stay
+// high, docs/model.md "Flow arrest"): the trend starts when the flow ends.
 #pragma once
 
 #include <cmath>
@@ -12,7 +14,12 @@ namespace granstudy::runner {
 
 class KeTrend {
  public:
-  void add(std::int64_t step, double ke) {
+  // `flowing`: the check is in a flow stage (RunProgress::flow_steps_left > 0).
+  void add(std::int64_t step, double ke, bool flowing = false) {
+    if (flowing) {
+      history_.clear();
+      return;
+    }
     if (ke > 0) history_.emplace_back(static_cast<double>(step), std::log(ke));
     while (history_.size() > 50) history_.pop_front();
   }

@@ -10,9 +10,11 @@
 //   mu = 0.5: 0.555 <= phi <= 0.615,  4.30 <= z <= 5.20
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/measure.hpp"
+#include "runner/ke_trend.hpp"
 #include "helpers.hpp"
 
 namespace granstudy {
@@ -216,15 +218,27 @@ TEST(Incline, AFlowingPileIsArrestedIntoAPacking) {
   p.max_steps = 3'000'000;
   Simulation sim(p);
   double ke_in_flow = 0.0;
+  bool left_counted = true;  // each check's flow_steps_left, against the flow stage's end
+  runner::KeTrend trend;     // the board's and job_progress' ETA, as the runner feeds it
+  bool eta_in_flow = false, eta_after = false;
   RunControl c;
   c.on_check = [&](const RunProgress& pr) {
     if (pr.step > p.flow_steps() / 2 && pr.step < p.flow_steps()) ke_in_flow = std::max(ke_in_flow, pr.ke_per_grain);
+    left_counted = left_counted && pr.flow_steps_left == std::max<std::int64_t>(0, p.flow_steps() - pr.step);
+    trend.add(pr.step, pr.ke_per_grain, pr.flow_steps_left > 0);
+    const bool eta = std::isfinite(trend.eta_s(pr.ke_per_grain, pr.ke_stop, 1000.0));
+    (pr.flow_steps_left > 0 ? eta_in_flow : eta_after) |= eta;
     return true;
   };
   const RunResult r = sim.run(c);
   EXPECT_EQ(r.status, RunStatus::converged) << r.reason;
   EXPECT_GT(r.steps, p.flow_steps());
   EXPECT_GT(ke_in_flow, 1e-2) << "the pile did not flow at 30 degrees";
+  EXPECT_TRUE(left_counted);
+  // The flow's KE gives no ETA (in it the KE rises and falls as the flow
+  // goes); the arrest's falling KE gives one.
+  EXPECT_FALSE(eta_in_flow);
+  EXPECT_TRUE(eta_after);
   const Measurements m = measure(sim);
   EXPECT_EQ(not_a_packing(m), "");
   EXPECT_GT(m.coordination_number, 3.5);
