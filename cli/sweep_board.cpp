@@ -65,7 +65,7 @@ void SweepBoard::job_checked(std::size_t worker, const RunProgress& p) {
   s.ke = p.ke_per_grain;
   s.ke_stop = p.ke_stop;
   s.steps_per_s = p.steps_per_second;
-  s.trend.add(p.step, p.ke_per_grain, p.flow_steps_left > 0);
+  s.trend.add(p);
   s.eta_s = s.trend.eta_s(p.ke_per_grain, p.ke_stop, p.steps_per_second);
   s.flow_steps_left = p.flow_steps_left;
 }

@@ -10,17 +10,20 @@
 #include <deque>
 #include <utility>
 
+#include "engine/simulation.hpp"
+
 namespace granstudy::runner {
 
 class KeTrend {
  public:
-  // `flowing`: the check is in a flow stage (RunProgress::flow_steps_left > 0).
-  void add(std::int64_t step, double ke, bool flowing = false) {
-    if (flowing) {
+  // One KE check; a flow stage's (flow_steps_left > 0) restarts the trend.
+  void add(const RunProgress& check) {
+    if (check.flow_steps_left > 0) {
       history_.clear();
       return;
     }
-    if (ke > 0) history_.emplace_back(static_cast<double>(step), std::log(ke));
+    if (check.ke_per_grain > 0)
+      history_.emplace_back(static_cast<double>(check.step), std::log(check.ke_per_grain));
     while (history_.size() > 50) history_.pop_front();
   }
   // Seconds to ke_stop at steps_per_s; NaN when there is no falling trend yet.

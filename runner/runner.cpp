@@ -170,7 +170,7 @@ class JobRun {
   // last one and the job's progress in the database.
   bool on_check(const Simulation& sim, const RunProgress& pr) {
     if (history_keeps(pr.step / every_)) rows_.push_back(pr.thermo);
-    trend_.add(pr.step, pr.ke_per_grain, pr.flow_steps_left > 0);
+    trend_.add(pr);
     progress_ = {pr.step, pr.ke_per_grain, pr.ke_stop, pr.steps_per_second,
                  trend_.eta_s(pr.ke_per_grain, pr.ke_stop, pr.steps_per_second)};
     cx_.progress.job_checked(worker_, pr);
