@@ -64,11 +64,13 @@ struct Options {
   std::string workdir = "bench-work";
   std::string lmp = "lmp";
   std::string simd;  // empty: the default path
+  Detection detection = Detection::automatic;  // --detection
   double checkpoint_every = 60.0;  // the runner's default, to amortize one checkpoint
   bool keep_subnormals = false;
   int repeat = 1;  // settles per code; the fastest counts (noise only adds time)
   int dense_repeat = 3;  // dense-phase runs per code; the fastest counts
   int tile = 1;    // the dense phase on the settled pile repeated tile x tile times in x and y
+  int copies = 1;  // --copies: the dense phase as this many independent piles, stepped in turn
   bool lammps_settle = true;
   std::string dense_from;  // --dense-from: the dense phase only, from this data file
   std::vector<std::uint64_t> seeds;  // --seeds: settle from one start per seed (default: the one of --set seed)
@@ -79,6 +81,7 @@ void usage() {
       "usage: granstudy-bench [--set KEY=VALUE]... [--dense-steps N] [--pour-steps S] [--simd sse2|avx2|avx512]\n"
       "                       [--repeat R] [--dense-repeat R] [--tile K] [--no-lammps-settle] [--keep-subnormals]\n"
       "                       [--no-lammps] [--seeds S1,S2,...] [--lmp PATH] [--workdir DIR]\n"
+      "                       [--dense-from FILE [--copies M]] [--detection one-pass|two-pass|automatic]\n"
       "\n"
       "Default scene: N = 2000 grains in 10 d x 10 d, phi_i = 0.13, mu = 0.5, eps = 0.88, k_n = 2e5,\n"
       "settled to ke_stop = 1e-8 (checked every 1000 steps) by granstudy and by LAMMPS from the same\n"
@@ -95,6 +98,12 @@ void usage() {
       "grains in 20 d x 20 d. --no-lammps-settle: LAMMPS runs the dense phase only.\n"
       "--dense-from FILE: no settle; the dense phase from a LAMMPS data file as it is (its velocities\n"
       "too; --tile applies), e.g. a bench-work/dense.data of an earlier run: to compare piles.\n"
+      "--copies M (with --dense-from, granstudy only): M independent copies of the pile, each its own\n"
+      "simulation, stepped in turn one step each, next to the pile tiled to the same N: the copies keep\n"
+      "every partner within one small pile, the memory order no single pile can beat, so their rate is\n"
+      "what the step costs when its grains no longer fit the caches, whatever the order.\n"
+      "--detection: contact detection in one branchy pass, two branch-free passes, or as the engine\n"
+      "chooses (the default; the same bits each way): to measure the choice.\n"
       "--keep-subnormals: granstudy without the flush-to-zero of subnormals (to measure what it saves).\n"
       "Prints the CPU, the SIMD path, wall seconds, particle-steps per second (mobile grains x steps /\n"
       "loop seconds), granstudy's time per grain-step by stage, and the ratios to LAMMPS.");
@@ -268,6 +277,7 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
     Simulation s(dp);
     if (!o.simd.empty()) s.set_simd_path(simd_path_from_string(o.simd));
     s.set_flush_subnormals(!o.keep_subnormals);
+    s.set_detection(o.detection);
     return s;
   };
   const std::size_t rss_before = resident_bytes();
@@ -341,7 +351,14 @@ Options read_options(int argc, char** argv, bool& help) {
   if (auto v = a.value("repeat"); !v.empty()) o.repeat = option_int("repeat", v, 1);
   if (auto v = a.value("dense-repeat"); !v.empty()) o.dense_repeat = option_int("dense-repeat", v, 1);
   if (auto v = a.value("tile"); !v.empty()) o.tile = option_int("tile", v, 1);
+  if (auto v = a.value("copies"); !v.empty()) o.copies = option_int("copies", v, 1);
   o.simd = a.value("simd");
+  if (auto v = a.value("detection"); !v.empty()) {
+    if (v == "one-pass") o.detection = Detection::one_pass;
+    else if (v == "two-pass") o.detection = Detection::two_pass;
+    else if (v == "flat") o.detection = Detection::flat;
+    else if (v != "automatic") throw cli::UsageError("--detection: one-pass, two-pass or automatic, got '" + v + "'");
+  }
   o.keep_subnormals = a.flag("keep-subnormals");
   o.lammps_settle = !a.flag("no-lammps-settle");
   o.lammps = !a.flag("no-lammps");
@@ -353,6 +370,8 @@ Options read_options(int argc, char** argv, bool& help) {
     for (std::string item; std::getline(list, item, ',');)
       o.seeds.push_back(static_cast<std::uint64_t>(cli::option_count("seeds", item, 0)));
   }
+  if (o.copies > 1 && o.dense_from.empty()) throw cli::UsageError("--copies needs --dense-from");
+  if (o.copies > 1 && o.tile > 1) throw cli::UsageError("--copies and --tile both set: --copies tiles the pile itself");
   const auto pos = a.positionals();
   a.finish();
   if (!pos.empty()) throw cli::UsageError("unexpected argument '" + pos[0] + "'");
@@ -380,6 +399,82 @@ void dense_from_file(const Options& o, const fs::path& dir) {
               o.dense_from.c_str(), pile.Lx, pile.Ly, o.p.mu, o.p.eps, o.p.kn,
               std::string(to_string(o.p.contact)).c_str(), o.p.dt());
   dense_phase(o, dir, o.p, pile, 0.0);
+}
+
+// The pile moved by (fx Lx, fy Ly) through its periodic box (the bed with it):
+// the same pile, its grains met in another order once the engine sorts them.
+GrainState shifted(GrainState s, double fx, double fy) {
+  for (Vec3& q : s.x) {
+    q.x = std::fmod(q.x + fx * s.Lx, s.Lx);
+    q.y = std::fmod(q.y + fy * s.Ly, s.Ly);
+  }
+  return s;
+}
+
+// --copies M: the pile as one simulation; as M independent copies stepped in
+// turn, one step each, every copy the same (one order of its grains, so one
+// pattern of touching pairs, which the branch predictor can learn) and every
+// copy shifted through the periodic box by its own offset (M orders); and
+// tiled to the same N as one pile. Granstudy only, best of --dense-repeat
+// each, taking turns. The copies keep every partner within one small pile,
+// the best memory order there is: what they lose against the one pile is what
+// a step costs when its grains outgrow the caches, whatever the order.
+void dense_copies(const Options& o) {
+  const int k = static_cast<int>(std::lround(std::sqrt(static_cast<double>(o.copies))));
+  if (k * k != o.copies)
+    throw cli::UsageError("--copies " + std::to_string(o.copies) +
+                          ": a square (4, 9, ..., 49, 256), so that the pile tiled k x k has the same N");
+  const GrainState pile = read_lammps_data(o.dense_from);
+  const GrainState pile_tiled = tiled(pile, k);
+  std::printf("cpu: %s; SIMD path %s\n", cpu_model().c_str(),
+              std::string(to_string(o.simd.empty() ? default_simd_path() : simd_path_from_string(o.simd))).c_str());
+  std::printf("scene: %zu grains from %s, %g d x %g d, mu %g, eps %g, k_n %g, %s, dt %.6g\n", pile.n_mobile,
+              o.dense_from.c_str(), pile.Lx, pile.Ly, o.p.mu, o.p.eps, o.p.kn,
+              std::string(to_string(o.p.contact)).c_str(), o.p.dt());
+  const auto make = [&](const GrainState& g) {
+    Simulation s(o.p, g);
+    if (!o.simd.empty()) s.set_simd_path(simd_path_from_string(o.simd));
+    s.set_flush_subnormals(!o.keep_subnormals);
+    s.set_detection(o.detection);
+    return s;
+  };
+  const auto in_turn = [&](bool each_shifted) {
+    std::vector<Simulation> sims;
+    sims.reserve(static_cast<std::size_t>(o.copies));
+    for (int m = 0; m < o.copies; ++m) {
+      // Offsets of a Kronecker sequence: no two copies alike.
+      const double fx = each_shifted ? std::fmod(m * 0.6180339887498949, 1.0) : 0.0;
+      const double fy = each_shifted ? std::fmod(m * 0.7548776662466927, 1.0) : 0.0;
+      sims.push_back(make(each_shifted ? shifted(pile, fx, fy) : pile));
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::int64_t step = 0; step < o.dense_steps; ++step)
+      for (Simulation& s : sims) s.step();
+    return Timing{o.dense_steps, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+  };
+  const auto best = [](Timing& b, const Timing& t, int rep) {
+    if (rep == 0 || t.seconds < b.seconds) b = t;
+  };
+  Timing one, same, orders, tiled_pile;
+  for (int rep = 0; rep < o.dense_repeat; ++rep) {
+    Simulation s1 = make(pile);  // as many grain-steps as the copies: M times the steps
+    best(one, run_fixed(s1, o.dense_steps * o.copies, nullptr), rep);
+    best(same, in_turn(false), rep);
+    best(orders, in_turn(true), rep);
+    Simulation st = make(pile_tiled);
+    best(tiled_pile, run_fixed(st, o.dense_steps, nullptr), rep);
+  }
+  const std::size_t n = pile.n_mobile, nk = n * static_cast<std::size_t>(o.copies);
+  std::printf("\ndense phase: %lld steps, best of %d, the four taking turns\n", static_cast<long long>(o.dense_steps),
+              o.dense_repeat);
+  const std::string m = std::to_string(o.copies);
+  print_row("one pile", n, one);
+  print_row((m + " copies in turn, one order").c_str(), nk, same);
+  print_row((m + " copies in turn, " + m + " orders").c_str(), nk, orders);
+  print_row(("tiled " + std::to_string(k) + " x " + std::to_string(k)).c_str(), nk, tiled_pile);
+  const auto more = [&](const Timing& t) { return 100.0 * (one.ps_per_s(n) / t.ps_per_s(nk) - 1.0); };
+  std::printf("  time per grain-step against the one pile: copies, one order %+.0f%%; %s orders %+.0f%%; tiled %+.0f%%\n",
+              more(same), m.c_str(), more(orders), more(tiled_pile));
 }
 
 // --pour-steps: both codes run S steps from the start file.
@@ -458,6 +553,7 @@ Simulation configured(const Options& o, const SimParams& p) {
   Simulation s(p);
   if (!o.simd.empty()) s.set_simd_path(simd_path_from_string(o.simd));
   s.set_flush_subnormals(!o.keep_subnormals);
+  s.set_detection(o.detection);
   return s;
 }
 
@@ -531,6 +627,10 @@ int main(int argc, char** argv) {
     }
     const fs::path dir = fs::absolute(o.workdir);
     fs::create_directories(dir);
+    if (o.copies > 1) {
+      dense_copies(o);
+      return 0;
+    }
     if (!o.dense_from.empty()) {
       dense_from_file(o, dir);
       return 0;

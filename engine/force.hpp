@@ -13,14 +13,24 @@
 
 namespace granstudy {
 
-// Contact detection in one branchy loop over the tested pairs, or in two
-// branch-free passes (pair_loop.hpp); `automatic` takes two passes for more
-// than kTwoPassPairs tested pairs of which more than kTwoPassOpen are open.
-enum class Detection { automatic, one_pass, two_pass };
-// Why two thresholds: for few pairs the branch predictor learns which pairs
-// of a pile touch and one branchy pass wins; for many it cannot, and two
-// branch-free passes win where many tested pairs are open (the measurements
-// behind the numbers: docs/performance.md, "Contact detection").
+// Contact detection (pair_loop.hpp): one branchy loop over each owner's
+// tested pairs; two branch-free passes over each owner's; or `flat`, the two
+// passes over chunks of all contact candidates at once, each with its owner
+// (the force stage only; elsewhere flat means two passes per owner).
+// `automatic`: in the force stage flat for more than kFlatPairs candidates
+// (kFlatPairsFrictionless without friction), else one pass; elsewhere two passes per owner for more than kTwoPassPairs
+// tested pairs of which more than kTwoPassOpen are open, else one pass.
+enum class Detection { automatic, one_pass, two_pass, flat };
+// Why: a branch the CPU cannot predict costs. In a small pile the branch
+// predictor learns the whole step (which pairs touch, how many candidates
+// each owner has: the pattern repeats from step to step) and the branchy
+// loop wins; past a few thousand grains it cannot, and only the flat passes
+// have no branch on either (docs/performance.md, "Contact detection").
+// Measured (docs/performance.md): with friction one pass still wins at
+// 24,000 candidates of four distinct piles, flat at 54,000; without, flat
+// wins at 24,000 and one pass at 6000.
+constexpr std::size_t kFlatPairs = 40000;
+constexpr std::size_t kFlatPairsFrictionless = 22000;
 constexpr std::size_t kTwoPassPairs = 22000;
 constexpr double kTwoPassOpen = 0.3;
 

@@ -77,6 +77,7 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
   nl.candidate_offset.assign(n + 1, 0);
   nl.candidate.clear();
   nl.candidate_partner.clear();
+  nl.candidate_owner.clear();
   nl.candidate_shift_x.clear();
   nl.candidate_shift_y.clear();
   for (std::size_t i = 0; i < n; ++i) {
@@ -90,6 +91,7 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
       if (norm2(del) < reach * reach) {
         nl.candidate.push_back(k);
         nl.candidate_partner.push_back(nl.partner[kk]);
+        nl.candidate_owner.push_back(static_cast<std::int32_t>(i));
         nl.candidate_shift_x.push_back(shift_x);
         nl.candidate_shift_y.push_back(shift_y);
       } else if (history) {

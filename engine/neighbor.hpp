@@ -42,6 +42,7 @@ struct NeighborList {
   // it in one stream: the partner j, and the image offsets image_x * Lx and
   // image_y * Ly (the products it would form, so the same bits).
   std::vector<std::int32_t> candidate_partner;
+  std::vector<std::int32_t> candidate_owner;  // the owner i of each candidate (flat detection, pair_loop.hpp)
   std::vector<double> candidate_shift_x, candidate_shift_y;
   std::vector<Vec3> x_at_candidates;
   // How far the grains had moved from x_at_build when the candidates were

@@ -7,10 +7,10 @@
 //   1. contact detection: separation of each tested pair (in the force stage
 //      the list's contact candidates, neighbor.hpp; else every listed pair);
 //      a touching one is gathered into the batch (an open one forgets its
-//      history). For many tested pairs, most open, in two branch-free passes
-//      (ForceSettings::detection, force.hpp): a pile of more than a few
-//      thousand grains touches in no pattern the CPU's branch predictor can
-//      learn, a small settling pile does;
+//      history). For many candidates, in two branch-free passes over chunks
+//      of all of them (ForceSettings::detection, force.hpp): a pile of more
+//      than a few thousand grains touches in no pattern the CPU's branch
+//      predictor can learn, a small pile does;
 //   2. force law: the kernel over the whole batch;
 //   3. scatter: `visit` sees each contact, in list order (the force stage adds
 //      forces and torques; measurements record them); the new history goes
@@ -52,7 +52,7 @@ namespace detail {
 // Candidates: the force stage, which tests only the list's contact candidates
 // (neighbor.hpp); the others (measurements) test every listed pair.
 // Returns how many pairs touched.
-template <bool Tangential, bool UpdateHistory, bool Uniform, bool TwoPass, bool Candidates, class Visitor>
+template <bool Tangential, bool UpdateHistory, bool Uniform, bool TwoPass, bool Candidates, bool Flat, class Visitor>
 std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, ContactKernel kernel,
                       const ContactParams& cp, const UniformGrains& u, StageProfile* profile, Visitor& visit) {
   // A visitor that takes no list index, visit(i, j, input, force), gets none,
@@ -154,8 +154,8 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
   // One pass: one loop, a branch per pair. Both put the same contacts into
   // the batch in the same order: the same bits.
   constexpr std::int32_t chunk = 32;
-  struct Compacted {  // one chunk's touching pairs (k, j, separation, r^2) and opened pairs (k)
-    std::int32_t touch_k[chunk], touch_j[chunk], open_k[chunk];
+  struct Compacted {  // one chunk's touching pairs (k, i, j, separation, r^2) and opened pairs (k)
+    std::int32_t touch_k[chunk], touch_i[chunk], touch_j[chunk], open_k[chunk];
     double touch_rsq[chunk];
     Vec3 touch_del[chunk];
   };
@@ -166,6 +166,59 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
   const std::size_t lead = nl.lead + kLeadAhead;
   const Vec3* fsum = s.f.data();
   const Vec3* tsum = s.torque.data();
+  if constexpr (Flat) {
+    // Flat: the two passes over chunks of all candidates, each with its owner,
+    // so that no loop ends where an owner's candidates end (an owner's count
+    // is what a large pile's predictor cannot learn). The same contacts in
+    // the same order as the loops over owners below.
+    static_assert(Candidates && TwoPass);
+    const std::int32_t* __restrict owner = nl.candidate_owner.data();
+    const auto nc = static_cast<std::int32_t>(nl.candidate.size());
+    const std::size_t last = n_mobile > 0 ? n_mobile - 1 : 0;
+    for (std::int32_t c0 = 0; c0 < nc; c0 += chunk) {
+      const auto c1 = std::min(c0 + chunk, nc);
+      if (nl.lead != 0) {
+        const std::size_t p = std::min(static_cast<std::size_t>(owner[c0]) + lead, last);
+        for (std::size_t q = p; q < std::min(p + 12, n_mobile); q += 3) {
+          __builtin_prefetch(&x[q]);
+          __builtin_prefetch(&v[q]);
+          __builtin_prefetch(&fsum[q], 1);
+          if constexpr (Tangential) {
+            __builtin_prefetch(&w[q]);
+            __builtin_prefetch(&tsum[q], 1);
+          }
+        }
+      }
+      int nt = 0, no = 0;
+      for (auto c = c0; c < c1; ++c) {
+        const auto cc = static_cast<std::size_t>(c);
+        const auto i = static_cast<std::size_t>(owner[c]);
+        const std::int32_t k = KeepPair ? candidate[c] : 0;
+        const auto j = static_cast<std::size_t>(partner[c]);
+        const Vec3 xi = x[i];
+        const Vec3 del{xi.x - x[j].x - shift_x[cc], xi.y - x[j].y - shift_y[cc], xi.z - x[j].z};
+        const double rsq = norm2(del), radsum = Uniform ? radius_u + radius_u : rad[i] + rad[j];
+        const bool touches = rsq < radsum * radsum;
+        if constexpr (KeepPair) cmp.touch_k[nt] = k;
+        cmp.touch_i[nt] = static_cast<std::int32_t>(i);
+        cmp.touch_j[nt] = static_cast<std::int32_t>(j);
+        cmp.touch_del[nt] = del;
+        cmp.touch_rsq[nt] = rsq;
+        if constexpr (Tangential && UpdateHistory) cmp.open_k[no] = k;
+        nt += touches ? 1 : 0;
+        no += touches ? 0 : 1;
+      }
+      if constexpr (Tangential && UpdateHistory)
+        for (int q = 0; q < no; ++q) shear[static_cast<std::size_t>(cmp.open_k[q])] = Vec3{};  // opened: forget s
+      for (int q = 0; q < nt; ++q) {
+        const auto i = static_cast<std::size_t>(cmp.touch_i[q]);
+        gather(i, Uniform ? radius_u : rad[i], Uniform ? mass_u : mass[i], KeepPair ? cmp.touch_k[q] : 0,
+               static_cast<std::size_t>(cmp.touch_j[q]), cmp.touch_del[q], cmp.touch_rsq[q]);
+      }
+    }
+    if (nb > 0) flush();
+    return touching;
+  }
   for (std::size_t i = 0; i < n_mobile; ++i) {
     if (nl.lead != 0 && i + lead < n_mobile) {
       const std::size_t p = i + lead;
@@ -230,14 +283,19 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
 
 }  // namespace detail
 
-// Two passes pay where the branch "does this pair touch" follows no pattern
-// the CPU can learn: a long list (kTwoPassPairs) of which many pairs are open
-// (kTwoPassOpen, from the last force stage's count). Either way the same bits.
-inline bool two_pass_detection(const ForceSettings& fs, const NeighborList& nl, bool candidates) {
-  if (fs.detection != Detection::automatic) return fs.detection == Detection::two_pass;
-  const std::size_t tested = candidates ? nl.candidate.size() : nl.pairs();
+// How contact detection runs (force.hpp, Detection): flat pays in the force
+// stage past kFlatPairs candidates (kFlatPairsFrictionless without friction); two passes per owner elsewhere where a
+// long list (kTwoPassPairs) has many open pairs (kTwoPassOpen, from the last
+// force stage's count). Every way gives the same bits.
+inline Detection chosen_detection(const ForceSettings& fs, const NeighborList& nl, bool candidates) {
+  if (fs.detection == Detection::flat) return candidates ? Detection::flat : Detection::two_pass;
+  if (fs.detection != Detection::automatic) return fs.detection;
+  if (candidates)
+    return nl.candidate.size() > (fs.tangential ? kFlatPairs : kFlatPairsFrictionless) ? Detection::flat
+                                                                                       : Detection::one_pass;
+  const std::size_t tested = nl.pairs();
   const double open = tested > 0 ? 1.0 - static_cast<double>(nl.touching) / static_cast<double>(tested) : 0.0;
-  return tested > kTwoPassPairs && open > kTwoPassOpen;
+  return tested > kTwoPassPairs && open > kTwoPassOpen ? Detection::two_pass : Detection::one_pass;
 }
 
 // Every touching pair of the list, with its force, shown to
@@ -262,11 +320,11 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
   const ContactParams& cp = fs.contact;
   // The force stage of the paper's monodisperse scenes takes the constant
   // radii and masses; everything else the per-grain arrays.
-  const auto run = [&](auto two_pass, auto candidates) {
-    constexpr bool TP = decltype(two_pass)::value, C = decltype(candidates)::value;
+  const auto run = [&](auto two_pass, auto candidates, auto flat) {
+    constexpr bool TP = decltype(two_pass)::value, C = decltype(candidates)::value, F = decltype(flat)::value;
     const auto loop = [&](auto tangential, auto update_history, auto uniform) {
       nl.touching = detail::pair_loop<decltype(tangential)::value, decltype(update_history)::value,
-                                      decltype(uniform)::value, TP, C>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+                                      decltype(uniform)::value, TP, C, F>(s, nl, shear, kernel, cp, u, opt.profile, visit);
     };
     using yes = std::true_type;
     using no = std::false_type;
@@ -279,13 +337,15 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
       else loop(no{}, no{}, no{});
     }
   };
-  const bool two_pass = two_pass_detection(fs, nl, opt.candidates);
+  const Detection how = chosen_detection(fs, nl, opt.candidates);
+  const bool two_pass = how != Detection::one_pass, flat = how == Detection::flat;
   if (opt.candidates) {
-    if (two_pass) run(std::true_type{}, std::true_type{});
-    else run(std::false_type{}, std::true_type{});
+    if (flat) run(std::true_type{}, std::true_type{}, std::true_type{});
+    else if (two_pass) run(std::true_type{}, std::true_type{}, std::false_type{});
+    else run(std::false_type{}, std::true_type{}, std::false_type{});
   } else {
-    if (two_pass) run(std::true_type{}, std::false_type{});
-    else run(std::false_type{}, std::false_type{});
+    if (two_pass) run(std::true_type{}, std::false_type{}, std::false_type{});
+    else run(std::false_type{}, std::false_type{}, std::false_type{});
   }
 }
 
@@ -300,9 +360,9 @@ void for_each_contact(const GrainState& s, const NeighborList& nl, const ForceSe
   const ContactKernel kernel = contact_kernel(choice);
   const UniformGrains u{};
   if (fs.tangential)
-    detail::pair_loop<true, false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
+    detail::pair_loop<true, false, false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
   else
-    detail::pair_loop<false, false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
+    detail::pair_loop<false, false, false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
 }
 
 }  // namespace granstudy

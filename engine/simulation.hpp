@@ -87,6 +87,9 @@ class Simulation {
   // "Subnormal numbers"). Off only to measure what the flush saves: the
   // results are then no longer those of the default engine.
   void set_flush_subnormals(bool on) { flush_subnormals_ = on; }
+  // How contact detection runs (force.hpp; automatic by default). Every
+  // choice gives the same bits: a benchmark's switch, to measure the choice.
+  void set_detection(Detection d) { force_.detection = d; }
   // Charge each stage's time to `profile` from now on (nullptr: stop; the default).
   void set_profile(StageProfile* profile) { profile_ = profile; }
   double ke_per_grain() const;

@@ -92,27 +92,53 @@ TEST(Shortcuts, MonodisperseConstantsGiveThePerGrainBits) {
 }
 
 TEST(Shortcuts, TwoPassDetectionGivesTheOnePassBits) {
-  // The branch-free two-pass contact detection (pair_loop.hpp) against the
-  // branchy one-pass loop, with the monodisperse constants and without: the
+  // The branch-free two-pass contact detection (pair_loop.hpp), per owner and
+  // flat over all candidates, against the branchy one-pass loop, with the monodisperse constants and without: the
   // same contacts in the same order, so the same state bit for bit.
   for (const Case& c : kCases) {
     for (const bool uniform : {true, false}) {
       Engine one = poured(c.mu, c.law, c.gamma_t);
       if (!uniform) one.fs.uniform = UniformGrains{};
-      Engine two = one;
+      Engine two = one, flat = one;
       one.fs.detection = Detection::one_pass;
       two.fs.detection = Detection::two_pass;
-      ASSERT_TRUE(two_pass_detection(two.fs, two.nl, true));
-      ASSERT_FALSE(two_pass_detection(one.fs, one.nl, true));
+      flat.fs.detection = Detection::flat;
+      ASSERT_EQ(chosen_detection(two.fs, two.nl, true), Detection::two_pass);
+      ASSERT_EQ(chosen_detection(flat.fs, flat.nl, true), Detection::flat);
+      ASSERT_EQ(chosen_detection(one.fs, one.nl, true), Detection::one_pass);
       const std::int64_t builds = one.nl.builds;
       for (int k = 0; k < 2000; ++k) {
         one.step(one.fs.tangential);
         two.step(two.fs.tangential);
+        flat.step(flat.fs.tangential);
       }
       EXPECT_GT(one.nl.builds, builds) << "rebuilds were exercised";
-      expect_same(one, two, (std::string(c.name) + (uniform ? ", uniform" : ", per grain")).c_str());
+      const std::string what = std::string(c.name) + (uniform ? ", uniform" : ", per grain");
+      expect_same(one, two, (what + ", two passes").c_str());
+      expect_same(one, flat, (what + ", flat").c_str());
     }
   }
+}
+
+TEST(Shortcuts, FlatDetectionIsChosenPastTheThresholds) {
+  // automatic: one branchy pass for the candidates of a small pile, flat
+  // passes past kFlatPairs (kFlatPairsFrictionless without friction); the
+  // measurements' loop over every listed pair is never flat.
+  ForceSettings fs;
+  NeighborList nl;
+  fs.tangential = true;
+  nl.candidate.resize(kFlatPairs);
+  EXPECT_EQ(chosen_detection(fs, nl, true), Detection::one_pass);
+  nl.candidate.resize(kFlatPairs + 1);
+  EXPECT_EQ(chosen_detection(fs, nl, true), Detection::flat);
+  fs.tangential = false;
+  nl.candidate.resize(kFlatPairsFrictionless);
+  EXPECT_EQ(chosen_detection(fs, nl, true), Detection::one_pass);
+  nl.candidate.resize(kFlatPairsFrictionless + 1);
+  EXPECT_EQ(chosen_detection(fs, nl, true), Detection::flat);
+  EXPECT_NE(chosen_detection(fs, nl, false), Detection::flat);
+  fs.detection = Detection::flat;
+  EXPECT_EQ(chosen_detection(fs, nl, false), Detection::two_pass);
 }
 
 TEST(Shortcuts, ContactCandidatesGiveTheEveryPairBits) {
