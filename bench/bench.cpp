@@ -81,7 +81,7 @@ void usage() {
       "usage: granstudy-bench [--set KEY=VALUE]... [--dense-steps N] [--pour-steps S] [--simd sse2|avx2|avx512]\n"
       "                       [--repeat R] [--dense-repeat R] [--tile K] [--no-lammps-settle] [--keep-subnormals]\n"
       "                       [--no-lammps] [--seeds S1,S2,...] [--lmp PATH] [--workdir DIR]\n"
-      "                       [--dense-from FILE [--copies M]] [--detection one-pass|two-pass|automatic]\n"
+      "                       [--dense-from FILE [--copies M]] [--detection one-pass|two-pass|flat|automatic]\n"
       "\n"
       "Default scene: N = 2000 grains in 10 d x 10 d, phi_i = 0.13, mu = 0.5, eps = 0.88, k_n = 2e5,\n"
       "settled to ke_stop = 1e-8 (checked every 1000 steps) by granstudy and by LAMMPS from the same\n"
@@ -98,12 +98,14 @@ void usage() {
       "grains in 20 d x 20 d. --no-lammps-settle: LAMMPS runs the dense phase only.\n"
       "--dense-from FILE: no settle; the dense phase from a LAMMPS data file as it is (its velocities\n"
       "too; --tile applies), e.g. a bench-work/dense.data of an earlier run: to compare piles.\n"
-      "--copies M (with --dense-from, granstudy only): M independent copies of the pile, each its own\n"
-      "simulation, stepped in turn one step each, next to the pile tiled to the same N: the copies keep\n"
-      "every partner within one small pile, the memory order no single pile can beat, so their rate is\n"
-      "what the step costs when its grains no longer fit the caches, whatever the order.\n"
-      "--detection: contact detection in one branchy pass, two branch-free passes, or as the engine\n"
-      "chooses (the default; the same bits each way): to measure the choice.\n"
+      "--copies M (with --dense-from, granstudy only; M a square): the pile as one simulation, as M\n"
+      "independent copies stepped in turn one step each (all in one grain order, and each shifted\n"
+      "through its box: M orders), and tiled to the same N: the copies keep every partner within one\n"
+      "small pile, so what they lose against the one pile is the caches (one order) and the branch\n"
+      "predictor (M orders), whatever the order of the grains.\n"
+      "--detection one-pass|two-pass|flat|automatic: contact detection in one branchy pass, two\n"
+      "branch-free passes per owner or over all candidates at once, or as the engine chooses (the\n"
+      "default; the same bits each way): to measure the choice.\n"
       "--keep-subnormals: granstudy without the flush-to-zero of subnormals (to measure what it saves).\n"
       "Prints the CPU, the SIMD path, wall seconds, particle-steps per second (mobile grains x steps /\n"
       "loop seconds), granstudy's time per grain-step by stage, and the ratios to LAMMPS.");
@@ -357,7 +359,7 @@ Options read_options(int argc, char** argv, bool& help) {
     if (v == "one-pass") o.detection = Detection::one_pass;
     else if (v == "two-pass") o.detection = Detection::two_pass;
     else if (v == "flat") o.detection = Detection::flat;
-    else if (v != "automatic") throw cli::UsageError("--detection: one-pass, two-pass or automatic, got '" + v + "'");
+    else if (v != "automatic") throw cli::UsageError("--detection: one-pass, two-pass, flat or automatic, got '" + v + "'");
   }
   o.keep_subnormals = a.flag("keep-subnormals");
   o.lammps_settle = !a.flag("no-lammps-settle");
