@@ -160,6 +160,30 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
     Vec3 touch_del[chunk];
   };
   [[maybe_unused]] Compacted cmp;
+  // Tested pair k (owner i, partner j) into the chunk's lists, without a
+  // branch: its slot among the touching is written either way and kept only
+  // if it touches; likewise among the opened.
+  [[maybe_unused]] const auto compact = [&](int& nt, int& no, std::int32_t k, std::size_t i, std::size_t j,
+                                            const Vec3& del, double rsq, bool touches) {
+    if constexpr (KeepPair) cmp.touch_k[nt] = k;
+    cmp.touch_i[nt] = static_cast<std::int32_t>(i);
+    cmp.touch_j[nt] = static_cast<std::int32_t>(j);
+    cmp.touch_del[nt] = del;
+    cmp.touch_rsq[nt] = rsq;
+    if constexpr (Tangential && UpdateHistory) cmp.open_k[no] = k;
+    nt += touches ? 1 : 0;
+    no += touches ? 0 : 1;
+  };
+  // The chunk's second pass: the opened pairs forget s, the touching ones are gathered.
+  [[maybe_unused]] const auto gather_compacted = [&](int nt, int no) {
+    if constexpr (Tangential && UpdateHistory)
+      for (int q = 0; q < no; ++q) shear[static_cast<std::size_t>(cmp.open_k[q])] = Vec3{};  // opened: forget s
+    for (int q = 0; q < nt; ++q) {
+      const auto i = static_cast<std::size_t>(cmp.touch_i[q]);
+      gather(i, Uniform ? radius_u : rad[i], Uniform ? mass_u : mass[i], KeepPair ? cmp.touch_k[q] : 0,
+             static_cast<std::size_t>(cmp.touch_j[q]), cmp.touch_del[q], cmp.touch_rsq[q]);
+    }
+  };
   // The grains the loop meets first in this step lie about `lead` owners
   // ahead (neighbor.hpp): ask for their state and the force sums the scatter
   // will add to, while the owners before them are worked on.
@@ -198,23 +222,9 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
         const Vec3 xi = x[i];
         const Vec3 del{xi.x - x[j].x - shift_x[cc], xi.y - x[j].y - shift_y[cc], xi.z - x[j].z};
         const double rsq = norm2(del), radsum = Uniform ? radius_u + radius_u : rad[i] + rad[j];
-        const bool touches = rsq < radsum * radsum;
-        if constexpr (KeepPair) cmp.touch_k[nt] = k;
-        cmp.touch_i[nt] = static_cast<std::int32_t>(i);
-        cmp.touch_j[nt] = static_cast<std::int32_t>(j);
-        cmp.touch_del[nt] = del;
-        cmp.touch_rsq[nt] = rsq;
-        if constexpr (Tangential && UpdateHistory) cmp.open_k[no] = k;
-        nt += touches ? 1 : 0;
-        no += touches ? 0 : 1;
+        compact(nt, no, k, i, j, del, rsq, rsq < radsum * radsum);
       }
-      if constexpr (Tangential && UpdateHistory)
-        for (int q = 0; q < no; ++q) shear[static_cast<std::size_t>(cmp.open_k[q])] = Vec3{};  // opened: forget s
-      for (int q = 0; q < nt; ++q) {
-        const auto i = static_cast<std::size_t>(cmp.touch_i[q]);
-        gather(i, Uniform ? radius_u : rad[i], Uniform ? mass_u : mass[i], KeepPair ? cmp.touch_k[q] : 0,
-               static_cast<std::size_t>(cmp.touch_j[q]), cmp.touch_del[q], cmp.touch_rsq[q]);
-      }
+      gather_compacted(nt, no);
     }
     if (nb > 0) flush();
     return touching;
@@ -248,20 +258,9 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
           const auto j = static_cast<std::size_t>(partner[c]);
           const Vec3 del = separation(c, j);
           const double rsq = norm2(del), radsum = contact_distance(j);
-          const bool touches = rsq < radsum * radsum;
-          if constexpr (KeepPair) cmp.touch_k[nt] = k;
-          cmp.touch_j[nt] = static_cast<std::int32_t>(j);
-          cmp.touch_del[nt] = del;
-          cmp.touch_rsq[nt] = rsq;
-          if constexpr (Tangential && UpdateHistory) cmp.open_k[no] = k;
-          nt += touches ? 1 : 0;
-          no += touches ? 0 : 1;
+          compact(nt, no, k, i, j, del, rsq, rsq < radsum * radsum);
         }
-        if constexpr (Tangential && UpdateHistory)
-          for (int q = 0; q < no; ++q) shear[static_cast<std::size_t>(cmp.open_k[q])] = Vec3{};  // opened: forget s
-        for (int q = 0; q < nt; ++q)
-          gather(i, ri, mi, KeepPair ? cmp.touch_k[q] : 0, static_cast<std::size_t>(cmp.touch_j[q]), cmp.touch_del[q],
-                 cmp.touch_rsq[q]);
+        gather_compacted(nt, no);
       }
     } else {
       for (auto c = row[i]; c < row[i + 1]; ++c) {
