@@ -66,6 +66,7 @@ TEST(Neighbor, ContactCandidatesHoldEveryTouchingPair) {
           ASSERT_EQ(nl.candidate_partner[cc], nl.partner[kk]);
           ASSERT_EQ(nl.candidate_shift_x[cc], nl.image_x[kk] * s.Lx);
           ASSERT_EQ(nl.candidate_shift_y[cc], nl.image_y[kk] * s.Ly);
+          ASSERT_EQ(nl.candidate_owner[cc], static_cast<std::int32_t>(i));
           ++c;
           continue;
         }
