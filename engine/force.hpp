@@ -18,8 +18,9 @@ namespace granstudy {
 // passes over chunks of all contact candidates at once, each with its owner
 // (the force stage only; elsewhere flat means two passes per owner).
 // `automatic`: in the force stage flat for more than kFlatPairs candidates
-// (kFlatPairsFrictionless without friction), else one pass; elsewhere two passes per owner for more than kTwoPassPairs
-// tested pairs of which more than kTwoPassOpen are open, else one pass.
+// (kFlatPairsFrictionless without friction), else one pass; elsewhere two
+// passes per owner for more than kTwoPassPairs tested pairs of which more
+// than kTwoPassOpen are open, else one pass.
 enum class Detection { automatic, one_pass, two_pass, flat };
 // Why: a branch the CPU cannot predict costs. In a small pile the branch
 // predictor learns the whole step (which pairs touch, how many candidates
