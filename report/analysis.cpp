@@ -113,6 +113,7 @@ std::string scale_of(const std::vector<const Job*>& jobs) {
   std::set<int> n;
   std::set<std::string> boxes, studies;
   std::map<std::string, int> seeds_of;  // per point: the parameters without the seed
+  std::map<std::string, std::vector<int>> stalled_of;  // per point: its stalled seeds
   double h = 0;
   for (const Job* j : jobs) {
     n.insert(j->n_mobile);
@@ -121,8 +122,11 @@ std::string scale_of(const std::vector<const Job*>& jobs) {
     nlohmann::json p = j->params;
     p.erase("seed");
     ++seeds_of[p.dump()];
+    if (!j->stalled_seeds.empty()) stalled_of[p.dump()] = j->stalled_seeds;
     h += j->surface_height;
   }
+  std::size_t n_stalled = 0;
+  for (const auto& [k, seeds] : stalled_of) n_stalled += seeds.size();
   int lo = 1 << 30, hi = 0;
   for (const auto& [k, c] : seeds_of) lo = std::min(lo, c), hi = std::max(hi, c);
   std::string o = "N = ";
@@ -136,7 +140,20 @@ std::string scale_of(const std::vector<const Job*>& jobs) {
   o += (hi == 1 ? " seed" : " seeds") + std::string(seeds_of.size() > 1 ? " a point" : "") + " (";
   std::string list;
   for (const auto& s : studies) list += (list.empty() ? "" : ", ") + s;
-  return o + list + "); the paper: N = 20,000 in 20 d × 20 d, ~50 d";
+  o += list + ")";
+  if (n_stalled > 0) {
+    // The seeds that stalled are left out: a point's mean is over the seeds that settled.
+    o += "; left out, stalled: " + std::to_string(n_stalled) + (n_stalled == 1 ? " job" : " jobs");
+    if (stalled_of.size() == 1) {
+      const auto& seeds = stalled_of.begin()->second;
+      o += seeds.size() == 1 ? " (seed " : " (seeds ";
+      for (std::size_t i = 0; i < seeds.size(); ++i) o += (i ? ", " : "") + std::to_string(seeds[i]);
+      o += ")";
+    } else {
+      o += " in " + std::to_string(stalled_of.size()) + " points";
+    }
+  }
+  return o + "; the paper: N = 20,000 in 20 d × 20 d, ~50 d";
 }
 
 double coordination_number(const Job& j) { return j.coordination_number; }

@@ -23,7 +23,22 @@ bool same_value(const nlohmann::json& a, const nlohmann::json& b) {
   return a == b;
 }
 
-void read_one(const std::string& path, Data& data, std::map<std::string, std::size_t>& index) {
+// Through the parameter table: a key added since the job ran reads as its default.
+nlohmann::json canonical_params(const std::string& params_json) {
+  SimParams sp;
+  const nlohmann::json stored = nlohmann::json::parse(params_json);
+  for (const auto& [k, v] : stored.items())
+    if (!v.is_null()) set_param_json(sp, k, v);
+  return params_to_json(sp);
+}
+
+nlohmann::json without_seed(nlohmann::json p) {
+  p.erase("seed");
+  return p;
+}
+
+void read_one(const std::string& path, Data& data, std::map<std::string, std::size_t>& index,
+              std::map<std::string, std::size_t>& stalled_index) {
   if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(path + ": no such database file");
   db::Database d(path, db::OpenMode::read_only);
   db::Stmt st = d.prepare(
@@ -36,12 +51,7 @@ void read_one(const std::string& path, Data& data, std::map<std::string, std::si
     if (index.count(id)) continue;
     Job j;
     j.job_id = id;
-    // Through the parameter table: a key added since the job ran reads as its default.
-    SimParams sp;
-    const nlohmann::json stored = nlohmann::json::parse(st.text(1));
-    for (const auto& [k, v] : stored.items())
-      if (!v.is_null()) set_param_json(sp, k, v);
-    j.params = params_to_json(sp);
+    j.params = canonical_params(st.text(1));
     auto real = [&](int c) { return st.is_null(c) ? kNaN : st.real(c); };
     j.coordination_number = real(2);
     j.phi_final = real(3);
@@ -55,13 +65,22 @@ void read_one(const std::string& path, Data& data, std::map<std::string, std::si
     fresh.push_back(data.jobs.size());
     data.jobs.push_back(std::move(j));
   }
+  db::Stmt stalled = d.prepare("SELECT job_id, params_json FROM jobs WHERE state = 'stalled' ORDER BY job_id");
+  while (stalled.step()) {
+    const std::string id = stalled.text(0);
+    if (index.count(id) || stalled_index.count(id)) continue;  // done in an earlier file: done
+    stalled_index[id] = data.stalled.size();
+    data.stalled.push_back({id, {}, canonical_params(stalled.text(1))});
+  }
   db::Stmt s = d.prepare(
       "SELECT sj.job_id, s.name FROM study_jobs sj JOIN studies s USING (study_id) ORDER BY s.name, sj.job_id");
+  auto add_study = [](std::vector<std::string>& list, const std::string& name) {
+    if (std::find(list.begin(), list.end(), name) == list.end()) list.push_back(name);
+  };
   while (s.step()) {
-    const auto it = index.find(s.text(0));
-    if (it == index.end()) continue;
-    auto& list = data.jobs[it->second].studies;
-    if (std::find(list.begin(), list.end(), s.text(1)) == list.end()) list.push_back(s.text(1));
+    if (const auto it = index.find(s.text(0)); it != index.end()) add_study(data.jobs[it->second].studies, s.text(1));
+    if (const auto it = stalled_index.find(s.text(0)); it != stalled_index.end())
+      add_study(data.stalled[it->second].studies, s.text(1));
   }
   db::Stmt ds = d.prepare(
       "SELECT job_id, kind, lo, hi, value FROM distributions "
@@ -85,13 +104,27 @@ double Job::num(const std::string& key) const {
 
 Data load(const std::vector<std::string>& db_paths) {
   Data data;
-  std::map<std::string, std::size_t> index;
+  std::map<std::string, std::size_t> index, stalled_index;
   for (const auto& p : db_paths) {
-    read_one(p, data, index);
+    read_one(p, data, index, stalled_index);
     data.sources.push_back(p);
   }
+  // A job stalled in one file and done in a later one is done.
+  std::erase_if(data.stalled, [&](const StalledJob& s) { return index.count(s.job_id) > 0; });
   for (auto& j : data.jobs) std::sort(j.studies.begin(), j.studies.end());
+  for (auto& s : data.stalled) std::sort(s.studies.begin(), s.studies.end());
   std::sort(data.jobs.begin(), data.jobs.end(), [](const Job& a, const Job& b) { return a.job_id < b.job_id; });
+  std::sort(data.stalled.begin(), data.stalled.end(),
+            [](const StalledJob& a, const StalledJob& b) { return a.job_id < b.job_id; });
+  std::map<std::string, std::vector<int>> stalled_seeds;  // by the parameters without the seed
+  for (const auto& s : data.stalled)
+    stalled_seeds[without_seed(s.params).dump()].push_back(static_cast<int>(s.params.value("seed", 0.0)));
+  for (auto& j : data.jobs) {
+    const auto it = stalled_seeds.find(without_seed(j.params).dump());
+    if (it == stalled_seeds.end()) continue;
+    j.stalled_seeds = it->second;
+    std::sort(j.stalled_seeds.begin(), j.stalled_seeds.end());
+  }
   return data;
 }
 

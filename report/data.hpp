@@ -26,19 +26,31 @@ struct Job {
   double box_x = 0, box_y = 0;
   int n_mobile = 0, n_bulk = 0;
   std::map<std::string, std::vector<Bin>> distributions;  // by kind, in bin order
+  // Seeds of the stalled jobs with this job's parameters but the seed: left out
+  // of every point, and each claim says so (a point's seeds are a selection).
+  std::vector<int> stalled_seeds;
 
   double num(const std::string& key) const;  // a numeric parameter
   int seed() const { return static_cast<int>(num("seed")); }
 };
 
+// A stalled job (engine/stall.hpp): measured and kept, but no packing of the
+// protocol, so no claim reads it; it is counted where it is left out.
+struct StalledJob {
+  std::string job_id;
+  std::vector<std::string> studies;
+  nlohmann::json params;  // canonical, as Job::params
+};
+
 struct Data {
   std::vector<std::string> sources;  // the database files read, as given
   std::vector<Job> jobs;             // by job id
+  std::vector<StalledJob> stalled;   // by job id; not in `jobs`
 };
 
-// Every done job (state 'done'; stalled jobs are left out, as in the figures)
-// of each database, read-only. A job in two files is read once (the first);
-// its study lists are joined.
+// Every done job (state 'done'; stalled jobs are left out, as in the figures,
+// and listed in `stalled`) of each database, read-only. A job in two files is
+// read once (the first); its study lists are joined.
 Data load(const std::vector<std::string>& db_paths);
 
 // The jobs a claim is computed from: every parameter in `where` as given

@@ -39,8 +39,9 @@ const char* kRules =
     "is judged through the stated proxy. Verdicts: **reproduced** (the bar is met), **not reproduced** (it is "
     "not), **open** (the data are in but cannot decide yet: a fit whose exponent the points do not bound, one "
     "seed), **not run** (no done job the claim needs). Every number is read from per-seed rows of the databases "
-    "named below (done jobs only; stalled jobs are left out as in the figures); a job's identity is its "
-    "parameters, so a job shared by two studies is read once.";
+    "named below (done jobs only; stalled jobs are left out as in the figures, and counted: below, and in the "
+    "scale of each claim whose points they belong to, by seed); a job's identity is its parameters, so a job "
+    "shared by two studies is read once.";
 
 std::string sources_text(const Data& d) {
   std::map<std::string, int> per_study;
@@ -55,7 +56,19 @@ std::string sources_text(const Data& d) {
     o += (first ? "" : ", ") + s + " " + std::to_string(n);
     first = false;
   }
-  return o + ").";
+  o += ")";
+  if (d.stalled.empty()) return o + ".";
+  std::map<std::string, int> stalled_per_study;
+  for (const auto& j : d.stalled)
+    for (const auto& s : j.studies) ++stalled_per_study[s];
+  o += "; " + std::to_string(d.stalled.size()) + " stalled " + (d.stalled.size() == 1 ? "job" : "jobs") +
+       " left out (";
+  first = true;
+  for (const auto& [s, n] : stalled_per_study) {
+    o += (first ? "" : ", ") + s + " " + std::to_string(n);
+    first = false;
+  }
+  return o + "; each claim's scale names those of its points).";
 }
 
 std::string counts_text(const std::vector<Judged>& js) {

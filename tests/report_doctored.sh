@@ -34,6 +34,23 @@ sqlite3 "$DIR/mixed.db" "UPDATE jobs SET params_json = json_set(params_json, '\$
   fail "a mixed point: $(verdict fig2-z-frictionless-088 "$DIR/mixed.log")"
 grep -q "differ in stall_time, not only by seed" "$DIR/mixed/report.md" || fail "the mixed point's note does not say why"
 [[ $(verdict fig2-z-frictional "$DIR/mixed.log") == reproduced* ]] || fail "the rest of the report did not stand"
+# Stalled jobs are left out and said to be: in the header, and in the scale of
+# the claim whose point they belong to (fig7_tall has one, [0.5, 0.88] at
+# k_n = 2e7 seed 2); a second one stalled in a copy is named too, and the same
+# job done in a later file is done.
+scale_of_claim() { awk -v id="$1" 'index($0, "id=\"" id "\"") { on = 1 } on && /^- \*\*Scale\*\*/ { print; exit }' "$2"; }
+grep -q "; 1 stalled job left out (fig7_tall 1;" "$DIR/honest/report.md" || fail "the header does not count the stalled job"
+[[ $(scale_of_claim fig7b-hyperstatic-0.5-0.88 "$DIR/honest/report.md") == *"left out, stalled: 1 job (seed 2);"* ]] ||
+  fail "the stalled seed is not named: $(scale_of_claim fig7b-hyperstatic-0.5-0.88 "$DIR/honest/report.md")"
+cp "$SRC/studies/results/fig7_tall.db" "$DIR/stalled.db"
+sqlite3 "$DIR/stalled.db" "UPDATE jobs SET state = 'stalled' WHERE mu = 0.5 AND eps = 0.88 AND kn = 2e7 AND seed = 3"
+"$GS" report --db "$DIR/stalled.db" --out "$DIR/stalled" > "$DIR/stalled.log"
+grep -q "; 2 stalled jobs left out (fig7_tall 2;" "$DIR/stalled/report.md" || fail "the header does not count two stalled jobs"
+[[ $(scale_of_claim fig7b-hyperstatic-0.5-0.88 "$DIR/stalled/report.md") == *"left out, stalled: 2 jobs (seeds 2, 3);"* ]] ||
+  fail "two stalled seeds: $(scale_of_claim fig7b-hyperstatic-0.5-0.88 "$DIR/stalled/report.md")"
+"$GS" report --db "$DIR/stalled.db" --db "$DIR/honest.db" --out "$DIR/stalled_then_done" > /dev/null
+[[ $(scale_of_claim fig7b-hyperstatic-0.5-0.88 "$DIR/stalled_then_done/report.md") == *"left out, stalled: 1 job (seed 2);"* ]] ||
+  fail "a job done in a later file is still counted stalled"
 # A claim without its jobs is "not run", never a verdict.
 [[ $(verdict arrest-z "$DIR/honest.log") == "not run"* ]] || fail "arrest-z without jobs: $(verdict arrest-z "$DIR/honest.log")"
-echo "doctored database: two claims turn not reproduced; a mixed point is open, saying why; a claim without jobs is not run"
+echo "doctored database: two claims turn not reproduced; a mixed point is open, saying why; stalled jobs are counted and named; a claim without jobs is not run"
