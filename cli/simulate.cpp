@@ -79,6 +79,9 @@ void print_packing(const Measurements& m) {
   std::printf("packing fraction     %.4f\n", m.phi_final);
   std::printf("contacts             %lld, mean overlap %.3g d, max %.3g d\n", static_cast<long long>(m.contacts),
               m.mean_overlap, m.max_overlap);
+  // Amorphous piles ~0.40; fcc 0.575, hcp 0.485 (engine/measure.hpp).
+  std::printf("bond order q6        %.3f (mean over the bulk; ~0.40 amorphous, 0.575 fcc, 0.485 hcp)\n",
+              m.bond_order_q6);
 }
 
 int report_error(const std::exception& e) {

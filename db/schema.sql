@@ -93,7 +93,7 @@ CREATE TABLE results (
 
 CREATE TABLE distributions (
   job_id TEXT NOT NULL REFERENCES jobs(job_id),
-  kind   TEXT NOT NULL,   -- P_z, g_r, g_near_contact, zeta, ft_over_fn, z_profile, phi_profile
+  kind   TEXT NOT NULL,   -- P_z, g_r, g_near_contact, zeta, ft_over_fn, z_profile, phi_profile, q6
   bin    INTEGER NOT NULL,
   lo     REAL NOT NULL,
   hi     REAL NOT NULL,

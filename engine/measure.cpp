@@ -27,6 +27,24 @@ double sphere_slab_volume(double zc, double R, double a, double b) {
   return F(hi) - F(lo);
 }
 
+double steinhardt_q6(const std::vector<Vec3>& bonds) {
+  std::vector<Vec3> unit;
+  unit.reserve(bonds.size());
+  for (const Vec3& b : bonds) {
+    const double r = std::sqrt(b.x * b.x + b.y * b.y + b.z * b.z);
+    if (r > 0.0) unit.push_back({b.x / r, b.y / r, b.z / r});
+  }
+  if (unit.empty()) return 0.0;
+  const auto p6 = [](double c) {
+    const double c2 = c * c;
+    return ((231.0 * c2 - 315.0) * c2 + 105.0) * c2 / 16.0 - 5.0 / 16.0;
+  };
+  double sum = 0.0;
+  for (const Vec3& a : unit)
+    for (const Vec3& b : unit) sum += p6(a.x * b.x + a.y * b.y + a.z * b.z);
+  return std::sqrt(std::max(sum, 0.0)) / static_cast<double>(unit.size());
+}
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -161,10 +179,17 @@ std::pair<Distribution, Distribution> profiles(const GrainState& s, const BulkRe
   return {std::move(zprof), std::move(phiprof)};
 }
 
+// What the pass over each bulk grain's neighbours gives.
+struct PairStructure {
+  Distribution g_r, g_near_contact;
+  Distribution q6;  // fraction of bulk grains per q6 bin, 50 bins on [0, 1]
+  double mean_q6 = kNaN;
+};
+
 // g(r) of bulk grains against all grains (bed included), minimum image in x, y,
-// and g against the gap h = r/(Ri+Rj) - 1 near contact.
-std::pair<Distribution, Distribution> pair_distribution(const GrainState& s, const BulkRegion& bulk,
-                                                        std::int64_t n_bulk) {
+// g against the gap h = r/(Ri+Rj) - 1 near contact, and each bulk grain's q6
+// from the same neighbours.
+PairStructure pair_distribution(const GrainState& s, const BulkRegion& bulk, std::int64_t n_bulk) {
   const std::size_t n = s.n_mobile;
   const double slab = bulk.hi - bulk.lo;
   constexpr double rmax = 3.0;
@@ -178,6 +203,9 @@ std::pair<Distribution, Distribution> pair_distribution(const GrainState& s, con
     gnear.hi.push_back(std::pow(10.0, -5.0 + 0.1 * (b + 1)));
     gnear.value.push_back(0.0);
   }
+  Distribution q6 = linear_bins("q6", 0.0, 1.0, 50);
+  double q6_sum = 0.0;
+  std::vector<Vec3> bonds;
   if (n_bulk > 0 && slab > 0.0) {
     // Cell grid (cell_grid.hpp) of width >= rmax over all grains, positions wrapped into the box.
     double zlo = s.x.empty() ? 0.0 : s.x[0].z, zhi = zlo;
@@ -190,6 +218,7 @@ std::pair<Distribution, Distribution> pair_distribution(const GrainState& s, con
     std::vector<double> counts(nbins, 0.0), near_counts(near_bins, 0.0);
     for (std::size_t i = 0; i < n; ++i) {
       if (!bulk.contains(s, i)) continue;
+      bonds.clear();
       grid.for_each_cell_around(cell_of(s.x[i]), [&](std::size_t c) {
         for (auto jj : cells[c]) {
           const auto j = static_cast<std::size_t>(jj);
@@ -203,9 +232,15 @@ std::pair<Distribution, Distribution> pair_distribution(const GrainState& s, con
             const int b = std::clamp(static_cast<int>(std::floor((std::log10(h) + 5.0) * 10.0)), 0, near_bins - 1);
             near_counts[static_cast<std::size_t>(b)] += 1.0;
           }
+          if (r < kBondOrderCutoff * (s.radius[i] + s.radius[j])) bonds.push_back({dx, dy, dz});
         }
       });
+      // The cells are visited in a fixed order, so the bonds' order (and q6's bits) is fixed too.
+      const double q = steinhardt_q6(bonds);
+      q6_sum += q;
+      q6.value[static_cast<std::size_t>(std::clamp(static_cast<int>(q * 50.0), 0, 49))] += 1.0;
     }
+    for (auto& v : q6.value) v /= static_cast<double>(n_bulk);
     // Normalise by the bulk number density rho = n_bulk / V_bulk.
     const double rho = static_cast<double>(n_bulk) / (s.Lx * s.Ly * slab);
     const double norm = static_cast<double>(n_bulk) * rho * 4.0 / 3.0 * std::numbers::pi;
@@ -219,8 +254,9 @@ std::pair<Distribution, Distribution> pair_distribution(const GrainState& s, con
       gnear.value[static_cast<std::size_t>(b)] = near_counts[static_cast<std::size_t>(b)] / (norm * (c * c * c - a * a * a));
     }
   }
-
-  return {std::move(gr), std::move(gnear)};
+  PairStructure out{std::move(gr), std::move(gnear), std::move(q6)};
+  if (n_bulk > 0 && slab > 0.0) out.mean_q6 = q6_sum / static_cast<double>(n_bulk);
+  return out;
 }
 
 // Contact forces of bulk contacts: zeta = F_t/(mu F_n) and F_t/F_n.
@@ -280,10 +316,11 @@ Measurements measure(const Simulation& sim) {
   Distribution pz = coordination(s, bulk, ncontact, m);
   m.phi_final = bulk_packing_fraction(s, bulk, m.n_bulk);
   auto [zprof, phiprof] = profiles(s, bulk, ncontact);
-  auto [gr, gnear] = pair_distribution(s, bulk, m.n_bulk);
+  PairStructure pairs = pair_distribution(s, bulk, m.n_bulk);
+  m.bond_order_q6 = pairs.mean_q6;
   auto [zeta, ratio] = force_ratios(s, p, bulk, records, m);
-  m.distributions = {std::move(pz), std::move(gr), std::move(gnear), std::move(zeta), std::move(ratio),
-                     std::move(zprof), std::move(phiprof)};
+  m.distributions = {std::move(pz),    std::move(pairs.g_r), std::move(pairs.g_near_contact), std::move(zeta),
+                     std::move(ratio), std::move(zprof),     std::move(phiprof),              std::move(pairs.q6)};
   return m;
 }
 
@@ -301,6 +338,7 @@ nlohmann::json measurements_to_json(const Measurements& m) {
   j["mean_overlap"] = m.mean_overlap;
   j["max_overlap"] = m.max_overlap;
   j["sliding_fraction"] = m.sliding_fraction;
+  j["bond_order_q6"] = num(m.bond_order_q6);
   nlohmann::json d = nlohmann::json::object();
   for (const auto& dist : m.distributions) d[dist.kind] = {{"lo", dist.lo}, {"hi", dist.hi}, {"value", dist.value}};
   j["distributions"] = d;

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/simulation.hpp"
+#include "engine/vec3.hpp"
 
 namespace granstudy {
 
@@ -36,7 +37,11 @@ struct Measurements {
   double mean_overlap = 0.0;         // <delta>/d over all contacts
   double max_overlap = 0.0;
   double sliding_fraction = 0.0;     // bulk contacts with zeta > 0.999
-  // kinds: P_z, g_r, g_near_contact, zeta, ft_over_fn, z_profile, phi_profile
+  // Mean over bulk grains of Steinhardt's local bond order q6 (neighbours
+  // within 1.3 d): ~0.40 in the paper's amorphous piles, 0.575 in an fcc and
+  // 0.485 in an hcp crystal; a pile that ordered (a flow can) shows it here.
+  double bond_order_q6 = 0.0;        // NaN if the bulk is empty
+  // kinds: P_z, g_r, g_near_contact, zeta, ft_over_fn, z_profile, phi_profile, q6
   std::vector<Distribution> distributions;
   const Distribution* find(const std::string& kind) const;
 };
@@ -49,6 +54,17 @@ Measurements measure(const Simulation& sim);
 // slab that never fell, z = 0, or grains driven through each other fail). A job whose
 // KE fell below ke_stop without passing this ends failed, not done.
 std::string not_a_packing(const Measurements& m);
+
+// Steinhardt's local bond order q6 = sqrt(4 pi / 13 sum_m |q6m|^2) of a grain
+// with these bonds (vectors to its neighbours, any length), q6m the mean of
+// Y6m over the bonds; by the addition theorem (1/n) sqrt(sum_jk P6(b_j . b_k)).
+// 0 with no bond. Steinhardt, Nelson & Ronchetti, PRB 28, 784 (1983).
+double steinhardt_q6(const std::vector<Vec3>& bonds);
+
+// Neighbours of a grain for q6: centres closer than this times Ri + Rj, inside
+// the first minimum of g(r) and short of an fcc or hcp crystal's second shell
+// (sqrt 2 d).
+inline constexpr double kBondOrderCutoff = 1.3;
 
 // Volume of a sphere of radius R centred at zc that lies in the slab [a, b].
 double sphere_slab_volume(double zc, double R, double a, double b);

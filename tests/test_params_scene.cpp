@@ -236,5 +236,38 @@ TEST(Measure, SphereSlabVolumeIsExact) {
   EXPECT_NEAR(sphere_slab_volume(0.0, 0.5, 0.3, 2), std::numbers::pi * 0.04 * (1.5 - 0.2) / 3, 1e-15);
 }
 
+// Steinhardt, Nelson & Ronchetti's values (PRB 28, 784, 1983, table I):
+// fcc 0.57452, hcp 0.48476, simple cubic 0.35355, bcc (8 nearest) 0.62854.
+TEST(Measure, SteinhardtQ6OfTheCrystals) {
+  const double s2 = std::sqrt(0.5);
+  std::vector<Vec3> fcc;
+  for (double a : {-s2, s2})
+    for (double b : {-s2, s2}) fcc.insert(fcc.end(), {{a, b, 0}, {a, 0, b}, {0, a, b}});
+  EXPECT_NEAR(steinhardt_q6(fcc), 0.57452, 5e-5);
+  // The same lattice in its close-packed frame (layers A, B, C): q6 does not
+  // see the rotation; hcp is the same but for the layer below (A B A).
+  const double h = std::sqrt(2.0 / 3.0), rr = 1.0 / std::sqrt(3.0), deg = std::numbers::pi / 180.0;
+  std::vector<Vec3> layered, hcp;
+  for (int k = 0; k < 6; ++k) layered.push_back({std::cos(60.0 * k * deg), std::sin(60.0 * k * deg), 0});
+  hcp = layered;
+  for (double a : {30.0, 150.0, 270.0}) {
+    layered.push_back({rr * std::cos(a * deg), rr * std::sin(a * deg), h});
+    hcp.push_back({rr * std::cos(a * deg), rr * std::sin(a * deg), h});
+    hcp.push_back({rr * std::cos(a * deg), rr * std::sin(a * deg), -h});
+  }
+  for (double a : {90.0, 210.0, 330.0}) layered.push_back({rr * std::cos(a * deg), rr * std::sin(a * deg), -h});
+  EXPECT_NEAR(steinhardt_q6(layered), 0.57452, 5e-5);
+  EXPECT_NEAR(steinhardt_q6(hcp), 0.48476, 5e-5);
+  const std::vector<Vec3> sc = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  EXPECT_NEAR(steinhardt_q6(sc), 0.35355, 5e-5);
+  std::vector<Vec3> bcc;
+  for (double a : {-1.0, 1.0})
+    for (double b : {-1.0, 1.0})
+      for (double c : {-1.0, 1.0}) bcc.push_back({2.5 * a, 2.5 * b, 2.5 * c});  // any length
+  EXPECT_NEAR(steinhardt_q6(bcc), 0.62854, 5e-5);
+  EXPECT_DOUBLE_EQ(steinhardt_q6({{0, 0, 3}}), 1.0);
+  EXPECT_EQ(steinhardt_q6({}), 0.0);
+}
+
 }  // namespace
 }  // namespace granstudy

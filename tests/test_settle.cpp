@@ -58,6 +58,18 @@ TEST(Settle, FrictionalPileIsLooser) {
   double sum = 0.0;
   for (double v : m.find("P_z")->value) sum += v;
   EXPECT_NEAR(sum, 1.0, 1e-12);
+  // A poured pile is amorphous: its mean q6 well below hcp's 0.485 (fcc 0.575),
+  // and the q6 histogram's mean is that mean to within its bin width.
+  EXPECT_GT(m.bond_order_q6, 0.30);
+  EXPECT_LT(m.bond_order_q6, 0.46);
+  double q6_share = 0.0, q6_mean = 0.0;
+  const Distribution& q6 = *m.find("q6");
+  for (std::size_t b = 0; b < q6.value.size(); ++b) {
+    q6_share += q6.value[b];
+    q6_mean += q6.value[b] * 0.5 * (q6.lo[b] + q6.hi[b]);
+  }
+  EXPECT_NEAR(q6_share, 1.0, 1e-12);
+  EXPECT_NEAR(q6_mean, m.bond_order_q6, 0.01);
   // Static: no contact is outside the cone, and a few may sit on it.
   EXPECT_LT(m.sliding_fraction, 0.05);
 }
