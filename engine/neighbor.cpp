@@ -67,10 +67,18 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
   // A pair left out had a gap of at least contact_skin; it closes only once
   // its two grains have moved that far together, one of them half of it. The
   // limit keeps a margin of 10 % of that below any rounding.
+  ++nl.force_stages;
   const double half = 0.45 * nl.contact_skin;
-  if (candidates_fresh(s, nl) &&
-      (since_candidates2 ? *since_candidates2 : max_moved2(s, nl.x_at_candidates, path)) <= half * half)
+  const bool fresh = candidates_fresh(s, nl);
+  if (fresh && (since_candidates2 ? *since_candidates2 : max_moved2(s, nl.x_at_candidates, path)) <= half * half)
     return false;
+  if (fresh && nl.adapt_contact_skin && nl.contact_skin >= kContactSkin && nl.contact_skin <= kContactSkinMax) {
+    // Chosen again because a grain moved contact_skin/2: how soon says how fast they move.
+    const std::int64_t lasted = nl.force_stages - nl.force_stage_of_choice;
+    if (lasted < kWidenBelow) nl.contact_skin = std::min(2.0 * nl.contact_skin, kContactSkinMax);
+    else if (lasted > kNarrowAbove) nl.contact_skin = std::max(0.5 * nl.contact_skin, kContactSkin);
+  }
+  nl.force_stage_of_choice = nl.force_stages;
 
   const std::size_t n = s.n_mobile;
   const bool history = !nl.shear.empty();

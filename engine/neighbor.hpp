@@ -15,6 +15,11 @@
 
 namespace granstudy {
 
+// The contact skin's range (NeighborList::contact_skin) and the force stages
+// between choices that move it (measured: docs/performance.md "Contact skin").
+inline constexpr double kContactSkin = 0.01, kContactSkinMax = 0.04;
+inline constexpr std::int64_t kWidenBelow = 10, kNarrowAbove = 40;
+
 struct NeighborList {
   double skin = 0.1;
   bool tangential = true;  // keep the tangential history (SimParams::tangential(); false on the frictionless fast path)
@@ -35,7 +40,16 @@ struct NeighborList {
   // x_at_candidates, so the force stage tests only these: the same contacts
   // in the same order, the same bits (refresh_candidates). Derived data: never
   // checkpointed, chosen again whenever it may be stale.
-  double contact_skin = 0.01;
+  double contact_skin = kContactSkin;
+  // The contact skin adapts to how fast the grains move (refresh_candidates):
+  // candidates chosen again within kWidenBelow force stages of the last choice
+  // (a pour, a collapse: each choice walks the whole list) widen it, up to
+  // kContactSkinMax; candidates that last beyond kNarrowAbove stages narrow it
+  // back. Any skin finds the same contacts in the same order: the same bits
+  // (Shortcuts.ContactCandidatesGiveTheEveryPairBits, AdaptiveContactSkin...).
+  bool adapt_contact_skin = true;
+  std::int64_t force_stages = 0;           // refresh_candidates calls
+  std::int64_t force_stage_of_choice = 0;  // force_stages at the last choice
   std::vector<std::int32_t> candidate_offset;  // CSR over owners, as `offset`
   std::vector<std::int32_t> candidate;         // list index k, ascending within an owner
   // Per candidate, what the force stage reads of its pair, so that it reads

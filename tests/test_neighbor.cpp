@@ -140,6 +140,45 @@ TEST(Neighbor, ContactCandidatesForgetTheHistoryOfPairsLeftOut) {
   EXPECT_TRUE(refresh_candidates(s, nl));
 }
 
+TEST(Neighbor, ContactSkinWidensWhenChosenOftenAndNarrowsWhenNot) {
+  SimParams p = small_violent();
+  p.init_ke = 0.0;
+  Simulation sim(p);
+  for (int k = 0; k < 2000; ++k) sim.step();
+  GrainState s = sim.state();
+  NeighborList nl = sim.neighbors();
+  nl.contact_skin = kContactSkin;
+  nl.candidates_skin = -1.0;  // stale: chosen at the next stage, which moves no skin
+  ASSERT_TRUE(refresh_candidates(s, nl));
+  EXPECT_EQ(nl.contact_skin, kContactSkin);
+  // Fast grains: chosen again at every stage, the skin doubles up to its cap.
+  for (int k = 0; k < 3; ++k) {
+    s.x[0].z += 0.5 * nl.contact_skin;
+    ASSERT_TRUE(refresh_candidates(s, nl));
+  }
+  EXPECT_EQ(nl.contact_skin, kContactSkinMax);
+  // Slow ones: candidates that lasted beyond kNarrowAbove stages halve it.
+  for (std::int64_t k = 0; k < kNarrowAbove; ++k) ASSERT_FALSE(refresh_candidates(s, nl));
+  s.x[0].z += 0.5 * nl.contact_skin;
+  ASSERT_TRUE(refresh_candidates(s, nl));
+  EXPECT_EQ(nl.contact_skin, 0.5 * kContactSkinMax);
+  // In between it stays; switched off, or set outside its range, it stays too.
+  for (int k = 0; k < 2 * kWidenBelow; ++k) ASSERT_FALSE(refresh_candidates(s, nl));
+  s.x[0].z += 0.5 * nl.contact_skin;
+  ASSERT_TRUE(refresh_candidates(s, nl));
+  EXPECT_EQ(nl.contact_skin, 0.5 * kContactSkinMax);
+  nl.adapt_contact_skin = false;
+  s.x[0].z += 0.5 * nl.contact_skin;
+  ASSERT_TRUE(refresh_candidates(s, nl));
+  EXPECT_EQ(nl.contact_skin, 0.5 * kContactSkinMax);
+  nl.adapt_contact_skin = true;
+  nl.contact_skin = 0.3;
+  nl.candidates_skin = 0.3;
+  s.x[0].z += 0.5 * nl.contact_skin;
+  ASSERT_TRUE(refresh_candidates(s, nl));
+  EXPECT_EQ(nl.contact_skin, 0.3);
+}
+
 TEST(Neighbor, EachPairOnceAndNoBedBedPairs) {
   Simulation sim(small_violent());
   for (int k = 0; k < 500; ++k) sim.step();

@@ -165,6 +165,30 @@ TEST(Shortcuts, ContactCandidatesGiveTheEveryPairBits) {
   }
 }
 
+TEST(Shortcuts, AdaptiveContactSkinGivesTheFixedSkinBits) {
+  // The contact skin widens while a violent pour makes the candidates stale
+  // every few steps (neighbor.hpp); it chooses them less often, and finds the
+  // same contacts in the same order as the fixed 0.01 d.
+  for (const Case& c : kCases) {
+    Engine adaptive = poured(c.mu, c.law, c.gamma_t);
+    Engine fixed = adaptive;
+    fixed.nl.adapt_contact_skin = false;
+    fixed.nl.contact_skin = kContactSkin;
+    const std::int64_t choices = adaptive.nl.candidate_choices;
+    double widest = 0.0;
+    for (int k = 0; k < 2000; ++k) {
+      adaptive.step(adaptive.fs.tangential);
+      fixed.step(fixed.fs.tangential);
+      widest = std::max(widest, adaptive.nl.contact_skin);
+    }
+    EXPECT_GT(widest, kContactSkin) << c.name << ": the skin never widened";
+    EXPECT_EQ(fixed.nl.contact_skin, kContactSkin) << c.name;
+    EXPECT_LT(adaptive.nl.candidate_choices - choices, fixed.nl.candidate_choices - choices)
+        << c.name << ": not chosen less often";
+    expect_same(adaptive, fixed, c.name);
+  }
+}
+
 TEST(Shortcuts, EverySimdPathGivesTheSse2Bits) {
   const std::vector<SimdPath> paths = supported_simd_paths();
   ASSERT_EQ(paths.front(), SimdPath::sse2);
