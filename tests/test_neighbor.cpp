@@ -119,13 +119,22 @@ TEST(Neighbor, RebuildCheckFromTheCandidatesGivesTheAnswerOfTheFullPass) {
   EXPECT_GT(no, shortcut) << "some answers without a rebuild came from the pass";
 }
 
-TEST(Neighbor, ContactCandidatesForgetTheHistoryOfPairsLeftOut) {
+// The state and list of a small pour after `steps` steps, to drive
+// refresh_candidates by hand.
+struct PouredList {
+  GrainState s;
+  NeighborList nl;
+};
+PouredList poured_list(int steps) {
   SimParams p = small_violent();
   p.init_ke = 0.0;
   Simulation sim(p);
-  for (int k = 0; k < 20000; ++k) sim.step();
-  GrainState s = sim.state();
-  NeighborList nl = sim.neighbors();
+  for (int k = 0; k < steps; ++k) sim.step();
+  return {sim.state(), sim.neighbors()};
+}
+
+TEST(Neighbor, ContactCandidatesForgetTheHistoryOfPairsLeftOut) {
+  auto [s, nl] = poured_list(20000);
   // Give every listed pair a history, then choose again: only candidates keep it.
   for (auto& sh : nl.shear) sh = Vec3{1e-3, 2e-3, 3e-3};
   nl.contact_skin *= 2.0;  // a new skin: chosen again
@@ -141,12 +150,7 @@ TEST(Neighbor, ContactCandidatesForgetTheHistoryOfPairsLeftOut) {
 }
 
 TEST(Neighbor, ContactSkinWidensWhenChosenOftenAndNarrowsWhenNot) {
-  SimParams p = small_violent();
-  p.init_ke = 0.0;
-  Simulation sim(p);
-  for (int k = 0; k < 2000; ++k) sim.step();
-  GrainState s = sim.state();
-  NeighborList nl = sim.neighbors();
+  auto [s, nl] = poured_list(2000);
   nl.contact_skin = kContactSkin;
   nl.candidates_skin = -1.0;  // stale: chosen at the next stage, which moves no skin
   ASSERT_TRUE(refresh_candidates(s, nl));
