@@ -119,10 +119,9 @@ std::string scale_of(const std::vector<const Job*>& jobs) {
     n.insert(j->n_mobile);
     boxes.insert(fmt_g(j->box_x) + " d × " + fmt_g(j->box_y) + " d");
     for (const auto& s : j->studies) studies.insert(s);
-    nlohmann::json p = j->params;
-    p.erase("seed");
-    ++seeds_of[p.dump()];
-    if (!j->stalled_seeds.empty()) stalled_of[p.dump()] = j->stalled_seeds;
+    const std::string point = without_seed(j->params).dump();
+    ++seeds_of[point];
+    if (!j->stalled_seeds.empty()) stalled_of[point] = j->stalled_seeds;
     h += j->surface_height;
   }
   std::size_t n_stalled = 0;

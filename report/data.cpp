@@ -32,11 +32,6 @@ nlohmann::json canonical_params(const std::string& params_json) {
   return params_to_json(sp);
 }
 
-nlohmann::json without_seed(nlohmann::json p) {
-  p.erase("seed");
-  return p;
-}
-
 void read_one(const std::string& path, Data& data, std::map<std::string, std::size_t>& index,
               std::map<std::string, std::size_t>& stalled_index) {
   if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(path + ": no such database file");
@@ -95,6 +90,11 @@ void read_one(const std::string& path, Data& data, std::map<std::string, std::si
 }
 
 }  // namespace
+
+nlohmann::json without_seed(nlohmann::json params) {
+  params.erase("seed");
+  return params;
+}
 
 double Job::num(const std::string& key) const {
   const auto it = params.find(key);

@@ -57,6 +57,9 @@ Data load(const std::vector<std::string>& db_paths);
 // (numbers compared to 1e-9 relative, strings exactly), and otherwise the
 // paper's scene where not named: see claims.cpp `scene`.
 using Where = nlohmann::json;
+
+// A job's parameters but its seed: what the jobs of one point share.
+nlohmann::json without_seed(nlohmann::json params);
 std::vector<const Job*> select(const Data& data, const Where& where);
 
 // A point: the jobs that differ only by seed, with the mean over seeds and
