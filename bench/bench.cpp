@@ -67,6 +67,7 @@ struct Options {
   Detection detection = Detection::automatic;  // --detection
   double checkpoint_every = 60.0;  // the runner's default, to amortize one checkpoint
   bool keep_subnormals = false;
+  bool unfolded = false;  // --unfolded: the turn between steps as passes of their own (Simulation::set_fold_steps)
   int repeat = 1;  // settles per code; the fastest counts (noise only adds time)
   int dense_repeat = 3;  // dense-phase runs per code; the fastest counts
   int tile = 1;    // the dense phase on the settled pile repeated tile x tile times in x and y
@@ -82,6 +83,7 @@ void usage() {
       "                       [--repeat R] [--dense-repeat R] [--tile K] [--no-lammps-settle] [--keep-subnormals]\n"
       "                       [--no-lammps] [--seeds S1,S2,...] [--lmp PATH] [--workdir DIR]\n"
       "                       [--dense-from FILE [--copies M]] [--detection one-pass|two-pass|flat|automatic]\n"
+      "                       [--unfolded]\n"
       "\n"
       "Default scene: N = 2000 grains in 10 d x 10 d, phi_i = 0.13, mu = 0.5, eps = 0.88, k_n = 2e5,\n"
       "settled to ke_stop = 1e-8 (checked every 1000 steps) by granstudy and by LAMMPS from the same\n"
@@ -106,6 +108,8 @@ void usage() {
       "--detection one-pass|two-pass|flat|automatic: contact detection in one branchy pass, two\n"
       "branch-free passes per owner or over all candidates at once, or as the engine chooses (the\n"
       "default; the same bits each way): to measure the choice.\n"
+      "--unfolded: granstudy ends each step and starts the next in passes over all grains after the\n"
+      "force stage, instead of folded into it grain by grain (the same bits): to measure the fold.\n"
       "--keep-subnormals: granstudy without the flush-to-zero of subnormals (to measure what it saves).\n"
       "Prints the CPU, the SIMD path, wall seconds, particle-steps per second (mobile grains x steps /\n"
       "loop seconds), granstudy's time per grain-step by stage, and the ratios to LAMMPS.");
@@ -234,12 +238,12 @@ std::size_t count_subnormals(const Simulation& sim) {
 Timing run_fixed(Simulation& sim, std::int64_t steps, StageProfile* prof) {
   sim.set_profile(prof);
   const std::uint64_t a0 = g_allocations.load();
-  std::uint64_t a_half = a0;
   const auto t0 = std::chrono::steady_clock::now();
-  for (std::int64_t k = 0; k < steps; ++k) {
-    if (k == steps / 2) a_half = g_allocations.load();  // (one load: nothing measurable in the time)
-    sim.step();
-  }
+  // (Two calls, for the allocation count of the second half; each folded, as
+  // a run's steps between its checks.)
+  sim.step(steps / 2);
+  const std::uint64_t a_half = g_allocations.load();
+  sim.step(steps - steps / 2);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   sim.set_profile(nullptr);
   const std::uint64_t a1 = g_allocations.load();
@@ -280,6 +284,7 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
     if (!o.simd.empty()) s.set_simd_path(simd_path_from_string(o.simd));
     s.set_flush_subnormals(!o.keep_subnormals);
     s.set_detection(o.detection);
+    s.set_fold_steps(!o.unfolded);
     return s;
   };
   const std::size_t rss_before = resident_bytes();
@@ -362,6 +367,7 @@ Options read_options(int argc, char** argv, bool& help) {
     else if (v != "automatic") throw cli::UsageError("--detection: one-pass, two-pass, flat or automatic, got '" + v + "'");
   }
   o.keep_subnormals = a.flag("keep-subnormals");
+  o.unfolded = a.flag("unfolded");
   o.lammps_settle = !a.flag("no-lammps-settle");
   o.lammps = !a.flag("no-lammps");
   o.dense_from = a.value("dense-from");
@@ -438,6 +444,7 @@ void dense_copies(const Options& o) {
     if (!o.simd.empty()) s.set_simd_path(simd_path_from_string(o.simd));
     s.set_flush_subnormals(!o.keep_subnormals);
     s.set_detection(o.detection);
+    s.set_fold_steps(!o.unfolded);
     return s;
   };
   const auto in_turn = [&](bool each_shifted) {
@@ -556,6 +563,7 @@ Simulation configured(const Options& o, const SimParams& p) {
   if (!o.simd.empty()) s.set_simd_path(simd_path_from_string(o.simd));
   s.set_flush_subnormals(!o.keep_subnormals);
   s.set_detection(o.detection);
+  s.set_fold_steps(!o.unfolded);
   return s;
 }
 

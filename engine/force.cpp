@@ -6,37 +6,70 @@
 
 namespace granstudy {
 
-void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, StageProfile* profile,
-                    std::optional<double> since_candidates2, History history) {
-  StageClock clock(profile);
-  const bool chose = refresh_candidates(s, nl, fs.simd, since_candidates2);
-  clock.lap(chose ? Stage::candidate_choice : Stage::neighbor_check);
-  std::fill(s.f.begin(), s.f.end(), Vec3{});
-  if (fs.tangential) std::fill(s.torque.begin(), s.torque.end(), Vec3{});
-  clock.lap(Stage::force_scatter);
+namespace {
 
+// The contacts' forces and torques summed onto the grains, `turn` told as
+// owners are done (pair_loop.hpp).
+template <class Turn>
+void sum_contacts(GrainState& s, NeighborList& nl, const ForceSettings& fs, const PairLoopOptions& opt, Turn&& turn) {
   Vec3* __restrict f = s.f.data();
   Vec3* __restrict tq = s.torque.data();
   const double* __restrict rad = s.radius.data();
+  if (fs.tangential) {
+    for_each_contact(
+        s, nl, fs, opt,
+        [&](std::size_t i, std::size_t j, const ContactInput&, const ContactForce& cf) {
+          f[i] += cf.force;
+          f[j] -= cf.force;
+          tq[i] -= rad[i] * cf.n_cross_ft;
+          tq[j] -= rad[j] * cf.n_cross_ft;
+        },
+        turn);
+  } else {
+    for_each_contact(
+        s, nl, fs, opt,
+        [&](std::size_t i, std::size_t j, const ContactInput&, const ContactForce& cf) {
+          f[i] += cf.force;
+          f[j] -= cf.force;
+        },
+        turn);
+  }
+}
+
+}  // namespace
+
+void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, StageProfile* profile,
+                    std::optional<double> since_candidates2, History history, StepTurn* turn) {
+  StageClock clock(profile);
+  const bool chose = refresh_candidates(s, nl, fs.simd, since_candidates2);
+  clock.lap(chose ? Stage::candidate_choice : Stage::neighbor_check);
+  // (A folded stage after a folded one: the mobile sums were zeroed as each
+  // grain's step turned; the bed's still hold the last stage's.)
+  const auto first = turn && turn->mobile_sums_zero ? static_cast<std::ptrdiff_t>(s.n_mobile) : 0;
+  std::fill(s.f.begin() + first, s.f.end(), Vec3{});
+  if (fs.tangential) std::fill(s.torque.begin() + first, s.torque.end(), Vec3{});
+  clock.lap(Stage::force_scatter);
+
   PairLoopOptions opt;
   opt.profile = profile;
   opt.candidates = true;
   opt.update_history = history == History::advance;
-  if (fs.tangential) {
-    for_each_contact(s, nl, fs, opt,
-                     [&](std::size_t i, std::size_t j, const ContactInput&, const ContactForce& cf) {
-                       f[i] += cf.force;
-                       f[j] -= cf.force;
-                       tq[i] -= rad[i] * cf.n_cross_ft;
-                       tq[j] -= rad[j] * cf.n_cross_ft;
-                     });
-  } else {
-    for_each_contact(s, nl, fs, opt,
-                     [&](std::size_t i, std::size_t j, const ContactInput&, const ContactForce& cf) {
-                       f[i] += cf.force;
-                       f[j] -= cf.force;
-                     });
+  if (turn) {
+    // Gravity and the turn of every grain as the loop leaves it behind.
+    turn->gravity = fs.gravity;
+    turn->gravity_sin = fs.gravity_sin;
+    turn->gravity_cos = fs.gravity_cos;
+    turn->moved2 = 0.0;
+    const Vec3* x0 = nl.x_at_candidates.data();
+    std::size_t turned = 0;
+    sum_contacts(s, nl, fs, opt, [&](std::size_t upto) {
+      if (upto <= turned) return;
+      turn->moved2 = std::max(turn->moved2, turn_grains(s, turned, upto, *turn, x0));
+      turned = upto;
+    });
+    return;
   }
+  sum_contacts(s, nl, fs, opt, NoTurn{});
 
   clock = StageClock(profile);
   // Gravity -m g z on mobile grains only; on an incline m g (sin θ, 0, -cos θ).

@@ -7,6 +7,7 @@
 #include "engine/contact.hpp"
 #include "engine/neighbor.hpp"
 #include "engine/contact_law.hpp"
+#include "engine/integrate.hpp"
 #include "engine/profile.hpp"
 #include "engine/simd.hpp"
 #include "engine/state.hpp"
@@ -61,7 +62,10 @@ enum class History { advance, hold };
 // velocities. With a profile, charges its time to the detection, force-law
 // and scatter stages. `since_candidates2`: the step's
 // moved2_since_candidates (neighbor.hpp), if measured.
+// With `turn` (integrate.hpp) the step is folded: each grain's step ends and
+// the next begins as soon as its sums are complete (turn->moved2 out).
 void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, StageProfile* profile = nullptr,
-                    std::optional<double> since_candidates2 = std::nullopt, History history = History::advance);
+                    std::optional<double> since_candidates2 = std::nullopt, History history = History::advance,
+                    StepTurn* turn = nullptr);
 
 }  // namespace granstudy

@@ -1,5 +1,7 @@
 #include "engine/integrate.hpp"
 
+#include <algorithm>
+
 namespace granstudy {
 
 namespace {
@@ -81,7 +83,109 @@ void half(GrainState& s, double dt, SimdPath path, const UniformGrains& uniform)
   }
 }
 
+// turn_grains' body. Per grain, the operations of the separate passes in
+// their order: gravity (force.cpp), v += a F twice (final_integrate, then
+// initial_integrate: a F formed once, as each pass forms it), x += dt v,
+// the same for w with T, the displacement (max_moved2_loop, neighbor.cpp),
+// and the sums zeroed.
+template <bool Rotation, bool Uniform>
+[[gnu::always_inline]] inline double turn_body(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t,
+                                               const Vec3* __restrict x0) {
+  const double dt = t.dt, dtf = 0.5 * dt;
+  Vec3* __restrict f = s.f.data();
+  const double* __restrict mass = s.mass.data();
+  // (The grains' mass, or the monodisperse constant: the same number, one stream fewer.)
+  const auto m = [&](std::size_t i) { return Uniform ? t.uniform.mass : mass[i]; };
+  if (t.gravity != 0.0 && t.gravity_sin == 0.0) {
+    for (std::size_t i = a; i < b; ++i) f[i].z -= m(i) * t.gravity;
+  } else if (t.gravity != 0.0) {
+    const double gx = t.gravity * t.gravity_sin, gz = t.gravity * t.gravity_cos;
+    for (std::size_t i = a; i < b; ++i) {
+      f[i].x += m(i) * gx;
+      f[i].z -= m(i) * gz;
+    }
+  }
+  // The only state here the pair loop has not just touched: the candidates'
+  // positions, asked for one range ahead.
+  for (std::size_t q = b; q < std::min(b + (b - a), s.n_mobile); q += 2) __builtin_prefetch(&x0[q]);
+  double* __restrict x = &s.x.data()->x;
+  double* __restrict v = &s.v.data()->x;
+  double* __restrict fl = &f->x;
+  double* __restrict w = &s.omega.data()->x;
+  double* __restrict tq = &s.torque.data()->x;
+  if constexpr (Uniform) {
+    const double am = dtf * t.uniform.inv_mass, ai = dtf * t.uniform.inv_inertia;
+#pragma omp simd
+    for (std::size_t k = 3 * a; k < 3 * b; ++k) {
+      const double af = am * fl[k];
+      const double vk = (v[k] + af) + af;
+      v[k] = vk;
+      x[k] = x[k] + dt * vk;
+      fl[k] = 0.0;
+      if constexpr (Rotation) {
+        const double at = ai * tq[k];
+        w[k] = (w[k] + at) + at;
+        tq[k] = 0.0;
+      }
+    }
+  } else {
+    const double* __restrict inv_m = s.inv_mass.data();
+    const double* __restrict inv_i = s.inv_inertia.data();
+    for (std::size_t i = a; i < b; ++i) {
+      const double am = dtf * inv_m[i], ai = dtf * inv_i[i];
+      for (std::size_t c = 3 * i; c < 3 * i + 3; ++c) {
+        const double af = am * fl[c];
+        const double vc = (v[c] + af) + af;
+        v[c] = vc;
+        x[c] = x[c] + dt * vc;
+        fl[c] = 0.0;
+        if constexpr (Rotation) {
+          const double at = ai * tq[c];
+          w[c] = (w[c] + at) + at;
+          tq[c] = 0.0;
+        }
+      }
+    }
+  }
+  const Vec3* __restrict xv = s.x.data();
+  double worst = 0.0;
+#pragma omp simd reduction(max : worst)
+  for (std::size_t i = a; i < b; ++i) {
+    const double dx = xv[i].x - x0[i].x, dy = xv[i].y - x0[i].y, dz = xv[i].z - x0[i].z;
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    worst = d2 > worst ? d2 : worst;
+  }
+  return worst;
+}
+
+template <bool Rotation>
+[[gnu::always_inline]] inline double turn_either(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t,
+                                                 const Vec3* x0) {
+  return t.uniform.on ? turn_body<Rotation, true>(s, a, b, t, x0) : turn_body<Rotation, false>(s, a, b, t, x0);
+}
+double turn_sse2(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t, const Vec3* x0) {
+  return t.tangential ? turn_either<true>(s, a, b, t, x0) : turn_either<false>(s, a, b, t, x0);
+}
+GRANSTUDY_TARGET_AVX2 double turn_avx2(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t,
+                                       const Vec3* x0) {
+  return t.tangential ? turn_either<true>(s, a, b, t, x0) : turn_either<false>(s, a, b, t, x0);
+}
+GRANSTUDY_TARGET_AVX512 double turn_avx512(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t,
+                                           const Vec3* x0) {
+  return t.tangential ? turn_either<true>(s, a, b, t, x0) : turn_either<false>(s, a, b, t, x0);
+}
+
 }  // namespace
+
+double turn_grains(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t, const Vec3* x0) {
+  if (b <= a) return 0.0;
+  switch (t.simd) {
+    case SimdPath::avx512: return turn_avx512(s, a, b, t, x0);
+    case SimdPath::avx2: return turn_avx2(s, a, b, t, x0);
+    case SimdPath::sse2: break;
+  }
+  return turn_sse2(s, a, b, t, x0);
+}
 
 void initial_integrate(GrainState& s, double dt, bool tangential, SimdPath path, const UniformGrains& u) {
   if (tangential) half<true, true>(s, dt, path, u);

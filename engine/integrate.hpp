@@ -3,6 +3,8 @@
 //   initial_integrate: v += dt/2 F/m;  x += dt v;  w += dt/2 T/I
 //   (neighbor and force stages run in between)
 //   final_integrate:   v += dt/2 F/m;  w += dt/2 T/I
+// Between checks a step's final half and the next step's initial half run
+// inside the force stage, grain by grain (StepTurn, turn_grains).
 #pragma once
 
 #include "engine/simd.hpp"
@@ -18,6 +20,36 @@ void initial_integrate(GrainState& s, double dt, bool tangential, SimdPath path 
                        const UniformGrains& uniform = {});
 void final_integrate(GrainState& s, double dt, bool tangential, SimdPath path = SimdPath::sse2,
                      const UniformGrains& uniform = {});
+
+// The turn between two steps, folded into the force stage's sweep
+// (docs/performance.md "Folded step"). The pair list is a half list whose
+// partners follow their owner (neighbor.hpp), so once the pair loop is past
+// owner i nothing in it reads grain i again and F_i, T_i are complete: the
+// grain's step can end there (gravity, the second half kick) and the next one
+// start (the first half kick, the drift), while its state is still in the
+// caches, instead of in four passes over every grain after the loop. Each
+// grain gets the operations of those passes in their order: the same bits.
+struct StepTurn {
+  double dt = 0.0;
+  bool tangential = true;
+  SimdPath simd = SimdPath::sse2;
+  UniformGrains uniform;
+  // Gravity as the force stage adds it (ForceSettings): -m g z, or on an
+  // incline m g (sin θ, 0, -cos θ).
+  double gravity = 0.0, gravity_sin = 0.0, gravity_cos = 1.0;
+  // The mobile force sums are zero on entry (the previous force stage was
+  // folded too and zeroed them): only the bed's need zeroing.
+  bool mobile_sums_zero = false;
+  // Out: the largest squared displacement from the contact candidates'
+  // positions after the drift (the next step's moved2_since_candidates).
+  double moved2 = 0.0;
+};
+
+// Grains [a, b) of a force stage whose pairs are all summed: add gravity,
+// the second half kick (the step ends), the first half kick and drift of the
+// next step, the displacement from x0, and zero F and T for the next force
+// stage. Returns the largest squared displacement.
+double turn_grains(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t, const Vec3* x0);
 
 // Kinetic energy per mobile grain, translational + rotational when the grains
 // rotate (docs/model.md "Stopping").

@@ -47,14 +47,27 @@ struct PairLoopOptions {
   bool candidates = false;
 };
 
+// What the pair loop tells a folded force stage (integrate.hpp, StepTurn):
+// turn(upto) once every pair of owners before `upto` is summed. NoTurn:
+// nothing (measurements, tests, the last step before a check).
+struct NoTurn {
+  void operator()(std::size_t) const {}
+};
+
 namespace detail {
 
 // Candidates: the force stage, which tests only the list's contact candidates
 // (neighbor.hpp); the others (measurements) test every listed pair.
 // Returns how many pairs touched.
-template <bool Tangential, bool UpdateHistory, bool Uniform, bool TwoPass, bool Candidates, bool Flat, class Visitor>
+// Turn: called with the first owner not yet done after each batch's scatter
+// (owners ascend and partners follow them, so those before it are done) and
+// with n_mobile at the end.
+template <bool Tangential, bool UpdateHistory, bool Uniform, bool TwoPass, bool Candidates, bool Flat, class Visitor,
+          class Turn = NoTurn>
 std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, ContactKernel kernel,
-                      const ContactParams& cp, const UniformGrains& u, StageProfile* profile, Visitor& visit) {
+                      const ContactParams& cp, const UniformGrains& u, StageProfile* profile, Visitor& visit,
+                      Turn&& turn = Turn{}) {
+  constexpr bool Turns = !std::is_same_v<std::remove_cvref_t<Turn>, NoTurn>;
   // A visitor that takes no list index, visit(i, j, input, force), gets none,
   // and then the loop carries none unless the history needs it.
   constexpr bool VisitorTakesPair =
@@ -109,6 +122,18 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
     touching += nb;
     nb = 0;
     clock.lap(Stage::force_scatter);
+    if constexpr (Turns) {
+      turn(static_cast<std::size_t>(b.i[b.n - 1]));  // (the last pair's owner may have more)
+      clock.lap(Stage::integration);
+    }
+  };
+  const auto finish = [&]() {
+    if (nb > 0) flush();
+    if constexpr (Turns) {
+      turn(n_mobile);
+      clock.lap(Stage::integration);
+    }
+    return touching;
   };
 
   // One touching pair into the batch (its separation and squared distance
@@ -226,8 +251,7 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
       }
       gather_compacted(nt, no);
     }
-    if (nb > 0) flush();
-    return touching;
+    return finish();
   }
   for (std::size_t i = 0; i < n_mobile; ++i) {
     if (nl.lead != 0 && i + lead < n_mobile) {
@@ -276,8 +300,7 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
       }
     }
   }
-  if (nb > 0) flush();
-  return touching;
+  return finish();
 }
 
 }  // namespace detail
@@ -303,9 +326,11 @@ inline Detection chosen_detection(const ForceSettings& fs, const NeighborList& n
 // const ContactForce&), which the loop then spares carrying k.
 // With update_history the tangential history in `nl` advances one step (the
 // force stage); without, `nl` is only read (measurements, tests).
-template <class Visitor>
+// `turn` (integrate.hpp, StepTurn): told after each batch which owners are
+// done (the force stage of a folded step).
+template <class Visitor, class Turn = NoTurn>
 void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings& fs, const PairLoopOptions& opt,
-                      Visitor&& visit) {
+                      Visitor&& visit, Turn&& turn = Turn{}) {
   KernelChoice choice;
   choice.law = fs.law;
   choice.tangential = fs.tangential;
@@ -323,7 +348,8 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
     constexpr bool TP = decltype(two_pass)::value, C = decltype(candidates)::value, F = decltype(flat)::value;
     const auto loop = [&](auto tangential, auto update_history, auto uniform) {
       nl.touching = detail::pair_loop<decltype(tangential)::value, decltype(update_history)::value,
-                                      decltype(uniform)::value, TP, C, F>(s, nl, shear, kernel, cp, u, opt.profile, visit);
+                                      decltype(uniform)::value, TP, C, F>(s, nl, shear, kernel, cp, u, opt.profile, visit,
+                                                                          turn);
     };
     using yes = std::true_type;
     using no = std::false_type;

@@ -84,12 +84,17 @@ void Simulation::set_simd_path(SimdPath path) {
   force_.simd = path;
 }
 
-void Simulation::step() {
+void Simulation::step(std::int64_t n) {
   const FlushSubnormals fp(flush_subnormals_);
-  advance();
+  advance(n);
 }
 
-void Simulation::advance() {
+// n steps. Each but the last is folded (integrate.hpp, StepTurn): its final
+// half and the next step's initial half run inside its force stage, grain by
+// grain, so the next step starts at its neighbor check; the last ends with
+// the final half, so the state after it is the one n plain steps leave.
+void Simulation::advance(std::int64_t n) {
+  if (n <= 0) return;
   const double dt = force_.contact.dt;
   const bool tangential = force_.tangential;
   StageClock clock(profile_);
@@ -97,20 +102,44 @@ void Simulation::advance() {
   clock.lap(Stage::integration);
   // One pass over the grains, how far they moved since the contact
   // candidates were chosen, serves the rebuild check (in most steps) and the
-  // candidates' own check (neighbor.hpp).
-  const double moved2 = moved2_since_candidates(state_, nl_, force_.simd);
-  const bool rebuild_now = needs_rebuild(state_, nl_, force_.simd, moved2);
-  clock.lap(Stage::neighbor_check);
-  if (rebuild_now) {
-    rebuild(state_, nl_, scratch_, true);
-    clock.lap(Stage::neighbor_rebuild);
+  // candidates' own check (neighbor.hpp). A folded step measured it already.
+  double moved2 = moved2_since_candidates(state_, nl_, force_.simd);
+  bool sums_zero = false;
+  for (std::int64_t k = 0; k < n; ++k) {
+    const bool rebuild_now = needs_rebuild(state_, nl_, force_.simd, moved2);
+    clock.lap(Stage::neighbor_check);
+    if (rebuild_now) {
+      rebuild(state_, nl_, scratch_, true);
+      clock.lap(Stage::neighbor_rebuild);
+    }
+    if (step_ + 1 == flow_steps_) set_incline();  // the flow stage ends with this step's force
+    const std::optional<double> since = rebuild_now ? std::nullopt : std::optional<double>(moved2);
+    if (k + 1 < n && fold_steps_) {
+      StepTurn turn;
+      turn.dt = dt;
+      turn.tangential = tangential;
+      turn.simd = force_.simd;
+      turn.uniform = force_.uniform;
+      turn.mobile_sums_zero = sums_zero;
+      compute_forces(state_, nl_, force_, profile_, since, History::advance, &turn);
+      moved2 = turn.moved2;
+      sums_zero = true;
+      ++step_;
+      clock = StageClock(profile_);
+      continue;
+    }
+    compute_forces(state_, nl_, force_, profile_, since);
+    clock = StageClock(profile_);
+    final_integrate(state_, dt, tangential, force_.simd, force_.uniform);
+    clock.lap(Stage::integration);
+    ++step_;
+    if (k + 1 < n) {  // (unfolded: the next step's first half as a pass of its own)
+      initial_integrate(state_, dt, tangential, force_.simd, force_.uniform);
+      clock.lap(Stage::integration);
+      moved2 = moved2_since_candidates(state_, nl_, force_.simd);
+      sums_zero = false;
+    }
   }
-  if (step_ + 1 == flow_steps_) set_incline();  // the flow stage ends with this step's force
-  compute_forces(state_, nl_, force_, profile_, rebuild_now ? std::nullopt : std::optional<double>(moved2));
-  clock = StageClock(profile_);
-  final_integrate(state_, dt, tangential, force_.simd, force_.uniform);
-  clock.lap(Stage::integration);
-  ++step_;
 }
 
 double Simulation::ke_per_grain() const { return granstudy::ke_per_grain(state_, force_.tangential); }
@@ -169,7 +198,7 @@ RunResult Simulation::run(const RunControl& control) {
     // Run to the next check point on the global step grid, so a restored run
     // checks at exactly the same steps as an uninterrupted one.
     const std::int64_t next = std::min((step_ / every + 1) * every, params_.max_steps);
-    while (step_ < next) advance();
+    advance(next - step_);
     StageClock check_clock(profile_);
     const double ke = ke_per_grain();
     if (!std::isfinite(ke)) return finish(RunStatus::failed, "non-finite kinetic energy (NaN)");

@@ -61,8 +61,10 @@ class Simulation {
   // A given initial state (tests, imports).
   Simulation(const SimParams& p, GrainState initial);
 
-  // One velocity-Verlet step (subnormals flushed to zero meanwhile: fpenv.hpp).
-  void step();
+  // n velocity-Verlet steps (subnormals flushed to zero meanwhile: fpenv.hpp).
+  // The same bits as n calls of step(): between them the steps are folded
+  // (integrate.hpp, StepTurn), which run() does too between its checks.
+  void step(std::int64_t n = 1);
   // Step until KE per grain < ke_stop (checked every ke_check_every steps),
   // the KE stalls (stall.hpp), max_steps, a failure, or on_check asks to pause.
   RunResult run(const RunControl& control = {});
@@ -90,6 +92,9 @@ class Simulation {
   // How contact detection runs (force.hpp; automatic by default). Every
   // choice gives the same bits: a benchmark's switch, to measure the choice.
   void set_detection(Detection d) { force_.detection = d; }
+  // Fold the turn between steps into the force stage (the default) or run
+  // it as passes of its own: the same bits, a benchmark's switch.
+  void set_fold_steps(bool on) { fold_steps_ = on; }
   // Charge each stage's time to `profile` from now on (nullptr: stop; the default).
   void set_profile(StageProfile* profile) { profile_ = profile; }
   double ke_per_grain() const;
@@ -104,7 +109,7 @@ class Simulation {
  private:
   Simulation(const SimParams& p, GrainState initial, bool build_list);
   void setup(bool build_list);
-  void advance();  // one step, without the floating-point guard
+  void advance(std::int64_t n);  // n steps, without the floating-point guard
   Thermo thermo_with(double ke) const;  // thermo() for a KE already summed
   void set_incline();  // gravity's direction for the next force computation (flow_tilt, then tilt)
   std::string failure_reason() const;
@@ -122,6 +127,7 @@ class Simulation {
   bool in_run_ = false;
   StageProfile* profile_ = nullptr;
   bool flush_subnormals_ = true;
+  bool fold_steps_ = true;
 
   friend struct CheckpointAccess;
 };

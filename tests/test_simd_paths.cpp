@@ -189,6 +189,68 @@ TEST(Shortcuts, AdaptiveContactSkinGivesTheFixedSkinBits) {
   }
 }
 
+TEST(Shortcuts, FoldedStepsGiveThePlainStepBits) {
+  // Simulation::step(n) folds the turn between steps into the force stage
+  // (integrate.hpp, StepTurn): each grain's step ends and the next begins as
+  // soon as the pair loop is past it. Against n plain steps, over a violent
+  // pour with rebuilds and choices of candidates: every law, one pass and
+  // flat detection, the constants and per-grain masses, an incline switched
+  // mid-run (a flow stage), every SIMD path; in calls of uneven lengths, as
+  // run() makes between checks.
+  struct Incline {
+    const char* name;
+    double tilt, flow_tilt, flow_time;
+  };
+  const Incline inclines[] = {{"flat bed", 0.0, 0.0, 0.0}, {"flow at 24 deg, then 15", 15.0, 24.0, 0.08}};
+  for (const Case& c : kCases) {
+    for (const Incline& in : inclines) {
+      SimParams p;
+      p.N = 300;
+      p.Lx = p.Ly = 5.0;
+      p.phi_i = 0.3;
+      p.mu = c.mu;
+      p.contact = c.law;
+      p.gamma_t = c.gamma_t;
+      p.init_ke = 5.0;
+      p.ke_stop = 1e-300;
+      p.tilt = in.tilt;
+      p.flow_tilt = in.flow_tilt;
+      p.flow_time = in.flow_time;
+      const GrainState start = Simulation(p).state();
+      GrainState heavier = start;  // (per-grain masses: no monodisperse constants)
+      for (std::size_t i = 0; i < heavier.n_mobile; i += 3) heavier.mass[i] *= 1.25;
+      heavier.refresh_derived();
+      for (const bool uniform : {true, false}) {
+        for (const Detection how : {Detection::one_pass, Detection::flat}) {
+          for (const SimdPath path : supported_simd_paths()) {
+            Simulation plain(p, uniform ? start : heavier), folded(p, uniform ? start : heavier);
+            ASSERT_EQ(plain.force_settings().uniform.on, uniform);
+            plain.set_detection(how);
+            folded.set_detection(how);
+            plain.set_simd_path(path);
+            folded.set_simd_path(path);
+            for (int k = 0; k < 1500; ++k) plain.step();
+            for (const std::int64_t n : {1, 2, 700, 797}) folded.step(n);
+            const std::string what = std::string(c.name) + ", " + in.name + (uniform ? ", uniform" : ", per grain") +
+                                     (how == Detection::flat ? ", flat" : ", one pass") + " on " +
+                                     std::string(to_string(path));
+            ASSERT_EQ(folded.steps(), plain.steps()) << what;
+            EXPECT_GT(plain.neighbors().builds, 2) << what << ": rebuilds were exercised";
+            EXPECT_EQ(folded.neighbors().builds, plain.neighbors().builds) << what;
+            EXPECT_EQ(folded.neighbors().candidate_choices, plain.neighbors().candidate_choices) << what;
+            EXPECT_TRUE(same_bits(folded.state().x, plain.state().x)) << what;
+            EXPECT_TRUE(same_bits(folded.state().v, plain.state().v)) << what;
+            EXPECT_TRUE(same_bits(folded.state().omega, plain.state().omega)) << what;
+            EXPECT_TRUE(same_bits(folded.state().f, plain.state().f)) << what;
+            EXPECT_TRUE(same_bits(folded.state().torque, plain.state().torque)) << what;
+            EXPECT_TRUE(same_bits(folded.neighbors().shear, plain.neighbors().shear)) << what;
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(Shortcuts, EverySimdPathGivesTheSse2Bits) {
   const std::vector<SimdPath> paths = supported_simd_paths();
   ASSERT_EQ(paths.front(), SimdPath::sse2);
