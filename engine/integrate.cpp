@@ -113,39 +113,29 @@ template <bool Rotation, bool Uniform>
   double* __restrict fl = &f->x;
   double* __restrict w = &s.omega.data()->x;
   double* __restrict tq = &s.torque.data()->x;
+  // Component c (of x, v, w, F, T as flat arrays) of a grain whose dt/2 / m
+  // and dt/2 / I are am and ai: both half kicks, the drift, the sums zeroed.
+  const auto turn_component = [&](std::size_t c, double am, double ai) [[gnu::always_inline]] {
+    const double af = am * fl[c];
+    const double vc = (v[c] + af) + af;
+    v[c] = vc;
+    x[c] = x[c] + dt * vc;
+    fl[c] = 0.0;
+    if constexpr (Rotation) {
+      const double at = ai * tq[c];
+      w[c] = (w[c] + at) + at;
+      tq[c] = 0.0;
+    }
+  };
   if constexpr (Uniform) {
     const double am = dtf * t.uniform.inv_mass, ai = dtf * t.uniform.inv_inertia;
 #pragma omp simd
-    for (std::size_t k = 3 * a; k < 3 * b; ++k) {
-      const double af = am * fl[k];
-      const double vk = (v[k] + af) + af;
-      v[k] = vk;
-      x[k] = x[k] + dt * vk;
-      fl[k] = 0.0;
-      if constexpr (Rotation) {
-        const double at = ai * tq[k];
-        w[k] = (w[k] + at) + at;
-        tq[k] = 0.0;
-      }
-    }
+    for (std::size_t k = 3 * a; k < 3 * b; ++k) turn_component(k, am, ai);
   } else {
     const double* __restrict inv_m = s.inv_mass.data();
     const double* __restrict inv_i = s.inv_inertia.data();
-    for (std::size_t i = a; i < b; ++i) {
-      const double am = dtf * inv_m[i], ai = dtf * inv_i[i];
-      for (std::size_t c = 3 * i; c < 3 * i + 3; ++c) {
-        const double af = am * fl[c];
-        const double vc = (v[c] + af) + af;
-        v[c] = vc;
-        x[c] = x[c] + dt * vc;
-        fl[c] = 0.0;
-        if constexpr (Rotation) {
-          const double at = ai * tq[c];
-          w[c] = (w[c] + at) + at;
-          tq[c] = 0.0;
-        }
-      }
-    }
+    for (std::size_t i = a; i < b; ++i)
+      for (std::size_t c = 3 * i; c < 3 * i + 3; ++c) turn_component(c, dtf * inv_m[i], dtf * inv_i[i]);
   }
   const Vec3* __restrict xv = s.x.data();
   double worst = 0.0;
