@@ -15,16 +15,25 @@ void sum_contacts(GrainState& s, NeighborList& nl, const ForceSettings& fs, cons
   Vec3* __restrict f = s.f.data();
   Vec3* __restrict tq = s.torque.data();
   const double* __restrict rad = s.radius.data();
-  if (fs.tangential) {
+  // With friction: forces and torques, the radius of grain i as radius(i).
+  const auto with_torques = [&](auto radius) {
     for_each_contact(
         s, nl, fs, opt,
         [&](std::size_t i, std::size_t j, const ContactInput&, const ContactForce& cf) {
           f[i] += cf.force;
           f[j] -= cf.force;
-          tq[i] -= rad[i] * cf.n_cross_ft;
-          tq[j] -= rad[j] * cf.n_cross_ft;
+          tq[i] -= radius(i) * cf.n_cross_ft;
+          tq[j] -= radius(j) * cf.n_cross_ft;
         },
         turn);
+  };
+  if (fs.tangential && fs.uniform.on) {
+    // Monodisperse: every radius is the constant (the same number), so the
+    // scatter reads no radius of a partner the pair loop's fetch ahead left out.
+    const double r = fs.uniform.radius;
+    with_torques([r](std::size_t) { return r; });
+  } else if (fs.tangential) {
+    with_torques([rad](std::size_t i) { return rad[i]; });
   } else {
     for_each_contact(
         s, nl, fs, opt,
