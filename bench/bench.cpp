@@ -270,6 +270,28 @@ std::size_t resident_bytes() {
   return 0;
 }
 
+// The bytes the engine's state and neighbor list hold (their capacities):
+// what the resident set should show at least, whatever the allocator reuses.
+// (The list builder's scratch is not counted: it is the Simulation's own.)
+std::string fmt_resident(double per_grain) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%.0f resident bytes per grain (the set before and after it was made)", per_grain);
+  return buf;
+}
+
+std::size_t array_bytes(const Simulation& sim) {
+  std::size_t b = 0;
+  const auto add = [&b](const auto& v) { b += v.capacity() * sizeof(v[0]); };
+  const GrainState& s = sim.state();
+  add(s.x); add(s.v); add(s.omega); add(s.f); add(s.torque);
+  add(s.radius); add(s.mass); add(s.tag); add(s.inv_mass); add(s.inv_inertia);
+  const NeighborList& nl = sim.neighbors();
+  add(nl.offset); add(nl.partner); add(nl.image_x); add(nl.image_y); add(nl.shear); add(nl.x_at_build);
+  add(nl.candidate_offset); add(nl.candidate); add(nl.candidate_partner); add(nl.candidate_owner);
+  add(nl.candidate_shift_x); add(nl.candidate_shift_y); add(nl.x_at_candidates);
+  return b;
+}
+
 void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, const GrainState& pile,
                  double checkpoint_ns) {
   const std::string dense_data = (dir / "dense.data").string();
@@ -325,9 +347,16 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
               static_cast<double>(dense.neighbors().pairs()) / nd,
               static_cast<double>(dense.neighbors().candidate.size()) / nd, static_cast<double>(touching) / nd,
               static_cast<long long>(dense.neighbors().candidate_choices));
-  std::printf("  memory: %.0f resident bytes per grain for the engine (the set before and after it was made); "
+  // After a settle in the same process the new engine takes pages the old
+  // one freed, and the resident set hardly grows: then say so.
+  const double arrays = static_cast<double>(array_bytes(dense)) / nd;
+  const double resident = static_cast<double>(rss_engine) / nd;
+  std::printf("  memory: %.0f bytes per grain in the engine's arrays; %s; "
               "heap allocations in %lld timed steps: %llu, %llu of them in the second half of each run\n",
-              static_cast<double>(rss_engine) / static_cast<double>(nd),
+              arrays,
+              resident >= 0.5 * arrays
+                  ? fmt_resident(resident).c_str()
+                  : "resident set not measurable in this run (the engine took pages the settle freed: --dense-from measures it)",
               static_cast<long long>(o.dense_steps) * o.dense_repeat, static_cast<unsigned long long>(allocations),
               static_cast<unsigned long long>(allocations_late));
   print_profile(prof, dtp.steps, nd, checkpoint_ns);
