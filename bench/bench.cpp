@@ -270,15 +270,15 @@ std::size_t resident_bytes() {
   return 0;
 }
 
-// The bytes the engine's state and neighbor list hold (their capacities):
-// what the resident set should show at least, whatever the allocator reuses.
-// (The list builder's scratch is not counted: it is the Simulation's own.)
 std::string fmt_resident(double per_grain) {
   char buf[128];
   std::snprintf(buf, sizeof buf, "%.0f resident bytes per grain (the set before and after it was made)", per_grain);
   return buf;
 }
 
+// The bytes the engine's state and neighbor list hold (their capacities):
+// what the resident set should show at least, whatever the allocator reuses.
+// (The list builder's scratch is not counted: it is the Simulation's own.)
 std::size_t array_bytes(const Simulation& sim) {
   std::size_t b = 0;
   const auto add = [&b](const auto& v) { b += v.capacity() * sizeof(v[0]); };
@@ -473,7 +473,9 @@ void dense_copies(const Options& o) {
     if (!o.simd.empty()) s.set_simd_path(simd_path_from_string(o.simd));
     s.set_flush_subnormals(!o.keep_subnormals);
     s.set_detection(o.detection);
-    s.set_fold_steps(!o.unfolded);
+    // Copies stepped in turn take one step at a time, which cannot fold
+    // (Simulation::step(n)): all four arms unfolded, so that they compare.
+    s.set_fold_steps(false);
     return s;
   };
   const auto in_turn = [&](bool each_shifted) {

@@ -27,7 +27,7 @@ void final_integrate(GrainState& s, double dt, bool tangential, SimdPath path = 
 // owner i nothing in it reads grain i again and F_i, T_i are complete: the
 // grain's step can end there (gravity, the second half kick) and the next one
 // start (the first half kick, the drift), while its state is still in the
-// caches, instead of in four passes over every grain after the loop. Each
+// caches, instead of in passes over every grain after the loop. Each
 // grain gets the operations of those passes in their order: the same bits.
 struct StepTurn {
   double dt = 0.0;
