@@ -16,12 +16,18 @@
 //
 // Revision 1: the arithmetic of 2026-12-17 (checkpoints of format 1 and 2,
 // which carry no revision, are of it).
+// Revision 2 (2026-12-18): a pile whose neighbor grid has more rows than
+// layers (wider than it is tall) has its grains sorted in sheets of one y
+// instead of layers of one height (cell_grid.hpp, CellOrder), and so other
+// force sums' orders. A trajectory whose every build has at least as many
+// layers as rows (every committed study's piles, the test suite's golden
+// dumps) has revision 1's bits.
 #pragma once
 
 #include <cstdint>
 
 namespace granstudy {
 
-inline constexpr std::uint32_t kArithmeticRevision = 1;
+inline constexpr std::uint32_t kArithmeticRevision = 2;
 
 }  // namespace granstudy

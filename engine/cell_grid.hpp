@@ -14,15 +14,28 @@
 
 namespace granstudy {
 
+// The order of the cells (and so of the grains the neighbor list sorts by
+// cell): x always fastest, so that a cell's x neighbours are adjacent.
+//   layers: then y, z slowest: the cells of one height together;
+//   sheets: then z, y slowest: the cells of one y together.
+// A grain's partners one cell up the slowest axis lie one layer (nx * ny
+// cells) or one sheet (nx * nz cells) on in memory, and the pair loop meets
+// them again that far later: a pile wider than it is tall keeps them in the
+// caches only in sheets (docs/performance.md "Cost against N").
+enum class CellOrder { layers, sheets };
+
 struct CellGrid {
   int nx = 1, ny = 1, nz = 1;
   double hx = 1, hy = 1, hz = 1, zmin = 0;
+  CellOrder order = CellOrder::layers;
 
   // Cells of at least `width` over the periodic box and the heights
   // [zlo, zhi], at most `max_layers` layers in z (everything above the top
   // layer lands in it, which still neighbours the layer below).
-  static CellGrid covering(double Lx, double Ly, double zlo, double zhi, double width, double max_layers) {
+  static CellGrid covering(double Lx, double Ly, double zlo, double zhi, double width, double max_layers,
+                           CellOrder order = CellOrder::layers) {
     CellGrid g;
+    g.order = order;
     g.nx = std::max(1, static_cast<int>(std::floor(Lx / width)));
     g.ny = std::max(1, static_cast<int>(std::floor(Ly / width)));
     g.hx = Lx / g.nx;
@@ -46,16 +59,27 @@ struct CellGrid {
     const int ix = cell(q.x / hx, nx);
     const int iy = cell(q.y / hy, ny);
     const int iz = cell((q.z - zmin) / hz, nz);
-    return (iz * ny + iy) * nx + ix;
+    return at(ix, iy, iz);
   }
-  int layer(int c) const { return c / (nx * ny); }
+  // The cell at (ix, iy, iz), and back.
+  int at(int ix, int iy, int iz) const {
+    return order == CellOrder::layers ? (iz * ny + iy) * nx + ix : (iy * nz + iz) * nx + ix;
+  }
+  struct Coords {
+    int ix, iy, iz;
+  };
+  Coords coords(int c) const {
+    const int ix = c % nx, rest = c / nx;
+    return order == CellOrder::layers ? Coords{ix, rest % ny, rest / ny} : Coords{ix, rest / nz, rest % nz};
+  }
+  int layer(int c) const { return coords(c).iz; }
 
   // Calls f(cell) once for each distinct cell of the 3 x 3 x 3 block around
   // cell c (fewer at the bottom and top layers; fewer distinct ones when a
   // direction has fewer than three cells).
   template <class F>
   void for_each_cell_around(int c, F&& f) const {
-    const int ix = c % nx, iy = (c / nx) % ny, iz = c / (nx * ny);
+    const auto [ix, iy, iz] = coords(c);
     int seen[27];
     int nseen = 0;
     for (int oz = -1; oz <= 1; ++oz) {
@@ -64,7 +88,7 @@ struct CellGrid {
       for (int oy = -1; oy <= 1; ++oy)
         for (int ox = -1; ox <= 1; ++ox) {
           const int jx = ((ix + ox) % nx + nx) % nx, jy = ((iy + oy) % ny + ny) % ny;
-          const int d = (jz * ny + jy) * nx + jx;
+          const int d = at(jx, jy, jz);
           if (std::find(seen, seen + nseen, d) != seen + nseen) continue;
           seen[nseen++] = d;
           f(static_cast<std::size_t>(d));

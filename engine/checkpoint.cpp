@@ -149,23 +149,15 @@ struct CheckpointAccess {
     w.vec(nl.shear); w.vec(nl.x_at_build);
     w.pod(nl.builds);
   }
-  static void read(Simulation& sim, BlobReader& r, std::uint32_t version) {
+  static void read(Simulation& sim, BlobReader& r) {
     sim.step_ = r.pod<std::int64_t>();
     sim.wall_s_ = r.pod<double>();
-    if (version == 1) {
-      // Version 1 held the state of a random generator that nothing drew
-      // from, and no stall watch: the watch starts afresh at this step.
-      r.pod<std::array<std::uint64_t, 4>>();
-      sim.stall_ = StallWatch{};
-      sim.stall_.min_step = sim.step_;
-    } else {
-      sim.stall_.ke_peak = r.pod<double>();
-      sim.stall_.ke_min = r.pod<double>();
-      sim.stall_.min_step = r.pod<std::int64_t>();
-      if (std::isnan(sim.stall_.ke_peak) || std::isnan(sim.stall_.ke_min) || sim.stall_.ke_peak < 0 ||
-          sim.stall_.min_step < 0 || sim.stall_.min_step > sim.step_)
-        throw CheckpointError("checkpoint holds an impossible state: the stall watch");
-    }
+    sim.stall_.ke_peak = r.pod<double>();
+    sim.stall_.ke_min = r.pod<double>();
+    sim.stall_.min_step = r.pod<std::int64_t>();
+    if (std::isnan(sim.stall_.ke_peak) || std::isnan(sim.stall_.ke_min) || sim.stall_.ke_peak < 0 ||
+        sim.stall_.min_step < 0 || sim.stall_.min_step > sim.step_)
+      throw CheckpointError("checkpoint holds an impossible state: the stall watch");
     GrainState& s = sim.state_;
     s.n_mobile = r.pod<std::uint64_t>();
     s.Lx = r.pod<double>();
@@ -205,7 +197,9 @@ std::string Simulation::checkpoint() const {
 // The header of a checkpoint (magic, version, arithmetic revision, payload
 // length) checked; the payload's place and length, the format version and
 // the revision. The checksum is checked by restore() only. Versions 1
-// (before the stall watch) and 2 (before the revision) are still read.
+// (before the stall watch) and 2 (before the revision) are of revision 1:
+// their headers are still read (to name their revision, and for the state
+// bytes of a merge), their states no longer continued.
 constexpr std::size_t kHeadBytesV2 = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
 struct Payload {
   std::size_t head, length;
@@ -271,7 +265,7 @@ Simulation Simulation::restore(const SimParams& p, std::string_view blob) {
   if (stored_params_canonical(stored, p.max_steps) != params_to_json(p).dump())
     throw CheckpointError("checkpoint was written for other parameters");
   Simulation sim(p, GrainState{}, false);
-  CheckpointAccess::read(sim, r, version);
+  CheckpointAccess::read(sim, r);  // (version 3: versions 1 and 2 are of revision 1, refused above)
   if (!r.done()) throw CheckpointError("checkpoint has trailing bytes");
   sim.set_incline();  // the incline of the restored step (a flow stage may be over)
   return sim;

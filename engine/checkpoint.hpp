@@ -9,7 +9,8 @@
 // the wall time so far, the stall watch (stall.hpp), every per-grain array
 // and the neighbor list with its tangential history: restoring and
 // continuing is bit-identical to never having stopped. Versions 1 (a random
-// generator's state where the stall watch is now) and 2 are still read.
+// generator's state where the stall watch is now) and 2 are of revision 1,
+// whose states this engine (revision 2) does not continue.
 #pragma once
 
 #include <cstdint>

@@ -132,7 +132,12 @@ CellGrid make_grid(const GrainState& s, double cutoff) {
   if (!std::isfinite(zmin) || !std::isfinite(zmax)) throw std::runtime_error("non-finite grain position");
   // Cap the number of z layers so that a few grains far away cannot blow up memory.
   const double cap = 4.0 * static_cast<double>(s.size()) / (std::floor(s.Lx / cutoff) * std::floor(s.Ly / cutoff)) + 8.0;
-  return CellGrid::covering(s.Lx, s.Ly, zmin, zmax, cutoff, cap);
+  CellGrid g = CellGrid::covering(s.Lx, s.Ly, zmin, zmax, cutoff, cap);
+  // A pile with more rows of cells than layers (wider than it is tall) in
+  // sheets, so that the grains one cell up the slowest axis lie the fewer
+  // cells on (cell_grid.hpp); a tall one, and a pour, keep the layers.
+  if (g.ny > g.nz) g.order = CellOrder::sheets;
+  return g;
 }
 
 // Counting sort of particles [0, n) into cells.
@@ -223,7 +228,7 @@ Vec3 find_history(const NeighborScratch& w, std::int32_t ti, std::int32_t tj) {
 
 // The median over owners with a mobile partner of the largest partner index
 // less the owner's (NeighborList::lead): in the bulk of a pile, the grains one
-// layer of cells up.
+// layer (or sheet) of cells on.
 std::size_t lead_distance(const NeighborList& nl, std::size_t n_mobile, std::vector<std::int32_t>& reach) {
   reach.clear();
   for (std::size_t i = 0; i < n_mobile; ++i) {
@@ -273,11 +278,11 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
   // half list skips anyway: such rows are not scanned at all (same list).
   int bed_top_layer = -1;
   for (std::size_t k = s.n_mobile; k < s.size(); ++k)
-    bed_top_layer = std::max(bed_top_layer, w.cell_of[k] / (g.nx * g.ny));
+    bed_top_layer = std::max(bed_top_layer, g.layer(w.cell_of[k]));
   for (std::size_t i = 0; i < s.n_mobile; ++i) {
     const Vec3 xi = s.x[i];
     const int c = w.cell_of[i];
-    const int ix = c % g.nx, iy = (c / g.nx) % g.ny, iz = c / (g.nx * g.ny);
+    const auto [ix, iy, iz] = g.coords(c);
     // Candidates in the binned order of cells [lo, hi) of one row of the grid.
     const auto candidates = [&](std::size_t lo, std::size_t hi) {
       for (auto m = w.cell_start[lo]; m < w.cell_start[hi]; ++m) {
@@ -299,7 +304,7 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
       if (jz < 0 || jz >= g.nz) continue;
       for (int oy = -1; oy <= 1; ++oy) {
         const int jy = wrap_cell(iy + oy, g.ny);
-        const auto row = static_cast<std::size_t>((jz * g.ny + jy) * g.nx);
+        const auto row = static_cast<std::size_t>(g.at(0, jy, jz));  // (a row's nx cells are adjacent)
         if (sort && jz > bed_top_layer && static_cast<int>(row) + g.nx <= c) continue;
         if (ix >= 1 && ix + 1 < g.nx) {
           // Cells ix-1, ix, ix+1 are adjacent in the binned order: one range,

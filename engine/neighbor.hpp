@@ -70,8 +70,8 @@ struct NeighborList {
   // detection runs (pair_loop.hpp), which changes no result.
   std::size_t touching = 0;
   // How far ahead in the grain order an owner's partners reach: the median
-  // over owners of the largest partner index less the owner's (one layer of cells in
-  // the cells' row-major order: the grains one layer up). There the pair
+  // over owners of the largest partner index less the owner's (one layer or
+  // sheet of cells, cell_grid.hpp: the grains one cell up the slowest axis). There the pair
   // loop meets grains it has not touched yet in this step, and asks the
   // memory for them that far ahead (pair_loop.hpp). 0 for a pile whose grains
   // fit the caches (under kLeadGrains), which gains nothing from it. Derived

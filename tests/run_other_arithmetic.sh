@@ -20,15 +20,18 @@ done
 kill -TERM "$pid" 2>/dev/null || true
 wait "$pid" || true
 [[ $(q "SELECT count(*) FROM checkpoints WHERE final = 0") == 1 ]] || fail "no checkpoint to test with"
-[[ $(q "SELECT arithmetic_revision FROM runs") == 1 ]] || fail "the attempt did not record its revision"
-# The same checkpoint as revision 2 wrote it (header field, checksum renewed).
-python3 - a.db <<'PY'
+ours=$(q "SELECT arithmetic_revision FROM runs")
+[[ $ours =~ ^[0-9]+$ && $ours -ge 2 ]] || fail "the attempt did not record its revision: $ours"
+other=$((ours + 1))
+# The same checkpoint as revision $other wrote it (header field, checksum renewed).
+python3 - a.db "$ours" "$other" <<'PY'
 import sqlite3, struct, sys
 con = sqlite3.connect(sys.argv[1])
 job, blob = con.execute("SELECT job_id, blob FROM checkpoints WHERE final = 0").fetchone()
 b = bytearray(blob)
 assert b[:8] == b"GRANSTCK" and struct.unpack_from("<I", b, 8)[0] == 3
-struct.pack_into("<I", b, 12, 2)
+assert struct.unpack_from("<I", b, 12)[0] == int(sys.argv[2])
+struct.pack_into("<I", b, 12, int(sys.argv[3]))
 h = 0xcbf29ce484222325
 for x in b[:-8]:
     h = ((h ^ x) * 0x100000001b3) & 0xFFFFFFFFFFFFFFFF
@@ -37,12 +40,12 @@ con.execute("UPDATE checkpoints SET blob = ? WHERE job_id = ?", (bytes(b), job))
 con.commit()
 PY
 "$GS" run arith.json --db a.db --dry-run > dry.txt
-grep -q "1 job has a checkpoint of engine arithmetic revision 2 (last run by git " dry.txt ||
+grep -q "1 job has a checkpoint of engine arithmetic revision $other (last run by git " dry.txt ||
   fail "the dry run does not say so: $(cat dry.txt)"
 "$GS" run arith.json --db a.db --jobs 1 --quiet > run2.txt 2>&1
-grep -q "has a checkpoint of engine arithmetic revision 2" run2.txt || fail "the run does not say so: $(cat run2.txt)"
+grep -q "has a checkpoint of engine arithmetic revision $other" run2.txt || fail "the run does not say so: $(cat run2.txt)"
 reason=$(q "SELECT reason FROM runs ORDER BY run_id DESC LIMIT 1")
-[[ $reason == *"engine arithmetic revision 2, this engine's is 1"*"restarted from step 0"* ]] ||
+[[ $reason == *"engine arithmetic revision $other, this engine's is $ours"*"restarted from step 0"* ]] ||
   fail "the restarted attempt's reason: $reason"
 [[ $(q "SELECT start_step FROM runs ORDER BY run_id DESC LIMIT 1") == 0 ]] || fail "it did not start from step 0"
 [[ $(q "SELECT state FROM jobs") == done ]] || fail "the job is $(q "SELECT state FROM jobs")"

@@ -7,7 +7,11 @@
 # time step dt_factor k_n^(-2/5): the pre-SIMD engine had the old damping and
 # dt; every path agreed on each. Since Hertz's default gamma_t is gamma_n
 # sqrt(k_t/k_n), hertz_mu05 sets gamma_t = 0, the default it was written with,
-# and hertz_mu05_default_gamma_t's MD5 is of the engine that brought that default.)
+# and hertz_mu05_default_gamma_t's MD5 is of the engine that brought that default.
+# The *_wide cases, a pile wider than it is tall whose grains are sorted in
+# sheets, have the MD5s of arithmetic revision 2, which brought the sheets:
+# revision 1 wrote ccced418... (mu 0.5) and 5e50e6d2... (mu 0); every path
+# agreed on each. The other cases' piles are taller than wide: revision 1's bits.)
 #   cmake -DGS=path/to/granstudy -DDIR=scratch -P simd_paths_same_bits.cmake
 set(common --set N=400 --set Lx=6 --set Ly=6 --set phi_i=0.2 --steps 60000
            --set bulk_bottom=1 --set bulk_top=1 --quiet)
@@ -18,7 +22,9 @@ set(cases
   "hooke_mu0_general_path|--set,mu=0,--set,fast_path=false|16ac32290f0fede09c745b04b4a7b6da"
   "hertz_mu05|--set,mu=0.5,--set,contact=hertz,--set,gamma_t=0|19f0e1d206b7af92ce699826672cab71"
   "hertz_mu05_default_gamma_t|--set,mu=0.5,--set,contact=hertz|28eb8b8c9f5e93dc1627ad4c3f43dc13"
-  "hooke_gamma_t|--set,mu=0.3,--set,gamma_t=20,--set,kn=2e6|c44a66b318b5b602fa000fbc8f4bf500")
+  "hooke_gamma_t|--set,mu=0.3,--set,gamma_t=20,--set,kn=2e6|c44a66b318b5b602fa000fbc8f4bf500"
+  "hooke_mu05_wide|--set,mu=0.5,--set,Lx=12,--set,Ly=12|96e3c21b508713b73b1aa27c77e21d2b"
+  "hooke_mu0_wide|--set,mu=0,--set,Lx=12,--set,Ly=12|06de1694edf55d8c7096310580c5150b")
 file(MAKE_DIRECTORY ${DIR})
 set(ran 0)
 foreach(path sse2 avx2 avx512)

@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "engine/cell_grid.hpp"
 #include "helpers.hpp"
 
 namespace granstudy {
@@ -238,16 +239,17 @@ TEST(Neighbor, HistorySurvivesARebuildWithSorting) {
 // A block of touching grains past kLeadGrains: a 10 x 10 lattice of grains
 // 1.01 apart in 10 d x 10 d (every neighbour overlaps), with random velocities
 // and spins, so that every contact has normal, tangential and rolling terms.
-GrainState overlapping_block(int layers) {
+// (`side` x `side` grains a layer in side d x side d: 10 unless said.)
+GrainState overlapping_block(int layers, int side = 10) {
   GrainState s;
-  s.Lx = s.Ly = 10.0;
-  s.resize(static_cast<std::size_t>(100 * layers));
+  s.Lx = s.Ly = side;
+  s.resize(static_cast<std::size_t>(side * side * layers));
   std::mt19937 gen(7);
   std::uniform_real_distribution<double> u(-0.1, 0.1);
   std::size_t i = 0;
   for (int z = 0; z < layers; ++z)
-    for (int y = 0; y < 10; ++y)
-      for (int x = 0; x < 10; ++x, ++i) {
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x, ++i) {
         s.x[i] = {x + 0.5 + 0.01 * u(gen), y + 0.5 + 0.01 * u(gen), z + 0.5 + 0.01 * u(gen)};
         s.v[i] = {u(gen), u(gen), u(gen)};
         s.omega[i] = {u(gen), u(gen), u(gen)};
@@ -276,7 +278,8 @@ TEST(Neighbor, TheLeadIsTheMedianReachAndFetchingAheadChangesNoBit) {
   std::nth_element(reach.begin(), reach.begin() + static_cast<std::ptrdiff_t>(reach.size() / 2), reach.end());
   ASSERT_GT(nl.lead, 0u);
   EXPECT_EQ(nl.lead, reach[reach.size() / 2]);
-  // About one layer of 100 grains up (row-major cells: the grains one layer on).
+  // About one layer of 100 grains up (a block taller than wide: cells in
+  // layers, the grains one layer on).
   EXPECT_GT(nl.lead, 80u);
   EXPECT_LT(nl.lead, 250u);
 
@@ -300,6 +303,73 @@ TEST(Neighbor, TheLeadIsTheMedianReachAndFetchingAheadChangesNoBit) {
   EXPECT_EQ(s.f, without.f);
   EXPECT_EQ(s.torque, without.torque);
   EXPECT_EQ(nl.shear, nl_without.shear);
+}
+
+// The cells' order (cell_grid.hpp): the y cell of each mobile grain in the
+// order the list sorted them, and the z cell, on the builder's grid.
+struct CellsOfGrains {
+  std::vector<int> iy, iz;
+};
+CellsOfGrains cells_of_grains(const GrainState& s, const NeighborList& nl) {
+  double rmax = 0.0, zmin = s.x[0].z, zmax = zmin;
+  for (double r : s.radius) rmax = std::max(rmax, r);
+  for (const auto& q : s.x) zmin = std::min(zmin, q.z), zmax = std::max(zmax, q.z);
+  const CellGrid g = CellGrid::covering(s.Lx, s.Ly, zmin, zmax, 2.0 * rmax + nl.skin, 1e9);
+  CellsOfGrains c;
+  for (std::size_t i = 0; i < s.n_mobile; ++i) {
+    c.iy.push_back(CellGrid::cell(s.x[i].y / g.hy, g.ny));
+    c.iz.push_back(CellGrid::cell((s.x[i].z - g.zmin) / g.hz, g.nz));
+  }
+  return c;
+}
+
+TEST(Neighbor, AWidePileIsSortedInSheetsATallOneInLayers) {
+  NeighborScratch scratch;
+  // Wide: 36 rows of cells, 4 layers. Sorted in sheets, y slowest: one
+  // sheet is 40 x 4 cells of grains, and the partners reach one sheet on.
+  GrainState wide = overlapping_block(4, 40);
+  ASSERT_GE(wide.n_mobile, kLeadGrains);
+  NeighborList nl;
+  rebuild(wide, nl, scratch, true);
+  const auto w = cells_of_grains(wide, nl);
+  EXPECT_TRUE(std::is_sorted(w.iy.begin(), w.iy.end()));
+  EXPECT_FALSE(std::is_sorted(w.iz.begin(), w.iz.end()));
+  EXPECT_GT(nl.lead, 100u);  // (in layers: one layer of 1600 grains on)
+  EXPECT_LT(nl.lead, 400u);
+  // The list as a brute-force search finds it.
+  EXPECT_EQ(test::brute_force_contacts(wide), test::list_contacts(wide, nl));
+  // Tall: 9 rows, 12 layers. In layers, z slowest.
+  GrainState tall = overlapping_block(12);
+  NeighborList nl_tall;
+  rebuild(tall, nl_tall, scratch, true);
+  const auto t = cells_of_grains(tall, nl_tall);
+  EXPECT_TRUE(std::is_sorted(t.iz.begin(), t.iz.end()));
+  EXPECT_FALSE(std::is_sorted(t.iy.begin(), t.iy.end()));
+}
+
+// A pour into a box wider than its pile is tall (10 rows of cells, the
+// column a few grains high: the cells in sheets from the first build): the
+// list against brute force at every step.
+TEST(Neighbor, ListContactsEqualBruteForceInAWidePile) {
+  SimParams p = small_violent();
+  p.N = 300;
+  p.Lx = p.Ly = 12.0;
+  p.init_ke = 0.0;
+  p.phi_i = 0.3;
+  Simulation sim(p);
+  std::size_t max_contacts = 0;
+  for (int k = 0; k < 6000; ++k) {
+    if (k == 3000)
+      for (int q = 0; q < 80000; ++q) sim.step();
+    sim.step();
+    const auto brute = test::brute_force_contacts(sim.state());
+    ASSERT_EQ(brute, test::list_contacts(sim.state(), sim.neighbors())) << "at step " << sim.steps();
+    max_contacts = std::max(max_contacts, brute.size());
+  }
+  EXPECT_GT(max_contacts, 300u);
+  EXPECT_GT(sim.neighbors().builds, 10);
+  const auto c = cells_of_grains(sim.state(), sim.neighbors());
+  EXPECT_LT(*std::max_element(c.iz.begin(), c.iz.end()) + 1, 10) << "the pile is wider than tall";
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // The stall rule (engine/stall.hpp): a job whose kinetic energy stops falling
 // ends as stalled after stall_time, at a step known in advance; a restored
-// job stalls where an uninterrupted one does; a version-1 checkpoint (no
-// stall watch) is still read and starts its watch afresh.
+// job stalls where an uninterrupted one does; checkpoints of another
+// arithmetic revision, older formats among them, are not continued.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -169,10 +169,6 @@ TEST(Stall, CheckpointCarriesTheArithmeticRevisionAndAnotherIsRefused) {
   Simulation paused = paused_at(p, 5000);
   const std::string v3 = paused.checkpoint();
   EXPECT_EQ(checkpoint_arithmetic(v3), kArithmeticRevision);
-  // Version 2 (no revision field) is of revision 1, today's: it resumes.
-  const std::string v2 = blob_of(payload_of(v3), 2);
-  EXPECT_EQ(checkpoint_arithmetic(v2), 1u);
-  EXPECT_EQ(Simulation::restore(p, v2).state().x, paused.state().x);
   // Another revision's state is never continued.
   try {
     Simulation::restore(p, blob_of(payload_of(v3), 3, kArithmeticRevision + 1));
@@ -184,17 +180,23 @@ TEST(Stall, CheckpointCarriesTheArithmeticRevisionAndAnotherIsRefused) {
   }
 }
 
-TEST(Stall, VersionOneCheckpointIsReadAndItsWatchStartsAfresh) {
+TEST(Stall, VersionOneAndTwoCheckpointsAreOfRevisionOneAndNotContinued) {
+  // Formats 1 (a generator's state where the watch is now) and 2 (no
+  // revision field) were written by revision 1 (engine/arithmetic.hpp): their
+  // headers name it, and this engine, of revision 2, does not continue them.
+  ASSERT_EQ(kArithmeticRevision, 2u);
   const SimParams p = drifting();
-  Simulation paused = paused_at(p, 5000);
-  Simulation old = Simulation::restore(p, as_version_1(paused.checkpoint()));
-  EXPECT_EQ(old.steps(), 5000);
-  EXPECT_EQ(old.state().x, paused.state().x);
-  EXPECT_EQ(old.state().v, paused.state().v);
-  // The watch restarts at the first check after the restore (step 6000).
-  const RunResult r = old.run();
-  EXPECT_EQ(r.status, RunStatus::stalled);
-  EXPECT_EQ(r.steps, 15000);
+  const std::string v3 = paused_at(p, 5000).checkpoint();
+  for (const std::string& old : {as_version_1(v3), blob_of(payload_of(v3), 2)}) {
+    EXPECT_EQ(checkpoint_arithmetic(old), 1u);
+    try {
+      Simulation::restore(p, old);
+      ADD_FAILURE() << "a checkpoint of revision 1 restored";
+    } catch (const CheckpointError& e) {
+      EXPECT_NE(std::string(e.what()).find("arithmetic revision 1, this engine's is 2"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(Stall, CheckpointWithAnImpossibleWatchIsRejected) {
