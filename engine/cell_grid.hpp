@@ -21,7 +21,8 @@ namespace granstudy {
 // A grain's partners one cell up the slowest axis lie one layer (nx * ny
 // cells) or one sheet (nx * nz cells) on in memory, and the pair loop meets
 // them again that far later: a pile wider than it is tall keeps them in the
-// caches only in sheets (docs/performance.md "Cost against N").
+// caches only in sheets (docs/performance.md "Sheets"). The neighbor list
+// picks the order (neighbor.cpp, make_grid); every other grid is in layers.
 enum class CellOrder { layers, sheets };
 
 struct CellGrid {
@@ -32,10 +33,8 @@ struct CellGrid {
   // Cells of at least `width` over the periodic box and the heights
   // [zlo, zhi], at most `max_layers` layers in z (everything above the top
   // layer lands in it, which still neighbours the layer below).
-  static CellGrid covering(double Lx, double Ly, double zlo, double zhi, double width, double max_layers,
-                           CellOrder order = CellOrder::layers) {
+  static CellGrid covering(double Lx, double Ly, double zlo, double zhi, double width, double max_layers) {
     CellGrid g;
-    g.order = order;
     g.nx = std::max(1, static_cast<int>(std::floor(Lx / width)));
     g.ny = std::max(1, static_cast<int>(std::floor(Ly / width)));
     g.hx = Lx / g.nx;

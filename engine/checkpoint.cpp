@@ -1,6 +1,5 @@
 #include "engine/checkpoint.hpp"
 
-#include <array>
 #include <bit>
 #include <chrono>
 #include <cstring>
