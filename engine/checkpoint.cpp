@@ -3,6 +3,7 @@
 #include <bit>
 #include <chrono>
 #include <cstring>
+#include <stdexcept>
 #include <algorithm>
 #include <limits>
 #include <cmath>
@@ -144,6 +145,7 @@ struct CheckpointAccess {
     w.vec(s.x); w.vec(s.v); w.vec(s.omega); w.vec(s.f); w.vec(s.torque);
     w.vec(s.radius); w.vec(s.mass); w.vec(s.tag);
     const NeighborList& nl = sim.nl_;
+    if (nl.candidate_shear_ahead) throw std::logic_error("checkpoint: the list's history is behind (sync_history)");
     w.vec(nl.offset); w.vec(nl.partner); w.vec(nl.image_x); w.vec(nl.image_y);
     w.vec(nl.shear); w.vec(nl.x_at_build);
     w.pod(nl.builds);
@@ -167,6 +169,8 @@ struct CheckpointAccess {
     r.vec(nl.offset); r.vec(nl.partner); r.vec(nl.image_x); r.vec(nl.image_y);
     r.vec(nl.shear); r.vec(nl.x_at_build);
     nl.builds = r.pod<std::int64_t>();
+    nl.candidates_of_build = -1;  // (derived: chosen again, with their history copy)
+    nl.candidate_shear_loaded = nl.candidate_shear_ahead = false;
     const std::size_t n = s.x.size();
     if (s.v.size() != n || s.omega.size() != n || s.f.size() != n || s.torque.size() != n ||
         s.radius.size() != n || s.mass.size() != n || s.tag.size() != n || s.n_mobile > n ||

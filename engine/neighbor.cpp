@@ -63,6 +63,16 @@ bool needs_rebuild(const GrainState& s, const NeighborList& nl, SimdPath path, d
   return max_moved2(s, nl.x_at_build, path) > half_skin * half_skin;
 }
 
+void sync_history(NeighborList& nl) {
+  if (nl.candidate_shear_ahead) {
+    // (Candidates ascend in the list: one forward stream of stores.)
+    const std::size_t nc = nl.candidate.size();
+    for (std::size_t c = 0; c < nc; ++c) nl.shear[static_cast<std::size_t>(nl.candidate[c])] = nl.candidate_shear[c];
+    nl.candidate_shear_ahead = false;
+  }
+  nl.candidate_shear_loaded = false;
+}
+
 bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, std::optional<double> since_candidates2) {
   // A pair left out had a gap of at least contact_skin; it closes only once
   // its two grains have moved that far together, one of them half of it. The
@@ -70,8 +80,18 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
   ++nl.force_stages;
   const double half = 0.45 * nl.contact_skin;
   const bool fresh = candidates_fresh(s, nl);
-  if (fresh && (since_candidates2 ? *since_candidates2 : max_moved2(s, nl.x_at_candidates, path)) <= half * half)
+  const bool history = !nl.shear.empty();
+  if (fresh && (since_candidates2 ? *since_candidates2 : max_moved2(s, nl.x_at_candidates, path)) <= half * half) {
+    if (history && !nl.candidate_shear_loaded) {  // (the first force stage of a Simulation::step)
+      const std::size_t nc = nl.candidate.size();
+      nl.candidate_shear.resize(nc);
+      for (std::size_t c = 0; c < nc; ++c) nl.candidate_shear[c] = nl.shear[static_cast<std::size_t>(nl.candidate[c])];
+      nl.candidate_shear_loaded = true;
+    }
     return false;
+  }
+  // The old candidates' history back into the list before they are replaced.
+  sync_history(nl);
   if (fresh && nl.adapt_contact_skin && nl.contact_skin >= kContactSkin && nl.contact_skin <= kContactSkinMax) {
     // Chosen again because a grain moved contact_skin/2: how soon says how fast they move.
     const std::int64_t lasted = nl.force_stages - nl.force_stage_of_choice;
@@ -81,9 +101,9 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
   nl.force_stage_of_choice = nl.force_stages;
 
   const std::size_t n = s.n_mobile;
-  const bool history = !nl.shear.empty();
   nl.candidate_offset.assign(n + 1, 0);
   nl.candidate.clear();
+  nl.candidate_shear.clear();
   nl.candidate_partner.clear();
   nl.candidate_owner.clear();
   nl.candidate_shift_x.clear();
@@ -102,6 +122,7 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
         nl.candidate_owner.push_back(static_cast<std::int32_t>(i));
         nl.candidate_shift_x.push_back(shift_x);
         nl.candidate_shift_y.push_back(shift_y);
+        if (history) nl.candidate_shear.push_back(nl.shear[kk]);
       } else if (history) {
         nl.shear[kk] = Vec3{};  // open: forget s
       }
@@ -113,6 +134,8 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
                                                   : std::numeric_limits<double>::infinity();
   nl.candidates_of_build = nl.builds;
   nl.candidates_skin = nl.contact_skin;
+  nl.candidate_shear_loaded = history;
+  nl.candidate_shear_ahead = false;
   ++nl.candidate_choices;
   return true;
 }
@@ -248,6 +271,7 @@ std::size_t lead_distance(const NeighborList& nl, std::size_t n_mobile, std::vec
 }  // namespace
 
 void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
+  sync_history(nl);  // (the history is carried from the list's `shear`)
   // Wrap mobile grains into the periodic box. Positions are wrapped only here,
   // so the images stored in the list stay valid until the next build.
   for (std::size_t i = 0; i < s.n_mobile; ++i) {

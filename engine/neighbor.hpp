@@ -59,6 +59,16 @@ struct NeighborList {
   std::vector<std::int32_t> candidate_owner;  // the owner i of each candidate (flat detection, pair_loop.hpp)
   std::vector<double> candidate_shift_x, candidate_shift_y;
   std::vector<Vec3> x_at_candidates;
+  // The force stage's working copy of the candidates' tangential history,
+  // aligned with them, so that it reads and writes it in the candidates'
+  // stream, not at the list index (measured: docs/performance.md "Cost
+  // against N"). `shear` stays the history: between calls of
+  // Simulation::step, at a rebuild and at a choice it holds every pair's
+  // (sync_history). candidate_shear_ahead: a force stage has advanced the copy
+  // past `shear`; candidate_shear_loaded: the copy is the candidates' history.
+  std::vector<Vec3> candidate_shear;
+  bool candidate_shear_loaded = false;
+  bool candidate_shear_ahead = false;
   // How far the grains had moved from x_at_build when the candidates were
   // chosen (the largest displacement): with the displacement since the choice
   // it bounds every displacement since the build (needs_rebuild).
@@ -113,6 +123,12 @@ double moved2_since_candidates(const GrainState& s, const NeighborList& nl, Simd
 // Above it, the pass decides. Either way the same answer.
 bool needs_rebuild(const GrainState& s, const NeighborList& nl, SimdPath path = SimdPath::sse2,
                    double since_candidates2 = std::numeric_limits<double>::infinity());
+
+// The candidates' tangential history written back into the list's `shear`
+// where a force stage advanced it (NeighborList::candidate_shear), so that
+// `shear` holds every pair's; the copy is loaded again at the next force
+// stage. Call before reading or writing `shear` outside Simulation::step.
+void sync_history(NeighborList& nl);
 
 // Choose the contact candidates again when the list was rebuilt since, or a
 // grain has moved close to contact_skin/2 since they were chosen. A listed pair

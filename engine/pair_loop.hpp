@@ -14,7 +14,9 @@
 //   2. force law: the kernel over the whole batch;
 //   3. scatter: `visit` sees each contact, in list order (the force stage adds
 //      forces and torques; measurements record them); the new history goes
-//      back into the list.
+//      back where it was read: in the force stage the candidates' copy
+//      (NeighborList::candidate_shear), which it reads and writes in the
+//      candidates' order, else the list.
 // The order of every floating-point operation is the order of a plain loop
 // over the list, so batching changes no bit of any result.
 #pragma once
@@ -22,6 +24,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <type_traits>
 
 #include "engine/contact_kernels.hpp"
@@ -58,7 +61,9 @@ namespace detail {
 
 // Candidates: the force stage, which tests only the list's contact candidates
 // (neighbor.hpp); the others (measurements) test every listed pair.
-// Returns how many pairs touched.
+// `shear`: the history it advances, indexed as the tested pairs (the
+// candidates' copy in the force stage, the list's otherwise). Returns how
+// many pairs touched.
 // Turn: called with the first owner not yet done after each batch's scatter
 // (owners ascend and partners follow them, so those before it are done) and
 // with n_mobile at the end.
@@ -83,7 +88,6 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
   // The pairs of owner i: row[i] to row[i+1] of the candidates, or of the list.
   const std::int32_t* __restrict row = Candidates ? nl.candidate_offset.data() : nl.offset.data();
   const std::int32_t* __restrict candidate = nl.candidate.data();
-  const auto pair_at = [&](std::int32_t c) { return Candidates ? candidate[c] : c; };
   // The partner and image of tested pair c: a candidate carries them (in one
   // stream), a listed pair has them in the list.
   const std::int32_t* __restrict partner = Candidates ? nl.candidate_partner.data() : nl.partner.data();
@@ -91,7 +95,9 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
   const std::int8_t* __restrict imy = nl.image_y.data();
   const double* __restrict shift_x = nl.candidate_shift_x.data();
   const double* __restrict shift_y = nl.candidate_shift_y.data();
-  const Vec3* history = Tangential ? nl.shear.data() : nullptr;
+  // A tested pair's history: at its candidate c, or at its list index. The
+  // loop carries that index as k; a visitor that takes the pair gets its list index.
+  const Vec3* history = Tangential ? (Candidates ? nl.candidate_shear.data() : nl.shear.data()) : nullptr;
 
   // (Copies, so that they stay in registers across the batch's stores.)
   const double radius_u = u.radius, mass_u = u.mass;
@@ -113,7 +119,7 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
       if constexpr (KeepPair) {
         const auto k = static_cast<std::size_t>(b.pair[t]);
         if constexpr (Tangential && UpdateHistory) shear[k] = b.shear(t);
-        if constexpr (VisitorTakesPair) visit(i, j, k, b.input(t), b.force(t));
+        if constexpr (VisitorTakesPair) visit(i, j, Candidates ? static_cast<std::size_t>(candidate[k]) : k, b.input(t), b.force(t));
         else visit(i, j, b.input(t), b.force(t));
       } else {
         visit(i, j, b.input(t), b.force(t));
@@ -242,7 +248,7 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
       for (auto c = c0; c < c1; ++c) {
         const auto cc = static_cast<std::size_t>(c);
         const auto i = static_cast<std::size_t>(owner[c]);
-        const std::int32_t k = KeepPair ? candidate[c] : 0;
+        const std::int32_t k = KeepPair ? c : 0;
         const auto j = static_cast<std::size_t>(partner[c]);
         const Vec3 xi = x[i];
         const Vec3 del{xi.x - x[j].x - shift_x[cc], xi.y - x[j].y - shift_y[cc], xi.z - x[j].z};
@@ -278,7 +284,7 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
         const auto c1 = std::min(c0 + chunk, row[i + 1]);
         int nt = 0, no = 0;
         for (auto c = c0; c < c1; ++c) {
-          const std::int32_t k = KeepPair ? pair_at(c) : 0;
+          const std::int32_t k = KeepPair ? c : 0;
           const auto j = static_cast<std::size_t>(partner[c]);
           const Vec3 del = separation(c, j);
           const double rsq = norm2(del), radsum = contact_distance(j);
@@ -288,7 +294,7 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
       }
     } else {
       for (auto c = row[i]; c < row[i + 1]; ++c) {
-        const std::int32_t k = KeepPair ? pair_at(c) : 0;
+        const std::int32_t k = KeepPair ? c : 0;
         const auto j = static_cast<std::size_t>(partner[c]);
         const Vec3 del = separation(c, j);
         const double rsq = norm2(del), radsum = contact_distance(j);
@@ -339,7 +345,11 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
   choice.simd = fs.simd;
   choice.uniform = fs.uniform.on && opt.update_history && !opt.magnitudes;
   const ContactKernel kernel = contact_kernel(choice);
-  Vec3* shear = nl.shear.data();
+  // The force stage advances the candidates' copy of the history (loaded by
+  // refresh_candidates); every other loop reads and writes the list's.
+  if (!opt.candidates) sync_history(nl);
+  Vec3* shear = opt.candidates ? nl.candidate_shear.data() : nl.shear.data();
+  if (opt.candidates && opt.update_history && fs.tangential) nl.candidate_shear_ahead = true;
   const UniformGrains& u = fs.uniform;
   const ContactParams& cp = fs.contact;
   // The force stage of the paper's monodisperse scenes takes the constant
@@ -374,9 +384,12 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
   }
 }
 
-// Read-only: the contacts of the current state, the list left untouched.
+// Read-only: the contacts of the current state, the list left untouched. Its
+// history must be the list's (sync_history; so it is between Simulation::step calls).
 template <class Visitor>
 void for_each_contact(const GrainState& s, const NeighborList& nl, const ForceSettings& fs, Visitor&& visit) {
+  if (nl.candidate_shear_ahead)
+    throw std::logic_error("for_each_contact: the list's history is behind its candidates' (sync_history first)");
   KernelChoice choice;
   choice.law = fs.law;
   choice.tangential = fs.tangential;

@@ -140,6 +140,10 @@ void Simulation::advance(std::int64_t n) {
       sums_zero = false;
     }
   }
+  // Between steps the list holds every pair's history (neighbor.hpp,
+  // candidate_shear): what measurements, checkpoints and tests read.
+  sync_history(nl_);
+  clock.lap(Stage::force_scatter);
 }
 
 double Simulation::ke_per_grain() const { return granstudy::ke_per_grain(state_, force_.tangential); }

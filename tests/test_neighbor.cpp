@@ -7,9 +7,11 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "engine/cell_grid.hpp"
+#include "engine/pair_loop.hpp"
 #include "helpers.hpp"
 
 namespace granstudy {
@@ -132,6 +134,46 @@ PouredList poured_list(int steps) {
   Simulation sim(p);
   for (int k = 0; k < steps; ++k) sim.step();
   return {sim.state(), sim.neighbors()};
+}
+
+TEST(Neighbor, TheForceStagesHistoryCopyGoesBackToTheList) {
+  // The force stage advances the candidates' copy of the history
+  // (NeighborList::candidate_shear); sync_history writes it back at the
+  // candidates' list indices, and a history written into the list afterwards
+  // is the one the next force stage reads.
+  SimParams p = small_violent();
+  p.init_ke = 0.0;
+  Simulation sim(p);
+  sim.step(60000);  // (settling: most contacts carry history)
+  GrainState s = sim.state();
+  NeighborList nl = sim.neighbors();
+  const ForceSettings fs = sim.force_settings();
+  ASSERT_FALSE(nl.candidate_shear_ahead) << "Simulation::step ends with the list holding the history";
+  for (int k = 0; k < 3; ++k) compute_forces(s, nl, fs);
+  ASSERT_TRUE(nl.candidate_shear_ahead);
+  const auto count = [](std::size_t i, std::size_t, const ContactInput&, const ContactForce&) { (void)i; };
+  EXPECT_THROW(for_each_contact(s, std::as_const(nl), fs, count), std::logic_error) << "a read of a stale list";
+  const std::vector<Vec3> copy = nl.candidate_shear;
+  sync_history(nl);
+  EXPECT_FALSE(nl.candidate_shear_ahead);
+  std::size_t nonzero = 0;
+  for (std::size_t c = 0; c < nl.candidate.size(); ++c) {
+    ASSERT_EQ(nl.shear[static_cast<std::size_t>(nl.candidate[c])], copy[c]);
+    nonzero += copy[c] == Vec3{} ? 0 : 1;
+  }
+  EXPECT_GT(nonzero, 200u) << "the pile's contacts carry history";
+  // A history written into the list now: the next stage reads it, as a
+  // list whose candidates are chosen afresh does (any skin, the same bits).
+  for (std::size_t k = 0; k < nl.pairs(); ++k)
+    if (nl.shear[k] != Vec3{}) nl.shear[k] = 1.5 * nl.shear[k];
+  GrainState s_fresh = s;
+  NeighborList nl_fresh = nl;
+  nl_fresh.contact_skin *= 2.0;
+  compute_forces(s, nl, fs, nullptr, std::nullopt, History::hold);
+  compute_forces(s_fresh, nl_fresh, fs, nullptr, std::nullopt, History::hold);
+  EXPECT_GT(nl_fresh.candidate_choices, nl.candidate_choices) << "chosen afresh";
+  EXPECT_EQ(s.f, s_fresh.f);
+  EXPECT_EQ(s.torque, s_fresh.torque);
 }
 
 TEST(Neighbor, ContactCandidatesForgetTheHistoryOfPairsLeftOut) {

@@ -33,6 +33,7 @@ struct Engine {
     if (needs_rebuild(s, nl, fs.simd)) rebuild(s, nl, scratch, true);
     compute_forces(s, nl, fs);
     final_integrate(s, dt, rotation, fs.simd, fs.uniform);
+    sync_history(nl);  // (as Simulation::step ends: the list holds the history)
   }
 };
 
