@@ -288,7 +288,7 @@ std::size_t array_bytes(const Simulation& sim) {
   const NeighborList& nl = sim.neighbors();
   add(nl.offset); add(nl.partner); add(nl.image_x); add(nl.image_y); add(nl.shear); add(nl.x_at_build);
   add(nl.candidate_offset); add(nl.candidate); add(nl.candidate_partner); add(nl.candidate_owner);
-  add(nl.candidate_shift_x); add(nl.candidate_shift_y); add(nl.x_at_candidates);
+  add(nl.candidate_shift_x); add(nl.candidate_shift_y); add(nl.candidate_shear); add(nl.x_at_candidates);
   return b;
 }
 
