@@ -47,6 +47,31 @@ void sum_contacts(GrainState& s, NeighborList& nl, const ForceSettings& fs, cons
 
 }  // namespace
 
+Detection DetectionTrial::way() const {
+  if (!timing()) return kept_;
+  return (step_in_trial_ / kTrialBlock) % 2 == 0 ? Detection::one_pass : Detection::flat;
+}
+
+void DetectionTrial::took(double seconds, bool counted) {
+  if (!timing()) {
+    ++since_trial_;
+    return;
+  }
+  const int arm = (step_in_trial_ / kTrialBlock) % 2;
+  if (counted && step_in_trial_ % kTrialBlock >= kTrialWarm) {
+    seconds_[arm] += seconds;
+    ++counted_[arm];
+  }
+  if (++step_in_trial_ < kSteps) return;
+  if (counted_[0] > 0 && counted_[1] > 0)
+    kept_ = seconds_[0] / counted_[0] < seconds_[1] / counted_[1] ? Detection::one_pass : Detection::flat;
+  ++trials_;
+  since_trial_ = 0;
+  step_in_trial_ = 0;
+  seconds_[0] = seconds_[1] = 0.0;
+  counted_[0] = counted_[1] = 0;
+}
+
 void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, StageProfile* profile,
                     std::optional<double> since_candidates2, History history, StepTurn* turn) {
   StageClock clock(profile);

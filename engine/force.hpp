@@ -2,6 +2,7 @@
 // neighbor list with the contact law's kernel, add gravity.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 
 #include "engine/contact.hpp"
@@ -18,8 +19,9 @@ namespace granstudy {
 // tested pairs; two branch-free passes over each owner's; or `flat`, the two
 // passes over chunks of all contact candidates at once, each with its owner
 // (the force stage only; elsewhere flat means two passes per owner).
-// `automatic`: in the force stage flat for more than kFlatPairs candidates
-// (kFlatPairsFrictionless without friction), else one pass; elsewhere two
+// `automatic`: in the force stage, for more than kFlatPairs candidates
+// (kFlatPairsFrictionless without friction), the faster of flat and one pass
+// as timed in the run (DetectionTrial), else one pass; elsewhere two
 // passes per owner for more than kTwoPassPairs tested pairs of which more
 // than kTwoPassOpen are open, else one pass.
 enum class Detection { automatic, one_pass, two_pass, flat };
@@ -36,6 +38,40 @@ constexpr std::size_t kFlatPairsFrictionless = 22000;
 constexpr std::size_t kTwoPassPairs = 22000;
 constexpr double kTwoPassOpen = 0.3;
 
+// Past the thresholds either way may be the faster one: flat on a poured
+// pile, whose touching pattern no predictor holds, one pass on a pile whose
+// pattern repeats (tiled copies of one pile: docs/performance.md "Cost
+// against N"), and where the crossing lies depends on the CPU. So automatic
+// detection times both in the run itself: every kTrialEvery steps, four
+// blocks of kTrialBlock steps (one pass, flat, one pass, flat), the first
+// kTrialWarm of each block not counted (the predictor and the caches
+// settling in), and keeps the way of the lower mean step time until the
+// next trial. Only the speed depends on it: every way gives the same bits.
+inline constexpr std::int64_t kTrialEvery = 2000;
+inline constexpr int kTrialBlock = 6, kTrialWarm = 2;
+
+class DetectionTrial {
+ public:
+  // The way the next force stage runs past the thresholds.
+  Detection way() const;
+  // The step just taken: its seconds, and whether it may be counted (a
+  // rebuild's step is not).
+  void took(double seconds, bool counted);
+  // Whether the next step is timed.
+  bool timing() const { return since_trial_ >= kTrialEvery; }
+  Detection kept() const { return kept_; }
+  std::int64_t trials() const { return trials_; }
+
+ private:
+  static constexpr int kSteps = 4 * kTrialBlock;
+  std::int64_t since_trial_ = kTrialEvery;  // (the first trial at the first step)
+  int step_in_trial_ = 0;
+  double seconds_[2] = {0.0, 0.0};  // one pass, flat
+  int counted_[2] = {0, 0};
+  Detection kept_ = Detection::flat;
+  std::int64_t trials_ = 0;
+};
+
 struct ForceSettings {
   ContactParams contact;
   ContactLaw law = ContactLaw::hooke;
@@ -50,6 +86,9 @@ struct ForceSettings {
   UniformGrains uniform;           // set from the state by Simulation (off: per-grain radii and masses)
   // How contact detection runs (pair_loop.hpp); every choice gives the same bits.
   Detection detection = Detection::automatic;
+  // The way automatic detection takes in the force stage past the
+  // thresholds (one_pass or flat: DetectionTrial's, set by Simulation).
+  Detection past_threshold = Detection::flat;
 };
 
 // What the force stage does to the tangential history: advance it by the

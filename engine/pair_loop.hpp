@@ -311,15 +311,16 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
 
 }  // namespace detail
 
-// How contact detection runs (force.hpp, Detection): flat pays in the force
-// stage past kFlatPairs candidates (kFlatPairsFrictionless without friction); two passes per owner elsewhere where a
+// How contact detection runs (force.hpp, Detection): in the force stage past
+// kFlatPairs candidates (kFlatPairsFrictionless without friction) the way the
+// run's trial timed faster (ForceSettings::past_threshold); two passes per owner elsewhere where a
 // long list (kTwoPassPairs) has many open pairs (kTwoPassOpen, from the last
 // force stage's count). Every way gives the same bits.
 inline Detection chosen_detection(const ForceSettings& fs, const NeighborList& nl, bool candidates) {
   if (fs.detection == Detection::flat) return candidates ? Detection::flat : Detection::two_pass;
   if (fs.detection != Detection::automatic) return fs.detection;
   if (candidates)
-    return nl.candidate.size() > (fs.tangential ? kFlatPairs : kFlatPairsFrictionless) ? Detection::flat
+    return nl.candidate.size() > (fs.tangential ? kFlatPairs : kFlatPairsFrictionless) ? fs.past_threshold
                                                                                        : Detection::one_pass;
   const std::size_t tested = nl.pairs();
   const double open = tested > 0 ? 1.0 - static_cast<double>(nl.touching) / static_cast<double>(tested) : 0.0;

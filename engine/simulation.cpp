@@ -114,6 +114,18 @@ void Simulation::advance(std::int64_t n) {
     }
     if (step_ + 1 == flow_steps_) set_incline();  // the flow stage ends with this step's force
     const std::optional<double> since = rebuild_now ? std::nullopt : std::optional<double>(moved2);
+    // Past the thresholds automatic detection takes the way its trial timed
+    // (force.hpp, DetectionTrial); the force stage of a trial step is timed.
+    const bool tried = force_.detection == Detection::automatic &&
+                       nl_.candidate.size() > (tangential ? kFlatPairs : kFlatPairsFrictionless);
+    const bool timed = tried && detection_trial_.timing();
+    if (tried) force_.past_threshold = detection_trial_.way();
+    const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+    const auto trial_took = [&] {
+      if (tried)
+        detection_trial_.took(timed ? std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() : 0.0,
+                              !rebuild_now);
+    };
     if (k + 1 < n && fold_steps_) {
       StepTurn turn;
       turn.dt = dt;
@@ -122,6 +134,7 @@ void Simulation::advance(std::int64_t n) {
       turn.uniform = force_.uniform;
       turn.mobile_sums_zero = sums_zero;
       compute_forces(state_, nl_, force_, profile_, since, History::advance, &turn);
+      trial_took();
       moved2 = turn.moved2;
       sums_zero = true;
       ++step_;
@@ -129,6 +142,7 @@ void Simulation::advance(std::int64_t n) {
       continue;
     }
     compute_forces(state_, nl_, force_, profile_, since);
+    trial_took();
     clock = StageClock(profile_);
     final_integrate(state_, dt, tangential, force_.simd, force_.uniform);
     clock.lap(Stage::integration);

@@ -92,6 +92,8 @@ class Simulation {
   // How contact detection runs (force.hpp; automatic by default). Every
   // choice gives the same bits: a benchmark's switch, to measure the choice.
   void set_detection(Detection d) { force_.detection = d; }
+  // Automatic detection's timed choice past the thresholds (force.hpp).
+  const DetectionTrial& detection_trial() const { return detection_trial_; }
   // Fold the turn between steps into the force stage (the default) or run
   // it as passes of its own: the same bits, a benchmark's switch.
   void set_fold_steps(bool on) { fold_steps_ = on; }
@@ -119,6 +121,7 @@ class Simulation {
   NeighborList nl_;
   NeighborScratch scratch_;
   ForceSettings force_;
+  DetectionTrial detection_trial_;
   StallWatch stall_;
   std::int64_t step_ = 0;
   std::int64_t flow_steps_ = 0;  // the flow stage's steps (SimParams::flow_steps)

@@ -26,14 +26,16 @@ struct Engine {
   NeighborScratch scratch;
   ForceSettings fs;
   // The stages of Simulation::step, with the shortcuts chosen by the test.
-  void step(bool rotation) {
+  // sync: end as Simulation::step does, the list holding the history; else
+  // the force stages' copy carries it on (neighbor.hpp, sync_history).
+  void step(bool rotation, bool sync = true) {
     const FlushSubnormals fp;
     const double dt = fs.contact.dt;
     initial_integrate(s, dt, rotation, fs.simd, fs.uniform);
     if (needs_rebuild(s, nl, fs.simd)) rebuild(s, nl, scratch, true);
     compute_forces(s, nl, fs);
     final_integrate(s, dt, rotation, fs.simd, fs.uniform);
-    sync_history(nl);  // (as Simulation::step ends: the list holds the history)
+    if (sync) sync_history(nl);
   }
 };
 
@@ -121,6 +123,54 @@ TEST(Shortcuts, TwoPassDetectionGivesTheOnePassBits) {
   }
 }
 
+TEST(Shortcuts, DetectionTrialKeepsTheFasterWay) {
+  // Four blocks (one pass, flat, one pass, flat), the first kTrialWarm steps
+  // of each and the uncounted ones left out; the faster way kept until the
+  // next trial, kTrialEvery steps on.
+  DetectionTrial trial;
+  // One trial: seconds per step of each way, a warm step's and an uncounted one's.
+  const auto run_trial = [&](double one_pass, double flat, double warm, double uncounted) {
+    ASSERT_TRUE(trial.timing());
+    for (int block = 0; block < 4; ++block)
+      for (int k = 0; k < kTrialBlock; ++k) {
+        const Detection way = trial.way();
+        ASSERT_EQ(way, block % 2 == 0 ? Detection::one_pass : Detection::flat) << "block " << block;
+        if (k < kTrialWarm) trial.took(warm, true);
+        else if (k == kTrialWarm) trial.took(uncounted, false);
+        else trial.took(way == Detection::one_pass ? one_pass : flat, true);
+      }
+  };
+  run_trial(1.0, 2.0, 100.0, 100.0);  // one pass twice as fast; its warm steps slow, a rebuild's slower
+  EXPECT_EQ(trial.trials(), 1);
+  EXPECT_EQ(trial.kept(), Detection::one_pass);
+  for (std::int64_t k = 0; k < kTrialEvery; ++k) {
+    ASSERT_FALSE(trial.timing());
+    ASSERT_EQ(trial.way(), Detection::one_pass);
+    trial.took(5.0, true);  // (untimed steps count nothing)
+  }
+  run_trial(2.0, 1.5, 0.0, 0.0);
+  EXPECT_EQ(trial.trials(), 2);
+  EXPECT_EQ(trial.kept(), Detection::flat);
+  EXPECT_EQ(trial.way(), Detection::flat);
+}
+
+TEST(Shortcuts, DetectionSwitchedEveryFewStepsGivesTheOnePassBits) {
+  // What a trial does to a run: the way changes between force stages, the
+  // candidates' history copy (NeighborList::candidate_shear) carried across.
+  for (const Case& c : kCases) {
+    Engine one = poured(c.mu, c.law, c.gamma_t);
+    Engine switched = one;
+    one.fs.detection = Detection::one_pass;
+    for (int k = 0; k < 2000; ++k) {
+      switched.fs.detection = (k / 3) % 2 == 0 ? Detection::flat : Detection::one_pass;
+      one.step(one.fs.tangential);
+      switched.step(switched.fs.tangential, false);
+    }
+    sync_history(switched.nl);
+    expect_same(one, switched, c.name);
+  }
+}
+
 TEST(Shortcuts, FlatDetectionIsChosenPastTheThresholds) {
   // automatic: one branchy pass for the candidates of a small pile, flat
   // passes past kFlatPairs (kFlatPairsFrictionless without friction); the
@@ -138,6 +188,9 @@ TEST(Shortcuts, FlatDetectionIsChosenPastTheThresholds) {
   nl.candidate.resize(kFlatPairsFrictionless + 1);
   EXPECT_EQ(chosen_detection(fs, nl, true), Detection::flat);
   EXPECT_NE(chosen_detection(fs, nl, false), Detection::flat);
+  fs.past_threshold = Detection::one_pass;  // what the trial kept (DetectionTrial)
+  EXPECT_EQ(chosen_detection(fs, nl, true), Detection::one_pass);
+  fs.past_threshold = Detection::flat;
   fs.detection = Detection::flat;
   EXPECT_EQ(chosen_detection(fs, nl, false), Detection::two_pass);
 }
