@@ -90,8 +90,6 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
     }
     return false;
   }
-  // The old candidates' history back into the list before they are replaced.
-  sync_history(nl);
   if (fresh && nl.adapt_contact_skin && nl.contact_skin >= kContactSkin && nl.contact_skin <= kContactSkinMax) {
     // Chosen again because a grain moved contact_skin/2: how soon says how fast they move.
     const std::int64_t lasted = nl.force_stages - nl.force_stage_of_choice;
@@ -101,6 +99,18 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
   nl.force_stage_of_choice = nl.force_stages;
 
   const std::size_t n = s.n_mobile;
+  // Each listed pair's history as it stands: an old candidate's in the copy
+  // when a force stage advanced it (candidate_shear_ahead), else the list's.
+  // The old candidates and their copy are kept aside for the walk (swapped:
+  // no copy, no allocation), so that no pass writes the copy back first.
+  const bool from_copy = history && nl.candidate_shear_ahead;
+  if (from_copy) {
+    std::swap(nl.candidate, nl.candidate_before);
+    std::swap(nl.candidate_shear, nl.candidate_shear_before);
+  }
+  const std::int32_t* before = nl.candidate_before.data();
+  const std::size_t n_before = from_copy ? nl.candidate_before.size() : 0;
+  std::size_t next_before = 0;  // (both ascend in the list)
   nl.candidate_offset.assign(n + 1, 0);
   nl.candidate.clear();
   nl.candidate_shear.clear();
@@ -116,13 +126,16 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
       const double shift_x = nl.image_x[kk] * s.Lx, shift_y = nl.image_y[kk] * s.Ly;
       const Vec3 del{xi.x - s.x[j].x - shift_x, xi.y - s.x[j].y - shift_y, xi.z - s.x[j].z};
       const double reach = s.radius[i] + s.radius[j] + nl.contact_skin;
+      const bool was = next_before < n_before && before[next_before] == k;
+      const Vec3 s_now = !history ? Vec3{} : (was ? nl.candidate_shear_before[next_before] : nl.shear[kk]);
+      next_before += was ? 1 : 0;
       if (norm2(del) < reach * reach) {
         nl.candidate.push_back(k);
         nl.candidate_partner.push_back(nl.partner[kk]);
         nl.candidate_owner.push_back(static_cast<std::int32_t>(i));
         nl.candidate_shift_x.push_back(shift_x);
         nl.candidate_shift_y.push_back(shift_y);
-        if (history) nl.candidate_shear.push_back(nl.shear[kk]);
+        if (history) nl.candidate_shear.push_back(s_now);  // (the list's stays behind: ahead, below)
       } else if (history) {
         nl.shear[kk] = Vec3{};  // open: forget s
       }
@@ -135,7 +148,7 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
   nl.candidates_of_build = nl.builds;
   nl.candidates_skin = nl.contact_skin;
   nl.candidate_shear_loaded = history;
-  nl.candidate_shear_ahead = false;
+  nl.candidate_shear_ahead = from_copy;  // (the list's history of a candidate is older than the copy's)
   ++nl.candidate_choices;
   return true;
 }

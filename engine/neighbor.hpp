@@ -69,6 +69,8 @@ struct NeighborList {
   std::vector<Vec3> candidate_shear;
   bool candidate_shear_loaded = false;
   bool candidate_shear_ahead = false;
+  std::vector<std::int32_t> candidate_before;  // the choice's scratch: the candidates and copy it replaces
+  std::vector<Vec3> candidate_shear_before;
   // How far the grains had moved from x_at_build when the candidates were
   // chosen (the largest displacement): with the displacement since the choice
   // it bounds every displacement since the build (needs_rebuild).
