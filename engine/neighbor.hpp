@@ -63,9 +63,11 @@ struct NeighborList {
   // aligned with them, so that it reads and writes it in the candidates'
   // stream, not at the list index (measured: docs/performance.md "Cost
   // against N"). `shear` stays the history: between calls of
-  // Simulation::step, at a rebuild and at a choice it holds every pair's
-  // (sync_history). candidate_shear_ahead: a force stage has advanced the copy
-  // past `shear`; candidate_shear_loaded: the copy is the candidates' history.
+  // Simulation::step and at a rebuild it holds every pair's (sync_history); a
+  // choice reads an old candidate's from the copy as it walks the list.
+  // candidate_shear_ahead: the copy is ahead of `shear` (a force stage
+  // advanced it, or a choice took it over); candidate_shear_loaded: the copy
+  // is the candidates' history.
   std::vector<Vec3> candidate_shear;
   bool candidate_shear_loaded = false;
   bool candidate_shear_ahead = false;
