@@ -126,8 +126,8 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
       const double shift_x = nl.image_x[kk] * s.Lx, shift_y = nl.image_y[kk] * s.Ly;
       const Vec3 del{xi.x - s.x[j].x - shift_x, xi.y - s.x[j].y - shift_y, xi.z - s.x[j].z};
       const double reach = s.radius[i] + s.radius[j] + nl.contact_skin;
-      const bool was = next_before < n_before && before[next_before] == k;
-      const Vec3 s_now = !history ? Vec3{} : (was ? nl.candidate_shear_before[next_before] : nl.shear[kk]);
+      const bool was = next_before < n_before && before[next_before] == k;  // an old candidate, its history in the copy
+      const std::size_t at_before = next_before;
       next_before += was ? 1 : 0;
       if (norm2(del) < reach * reach) {
         nl.candidate.push_back(k);
@@ -135,7 +135,8 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
         nl.candidate_owner.push_back(static_cast<std::int32_t>(i));
         nl.candidate_shift_x.push_back(shift_x);
         nl.candidate_shift_y.push_back(shift_y);
-        if (history) nl.candidate_shear.push_back(s_now);  // (the list's stays behind: ahead, below)
+        // (The list's entry stays behind the copy: candidate_shear_ahead, below.)
+        if (history) nl.candidate_shear.push_back(was ? nl.candidate_shear_before[at_before] : nl.shear[kk]);
       } else if (history) {
         nl.shear[kk] = Vec3{};  // open: forget s
       }

@@ -119,7 +119,8 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
       if constexpr (KeepPair) {
         const auto k = static_cast<std::size_t>(b.pair[t]);
         if constexpr (Tangential && UpdateHistory) shear[k] = b.shear(t);
-        if constexpr (VisitorTakesPair) visit(i, j, Candidates ? static_cast<std::size_t>(candidate[k]) : k, b.input(t), b.force(t));
+        if constexpr (VisitorTakesPair)
+          visit(i, j, Candidates ? static_cast<std::size_t>(candidate[k]) : k, b.input(t), b.force(t));
         else visit(i, j, b.input(t), b.force(t));
       } else {
         visit(i, j, b.input(t), b.force(t));
