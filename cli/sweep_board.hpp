@@ -6,6 +6,7 @@
 #pragma once
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <mutex>
 #include <string>
@@ -39,7 +40,7 @@ class SweepBoard final : public runner::SweepProgress {
     std::string job_id, label;
     std::int64_t step = 0;
     double ke = 0, ke_stop = 0, steps_per_s = 0;
-    double eta_s = 0;
+    double eta_s = NAN;  // none before the trend has five checks (a resumed job's first lines too)
     std::int64_t flow_steps_left = 0;  // RunProgress::flow_steps_left at the last check
     runner::KeTrend trend;
   };

@@ -16,9 +16,10 @@ function(granstudy_layer_rules)
   set(GS_ALLOW_granstudy_runner  "granstudy_engine;granstudy_common;granstudy_study;granstudy_db;SQLite::SQLite3;TBB::tbb;Threads::Threads" PARENT_SCOPE)
   set(GS_ALLOW_granstudy-bench   "granstudy_engine;granstudy_cli_args" PARENT_SCOPE)
   set(GS_ALLOW_granstudy_cli_args "granstudy_engine" PARENT_SCOPE)
+  set(GS_ALLOW_granstudy_cli_board "granstudy_engine;granstudy_common;granstudy_study;granstudy_db;granstudy_runner;SQLite::SQLite3;TBB::tbb;Threads::Threads" PARENT_SCOPE)
   # What counts as a layer: a link to anything else (nlohmann_json, the
   # warning and option targets) is not policed.
-  set(GS_LAYERS "granstudy_engine;granstudy_common;granstudy_study;granstudy_db;granstudy_figures;granstudy_report;granstudy_runner;granstudy_cli_args;TBB::tbb;Eigen3::Eigen;SQLite::SQLite3;Threads::Threads" PARENT_SCOPE)
+  set(GS_LAYERS "granstudy_engine;granstudy_common;granstudy_study;granstudy_db;granstudy_figures;granstudy_report;granstudy_runner;granstudy_cli_args;granstudy_cli_board;TBB::tbb;Eigen3::Eigen;SQLite::SQLite3;Threads::Threads" PARENT_SCOPE)
 endfunction()
 
 # The name a link item stands for: aliases resolved, $<LINK_ONLY:x> unwrapped.
@@ -78,7 +79,7 @@ function(granstudy_check_layers)
   granstudy_layer_rules()
   set(broken "")
   foreach(var IN ITEMS granstudy_engine granstudy_common granstudy_study granstudy_db granstudy_figures granstudy_report
-                       granstudy_runner granstudy_cli_args granstudy-bench)
+                       granstudy_runner granstudy_cli_args granstudy_cli_board granstudy-bench)
     if(NOT TARGET "${var}")
       continue()
     endif()

@@ -18,8 +18,9 @@ add_executable(granstudy_tests
   test_stall.cpp
   test_energy.cpp
   test_lammps_reference.cpp
-  test_report.cpp)
-target_link_libraries(granstudy_tests PRIVATE granstudy::engine granstudy::db granstudy::study granstudy::runner granstudy::figures
+  test_report.cpp
+  test_sweep_board.cpp)
+target_link_libraries(granstudy_tests PRIVATE granstudy::cli_board granstudy::engine granstudy::db granstudy::study granstudy::runner granstudy::figures
   granstudy::report granstudy::warnings GTest::gtest_main)
 target_compile_definitions(granstudy_tests PRIVATE GRANSTUDY_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(granstudy_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
