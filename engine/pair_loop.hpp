@@ -37,6 +37,13 @@ namespace granstudy {
 // median reach falls short of the pairs that reach furthest; measured at
 // N = 98,000: docs/performance.md "Cost against N").
 constexpr std::size_t kLeadAhead = 256;
+// How far ahead flat detection asks for the candidates' own streams (owner,
+// partner, image shifts, history copy), in candidates. Sequential as they
+// are, the hardware leaves them late in a pile past the caches, where a
+// dozen arrays stream at once: asking ahead gained 10 % at N = 512,000 with
+// friction, 3 % without, 1 % on the poured 98,000 (128 to 512 alike;
+// docs/performance.md "Cost against N"). From kLeadGrains on, as the lead.
+constexpr std::int32_t kStreamAhead = 256;
 
 struct PairLoopOptions {
   bool update_history = true;       // false: read-only, the list's history is left as it is
@@ -244,6 +251,19 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
             __builtin_prefetch(&tsum[q], 1);
           }
         }
+      }
+      if (nl.lead != 0 && c0 + kStreamAhead + chunk <= nc) {
+        const auto a = static_cast<std::size_t>(c0 + kStreamAhead);  // (one chunk, kStreamAhead on)
+        __builtin_prefetch(&owner[a]);
+        __builtin_prefetch(&owner[a + 16]);
+        __builtin_prefetch(&partner[a]);
+        __builtin_prefetch(&partner[a + 16]);
+        for (std::size_t q = 0; q < chunk; q += 8) {
+          __builtin_prefetch(&shift_x[a + q]);
+          __builtin_prefetch(&shift_y[a + q]);
+        }
+        if constexpr (Tangential)
+          for (std::size_t q = 0; q < 3 * chunk; q += 8) __builtin_prefetch(&history[a + q / 3], 1);
       }
       int nt = 0, no = 0;
       for (auto c = c0; c < c1; ++c) {
