@@ -12,6 +12,19 @@ namespace granstudy {
 
 namespace {
 
+// The builder's arrays grow with room to spare, a quarter more than asked:
+// a later build or choice with a few more pairs then reuses them, so that a
+// dense phase allocates nothing (the benchmark counts it: bench/README.md).
+template <class T>
+void room_for(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(n + n / 4);
+}
+// The same for an array built by push_back, once built.
+template <class T>
+void keep_room(std::vector<T>& v) {
+  room_for(v, v.size() + v.size() / 8);
+}
+
 // Every grain is checked (no early exit) so that the loop is SIMD: a max of
 // squared displacements is exact in any order. A NaN position never compares
 // greater: a NaN grain is caught by the run's failure check, and forces a
@@ -104,6 +117,19 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
   // The old candidates and their copy are kept aside for the walk (swapped:
   // no copy, no allocation), so that no pass writes the copy back first.
   const bool from_copy = history && nl.candidate_shear_ahead;
+  // (Candidates are listed pairs: with room for every one in each array, and
+  // in both of each swapped pair, no push_back below allocates.)
+  const std::size_t listed = nl.partner.size();
+  room_for(nl.candidate, listed);
+  room_for(nl.candidate_partner, listed);
+  room_for(nl.candidate_owner, listed);
+  room_for(nl.candidate_shift_x, listed);
+  room_for(nl.candidate_shift_y, listed);
+  if (history) {
+    room_for(nl.candidate_before, listed);
+    room_for(nl.candidate_shear, listed);
+    room_for(nl.candidate_shear_before, listed);
+  }
   if (from_copy) {
     std::swap(nl.candidate, nl.candidate_before);
     std::swap(nl.candidate_shear, nl.candidate_shear_before);
@@ -180,6 +206,8 @@ CellGrid make_grid(const GrainState& s, double cutoff) {
 // Counting sort of particles [0, n) into cells.
 void bin(const GrainState& s, std::size_t n, const CellGrid& g, NeighborScratch& w) {
   const std::size_t ncell = static_cast<std::size_t>(g.nx) * g.ny * g.nz;
+  room_for(w.cell_count, ncell + 1);  // (a grain thrown up adds layers)
+  room_for(w.cell_start, ncell + 1);
   w.cell_count.assign(ncell + 1, 0);
   w.cell_of.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -239,6 +267,8 @@ void gather_history(const GrainState& s, const NeighborList& nl, NeighborScratch
   each([&](std::int32_t ti, std::int32_t tj, const Vec3&) { ++w.hist_start[static_cast<std::size_t>(std::min(ti, tj)) + 1]; });
   for (std::size_t t = 0; t < ntag; ++t) w.hist_start[t + 1] += w.hist_start[t];
   const auto total = static_cast<std::size_t>(w.hist_start[ntag]);
+  room_for(w.hist_partner, total);
+  room_for(w.hist_shear, total);
   w.hist_partner.resize(total);
   w.hist_shear.resize(total);
   w.tmp_int.assign(ntag, 0);
@@ -268,6 +298,7 @@ Vec3 find_history(const NeighborScratch& w, std::int32_t ti, std::int32_t tj) {
 // layer (or sheet) of cells on.
 std::size_t lead_distance(const NeighborList& nl, std::size_t n_mobile, std::vector<std::int32_t>& reach) {
   reach.clear();
+  room_for(reach, n_mobile);
   for (std::size_t i = 0; i < n_mobile; ++i) {
     std::size_t far = 0;
     for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
@@ -358,6 +389,10 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
     }
     nl.offset[i + 1] = static_cast<std::int32_t>(nl.partner.size());
   }
+  keep_room(nl.partner);
+  keep_room(nl.image_x);
+  keep_room(nl.image_y);
+  if (nl.tangential) keep_room(nl.shear);
   nl.lead = s.n_mobile >= kLeadGrains ? lead_distance(nl, s.n_mobile, w.tmp_int) : 0;
   nl.x_at_build.assign(s.x.begin(), s.x.begin() + static_cast<std::ptrdiff_t>(s.n_mobile));
   ++nl.builds;

@@ -19,7 +19,8 @@ add_executable(granstudy_tests
   test_energy.cpp
   test_lammps_reference.cpp
   test_report.cpp
-  test_sweep_board.cpp)
+  test_sweep_board.cpp
+  heap_count.cpp)
 target_link_libraries(granstudy_tests PRIVATE granstudy::cli_board granstudy::engine granstudy::db granstudy::study granstudy::runner granstudy::figures
   granstudy::report granstudy::warnings GTest::gtest_main)
 target_compile_definitions(granstudy_tests PRIVATE GRANSTUDY_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <set>
 #include <utility>
 
@@ -13,6 +14,9 @@
 #include "engine/simulation.hpp"
 
 namespace granstudy::test {
+
+// Heap allocations so far in this test binary (tests/heap_count.cpp).
+std::uint64_t heap_allocations();
 
 // Two (or more) free grains of diameter 1, mass 1, in a 10 x 10 box, no bed, no gravity.
 inline SimParams free_space_params() {

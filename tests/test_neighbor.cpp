@@ -347,6 +347,48 @@ TEST(Neighbor, TheLeadIsTheMedianReachAndFetchingAheadChangesNoBit) {
   EXPECT_EQ(nl.shear, nl_without.shear);
 }
 
+// The builder's arrays keep room (neighbor.cpp, room_for): once a list is
+// built and its candidates chosen, rebuilds and choices as the grains move a
+// little, and the force stages between them, allocate nothing — among them
+// the choice's swapped arrays (the old candidates and their history copy),
+// each of which would otherwise grow at its own first choice.
+TEST(Neighbor, RebuildsAndChoicesAllocateNothingOnceGrown) {
+  GrainState s = overlapping_block(6);
+  NeighborList nl;
+  NeighborScratch scratch;
+  ForceSettings fs;
+  fs.tangential = true;
+  fs.contact.kn = 2e5;
+  fs.contact.kt = 2e5 * 2.0 / 7.0;
+  fs.contact.gamma_n = 50.0;
+  fs.contact.mu = 0.5;
+  fs.contact.dt = 1e-4;
+  fs.uniform = uniform_grains(s);
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<double> jiggle(-0.004, 0.004);
+  const auto move = [&] {
+    for (std::size_t i = 0; i < s.n_mobile; ++i) s.x[i] += Vec3{jiggle(gen), jiggle(gen), jiggle(gen)};
+  };
+  // Grown: a build, a force stage, a build that carries history (its scratch), one more.
+  rebuild(s, nl, scratch, true);
+  compute_forces(s, nl, fs);
+  move();
+  rebuild(s, nl, scratch, true);
+  compute_forces(s, nl, fs);
+  const std::uint64_t before = test::heap_allocations();
+  const std::int64_t choices = nl.candidate_choices, builds = nl.builds;
+  for (int round = 0; round < 60; ++round) {
+    move();
+    if (round % 10 == 9) rebuild(s, nl, scratch, true);
+    compute_forces(s, nl, fs);
+  }
+  const std::uint64_t allocated = test::heap_allocations() - before;  // (before any EXPECT, which may allocate)
+  EXPECT_EQ(allocated, 0u);
+  EXPECT_GT(nl.candidate_choices - choices, 10) << "the grains moved enough to choose again";
+  EXPECT_EQ(nl.builds - builds, 6);
+  EXPECT_GT(nl.touching, s.n_mobile) << "the block is in contact";
+}
+
 // The cells' order (cell_grid.hpp): the y cell of each mobile grain in the
 // order the list sorted them, and the z cell, on the builder's grid.
 struct CellsOfGrains {

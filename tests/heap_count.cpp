@@ -1,0 +1,27 @@
+// The test binary's count of heap allocations (test::heap_allocations): its
+// global operator new counts each one, so that a test can say a loop
+// allocates nothing. A counter of this executable's own, as the benchmark's.
+#include <atomic>
+#include <cstdint>
+#include <cstdlib>
+#include <new>
+
+#include "helpers.hpp"
+
+namespace {
+std::atomic<std::uint64_t> g_heap_allocations{0};
+}  // namespace
+
+std::uint64_t granstudy::test::heap_allocations() { return g_heap_allocations.load(std::memory_order_relaxed); }
+
+// (GCC cannot see that this operator new takes its memory from malloc.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+  g_heap_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n > 0 ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
