@@ -304,6 +304,20 @@ GrainState overlapping_block(int layers, int side = 10) {
   return s;
 }
 
+// Hooke with friction (μ = 0.5, k_n = 2e5) under gravity, for the block's grains.
+ForceSettings frictional_forces(const GrainState& s) {
+  ForceSettings fs;
+  fs.tangential = true;
+  fs.gravity = 1.0;
+  fs.contact.kn = 2e5;
+  fs.contact.kt = 2e5 * 2.0 / 7.0;
+  fs.contact.gamma_n = 50.0;
+  fs.contact.mu = 0.5;
+  fs.contact.dt = 1e-4;
+  fs.uniform = uniform_grains(s);
+  return fs;
+}
+
 TEST(Neighbor, TheLeadIsTheMedianReachAndFetchingAheadChangesNoBit) {
   GrainState s = overlapping_block(static_cast<int>(kLeadGrains / 100) + 4);
   NeighborList nl;
@@ -325,15 +339,7 @@ TEST(Neighbor, TheLeadIsTheMedianReachAndFetchingAheadChangesNoBit) {
   EXPECT_GT(nl.lead, 80u);
   EXPECT_LT(nl.lead, 250u);
 
-  ForceSettings fs;
-  fs.tangential = true;
-  fs.gravity = 1.0;
-  fs.contact.kn = 2e5;
-  fs.contact.kt = 2e5 * 2.0 / 7.0;
-  fs.contact.gamma_n = 50.0;
-  fs.contact.mu = 0.5;
-  fs.contact.dt = 1e-4;
-  fs.uniform = uniform_grains(s);
+  const ForceSettings fs = frictional_forces(s);
   GrainState without = s;
   NeighborList nl_without = nl;
   nl_without.lead = 0;
@@ -356,14 +362,7 @@ TEST(Neighbor, RebuildsAndChoicesAllocateNothingOnceGrown) {
   GrainState s = overlapping_block(6);
   NeighborList nl;
   NeighborScratch scratch;
-  ForceSettings fs;
-  fs.tangential = true;
-  fs.contact.kn = 2e5;
-  fs.contact.kt = 2e5 * 2.0 / 7.0;
-  fs.contact.gamma_n = 50.0;
-  fs.contact.mu = 0.5;
-  fs.contact.dt = 1e-4;
-  fs.uniform = uniform_grains(s);
+  const ForceSettings fs = frictional_forces(s);
   std::mt19937 gen(11);
   std::uniform_real_distribution<double> jiggle(-0.004, 0.004);
   const auto move = [&] {
