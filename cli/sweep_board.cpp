@@ -53,6 +53,7 @@ void SweepBoard::job_started(std::size_t worker, const runner::JobStart& j) {
   s.job_id = j.job_id;
   s.label = j.label;
   s.step = j.start_step;
+  s.start_step = j.start_step;
   s.ke_stop = j.ke_stop;
   line_locked("start  " + j.job_id + "  " + j.label +
               (j.start_step > 0 ? "  (resuming at step " + std::to_string(j.start_step) + ")" : ""));
@@ -72,6 +73,7 @@ void SweepBoard::job_checked(std::size_t worker, const RunProgress& p) {
 
 void SweepBoard::job_restarted(std::size_t worker, const std::string& why) {
   std::lock_guard<std::mutex> l(mu_);
+  slot(worker).start_step = 0;  // (its checkpoint was not taken: from step 0)
   line_locked("restart " + slot(worker).job_id + ": " + why);
 }
 
@@ -80,7 +82,11 @@ void SweepBoard::job_ended(std::size_t worker, JobState state, const db::Attempt
   Slot& s = slot(worker);
   s.active = false;
   counts_.add(state);
-  finished_wall_ += a.wall_s;
+  // The sweep's ETA takes whole jobs: a resumed attempt ran only the steps
+  // after its checkpoint, so its wall time is scaled to the job's steps.
+  const std::int64_t from = a.start_step.value_or(s.start_step);
+  finished_wall_ += from > 0 && a.steps > from ? a.wall_s * static_cast<double>(a.steps) / static_cast<double>(a.steps - from)
+                                               : a.wall_s;
   ++finished_here_;
   const std::string took = std::to_string(a.steps) + " steps, " + short_duration(a.wall_s);
   if (state == JobState::done) line_locked("done   " + s.job_id + "  " + s.label + "  " + took);

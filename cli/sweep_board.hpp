@@ -39,6 +39,7 @@ class SweepBoard final : public runner::SweepProgress {
     bool active = false;
     std::string job_id, label;
     std::int64_t step = 0;
+    std::int64_t start_step = 0;  // where this attempt began: > 0 resumed from a checkpoint
     double ke = 0, ke_stop = 0, steps_per_s = 0;
     double eta_s = NAN;  // none before the trend has five checks (a resumed job's first lines too)
     std::int64_t flow_steps_left = 0;  // RunProgress::flow_steps_left at the last check
@@ -57,7 +58,7 @@ class SweepBoard final : public runner::SweepProgress {
   std::size_t drawn_ = 0;
   std::size_t total_ = 0, concurrency_ = 1, finished_here_ = 0;
   db::StateCounts counts_;
-  double finished_wall_ = 0.0;
+  double finished_wall_ = 0.0;  // of the jobs ended here, each a whole job's (a resumed attempt's scaled up)
 };
 
 // "42s", "7m", "3.1h"; "?" for an unknown (NaN) time.

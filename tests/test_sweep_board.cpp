@@ -66,5 +66,40 @@ TEST(SweepBoard, AResumedJobShowsNoEtaUntilItsKeFalls) {
   EXPECT_NE(five.find("ETA ~3m"), std::string::npos) << five;
 }
 
+// The sweep's ETA counts whole jobs: a job resumed at step 600,000 that ends
+// at 800,000 after 100 s stands for a 400 s job, so three more to go on one
+// worker are 20 minutes, not the 5 its attempt alone would say.
+TEST(SweepBoard, TheSweepsEtaScalesAResumedJobToItsWholeLength) {
+  std::FILE* f = std::tmpfile();
+  ASSERT_NE(f, nullptr);
+  {
+    cli::SweepBoard board(1, f);
+    runner::SweepStart start;
+    start.study = "fig7b_tall";
+    start.jobs = 4;
+    start.concurrency = 1;
+    board.sweep_started(start);
+    runner::JobStart job;
+    job.job_id = "84ef67eda506dd85";
+    job.label = "eps=0.26 mu=10 seed=3";
+    job.start_step = 600000;
+    job.ke_stop = 1e-10;
+    board.job_started(0, job);
+    db::Attempt a;
+    a.status = RunStatus::converged;
+    a.steps = 800000;
+    a.wall_s = 100.0;
+    board.job_ended(0, db::JobState::done, a);
+    board.tick();
+  }
+  std::fflush(f);
+  std::rewind(f);
+  std::string text;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
+  std::fclose(f);
+  EXPECT_NE(text.find("jobs: 1 done, 0 failed, 3 to go of 4  (ETA ~20m)"), std::string::npos) << text;
+}
+
 }  // namespace
 }  // namespace granstudy
