@@ -27,10 +27,10 @@ unset logscale y
 set format y '%g'
 set title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'
 set ylabel 'z'
-plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.500 ± 0.041, {/Symbol a} = 0.200 (Δχ^2 = 1: 0.14 … 0.26)", \
-     [200000:2e9] 4.49977822 + 3.278293528*x**(-0.20025579) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
-     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.546 ± 0.034, {/Symbol a} = 0.225 (Δχ^2 = 1: 0.15 … 0.30)", \
-     [200000:2e9] 4.54597818 + 4.104912762*x**(-0.2245728371) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
+plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.533 ± 0.035, {/Symbol a} = 0.239 (Δχ^2 = 1: 0.17 … 0.31)", \
+     [200000:2e9] 4.532767355 + 4.664066485*x**(-0.2390323824) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
+     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.565 ± 0.026, {/Symbol a} = 0.251 (Δχ^2 = 1: 0.18 … 0.32)", \
+     [200000:2e9] 4.564627764 + 5.249350473*x**(-0.2505251566) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
      'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.794 ± 0.012, {/Symbol a} = 0.543 (Δχ^2 = 1: 0.40 … 0.70)", \
      [200000:2e9] 4.793889318 + 76.40923289*x**(-0.5431092053) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
      'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: unconstrained fit, not drawn", \
@@ -66,10 +66,10 @@ unset logscale y
 set format y '%g'
 set title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'
 set ylabel 'z'
-plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.500 ± 0.041, {/Symbol a} = 0.200 (Δχ^2 = 1: 0.14 … 0.26)", \
-     [200000:2e9] 4.49977822 + 3.278293528*x**(-0.20025579) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
-     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.546 ± 0.034, {/Symbol a} = 0.225 (Δχ^2 = 1: 0.15 … 0.30)", \
-     [200000:2e9] 4.54597818 + 4.104912762*x**(-0.2245728371) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
+plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.533 ± 0.035, {/Symbol a} = 0.239 (Δχ^2 = 1: 0.17 … 0.31)", \
+     [200000:2e9] 4.532767355 + 4.664066485*x**(-0.2390323824) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
+     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.565 ± 0.026, {/Symbol a} = 0.251 (Δχ^2 = 1: 0.18 … 0.32)", \
+     [200000:2e9] 4.564627764 + 5.249350473*x**(-0.2505251566) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
      'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.794 ± 0.012, {/Symbol a} = 0.543 (Δχ^2 = 1: 0.40 … 0.70)", \
      [200000:2e9] 4.793889318 + 76.40923289*x**(-0.5431092053) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
      'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: unconstrained fit, not drawn", \
