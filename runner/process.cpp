@@ -34,7 +34,7 @@ std::optional<std::string> find_program(const std::string& name) {
   return std::nullopt;
 }
 
-ProcessResult run_program(const std::vector<std::string>& argv) {
+ProcessResult run_program(const std::vector<std::string>& argv, const ProgramOptions& options) {
   ProcessResult r;
   if (argv.empty()) return r;
   const auto exe = find_program(argv[0]);
@@ -63,7 +63,7 @@ ProcessResult run_program(const std::vector<std::string>& argv) {
   posix_spawnattr_init(&attr);
   sigset_t defaults;
   sigemptyset(&defaults);
-  sigaddset(&defaults, SIGTERM);
+  if (!options.sigterm_as_caller) sigaddset(&defaults, SIGTERM);
   sigaddset(&defaults, SIGINT);
   sigaddset(&defaults, SIGUSR1);
   posix_spawnattr_setsigdefault(&attr, &defaults);

@@ -17,8 +17,17 @@ struct ProcessResult {
   std::string out, err;
 };
 
-// Runs argv[0] (looked up on $PATH) and waits for it. SIGTERM and SIGINT are
-// at their default actions in the child, whatever the caller's.
-ProcessResult run_program(const std::vector<std::string>& argv);
+struct ProgramOptions {
+  // SIGTERM as the caller has it (an ignored one stays ignored in the child),
+  // instead of at its default action: for `scontrol requeue` of the task it
+  // runs in, whose own SIGTERM from Slurm would otherwise kill it before it
+  // reports the requeue it made (runner/slurm.cpp, requeue_this_task).
+  bool sigterm_as_caller = false;
+};
+
+// Runs argv[0] (looked up on $PATH) and waits for it. SIGTERM, SIGINT and
+// SIGUSR1 are at their default actions in the child, whatever the caller's
+// (SIGTERM not with sigterm_as_caller).
+ProcessResult run_program(const std::vector<std::string>& argv, const ProgramOptions& options = {});
 
 }  // namespace granstudy::runner

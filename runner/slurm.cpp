@@ -409,9 +409,13 @@ int requeue_this_task(int max_requeues, std::FILE* err) {
                  restarts, target.c_str());
     return 1;
   }
-  // scontrol ends this task to requeue it: take no SIGTERM for a failure now.
+  // scontrol ends this task to requeue it: take no SIGTERM for a failure now,
+  // and neither may scontrol, which runs in the task and would die of it
+  // before it reports the requeue it made (exit 143, a false "failed").
   std::signal(SIGTERM, SIG_IGN);
-  const ProcessResult r = run_program({"scontrol", "requeue", target});
+  ProgramOptions keep_term;
+  keep_term.sigterm_as_caller = true;
+  const ProcessResult r = run_program({"scontrol", "requeue", target}, keep_term);
   if (r.exit_status != 0) {
     std::fprintf(err, "granstudy: scontrol requeue %s failed (exit %d): %s", target.c_str(), r.exit_status,
                  (r.err.empty() ? r.out : r.err).c_str());
