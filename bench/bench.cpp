@@ -552,6 +552,22 @@ struct SettleResult {
   Measurements m_ours, m_lammps;
 };
 
+// A settle of a large pile takes hours: it says where it is on stderr once a
+// minute (step, KE per grain against ke_stop, rate), the table staying on
+// stdout. One clock read per KE check: nothing the timing sees.
+RunControl settle_progress(std::size_t n_mobile) {
+  RunControl c;
+  c.on_check = [next = 60.0, n_mobile](const RunProgress& p) mutable {
+    if (p.elapsed_s < next) return true;
+    next = p.elapsed_s + 60.0;
+    std::fprintf(stderr, "  settling: step %lld, KE/grain %.2e -> %.0e, %.0f steps/s (%.3g particle-steps/s), %.0f s\n",
+                 static_cast<long long>(p.step), p.ke_per_grain, p.ke_stop, p.steps_per_second,
+                 p.steps_per_second * static_cast<double>(n_mobile), p.elapsed_s);
+    return true;
+  };
+  return c;
+}
+
 // The settle (the fastest of --repeat runs from the same start; all end in
 // the same state, bit for bit). The two codes take turns, so that both see
 // the machine's slow and fast spells. `s` is left in granstudy's final state.
@@ -565,7 +581,7 @@ SettleResult settle(const Options& o, Simulation& s, const fs::path& sdir, const
   RunResult r;
   for (int rep = 0; rep < o.repeat; ++rep) {
     Simulation again = fresh;
-    const RunResult ra = again.run();
+    const RunResult ra = again.run(settle_progress(n));
     if (rep == 0 || ra.wall_s < r.wall_s) r = ra;
     if (rep == 0) s = std::move(again);
     if (with_lammps) {
