@@ -99,6 +99,12 @@ struct StudySummary {
 };
 std::vector<StudySummary> study_summaries(Database& db);
 
+// The wall seconds of the study's most recently ended (done or stalled) jobs,
+// each summed over all its attempts (a resumed job's whole cost), newest
+// first, at most `most`: what a sweep started in a new process estimates its
+// remaining jobs from until one ends in it (cli/sweep_board.hpp).
+std::vector<double> recent_job_walls(Database& db, std::int64_t study_id, std::size_t most);
+
 // Make the study's failed jobs (and/or its stalled ones) pending again, to run
 // afresh from step 0: their checkpoints go, and a stalled job's measurements
 // and final state. Once, before a run claims any job, so that a job that

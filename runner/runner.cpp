@@ -432,6 +432,10 @@ int report_end(const Context& cx, const db::StateCounts& c, int sig) {
 
 }  // namespace
 
+// How many of the study's last ended jobs the sweep's first ETA averages
+// (its latest jobs are likeliest to cost what the remaining ones will).
+constexpr std::size_t kRecentWalls = 4;
+
 int run_study(const Study& whole_study, const RunOptions& opt) {
   // (A shard is a copy; the whole study is used as it is.)
   std::optional<Study> shard_study;
@@ -463,6 +467,7 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
                        std::vector<std::string> ids;
                        for (const auto& r : records) ids.push_back(r.job_id);
                        other_arithmetic = db::describe_other_arithmetic(db::checkpoints_of_other_arithmetic(d, ids));
+                       start.recent_walls = db::recent_job_walls(d, id, kRecentWalls);
                        return id;
                      }).get();
   } catch (const db::DbError& e) {

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "db/job_state.hpp"
 #include "db/store.hpp"
@@ -23,6 +24,9 @@ struct SweepStart {
   int concurrency = 1;      // jobs run at once
   std::string db_path;
   db::MembershipChange change;  // how the study's job set changed since its last run
+  // Whole-job wall seconds of the study's most recently ended jobs, newest
+  // first (db::recent_job_walls): the sweep's ETA before a job ends here.
+  std::vector<double> recent_walls;
 };
 
 // "study X changed since its last run: 6 jobs left it (kept in

@@ -443,6 +443,57 @@ TEST(Store, AnOwnerThatLostItsLeaseWritesNothing) {
   EXPECT_EQ(count("SELECT count(*) FROM runs WHERE status = 'converged'"), 1);
 }
 
+// The sweep's first ETA (cli/sweep_board.hpp): the study's last ended jobs,
+// each its attempts summed, newest first; pending and failed jobs and other
+// studies' jobs left out.
+TEST(Store, RecentJobWallsSumEachEndedJobsAttemptsNewestFirst) {
+  TempDb t;
+  Database d(t.path, OpenMode::read_write);
+  const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, jobs_for({0.0, 0.1, 0.2, 0.3, 0.4}));
+  const auto other = register_study(d, {"other", "", nlohmann::json::object()}, jobs_for({0.9}));
+  std::vector<std::string> ids;
+  {
+    Stmt st = d.prepare("SELECT job_id FROM study_jobs WHERE study_id = ?1 ORDER BY job_id");
+    st.bind(1, sid);
+    while (st.step()) ids.push_back(st.text(0));
+  }
+  ASSERT_EQ(ids.size(), 5u);
+  const auto attempt = [&](const std::string& id, double wall, const char* ended) {
+    Stmt ins = d.prepare(
+        "INSERT INTO runs (job_id, status, started_at, ended_at, wall_s, host, granstudy_version, git_rev, compiler, "
+        "build_type) VALUES (?1, 'converged', ?2, ?2, ?3, 'h', 'v', 'r', 'c', 'b')");
+    ins.bind(1, id).bind(2, std::string(ended)).bind(3, wall);
+    ins.step();
+  };
+  const auto set_state = [&](const std::string& id, const char* state) {
+    Stmt up = d.prepare("UPDATE jobs SET state = ?2 WHERE job_id = ?1");
+    up.bind(1, id).bind(2, std::string(state));
+    up.step();
+  };
+  // ids[0]: done in two attempts (a resume), 100 + 300 s, ended last.
+  attempt(ids[0], 100.0, "2026-12-22T10:00:00Z");
+  attempt(ids[0], 300.0, "2026-12-22T12:00:00Z");
+  set_state(ids[0], "done");
+  attempt(ids[1], 50.0, "2026-12-22T11:00:00Z");  // stalled: ended too
+  set_state(ids[1], "stalled");
+  attempt(ids[2], 70.0, "2026-12-22T09:00:00Z");
+  set_state(ids[2], "done");
+  attempt(ids[3], 900.0, "2026-12-22T13:00:00Z");  // failed: not a cost to expect
+  set_state(ids[3], "failed");
+  // ids[4] pending, no attempt; the other study's job done, newest of all.
+  {
+    Stmt st = d.prepare("SELECT job_id FROM study_jobs WHERE study_id = ?1");
+    st.bind(1, other);
+    ASSERT_TRUE(st.step());
+    const std::string o = st.text(0);
+    attempt(o, 5000.0, "2026-12-22T14:00:00Z");
+    set_state(o, "done");
+  }
+  EXPECT_EQ(recent_job_walls(d, sid, 4), (std::vector<double>{400.0, 50.0, 70.0}));
+  EXPECT_EQ(recent_job_walls(d, sid, 2), (std::vector<double>{400.0, 50.0}));
+  EXPECT_TRUE(recent_job_walls(d, other + 1, 4).empty());
+}
+
 TEST(Store, FinishedJobRoundTrip) {
   TempDb t;
   Database d(t.path, OpenMode::read_write);

@@ -100,5 +100,37 @@ TEST(SweepBoard, TheSweepsEtaScalesAResumedJobToItsWholeLength) {
   EXPECT_NE(text.find("jobs: 1 done, 0 failed, 3 to go of 4  (ETA ~20m)"), std::string::npos) << text;
 }
 
+// A sweep started again in a new process has ended no job yet: its ETA comes
+// from the study's last ended jobs in the database (runner::SweepStart::
+// recent_walls), not "?" until its first job ends; once one ends here, from
+// those ended here. Two workers: 600 s and 1200 s a job, four to go, 30 min.
+TEST(SweepBoard, AResumedSweepsEtaComesFromTheStudysLastJobsUntilOneEndsHere) {
+  const auto sweep = [] {
+    runner::SweepStart start = sweep_of(6);
+    start.concurrency = 2;
+    start.states.add(db::JobState::done);
+    start.states.add(db::JobState::done);
+    start.recent_walls = {600.0, 1200.0};
+    return start;
+  };
+  const std::string before = printed([&](cli::SweepBoard& board) { board.sweep_started(sweep()); });
+  EXPECT_NE(before.find("jobs: 2 done, 0 failed, 4 to go of 6  (ETA ~30m)"), std::string::npos) << before;
+  const std::string blind = printed([&](cli::SweepBoard& board) { board.sweep_started(sweep_of(6)); });
+  EXPECT_NE(blind.find("(ETA ~?)"), std::string::npos) << blind;
+  // One job of 3600 s ends here: three to go on two workers, 1.5 h.
+  const std::string after = printed([&](cli::SweepBoard& board) {
+    board.sweep_started(sweep());
+    runner::JobStart job = resumed_job();
+    job.start_step = 0;
+    board.job_started(0, job);
+    db::Attempt a;
+    a.status = RunStatus::converged;
+    a.steps = 800000;
+    a.wall_s = 3600.0;
+    board.job_ended(0, db::JobState::done, a);
+  });
+  EXPECT_NE(after.find("jobs: 3 done, 0 failed, 3 to go of 6  (ETA ~1.5h)"), std::string::npos) << after;
+}
+
 }  // namespace
 }  // namespace granstudy
