@@ -12,27 +12,27 @@ set format x '10^{%L}'
 set bars small
 set title '(a) frictionless: z = z_∞ + a k_n^{-{/Symbol a}}'
 set ylabel 'z'
-plot 'fig7a.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.006 ± 0.004, {/Symbol a} = 0.501 (Δχ^2 = 1: 0.46 … 0.54)", \
-     [200000:2e9] 6.006411089 + 60.15547919*x**(-0.5010294506) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
-     [200000:2e9] 6.01 + 55.5060573*x**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper: z_∞ = 6.01, {/Symbol a} = 0.498 (ã fitted to ours)", \
+plot 'fig7a.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.007 ± 0.003, {/Symbol a} = 0.502 (Δχ^2 = 1: 0.47 … 0.54)", \
+     [200000:2e9] 6.006516602 + 60.80594324*x**(-0.5019678101) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
+     [200000:2e9] 6.01 + 55.49052211*x**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper: z_∞ = 6.01, {/Symbol a} = 0.498 (ã fitted to ours)", \
      6.0 with lines dt 3 lc 'gray' title 'isostatic z = 6'
 set title '(a) on log axes: z - z_∞'
 set logscale y
 set ylabel 'z - z_∞'
 set format y '10^{%L}'
-plot 'fig7a_log.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "z - 6.006 (ours)", \
-     [200000:2e9] 60.15547919*x**(-0.5010294506) with lines dt 2 lw 1.5 lc rgb '#0072B2' title 'our fit', \
-     [200000:2e9] 0.1328321017*(x/200000)**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper's slope −0.498"
+plot 'fig7a_log.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "z - 6.007 (ours)", \
+     [200000:2e9] 60.80594324*x**(-0.5019678101) with lines dt 2 lw 1.5 lc rgb '#0072B2' title 'our fit', \
+     [200000:2e9] 0.1327393271*(x/200000)**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper's slope −0.498"
 unset logscale y
 set format y '%g'
 set title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'
 set ylabel 'z'
-plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.533 ± 0.035, {/Symbol a} = 0.239 (Δχ^2 = 1: 0.17 … 0.31)", \
-     [200000:2e9] 4.532767355 + 4.664066485*x**(-0.2390323824) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
-     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.565 ± 0.026, {/Symbol a} = 0.251 (Δχ^2 = 1: 0.18 … 0.32)", \
-     [200000:2e9] 4.564627764 + 5.249350473*x**(-0.2505251566) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
-     'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.794 ± 0.012, {/Symbol a} = 0.543 (Δχ^2 = 1: 0.40 … 0.70)", \
-     [200000:2e9] 4.793889318 + 76.40923289*x**(-0.5431092053) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
+plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.547 ± 0.025, {/Symbol a} = 0.263 (Δχ^2 = 1: 0.21 … 0.33)", \
+     [200000:2e9] 4.547313406 + 5.938686237*x**(-0.2634826739) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
+     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.583 ± 0.022, {/Symbol a} = 0.286 (Δχ^2 = 1: 0.22 … 0.35)", \
+     [200000:2e9] 4.583098337 + 7.51689294*x**(-0.2859519029) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
+     'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.794 ± 0.010, {/Symbol a} = 0.547 (Δχ^2 = 1: 0.41 … 0.70)", \
+     [200000:2e9] 4.794198018 + 79.6307524*x**(-0.5467274593) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
      'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: unconstrained fit, not drawn", \
      4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset multiplot
@@ -51,27 +51,27 @@ set format x '10^{%L}'
 set bars small
 set title '(a) frictionless: z = z_∞ + a k_n^{-{/Symbol a}}'
 set ylabel 'z'
-plot 'fig7a.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.006 ± 0.004, {/Symbol a} = 0.501 (Δχ^2 = 1: 0.46 … 0.54)", \
-     [200000:2e9] 6.006411089 + 60.15547919*x**(-0.5010294506) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
-     [200000:2e9] 6.01 + 55.5060573*x**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper: z_∞ = 6.01, {/Symbol a} = 0.498 (ã fitted to ours)", \
+plot 'fig7a.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.007 ± 0.003, {/Symbol a} = 0.502 (Δχ^2 = 1: 0.47 … 0.54)", \
+     [200000:2e9] 6.006516602 + 60.80594324*x**(-0.5019678101) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
+     [200000:2e9] 6.01 + 55.49052211*x**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper: z_∞ = 6.01, {/Symbol a} = 0.498 (ã fitted to ours)", \
      6.0 with lines dt 3 lc 'gray' title 'isostatic z = 6'
 set title '(a) on log axes: z - z_∞'
 set logscale y
 set ylabel 'z - z_∞'
 set format y '10^{%L}'
-plot 'fig7a_log.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "z - 6.006 (ours)", \
-     [200000:2e9] 60.15547919*x**(-0.5010294506) with lines dt 2 lw 1.5 lc rgb '#0072B2' title 'our fit', \
-     [200000:2e9] 0.1328321017*(x/200000)**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper's slope −0.498"
+plot 'fig7a_log.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "z - 6.007 (ours)", \
+     [200000:2e9] 60.80594324*x**(-0.5019678101) with lines dt 2 lw 1.5 lc rgb '#0072B2' title 'our fit', \
+     [200000:2e9] 0.1327393271*(x/200000)**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper's slope −0.498"
 unset logscale y
 set format y '%g'
 set title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'
 set ylabel 'z'
-plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.533 ± 0.035, {/Symbol a} = 0.239 (Δχ^2 = 1: 0.17 … 0.31)", \
-     [200000:2e9] 4.532767355 + 4.664066485*x**(-0.2390323824) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
-     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.565 ± 0.026, {/Symbol a} = 0.251 (Δχ^2 = 1: 0.18 … 0.32)", \
-     [200000:2e9] 4.564627764 + 5.249350473*x**(-0.2505251566) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
-     'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.794 ± 0.012, {/Symbol a} = 0.543 (Δχ^2 = 1: 0.40 … 0.70)", \
-     [200000:2e9] 4.793889318 + 76.40923289*x**(-0.5431092053) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
+plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.547 ± 0.025, {/Symbol a} = 0.263 (Δχ^2 = 1: 0.21 … 0.33)", \
+     [200000:2e9] 4.547313406 + 5.938686237*x**(-0.2634826739) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
+     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.583 ± 0.022, {/Symbol a} = 0.286 (Δχ^2 = 1: 0.22 … 0.35)", \
+     [200000:2e9] 4.583098337 + 7.51689294*x**(-0.2859519029) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
+     'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.794 ± 0.010, {/Symbol a} = 0.547 (Δχ^2 = 1: 0.41 … 0.70)", \
+     [200000:2e9] 4.794198018 + 79.6307524*x**(-0.5467274593) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
      'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: unconstrained fit, not drawn", \
      4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset multiplot
