@@ -84,18 +84,23 @@ TEST(SweepBoard, AResumedJobShowsNoEtaUntilItsKeFalls) {
   EXPECT_NE(five.find("ETA ~3m"), std::string::npos) << five;
 }
 
+// `job` started on worker 0 and done at step 800,000 after `wall_s`.
+void run_to_step_800000(cli::SweepBoard& board, const runner::JobStart& job, double wall_s) {
+  board.job_started(0, job);
+  db::Attempt a;
+  a.status = RunStatus::converged;
+  a.steps = 800000;
+  a.wall_s = wall_s;
+  board.job_ended(0, db::JobState::done, a);
+}
+
 // The sweep's ETA counts whole jobs: the job resumed at step 600,000 that
 // ends at 800,000 after 100 s stands for a 400 s job, so three more to go on
 // one worker are 20 minutes, not the 5 its attempt alone would say.
 TEST(SweepBoard, TheSweepsEtaScalesAResumedJobToItsWholeLength) {
   const std::string text = printed([](cli::SweepBoard& board) {
     board.sweep_started(sweep_of(4));
-    board.job_started(0, resumed_job());
-    db::Attempt a;
-    a.status = RunStatus::converged;
-    a.steps = 800000;
-    a.wall_s = 100.0;
-    board.job_ended(0, db::JobState::done, a);
+    run_to_step_800000(board, resumed_job(), 100.0);
   });
   EXPECT_NE(text.find("jobs: 1 done, 0 failed, 3 to go of 4  (ETA ~20m)"), std::string::npos) << text;
 }
@@ -122,12 +127,7 @@ TEST(SweepBoard, AResumedSweepsEtaComesFromTheStudysLastJobsUntilOneEndsHere) {
     board.sweep_started(sweep());
     runner::JobStart job = resumed_job();
     job.start_step = 0;
-    board.job_started(0, job);
-    db::Attempt a;
-    a.status = RunStatus::converged;
-    a.steps = 800000;
-    a.wall_s = 3600.0;
-    board.job_ended(0, db::JobState::done, a);
+    run_to_step_800000(board, job, 3600.0);
   });
   EXPECT_NE(after.find("jobs: 3 done, 0 failed, 3 to go of 6  (ETA ~1.5h)"), std::string::npos) << after;
 }
