@@ -32,7 +32,11 @@ void SweepBoard::sweep_started(const runner::SweepStart& s) {
   total_ = s.jobs;
   counts_ = s.states;
   concurrency_ = static_cast<std::size_t>(std::max(1, s.concurrency));
-  recent_walls_ = s.recent_walls;
+  if (!s.recent_walls.empty()) {
+    double sum = 0.0;
+    for (const double w : s.recent_walls) sum += w;
+    earlier_per_job_ = sum / static_cast<double>(s.recent_walls.size());
+  }
   if (const std::string changed = runner::describe_change(s.study, s.change); !changed.empty())
     std::fprintf(out_, "%s\n", changed.c_str());
   if (s.retried > 0)
@@ -169,14 +173,7 @@ void SweepBoard::draw_locked() {
   const std::size_t remaining = total_ > ended ? total_ - ended : 0;
   // A job's cost: the mean of those ended here, or before one has, of the
   // study's last ones in the database (a resumed sweep is not blind for an hour).
-  double per_job = NAN;
-  if (finished_here_ > 0) {
-    per_job = finished_wall_ / static_cast<double>(finished_here_);
-  } else if (!recent_walls_.empty()) {
-    double sum = 0.0;
-    for (const double w : recent_walls_) sum += w;
-    per_job = sum / static_cast<double>(recent_walls_.size());
-  }
+  const double per_job = finished_here_ > 0 ? finished_wall_ / static_cast<double>(finished_here_) : earlier_per_job_;
   const double eta_all = per_job * static_cast<double>(remaining) /
                          static_cast<double>(std::min(concurrency_, std::max<std::size_t>(remaining, 1)));
   char stalled[40] = "";

@@ -59,7 +59,7 @@ class SweepBoard final : public runner::SweepProgress {
   std::size_t total_ = 0, concurrency_ = 1, finished_here_ = 0;
   db::StateCounts counts_;
   double finished_wall_ = 0.0;  // of the jobs ended here, each a whole job's (a resumed attempt's scaled up)
-  std::vector<double> recent_walls_;  // runner::SweepStart::recent_walls: the ETA until a job ends here
+  double earlier_per_job_ = NAN;  // mean of runner::SweepStart::recent_walls: the ETA until a job ends here
 };
 
 // "42s", "7m", "3.1h"; "?" for an unknown (NaN) time.
