@@ -12,17 +12,17 @@ set format x '10^{%L}'
 set bars small
 set title '(a) frictionless: z = z_∞ + a k_n^{-{/Symbol a}}'
 set ylabel 'z'
-plot 'fig7a.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.007 ± 0.003, {/Symbol a} = 0.502 (Δχ^2 = 1: 0.47 … 0.54)", \
-     [200000:2e9] 6.006516602 + 60.80594324*x**(-0.5019678101) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
-     [200000:2e9] 6.01 + 55.49052211*x**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper: z_∞ = 6.01, {/Symbol a} = 0.498 (ã fitted to ours)", \
+plot 'fig7a.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.008 ± 0.003, {/Symbol a} = 0.512 (Δχ^2 = 1: 0.48 … 0.54)", \
+     [200000:2e9] 6.00763498 + 68.29484195*x**(-0.5120930505) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
+     [200000:2e9] 6.01 + 55.49067815*x**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper: z_∞ = 6.01, {/Symbol a} = 0.498 (ã fitted to ours)", \
      6.0 with lines dt 3 lc 'gray' title 'isostatic z = 6'
 set title '(a) on log axes: z - z_∞'
 set logscale y
 set ylabel 'z - z_∞'
 set format y '10^{%L}'
-plot 'fig7a_log.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "z - 6.007 (ours)", \
-     [200000:2e9] 60.80594324*x**(-0.5019678101) with lines dt 2 lw 1.5 lc rgb '#0072B2' title 'our fit', \
-     [200000:2e9] 0.1327393271*(x/200000)**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper's slope −0.498"
+plot 'fig7a_log.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "z - 6.008 (ours)", \
+     [200000:2e9] 68.29484195*x**(-0.5120930505) with lines dt 2 lw 1.5 lc rgb '#0072B2' title 'our fit', \
+     [200000:2e9] 0.131755054*(x/200000)**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper's slope −0.498"
 unset logscale y
 set format y '%g'
 set title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'
@@ -51,17 +51,17 @@ set format x '10^{%L}'
 set bars small
 set title '(a) frictionless: z = z_∞ + a k_n^{-{/Symbol a}}'
 set ylabel 'z'
-plot 'fig7a.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.007 ± 0.003, {/Symbol a} = 0.502 (Δχ^2 = 1: 0.47 … 0.54)", \
-     [200000:2e9] 6.006516602 + 60.80594324*x**(-0.5019678101) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
-     [200000:2e9] 6.01 + 55.49052211*x**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper: z_∞ = 6.01, {/Symbol a} = 0.498 (ã fitted to ours)", \
+plot 'fig7a.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.008 ± 0.003, {/Symbol a} = 0.512 (Δχ^2 = 1: 0.48 … 0.54)", \
+     [200000:2e9] 6.00763498 + 68.29484195*x**(-0.5120930505) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
+     [200000:2e9] 6.01 + 55.49067815*x**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper: z_∞ = 6.01, {/Symbol a} = 0.498 (ã fitted to ours)", \
      6.0 with lines dt 3 lc 'gray' title 'isostatic z = 6'
 set title '(a) on log axes: z - z_∞'
 set logscale y
 set ylabel 'z - z_∞'
 set format y '10^{%L}'
-plot 'fig7a_log.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "z - 6.007 (ours)", \
-     [200000:2e9] 60.80594324*x**(-0.5019678101) with lines dt 2 lw 1.5 lc rgb '#0072B2' title 'our fit', \
-     [200000:2e9] 0.1327393271*(x/200000)**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper's slope −0.498"
+plot 'fig7a_log.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "z - 6.008 (ours)", \
+     [200000:2e9] 68.29484195*x**(-0.5120930505) with lines dt 2 lw 1.5 lc rgb '#0072B2' title 'our fit', \
+     [200000:2e9] 0.131755054*(x/200000)**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper's slope −0.498"
 unset logscale y
 set format y '%g'
 set title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'
