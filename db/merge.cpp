@@ -330,10 +330,12 @@ MergeStats merge_files(const std::vector<std::string>& inputs, const std::string
         total.runs_added += s.runs_added;
       }
       if (opt.results_only) {
-        // (A job not done loses its checkpoint with them: it starts again.)
+        // A job not ended keeps its last checkpoint (a few MB at most, one per
+        // job in flight): a partial study's file resumes where it stopped.
         out.transaction([&] {
           out.exec("DELETE FROM final_grains");
-          out.exec("DELETE FROM checkpoints");
+          out.exec("DELETE FROM checkpoints WHERE final = 1 OR job_id NOT IN "
+                   "(SELECT job_id FROM jobs WHERE state IN ('pending', 'running'))");
         });
         out.exec("VACUUM");
       }

@@ -40,11 +40,12 @@ void check_merge_input(const std::string& path);
 MergeStats merge_database(Database& out, const std::string& input_path, const std::string& out_name);
 
 struct MergeOptions {
-  // Leave out every job's state (final grains and checkpoints): a file of a
-  // study's results and distributions, small enough to keep beside its
+  // Leave out the ended jobs' states (final grains and checkpoints): a file
+  // of a study's results and distributions, small enough to keep beside its
   // figures. `figure` and `query` read it; merged into a database it brings
   // its jobs as done (a resumed study runs only the rest); `export` and
-  // figure 1 need the states; a job not yet done in it starts again.
+  // figure 1 need the states. A job not yet ended keeps its last checkpoint,
+  // so a study in progress continues from it.
   bool results_only = false;
 };
 
@@ -54,7 +55,7 @@ struct MergeOptions {
 // VACUUM INTO, with a rollback journal), checked, and renamed over `into`.
 // Refuses an `into` that another process has open (a non-empty -wal file).
 // Says what each input brought on `log`.
-// With results_only, `into` holds no state afterwards (MergeOptions).
+// With results_only, `into` holds no ended job's state afterwards (MergeOptions).
 MergeStats merge_files(const std::vector<std::string>& inputs, const std::string& into, std::FILE* log,
                        const MergeOptions& opt = {});
 

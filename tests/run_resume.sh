@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Kill a sweep with SIGKILL mid-run (twice), stop it with SIGTERM once, resume,
+# Kill a sweep with SIGKILL mid-run (twice), stop it with SIGTERM once, resume
+# (also from a results-only file of it, which keeps the in-flight checkpoints),
 # and check that the results (and each job's history) equal an uninterrupted
 # run's bit for bit and that
 # the database is intact.
@@ -47,6 +48,24 @@ t1=$(date +%s.%N)
 awk -v a="$t0" -v b="$t1" 'BEGIN { exit !(b - a < 5) }' || { echo "SIGTERM took more than 5 s"; exit 1; }
 running=$(q killed.db "SELECT count(*) FROM jobs WHERE state = 'running'" | tail -1)
 [[ "$running" -eq 0 ]] || { echo "jobs left running after SIGTERM"; exit 1; }
+
+# A results-only file of the stopped sweep keeps the checkpoints of the jobs
+# not ended (and no other state): the sweep continues from it, from those
+# steps, to the same results.
+in_flight=$(q killed.db "SELECT count(*) FROM checkpoints c JOIN jobs j USING (job_id) WHERE j.state IN ('pending', 'running')" | tail -1)
+[[ "$in_flight" -ge 1 ]] || { echo "no job in flight with a checkpoint after SIGTERM"; exit 1; }
+"$GS" merge killed.db --into slim.db --results-only > /dev/null 2>&1
+[[ $(q slim.db "SELECT count(*) FROM checkpoints WHERE final = 0" | tail -1) == "$in_flight" ]] ||
+  { echo "the results-only file did not keep the $in_flight checkpoints of the jobs in flight"; exit 1; }
+[[ $(q slim.db "SELECT (SELECT count(*) FROM final_grains) + (SELECT count(*) FROM checkpoints WHERE final = 1)" | tail -1) == 0 ]] ||
+  { echo "the results-only file holds an ended job's state"; exit 1; }
+"$GS" merge slim.db --into continued.db > /dev/null 2>&1
+"$GS" run tiny.json --db continued.db --jobs 2 --quiet > /dev/null
+[[ $(q continued.db "SELECT count(*) FROM runs WHERE start_step > 0 AND status = 'converged'" | tail -1) -ge "$in_flight" ]] ||
+  { echo "the jobs in flight did not continue from the results-only file's checkpoints"; exit 1; }
+results() { q "$1" "SELECT job_id, coordination_number, phi_final, n_bulk, steps, contacts, mean_overlap FROM results ORDER BY job_id"; }
+cmp <(results straight.db) <(results continued.db) ||
+  { echo "the sweep continued from the results-only file gives other results"; exit 1; }
 
 "$GS" run tiny.json --db killed.db --jobs 2 --quiet > /dev/null
 resumed=$(q killed.db "SELECT count(*) FROM runs WHERE start_step > 0" | tail -1)
