@@ -22,18 +22,12 @@
 // force sums' orders. A trajectory whose every build has at least as many
 // layers as rows (every committed study's piles, the test suite's golden
 // dumps) has revision 1's bits.
-// Revision 3 (2026-12-23): a pile in sheets with at least 2 kColumnCells
-// cells along x (neighbor.hpp: ≥ 70.4 d wide at the default skin) has its grains sorted in columns,
-// blocks of x each in sheets of its own (cell_grid.hpp), and so other force
-// sums' orders. Every trajectory whose builds all have fewer cells along x,
-// or are in layers (every committed study's piles, the golden dumps but the
-// *_columns ones), has revision 2's bits.
 #pragma once
 
 #include <cstdint>
 
 namespace granstudy {
 
-inline constexpr std::uint32_t kArithmeticRevision = 3;
+inline constexpr std::uint32_t kArithmeticRevision = 2;
 
 }  // namespace granstudy

@@ -17,25 +17,18 @@ namespace granstudy {
 // The order of the cells (and so of the grains the neighbor list sorts by
 // cell): x always fastest, so that a cell's x neighbours are adjacent.
 //   layers: then y, z slowest: the cells of one height together;
-//   sheets: then z, y slowest: the cells of one y together;
-//   columns: the box cut along x into blocks of `column_cells` cells or one
-//            more (the first ones), each a pile in sheets of its own, the
-//            blocks one after the other.
+//   sheets: then z, y slowest: the cells of one y together.
 // A grain's partners one cell up the slowest axis lie one layer (nx * ny
-// cells), one sheet (nx * nz) or one column's sheet (its width * nz) on in
-// memory, and the pair loop meets them again that far later: a pile wider
-// than it is tall keeps them in the caches only in sheets, and one too wide
-// for a sheet to fit them only in columns (docs/performance.md "Sheets",
-// "Columns"). The neighbor list picks the order (neighbor.cpp, make_grid);
-// every other grid is in layers.
-enum class CellOrder { layers, sheets, columns };
+// cells) or one sheet (nx * nz cells) on in memory, and the pair loop meets
+// them again that far later: a pile wider than it is tall keeps them in the
+// caches only in sheets (docs/performance.md "Sheets"). The neighbor list
+// picks the order (neighbor.cpp, make_grid); every other grid is in layers.
+enum class CellOrder { layers, sheets };
 
 struct CellGrid {
   int nx = 1, ny = 1, nz = 1;
   double hx = 1, hy = 1, hz = 1, zmin = 0;
   CellOrder order = CellOrder::layers;
-  // columns: the blocks' width (the first nx % blocks are one cell wider).
-  int column_cells = 0, blocks = 1;
 
   // Cells of at least `width` over the periodic box and the heights
   // [zlo, zhi], at most `max_layers` layers in z (everything above the top
@@ -69,40 +62,15 @@ struct CellGrid {
   }
   // The cell at (ix, iy, iz), and back.
   int at(int ix, int iy, int iz) const {
-    if (order == CellOrder::layers) return (iz * ny + iy) * nx + ix;
-    if (order == CellOrder::sheets) return (iy * nz + iz) * nx + ix;
-    const Block b = block_of_x(ix);
-    return b.x0 * ny * nz + (iy * nz + iz) * b.width + (ix - b.x0);
+    return order == CellOrder::layers ? (iz * ny + iy) * nx + ix : (iy * nz + iz) * nx + ix;
   }
   struct Coords {
     int ix, iy, iz;
   };
   Coords coords(int c) const {
-    if (order == CellOrder::columns) {
-      const Block b = block_of_cell(c);
-      const int rest = c - b.x0 * ny * nz, row = rest / b.width;
-      return Coords{b.x0 + rest % b.width, row / nz, row % nz};
-    }
     const int ix = c % nx, rest = c / nx;
     return order == CellOrder::layers ? Coords{ix, rest % ny, rest / ny} : Coords{ix, rest / nz, rest % nz};
   }
-  // Columns: `blocks` blocks along x, the first `wide` of them
-  // column_cells + 1 cells wide, the rest column_cells.
-  void cut_into_columns(int cells_per_block) {
-    order = CellOrder::columns;
-    blocks = std::max(1, nx / cells_per_block);
-    column_cells = nx / blocks;
-  }
-  struct Block {
-    int x0, width;
-  };
-  Block block_of_x(int ix) const {
-    const int wide = nx - column_cells * blocks, wide_cells = wide * (column_cells + 1);
-    if (ix < wide_cells) return Block{ix / (column_cells + 1) * (column_cells + 1), column_cells + 1};
-    return Block{ix - (ix - wide_cells) % column_cells, column_cells};
-  }
-  // (Block b holds the cells [x0 ny nz, (x0 + width) ny nz).)
-  Block block_of_cell(int c) const { return block_of_x(c / (ny * nz)); }
   int layer(int c) const { return coords(c).iz; }
 
   // Calls f(cell) once for each distinct cell of the 3 x 3 x 3 block around

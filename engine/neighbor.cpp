@@ -198,11 +198,8 @@ CellGrid make_grid(const GrainState& s, double cutoff) {
   CellGrid g = CellGrid::covering(s.Lx, s.Ly, zmin, zmax, cutoff, cap);
   // A pile with more rows of cells than layers (wider than it is tall) in
   // sheets, so that the grains one cell up the slowest axis lie the fewer
-  // cells on (cell_grid.hpp); a tall one, and a pour, keep the layers. One
-  // too wide for a sheet to stay in the caches in columns, sheets of at most
-  // 2 kColumnCells - 1 cells' width.
+  // cells on (cell_grid.hpp); a tall one, and a pour, keep the layers.
   if (g.ny > g.nz) g.order = CellOrder::sheets;
-  if (g.order == CellOrder::sheets && g.nx >= 2 * kColumnCells) g.cut_into_columns(kColumnCells);
   return g;
 }
 
@@ -345,8 +342,9 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
   nl.image_y.clear();
   nl.shear.clear();
   // The highest cell layer holding a bed sphere. Mobile grains are in cell
-  // order here (sorted above), so a cell before i's above every bed sphere
-  // holds only partners j < i (below).
+  // order here (sorted above), so a row of cells that lies wholly before i's
+  // cell and above every bed sphere holds only partners j < i, which the
+  // half list skips anyway: such rows are not scanned at all (same list).
   int bed_top_layer = -1;
   for (std::size_t k = s.n_mobile; k < s.size(); ++k)
     bed_top_layer = std::max(bed_top_layer, g.layer(w.cell_of[k]));
@@ -373,22 +371,18 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
     for (int oz = -1; oz <= 1; ++oz) {
       const int jz = iz + oz;
       if (jz < 0 || jz >= g.nz) continue;
-      // Above the bed, a cell before i's holds only grains before i, which
-      // the half list skips anyway: such cells are not scanned (the same list).
-      const bool skip_before = sort && jz > bed_top_layer;
       for (int oy = -1; oy <= 1; ++oy) {
         const int jy = wrap_cell(iy + oy, g.ny);
-        const auto left = static_cast<std::size_t>(g.at(wrap_cell(ix - 1, g.nx), jy, jz));
-        const auto right = static_cast<std::size_t>(g.at(wrap_cell(ix + 1, g.nx), jy, jz));
-        const auto cz = static_cast<std::size_t>(c);
-        if (right == left + 2) {
-          // Cells ix-1, ix, ix+1 adjacent in the binned order: one range,
+        const auto row = static_cast<std::size_t>(g.at(0, jy, jz));  // (a row's nx cells are adjacent)
+        if (sort && jz > bed_top_layer && static_cast<int>(row) + g.nx <= c) continue;
+        if (ix >= 1 && ix + 1 < g.nx) {
+          // Cells ix-1, ix, ix+1 are adjacent in the binned order: one range,
           // the same candidates in the same order as three.
-          if (!(skip_before && right < cz)) candidates(left, right + 1);
+          candidates(row + static_cast<std::size_t>(ix - 1), row + static_cast<std::size_t>(ix + 2));
         } else {
           for (int ox = -1; ox <= 1; ++ox) {
-            const auto cell = static_cast<std::size_t>(g.at(wrap_cell(ix + ox, g.nx), jy, jz));
-            if (!(skip_before && cell < cz)) candidates(cell, cell + 1);
+            const auto jx = static_cast<std::size_t>(wrap_cell(ix + ox, g.nx));
+            candidates(row + jx, row + jx + 1);
           }
         }
       }

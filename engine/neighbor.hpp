@@ -99,12 +99,6 @@ struct NeighborList {
 // (NeighborList::lead): below it the grains' arrays fit the L2 cache
 // (measured, docs/performance.md "Cost against N").
 constexpr std::size_t kLeadGrains = 6000;
-// A pile in sheets (wider than tall, cell_grid.hpp) of at least twice this
-// many cells along x is cut into columns of it (or one more): at 32 a
-// column's sheet (≈ 35 d × the pile's height × one cell) holds ≈ 800
-// grains of a 17 d pile, in the L2 cache with their streams
-// (docs/performance.md "Columns").
-constexpr int kColumnCells = 32;
 
 // Scratch memory of the builder, reused between builds (no allocation in steady state).
 struct NeighborScratch {

@@ -11,11 +11,7 @@
 # The *_wide cases, a pile wider than it is tall whose grains are sorted in
 # sheets, have the MD5s of arithmetic revision 2, which brought the sheets:
 # revision 1 wrote ccced418... (mu 0.5) and 5e50e6d2... (mu 0); every path
-# agreed on each. The *_columns cases, 2000 grains in 72 d x 12 d (64 cells
-# along x: two columns), have the MD5s of arithmetic revision 3, which brought
-# the columns: revision 2 wrote 1cac8828... (mu 0.5) and 9dabca49... (mu 0);
-# every path agreed on each. The other cases' piles are taller than wide:
-# revision 1's bits.)
+# agreed on each. The other cases' piles are taller than wide: revision 1's bits.)
 #   cmake -DGS=path/to/granstudy -DDIR=scratch -P simd_paths_same_bits.cmake
 set(common --set N=400 --set Lx=6 --set Ly=6 --set phi_i=0.2 --steps 60000
            --set bulk_bottom=1 --set bulk_top=1 --quiet)
@@ -28,9 +24,7 @@ set(cases
   "hertz_mu05_default_gamma_t|--set,mu=0.5,--set,contact=hertz|28eb8b8c9f5e93dc1627ad4c3f43dc13"
   "hooke_gamma_t|--set,mu=0.3,--set,gamma_t=20,--set,kn=2e6|c44a66b318b5b602fa000fbc8f4bf500"
   "hooke_mu05_wide|--set,mu=0.5,--set,Lx=12,--set,Ly=12|96e3c21b508713b73b1aa27c77e21d2b"
-  "hooke_mu0_wide|--set,mu=0,--set,Lx=12,--set,Ly=12|06de1694edf55d8c7096310580c5150b"
-  "hooke_mu05_columns|--set,mu=0.5,--set,N=2000,--set,Lx=72,--set,Ly=12|6a0292d8f427e1cc995d49b31d02b4d4"
-  "hooke_mu0_columns|--set,mu=0,--set,N=2000,--set,Lx=72,--set,Ly=12|13c4507ecb8c5b15851340237f72ca49")
+  "hooke_mu0_wide|--set,mu=0,--set,Lx=12,--set,Ly=12|06de1694edf55d8c7096310580c5150b")
 file(MAKE_DIRECTORY ${DIR})
 set(ran 0)
 foreach(path sse2 avx2 avx512)

@@ -391,7 +391,7 @@ TEST(Neighbor, RebuildsAndChoicesAllocateNothingOnceGrown) {
 // The cells' order (cell_grid.hpp): the y cell of each mobile grain in the
 // order the list sorted them, and the z cell, on the builder's grid.
 struct CellsOfGrains {
-  std::vector<int> ix, iy, iz;
+  std::vector<int> iy, iz;
 };
 CellsOfGrains cells_of_grains(const GrainState& s, const NeighborList& nl) {
   double rmax = 0.0, zmin = s.x[0].z, zmax = zmin;
@@ -400,7 +400,6 @@ CellsOfGrains cells_of_grains(const GrainState& s, const NeighborList& nl) {
   const CellGrid g = CellGrid::covering(s.Lx, s.Ly, zmin, zmax, 2.0 * rmax + nl.skin, 1e9);
   CellsOfGrains c;
   for (std::size_t i = 0; i < s.n_mobile; ++i) {
-    c.ix.push_back(CellGrid::cell(s.x[i].x / g.hx, g.nx));
     c.iy.push_back(CellGrid::cell(s.x[i].y / g.hy, g.ny));
     c.iz.push_back(CellGrid::cell((s.x[i].z - g.zmin) / g.hz, g.nz));
   }
@@ -429,75 +428,6 @@ TEST(Neighbor, AWidePileIsSortedInSheetsATallOneInLayers) {
   const auto t = cells_of_grains(tall, nl_tall);
   EXPECT_TRUE(std::is_sorted(t.iz.begin(), t.iz.end()));
   EXPECT_FALSE(std::is_sorted(t.iy.begin(), t.iy.end()));
-}
-
-// Columns (cell_grid.hpp): each cell's coordinates give it back, each block
-// of x is a contiguous run of cells holding that block's x only, x fastest,
-// then z, then y, and the blocks' widths differ by at most one.
-TEST(Neighbor, ColumnsAreBlocksOfSheetsThatNumberEveryCellOnce) {
-  CellGrid g = CellGrid::covering(158.0, 22.0, 0.0, 18.0, 1.1, 1e9);
-  ASSERT_EQ(g.nx, 143);
-  g.cut_into_columns(32);
-  EXPECT_EQ(g.blocks, 4);
-  std::vector<int> seen(g.cells(), 0);
-  int widest = 0, narrowest = g.nx, x_covered = 0;
-  for (int ix = 0; ix < g.nx; ++ix) {
-    const CellGrid::Block b = g.block_of_x(ix);
-    ASSERT_LE(b.x0, ix);
-    ASSERT_LT(ix, b.x0 + b.width);
-    if (ix == b.x0) {
-      EXPECT_EQ(b.x0, x_covered);
-      x_covered += b.width;
-      widest = std::max(widest, b.width);
-      narrowest = std::min(narrowest, b.width);
-    }
-    for (int iy = 0; iy < g.ny; ++iy)
-      for (int iz = 0; iz < g.nz; ++iz) {
-        const int c = g.at(ix, iy, iz);
-        ASSERT_GE(c, b.x0 * g.ny * g.nz);
-        ASSERT_LT(c, (b.x0 + b.width) * g.ny * g.nz) << "a block's cells are one run";
-        ++seen[static_cast<std::size_t>(c)];
-        const auto back = g.coords(c);
-        ASSERT_EQ(back.ix, ix);
-        ASSERT_EQ(back.iy, iy);
-        ASSERT_EQ(back.iz, iz);
-        if (ix > b.x0) EXPECT_EQ(g.at(ix - 1, iy, iz), c - 1) << "x fastest in a block";
-        if (iz > 0) EXPECT_EQ(g.at(ix, iy, iz - 1), c - b.width) << "then z";
-      }
-  }
-  EXPECT_EQ(x_covered, g.nx);
-  EXPECT_EQ(widest, 36);
-  EXPECT_EQ(narrowest, 35);
-  EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int k) { return k == 1; }));
-}
-
-// A pile in sheets at least 2 kColumnCells cells wide is cut into columns:
-// sorted by block, then y, its partners a column's sheet on, not a sheet
-// of the whole width; the list is a brute-force search's.
-TEST(Neighbor, AVeryWidePileIsSortedInColumns) {
-  NeighborScratch scratch;
-  const int side = 72;  // 64 cells of 1.11 d along x: two columns of 32
-  GrainState wide = overlapping_block(2, side);
-  NeighborList nl;
-  rebuild(wide, nl, scratch, true);
-  const auto w = cells_of_grains(wide, nl);
-  std::vector<int> block(w.ix.size());
-  for (std::size_t i = 0; i < w.ix.size(); ++i) block[i] = w.ix[i] / kColumnCells;
-  EXPECT_TRUE(std::is_sorted(block.begin(), block.end()));
-  const auto first_block_end =
-      static_cast<std::ptrdiff_t>(std::find(block.begin(), block.end(), 1) - block.begin());
-  ASSERT_GT(first_block_end, 0);
-  EXPECT_TRUE(std::is_sorted(w.iy.begin(), w.iy.begin() + first_block_end)) << "sheets in a column";
-  EXPECT_FALSE(std::is_sorted(w.iy.begin(), w.iy.end()));
-  // A column's sheet: 32 x 2 cells, ≈ 2 · 36 grains; a sheet of the whole
-  // width, which the 10 d narrower pile keeps, twice that.
-  EXPECT_GT(nl.lead, 50u);
-  EXPECT_LT(nl.lead, 100u);
-  GrainState sheets = overlapping_block(2, side - 10);
-  NeighborList nl_sheets;
-  rebuild(sheets, nl_sheets, scratch, true);
-  EXPECT_GT(nl_sheets.lead, 110u);
-  EXPECT_EQ(test::brute_force_contacts(wide), test::list_contacts(wide, nl));
 }
 
 // A pour into a box wider than its pile is tall (10 rows of cells, the

@@ -183,8 +183,8 @@ TEST(Stall, CheckpointCarriesTheArithmeticRevisionAndAnotherIsRefused) {
 TEST(Stall, VersionOneAndTwoCheckpointsAreOfRevisionOneAndNotContinued) {
   // Formats 1 (a generator's state where the watch is now) and 2 (no
   // revision field) were written by revision 1 (engine/arithmetic.hpp): their
-  // headers name it, and this engine, of a later revision, does not continue them.
-  ASSERT_GE(kArithmeticRevision, 2u);
+  // headers name it, and this engine, of revision 2, does not continue them.
+  ASSERT_EQ(kArithmeticRevision, 2u);
   const SimParams p = drifting();
   const std::string v3 = paused_at(p, 5000).checkpoint();
   for (const std::string& old : {as_version_1(v3), blob_of(payload_of(v3), 2)}) {
@@ -193,7 +193,7 @@ TEST(Stall, VersionOneAndTwoCheckpointsAreOfRevisionOneAndNotContinued) {
       Simulation::restore(p, old);
       ADD_FAILURE() << "a checkpoint of revision 1 restored";
     } catch (const CheckpointError& e) {
-      EXPECT_NE(std::string(e.what()).find("arithmetic revision 1, this engine's is " + std::to_string(kArithmeticRevision)), std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("arithmetic revision 1, this engine's is 2"), std::string::npos)
           << e.what();
     }
   }
