@@ -29,10 +29,10 @@ set title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'
 set ylabel 'z'
 plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.547 ± 0.025, {/Symbol a} = 0.263 (Δχ^2 = 1: 0.21 … 0.33)", \
      [200000:2e9] 4.547313406 + 5.938686237*x**(-0.2634826739) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
-     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.583 ± 0.022, {/Symbol a} = 0.286 (Δχ^2 = 1: 0.22 … 0.35)", \
-     [200000:2e9] 4.583098337 + 7.51689294*x**(-0.2859519029) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
-     'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.794 ± 0.010, {/Symbol a} = 0.547 (Δχ^2 = 1: 0.41 … 0.70)", \
-     [200000:2e9] 4.794198018 + 79.6307524*x**(-0.5467274593) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
+     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.580 ± 0.018, {/Symbol a} = 0.280 (Δχ^2 = 1: 0.22 … 0.34)", \
+     [200000:2e9] 4.580121988 + 7.042659114*x**(-0.2796164999) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
+     'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.797 ± 0.009, {/Symbol a} = 0.576 (Δχ^2 = 1: 0.45 … 0.73)", \
+     [200000:2e9] 4.796630142 + 111.8686632*x**(-0.5764640191) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
      'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: unconstrained fit, not drawn", \
      4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset multiplot
@@ -68,10 +68,10 @@ set title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'
 set ylabel 'z'
 plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.547 ± 0.025, {/Symbol a} = 0.263 (Δχ^2 = 1: 0.21 … 0.33)", \
      [200000:2e9] 4.547313406 + 5.938686237*x**(-0.2634826739) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
-     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.583 ± 0.022, {/Symbol a} = 0.286 (Δχ^2 = 1: 0.22 … 0.35)", \
-     [200000:2e9] 4.583098337 + 7.51689294*x**(-0.2859519029) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
-     'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.794 ± 0.010, {/Symbol a} = 0.547 (Δχ^2 = 1: 0.41 … 0.70)", \
-     [200000:2e9] 4.794198018 + 79.6307524*x**(-0.5467274593) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
+     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.580 ± 0.018, {/Symbol a} = 0.280 (Δχ^2 = 1: 0.22 … 0.34)", \
+     [200000:2e9] 4.580121988 + 7.042659114*x**(-0.2796164999) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
+     'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.797 ± 0.009, {/Symbol a} = 0.576 (Δχ^2 = 1: 0.45 … 0.73)", \
+     [200000:2e9] 4.796630142 + 111.8686632*x**(-0.5764640191) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
      'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: unconstrained fit, not drawn", \
      4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset multiplot
