@@ -33,8 +33,8 @@ plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '
      [200000:2e9] 4.580121988 + 7.042659114*x**(-0.2796164999) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
      'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.788 ± 0.010, {/Symbol a} = 0.480 (Δχ^2 = 1: 0.36 … 0.62)", \
      [200000:2e9] 4.788010258 + 37.48315884*x**(-0.4804609727) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
-     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.142 ± 0.197, {/Symbol a} = 0.091 (Δχ^2 = 1: 0.04 … 0.14)", \
-     [200000:2e9] 4.142274521 + 1.335302351*x**(-0.0914773337) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
+     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.140 ± 0.192, {/Symbol a} = 0.091 (Δχ^2 = 1: 0.04 … 0.14)", \
+     [200000:2e9] 4.140291688 + 1.331995427*x**(-0.09090808944) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
      4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset multiplot
 unset output
@@ -73,8 +73,8 @@ plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '
      [200000:2e9] 4.580121988 + 7.042659114*x**(-0.2796164999) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
      'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.788 ± 0.010, {/Symbol a} = 0.480 (Δχ^2 = 1: 0.36 … 0.62)", \
      [200000:2e9] 4.788010258 + 37.48315884*x**(-0.4804609727) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
-     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.142 ± 0.197, {/Symbol a} = 0.091 (Δχ^2 = 1: 0.04 … 0.14)", \
-     [200000:2e9] 4.142274521 + 1.335302351*x**(-0.0914773337) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
+     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.140 ± 0.192, {/Symbol a} = 0.091 (Δχ^2 = 1: 0.04 … 0.14)", \
+     [200000:2e9] 4.140291688 + 1.331995427*x**(-0.09090808944) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
      4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset multiplot
 unset output
