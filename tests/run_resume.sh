@@ -60,8 +60,10 @@ in_flight=$(q killed.db "SELECT count(*) FROM checkpoints c JOIN jobs j USING (j
 [[ $(q slim.db "SELECT (SELECT count(*) FROM final_grains) + (SELECT count(*) FROM checkpoints WHERE final = 1)" | tail -1) == 0 ]] ||
   { echo "the results-only file holds an ended job's state"; exit 1; }
 "$GS" merge slim.db --into continued.db > /dev/null 2>&1
+continued_runs="SELECT count(*) FROM runs WHERE start_step > 0 AND status = 'converged'"
+before=$(q continued.db "$continued_runs" | tail -1)
 "$GS" run tiny.json --db continued.db --jobs 2 --quiet > /dev/null
-[[ $(q continued.db "SELECT count(*) FROM runs WHERE start_step > 0 AND status = 'converged'" | tail -1) -ge "$in_flight" ]] ||
+[[ $(( $(q continued.db "$continued_runs" | tail -1) - before )) -ge "$in_flight" ]] ||
   { echo "the jobs in flight did not continue from the results-only file's checkpoints"; exit 1; }
 results() { q "$1" "SELECT job_id, coordination_number, phi_final, n_bulk, steps, contacts, mean_overlap FROM results ORDER BY job_id"; }
 cmp <(results straight.db) <(results continued.db) ||
