@@ -60,6 +60,7 @@ void SweepBoard::job_started(std::size_t worker, const runner::JobStart& j) {
   s.step = j.start_step;
   s.start_step = j.start_step;
   s.ke_stop = j.ke_stop;
+  if (j.joined_later) ++total_;
   line_locked("start  " + j.job_id + "  " + j.label +
               (j.start_step > 0 ? "  (resuming at step " + std::to_string(j.start_step) + ")" : ""));
 }

@@ -279,6 +279,14 @@ std::vector<double> recent_job_walls(Database& db, std::int64_t study_id, std::s
   return walls;
 }
 
+std::vector<std::string> study_job_ids(Database& db, std::int64_t study_id) {
+  Stmt st = db.prepare("SELECT job_id FROM study_jobs WHERE study_id = ?1 ORDER BY rowid");
+  st.bind(1, study_id);
+  std::vector<std::string> ids;
+  while (st.step()) ids.push_back(st.text(0));
+  return ids;
+}
+
 std::size_t retry_ended_jobs(Database& db, std::int64_t study_id, bool failed, bool stalled) {
   std::size_t n = 0;
   db.transaction([&] {

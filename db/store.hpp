@@ -105,6 +105,11 @@ std::vector<StudySummary> study_summaries(Database& db);
 // remaining jobs from until one ends in it (cli/sweep_board.hpp).
 std::vector<double> recent_job_walls(Database& db, std::int64_t study_id, std::size_t most);
 
+// The jobs the database holds for the study now, in the order they joined it
+// (claim_next's order). More than a run's own study file holds when another
+// run of an edited copy added jobs meanwhile; a run claims those too.
+std::vector<std::string> study_job_ids(Database& db, std::int64_t study_id);
+
 // Make the study's failed jobs (and/or its stalled ones) pending again, to run
 // afresh from step 0: their checkpoints go, and a stalled job's measurements
 // and final state. Once, before a run claims any job, so that a job that

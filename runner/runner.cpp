@@ -81,6 +81,10 @@ struct Context {
   db::BuildInfo build;
   std::map<std::string, const Job*> by_id;
   StorageHealth& storage;
+  // The keys that vary among the study's jobs, in their order: how a job
+  // that joined the study after this run read its file is described.
+  std::vector<std::string> varying_keys{};
+  std::atomic<std::size_t> ran_joined_later{0};  // such jobs this run claimed
 };
 
 // A database write that did not happen for a reason of the storage, not of the job.
@@ -142,7 +146,18 @@ class JobRun {
     auto it = cx_.by_id.find(claim_.job_id);
     JobStart j;
     j.job_id = claim_.job_id;
-    j.label = it != cx_.by_id.end() ? describe(it->second->varying) : claim_.job_id;
+    if (it != cx_.by_id.end()) {
+      j.label = describe(it->second->varying);
+    } else {
+      // A job another run of an edited copy of the study file added to the
+      // database after this run read it: described from its stored parameters.
+      nlohmann::json varying = nlohmann::json::object();
+      for (const auto& k : cx_.varying_keys)
+        if (claim_.params.contains(k)) varying[k] = claim_.params[k];
+      j.label = describe(varying) + " (joined the study later)";
+      j.joined_later = true;
+      ++cx_.ran_joined_later;
+    }
     j.start_step = claim_.checkpoint ? claim_.start_step : 0;
     j.ke_stop = claim_.params.value("ke_stop", 0.0);
     cx_.progress.job_started(worker_, j);
@@ -409,15 +424,21 @@ int report_storage_fault(const Context& cx) {
 }
 
 // The summary line, and the exit status (runner.hpp).
-int report_end(const Context& cx, const db::StateCounts& c, int sig) {
+// `jobs`: the study's jobs in the database now (its file's, and any that
+// another run of an edited copy added meanwhile), whose states `c` counts.
+int report_end(const Context& cx, const db::StateCounts& c, int sig, std::size_t jobs) {
   using db::JobState;
-  const std::size_t jobs = cx.study.jobs.size();
   std::fprintf(cx.opt.out, "study %s%s: %s: %zu done, ", cx.study.name.c_str(), shard_label(cx.opt).c_str(),
                common::count_of(jobs, "job").c_str(), c[JobState::done]);
   if (c[JobState::stalled] > 0) std::fprintf(cx.opt.out, "%zu stalled, ", c[JobState::stalled]);
   std::fprintf(cx.opt.out, "%zu failed, %zu not finished", c[JobState::failed], jobs - c.ended());
   if (c[JobState::running] > 0) std::fprintf(cx.opt.out, " (%zu running in another process)", c[JobState::running]);
   std::fprintf(cx.opt.out, "\n");
+  if (jobs > cx.study.jobs.size())
+    std::fprintf(cx.opt.out,
+                 "(%zu of them joined the study in the database after this run read %s: another run of an edited "
+                 "copy added them; this run ran %zu of them)\n",
+                 jobs - cx.study.jobs.size(), cx.study.file.c_str(), cx.ran_joined_later.load());
   if (sig != 0 && c.ended() < jobs) {
     std::fprintf(cx.opt.out, "stopped by signal %d: running jobs were checkpointed; run again to resume\n", sig);
     return 128 + sig;
@@ -480,7 +501,12 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
   StorageHealth storage;
   Context cx{study, opt, *writer, opt.progress ? *opt.progress : silent, study_id, db::make_owner_id(),
              std::max(30.0, 2.0 * opt.checkpoint_every + 30.0), db::this_build(), {}, storage};
-  for (const auto& j : study.jobs) cx.by_id[j.id] = &j;
+  for (const auto& j : study.jobs) {
+    cx.by_id[j.id] = &j;
+    for (const auto& [k, v] : j.varying.items())
+      if (std::find(cx.varying_keys.begin(), cx.varying_keys.end(), k) == cx.varying_keys.end())
+        cx.varying_keys.push_back(k);
+  }
   std::vector<std::string> ids;
   for (const auto& j : study.jobs) ids.push_back(j.id);
   try {
@@ -504,14 +530,23 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
     return report_storage_fault(cx);
   }
   db::StateCounts end;
+  std::size_t jobs_now = ids.size();
   try {
+    // The study as the database holds it now: this run claims jobs that
+    // joined it meanwhile too (db::claim_next), and says so.
+    if (!opt.shard) {
+      const auto now = store(cx, [&](db::Database& d) { return db::study_job_ids(d, study_id); });
+      for (const auto& id : now)
+        if (!cx.by_id.contains(id)) ids.push_back(id);
+      jobs_now = ids.size();
+    }
     end = count_states(cx, ids);
   } catch (const StorageFault& e) {
     std::fprintf(stderr, "granstudy: error: %s\n", e.what());
     return 1;
   }
   writer.reset();  // every transaction committed and the file closed before the caller acts (e.g. requeues)
-  return report_end(cx, end, stop_signal());
+  return report_end(cx, end, stop_signal(), jobs_now);
 }
 
 }  // namespace granstudy::runner

@@ -38,6 +38,9 @@ struct JobStart {
   std::string label;           // its grid and case keys, "eps=0.26 mu=10 seed=3"
   std::int64_t start_step = 0; // > 0: resumed from a checkpoint
   double ke_stop = 0.0;
+  // It joined the study in the database after this run read its file
+  // (another run of an edited copy added it): one job more than the file's.
+  bool joined_later = false;
 };
 
 class SweepProgress {

@@ -54,6 +54,8 @@ add_test(NAME run.resume_after_sigkill
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_resume.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_resume)
 add_test(NAME run.two_processes_one_database
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_concurrent.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_concurrent)
+add_test(NAME run.claims_jobs_that_joined_later
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_joined_later.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_joined_later)
 add_test(NAME run.stalled_job_ends
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_stalled.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_stalled)
 add_test(NAME run.not_a_packing_is_not_done

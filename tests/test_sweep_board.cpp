@@ -132,5 +132,23 @@ TEST(SweepBoard, AResumedSweepsEtaComesFromTheStudysLastJobsUntilOneEndsHere) {
   EXPECT_NE(after.find("jobs: 3 done, 0 failed, 3 to go of 6  (ETA ~1.5h)"), std::string::npos) << after;
 }
 
+// A job that joined the study after this run read its file (another run of
+// an edited copy added it) is one more job than the file's: the board counts
+// it, so that "to go of" does not read as the study's end.
+TEST(SweepBoard, AJobThatJoinedTheStudyLaterCountsInTheTotal) {
+  const std::string text = printed([](cli::SweepBoard& board) {
+    board.sweep_started(sweep_of(2));
+    runner::JobStart job = resumed_job();
+    job.start_step = 0;
+    run_to_step_800000(board, job, 100.0);
+    runner::JobStart later = resumed_job();
+    later.job_id = "0123456789abcdef";
+    later.start_step = 0;
+    later.joined_later = true;
+    run_to_step_800000(board, later, 100.0);
+  });
+  EXPECT_NE(text.find("jobs: 2 done, 0 failed, 1 to go of 3"), std::string::npos) << text;
+}
+
 }  // namespace
 }  // namespace granstudy
