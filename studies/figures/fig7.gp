@@ -27,14 +27,14 @@ unset logscale y
 set format y '%g'
 set title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'
 set ylabel 'z'
-plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.558 ± 0.021, {/Symbol a} = 0.287 (Δχ^2 = 1: 0.24 … 0.34)", \
-     [200000:2e9] 4.557882692 + 7.632443366*x**(-0.2871615781) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
-     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.580 ± 0.018, {/Symbol a} = 0.279 (Δχ^2 = 1: 0.22 … 0.34)", \
-     [200000:2e9] 4.580315391 + 7.017284724*x**(-0.2794093636) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
+plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.560 ± 0.022, {/Symbol a} = 0.298 (Δχ^2 = 1: 0.25 … 0.35)", \
+     [200000:2e9] 4.560124627 + 8.632348689*x**(-0.2978548484) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
+     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.581 ± 0.017, {/Symbol a} = 0.279 (Δχ^2 = 1: 0.22 … 0.34)", \
+     [200000:2e9] 4.581299313 + 6.932645289*x**(-0.2788501936) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
      'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.789 ± 0.010, {/Symbol a} = 0.482 (Δχ^2 = 1: 0.35 … 0.63)", \
      [200000:2e9] 4.789462114 + 37.7682823*x**(-0.4824156573) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
-     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.140 ± 0.192, {/Symbol a} = 0.091 (Δχ^2 = 1: 0.04 … 0.14)", \
-     [200000:2e9] 4.140291688 + 1.331995427*x**(-0.09090808944) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
+     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.110 ± 0.247, {/Symbol a} = 0.085 (Δχ^2 = 1: 0.04 … 0.13)", \
+     [200000:2e9] 4.110220697 + 1.318842985*x**(-0.08465217117) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
      4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset multiplot
 unset output
@@ -67,14 +67,14 @@ unset logscale y
 set format y '%g'
 set title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'
 set ylabel 'z'
-plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.558 ± 0.021, {/Symbol a} = 0.287 (Δχ^2 = 1: 0.24 … 0.34)", \
-     [200000:2e9] 4.557882692 + 7.632443366*x**(-0.2871615781) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
-     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.580 ± 0.018, {/Symbol a} = 0.279 (Δχ^2 = 1: 0.22 … 0.34)", \
-     [200000:2e9] 4.580315391 + 7.017284724*x**(-0.2794093636) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
+plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.560 ± 0.022, {/Symbol a} = 0.298 (Δχ^2 = 1: 0.25 … 0.35)", \
+     [200000:2e9] 4.560124627 + 8.632348689*x**(-0.2978548484) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
+     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.581 ± 0.017, {/Symbol a} = 0.279 (Δχ^2 = 1: 0.22 … 0.34)", \
+     [200000:2e9] 4.581299313 + 6.932645289*x**(-0.2788501936) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
      'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.789 ± 0.010, {/Symbol a} = 0.482 (Δχ^2 = 1: 0.35 … 0.63)", \
      [200000:2e9] 4.789462114 + 37.7682823*x**(-0.4824156573) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
-     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.140 ± 0.192, {/Symbol a} = 0.091 (Δχ^2 = 1: 0.04 … 0.14)", \
-     [200000:2e9] 4.140291688 + 1.331995427*x**(-0.09090808944) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
+     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.110 ± 0.247, {/Symbol a} = 0.085 (Δχ^2 = 1: 0.04 … 0.13)", \
+     [200000:2e9] 4.110220697 + 1.318842985*x**(-0.08465217117) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
      4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset multiplot
 unset output
