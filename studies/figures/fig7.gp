@@ -33,8 +33,8 @@ plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '
      [200000:2e9] 4.581299313 + 6.932645289*x**(-0.2788501936) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
      'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.789 ± 0.010, {/Symbol a} = 0.482 (Δχ^2 = 1: 0.35 … 0.63)", \
      [200000:2e9] 4.789462114 + 37.7682823*x**(-0.4824156573) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
-     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.110 ± 0.247, {/Symbol a} = 0.085 (Δχ^2 = 1: 0.04 … 0.13)", \
-     [200000:2e9] 4.110220697 + 1.318842985*x**(-0.08465217117) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
+     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.235 ± 0.087, {/Symbol a} = 0.126 (Δχ^2 = 1: 0.09 … 0.16)", \
+     [200000:2e9] 4.234526992 + 1.620944229*x**(-0.1262928697) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
      4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset multiplot
 unset output
@@ -73,8 +73,8 @@ plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '
      [200000:2e9] 4.581299313 + 6.932645289*x**(-0.2788501936) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
      'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.789 ± 0.010, {/Symbol a} = 0.482 (Δχ^2 = 1: 0.35 … 0.63)", \
      [200000:2e9] 4.789462114 + 37.7682823*x**(-0.4824156573) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
-     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.110 ± 0.247, {/Symbol a} = 0.085 (Δχ^2 = 1: 0.04 … 0.13)", \
-     [200000:2e9] 4.110220697 + 1.318842985*x**(-0.08465217117) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
+     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.235 ± 0.087, {/Symbol a} = 0.126 (Δχ^2 = 1: 0.09 … 0.16)", \
+     [200000:2e9] 4.234526992 + 1.620944229*x**(-0.1262928697) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
      4.0 with lines dt 4 lc 'gray' title 'z = 4'
 unset multiplot
 unset output
