@@ -37,6 +37,17 @@ void SweepBoard::sweep_started(const runner::SweepStart& s) {
     for (const double w : s.recent_walls) sum += w;
     earlier_per_job_ = sum / static_cast<double>(s.recent_walls.size());
   }
+  cost_to_go_ = s.cost_to_go;
+  if (!s.recent_walls.empty() && s.recent_costs.size() == s.recent_walls.size()) {
+    double walls = 0.0, costs = 0.0;
+    bool known = true;
+    for (std::size_t k = 0; k < s.recent_walls.size(); ++k) {
+      known = known && s.recent_costs[k] > 0.0;
+      walls += s.recent_walls[k];
+      costs += s.recent_costs[k];
+    }
+    if (known) earlier_per_cost_ = walls / costs;
+  }
   if (const std::string changed = runner::describe_change(s.study, s.change); !changed.empty())
     std::fprintf(out_, "%s\n", changed.c_str());
   if (s.retried > 0)
@@ -60,7 +71,11 @@ void SweepBoard::job_started(std::size_t worker, const runner::JobStart& j) {
   s.step = j.start_step;
   s.start_step = j.start_step;
   s.ke_stop = j.ke_stop;
-  if (j.joined_later) ++total_;
+  s.cost = j.estimated_cost;
+  if (j.joined_later) {
+    ++total_;
+    cost_to_go_ += j.estimated_cost;
+  }
   line_locked("start  " + j.job_id + "  " + j.label +
               (j.start_step > 0 ? "  (resuming at step " + std::to_string(j.start_step) + ")" : ""));
 }
@@ -94,6 +109,9 @@ void SweepBoard::job_ended(std::size_t worker, JobState state, const db::Attempt
   finished_wall_ += from > 0 && a.steps > from ? a.wall_s * static_cast<double>(a.steps) / static_cast<double>(a.steps - from)
                                                : a.wall_s;
   ++finished_here_;
+  finished_cost_ += s.cost;
+  finished_costs_known_ = finished_costs_known_ && s.cost > 0.0;
+  cost_to_go_ = std::max(0.0, cost_to_go_ - s.cost);
   const std::string took = std::to_string(a.steps) + " steps, " + short_duration(a.wall_s);
   if (state == JobState::done) line_locked("done   " + s.job_id + "  " + s.label + "  " + took);
   else if (state == JobState::stalled) line_locked("STALLED " + s.job_id + "  " + s.label + "  " + took + ": " + a.reason);
@@ -146,6 +164,11 @@ void SweepBoard::clear_locked() {
   drawn_ = 0;
 }
 
+double SweepBoard::wall_per_cost() const {
+  if (finished_here_ > 0) return finished_costs_known_ ? finished_wall_ / finished_cost_ : NAN;
+  return earlier_per_cost_;
+}
+
 void SweepBoard::draw_locked() {
   std::vector<std::string> lines;
   for (const auto& s : slots_) {
@@ -172,11 +195,16 @@ void SweepBoard::draw_locked() {
   }
   const std::size_t ended = counts_.ended();
   const std::size_t remaining = total_ > ended ? total_ - ended : 0;
-  // A job's cost: the mean of those ended here, or before one has, of the
-  // study's last ones in the database (a resumed sweep is not blind for an hour).
+  // What is left, in wall seconds: its estimated cost at the wall per cost
+  // of the jobs ended here, or before one has, of the study's last ones in
+  // the database (a resumed sweep is not blind for an hour), so that the
+  // stiff jobs at a study's end are not timed by its soft ones; where a
+  // cost is not known, the mean job's wall times the jobs to go.
+  const double per_cost = wall_per_cost();
   const double per_job = finished_here_ > 0 ? finished_wall_ / static_cast<double>(finished_here_) : earlier_per_job_;
-  const double eta_all = per_job * static_cast<double>(remaining) /
-                         static_cast<double>(std::min(concurrency_, std::max<std::size_t>(remaining, 1)));
+  const double work = std::isfinite(per_cost) && cost_to_go_ > 0.0 ? per_cost * cost_to_go_
+                                                                   : per_job * static_cast<double>(remaining);
+  const double eta_all = work / static_cast<double>(std::min(concurrency_, std::max<std::size_t>(remaining, 1)));
   char stalled[40] = "";
   if (counts_[JobState::stalled] > 0) std::snprintf(stalled, sizeof stalled, "%zu stalled, ", counts_[JobState::stalled]);
   char head[240];

@@ -43,6 +43,7 @@ class SweepBoard final : public runner::SweepProgress {
     double ke = 0, ke_stop = 0, steps_per_s = 0;
     double eta_s = NAN;  // none before the trend has five checks (a resumed job's first lines too)
     std::int64_t flow_steps_left = 0;  // RunProgress::flow_steps_left at the last check
+    double cost = 0.0;  // runner::JobStart::estimated_cost
     runner::KeTrend trend;
   };
   Slot& slot(std::size_t worker);  // (grows: a worker index past the count given is shown too)
@@ -60,6 +61,14 @@ class SweepBoard final : public runner::SweepProgress {
   db::StateCounts counts_;
   double finished_wall_ = 0.0;  // of the jobs ended here, each a whole job's (a resumed attempt's scaled up)
   double earlier_per_job_ = NAN;  // mean of runner::SweepStart::recent_walls: the ETA until a job ends here
+  // The ETA by cost (runner::SweepStart::cost_to_go): wall seconds per unit
+  // of estimated cost, of the jobs ended here or, before one has, of the
+  // study's recent ones; NaN where a cost is not known (then by job count).
+  double cost_to_go_ = 0.0, finished_cost_ = 0.0;
+  double earlier_per_cost_ = NAN;
+  bool finished_costs_known_ = true;
+  // Wall seconds a unit of cost takes, or NaN.
+  double wall_per_cost() const;
 };
 
 // "42s", "7m", "3.1h"; "?" for an unknown (NaN) time.

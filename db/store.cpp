@@ -268,14 +268,14 @@ std::vector<StudySummary> study_summaries(Database& db) {
   return out;
 }
 
-std::vector<double> recent_job_walls(Database& db, std::int64_t study_id, std::size_t most) {
+std::vector<RecentJob> recent_job_walls(Database& db, std::int64_t study_id, std::size_t most) {
   Stmt st = db.prepare(
-      "SELECT SUM(r.wall_s), MAX(r.ended_at) AS last FROM study_jobs s JOIN jobs j ON j.job_id = s.job_id "
+      "SELECT SUM(r.wall_s), MAX(r.ended_at) AS last, j.job_id FROM study_jobs s JOIN jobs j ON j.job_id = s.job_id "
       "JOIN runs r ON r.job_id = j.job_id WHERE s.study_id = ?1 AND j.state IN ('done', 'stalled') "
       "AND r.wall_s IS NOT NULL GROUP BY j.job_id ORDER BY last DESC, j.job_id LIMIT ?2");
   st.bind(1, study_id).bind(2, static_cast<std::int64_t>(most));
-  std::vector<double> walls;
-  while (st.step()) walls.push_back(st.real(0));
+  std::vector<RecentJob> walls;
+  while (st.step()) walls.push_back({st.real(0), st.text(2)});
   return walls;
 }
 

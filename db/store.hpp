@@ -103,7 +103,11 @@ std::vector<StudySummary> study_summaries(Database& db);
 // each summed over all its attempts (a resumed job's whole cost), newest
 // first, at most `most`: what a sweep started in a new process estimates its
 // remaining jobs from until one ends in it (cli/sweep_board.hpp).
-std::vector<double> recent_job_walls(Database& db, std::int64_t study_id, std::size_t most);
+struct RecentJob {
+  double wall_s = 0.0;
+  std::string job_id;
+};
+std::vector<RecentJob> recent_job_walls(Database& db, std::int64_t study_id, std::size_t most);
 
 // The jobs the database holds for the study now, in the order they joined it
 // (claim_next's order). More than a run's own study file holds when another

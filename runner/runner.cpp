@@ -148,6 +148,7 @@ class JobRun {
     j.job_id = claim_.job_id;
     if (it != cx_.by_id.end()) {
       j.label = describe(it->second->varying);
+      j.estimated_cost = study::estimated_cost(it->second->params);
     } else {
       // A job another run of an edited copy of the study file added to the
       // database after this run read it: described from its stored parameters.
@@ -156,6 +157,11 @@ class JobRun {
         if (claim_.params.contains(k)) varying[k] = claim_.params[k];
       j.label = describe(varying) + " (joined the study later)";
       j.joined_later = true;
+      try {
+        j.estimated_cost = study::estimated_cost(params_from_json(claim_.params));
+      } catch (const std::exception&) {
+        // (its run reports bad parameters; the ETA counts it by number)
+      }
       ++cx_.ran_joined_later;
     }
     j.start_step = claim_.checkpoint ? claim_.start_step : 0;
@@ -477,6 +483,7 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
     ~SigxfszDefault() { std::signal(SIGXFSZ, SIG_DFL); }
   } sigxfsz_default;
   SweepStart start;
+  std::vector<db::RecentJob> recent;
   std::int64_t study_id = 0;
   std::string other_arithmetic;  // checkpoints this binary will not continue
   try {
@@ -488,7 +495,7 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
                        std::vector<std::string> ids;
                        for (const auto& r : records) ids.push_back(r.job_id);
                        other_arithmetic = db::describe_other_arithmetic(db::checkpoints_of_other_arithmetic(d, ids));
-                       start.recent_walls = db::recent_job_walls(d, id, kRecentWalls);
+                       recent = db::recent_job_walls(d, id, kRecentWalls);
                        return id;
                      }).get();
   } catch (const db::DbError& e) {
@@ -512,7 +519,18 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
   try {
     start.study = study.name + shard_label(opt);
     start.jobs = study.jobs.size();
-    start.states = count_states(cx, ids);
+    // The ETA's costs (SweepStart::cost_to_go): the jobs still to end, and
+    // the recent ones of this study file (a job no longer in it counts 0).
+    const auto states = store(cx, [&](db::Database& d) { return db::states_of(d, ids); });
+    for (const auto& [id, s] : states) {
+      start.states.add(s);
+      if (!db::has_ended(s)) start.cost_to_go += study::estimated_cost(cx.by_id.at(id)->params);
+    }
+    for (const auto& r : recent) {
+      start.recent_walls.push_back(r.wall_s);
+      const auto it = cx.by_id.find(r.job_id);
+      start.recent_costs.push_back(it != cx.by_id.end() ? study::estimated_cost(it->second->params) : 0.0);
+    }
     start.retried_what = opt.retry_failed && opt.retry_stalled ? "failed or stalled"
                          : opt.retry_failed                    ? "failed"
                                                                : "stalled";

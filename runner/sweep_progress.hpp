@@ -27,6 +27,12 @@ struct SweepStart {
   // Whole-job wall seconds of the study's most recently ended jobs, newest
   // first (db::recent_job_walls): the sweep's ETA before a job ends here.
   std::vector<double> recent_walls;
+  // Their estimated costs, aligned (study::estimated_cost, N sqrt(k_n); 0:
+  // not known), and the summed estimated cost of the jobs still to end: the
+  // sweep's ETA scales wall per cost to what is left, so that a study's
+  // stiff jobs are not timed by its soft ones. Empty or 0: by job count.
+  std::vector<double> recent_costs;
+  double cost_to_go = 0.0;
 };
 
 // "study X changed since its last run: 6 jobs left it (kept in
@@ -41,6 +47,7 @@ struct JobStart {
   // It joined the study in the database after this run read its file
   // (another run of an edited copy added it): one job more than the file's.
   bool joined_later = false;
+  double estimated_cost = 0.0;  // study::estimated_cost of its parameters (0: not known)
 };
 
 class SweepProgress {

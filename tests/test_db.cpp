@@ -489,8 +489,14 @@ TEST(Store, RecentJobWallsSumEachEndedJobsAttemptsNewestFirst) {
     attempt(o, 5000.0, "2026-12-22T14:00:00Z");
     set_state(o, "done");
   }
-  EXPECT_EQ(recent_job_walls(d, sid, 4), (std::vector<double>{400.0, 50.0, 70.0}));
-  EXPECT_EQ(recent_job_walls(d, sid, 2), (std::vector<double>{400.0, 50.0}));
+  const auto walls = [&](std::size_t most) {
+    std::vector<double> w;
+    for (const auto& r : recent_job_walls(d, sid, most)) w.push_back(r.wall_s);
+    return w;
+  };
+  EXPECT_EQ(walls(4), (std::vector<double>{400.0, 50.0, 70.0}));
+  EXPECT_EQ(walls(2), (std::vector<double>{400.0, 50.0}));
+  EXPECT_EQ(recent_job_walls(d, sid, 1).front().job_id, ids[0]);  // (the newest, with its identity)
   EXPECT_TRUE(recent_job_walls(d, other + 1, 4).empty());
 }
 

@@ -132,6 +132,40 @@ TEST(SweepBoard, AResumedSweepsEtaComesFromTheStudysLastJobsUntilOneEndsHere) {
   EXPECT_NE(after.find("jobs: 3 done, 0 failed, 3 to go of 6  (ETA ~1.5h)"), std::string::npos) << after;
 }
 
+// The sweep's ETA weighs what is left by its estimated cost (N sqrt(k_n)):
+// a study whose last jobs are its stiffest is not timed by its soft ones
+// (fig7b's board said "~8m" for two 6.3e8 jobs of 50 minutes, from the 2e7
+// seeds before them). Two ended jobs of cost 1 took 100 s each; two of cost
+// 10 to go on two workers: 100 s a unit, 2000 units over 2 workers, 17 min
+// (by count: 100 s, "~2m"). Once a job ends here, its own wall per
+// cost: one of cost 10 in 3000 s leaves 10 units at 300 s, 50 min.
+TEST(SweepBoard, TheSweepsEtaWeighsTheJobsToGoByTheirCost) {
+  const auto sweep = [] {
+    runner::SweepStart start = sweep_of(4);
+    start.concurrency = 2;
+    start.states.add(db::JobState::done);
+    start.states.add(db::JobState::done);
+    start.recent_walls = {100.0, 100.0};
+    start.recent_costs = {1.0, 1.0};
+    start.cost_to_go = 20.0;
+    return start;
+  };
+  const std::string before = printed([&](cli::SweepBoard& board) { board.sweep_started(sweep()); });
+  EXPECT_NE(before.find("jobs: 2 done, 0 failed, 2 to go of 4  (ETA ~17m)"), std::string::npos) << before;
+  runner::SweepStart unknown = sweep();
+  unknown.recent_costs = {1.0, 0.0};  // a cost not known: by count
+  const std::string by_count = printed([&](cli::SweepBoard& board) { board.sweep_started(unknown); });
+  EXPECT_NE(by_count.find("2 to go of 4  (ETA ~2m)"), std::string::npos) << by_count;
+  const std::string after = printed([&](cli::SweepBoard& board) {
+    board.sweep_started(sweep());
+    runner::JobStart job = resumed_job();
+    job.start_step = 0;
+    job.estimated_cost = 10.0;
+    run_to_step_800000(board, job, 3000.0);
+  });
+  EXPECT_NE(after.find("jobs: 3 done, 0 failed, 1 to go of 4  (ETA ~50m)"), std::string::npos) << after;
+}
+
 // A job that joined the study after this run read its file (another run of
 // an edited copy added it) is one more job than the file's: the board counts
 // it, so that "to go of" does not read as the study's end.
