@@ -7,6 +7,8 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cli/sweep_board.hpp"
 
@@ -105,19 +107,22 @@ TEST(SweepBoard, TheSweepsEtaScalesAResumedJobToItsWholeLength) {
   EXPECT_NE(text.find("jobs: 1 done, 0 failed, 3 to go of 4  (ETA ~20m)"), std::string::npos) << text;
 }
 
+// The sweep of `jobs` started again on two workers, as many of its jobs
+// ended before as `walls` has, in those seconds each.
+runner::SweepStart resumed_sweep_of(std::size_t jobs, std::vector<double> walls) {
+  runner::SweepStart start = sweep_of(jobs);
+  start.concurrency = 2;
+  for (std::size_t k = 0; k < walls.size(); ++k) start.states.add(db::JobState::done);
+  start.recent_walls = std::move(walls);
+  return start;
+}
+
 // A sweep started again in a new process has ended no job yet: its ETA comes
 // from the study's last ended jobs in the database (runner::SweepStart::
 // recent_walls), not "?" until its first job ends; once one ends here, from
 // those ended here. Two workers: 600 s and 1200 s a job, four to go, 30 min.
 TEST(SweepBoard, AResumedSweepsEtaComesFromTheStudysLastJobsUntilOneEndsHere) {
-  const auto sweep = [] {
-    runner::SweepStart start = sweep_of(6);
-    start.concurrency = 2;
-    start.states.add(db::JobState::done);
-    start.states.add(db::JobState::done);
-    start.recent_walls = {600.0, 1200.0};
-    return start;
-  };
+  const auto sweep = [] { return resumed_sweep_of(6, {600.0, 1200.0}); };
   const std::string before = printed([&](cli::SweepBoard& board) { board.sweep_started(sweep()); });
   EXPECT_NE(before.find("jobs: 2 done, 0 failed, 4 to go of 6  (ETA ~30m)"), std::string::npos) << before;
   const std::string blind = printed([&](cli::SweepBoard& board) { board.sweep_started(sweep_of(6)); });
@@ -141,11 +146,7 @@ TEST(SweepBoard, AResumedSweepsEtaComesFromTheStudysLastJobsUntilOneEndsHere) {
 // cost: one of cost 10 in 3000 s leaves 10 units at 300 s, 50 min.
 TEST(SweepBoard, TheSweepsEtaWeighsTheJobsToGoByTheirCost) {
   const auto sweep = [] {
-    runner::SweepStart start = sweep_of(4);
-    start.concurrency = 2;
-    start.states.add(db::JobState::done);
-    start.states.add(db::JobState::done);
-    start.recent_walls = {100.0, 100.0};
+    runner::SweepStart start = resumed_sweep_of(4, {100.0, 100.0});
     start.recent_costs = {1.0, 1.0};
     start.cost_to_go = 20.0;
     return start;
