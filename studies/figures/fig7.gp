@@ -27,10 +27,10 @@ unset logscale y
 set format y '%g'
 set title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'
 set ylabel 'z'
-plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.560 ± 0.022, {/Symbol a} = 0.298 (Δχ^2 = 1: 0.25 … 0.35)", \
-     [200000:2e9] 4.560124627 + 8.632348689*x**(-0.2978548484) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
-     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.581 ± 0.017, {/Symbol a} = 0.279 (Δχ^2 = 1: 0.22 … 0.34)", \
-     [200000:2e9] 4.581299313 + 6.932645289*x**(-0.2788501936) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
+plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.556 ± 0.018, {/Symbol a} = 0.288 (Δχ^2 = 1: 0.24 … 0.34)", \
+     [200000:2e9] 4.555679082 + 7.798443417*x**(-0.2880352986) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
+     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.583 ± 0.015, {/Symbol a} = 0.283 (Δχ^2 = 1: 0.23 … 0.34)", \
+     [200000:2e9] 4.583129233 + 7.225687821*x**(-0.2828518816) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
      'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.789 ± 0.010, {/Symbol a} = 0.482 (Δχ^2 = 1: 0.35 … 0.63)", \
      [200000:2e9] 4.789462114 + 37.7682823*x**(-0.4824156573) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
      'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.235 ± 0.087, {/Symbol a} = 0.126 (Δχ^2 = 1: 0.09 … 0.16)", \
@@ -67,10 +67,10 @@ unset logscale y
 set format y '%g'
 set title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'
 set ylabel 'z'
-plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.560 ± 0.022, {/Symbol a} = 0.298 (Δχ^2 = 1: 0.25 … 0.35)", \
-     [200000:2e9] 4.560124627 + 8.632348689*x**(-0.2978548484) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
-     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.581 ± 0.017, {/Symbol a} = 0.279 (Δχ^2 = 1: 0.22 … 0.34)", \
-     [200000:2e9] 4.581299313 + 6.932645289*x**(-0.2788501936) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
+plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.556 ± 0.018, {/Symbol a} = 0.288 (Δχ^2 = 1: 0.24 … 0.34)", \
+     [200000:2e9] 4.555679082 + 7.798443417*x**(-0.2880352986) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
+     'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.583 ± 0.015, {/Symbol a} = 0.283 (Δχ^2 = 1: 0.23 … 0.34)", \
+     [200000:2e9] 4.583129233 + 7.225687821*x**(-0.2828518816) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
      'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.789 ± 0.010, {/Symbol a} = 0.482 (Δχ^2 = 1: 0.35 … 0.63)", \
      [200000:2e9] 4.789462114 + 37.7682823*x**(-0.4824156573) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
      'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title "[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.235 ± 0.087, {/Symbol a} = 0.126 (Δχ^2 = 1: 0.09 … 0.16)", \
