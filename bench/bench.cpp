@@ -349,7 +349,10 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
               static_cast<long long>(dense.neighbors().candidate_choices));
   if (const DetectionTrial& trial = dense.detection_trial(); trial.trials() > 0)
     std::printf("  (automatic detection past the thresholds: %s kept after %lld timed trials)\n",
-                trial.kept() == Detection::flat ? "flat" : "one pass", static_cast<long long>(trial.trials()));
+                trial.kept().detection == Detection::flat ? "flat"
+                : trial.kept().one_pass_ahead           ? "one pass (asking ahead)"
+                                                        : "one pass (not asking ahead)",
+                static_cast<long long>(trial.trials()));
   // After a settle in the same process the new engine takes pages the old
   // one freed, and the resident set hardly grows: then say so.
   const double arrays = static_cast<double>(array_bytes(dense)) / nd;

@@ -47,9 +47,9 @@ void sum_contacts(GrainState& s, NeighborList& nl, const ForceSettings& fs, cons
 
 }  // namespace
 
-Detection DetectionTrial::way() const {
+DetectionWay DetectionTrial::way() const {
   if (!timing()) return kept_;
-  return (step_in_trial_ / kTrialBlock) % 2 == 0 ? Detection::one_pass : Detection::flat;
+  return kArm[(step_in_trial_ / kTrialBlock) % kArms];
 }
 
 void DetectionTrial::took(double seconds, bool counted) {
@@ -57,19 +57,27 @@ void DetectionTrial::took(double seconds, bool counted) {
     ++since_trial_;
     return;
   }
-  const int arm = (step_in_trial_ / kTrialBlock) % 2;
+  const int arm = (step_in_trial_ / kTrialBlock) % kArms;
   if (counted && step_in_trial_ % kTrialBlock >= kTrialWarm) {
     seconds_[arm] += seconds;
     ++counted_[arm];
   }
   if (++step_in_trial_ < kSteps) return;
-  if (counted_[0] > 0 && counted_[1] > 0)
-    kept_ = seconds_[0] / counted_[0] < seconds_[1] / counted_[1] ? Detection::one_pass : Detection::flat;
+  // The arm of the lowest mean, among those counted (the first on a tie).
+  int best = -1;
+  for (int a = 0; a < kArms; ++a)
+    if (counted_[a] > 0 && (best < 0 || seconds_[a] / counted_[a] < seconds_[best] / counted_[best])) best = a;
+  // (One arm counted is no comparison: the way kept stays.)
+  int arms_counted = 0;
+  for (int a = 0; a < kArms; ++a) arms_counted += counted_[a] > 0 ? 1 : 0;
+  if (arms_counted == kArms) kept_ = kArm[best];
   ++trials_;
   since_trial_ = 0;
   step_in_trial_ = 0;
-  seconds_[0] = seconds_[1] = 0.0;
-  counted_[0] = counted_[1] = 0;
+  for (int a = 0; a < kArms; ++a) {
+    seconds_[a] = 0.0;
+    counted_[a] = 0;
+  }
 }
 
 void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, StageProfile* profile,

@@ -41,34 +41,50 @@ constexpr double kTwoPassOpen = 0.3;
 // Past the thresholds either way may be the faster one: flat on a poured
 // pile, whose touching pattern no predictor holds, one pass on a pile whose
 // pattern repeats (tiled copies of one pile: docs/performance.md "Cost
-// against N"), and where the crossing lies depends on the CPU. So automatic
-// detection times both in the run itself: every kTrialEvery steps, four
-// blocks of kTrialBlock steps (one pass, flat, one pass, flat), the first
+// against N"), and where the crossing lies depends on the CPU. Likewise
+// whether one pass gains by asking for the grains ahead (NeighborList::lead):
+// it does where the grains' state is past the last-level cache, and loses
+// the instructions where the state is in it (a tiled 18,000-grain pile: 6 %),
+// a size that depends on the CPU too. So automatic detection times the three
+// ways in the run itself: every kTrialEvery steps, six blocks of kTrialBlock
+// steps (one pass asking ahead, one pass not, flat; twice), the first
 // kTrialWarm of each block not counted (the predictor and the caches
-// settling in), and keeps the way of the lower mean step time until the
+// settling in), and keeps the way of the lowest mean step time until the
 // next trial. Only the speed depends on it: every way gives the same bits.
 inline constexpr std::int64_t kTrialEvery = 2000;
 inline constexpr int kTrialBlock = 6, kTrialWarm = 2;
 
+// A way past the thresholds: the detection, and whether one pass asks ahead
+// (flat always does, with a lead).
+struct DetectionWay {
+  Detection detection = Detection::flat;
+  bool one_pass_ahead = true;
+  bool operator==(const DetectionWay&) const = default;
+};
+
 class DetectionTrial {
  public:
+  // The ways a trial times, in its blocks' order.
+  static constexpr int kArms = 3;
+  static constexpr DetectionWay kArm[kArms] = {
+      {Detection::one_pass, true}, {Detection::one_pass, false}, {Detection::flat, true}};
   // The way the next force stage runs past the thresholds.
-  Detection way() const;
+  DetectionWay way() const;
   // The step just taken: its seconds, and whether it may be counted (a
   // rebuild's step is not).
   void took(double seconds, bool counted);
   // Whether the next step is timed.
   bool timing() const { return since_trial_ >= kTrialEvery; }
-  Detection kept() const { return kept_; }
+  DetectionWay kept() const { return kept_; }
   std::int64_t trials() const { return trials_; }
 
  private:
-  static constexpr int kSteps = 4 * kTrialBlock;
+  static constexpr int kSteps = 2 * kArms * kTrialBlock;
   std::int64_t since_trial_ = kTrialEvery;  // (the first trial at the first step)
   int step_in_trial_ = 0;
-  double seconds_[2] = {0.0, 0.0};  // one pass, flat
-  int counted_[2] = {0, 0};
-  Detection kept_ = Detection::flat;
+  double seconds_[kArms] = {};  // by arm (kArm)
+  int counted_[kArms] = {};
+  DetectionWay kept_;
   std::int64_t trials_ = 0;
 };
 
@@ -87,8 +103,11 @@ struct ForceSettings {
   // How contact detection runs (pair_loop.hpp); every choice gives the same bits.
   Detection detection = Detection::automatic;
   // The way automatic detection takes in the force stage past the
-  // thresholds (one_pass or flat: DetectionTrial's, set by Simulation).
+  // thresholds (one pass or flat: DetectionTrial's, set by Simulation).
   Detection past_threshold = Detection::flat;
+  // Whether one pass asks for the grains ahead (NeighborList::lead; flat
+  // always does): past the thresholds the trial's, set by Simulation, else on.
+  bool one_pass_ahead = true;
 };
 
 // What the force stage does to the tangential history: advance it by the

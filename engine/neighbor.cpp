@@ -103,11 +103,12 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
     }
     return false;
   }
-  if (fresh && nl.adapt_contact_skin && nl.contact_skin >= kContactSkin && nl.contact_skin <= kContactSkinMax) {
+  const double smallest = smallest_contact_skin(nl.tangential);
+  if (fresh && nl.adapt_contact_skin && nl.contact_skin >= smallest && nl.contact_skin <= kContactSkinMax) {
     // Chosen again because a grain moved contact_skin/2: how soon says how fast they move.
     const std::int64_t lasted = nl.force_stages - nl.force_stage_of_choice;
     if (lasted < kWidenBelow) nl.contact_skin = std::min(2.0 * nl.contact_skin, kContactSkinMax);
-    else if (lasted > kNarrowAbove) nl.contact_skin = std::max(0.5 * nl.contact_skin, kContactSkin);
+    else if (lasted > kNarrowAbove) nl.contact_skin = std::max(0.5 * nl.contact_skin, smallest);
   }
   nl.force_stage_of_choice = nl.force_stages;
 

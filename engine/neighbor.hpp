@@ -17,7 +17,14 @@ namespace granstudy {
 
 // The contact skin's range (NeighborList::contact_skin) and the force stages
 // between choices that move it (measured: docs/performance.md "Contact skin").
-inline constexpr double kContactSkin = 0.01, kContactSkinMax = 0.04;
+// The smallest skin is a settled pile's. With friction 0.00125 d: a tenth
+// fewer candidates than 0.01 d, whose open ones each cost a history reset,
+// chosen again every few hundred steps. Without, an open candidate costs
+// less than choosing them more often: 0.01 d.
+inline constexpr double kContactSkin = 0.00125, kContactSkinFrictionless = 0.01, kContactSkinMax = 0.04;
+inline constexpr double smallest_contact_skin(bool tangential) {
+  return tangential ? kContactSkin : kContactSkinFrictionless;
+}
 inline constexpr std::int64_t kWidenBelow = 10, kNarrowAbove = 40;
 
 struct NeighborList {
@@ -45,7 +52,7 @@ struct NeighborList {
   // candidates chosen again within kWidenBelow force stages of the last choice
   // (a pour, a collapse: each choice walks the whole list) widen it, up to
   // kContactSkinMax; candidates that last beyond kNarrowAbove stages narrow it
-  // back. Any skin finds the same contacts in the same order: the same bits
+  // back, to smallest_contact_skin(tangential). Any skin finds the same contacts in the same order: the same bits
   // (Shortcuts.ContactCandidatesGiveTheEveryPairBits, AdaptiveContactSkin...).
   bool adapt_contact_skin = true;
   std::int64_t force_stages = 0;           // refresh_candidates calls

@@ -74,11 +74,13 @@ namespace detail {
 // Turn: called with the first owner not yet done after each batch's scatter
 // (owners ascend and partners follow them, so those before it are done) and
 // with n_mobile at the end.
+// `ask_ahead`: whether the loop over owners asks for the grains `lead` ahead
+// (given one; flat detection always does).
 template <bool Tangential, bool UpdateHistory, bool Uniform, bool TwoPass, bool Candidates, bool Flat, class Visitor,
           class Turn = NoTurn>
 std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, ContactKernel kernel,
-                      const ContactParams& cp, const UniformGrains& u, StageProfile* profile, Visitor& visit,
-                      Turn&& turn = Turn{}) {
+                      const ContactParams& cp, const UniformGrains& u, StageProfile* profile, bool ask_ahead,
+                      Visitor& visit, Turn&& turn = Turn{}) {
   constexpr bool Turns = !std::is_same_v<std::remove_cvref_t<Turn>, NoTurn>;
   // A visitor that takes no list index, visit(i, j, input, force), gets none,
   // and then the loop carries none unless the history needs it.
@@ -280,8 +282,9 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
     }
     return finish();
   }
+  const bool owners_ahead = ask_ahead && nl.lead != 0;
   for (std::size_t i = 0; i < n_mobile; ++i) {
-    if (nl.lead != 0 && i + lead < n_mobile) {
+    if (owners_ahead && i + lead < n_mobile) {
       const std::size_t p = i + lead;
       __builtin_prefetch(&x[p]);
       __builtin_prefetch(&v[p]);
@@ -374,14 +377,17 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
   if (opt.candidates && opt.update_history && fs.tangential) nl.candidate_shear_ahead = true;
   const UniformGrains& u = fs.uniform;
   const ContactParams& cp = fs.contact;
+  // Whether one pass asks ahead: in the force stage the trial's (on below
+  // the thresholds), elsewhere on.
+  const bool ask_ahead = !opt.candidates || fs.one_pass_ahead;
   // The force stage of the paper's monodisperse scenes takes the constant
   // radii and masses; everything else the per-grain arrays.
   const auto run = [&](auto two_pass, auto candidates, auto flat) {
     constexpr bool TP = decltype(two_pass)::value, C = decltype(candidates)::value, F = decltype(flat)::value;
     const auto loop = [&](auto tangential, auto update_history, auto uniform) {
       nl.touching = detail::pair_loop<decltype(tangential)::value, decltype(update_history)::value,
-                                      decltype(uniform)::value, TP, C, F>(s, nl, shear, kernel, cp, u, opt.profile, visit,
-                                                                          turn);
+                                      decltype(uniform)::value, TP, C, F>(s, nl, shear, kernel, cp, u, opt.profile,
+                                                                          ask_ahead, visit, turn);
     };
     using yes = std::true_type;
     using no = std::false_type;
@@ -420,9 +426,11 @@ void for_each_contact(const GrainState& s, const NeighborList& nl, const ForceSe
   const ContactKernel kernel = contact_kernel(choice);
   const UniformGrains u{};
   if (fs.tangential)
-    detail::pair_loop<true, false, false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
+    detail::pair_loop<true, false, false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, true,
+                                                               visit);
   else
-    detail::pair_loop<false, false, false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, visit);
+    detail::pair_loop<false, false, false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, true,
+                                                                visit);
 }
 
 }  // namespace granstudy

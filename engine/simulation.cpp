@@ -59,6 +59,7 @@ void Simulation::setup(bool build_list) {
   nl_.skin = params_.skin;
   force_.simd = default_simd_path();
   nl_.tangential = force_.tangential;
+  nl_.contact_skin = smallest_contact_skin(nl_.tangential);
   state_.refresh_derived();
   force_.uniform = uniform_grains(state_);
   if (build_list) {
@@ -119,7 +120,9 @@ void Simulation::advance(std::int64_t n) {
     const bool tried = force_.detection == Detection::automatic &&
                        nl_.candidate.size() > (tangential ? kFlatPairs : kFlatPairsFrictionless);
     const bool timed = tried && detection_trial_.timing();
-    if (tried) force_.past_threshold = detection_trial_.way();
+    const DetectionWay way = tried ? detection_trial_.way() : DetectionWay{};
+    force_.past_threshold = way.detection;
+    force_.one_pass_ahead = way.one_pass_ahead;
     const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     const auto trial_took = [&] {
       if (tried)

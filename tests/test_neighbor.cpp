@@ -198,8 +198,10 @@ TEST(Neighbor, ContactSkinWidensWhenChosenOftenAndNarrowsWhenNot) {
   nl.candidates_skin = -1.0;  // stale: chosen at the next stage, which moves no skin
   ASSERT_TRUE(refresh_candidates(s, nl));
   EXPECT_EQ(nl.contact_skin, kContactSkin);
-  // Fast grains: chosen again at every stage, the skin doubles up to its cap.
-  for (int k = 0; k < 3; ++k) {
+  // Fast grains: chosen again at every stage, the skin doubles up to its cap
+  // (and one choice more stays there).
+  const int doublings = static_cast<int>(std::lround(std::log2(kContactSkinMax / kContactSkin)));
+  for (int k = 0; k < doublings + 1; ++k) {
     s.x[0].z += 0.5 * nl.contact_skin;
     ASSERT_TRUE(refresh_candidates(s, nl));
   }
@@ -224,6 +226,19 @@ TEST(Neighbor, ContactSkinWidensWhenChosenOftenAndNarrowsWhenNot) {
   s.x[0].z += 0.5 * nl.contact_skin;
   ASSERT_TRUE(refresh_candidates(s, nl));
   EXPECT_EQ(nl.contact_skin, 0.3);
+  // Slow grains narrow it to the smallest skin of their law, and no further:
+  // with friction kContactSkin, without kContactSkinFrictionless.
+  for (const bool tangential : {true, false}) {
+    nl.tangential = tangential;
+    const double smallest = tangential ? kContactSkin : kContactSkinFrictionless;
+    nl.contact_skin = nl.candidates_skin = 2.0 * smallest;
+    for (int choice = 0; choice < 2; ++choice) {
+      for (std::int64_t k = 0; k < kNarrowAbove; ++k) ASSERT_FALSE(refresh_candidates(s, nl));
+      s.x[0].z += 0.5 * nl.contact_skin;
+      ASSERT_TRUE(refresh_candidates(s, nl));
+      EXPECT_EQ(nl.contact_skin, smallest) << (tangential ? "with" : "without") << " friction, choice " << choice;
+    }
+  }
 }
 
 TEST(Neighbor, EachPairOnceAndNoBedBedPairs) {

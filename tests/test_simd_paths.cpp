@@ -124,34 +124,43 @@ TEST(Shortcuts, TwoPassDetectionGivesTheOnePassBits) {
 }
 
 TEST(Shortcuts, DetectionTrialKeepsTheFasterWay) {
-  // Four blocks (one pass, flat, one pass, flat), the first kTrialWarm steps
-  // of each and the uncounted ones left out; the faster way kept until the
-  // next trial, kTrialEvery steps on.
+  // Six blocks (one pass asking ahead, one pass not, flat; twice), the first
+  // kTrialWarm steps of each and the uncounted ones left out; the fastest way
+  // kept until the next trial, kTrialEvery steps on.
+  const DetectionWay ahead{Detection::one_pass, true}, not_ahead{Detection::one_pass, false},
+      flat{Detection::flat, true};
   DetectionTrial trial;
   // One trial: seconds per step of each way, a warm step's and an uncounted one's.
-  const auto run_trial = [&](double one_pass, double flat, double warm, double uncounted) {
+  const auto run_trial = [&](double s_ahead, double s_not_ahead, double s_flat, double warm, double uncounted) {
     ASSERT_TRUE(trial.timing());
-    for (int block = 0; block < 4; ++block)
+    for (int block = 0; block < 2 * DetectionTrial::kArms; ++block)
       for (int k = 0; k < kTrialBlock; ++k) {
-        const Detection way = trial.way();
-        ASSERT_EQ(way, block % 2 == 0 ? Detection::one_pass : Detection::flat) << "block " << block;
+        const DetectionWay way = trial.way();
+        ASSERT_EQ(way, DetectionTrial::kArm[block % DetectionTrial::kArms]) << "block " << block;
         if (k < kTrialWarm) trial.took(warm, true);
         else if (k == kTrialWarm) trial.took(uncounted, false);
-        else trial.took(way == Detection::one_pass ? one_pass : flat, true);
+        else trial.took(way == ahead ? s_ahead : way == not_ahead ? s_not_ahead : s_flat, true);
       }
   };
-  run_trial(1.0, 2.0, 100.0, 100.0);  // one pass twice as fast; its warm steps slow, a rebuild's slower
+  const auto between_trials = [&](const DetectionWay& kept) {
+    for (std::int64_t k = 0; k < kTrialEvery; ++k) {
+      ASSERT_FALSE(trial.timing());
+      ASSERT_EQ(trial.way(), kept);
+      trial.took(5.0, true);  // (untimed steps count nothing)
+    }
+  };
+  run_trial(1.0, 1.5, 2.0, 100.0, 100.0);  // one pass asking ahead the fastest; warm steps slow, a rebuild's slower
   EXPECT_EQ(trial.trials(), 1);
-  EXPECT_EQ(trial.kept(), Detection::one_pass);
-  for (std::int64_t k = 0; k < kTrialEvery; ++k) {
-    ASSERT_FALSE(trial.timing());
-    ASSERT_EQ(trial.way(), Detection::one_pass);
-    trial.took(5.0, true);  // (untimed steps count nothing)
-  }
-  run_trial(2.0, 1.5, 0.0, 0.0);
+  EXPECT_EQ(trial.kept(), ahead);
+  between_trials(ahead);
+  run_trial(1.0, 0.9, 2.0, 0.0, 0.0);
   EXPECT_EQ(trial.trials(), 2);
-  EXPECT_EQ(trial.kept(), Detection::flat);
-  EXPECT_EQ(trial.way(), Detection::flat);
+  EXPECT_EQ(trial.kept(), not_ahead);
+  between_trials(not_ahead);
+  run_trial(2.0, 2.5, 1.5, 0.0, 0.0);
+  EXPECT_EQ(trial.trials(), 3);
+  EXPECT_EQ(trial.kept(), flat);
+  EXPECT_EQ(trial.way(), flat);
 }
 
 TEST(Shortcuts, DetectionSwitchedEveryFewStepsGivesTheOnePassBits) {
@@ -222,12 +231,13 @@ TEST(Shortcuts, ContactCandidatesGiveTheEveryPairBits) {
 TEST(Shortcuts, AdaptiveContactSkinGivesTheFixedSkinBits) {
   // The contact skin widens while a violent pour makes the candidates stale
   // every few steps (neighbor.hpp); it chooses them less often, and finds the
-  // same contacts in the same order as the fixed 0.01 d.
+  // same contacts in the same order as the fixed smallest skin (smallest_contact_skin).
   for (const Case& c : kCases) {
     Engine adaptive = poured(c.mu, c.law, c.gamma_t);
     Engine fixed = adaptive;
     fixed.nl.adapt_contact_skin = false;
-    fixed.nl.contact_skin = kContactSkin;
+    const double smallest = smallest_contact_skin(fixed.nl.tangential);
+    fixed.nl.contact_skin = smallest;
     const std::int64_t choices = adaptive.nl.candidate_choices;
     double widest = 0.0;
     for (int k = 0; k < 2000; ++k) {
@@ -235,8 +245,8 @@ TEST(Shortcuts, AdaptiveContactSkinGivesTheFixedSkinBits) {
       fixed.step(fixed.fs.tangential);
       widest = std::max(widest, adaptive.nl.contact_skin);
     }
-    EXPECT_GT(widest, kContactSkin) << c.name << ": the skin never widened";
-    EXPECT_EQ(fixed.nl.contact_skin, kContactSkin) << c.name;
+    EXPECT_GT(widest, smallest) << c.name << ": the skin never widened";
+    EXPECT_EQ(fixed.nl.contact_skin, smallest) << c.name;
     EXPECT_LT(adaptive.nl.candidate_choices - choices, fixed.nl.candidate_choices - choices)
         << c.name << ": not chosen less often";
     expect_same(adaptive, fixed, c.name);
