@@ -74,13 +74,15 @@ namespace detail {
 // Turn: called with the first owner not yet done after each batch's scatter
 // (owners ascend and partners follow them, so those before it are done) and
 // with n_mobile at the end.
-// `ask_ahead`: whether the loop over owners asks for the grains `lead` ahead
-// (given one; flat detection always does).
-template <bool Tangential, bool UpdateHistory, bool Uniform, bool TwoPass, bool Candidates, bool Flat, class Visitor,
-          class Turn = NoTurn>
+// Ahead: whether the loop over owners asks for the grains `lead` ahead (given
+// one; flat detection always does). A template argument, not a flag: the
+// loop that asks is then the same code as without the choice (a run-time
+// flag cost the 2000-grain frictionless pile 1.5 %, docs/performance.md).
+template <bool Tangential, bool UpdateHistory, bool Uniform, bool TwoPass, bool Candidates, bool Flat, bool Ahead,
+          class Visitor, class Turn = NoTurn>
 std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, ContactKernel kernel,
-                      const ContactParams& cp, const UniformGrains& u, StageProfile* profile, bool ask_ahead,
-                      Visitor& visit, Turn&& turn = Turn{}) {
+                      const ContactParams& cp, const UniformGrains& u, StageProfile* profile, Visitor& visit,
+                      Turn&& turn = Turn{}) {
   constexpr bool Turns = !std::is_same_v<std::remove_cvref_t<Turn>, NoTurn>;
   // A visitor that takes no list index, visit(i, j, input, force), gets none,
   // and then the loop carries none unless the history needs it.
@@ -282,9 +284,8 @@ std::size_t pair_loop(const GrainState& s, const NeighborList& nl, Vec3* shear, 
     }
     return finish();
   }
-  const bool owners_ahead = ask_ahead && nl.lead != 0;
   for (std::size_t i = 0; i < n_mobile; ++i) {
-    if (owners_ahead && i + lead < n_mobile) {
+    if (Ahead && nl.lead != 0 && i + lead < n_mobile) {
       const std::size_t p = i + lead;
       __builtin_prefetch(&x[p]);
       __builtin_prefetch(&v[p]);
@@ -377,17 +378,15 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
   if (opt.candidates && opt.update_history && fs.tangential) nl.candidate_shear_ahead = true;
   const UniformGrains& u = fs.uniform;
   const ContactParams& cp = fs.contact;
-  // Whether one pass asks ahead: in the force stage the trial's (on below
-  // the thresholds), elsewhere on.
-  const bool ask_ahead = !opt.candidates || fs.one_pass_ahead;
   // The force stage of the paper's monodisperse scenes takes the constant
   // radii and masses; everything else the per-grain arrays.
-  const auto run = [&](auto two_pass, auto candidates, auto flat) {
-    constexpr bool TP = decltype(two_pass)::value, C = decltype(candidates)::value, F = decltype(flat)::value;
+  const auto run = [&](auto two_pass, auto candidates, auto flat, auto ahead) {
+    constexpr bool TP = decltype(two_pass)::value, C = decltype(candidates)::value, F = decltype(flat)::value,
+                   A = decltype(ahead)::value;
     const auto loop = [&](auto tangential, auto update_history, auto uniform) {
       nl.touching = detail::pair_loop<decltype(tangential)::value, decltype(update_history)::value,
-                                      decltype(uniform)::value, TP, C, F>(s, nl, shear, kernel, cp, u, opt.profile,
-                                                                          ask_ahead, visit, turn);
+                                      decltype(uniform)::value, TP, C, F, A>(s, nl, shear, kernel, cp, u, opt.profile,
+                                                                             visit, turn);
     };
     using yes = std::true_type;
     using no = std::false_type;
@@ -403,12 +402,16 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
   const Detection how = chosen_detection(fs, nl, opt.candidates);
   const bool two_pass = how != Detection::one_pass, flat = how == Detection::flat;
   if (opt.candidates) {
-    if (flat) run(std::true_type{}, std::true_type{}, std::true_type{});
-    else if (two_pass) run(std::true_type{}, std::true_type{}, std::false_type{});
-    else run(std::false_type{}, std::true_type{}, std::false_type{});
+    using yes = std::true_type;
+    using no = std::false_type;
+    // (One pass asks ahead unless the trial found it faster not to: ForceSettings::one_pass_ahead.)
+    if (flat) run(yes{}, yes{}, yes{}, yes{});
+    else if (two_pass) run(yes{}, yes{}, no{}, yes{});
+    else if (fs.one_pass_ahead) run(no{}, yes{}, no{}, yes{});
+    else run(no{}, yes{}, no{}, no{});
   } else {
-    if (two_pass) run(std::true_type{}, std::false_type{}, std::false_type{});
-    else run(std::false_type{}, std::false_type{}, std::false_type{});
+    if (two_pass) run(std::true_type{}, std::false_type{}, std::false_type{}, std::true_type{});
+    else run(std::false_type{}, std::false_type{}, std::false_type{}, std::true_type{});
   }
 }
 
@@ -426,11 +429,11 @@ void for_each_contact(const GrainState& s, const NeighborList& nl, const ForceSe
   const ContactKernel kernel = contact_kernel(choice);
   const UniformGrains u{};
   if (fs.tangential)
-    detail::pair_loop<true, false, false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, true,
-                                                               visit);
+    detail::pair_loop<true, false, false, false, false, false, true>(s, nl, nullptr, kernel, fs.contact, u, nullptr,
+                                                                     visit);
   else
-    detail::pair_loop<false, false, false, false, false, false>(s, nl, nullptr, kernel, fs.contact, u, nullptr, true,
-                                                                visit);
+    detail::pair_loop<false, false, false, false, false, false, true>(s, nl, nullptr, kernel, fs.contact, u, nullptr,
+                                                                      visit);
 }
 
 }  // namespace granstudy
