@@ -63,21 +63,19 @@ void DetectionTrial::took(double seconds, bool counted) {
     ++counted_[arm];
   }
   if (++step_in_trial_ < kSteps) return;
-  // The arm of the lowest mean, among those counted (the first on a tie).
-  int best = -1;
-  for (int a = 0; a < kArms; ++a)
-    if (counted_[a] > 0 && (best < 0 || seconds_[a] / counted_[a] < seconds_[best] / counted_[best])) best = a;
-  // (One arm counted is no comparison: the way kept stays.)
-  int arms_counted = 0;
-  for (int a = 0; a < kArms; ++a) arms_counted += counted_[a] > 0 ? 1 : 0;
-  if (arms_counted == kArms) kept_ = kArm[best];
+  // The arm of the lowest mean step time (the first on a tie), once every
+  // arm has counted steps; else the way kept stays.
+  if (std::all_of(counted_, counted_ + kArms, [](int c) { return c > 0; })) {
+    int best = 0;
+    for (int a = 1; a < kArms; ++a)
+      if (seconds_[a] / counted_[a] < seconds_[best] / counted_[best]) best = a;
+    kept_ = kArm[best];
+  }
   ++trials_;
   since_trial_ = 0;
   step_in_trial_ = 0;
-  for (int a = 0; a < kArms; ++a) {
-    seconds_[a] = 0.0;
-    counted_[a] = 0;
-  }
+  std::fill(seconds_, seconds_ + kArms, 0.0);
+  std::fill(counted_, counted_ + kArms, 0);
 }
 
 void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, StageProfile* profile,

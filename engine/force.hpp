@@ -44,7 +44,7 @@ constexpr double kTwoPassOpen = 0.3;
 // against N"), and where the crossing lies depends on the CPU. Likewise
 // whether one pass gains by asking for the grains ahead (NeighborList::lead):
 // it does where the grains' state is past the last-level cache, and loses
-// the instructions where the state is in it (a tiled 18,000-grain pile: 6 %),
+// the instructions where the state is in it (a tiled 18,000-grain pile: 4 %),
 // a size that depends on the CPU too. So automatic detection times the three
 // ways in the run itself: every kTrialEvery steps, six blocks of kTrialBlock
 // steps (one pass asking ahead, one pass not, flat; twice), the first

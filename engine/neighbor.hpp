@@ -52,7 +52,8 @@ struct NeighborList {
   // candidates chosen again within kWidenBelow force stages of the last choice
   // (a pour, a collapse: each choice walks the whole list) widen it, up to
   // kContactSkinMax; candidates that last beyond kNarrowAbove stages narrow it
-  // back, to smallest_contact_skin(tangential). Any skin finds the same contacts in the same order: the same bits
+  // back, to smallest_contact_skin(tangential). Any skin finds the same
+  // contacts in the same order: the same bits
   // (Shortcuts.ContactCandidatesGiveTheEveryPairBits, AdaptiveContactSkin...).
   bool adapt_contact_skin = true;
   std::int64_t force_stages = 0;           // refresh_candidates calls

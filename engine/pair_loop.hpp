@@ -378,6 +378,8 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
   if (opt.candidates && opt.update_history && fs.tangential) nl.candidate_shear_ahead = true;
   const UniformGrains& u = fs.uniform;
   const ContactParams& cp = fs.contact;
+  using yes = std::true_type;
+  using no = std::false_type;
   // The force stage of the paper's monodisperse scenes takes the constant
   // radii and masses; everything else the per-grain arrays.
   const auto run = [&](auto two_pass, auto candidates, auto flat, auto ahead) {
@@ -388,8 +390,6 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
                                       decltype(uniform)::value, TP, C, F, A>(s, nl, shear, kernel, cp, u, opt.profile,
                                                                              visit, turn);
     };
-    using yes = std::true_type;
-    using no = std::false_type;
     if (fs.tangential) {
       if (!opt.update_history) loop(yes{}, no{}, no{});
       else if (choice.uniform) loop(yes{}, yes{}, yes{});
@@ -402,16 +402,14 @@ void for_each_contact(const GrainState& s, NeighborList& nl, const ForceSettings
   const Detection how = chosen_detection(fs, nl, opt.candidates);
   const bool two_pass = how != Detection::one_pass, flat = how == Detection::flat;
   if (opt.candidates) {
-    using yes = std::true_type;
-    using no = std::false_type;
     // (One pass asks ahead unless the trial found it faster not to: ForceSettings::one_pass_ahead.)
     if (flat) run(yes{}, yes{}, yes{}, yes{});
     else if (two_pass) run(yes{}, yes{}, no{}, yes{});
     else if (fs.one_pass_ahead) run(no{}, yes{}, no{}, yes{});
     else run(no{}, yes{}, no{}, no{});
   } else {
-    if (two_pass) run(std::true_type{}, std::false_type{}, std::false_type{}, std::true_type{});
-    else run(std::false_type{}, std::false_type{}, std::false_type{}, std::true_type{});
+    if (two_pass) run(yes{}, no{}, no{}, yes{});
+    else run(no{}, no{}, no{}, yes{});
   }
 }
 
