@@ -343,10 +343,11 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
   std::size_t touching = 0;
   for_each_contact(dense.state(), dense.neighbors(), dense.force_settings(),
                    [&](std::size_t, std::size_t, std::size_t, const ContactInput&, const ContactForce&) { ++touching; });
-  std::printf("  (listed pairs per grain %.2f, contact candidates %.2f, touching %.2f; candidates chosen %lld times)\n",
+  std::printf("  (listed pairs per grain %.2f, contact candidates %.2f, touching %.2f; candidates chosen %lld times, "
+              "contact skin %g d)\n",
               static_cast<double>(dense.neighbors().pairs()) / nd,
               static_cast<double>(dense.neighbors().candidate.size()) / nd, static_cast<double>(touching) / nd,
-              static_cast<long long>(dense.neighbors().candidate_choices));
+              static_cast<long long>(dense.neighbors().candidate_choices), dense.neighbors().contact_skin);
   if (const DetectionTrial& trial = dense.detection_trial(); trial.trials() > 0)
     std::printf("  (automatic detection past the thresholds: %s kept after %lld timed trials)\n",
                 trial.kept().detection == Detection::flat ? "flat"

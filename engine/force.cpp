@@ -49,7 +49,7 @@ void sum_contacts(GrainState& s, NeighborList& nl, const ForceSettings& fs, cons
 
 DetectionWay DetectionTrial::way() const {
   if (!timing()) return kept_;
-  return kArm[(step_in_trial_ / kTrialBlock) % kArms];
+  return kArm[block_ % kArms];
 }
 
 void DetectionTrial::took(double seconds, bool counted) {
@@ -57,25 +57,40 @@ void DetectionTrial::took(double seconds, bool counted) {
     ++since_trial_;
     return;
   }
-  const int arm = (step_in_trial_ / kTrialBlock) % kArms;
-  if (counted && step_in_trial_ % kTrialBlock >= kTrialWarm) {
+  const int arm = block_ % kArms;
+  if (counted && step_in_block_ >= kTrialWarm) {
     seconds_[arm] += seconds;
     ++counted_[arm];
   }
-  if (++step_in_trial_ < kSteps) return;
-  // The arm of the lowest mean step time (the first on a tie), once every
-  // arm has counted steps; else the way kept stays.
-  if (std::all_of(counted_, counted_ + kArms, [](int c) { return c > 0; })) {
-    int best = 0;
+  if (++step_in_block_ < kTrialBlock) return;
+  step_in_block_ = 0;
+  const auto mean = [&](int a) { return seconds_[a] / counted_[a]; };
+  // The arm of the lowest mean step time so far (the first on a tie), or -1
+  // while some arm has counted no step.
+  const auto best = [&] {
+    if (!std::all_of(counted_, counted_ + kArms, [](int c) { return c > 0; })) return -1;
+    int b = 0;
     for (int a = 1; a < kArms; ++a)
-      if (seconds_[a] / counted_[a] < seconds_[best] / counted_[best]) best = a;
-    kept_ = kArm[best];
+      if (mean(a) < mean(b)) b = a;
+    return b;
+  };
+  if (++block_ == kArms)  // the first round over: its clear losers sit out the second
+    if (const int b = best(); b >= 0)
+      for (int a = 0; a < kArms; ++a) dropped_[a] = mean(a) > kTrialDrop * mean(b);
+  while (block_ < kBlocks && dropped_[block_ % kArms]) ++block_;
+  if (block_ < kBlocks) return;
+  // Else the trial is over: the way kept stays where some arm counted nothing.
+  if (const int b = best(); b >= 0) {
+    const bool same = trials_ > 0 && kArm[b] == kept_;
+    every_ = same ? std::min(2 * every_, kTrialEveryMost) : kTrialEvery;
+    kept_ = kArm[b];
   }
   ++trials_;
   since_trial_ = 0;
-  step_in_trial_ = 0;
+  block_ = 0;
   std::fill(seconds_, seconds_ + kArms, 0.0);
   std::fill(counted_, counted_ + kArms, 0);
+  std::fill(dropped_, dropped_ + kArms, false);
 }
 
 void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, StageProfile* profile,

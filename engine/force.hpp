@@ -46,13 +46,19 @@ constexpr double kTwoPassOpen = 0.3;
 // it does where the grains' state is past the last-level cache, and loses
 // the instructions where the state is in it (a tiled 18,000-grain pile: 4 %),
 // a size that depends on the CPU too. So automatic detection times the three
-// ways in the run itself: every kTrialEvery steps, six blocks of kTrialBlock
-// steps (one pass asking ahead, one pass not, flat; twice), the first
-// kTrialWarm of each block not counted (the predictor and the caches
-// settling in), and keeps the way of the lowest mean step time until the
-// next trial. Only the speed depends on it: every way gives the same bits.
-inline constexpr std::int64_t kTrialEvery = 2000;
+// ways in the run itself: in two rounds of blocks of kTrialBlock steps (one
+// pass asking ahead, one pass not, flat), the first kTrialWarm of each block
+// not counted (the predictor and the caches settling in), and keeps the way
+// of the lowest mean step time until the next trial. A way slower than
+// kTrialDrop times the fastest in the first round has no block in the second
+// (on a poured pile one pass costs 1.5 times flat: the trial's own cost
+// halves). The trials come kTrialEvery steps apart, and twice as far apart
+// each time one keeps the way the last kept, up to kTrialEveryMost; a change
+// of way brings them back to kTrialEvery. Only the speed depends on it:
+// every way gives the same bits.
+inline constexpr std::int64_t kTrialEvery = 2000, kTrialEveryMost = 16000;
 inline constexpr int kTrialBlock = 6, kTrialWarm = 2;
+inline constexpr double kTrialDrop = 1.25;
 
 // A way past the thresholds: the detection, and whether one pass asks ahead
 // (flat always does, with a lead).
@@ -74,16 +80,20 @@ class DetectionTrial {
   // rebuild's step is not).
   void took(double seconds, bool counted);
   // Whether the next step is timed.
-  bool timing() const { return since_trial_ >= kTrialEvery; }
+  bool timing() const { return since_trial_ >= every_; }
   DetectionWay kept() const { return kept_; }
   std::int64_t trials() const { return trials_; }
+  // Steps from the end of one trial to the start of the next.
+  std::int64_t every() const { return every_; }
 
  private:
-  static constexpr int kSteps = 2 * kArms * kTrialBlock;
+  static constexpr int kBlocks = 2 * kArms;  // (block b times kArm[b % kArms])
+  std::int64_t every_ = kTrialEvery;
   std::int64_t since_trial_ = kTrialEvery;  // (the first trial at the first step)
-  int step_in_trial_ = 0;
+  int block_ = 0, step_in_block_ = 0;
   double seconds_[kArms] = {};  // by arm (kArm)
   int counted_[kArms] = {};
+  bool dropped_[kArms] = {};
   DetectionWay kept_;
   std::int64_t trials_ = 0;
 };

@@ -86,6 +86,21 @@ void sync_history(NeighborList& nl) {
   nl.candidate_shear_loaded = false;
 }
 
+double next_contact_skin(double skin, double smallest, std::int64_t lasted, std::size_t listed, SkinCounts counts,
+                         std::size_t grains) {
+  // Per force stage, in tests of one open candidate: the candidates, and a
+  // choice every `lasted` stages, scaled by the skin.
+  const double choice = kChoiceCostPerListedPair * static_cast<double>(listed) / static_cast<double>(std::max<std::int64_t>(lasted, 1));
+  const double here = static_cast<double>(counts.at) + choice;
+  const double narrower = static_cast<double>(counts.narrower) + 2.0 * choice;
+  const double wider = static_cast<double>(counts.wider) + 0.5 * choice;
+  const double least = kSkinMoveLeast * static_cast<double>(grains);
+  const bool can_narrow = skin > smallest, can_widen = skin < kContactSkinMax;
+  if (can_widen && wider <= here - least && (!can_narrow || wider <= narrower)) return std::min(2.0 * skin, kContactSkinMax);
+  if (can_narrow && narrower <= here - least) return std::max(0.5 * skin, smallest);
+  return skin;
+}
+
 bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, std::optional<double> since_candidates2) {
   // A pair left out had a gap of at least contact_skin; it closes only once
   // its two grains have moved that far together, one of them half of it. The
@@ -104,12 +119,10 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
     return false;
   }
   const double smallest = smallest_contact_skin(nl.tangential);
-  if (fresh && nl.adapt_contact_skin && nl.contact_skin >= smallest && nl.contact_skin <= kContactSkinMax) {
+  if (fresh && nl.adapt_contact_skin && nl.contact_skin >= smallest && nl.contact_skin <= kContactSkinMax)
     // Chosen again because a grain moved contact_skin/2: how soon says how fast they move.
-    const std::int64_t lasted = nl.force_stages - nl.force_stage_of_choice;
-    if (lasted < kWidenBelow) nl.contact_skin = std::min(2.0 * nl.contact_skin, kContactSkinMax);
-    else if (lasted > kNarrowAbove) nl.contact_skin = std::max(0.5 * nl.contact_skin, smallest);
-  }
+    nl.contact_skin = next_contact_skin(nl.contact_skin, smallest, nl.force_stages - nl.force_stage_of_choice,
+                                        nl.partner.size(), nl.candidate_counts, s.n_mobile);
   nl.force_stage_of_choice = nl.force_stages;
 
   const std::size_t n = s.n_mobile;
@@ -145,6 +158,8 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
   nl.candidate_owner.clear();
   nl.candidate_shift_x.clear();
   nl.candidate_shift_y.clear();
+  // (The pairs within half and twice the skin, for the next choice's skin.)
+  std::size_t narrower = 0, wider = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 xi = s.x[i];
     for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
@@ -152,7 +167,10 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
       const auto j = static_cast<std::size_t>(nl.partner[kk]);
       const double shift_x = nl.image_x[kk] * s.Lx, shift_y = nl.image_y[kk] * s.Ly;
       const Vec3 del{xi.x - s.x[j].x - shift_x, xi.y - s.x[j].y - shift_y, xi.z - s.x[j].z};
-      const double reach = s.radius[i] + s.radius[j] + nl.contact_skin;
+      const double touch = s.radius[i] + s.radius[j], reach = touch + nl.contact_skin;
+      const double reach_narrower = touch + 0.5 * nl.contact_skin, reach_wider = touch + 2.0 * nl.contact_skin;
+      narrower += norm2(del) < reach_narrower * reach_narrower ? 1 : 0;
+      wider += norm2(del) < reach_wider * reach_wider ? 1 : 0;
       const bool was = next_before < n_before && before[next_before] == k;  // an old candidate, its history in the copy
       const std::size_t at_before = next_before;
       next_before += was ? 1 : 0;
@@ -175,6 +193,7 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
                                                   : std::numeric_limits<double>::infinity();
   nl.candidates_of_build = nl.builds;
   nl.candidates_skin = nl.contact_skin;
+  nl.candidate_counts = {narrower, nl.candidate.size(), wider};
   nl.candidate_shear_loaded = history;
   nl.candidate_shear_ahead = from_copy;  // (the list's history of a candidate is older than the copy's)
   ++nl.candidate_choices;

@@ -5,6 +5,7 @@
 // and is carried across rebuilds by grain tags, across periodic images too.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -15,17 +16,41 @@
 
 namespace granstudy {
 
-// The contact skin's range (NeighborList::contact_skin) and the force stages
-// between choices that move it (measured: docs/performance.md "Contact skin").
-// The smallest skin is a settled pile's. With friction 0.00125 d: a tenth
-// fewer candidates than 0.01 d, whose open ones each cost a history reset,
-// chosen again every few hundred steps. Without, an open candidate costs
-// less than choosing them more often: 0.01 d.
+// The contact skin's range (NeighborList::contact_skin). The smallest skin
+// is a settled pile's. With friction 0.00125 d: a tenth fewer candidates
+// than 0.01 d, whose open ones each cost a history reset. Without, an open
+// candidate costs less than choosing them more often: 0.01 d (measured:
+// docs/performance.md "Contact skin").
 inline constexpr double kContactSkin = 0.00125, kContactSkinFrictionless = 0.01, kContactSkinMax = 0.04;
 inline constexpr double smallest_contact_skin(bool tangential) {
   return tangential ? kContactSkin : kContactSkinFrictionless;
 }
-inline constexpr std::int64_t kWidenBelow = 10, kNarrowAbove = 40;
+
+// What a choice of the candidates costs, per listed pair, in force stages'
+// tests of one open candidate: 1.7 ns an open candidate and 8.5 ns a listed
+// pair on the 2000-grain pile, 4.4 and 12 ns on the poured 20,000, ≈ 2.5 and
+// ≈ 25 ns on the poured 500,000, whose choices also slow the next stages'
+// scatter (docs/performance.md "Contact skin"). And the least saving, in open
+// candidates per grain and force stage, for which the skin moves.
+inline constexpr double kChoiceCostPerListedPair = 4.0, kSkinMoveLeast = 0.01;
+
+// How many listed pairs a choice found within half its skin, within it and
+// within twice it (NeighborList::candidate_counts).
+struct SkinCounts {
+  std::size_t narrower = 0, at = 0, wider = 0;
+};
+
+// The contact skin for the next candidates, from the last ones: chosen with
+// `skin` among `listed` pairs of `grains` mobile grains, they lasted `lasted`
+// force stages. A force stage tests every candidate and a choice walks the
+// whole list, so each skin costs its candidates plus a choice every
+// `lasted` stages, which scales with the skin (how far a grain moves before
+// it is chosen again). The skin halves or doubles, within [smallest,
+// kContactSkinMax], when that saves at least kSkinMoveLeast per grain and
+// stage; else it stays. A pure function of counts: the same skin on every
+// machine, and any skin finds the same contacts in the same order (the bits).
+double next_contact_skin(double skin, double smallest, std::int64_t lasted, std::size_t listed, SkinCounts counts,
+                         std::size_t grains);
 
 struct NeighborList {
   double skin = 0.1;
@@ -48,16 +73,16 @@ struct NeighborList {
   // in the same order, the same bits (refresh_candidates). Derived data: never
   // checkpointed, chosen again whenever it may be stale.
   double contact_skin = kContactSkin;
-  // The contact skin adapts to how fast the grains move (refresh_candidates):
-  // candidates chosen again within kWidenBelow force stages of the last choice
-  // (a pour, a collapse: each choice walks the whole list) widen it, up to
-  // kContactSkinMax; candidates that last beyond kNarrowAbove stages narrow it
-  // back, to smallest_contact_skin(tangential). Any skin finds the same
-  // contacts in the same order: the same bits
+  // The contact skin adapts to how fast the grains move (refresh_candidates,
+  // next_contact_skin): fast grains (a pour, a collapse), whose candidates are
+  // chosen again within a few stages, widen it, up to kContactSkinMax; slow
+  // ones narrow it back, to smallest_contact_skin(tangential). Any skin finds
+  // the same contacts in the same order: the same bits
   // (Shortcuts.ContactCandidatesGiveTheEveryPairBits, AdaptiveContactSkin...).
   bool adapt_contact_skin = true;
   std::int64_t force_stages = 0;           // refresh_candidates calls
   std::int64_t force_stage_of_choice = 0;  // force_stages at the last choice
+  SkinCounts candidate_counts;             // at the last choice, around candidates_skin
   std::vector<std::int32_t> candidate_offset;  // CSR over owners, as `offset`
   std::vector<std::int32_t> candidate;         // list index k, ascending within an owner
   // Per candidate, what the force stage reads of its pair, so that it reads

@@ -192,51 +192,86 @@ TEST(Neighbor, ContactCandidatesForgetTheHistoryOfPairsLeftOut) {
   EXPECT_TRUE(refresh_candidates(s, nl));
 }
 
-TEST(Neighbor, ContactSkinWidensWhenChosenOftenAndNarrowsWhenNot) {
+TEST(Neighbor, ContactSkinMovesToWhereChoicesAndCandidatesCostLeast) {
+  // next_contact_skin on the counts of piles measured for it (docs/performance.md
+  // "Contact skin"), its verdicts worked by hand from its cost: the candidates
+  // plus kChoiceCostPerListedPair x listed pairs per choice, a choice every
+  // `lasted` stages at this skin, twice as often at half of it.
+  // The poured 500,000 at KE 1e-4, still moving: chosen every 38 stages;
+  // at twice the skin 2.6 % more candidates, half the choices: wider.
+  EXPECT_EQ(next_contact_skin(kContactSkin, kContactSkin, 38, 1914878, {1250848, 1275902, 1309434}, 500000),
+            2.0 * kContactSkin);
+  // There at 0.005 d, chosen every 143 stages: 4.6 % more candidates outweigh
+  // the choices saved, and half the skin would choose too often: it stays.
+  EXPECT_EQ(next_contact_skin(0.005, kContactSkin, 143, 1914878, {1310394, 1356070, 1419033}, 500000), 0.005);
+  // The settled 2000-grain pile at the smallest skin, chosen every ≈ 200
+  // stages: it stays (and no narrower than the smallest, however slow).
+  const SkinCounts settled{5214, 5350, 5534};
+  EXPECT_EQ(next_contact_skin(kContactSkin, kContactSkin, 215, 8106, settled, 2000), kContactSkin);
+  EXPECT_EQ(next_contact_skin(kContactSkin, kContactSkin, 1000000, 8106, settled, 2000), kContactSkin);
+  // ... but at twice the smallest, chosen as seldom, the 184 candidates of
+  // the outer half cost more than the 75 that halving adds in choices: narrower.
+  EXPECT_EQ(next_contact_skin(2.0 * kContactSkin, kContactSkin, 430, 8106, {5350, 5534, 5740}, 2000), kContactSkin);
+  // Chosen at every stage (a pour), it widens up to its cap, and no further.
+  EXPECT_EQ(next_contact_skin(0.01, kContactSkin, 1, 8106, {100, 200, 400}, 2000), 0.02);
+  EXPECT_EQ(next_contact_skin(kContactSkinMax, kContactSkin, 1, 8106, {100, 200, 400}, 2000), kContactSkinMax);
+  // A saving under kSkinMoveLeast a grain (20 for 2000 grains) moves
+  // nothing: choices every 100 stages among 8000 pairs cost 320, half as
+  // many 160 less; 141 candidates more save 19 and it stays, 140 more save 20
+  // and it widens.
+  static_assert(kChoiceCostPerListedPair == 4.0 && kSkinMoveLeast == 0.01, "the verdicts below are worked for these");
+  EXPECT_EQ(next_contact_skin(0.01, kContactSkin, 100, 8000, {990, 1000, 1141}, 2000), 0.01);
+  EXPECT_EQ(next_contact_skin(0.01, kContactSkin, 100, 8000, {990, 1000, 1140}, 2000), 0.02);
+
+  // The same through refresh_candidates, on a pour: chosen again at every
+  // stage, the skin doubles up to its cap (and one choice more stays there).
   auto [s, nl] = poured_list(2000);
   nl.contact_skin = kContactSkin;
   nl.candidates_skin = -1.0;  // stale: chosen at the next stage, which moves no skin
   ASSERT_TRUE(refresh_candidates(s, nl));
   EXPECT_EQ(nl.contact_skin, kContactSkin);
-  // Fast grains: chosen again at every stage, the skin doubles up to its cap
-  // (and one choice more stays there).
   const int doublings = static_cast<int>(std::lround(std::log2(kContactSkinMax / kContactSkin)));
   for (int k = 0; k < doublings + 1; ++k) {
     s.x[0].z += 0.5 * nl.contact_skin;
     ASSERT_TRUE(refresh_candidates(s, nl));
   }
   EXPECT_EQ(nl.contact_skin, kContactSkinMax);
-  // Slow ones: candidates that lasted beyond kNarrowAbove stages halve it.
-  for (std::int64_t k = 0; k < kNarrowAbove; ++k) ASSERT_FALSE(refresh_candidates(s, nl));
-  s.x[0].z += 0.5 * nl.contact_skin;
-  ASSERT_TRUE(refresh_candidates(s, nl));
-  EXPECT_EQ(nl.contact_skin, 0.5 * kContactSkinMax);
-  // In between it stays; switched off, or set outside its range, it stays too.
-  for (int k = 0; k < 2 * kWidenBelow; ++k) ASSERT_FALSE(refresh_candidates(s, nl));
-  s.x[0].z += 0.5 * nl.contact_skin;
-  ASSERT_TRUE(refresh_candidates(s, nl));
-  EXPECT_EQ(nl.contact_skin, 0.5 * kContactSkinMax);
+  const SkinCounts counts = nl.candidate_counts;
+  EXPECT_EQ(counts.at, nl.candidate.size());
+  EXPECT_LT(counts.narrower, counts.at) << "the pour has pairs within the outer half of the skin";
+  EXPECT_LT(counts.at, counts.wider);
+  // Switched off, or set outside its range, it stays.
   nl.adapt_contact_skin = false;
+  nl.force_stage_of_choice -= 1000000;  // (as if the candidates had lasted a million stages)
   s.x[0].z += 0.5 * nl.contact_skin;
   ASSERT_TRUE(refresh_candidates(s, nl));
-  EXPECT_EQ(nl.contact_skin, 0.5 * kContactSkinMax);
+  EXPECT_EQ(nl.contact_skin, kContactSkinMax);
   nl.adapt_contact_skin = true;
-  nl.contact_skin = 0.3;
-  nl.candidates_skin = 0.3;
+  nl.contact_skin = nl.candidates_skin = 0.3;
+  nl.force_stage_of_choice -= 1000000;
   s.x[0].z += 0.5 * nl.contact_skin;
   ASSERT_TRUE(refresh_candidates(s, nl));
   EXPECT_EQ(nl.contact_skin, 0.3);
-  // Slow grains narrow it to the smallest skin of their law, and no further:
+  // In a settled pile, candidates that last a million stages narrow it to
+  // the smallest skin of their law, one halving a choice, and no further:
   // with friction kContactSkin, without kContactSkinFrictionless.
+  auto [settled_s, settled_nl] = poured_list(60000);
   for (const bool tangential : {true, false}) {
+    s = settled_s;
+    nl = settled_nl;
     nl.tangential = tangential;
     const double smallest = tangential ? kContactSkin : kContactSkinFrictionless;
-    nl.contact_skin = nl.candidates_skin = 2.0 * smallest;
-    for (int choice = 0; choice < 2; ++choice) {
-      for (std::int64_t k = 0; k < kNarrowAbove; ++k) ASSERT_FALSE(refresh_candidates(s, nl));
+    nl.contact_skin = nl.candidates_skin = kContactSkinMax;
+    nl.candidates_of_build = -1;  // stale: chosen afresh at this skin
+    ASSERT_TRUE(refresh_candidates(s, nl));
+    ASSERT_EQ(nl.contact_skin, kContactSkinMax);
+    double expected = kContactSkinMax;
+    for (int choice = 0; choice < doublings + 1; ++choice) {
+      nl.force_stage_of_choice -= 1000000;
       s.x[0].z += 0.5 * nl.contact_skin;
       ASSERT_TRUE(refresh_candidates(s, nl));
-      EXPECT_EQ(nl.contact_skin, smallest) << (tangential ? "with" : "without") << " friction, choice " << choice;
+      expected = std::max(0.5 * expected, smallest);
+      EXPECT_EQ(nl.contact_skin, expected) << (tangential ? "with" : "without") << " friction, choice " << choice;
     }
   }
 }

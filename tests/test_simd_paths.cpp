@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <limits>
+#include <vector>
 
 #include "engine/fpenv.hpp"
 #include "engine/integrate.hpp"
@@ -124,43 +125,65 @@ TEST(Shortcuts, TwoPassDetectionGivesTheOnePassBits) {
 }
 
 TEST(Shortcuts, DetectionTrialKeepsTheFasterWay) {
-  // Six blocks (one pass asking ahead, one pass not, flat; twice), the first
-  // kTrialWarm steps of each and the uncounted ones left out; the fastest way
-  // kept until the next trial, kTrialEvery steps on.
+  // Two rounds of blocks (one pass asking ahead, one pass not, flat), the
+  // first kTrialWarm steps of each and the uncounted ones left out, a way
+  // slower than kTrialDrop times the fastest sitting out the second; the
+  // fastest way kept until the next trial, kTrialEvery steps on, twice that
+  // once a trial keeps the way the last kept (up to kTrialEveryMost).
   const DetectionWay ahead{Detection::one_pass, true}, not_ahead{Detection::one_pass, false},
       flat{Detection::flat, true};
   DetectionTrial trial;
-  // One trial: seconds per step of each way, a warm step's and an uncounted one's.
-  const auto run_trial = [&](double s_ahead, double s_not_ahead, double s_flat, double warm, double uncounted) {
+  // One trial: seconds per step of each way, a warm step's and an uncounted
+  // one's; `second`: the ways of the second round's blocks.
+  const auto run_trial = [&](double s_ahead, double s_not_ahead, double s_flat, double warm, double uncounted,
+                             const std::vector<DetectionWay>& second) {
     ASSERT_TRUE(trial.timing());
-    for (int block = 0; block < 2 * DetectionTrial::kArms; ++block)
+    std::vector<DetectionWay> blocks(DetectionTrial::kArm, DetectionTrial::kArm + DetectionTrial::kArms);
+    blocks.insert(blocks.end(), second.begin(), second.end());
+    for (std::size_t block = 0; block < blocks.size(); ++block)
       for (int k = 0; k < kTrialBlock; ++k) {
+        ASSERT_TRUE(trial.timing()) << "block " << block;
         const DetectionWay way = trial.way();
-        ASSERT_EQ(way, DetectionTrial::kArm[block % DetectionTrial::kArms]) << "block " << block;
+        ASSERT_EQ(way, blocks[block]) << "block " << block;
         if (k < kTrialWarm) trial.took(warm, true);
         else if (k == kTrialWarm) trial.took(uncounted, false);
         else trial.took(way == ahead ? s_ahead : way == not_ahead ? s_not_ahead : s_flat, true);
       }
   };
-  const auto between_trials = [&](const DetectionWay& kept) {
-    for (std::int64_t k = 0; k < kTrialEvery; ++k) {
+  const auto between_trials = [&](const DetectionWay& kept, std::int64_t steps) {
+    EXPECT_EQ(trial.every(), steps);
+    for (std::int64_t k = 0; k < steps; ++k) {
       ASSERT_FALSE(trial.timing());
       ASSERT_EQ(trial.way(), kept);
       trial.took(5.0, true);  // (untimed steps count nothing)
     }
   };
-  run_trial(1.0, 1.5, 2.0, 100.0, 100.0);  // one pass asking ahead the fastest; warm steps slow, a rebuild's slower
+  // One pass asking ahead the fastest, the others past kTrialDrop times it;
+  // warm steps slow, a rebuild's slower.
+  run_trial(1.0, 1.5, 2.0, 100.0, 100.0, {ahead});
   EXPECT_EQ(trial.trials(), 1);
   EXPECT_EQ(trial.kept(), ahead);
-  between_trials(ahead);
-  run_trial(1.0, 0.9, 2.0, 0.0, 0.0);
+  between_trials(ahead, kTrialEvery);
+  // Within kTrialDrop of each other, both one-pass ways are timed again.
+  run_trial(1.0, 0.9, 2.0, 0.0, 0.0, {ahead, not_ahead});
   EXPECT_EQ(trial.trials(), 2);
   EXPECT_EQ(trial.kept(), not_ahead);
-  between_trials(not_ahead);
-  run_trial(2.0, 2.5, 1.5, 0.0, 0.0);
-  EXPECT_EQ(trial.trials(), 3);
+  between_trials(not_ahead, kTrialEvery);
+  run_trial(2.0, 2.5, 1.5, 0.0, 0.0, {flat});
   EXPECT_EQ(trial.kept(), flat);
-  EXPECT_EQ(trial.way(), flat);
+  between_trials(flat, kTrialEvery);
+  // The same way kept again: the trials twice as far apart each time, up to
+  // kTrialEveryMost; the way changed, back to kTrialEvery.
+  for (std::int64_t every = 2 * kTrialEvery; every <= 2 * kTrialEveryMost; every *= 2) {
+    run_trial(2.0, 2.2, 1.9, 0.0, 0.0, {ahead, not_ahead, flat});
+    EXPECT_EQ(trial.kept(), flat);
+    between_trials(flat, std::min(every, kTrialEveryMost));
+  }
+  run_trial(2.0, 1.9, 2.2, 0.0, 0.0, {ahead, not_ahead, flat});
+  EXPECT_EQ(trial.kept(), not_ahead);
+  EXPECT_EQ(trial.trials(), 8);
+  between_trials(not_ahead, kTrialEvery);
+  EXPECT_TRUE(trial.timing());
 }
 
 TEST(Shortcuts, DetectionSwitchedEveryFewStepsGivesTheOnePassBits) {
