@@ -51,8 +51,8 @@ constexpr double kTwoPassOpen = 0.3;
 // not counted (the predictor and the caches settling in), and keeps the way
 // of the lowest mean step time until the next trial. A way slower than
 // kTrialDrop times the fastest in the first round has no block in the second
-// (on a poured pile one pass costs 1.5 times flat: the trial's own cost
-// halves). The trials come kTrialEvery steps apart, and twice as far apart
+// (on a poured pile one pass costs 1.3 to 1.6 times flat: the trial's own
+// cost halves). The trials come kTrialEvery steps apart, and twice as far apart
 // each time one keeps the way the last kept, up to kTrialEveryMost; a change
 // of way brings them back to kTrialEvery. Only the speed depends on it:
 // every way gives the same bits.

@@ -90,13 +90,15 @@ double next_contact_skin(double skin, double smallest, std::int64_t lasted, std:
                          std::size_t grains) {
   // Per force stage, in tests of one open candidate: the candidates, and a
   // choice every `lasted` stages, scaled by the skin.
-  const double choice = kChoiceCostPerListedPair * static_cast<double>(listed) / static_cast<double>(std::max<std::int64_t>(lasted, 1));
+  const double choice =
+      kChoiceCostPerListedPair * static_cast<double>(listed) / static_cast<double>(std::max<std::int64_t>(lasted, 1));
   const double here = static_cast<double>(counts.at) + choice;
   const double narrower = static_cast<double>(counts.narrower) + 2.0 * choice;
   const double wider = static_cast<double>(counts.wider) + 0.5 * choice;
   const double least = kSkinMoveLeast * static_cast<double>(grains);
   const bool can_narrow = skin > smallest, can_widen = skin < kContactSkinMax;
-  if (can_widen && wider <= here - least && (!can_narrow || wider <= narrower)) return std::min(2.0 * skin, kContactSkinMax);
+  if (can_widen && wider <= here - least && (!can_narrow || wider <= narrower))
+    return std::min(2.0 * skin, kContactSkinMax);
   if (can_narrow && narrower <= here - least) return std::max(0.5 * skin, smallest);
   return skin;
 }
