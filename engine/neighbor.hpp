@@ -19,9 +19,10 @@ namespace granstudy {
 // The contact skin's range (NeighborList::contact_skin). The smallest skin
 // is a settled pile's. With friction 0.00125 d: a tenth fewer candidates
 // than 0.01 d, whose open ones each cost a history reset. Without, an open
-// candidate costs less than choosing them more often: 0.01 d (measured:
-// docs/performance.md "Contact skin").
-inline constexpr double kContactSkin = 0.00125, kContactSkinFrictionless = 0.01, kContactSkinMax = 0.04;
+// candidate costs less than choosing them more often: 0.01 d. The largest,
+// a pour's, just under the list's skin (SimParams::skin, 0.1 d): 0.08 d
+// chose less often than 0.04 d (measured: docs/performance.md "Contact skin").
+inline constexpr double kContactSkin = 0.00125, kContactSkinFrictionless = 0.01, kContactSkinMax = 0.08;
 inline constexpr double smallest_contact_skin(bool tangential) {
   return tangential ? kContactSkin : kContactSkinFrictionless;
 }
