@@ -171,12 +171,13 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
       const Vec3 del{xi.x - s.x[j].x - shift_x, xi.y - s.x[j].y - shift_y, xi.z - s.x[j].z};
       const double touch = s.radius[i] + s.radius[j], reach = touch + nl.contact_skin;
       const double reach_narrower = touch + 0.5 * nl.contact_skin, reach_wider = touch + 2.0 * nl.contact_skin;
-      narrower += norm2(del) < reach_narrower * reach_narrower ? 1 : 0;
-      wider += norm2(del) < reach_wider * reach_wider ? 1 : 0;
+      const double r2 = norm2(del);
+      narrower += r2 < reach_narrower * reach_narrower ? 1 : 0;
+      wider += r2 < reach_wider * reach_wider ? 1 : 0;
       const bool was = next_before < n_before && before[next_before] == k;  // an old candidate, its history in the copy
       const std::size_t at_before = next_before;
       next_before += was ? 1 : 0;
-      if (norm2(del) < reach * reach) {
+      if (r2 < reach * reach) {
         nl.candidate.push_back(k);
         nl.candidate_partner.push_back(nl.partner[kk]);
         nl.candidate_owner.push_back(static_cast<std::int32_t>(i));
