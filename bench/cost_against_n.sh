@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# The table of cost against N (docs/performance.md "Cost against N"): the
+# dense phase of each pile, both laws, granstudy and LAMMPS in one run, best
+# of three each, the codes taking turns.
+#
+#   bench/cost_against_n.sh [--pour] WORK [ROW...]
+#
+# WORK holds the piles, one folder each (WORK/pile-mu0.5/dense.data, ...).
+# The settled 2000-grain piles are made if missing (a minute each); the
+# poured ones only with --pour, and then they take hours of one core (the
+# frictional 98,000 1.5 h, the 500,000 1–1.5 h each law); a pile that is
+# missing is skipped, with a line that says so. ROW: any of 2000 2000-flat
+# tiled18000 poured20000 tiled98000 poured98000 tiled512000 poured500000
+# (default: all), run for mu = 0.5 and then mu = 0. Needs
+# `scripts/setup.sh --with-lammps`; run it on a quiet machine.
+set -euo pipefail
+
+pour=0
+if [[ ${1:-} == --pour ]]; then pour=1; shift; fi
+if [[ $# -lt 1 || ${1:-} == -h || ${1:-} == --help ]]; then
+  sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'
+  exit $(( $# < 1 ? 2 : 0 ))
+fi
+work=$1; shift
+all_rows=(2000 2000-flat tiled18000 poured20000 tiled98000 poured98000 tiled512000 poured500000)
+rows=("$@")
+[[ ${#rows[@]} -eq 0 ]] && rows=("${all_rows[@]}")
+for row in "${rows[@]}"; do
+  [[ " ${all_rows[*]} " == *" $row "* ]] || { echo "cost_against_n.sh: no row '$row' (see --help)" >&2; exit 2; }
+done
+root=$(cd "$(dirname "$0")/.." && pwd)
+bench=${GRANSTUDY_BENCH:-$root/build/granstudy-bench}
+[[ -x $bench ]] || { echo "cost_against_n.sh: $bench not built (scripts/setup.sh --with-lammps)" >&2; exit 1; }
+mkdir -p "$work"
+
+# make DIR ARGS...: a pile by the bench's own settle, unless DIR/dense.data exists.
+make_pile() {
+  local dir=$1; shift
+  [[ -f $work/$dir/dense.data ]] && return 0
+  echo "--- making $work/$dir ($(date +%T)): granstudy-bench --no-lammps $*"
+  "$bench" --no-lammps "$@" --dense-steps 300 --dense-repeat 1 --workdir "$work/$dir" > "$work/$dir.log" 2>&1
+}
+
+for mu in 0.5 0; do
+  make_pile "pile-mu$mu" --set mu=$mu
+  if (( pour )); then
+    make_pile "poured20000-mu$mu" --set mu=$mu --set N=20000 --set Lx=20 --set Ly=20
+    if [[ $mu == 0.5 ]]; then
+      make_pile "poured98000-mu$mu" --set mu=$mu --set N=98000 --set Lx=70 --set Ly=70
+    else
+      make_pile "poured98000-mu$mu" --set mu=$mu --set N=98000 --set Lx=70 --set Ly=70 --set ke_stop=1e-4
+    fi
+    make_pile "poured500000-mu$mu" --set mu=$mu --set N=500000 --set Lx=158 --set Ly=158 --set phi_i=0.3 \
+      --set ke_stop=1e-4
+  fi
+done
+
+lscpu | grep -E "Model name" || true
+for mu in 0.5 0; do
+  pile=$work/pile-mu$mu/dense.data
+  for row in "${rows[@]}"; do
+    case $row in
+      2000) args=(--dense-from "$pile" --dense-steps 20000) ;;
+      2000-flat) args=(--dense-from "$pile" --dense-steps 20000 --no-lammps --detection flat) ;;
+      tiled18000) args=(--dense-from "$pile" --tile 3 --dense-steps 3000) ;;
+      tiled98000) args=(--dense-from "$pile" --tile 7 --dense-steps 1000) ;;
+      tiled512000) args=(--dense-from "$pile" --tile 16 --dense-steps 300) ;;
+      poured20000) args=(--dense-from "$work/poured20000-mu$mu/dense.data" --dense-steps 2000) ;;
+      poured98000) args=(--dense-from "$work/poured98000-mu$mu/dense.data" --dense-steps 1000) ;;
+      poured500000) args=(--dense-from "$work/poured500000-mu$mu/dense.data" --dense-steps 300) ;;
+    esac
+    echo "=== $row mu=$mu $(date +%T)"
+    if [[ ! -f ${args[1]} ]]; then
+      echo "  (no pile ${args[1]}: made with --pour)"
+      continue
+    fi
+    "$bench" --set mu=$mu "${args[@]}" --dense-repeat 3 --workdir "$work/run" 2>&1 |
+      grep -E "steps=|ratio|kept|memory|candidates chosen|contact detection|total" || true
+  done
+done
+echo "done $(date +%T)"
