@@ -8,7 +8,7 @@
 # WORK holds the piles, one folder each (WORK/pile-mu0.5/dense.data, ...).
 # The settled 2000-grain piles are made if missing (a minute each); the
 # poured ones only with --pour, and then they take hours of one core (the
-# frictional 98,000 1.5 h, the 500,000 1–1.5 h each law); a pile that is
+# frictional 98,000 1.5 h, the 500,000s about 1 h each); a pile that is
 # missing is skipped, with a line that says so. ROW: any of 2000 2000-flat
 # tiled18000 poured20000 tiled98000 poured98000 tiled512000 poured500000
 # (default: all), run for mu = 0.5 and then mu = 0. Needs
@@ -50,8 +50,11 @@ for mu in 0.5 0; do
     else
       make_pile "poured98000-mu$mu" --set mu=$mu --set N=98000 --set Lx=70 --set Ly=70 --set ke_stop=1e-4
     fi
+    # (Frictionless, this pour's KE crept at 1.2e-4 from step ≈ 300,000 on,
+    # 2026-12-24: so it stops at 1.5e-4, passed near step 270,000.)
+    ke_stop=1e-4; [[ $mu == 0 ]] && ke_stop=1.5e-4
     make_pile "poured500000-mu$mu" --set mu=$mu --set N=500000 --set Lx=158 --set Ly=158 --set phi_i=0.3 \
-      --set ke_stop=1e-4
+      --set ke_stop=$ke_stop
   fi
 done
 
