@@ -564,7 +564,7 @@ RunControl settle_progress(std::size_t n_mobile) {
   c.on_check = [next = 60.0, n_mobile](const RunProgress& p) mutable {
     if (p.elapsed_s < next) return true;
     next = p.elapsed_s + 60.0;
-    std::fprintf(stderr, "  settling: step %lld, KE/grain %.2e -> %.0e, %.0f steps/s (%.3g particle-steps/s), %.0f s\n",
+    std::fprintf(stderr, "  settling: step %lld, KE/grain %.2e -> %.2g, %.0f steps/s (%.3g particle-steps/s), %.0f s\n",
                  static_cast<long long>(p.step), p.ke_per_grain, p.ke_stop, p.steps_per_second,
                  p.steps_per_second * static_cast<double>(n_mobile), p.elapsed_s);
     return true;
