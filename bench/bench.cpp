@@ -12,6 +12,8 @@
 // Not part of ctest: run it on purpose.
 #include <atomic>
 #include <new>
+#include <malloc.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -270,9 +272,13 @@ std::size_t resident_bytes() {
   return 0;
 }
 
+// Steps the engine takes before its resident set is read (dense_phase).
+constexpr std::int64_t kResidentSteps = 10;
+
 std::string fmt_resident(double per_grain) {
   char buf[128];
-  std::snprintf(buf, sizeof buf, "%.0f resident bytes per grain (the set before and after it was made)", per_grain);
+  std::snprintf(buf, sizeof buf, "%.0f resident bytes per grain (the set before it was made and after %lld steps)",
+                per_grain, static_cast<long long>(kResidentSteps));
   return buf;
 }
 
@@ -309,9 +315,16 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
     s.set_fold_steps(!o.unfolded);
     return s;
   };
+  // The engine's resident set: what the process holds more once it is made
+  // and has stepped (its candidates' arrays fill at the first step). Freed
+  // memory goes back to the system first (the pile just read, a settle's
+  // engine: malloc_trim), so that the engine's pages are new ones.
+  malloc_trim(0);
   const std::size_t rss_before = resident_bytes();
   Simulation dense = make();
-  const std::size_t rss_engine = resident_bytes() - std::min(rss_before, resident_bytes());
+  dense.step(kResidentSteps);
+  const std::size_t rss_after = resident_bytes();
+  const std::size_t rss_engine = rss_after - std::min(rss_before, rss_after);
   Simulation dense_profiled = make();
   // Best of --dense-repeat (from the same state each time): a shared
   // machine's noise only ever adds time. The two codes take turns, so that
@@ -354,8 +367,8 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
                 : trial.kept().one_pass_ahead           ? "one pass (asking ahead)"
                                                         : "one pass (not asking ahead)",
                 static_cast<long long>(trial.trials()));
-  // After a settle in the same process the new engine takes pages the old
-  // one freed, and the resident set hardly grows: then say so.
+  // Should the engine still take pages freed before it (malloc_trim gives
+  // back what it can), the resident set hardly grows: then say so.
   const double arrays = static_cast<double>(array_bytes(dense)) / nd;
   const double resident = static_cast<double>(rss_engine) / nd;
   std::printf("  memory: %.0f bytes per grain in the engine's arrays; %s; "
@@ -363,7 +376,7 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
               arrays,
               resident >= 0.5 * arrays
                   ? fmt_resident(resident).c_str()
-                  : "resident set not measurable in this run (the engine took pages the settle freed: --dense-from measures it)",
+                  : "resident set not measurable in this run (the engine took pages freed before it that malloc_trim kept)",
               static_cast<long long>(o.dense_steps) * o.dense_repeat, static_cast<unsigned long long>(allocations),
               static_cast<unsigned long long>(allocations_late));
   print_profile(prof, dtp.steps, nd, checkpoint_ns);
