@@ -4,6 +4,7 @@
 # of three each, the codes taking turns.
 #
 #   bench/cost_against_n.sh [--pour] WORK [ROW...]
+#   bench/cost_against_n.sh --summary LOG
 #
 # WORK holds the piles, one folder each (WORK/pile-mu0.5/dense.data, ...).
 # The settled 2000-grain piles are made if missing (a minute each); the
@@ -12,13 +13,54 @@
 # missing is skipped, with a line that says so. ROW: any of 2000 2000-flat
 # tiled18000 poured20000 tiled98000 poured98000 tiled512000 poured500000
 # (default: all), run for mu = 0.5 and then mu = 0. Needs
-# `scripts/setup.sh --with-lammps`; run it on a quiet machine.
+# `scripts/setup.sh --with-lammps`; run it on a quiet machine. It ends with
+# the table: each row's particle-steps/s, its change against the 2000-grain
+# pile of the same law and code, the ratio, the detection kept and the
+# bytes per grain (arrays, resident); --summary prints that table from the
+# output of an earlier run (e.g. bench/cost_against_n.2026-12-24.log).
 set -euo pipefail
+
+# The table from a run's output (the lines below and the bench's own).
+summarize() {
+  awk '
+    function pct(a, b) { return (b > 0) ? sprintf(" (%+.1f %%)", 100 * (a / b - 1)) : "" }
+    /^=== / { row = $2; mu = substr($3, 4); key = row SUBSEP mu
+              if (!(row in seen)) { seen[row] = 1; order[++n] = row }
+              way[key] = (row == "2000-flat") ? "flat (forced)" : "one pass (below the thresholds)"; next }
+    /^  \(no pile/ { missing[key] = 1; next }
+    /^  granstudy +N=/ { g[key] = $(NF - 1); next }
+    /^  LAMMPS / { l[key] = $(NF - 1); next }
+    /kept after/ { way[key] = ($0 ~ /: flat kept/) ? "flat" : ($0 ~ /not asking ahead/) ? "one pass, not asking ahead" : "one pass, asking ahead"; next }
+    /^  memory: / { arrays[key] = $2; res[key] = ($0 ~ / resident bytes per grain/) ? $(index_of_resident($0)) : "?"; next }
+    function index_of_resident(line,   i, f, k) { k = split(line, f, " "); for (i = 2; i <= k; i++) if (f[i] == "resident") return i - 1; return 0 }
+    END {
+      printf "| row | mu = 0.5 granstudy | LAMMPS | ratio | way | bytes (resident) | mu = 0 granstudy | LAMMPS | ratio | way | bytes (resident) |\n"
+      printf "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n"
+      for (r = 1; r <= n; r++) {
+        row = order[r]; line = "| " row
+        for (m = 1; m <= 2; m++) {
+          mu = (m == 1) ? "0.5" : "0"; key = row SUBSEP mu; base = "2000" SUBSEP mu
+          if (!(key in g)) { line = line ((key in missing) ? " | no pile" : " | not run") " | | | | "; continue }
+          line = line sprintf(" | %.2e%s", g[key], (row == "2000") ? "" : pct(g[key], g[base]))
+          if (key in l) line = line sprintf(" | %.2e%s | %.2fx", l[key], (row == "2000") ? "" : pct(l[key], l[base]), g[key] / l[key])
+          else line = line " | |"
+          line = line " | " way[key] " | " arrays[key] " (" res[key] ")"
+        }
+        print line " |"
+      }
+    }' "$1"
+}
+
+if [[ ${1:-} == --summary ]]; then
+  [[ $# -eq 2 && -f $2 ]] || { echo "cost_against_n.sh: --summary needs the output of an earlier run (a file)" >&2; exit 2; }
+  summarize "$2"
+  exit 0
+fi
 
 pour=0
 if [[ ${1:-} == --pour ]]; then pour=1; shift; fi
 if [[ $# -lt 1 || ${1:-} == -h || ${1:-} == --help ]]; then
-  sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'
   exit $(( $# < 1 ? 2 : 0 ))
 fi
 work=$1; shift
@@ -58,6 +100,9 @@ for mu in 0.5 0; do
   fi
 done
 
+out=$(mktemp)
+trap 'rm -f "$out"' EXIT
+{
 lscpu | grep -E "Model name" || true
 for mu in 0.5 0; do
   pile=$work/pile-mu$mu/dense.data
@@ -82,3 +127,6 @@ for mu in 0.5 0; do
   done
 done
 echo "done $(date +%T)"
+} | tee "$out"
+echo
+summarize "$out"

@@ -153,6 +153,18 @@ if(TARGET granstudy-bench)
   set_tests_properties(bench.bad_option PROPERTIES
     PASS_REGULAR_EXPRESSION "unknown option --no-lamps \\(did you mean --no-lammps\\?\\)")
 endif()
+# The cost-against-N table from the committed run behind docs/performance.md's
+# (its frictionless poured 500,000 cells as the doc gives them), and a
+# --summary without a log refused.
+add_test(NAME bench.cost_table_summary
+  COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cost_against_n.sh --summary
+          ${PROJECT_SOURCE_DIR}/bench/cost_against_n.2026-12-24.log)
+set_tests_properties(bench.cost_table_summary PROPERTIES PASS_REGULAR_EXPRESSION
+  "\\| poured500000 \\| 2\\.13e\\+07 \\(-36\\.4 %\\) \\| 5\\.23e\\+06 \\(-53\\.0 %\\) \\| 4\\.07x \\| flat \\| 629 \\(558\\) \\| 4\\.38e\\+07 \\(-24\\.2 %\\) \\| 4\\.66e\\+06 \\(-46\\.6 %\\) \\| 9\\.38x \\| flat \\| 423 \\(415\\) \\|")
+add_test(NAME bench.cost_table_summary_needs_a_log
+  COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cost_against_n.sh --summary ${CMAKE_CURRENT_BINARY_DIR}/no_such.log)
+set_tests_properties(bench.cost_table_summary_needs_a_log PROPERTIES
+  PASS_REGULAR_EXPRESSION "--summary needs the output of an earlier run")
 add_test(NAME cli.readme_python_snippet
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_python.sh ${GS} ${PROJECT_SOURCE_DIR}/README.md
           ${PROJECT_SOURCE_DIR}/studies/results/fig7_tall.db ${CMAKE_CURRENT_BINARY_DIR}/readme_python)
