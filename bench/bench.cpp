@@ -12,8 +12,6 @@
 // Not part of ctest: run it on purpose.
 #include <atomic>
 #include <new>
-#include <malloc.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,6 +23,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <malloc.h>  // malloc_trim (glibc)
 
 #include "engine/checkpoint.hpp"
 #include "engine/measure.hpp"

@@ -31,8 +31,7 @@ summarize() {
     /^  granstudy +N=/ { g[key] = $(NF - 1); next }
     /^  LAMMPS / { l[key] = $(NF - 1); next }
     /kept after/ { way[key] = ($0 ~ /: flat kept/) ? "flat" : ($0 ~ /not asking ahead/) ? "one pass, not asking ahead" : "one pass, asking ahead"; next }
-    /^  memory: / { arrays[key] = $2; res[key] = ($0 ~ / resident bytes per grain/) ? $(index_of_resident($0)) : "?"; next }
-    function index_of_resident(line,   i, f, k) { k = split(line, f, " "); for (i = 2; i <= k; i++) if (f[i] == "resident") return i - 1; return 0 }
+    /^  memory: / { arrays[key] = $2; res[key] = "?"; for (i = 3; i <= NF; i++) if ($i == "resident") res[key] = $(i - 1); next }
     END {
       printf "| row | mu = 0.5 granstudy | LAMMPS | ratio | way | bytes (resident) | mu = 0 granstudy | LAMMPS | ratio | way | bytes (resident) |\n"
       printf "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n"
