@@ -86,11 +86,9 @@ for mu in 0.5 0; do
   make_pile "pile-mu$mu" --set mu=$mu
   if (( pour )); then
     make_pile "poured20000-mu$mu" --set mu=$mu --set N=20000 --set Lx=20 --set Ly=20
-    if [[ $mu == 0.5 ]]; then
-      make_pile "poured98000-mu$mu" --set mu=$mu --set N=98000 --set Lx=70 --set Ly=70
-    else
-      make_pile "poured98000-mu$mu" --set mu=$mu --set N=98000 --set Lx=70 --set Ly=70 --set ke_stop=1e-4
-    fi
+    # (Frictionless, the 98,000 stops at KE 1e-4; with friction at the scene's 1e-8.)
+    stop98=(); [[ $mu == 0 ]] && stop98=(--set ke_stop=1e-4)
+    make_pile "poured98000-mu$mu" --set mu=$mu --set N=98000 --set Lx=70 --set Ly=70 "${stop98[@]}"
     # (Frictionless, this pour's KE crept at 1.2e-4 from step ≈ 300,000 on,
     # 2026-12-24: so it stops at 1.5e-4, passed near step 270,000.)
     ke_stop=1e-4; [[ $mu == 0 ]] && ke_stop=1.5e-4
