@@ -361,6 +361,9 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
               static_cast<double>(dense.neighbors().pairs()) / nd,
               static_cast<double>(dense.neighbors().candidate.size()) / nd, static_cast<double>(touching) / nd,
               static_cast<long long>(dense.neighbors().candidate_choices), dense.neighbors().contact_skin);
+  std::printf("  (the displacement from the candidates' positions bounded in %lld steps, measured by a pass of its own "
+              "%lld times)\n",
+              static_cast<long long>(dense.bounded_steps()), static_cast<long long>(dense.displacement_passes()));
   if (const DetectionTrial& trial = dense.detection_trial(); trial.trials() > 0)
     std::printf("  (automatic detection past the thresholds: %s kept after %lld timed trials)\n",
                 trial.kept().detection == Detection::flat ? "flat"

@@ -114,12 +114,14 @@ void compute_forces(GrainState& s, NeighborList& nl, const ForceSettings& fs, St
     turn->gravity = fs.gravity;
     turn->gravity_sin = fs.gravity_sin;
     turn->gravity_cos = fs.gravity_cos;
-    turn->moved2 = 0.0;
+    turn->moved2 = turn->speed_max = 0.0;
     const Vec3* x0 = nl.x_at_candidates.data();
     std::size_t turned = 0;
     sum_contacts(s, nl, fs, opt, [&](std::size_t upto) {
       if (upto <= turned) return;
-      turn->moved2 = std::max(turn->moved2, turn_grains(s, turned, upto, *turn, x0));
+      const TurnMaxima m = turn_grains(s, turned, upto, *turn, x0);
+      turn->moved2 = std::max(turn->moved2, m.moved2);
+      turn->speed_max = std::max(turn->speed_max, m.speed);
       turned = upto;
     });
     return;

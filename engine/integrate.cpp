@@ -1,6 +1,7 @@
 #include "engine/integrate.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace granstudy {
 
@@ -89,7 +90,7 @@ void half(GrainState& s, double dt, SimdPath path, const UniformGrains& uniform)
 // the same for w with T, the displacement (max_moved2_loop, neighbor.cpp),
 // and the sums zeroed.
 template <bool Rotation, bool Uniform>
-[[gnu::always_inline]] inline double turn_body(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t,
+[[gnu::always_inline]] inline TurnMaxima turn_body(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t,
                                                const Vec3* __restrict x0) {
   const double dt = t.dt, dtf = 0.5 * dt;
   Vec3* __restrict f = s.f.data();
@@ -106,8 +107,9 @@ template <bool Rotation, bool Uniform>
     }
   }
   // The only state here the pair loop has not just touched: the candidates'
-  // positions, asked for one range ahead.
-  for (std::size_t q = b; q < std::min(b + (b - a), s.n_mobile); q += 2) __builtin_prefetch(&x0[q]);
+  // positions, asked for one range ahead (when measured).
+  if (t.measure_displacement)
+    for (std::size_t q = b; q < std::min(b + (b - a), s.n_mobile); q += 2) __builtin_prefetch(&x0[q]);
   double* __restrict x = &s.x.data()->x;
   double* __restrict v = &s.v.data()->x;
   double* __restrict fl = &f->x;
@@ -127,16 +129,29 @@ template <bool Rotation, bool Uniform>
       tq[c] = 0.0;
     }
   };
+  // With it the largest |v| component (drift_bound's input), of what was
+  // just written; a max is exact in any order.
+  double speed = 0.0;
   if constexpr (Uniform) {
     const double am = dtf * t.uniform.inv_mass, ai = dtf * t.uniform.inv_inertia;
-#pragma omp simd
-    for (std::size_t k = 3 * a; k < 3 * b; ++k) turn_component(k, am, ai);
+#pragma omp simd reduction(max : speed)
+    for (std::size_t k = 3 * a; k < 3 * b; ++k) {
+      turn_component(k, am, ai);
+      const double vk = std::fabs(v[k]);
+      speed = vk > speed ? vk : speed;
+    }
   } else {
     const double* __restrict inv_m = s.inv_mass.data();
     const double* __restrict inv_i = s.inv_inertia.data();
     for (std::size_t i = a; i < b; ++i)
-      for (std::size_t c = 3 * i; c < 3 * i + 3; ++c) turn_component(c, dtf * inv_m[i], dtf * inv_i[i]);
+      for (std::size_t c = 3 * i; c < 3 * i + 3; ++c) {
+        turn_component(c, dtf * inv_m[i], dtf * inv_i[i]);
+        speed = std::max(speed, std::fabs(v[c]));
+      }
   }
+  TurnMaxima out;
+  out.speed = speed;
+  if (!t.measure_displacement) return out;
   const Vec3* __restrict xv = s.x.data();
   double worst = 0.0;
 #pragma omp simd reduction(max : worst)
@@ -145,30 +160,31 @@ template <bool Rotation, bool Uniform>
     const double d2 = dx * dx + dy * dy + dz * dz;
     worst = d2 > worst ? d2 : worst;
   }
-  return worst;
+  out.moved2 = worst;
+  return out;
 }
 
 template <bool Rotation>
-[[gnu::always_inline]] inline double turn_either(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t,
+[[gnu::always_inline]] inline TurnMaxima turn_either(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t,
                                                  const Vec3* x0) {
   return t.uniform.on ? turn_body<Rotation, true>(s, a, b, t, x0) : turn_body<Rotation, false>(s, a, b, t, x0);
 }
-double turn_sse2(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t, const Vec3* x0) {
+TurnMaxima turn_sse2(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t, const Vec3* x0) {
   return t.tangential ? turn_either<true>(s, a, b, t, x0) : turn_either<false>(s, a, b, t, x0);
 }
-GRANSTUDY_TARGET_AVX2 double turn_avx2(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t,
+GRANSTUDY_TARGET_AVX2 TurnMaxima turn_avx2(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t,
                                        const Vec3* x0) {
   return t.tangential ? turn_either<true>(s, a, b, t, x0) : turn_either<false>(s, a, b, t, x0);
 }
-GRANSTUDY_TARGET_AVX512 double turn_avx512(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t,
+GRANSTUDY_TARGET_AVX512 TurnMaxima turn_avx512(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t,
                                            const Vec3* x0) {
   return t.tangential ? turn_either<true>(s, a, b, t, x0) : turn_either<false>(s, a, b, t, x0);
 }
 
 }  // namespace
 
-double turn_grains(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t, const Vec3* x0) {
-  if (b <= a) return 0.0;
+TurnMaxima turn_grains(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t, const Vec3* x0) {
+  if (b <= a) return {};
   switch (t.simd) {
     case SimdPath::avx512: return turn_avx512(s, a, b, t, x0);
     case SimdPath::avx2: return turn_avx2(s, a, b, t, x0);
@@ -185,6 +201,18 @@ void initial_integrate(GrainState& s, double dt, bool tangential, SimdPath path,
 void final_integrate(GrainState& s, double dt, bool tangential, SimdPath path, const UniformGrains& u) {
   if (tangential) half<false, true>(s, dt, path, u);
   else half<false, false>(s, dt, path, u);
+}
+
+double largest_coordinate(const GrainState& s) {
+  const double* x = &s.x.data()->x;
+  const std::size_t n3 = 3 * s.n_mobile;
+  double largest = 0.0;
+#pragma omp simd reduction(max : largest)
+  for (std::size_t k = 0; k < n3; ++k) {
+    const double a = std::fabs(x[k]);
+    largest = a > largest ? a : largest;
+  }
+  return largest;
 }
 
 double ke_per_grain(const GrainState& s, bool tangential) {

@@ -40,16 +40,31 @@ struct StepTurn {
   // The mobile force sums are zero on entry (the previous force stage was
   // folded too and zeroed them): only the bed's need zeroing.
   bool mobile_sums_zero = false;
+  // In: whether the turn measures each grain's displacement from the
+  // contact candidates' positions (moved2), or only the largest speed from
+  // which the caller bounds it (drift_bound, neighbor.hpp), sparing the
+  // stream of those positions in a step whose bound leaves room.
+  bool measure_displacement = true;
   // Out: the largest squared displacement from the contact candidates'
-  // positions after the drift (the next step's moved2_since_candidates).
+  // positions after the drift (the next step's moved2_since_candidates),
+  // when measured; and, always, the largest |v| component of the drift.
   double moved2 = 0.0;
+  double speed_max = 0.0;
+};
+
+// What turn_grains found over its grains (StepTurn's out values).
+struct TurnMaxima {
+  double moved2 = 0.0, speed = 0.0;
 };
 
 // Grains [a, b) of a force stage whose pairs are all summed: add gravity,
 // the second half kick (the step ends), the first half kick and drift of the
-// next step, the displacement from x0, and zero F and T for the next force
-// stage. Returns the largest squared displacement.
-double turn_grains(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t, const Vec3* x0);
+// next step, the displacement from x0 (when t.measure_displacement), and
+// zero F and T for the next force stage.
+TurnMaxima turn_grains(GrainState& s, std::size_t a, std::size_t b, const StepTurn& t, const Vec3* x0);
+
+// The largest |x| component of a mobile grain (drift_bound's reach).
+double largest_coordinate(const GrainState& s);
 
 // Kinetic energy per mobile grain, translational + rotational when the grains
 // rotate (docs/model.md "Stopping").

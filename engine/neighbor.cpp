@@ -108,7 +108,7 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path, st
   // its two grains have moved that far together, one of them half of it. The
   // limit keeps a margin of 10 % of that below any rounding.
   ++nl.force_stages;
-  const double half = 0.45 * nl.contact_skin;
+  const double half = candidates_limit(nl);
   const bool fresh = candidates_fresh(s, nl);
   const bool history = !nl.shear.empty();
   if (fresh && (since_candidates2 ? *since_candidates2 : max_moved2(s, nl.x_at_candidates, path)) <= half * half) {

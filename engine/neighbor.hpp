@@ -151,6 +151,25 @@ struct NeighborScratch {
 // serves both checks below.
 double moved2_since_candidates(const GrainState& s, const NeighborList& nl, SimdPath path = SimdPath::sse2);
 
+// How far a mobile grain may move from x_at_candidates before the candidates
+// are chosen again (refresh_candidates): 0.45 of the contact skin.
+inline double candidates_limit(const NeighborList& nl) { return 0.45 * nl.contact_skin; }
+
+// An upper bound on every mobile grain's displacement from x_at_candidates
+// once the grains have drifted again (x += dt v), from a bound before the
+// drift and the drift's largest |v| and |x| component (StepTurn). In
+// floating point a drift moves a coordinate by at most dt |v| (1 + u) + 2u |x|
+// (u = 2^-53: the product's rounding and the sum's), a grain by √3 times the
+// largest, and the last factor rounds this sum up; the triangle inequality
+// does the rest. While the bound stays under candidates_limit (with a margin
+// far above the rounding of a measured displacement) the measured one would
+// be under it too, so the step can skip measuring it: the same decisions,
+// the same bits (Simulation::advance).
+inline double drift_bound(double bound, double dt, double speed, double coord) {
+  constexpr double u = 0x1p-53;
+  return (bound + 1.7320508075688774 * (dt * speed * (1.0 + 4.0 * u) + 4.0 * u * coord)) * (1.0 + 8.0 * u);
+}
+
 // True once any mobile grain has moved more than skin/2 since the last build
 // (`path`: the instruction set of the check; the answer is the same on every
 // path). With `since_candidates2` (moved2_since_candidates of the current

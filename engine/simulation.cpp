@@ -105,8 +105,26 @@ void Simulation::advance(std::int64_t n) {
   // candidates were chosen, serves the rebuild check (in most steps) and the
   // candidates' own check (neighbor.hpp). A folded step measured it already.
   double moved2 = moved2_since_candidates(state_, nl_, force_.simd);
+  // Between measurements a folded step may instead bound that displacement
+  // from the grains' speeds (drift_bound, neighbor.hpp): `moved` is then a
+  // bound on it, `moved2` its square, and the turn reads no x_at_candidates.
+  // Measured again (a pass) only when the bound reaches candidates_limit,
+  // so every decision is the one the measurement gives: the same bits.
+  double moved = std::sqrt(moved2) * (1.0 + kMeasuredMargin);
+  bool measure = true;   // the next folded step measures (else bounds)
+  bool bounded = false;  // moved2 is a bound, not a measurement
+  // A bound on every |x| component in these steps, for the bound's rounding
+  // term: the start's, or a wrapped one's (a rebuild wraps into the box),
+  // and 1 d beyond, grown by each step's drift.
+  double reach = std::max({largest_coordinate(state_), state_.Lx, state_.Ly}) + 1.0;
   bool sums_zero = false;
   for (std::int64_t k = 0; k < n; ++k) {
+    if (bounded && moved > candidates_limit(nl_) * (1.0 - kBoundMargin)) {
+      moved2 = moved2_since_candidates(state_, nl_, force_.simd);
+      moved = std::sqrt(moved2) * (1.0 + kMeasuredMargin);
+      bounded = false;
+      ++displacement_passes_;
+    }
     const bool rebuild_now = needs_rebuild(state_, nl_, force_.simd, moved2);
     clock.lap(Stage::neighbor_check);
     if (rebuild_now) {
@@ -136,9 +154,25 @@ void Simulation::advance(std::int64_t n) {
       turn.simd = force_.simd;
       turn.uniform = force_.uniform;
       turn.mobile_sums_zero = sums_zero;
+      turn.measure_displacement = measure;
+      const std::int64_t choices = nl_.candidate_choices;
       compute_forces(state_, nl_, force_, profile_, since, History::advance, &turn);
       trial_took();
-      moved2 = turn.moved2;
+      // (A choice this stage took x_at_candidates before the turn's drift.)
+      const double before = nl_.candidate_choices != choices ? 0.0 : moved;
+      const double step_bound = drift_bound(0.0, dt, turn.speed_max, reach);
+      reach += step_bound;
+      if (measure) {
+        moved2 = turn.moved2;
+        moved = std::sqrt(moved2) * (1.0 + kMeasuredMargin);
+      } else {
+        moved = drift_bound(before, dt, turn.speed_max, reach);
+        moved2 = moved * moved;
+        ++bounded_steps_;
+      }
+      bounded = !measure;
+      // Bound while it would last bound_lookahead_ more steps at this speed.
+      measure = !(moved + bound_lookahead_ * step_bound < candidates_limit(nl_) * (1.0 - kBoundMargin));
       sums_zero = true;
       ++step_;
       clock = StageClock(profile_);

@@ -97,6 +97,16 @@ class Simulation {
   // Fold the turn between steps into the force stage (the default) or run
   // it as passes of its own: the same bits, a benchmark's switch.
   void set_fold_steps(bool on) { fold_steps_ = on; }
+  // Folded steps that bounded the grains' displacement from the contact
+  // candidates' positions instead of measuring it, and the passes that
+  // measured it because the bound had reached the limit (advance).
+  std::int64_t bounded_steps() const { return bounded_steps_; }
+  std::int64_t displacement_passes() const { return displacement_passes_; }
+  // How many steps ahead the bound must stay under the limit for a folded
+  // step to take it (kBoundLookahead by default; infinity: measure every
+  // step; 0: bound until the limit, then measure by a pass). The same bits
+  // either way: a benchmark's and a test's switch.
+  void set_bound_lookahead(double steps) { bound_lookahead_ = steps; }
   // Charge each stage's time to `profile` from now on (nullptr: stop; the default).
   void set_profile(StageProfile* profile) { profile_ = profile; }
   double ke_per_grain() const;
@@ -131,6 +141,16 @@ class Simulation {
   StageProfile* profile_ = nullptr;
   bool flush_subnormals_ = true;
   bool fold_steps_ = true;
+  std::int64_t bounded_steps_ = 0, displacement_passes_ = 0;
+  // A folded step bounds the displacement (advance) while the bound would
+  // stay under the candidates' limit for kBoundLookahead more steps at the
+  // last step's speed: a pass that measures it costs about what a few
+  // steps save. The margins: under the limit by far more than a measured
+  // displacement's rounding, and a measured one taken a little up as the
+  // start of a bound.
+  static constexpr double kBoundLookahead = 8.0;
+  static constexpr double kBoundMargin = 1e-9, kMeasuredMargin = 1e-12;
+  double bound_lookahead_ = kBoundLookahead;
 
   friend struct CheckpointAccess;
 };

@@ -4,7 +4,10 @@
 // SSE2. (Against the scalar engine before any of this: simd_paths_same_bits.cmake.)
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <string>
 #include <limits>
 #include <vector>
 
@@ -334,6 +337,81 @@ TEST(Shortcuts, FoldedStepsGiveThePlainStepBits) {
           }
         }
       }
+    }
+  }
+}
+
+TEST(Shortcuts, BoundedDisplacementGivesTheMeasuredBits) {
+  // A folded step may bound the grains' displacement from the contact
+  // candidates' positions by their speeds (drift_bound) instead of measuring
+  // it, and measures it by a pass when the bound reaches the candidates'
+  // limit (Simulation::advance). Plain steps measure it every step. A
+  // violent pour, its impact and the pile forming, with and without
+  // friction, folded with the default lookahead, with none (bound to the
+  // limit: the passes), and with an infinite one (always measured): the same
+  // choices, rebuilds and bits.
+  for (const double mu : {0.5, 0.0}) {
+    SimParams p;
+    p.N = 300;
+    p.Lx = p.Ly = 5.0;
+    p.phi_i = 0.35;
+    p.mu = mu;
+    p.init_ke = 5.0;
+    p.ke_stop = 1e-300;
+    constexpr std::int64_t kSteps = 24000;
+    Simulation plain(p);
+    for (std::int64_t k = 0; k < kSteps; ++k) plain.step();
+    EXPECT_EQ(plain.bounded_steps(), 0) << "a plain step measures";
+    EXPECT_GT(plain.neighbors().candidate_choices, 500) << "choices were exercised";
+    for (const double lookahead : {8.0, 0.0, std::numeric_limits<double>::infinity()}) {
+      Simulation folded(p);
+      folded.set_bound_lookahead(lookahead);
+      for (const std::int64_t n : {1, 2, 997, 9000, 14000}) folded.step(n);
+      const std::string what = "mu = " + std::to_string(mu) + ", lookahead " + std::to_string(lookahead);
+      ASSERT_EQ(folded.steps(), kSteps) << what;
+      if (lookahead == 8.0) {
+        EXPECT_GT(folded.bounded_steps(), kSteps / 4) << what;
+      } else if (lookahead == 0.0) {
+        EXPECT_GT(folded.displacement_passes(), 100) << what;
+      } else {
+        EXPECT_EQ(folded.bounded_steps() + folded.displacement_passes(), 0) << what;
+      }
+      EXPECT_EQ(folded.neighbors().candidate_choices, plain.neighbors().candidate_choices) << what;
+      EXPECT_EQ(folded.neighbors().builds, plain.neighbors().builds) << what;
+      EXPECT_TRUE(same_bits(folded.state().x, plain.state().x)) << what;
+      EXPECT_TRUE(same_bits(folded.state().v, plain.state().v)) << what;
+      EXPECT_TRUE(same_bits(folded.state().omega, plain.state().omega)) << what;
+      EXPECT_TRUE(same_bits(folded.neighbors().shear, plain.neighbors().shear)) << what;
+    }
+  }
+}
+
+TEST(Shortcuts, DriftBoundHoldsInFloatingPoint) {
+  // drift_bound against drifts in doubles where the rounding weighs most:
+  // coordinates far from 0 moved in one direction by steps just over half
+  // their ulp, which the sum rounds up to a whole one (at x0 = 10^4 and
+  // speed 8.7·10^-9: twice the distance dt |v| says), and faster ones; the
+  // bound taken from each step's speed.
+  const double dt = 1.1e-4;
+  for (const double x0 : {0.37, 153.3, 1.0e4}) {
+    for (const double speed : {1e-9, 8.7e-9, 1e-6, 3e-3, 2.0}) {
+      double x[3] = {x0, -x0, 0.5 * x0}, bound = 0.0;
+      std::uint64_t seed = 12345;
+      for (int k = 0; k < 200000; ++k) {
+        double v[3], vmax = 0.0, reach = 0.0;
+        for (double& vc : v) {
+          seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+          vc = speed * (0.96 + 0.04 * static_cast<double>(seed >> 11) * 0x1p-53);
+          vmax = std::max(vmax, std::fabs(vc));
+        }
+        for (int c = 0; c < 3; ++c) {
+          x[c] = x[c] + dt * v[c];
+          reach = std::max(reach, std::fabs(x[c]));
+        }
+        bound = drift_bound(bound, dt, vmax, reach);
+      }
+      const double dx = x[0] - x0, dy = x[1] + x0, dz = x[2] - 0.5 * x0;
+      EXPECT_LE(std::sqrt(dx * dx + dy * dy + dz * dz), bound) << "x0 " << x0 << ", speed " << speed;
     }
   }
 }
