@@ -154,13 +154,13 @@ if(TARGET granstudy-bench)
     PASS_REGULAR_EXPRESSION "unknown option --no-lamps \\(did you mean --no-lammps\\?\\)")
 endif()
 # The cost-against-N table from the committed run behind docs/performance.md's
-# (its frictionless poured 500,000 cells as the doc gives them), and a
-# --summary without a log refused.
+# (its poured 500,000 cells as the doc gives them), and a --summary without
+# a log refused.
 add_test(NAME bench.cost_table_summary
   COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cost_against_n.sh --summary
-          ${PROJECT_SOURCE_DIR}/bench/cost_against_n.2026-12-24.log)
+          ${PROJECT_SOURCE_DIR}/bench/cost_against_n.2026-12-24b.log)
 set_tests_properties(bench.cost_table_summary PROPERTIES PASS_REGULAR_EXPRESSION
-  "\\| poured500000 \\| 2\\.13e\\+07 \\(-36\\.4 %\\) \\| 5\\.23e\\+06 \\(-53\\.0 %\\) \\| 4\\.07x \\| flat \\| 629 \\(558\\) \\| 4\\.38e\\+07 \\(-24\\.2 %\\) \\| 4\\.66e\\+06 \\(-46\\.6 %\\) \\| 9\\.38x \\| flat \\| 423 \\(415\\) \\|")
+  "\\| poured500000 \\| 2\\.22e\\+07 \\(-35\\.8 %\\) \\| 5\\.60e\\+06 \\(-49\\.1 %\\) \\| 3\\.96x \\| flat \\| 629 \\(558\\) \\| 4\\.76e\\+07 \\(-19\\.9 %\\) \\| 4\\.86e\\+06 \\(-44\\.3 %\\) \\| 9\\.78x \\| flat \\| 423 \\(415\\) \\|")
 add_test(NAME bench.cost_table_summary_needs_a_log
   COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cost_against_n.sh --summary ${CMAKE_CURRENT_BINARY_DIR}/no_such.log)
 set_tests_properties(bench.cost_table_summary_needs_a_log PROPERTIES
