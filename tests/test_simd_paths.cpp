@@ -24,6 +24,16 @@ bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0);
 }
 
+// Two simulations' states and histories, bit for bit.
+void expect_same_bits(const Simulation& a, const Simulation& b, const std::string& what) {
+  EXPECT_TRUE(same_bits(a.state().x, b.state().x)) << what;
+  EXPECT_TRUE(same_bits(a.state().v, b.state().v)) << what;
+  EXPECT_TRUE(same_bits(a.state().omega, b.state().omega)) << what;
+  EXPECT_TRUE(same_bits(a.state().f, b.state().f)) << what;
+  EXPECT_TRUE(same_bits(a.state().torque, b.state().torque)) << what;
+  EXPECT_TRUE(same_bits(a.neighbors().shear, b.neighbors().shear)) << what;
+}
+
 struct Engine {
   GrainState s;
   NeighborList nl;
@@ -328,12 +338,7 @@ TEST(Shortcuts, FoldedStepsGiveThePlainStepBits) {
             EXPECT_GT(plain.neighbors().builds, 2) << what << ": rebuilds were exercised";
             EXPECT_EQ(folded.neighbors().builds, plain.neighbors().builds) << what;
             EXPECT_EQ(folded.neighbors().candidate_choices, plain.neighbors().candidate_choices) << what;
-            EXPECT_TRUE(same_bits(folded.state().x, plain.state().x)) << what;
-            EXPECT_TRUE(same_bits(folded.state().v, plain.state().v)) << what;
-            EXPECT_TRUE(same_bits(folded.state().omega, plain.state().omega)) << what;
-            EXPECT_TRUE(same_bits(folded.state().f, plain.state().f)) << what;
-            EXPECT_TRUE(same_bits(folded.state().torque, plain.state().torque)) << what;
-            EXPECT_TRUE(same_bits(folded.neighbors().shear, plain.neighbors().shear)) << what;
+            expect_same_bits(folded, plain, what);
           }
         }
       }
@@ -378,10 +383,7 @@ TEST(Shortcuts, BoundedDisplacementGivesTheMeasuredBits) {
       }
       EXPECT_EQ(folded.neighbors().candidate_choices, plain.neighbors().candidate_choices) << what;
       EXPECT_EQ(folded.neighbors().builds, plain.neighbors().builds) << what;
-      EXPECT_TRUE(same_bits(folded.state().x, plain.state().x)) << what;
-      EXPECT_TRUE(same_bits(folded.state().v, plain.state().v)) << what;
-      EXPECT_TRUE(same_bits(folded.state().omega, plain.state().omega)) << what;
-      EXPECT_TRUE(same_bits(folded.neighbors().shear, plain.neighbors().shear)) << what;
+      expect_same_bits(folded, plain, what);
     }
   }
 }
