@@ -157,7 +157,8 @@ inline double candidates_limit(const NeighborList& nl) { return 0.45 * nl.contac
 
 // An upper bound on every mobile grain's displacement from x_at_candidates
 // once the grains have drifted again (x += dt v), from a bound before the
-// drift and the drift's largest |v| and |x| component (StepTurn). In
+// drift, the drift's largest |v| component (StepTurn::speed_max) and a bound
+// `coord` on every |x| component after it (Simulation::advance). In
 // floating point a drift moves a coordinate by at most dt |v| (1 + u) + 2u |x|
 // (u = 2^-53: the product's rounding and the sum's), a grain by √3 times the
 // largest, and the last factor rounds this sum up; the triangle inequality

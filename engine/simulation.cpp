@@ -115,8 +115,9 @@ void Simulation::advance(std::int64_t n) {
   bool bounded = false;  // moved2 is a bound, not a measurement
   // A bound on every |x| component in these steps, for the bound's rounding
   // term: the start's, or a wrapped one's (a rebuild wraps into the box),
-  // and 1 d beyond, grown by each step's drift.
-  double reach = std::max({largest_coordinate(state_), state_.Lx, state_.Ly}) + 1.0;
+  // and 1 d beyond, grown by each step's drift. (A pass, so only where a
+  // step will be folded: not for step() one at a time.)
+  double reach = n > 1 && fold_steps_ ? std::max({largest_coordinate(state_), state_.Lx, state_.Ly}) + 1.0 : 0.0;
   bool sums_zero = false;
   for (std::int64_t k = 0; k < n; ++k) {
     if (bounded && moved > candidates_limit(nl_) * (1.0 - kBoundMargin)) {
