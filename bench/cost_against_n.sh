@@ -1,17 +1,24 @@
 #!/usr/bin/env bash
 # The table of cost against N (docs/performance.md "Cost against N"): the
 # dense phase of each pile, both laws, granstudy and LAMMPS in one run, best
-# of three each, the codes taking turns.
+# of three each (nine at 2000 grains, whose runs are short), the codes taking turns.
 #
-#   bench/cost_against_n.sh [--pour] WORK [ROW...]
+#   bench/cost_against_n.sh [--pour] [--steps S] WORK [ROW...]
 #   bench/cost_against_n.sh --summary LOG
 #
+# Every row runs the same S steps (default 1000) from its data file: a pile
+# read from a file is not the pile that was written (no tangential history,
+# and the frictionless piles still creep), so it compacts during its dense
+# phase and its cost per grain-step changes with the steps run; rows of
+# different lengths would compare different states, not different N. Row
+# 2000-long: the 2000-grain pile for 20,000 steps, the window of the tables
+# before 2026-12-24 (c), to show that difference.
 # WORK holds the piles, one folder each (WORK/pile-mu0.5/dense.data, ...).
 # The settled 2000-grain piles are made if missing (a minute each); the
 # poured ones only with --pour, and then they take hours of one core (the
 # frictional 98,000 1.5 h, the 500,000s about 1 h each); a pile that is
 # missing is skipped, with a line that says so. ROW: any of 2000 2000-flat
-# tiled18000 poured20000 tiled98000 poured98000 tiled512000 poured500000
+# 2000-long tiled18000 poured20000 tiled98000 poured98000 tiled512000 poured500000
 # (default: all), run for mu = 0.5 and then mu = 0. Needs
 # `scripts/setup.sh --with-lammps`; run it on a quiet machine. It ends with
 # the table: each row's particle-steps/s, its change against the 2000-grain
@@ -56,14 +63,18 @@ if [[ ${1:-} == --summary ]]; then
   exit 0
 fi
 
-pour=0
-if [[ ${1:-} == --pour ]]; then pour=1; shift; fi
+pour=0 steps=1000
+while [[ ${1:-} == --pour || ${1:-} == --steps ]]; do
+  if [[ $1 == --pour ]]; then pour=1; shift; continue; fi
+  [[ ${2:-} =~ ^[1-9][0-9]*$ ]] || { echo "cost_against_n.sh: --steps needs a positive whole number of steps, not '${2:-}'" >&2; exit 2; }
+  steps=$2; shift 2
+done
 if [[ $# -lt 1 || ${1:-} == -h || ${1:-} == --help ]]; then
-  sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'
   exit $(( $# < 1 ? 2 : 0 ))
 fi
 work=$1; shift
-all_rows=(2000 2000-flat tiled18000 poured20000 tiled98000 poured98000 tiled512000 poured500000)
+all_rows=(2000 2000-flat 2000-long tiled18000 poured20000 tiled98000 poured98000 tiled512000 poured500000)
 rows=("$@")
 [[ ${#rows[@]} -eq 0 ]] && rows=("${all_rows[@]}")
 for row in "${rows[@]}"; do
@@ -101,25 +112,28 @@ out=$(mktemp)
 trap 'rm -f "$out"' EXIT
 {
 lscpu | grep -E "Model name" || true
+echo "every row $steps steps unless it says otherwise"
 for mu in 0.5 0; do
   pile=$work/pile-mu$mu/dense.data
   for row in "${rows[@]}"; do
+    row_steps=$steps repeat=3
     case $row in
-      2000) args=(--dense-from "$pile" --dense-steps 20000) ;;
-      2000-flat) args=(--dense-from "$pile" --dense-steps 20000 --no-lammps --detection flat) ;;
-      tiled18000) args=(--dense-from "$pile" --tile 3 --dense-steps 3000) ;;
-      tiled98000) args=(--dense-from "$pile" --tile 7 --dense-steps 1000) ;;
-      tiled512000) args=(--dense-from "$pile" --tile 16 --dense-steps 300) ;;
-      poured20000) args=(--dense-from "$work/poured20000-mu$mu/dense.data" --dense-steps 2000) ;;
-      poured98000) args=(--dense-from "$work/poured98000-mu$mu/dense.data" --dense-steps 1000) ;;
-      poured500000) args=(--dense-from "$work/poured500000-mu$mu/dense.data" --dense-steps 300) ;;
+      2000) args=(--dense-from "$pile"); repeat=9 ;;
+      2000-flat) args=(--dense-from "$pile" --no-lammps --detection flat); repeat=9 ;;
+      2000-long) args=(--dense-from "$pile"); row_steps=20000 ;;
+      tiled18000) args=(--dense-from "$pile" --tile 3) ;;
+      tiled98000) args=(--dense-from "$pile" --tile 7) ;;
+      tiled512000) args=(--dense-from "$pile" --tile 16) ;;
+      poured20000) args=(--dense-from "$work/poured20000-mu$mu/dense.data") ;;
+      poured98000) args=(--dense-from "$work/poured98000-mu$mu/dense.data") ;;
+      poured500000) args=(--dense-from "$work/poured500000-mu$mu/dense.data") ;;
     esac
     echo "=== $row mu=$mu $(date +%T)"
     if [[ ! -f ${args[1]} ]]; then
       echo "  (no pile ${args[1]}: made with --pour)"
       continue
     fi
-    "$bench" --set mu=$mu "${args[@]}" --dense-repeat 3 --workdir "$work/run" 2>&1 |
+    "$bench" --set mu=$mu "${args[@]}" --dense-steps "$row_steps" --dense-repeat "$repeat" --workdir "$work/run" 2>&1 |
       grep -E "steps=|ratio|kept|memory|candidates chosen|contact detection|total" || true
   done
 done

@@ -158,9 +158,13 @@ endif()
 # a log refused.
 add_test(NAME bench.cost_table_summary
   COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cost_against_n.sh --summary
-          ${PROJECT_SOURCE_DIR}/bench/cost_against_n.2026-12-24b.log)
+          ${PROJECT_SOURCE_DIR}/bench/cost_against_n.2026-12-24c.log)
 set_tests_properties(bench.cost_table_summary PROPERTIES PASS_REGULAR_EXPRESSION
-  "\\| poured500000 \\| 2\\.22e\\+07 \\(-35\\.8 %\\) \\| 5\\.60e\\+06 \\(-49\\.1 %\\) \\| 3\\.96x \\| flat \\| 629 \\(558\\) \\| 4\\.76e\\+07 \\(-19\\.9 %\\) \\| 4\\.86e\\+06 \\(-44\\.3 %\\) \\| 9\\.78x \\| flat \\| 423 \\(415\\) \\|")
+  "\\| poured500000 \\| 2\\.18e\\+07 \\(-39\\.1 %\\) \\| 5\\.46e\\+06 \\(-52\\.6 %\\) \\| 4\\.00x \\| flat \\| 629 \\(558\\) \\| 4\\.89e\\+07 \\(-7\\.9 %\\) \\| 4\\.83e\\+06 \\(-52\\.6 %\\) \\| 10\\.12x \\| flat \\| 423 \\(415\\) \\|")
+add_test(NAME bench.cost_table_steps_must_be_a_count
+  COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cost_against_n.sh --steps 1e3 ${CMAKE_CURRENT_BINARY_DIR}/cost_work)
+set_tests_properties(bench.cost_table_steps_must_be_a_count PROPERTIES
+  PASS_REGULAR_EXPRESSION "--steps needs a positive whole number of steps, not '1e3'")
 add_test(NAME bench.cost_table_summary_needs_a_log
   COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cost_against_n.sh --summary ${CMAKE_CURRENT_BINARY_DIR}/no_such.log)
 set_tests_properties(bench.cost_table_summary_needs_a_log PROPERTIES
