@@ -76,6 +76,7 @@ struct Options {
   int copies = 1;  // --copies: the dense phase as this many independent piles, stepped in turn
   bool lammps_settle = true;
   std::string dense_from;  // --dense-from: the dense phase only, from this data file
+  std::string dense_out;   // --dense-out: granstudy's pile at the end of the dense phase, as a data file
   std::vector<std::uint64_t> seeds;  // --seeds: settle from one start per seed (default: the one of --set seed)
 };
 
@@ -84,8 +85,8 @@ void usage() {
       "usage: granstudy-bench [--set KEY=VALUE]... [--dense-steps N] [--pour-steps S] [--simd sse2|avx2|avx512]\n"
       "                       [--repeat R] [--dense-repeat R] [--tile K] [--no-lammps-settle] [--keep-subnormals]\n"
       "                       [--no-lammps] [--seeds S1,S2,...] [--lmp PATH] [--workdir DIR]\n"
-      "                       [--dense-from FILE [--copies M]] [--detection one-pass|two-pass|flat|automatic]\n"
-      "                       [--unfolded]\n"
+      "                       [--dense-from FILE [--copies M]] [--dense-out FILE]\n"
+      "                       [--detection one-pass|two-pass|flat|automatic] [--unfolded]\n"
       "\n"
       "Default scene: N = 2000 grains in 10 d x 10 d, phi_i = 0.13, mu = 0.5, eps = 0.88, k_n = 2e5,\n"
       "settled to ke_stop = 1e-8 (checked every 1000 steps) by granstudy and by LAMMPS from the same\n"
@@ -102,6 +103,9 @@ void usage() {
       "grains in 20 d x 20 d. --no-lammps-settle: LAMMPS runs the dense phase only.\n"
       "--dense-from FILE: no settle; the dense phase from a LAMMPS data file as it is (its velocities\n"
       "too; --tile applies), e.g. a bench-work/dense.data of an earlier run: to compare piles.\n"
+      "--dense-out FILE: write granstudy's pile as its last dense run left it, as a data file (no\n"
+      "tangential history, as every data file): e.g. a pile that has run 20,000 steps, to start the\n"
+      "dense phases of another run from the state it reached.\n"
       "--copies M (with --dense-from, granstudy only; M a square): the pile as one simulation, as M\n"
       "independent copies stepped in turn one step each (all in one grain order, and each shifted\n"
       "through its box: M orders), and tiled to the same N: the copies keep every partner within one\n"
@@ -385,6 +389,14 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
   print_profile(prof, dtp.steps, nd, checkpoint_ns);
   std::printf("    (profiled run %.2f s: the clock reads cost %.0f%%)\n", dtp.seconds,
               100.0 * (dtp.seconds - dt.seconds) / dt.seconds);
+  if (!o.dense_out.empty()) {
+    // Written beside and renamed over, so that a failed write leaves no half a file.
+    const std::string part = o.dense_out + ".part";
+    write_lammps_data(part, dense.state());
+    fs::rename(part, o.dense_out);
+    std::printf("  (granstudy's pile after %lld dense steps written to %s)\n", static_cast<long long>(o.dense_steps),
+                o.dense_out.c_str());
+  }
   if (o.lammps) {
     print_row("LAMMPS gran/hooke/history", nd, ld);
     std::printf("  ratio granstudy / LAMMPS, particle-steps per second: %.2f\n", dt.ps_per_s(nd) / ld.ps_per_s(nd));
@@ -423,6 +435,7 @@ Options read_options(int argc, char** argv, bool& help) {
   o.lammps_settle = !a.flag("no-lammps-settle");
   o.lammps = !a.flag("no-lammps");
   o.dense_from = a.value("dense-from");
+  o.dense_out = a.value("dense-out");
   o.lmp = a.value("lmp", o.lmp);
   o.workdir = a.value("workdir", o.workdir);
   if (auto v = a.value("seeds"); !v.empty()) {
@@ -432,6 +445,14 @@ Options read_options(int argc, char** argv, bool& help) {
   }
   if (o.copies > 1 && o.dense_from.empty()) throw cli::UsageError("--copies needs --dense-from");
   if (o.copies > 1 && o.tile > 1) throw cli::UsageError("--copies and --tile both set: --copies tiles the pile itself");
+  if (!o.dense_out.empty()) {
+    if (o.copies > 1 || o.pour_steps > 0)
+      throw cli::UsageError("--dense-out writes the pile of a dense phase: not with --copies or --pour-steps");
+    // (Checked before the run, not after its hours.)
+    const fs::path parent = fs::path(o.dense_out).parent_path();
+    if (!parent.empty() && !fs::is_directory(parent))
+      throw cli::UsageError("--dense-out " + o.dense_out + ": no directory " + parent.string());
+  }
   const auto pos = a.positionals();
   a.finish();
   if (!pos.empty()) throw cli::UsageError("unexpected argument '" + pos[0] + "'");

@@ -3,7 +3,7 @@
 # dense phase of each pile, both laws, granstudy and LAMMPS in one run, best
 # of three each (nine at 2000 grains, whose runs are short), the codes taking turns.
 #
-#   bench/cost_against_n.sh [--pour] [--steps S] WORK [ROW...]
+#   bench/cost_against_n.sh [--pour] [--steps S] [--mu M] WORK [ROW...]
 #   bench/cost_against_n.sh --summary LOG
 #
 # Every row runs the same S steps (default 1000) from its data file: a pile
@@ -19,7 +19,7 @@
 # frictional 98,000 1.5 h, the 500,000s about 1 h each); a pile that is
 # missing is skipped, with a line that says so. ROW: any of 2000 2000-flat
 # 2000-long tiled18000 poured20000 tiled98000 poured98000 tiled512000 poured500000
-# (default: all), run for mu = 0.5 and then mu = 0. Needs
+# (default: all), run for mu = 0.5 and then mu = 0 (--mu M: that law only). Needs
 # `scripts/setup.sh --with-lammps`; run it on a quiet machine. It ends with
 # the table: each row's particle-steps/s, its change against the 2000-grain
 # pile of the same law and code, the ratio, the detection kept and the
@@ -63,11 +63,17 @@ if [[ ${1:-} == --summary ]]; then
   exit 0
 fi
 
-pour=0 steps=1000
-while [[ ${1:-} == --pour || ${1:-} == --steps ]]; do
-  if [[ $1 == --pour ]]; then pour=1; shift; continue; fi
-  [[ ${2:-} =~ ^[1-9][0-9]*$ ]] || { echo "cost_against_n.sh: --steps needs a positive whole number of steps, not '${2:-}'" >&2; exit 2; }
-  steps=$2; shift 2
+pour=0 steps=1000 laws=(0.5 0)
+while [[ ${1:-} == --pour || ${1:-} == --steps || ${1:-} == --mu ]]; do
+  case $1 in
+    --pour) pour=1; shift ;;
+    --steps)
+      [[ ${2:-} =~ ^[1-9][0-9]*$ ]] || { echo "cost_against_n.sh: --steps needs a positive whole number of steps, not '${2:-}'" >&2; exit 2; }
+      steps=$2; shift 2 ;;
+    --mu)
+      [[ ${2:-} == 0.5 || ${2:-} == 0 ]] || { echo "cost_against_n.sh: --mu is 0.5 or 0 (the two laws of the table), not '${2:-}'" >&2; exit 2; }
+      laws=("$2"); shift 2 ;;
+  esac
 done
 if [[ $# -lt 1 || ${1:-} == -h || ${1:-} == --help ]]; then
   sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'
@@ -93,7 +99,7 @@ make_pile() {
   "$bench" --no-lammps "$@" --dense-steps 300 --dense-repeat 1 --workdir "$work/$dir" > "$work/$dir.log" 2>&1
 }
 
-for mu in 0.5 0; do
+for mu in "${laws[@]}"; do
   make_pile "pile-mu$mu" --set mu=$mu
   if (( pour )); then
     make_pile "poured20000-mu$mu" --set mu=$mu --set N=20000 --set Lx=20 --set Ly=20
@@ -113,7 +119,7 @@ trap 'rm -f "$out"' EXIT
 {
 lscpu | grep -E "Model name" || true
 echo "every row $steps steps unless it says otherwise"
-for mu in 0.5 0; do
+for mu in "${laws[@]}"; do
   pile=$work/pile-mu$mu/dense.data
   for row in "${rows[@]}"; do
     row_steps=$steps repeat=3

@@ -152,6 +152,20 @@ if(TARGET granstudy-bench)
   add_test(NAME bench.bad_option COMMAND $<TARGET_FILE:granstudy-bench> --no-lamps)
   set_tests_properties(bench.bad_option PROPERTIES
     PASS_REGULAR_EXPRESSION "unknown option --no-lamps \\(did you mean --no-lammps\\?\\)")
+  add_test(NAME bench.dense_out_needs_a_directory
+    COMMAND $<TARGET_FILE:granstudy-bench> --no-lammps --dense-out ${CMAKE_CURRENT_BINARY_DIR}/no_such_dir/pile.data)
+  set_tests_properties(bench.dense_out_needs_a_directory PROPERTIES
+    PASS_REGULAR_EXPRESSION "--dense-out .*: no directory .*no_such_dir")
+  # (The one run of the benchmark here, 200 grains for 20 steps: the pile it
+  # writes is a data file that a dense phase starts from again.)
+  add_test(NAME bench.dense_out_round_trip
+    COMMAND bash -c "set -e; d='${CMAKE_CURRENT_BINARY_DIR}/dense_out'; rm -rf \"$d\"; mkdir -p \"$d\"; \
+      '${GS}' scene --set N=200 --set Lx=5 --set Ly=5 --out \"$d/start.data\" > /dev/null; \
+      b='$<TARGET_FILE:granstudy-bench>'; \
+      \"$b\" --no-lammps --dense-from \"$d/start.data\" --dense-steps 20 --dense-repeat 1 --dense-out \"$d/out.data\" --workdir \"$d/w\" | grep 'written to'; \
+      test ! -e \"$d/out.data.part\"; \
+      \"$b\" --no-lammps --dense-from \"$d/out.data\" --dense-steps 20 --dense-repeat 1 --workdir \"$d/w\" | grep -E 'N=200 +steps=20 '")
+  set_tests_properties(bench.dense_out_round_trip PROPERTIES PASS_REGULAR_EXPRESSION "N=200 +steps=20 ")
 endif()
 # The cost-against-N table from the committed run behind docs/performance.md's
 # (its poured 500,000 cells as the doc gives them), and a --summary without
