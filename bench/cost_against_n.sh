@@ -11,8 +11,8 @@
 # and the frictionless piles still creep), so it compacts during its dense
 # phase and its cost per grain-step changes with the steps run; rows of
 # different lengths would compare different states, not different N. Row
-# 2000-long: the 2000-grain pile for 20,000 steps, the window of the tables
-# before 2026-12-24 (c), to show that difference.
+# 2000-long: the 2000-grain pile for 20,000 steps, the window the earlier
+# tables used for it (bench/cost_against_n.2026-12-24b.log), to show that difference.
 # WORK holds the piles, one folder each (WORK/pile-mu0.5/dense.data, ...).
 # The settled 2000-grain piles are made if missing (a minute each); the
 # poured ones only with --pour, and then they take hours of one core (the

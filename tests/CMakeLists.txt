@@ -147,7 +147,7 @@ add_test(NAME cli.readme_command_table
 add_test(NAME cli.help_command COMMAND ${GS} help run)
 set_tests_properties(cli.help_command PROPERTIES PASS_REGULAR_EXPRESSION "usage: granstudy run STUDY.json")
 if(TARGET granstudy-bench)
-  # The benchmark parses as the CLI does (cli/args.hpp); it is never run from here.
+  # The benchmark parses as the CLI does (cli/args.hpp); it runs here only once, tiny (below).
   add_test(NAME bench.help COMMAND $<TARGET_FILE:granstudy-bench> --help)
   add_test(NAME bench.bad_option COMMAND $<TARGET_FILE:granstudy-bench> --no-lamps)
   set_tests_properties(bench.bad_option PROPERTIES
