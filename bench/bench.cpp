@@ -392,7 +392,13 @@ void dense_phase(const Options& o, const fs::path& dir, const SimParams& p, cons
   if (!o.dense_out.empty()) {
     // Written beside and renamed over, so that a failed write leaves no half a file.
     const std::string part = o.dense_out + ".part";
-    write_lammps_data(part, dense.state());
+    try {
+      write_lammps_data(part, dense.state());
+    } catch (...) {
+      std::error_code ignored;
+      fs::remove(part, ignored);  // (no partial file left beside it either)
+      throw;
+    }
     fs::rename(part, o.dense_out);
     std::printf("  (granstudy's pile after %lld dense steps written to %s)\n", static_cast<long long>(o.dense_steps),
                 o.dense_out.c_str());
