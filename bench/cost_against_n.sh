@@ -3,7 +3,7 @@
 # dense phase of each pile, both laws, granstudy and LAMMPS in one run, best
 # of three each (nine at 2000 grains, whose runs are short), the codes taking turns.
 #
-#   bench/cost_against_n.sh [--pour] [--steps S] [--mu M] WORK [ROW...]
+#   bench/cost_against_n.sh [--pour] [--steps S] [--warmup W] [--mu M] WORK [ROW...]
 #   bench/cost_against_n.sh --summary LOG
 #
 # Every row runs the same S steps (default 1000) from its data file: a pile
@@ -13,6 +13,10 @@
 # different lengths would compare different states, not different N. Row
 # 2000-long: the 2000-grain pile for 20,000 steps, the window the earlier
 # tables used for it (bench/cost_against_n.2026-12-24b.log), to show that difference.
+# --warmup W: each code first runs W untimed steps of every row and keeps
+# its contacts' history into the timed ones (granstudy-bench --dense-warmup):
+# the frictional piles in the static state of a study's dense phase, which a
+# data file alone cannot give.
 # WORK holds the piles, one folder each (WORK/pile-mu0.5/dense.data, ...).
 # The settled 2000-grain piles are made if missing (a minute each); the
 # poured ones only with --pour, and then they take hours of one core (the
@@ -63,20 +67,23 @@ if [[ ${1:-} == --summary ]]; then
   exit 0
 fi
 
-pour=0 steps=1000 laws=(0.5 0)
-while [[ ${1:-} == --pour || ${1:-} == --steps || ${1:-} == --mu ]]; do
+pour=0 steps=1000 laws=(0.5 0) warmup=()
+while [[ ${1:-} == --pour || ${1:-} == --steps || ${1:-} == --warmup || ${1:-} == --mu ]]; do
   case $1 in
     --pour) pour=1; shift ;;
     --steps)
       [[ ${2:-} =~ ^[1-9][0-9]*$ ]] || { echo "cost_against_n.sh: --steps needs a positive whole number of steps, not '${2:-}'" >&2; exit 2; }
       steps=$2; shift 2 ;;
+    --warmup)
+      [[ ${2:-} =~ ^[1-9][0-9]*$ ]] || { echo "cost_against_n.sh: --warmup needs a positive whole number of steps, not '${2:-}'" >&2; exit 2; }
+      warmup=(--dense-warmup "$2"); shift 2 ;;
     --mu)
       [[ ${2:-} == 0.5 || ${2:-} == 0 ]] || { echo "cost_against_n.sh: --mu is 0.5 or 0 (the two laws of the table), not '${2:-}'" >&2; exit 2; }
       laws=("$2"); shift 2 ;;
   esac
 done
 if [[ $# -lt 1 || ${1:-} == -h || ${1:-} == --help ]]; then
-  sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,31p' "$0" | sed 's/^# \{0,1\}//'
   exit $(( $# < 1 ? 2 : 0 ))
 fi
 work=$1; shift
@@ -118,7 +125,7 @@ out=$(mktemp)
 trap 'rm -f "$out"' EXIT
 {
 lscpu | grep -E "Model name" || true
-echo "every row $steps steps unless it says otherwise"
+echo "every row $steps steps unless it says otherwise${warmup:+, after ${warmup[1]} untimed steps of each code (history kept)}"
 for mu in "${laws[@]}"; do
   pile=$work/pile-mu$mu/dense.data
   for row in "${rows[@]}"; do
@@ -139,7 +146,7 @@ for mu in "${laws[@]}"; do
       echo "  (no pile ${args[1]}: made with --pour)"
       continue
     fi
-    "$bench" --set mu=$mu "${args[@]}" --dense-steps "$row_steps" --dense-repeat "$repeat" --workdir "$work/run" 2>&1 |
+    "$bench" --set mu=$mu "${args[@]}" "${warmup[@]}" --dense-steps "$row_steps" --dense-repeat "$repeat" --workdir "$work/run" 2>&1 |
       grep -E "steps=|ratio|kept|memory|candidates chosen|contact detection|total" || true
   done
 done

@@ -166,6 +166,25 @@ if(TARGET granstudy-bench)
       test ! -e \"$d/out.data.part\"; \
       \"$b\" --no-lammps --dense-from \"$d/out.data\" --dense-steps 20 --dense-repeat 1 --workdir \"$d/w\" | grep -E 'N=200 +steps=20 '")
   set_tests_properties(bench.dense_out_round_trip PROPERTIES PASS_REGULAR_EXPRESSION "N=200 +steps=20 ")
+  # --dense-warmup carries granstudy's state to the timed runs whole, the
+  # contacts' tangential history with it: W + 1 + S steps from a pile (200
+  # grains let fall 200,000 steps, ≈ 2.4 touching pairs a grain) write the
+  # same file, byte for byte, as W + 1 + S plain steps (a pile written and read
+  # again between them, its history lost, does not), and the timed steps
+  # allocate nothing. Refused where there is no dense phase of both codes.
+  add_test(NAME bench.dense_warmup_keeps_the_history
+    COMMAND bash -c "set -e; d='${CMAKE_CURRENT_BINARY_DIR}/dense_warmup'; rm -rf \"$d\"; mkdir -p \"$d\"; \
+      '${GS}' scene --set N=200 --set Lx=5 --set Ly=5 --out \"$d/start.data\" > /dev/null; \
+      b='$<TARGET_FILE:granstudy-bench>'; \
+      \"$b\" --no-lammps --dense-from \"$d/start.data\" --dense-steps 200000 --dense-repeat 1 --dense-out \"$d/pile.data\" --workdir \"$d/w\" > /dev/null; \
+      \"$b\" --no-lammps --dense-from \"$d/pile.data\" --dense-steps 31 --dense-repeat 1 --dense-out \"$d/plain.data\" --workdir \"$d/w\" > /dev/null; \
+      \"$b\" --no-lammps --dense-from \"$d/pile.data\" --dense-warmup 10 --dense-steps 20 --dense-repeat 2 --dense-out \"$d/warm.data\" --workdir \"$d/w\" > \"$d/warm.out\"; \
+      grep -q 'heap allocations in 40 timed steps: 0,' \"$d/warm.out\"; \
+      cmp \"$d/plain.data\" \"$d/warm.data\"; \
+      ! \"$b\" --no-lammps --pour-steps 10 --dense-warmup 5 2> \"$d/refused.err\"; \
+      grep -q 'not with --pour-steps' \"$d/refused.err\"; \
+      grep -E 'steps after 10 [+] 1 untimed' \"$d/warm.out\"")
+  set_tests_properties(bench.dense_warmup_keeps_the_history PROPERTIES PASS_REGULAR_EXPRESSION "20 steps after 10 [+] 1 untimed")
 endif()
 # The cost-against-N table from the committed run behind docs/performance.md's
 # (its poured 500,000 cells as the doc gives them), and a --summary without
