@@ -180,6 +180,7 @@ struct CheckpointAccess {
     validate_restored(s, nl, sim.force_.tangential);
     s.refresh_derived();  // (after the checks: it reads mass and radius of every grain)
     sim.force_.uniform = uniform_grains(s);
+    make_room_for_rebuild(s, nl, sim.scratch_);  // (the arrays were read to their sizes, the scratch is empty)
   }
 };
 

@@ -199,5 +199,11 @@ bool refresh_candidates(const GrainState& s, NeighborList& nl, SimdPath path = S
 // Wrap positions into the box, optionally sort the mobile grains along the
 // cell grid (better cache use), and rebuild the list, keeping history.
 void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& scratch, bool sort);
+// Room in the list's arrays and the builder's scratch for a rebuild of `s`,
+// a quarter more than it needs (as the builder's own arrays keep): every
+// rebuild ends with it, and a list read back from a checkpoint (its arrays
+// at their sizes, no scratch) gets it there, so that no rebuild of a dense
+// phase allocates, in a resumed job as in a made one.
+void make_room_for_rebuild(const GrainState& s, NeighborList& nl, NeighborScratch& scratch);
 
 }  // namespace granstudy

@@ -75,6 +75,31 @@ TEST(Checkpoint, RestoreAndContinueIsBitIdentical) {
   }
 }
 
+// A restored Simulation steps as a made one does, without allocating: its
+// first rebuild finds room in the builder's scratch and the list's arrays
+// (which the checkpoint does not carry, and its arrays were read to their
+// sizes), as the made one's does from its first build on. (A resumed job, or
+// the benchmark's --dense-warmup, whose timed runs start from a checkpoint.)
+TEST(Checkpoint, RestoredSimulationAllocatesNothingInItsRebuilds) {
+  SimParams p = pour(0.5);
+  p.max_steps = 200000;
+  Simulation made(p);
+  made.step(100000);  // (the pile formed, its pairs no longer growing; the grains still moving: rebuilds)
+  Simulation restored = Simulation::restore(p, made.checkpoint());
+  made.step(1);
+  restored.step(1);  // (its candidates chosen for the first time: the arrays they need)
+  const std::int64_t builds = restored.neighbors().builds;
+  const std::uint64_t before = test::heap_allocations();
+  made.step(20000);
+  const std::uint64_t after_made = test::heap_allocations();
+  restored.step(20000);
+  const std::uint64_t after_restored = test::heap_allocations();  // (before any EXPECT, which may allocate)
+  EXPECT_EQ(after_made - before, 0u) << "the made one, the control";
+  EXPECT_EQ(after_restored - after_made, 0u);
+  EXPECT_GE(restored.neighbors().builds - builds, 10) << "the grains moved enough to rebuild";
+  expect_identical(made.state(), restored.state());
+}
+
 TEST(Checkpoint, CorruptTruncatedOrForeignBlobsAreRejected) {
   SimParams p = pour(0.5);
   Simulation sim(p);
