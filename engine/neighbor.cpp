@@ -338,6 +338,32 @@ std::size_t lead_distance(const NeighborList& nl, std::size_t n_mobile, std::vec
 
 }  // namespace
 
+namespace {
+
+// Room for the next rebuild of `s` in the builder's scratch (a grid of
+// `ncell` cells) and the list's arrays: what bin, sort_mobile,
+// gather_history (at most one history a listed pair) and lead_distance size.
+void room_for_rebuild(const GrainState& s, NeighborList& nl, NeighborScratch& w, std::size_t ncell) {
+  const std::size_t n = s.size(), pairs = nl.partner.size();
+  room_for(w.cell_count, ncell + 1);
+  room_for(w.cell_start, ncell + 1);
+  room_for(w.cell_of, n);
+  room_for(w.binned, n);
+  room_for(w.perm, n);
+  room_for(w.tmp_vec, n);
+  room_for(w.tmp_double, n);
+  room_for(w.tmp_int, n);
+  room_for(w.hist_start, n + 1);
+  room_for(w.hist_partner, pairs);
+  room_for(w.hist_shear, pairs);
+  keep_room(nl.partner);
+  keep_room(nl.image_x);
+  keep_room(nl.image_y);
+  if (nl.tangential) keep_room(nl.shear);
+}
+
+}  // namespace
+
 void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
   sync_history(nl);  // (the history is carried from the list's `shear`)
   // Wrap mobile grains into the periodic box. Positions are wrapped only here,
@@ -412,37 +438,18 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
     }
     nl.offset[i + 1] = static_cast<std::int32_t>(nl.partner.size());
   }
-  keep_room(nl.partner);
-  keep_room(nl.image_x);
-  keep_room(nl.image_y);
-  if (nl.tangential) keep_room(nl.shear);
   nl.lead = s.n_mobile >= kLeadGrains ? lead_distance(nl, s.n_mobile, w.tmp_int) : 0;
   nl.x_at_build.assign(s.x.begin(), s.x.begin() + static_cast<std::ptrdiff_t>(s.n_mobile));
   ++nl.builds;
-  make_room_for_rebuild(s, nl, w);  // (the history's scratch too, which the first build, without history, left empty)
+  // (The history's scratch too, which the first build, without history, left empty.)
+  room_for_rebuild(s, nl, w, static_cast<std::size_t>(g.nx) * g.ny * g.nz);
 }
 
 void make_room_for_rebuild(const GrainState& s, NeighborList& nl, NeighborScratch& w) {
-  const std::size_t n = s.size(), pairs = nl.partner.size();
   double rmax = 0.0;
   for (double r : s.radius) rmax = std::max(rmax, r);
   const CellGrid g = make_grid(s, 2.0 * rmax + nl.skin);
-  const std::size_t ncell = static_cast<std::size_t>(g.nx) * g.ny * g.nz;
-  room_for(w.cell_count, ncell + 1);  // (bin)
-  room_for(w.cell_start, ncell + 1);
-  room_for(w.cell_of, n);
-  room_for(w.binned, n);
-  room_for(w.perm, n);  // (sort_mobile, and its permutes' copies)
-  room_for(w.tmp_vec, n);
-  room_for(w.tmp_double, n);
-  room_for(w.tmp_int, n);  // (also gather_history's and lead_distance's)
-  room_for(w.hist_start, n + 1);  // (gather_history: at most one history a listed pair)
-  room_for(w.hist_partner, pairs);
-  room_for(w.hist_shear, pairs);
-  keep_room(nl.partner);
-  keep_room(nl.image_x);
-  keep_room(nl.image_y);
-  if (nl.tangential) keep_room(nl.shear);
+  room_for_rebuild(s, nl, w, static_cast<std::size_t>(g.nx) * g.ny * g.nz);
 }
 
 }  // namespace granstudy
