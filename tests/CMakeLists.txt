@@ -194,6 +194,13 @@ add_test(NAME bench.cost_table_summary
           ${PROJECT_SOURCE_DIR}/bench/cost_against_n.2026-12-24c.log)
 set_tests_properties(bench.cost_table_summary PROPERTIES PASS_REGULAR_EXPRESSION
   "\\| poured500000 \\| 2\\.18e\\+07 \\(-39\\.1 %\\) \\| 5\\.46e\\+06 \\(-52\\.6 %\\) \\| 4\\.00x \\| flat \\| 629 \\(558\\) \\| 4\\.89e\\+07 \\(-7\\.9 %\\) \\| 4\\.83e\\+06 \\(-52\\.6 %\\) \\| 10\\.12x \\| flat \\| 423 \\(415\\) \\|")
+# The static frictional table's (--warmup; its tiled 512,000 row, the one
+# under 2.8x, as docs/performance.md gives it).
+add_test(NAME bench.cost_table_summary_static
+  COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cost_against_n.sh --summary
+          ${PROJECT_SOURCE_DIR}/bench/cost_against_n.2026-12-24e.log)
+set_tests_properties(bench.cost_table_summary_static PROPERTIES PASS_REGULAR_EXPRESSION
+  "\\| tiled512000 \\| 1\\.83e\\+07 \\(-46\\.5 %\\) \\| 6\\.81e\\+06 \\(-38\\.0 %\\) \\| 2\\.68x \\| one pass, asking ahead \\|")
 add_test(NAME bench.cost_table_steps_must_be_a_count
   COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cost_against_n.sh --steps 1e3 ${CMAKE_CURRENT_BINARY_DIR}/cost_work)
 set_tests_properties(bench.cost_table_steps_must_be_a_count PROPERTIES
