@@ -336,10 +336,6 @@ std::size_t lead_distance(const NeighborList& nl, std::size_t n_mobile, std::vec
   return static_cast<std::size_t>(*mid);
 }
 
-}  // namespace
-
-namespace {
-
 // Room for the next rebuild of `s` in the builder's scratch (a grid of
 // `ncell` cells) and the list's arrays: what bin, sort_mobile,
 // gather_history (at most one history a listed pair) and lead_distance size.
