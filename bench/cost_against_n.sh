@@ -4,7 +4,7 @@
 # of three each (nine at 2000 grains, whose runs are short), the codes taking turns.
 #
 #   bench/cost_against_n.sh [--pour] [--steps S] [--warmup W] [--mu M] WORK [ROW...]
-#   bench/cost_against_n.sh --summary LOG
+#   bench/cost_against_n.sh --summary LOG...
 #
 # Every row runs the same S steps (default 1000) from its data file: a pile
 # read from a file is not the pile that was written (no tangential history,
@@ -28,7 +28,8 @@
 # the table: each row's particle-steps/s, its change against the 2000-grain
 # pile of the same law and code, the ratio, the detection kept and the
 # bytes per grain (arrays, resident); --summary prints that table from the
-# output of an earlier run (e.g. bench/cost_against_n.2026-12-24.log).
+# output of earlier runs (e.g. bench/cost_against_n.2026-12-24.log; of several,
+# a row of a later one replaces the same row and law of an earlier one).
 set -euo pipefail
 
 # The table from a run's output (the lines below and the bench's own).
@@ -37,6 +38,7 @@ summarize() {
     function pct(a, b) { return (b > 0) ? sprintf(" (%+.1f %%)", 100 * (a / b - 1)) : "" }
     /^=== / { row = $2; mu = substr($3, 4); key = row SUBSEP mu
               if (!(row in seen)) { seen[row] = 1; order[++n] = row }
+              delete g[key]; delete l[key]; delete missing[key]; delete arrays[key]; delete res[key]
               way[key] = (row == "2000-flat") ? "flat (forced)" : "one pass (below the thresholds)"; next }
     /^  \(no pile/ { missing[key] = 1; next }
     /^  granstudy +N=/ { g[key] = $(NF - 1); next }
@@ -58,12 +60,16 @@ summarize() {
         }
         print line " |"
       }
-    }' "$1"
+    }' "$@"
 }
 
 if [[ ${1:-} == --summary ]]; then
-  [[ $# -eq 2 && -f $2 ]] || { echo "cost_against_n.sh: --summary needs the output of an earlier run (a file)" >&2; exit 2; }
-  summarize "$2"
+  shift
+  [[ $# -ge 1 ]] || { echo "cost_against_n.sh: --summary needs the output of an earlier run (a file)" >&2; exit 2; }
+  for log in "$@"; do
+    [[ -f $log ]] || { echo "cost_against_n.sh: --summary needs the output of an earlier run (a file), not '$log'" >&2; exit 2; }
+  done
+  summarize "$@"
   exit 0
 fi
 

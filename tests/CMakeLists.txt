@@ -201,6 +201,24 @@ add_test(NAME bench.cost_table_summary_static
           ${PROJECT_SOURCE_DIR}/bench/cost_against_n.2026-12-24e.log)
 set_tests_properties(bench.cost_table_summary_static PROPERTIES PASS_REGULAR_EXPRESSION
   "\\| tiled512000 \\| 1\\.83e\\+07 \\(-46\\.5 %\\) \\| 6\\.81e\\+06 \\(-38\\.0 %\\) \\| 2\\.68x \\| one pass, asking ahead \\|")
+# Two runs' logs make one table (the frictionless piles compacted, the
+# frictional ones static): each law's cells from its own log, in one row.
+add_test(NAME bench.cost_table_summary_of_two_runs
+  COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cost_against_n.sh --summary
+          ${PROJECT_SOURCE_DIR}/bench/cost_against_n.2026-12-24d.log
+          ${PROJECT_SOURCE_DIR}/bench/cost_against_n.2026-12-24e.log)
+set_tests_properties(bench.cost_table_summary_of_two_runs PROPERTIES PASS_REGULAR_EXPRESSION
+  "\\| tiled512000 \\| 1\\.83e\\+07 \\(-46\\.5 %\\) \\| 6\\.81e\\+06 \\(-38\\.0 %\\) \\| 2\\.68x \\| one pass, asking ahead \\| 603 \\(573\\) \\| 3\\.98e\\+07 \\(-33\\.5 %\\) \\| 5\\.92e\\+06 \\(-29\\.7 %\\) \\| 6\\.72x \\| flat \\| 422 \\(417\\) \\|")
+# A later run's row replaces the earlier one's whole: rerun granstudy alone,
+# it keeps no LAMMPS cell of the run before.
+add_test(NAME bench.cost_table_summary_later_row_replaces
+  COMMAND bash -c "set -e; d=${CMAKE_CURRENT_BINARY_DIR}/cost_two; mkdir -p \"$d\"; \
+      printf '=== tiled512000 mu=0.5 12:00:00\\n  granstudy   N=512000 steps=1000   27.86 s  1.838e+07 particle-steps/s\\n' \
+        > \"$d/later.log\"; \
+      bash ${PROJECT_SOURCE_DIR}/bench/cost_against_n.sh --summary \
+        ${PROJECT_SOURCE_DIR}/bench/cost_against_n.2026-12-24e.log \"$d/later.log\" | grep '^| tiled512000 '")
+set_tests_properties(bench.cost_table_summary_later_row_replaces PROPERTIES PASS_REGULAR_EXPRESSION
+  "^\\| tiled512000 \\| 1\\.84e\\+07 \\(-46\\.2 %\\) \\| \\| \\| one pass")
 add_test(NAME bench.cost_table_steps_must_be_a_count
   COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cost_against_n.sh --steps 1e3 ${CMAKE_CURRENT_BINARY_DIR}/cost_work)
 set_tests_properties(bench.cost_table_steps_must_be_a_count PROPERTIES
