@@ -194,13 +194,13 @@ add_test(NAME bench.cost_table_summary
           ${PROJECT_SOURCE_DIR}/bench/cost_against_n.2026-12-24c.log)
 set_tests_properties(bench.cost_table_summary PROPERTIES PASS_REGULAR_EXPRESSION
   "\\| poured500000 \\| 2\\.18e\\+07 \\(-39\\.1 %\\) \\| 5\\.46e\\+06 \\(-52\\.6 %\\) \\| 4\\.00x \\| flat \\| 629 \\(558\\) \\| 4\\.89e\\+07 \\(-7\\.9 %\\) \\| 4\\.83e\\+06 \\(-52\\.6 %\\) \\| 10\\.12x \\| flat \\| 423 \\(415\\) \\|")
-# The static frictional table's (--warmup; its tiled 512,000 row, the one
-# under 2.8x, as docs/performance.md gives it).
+# The static table's (--warmup, both laws: the table of docs/performance.md;
+# its tiled 512,000 row, the one under 2.8x, as the doc gives it).
 add_test(NAME bench.cost_table_summary_static
   COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cost_against_n.sh --summary
-          ${PROJECT_SOURCE_DIR}/bench/cost_against_n.2026-12-24e.log)
+          ${PROJECT_SOURCE_DIR}/bench/cost_against_n.2026-12-24f.log)
 set_tests_properties(bench.cost_table_summary_static PROPERTIES PASS_REGULAR_EXPRESSION
-  "\\| tiled512000 \\| 1\\.83e\\+07 \\(-46\\.5 %\\) \\| 6\\.81e\\+06 \\(-38\\.0 %\\) \\| 2\\.68x \\| one pass, asking ahead \\|")
+  "\\| tiled512000 \\| 1\\.82e\\+07 \\(-46\\.6 %\\) \\| 7\\.32e\\+06 \\(-33\\.5 %\\) \\| 2\\.48x \\| one pass, not asking ahead \\| 653 \\(597\\) \\| 3\\.68e\\+07 \\(-37\\.5 %\\) \\| 5\\.98e\\+06 \\(-30\\.5 %\\) \\| 6\\.16x \\| flat \\| 410 \\(440\\) \\|")
 # Two runs' logs make one table (the frictionless piles compacted, the
 # frictional ones static): each law's cells from its own log, in one row.
 add_test(NAME bench.cost_table_summary_of_two_runs
