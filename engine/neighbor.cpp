@@ -336,6 +336,13 @@ std::size_t lead_distance(const NeighborList& nl, std::size_t n_mobile, std::vec
   return static_cast<std::size_t>(*mid);
 }
 
+// The grid a rebuild of `s` bins into: cells of the largest contact distance plus the skin.
+CellGrid rebuild_grid(const GrainState& s, const NeighborList& nl) {
+  double rmax = 0.0;
+  for (double r : s.radius) rmax = std::max(rmax, r);
+  return make_grid(s, 2.0 * rmax + nl.skin);
+}
+
 // Room for the next rebuild of `s` in the builder's scratch (a grid of
 // `ncell` cells) and the list's arrays: what bin, sort_mobile,
 // gather_history (at most one history a listed pair) and lead_distance size.
@@ -374,10 +381,7 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
   const bool have_history = nl.tangential && !nl.shear.empty();
   if (have_history) gather_history(s, nl, w);
 
-  double rmax = 0.0;
-  for (double r : s.radius) rmax = std::max(rmax, r);
-  const double cutoff = 2.0 * rmax + nl.skin;
-  const CellGrid g = make_grid(s, cutoff);
+  const CellGrid g = rebuild_grid(s, nl);
   if (sort) sort_mobile(s, g, w);
   bin(s, s.size(), g, w);
 
@@ -442,9 +446,7 @@ void rebuild(GrainState& s, NeighborList& nl, NeighborScratch& w, bool sort) {
 }
 
 void make_room_for_rebuild(const GrainState& s, NeighborList& nl, NeighborScratch& w) {
-  double rmax = 0.0;
-  for (double r : s.radius) rmax = std::max(rmax, r);
-  const CellGrid g = make_grid(s, 2.0 * rmax + nl.skin);
+  const CellGrid g = rebuild_grid(s, nl);
   room_for_rebuild(s, nl, w, static_cast<std::size_t>(g.nx) * g.ny * g.nz);
 }
 
