@@ -1,3 +1,3 @@
 # granstudy-bench: performance against LAMMPS; run on purpose, never from ctest.
 add_executable(granstudy-bench bench.cpp)
-target_link_libraries(granstudy-bench PRIVATE granstudy::engine granstudy::cli_args granstudy::warnings)
+target_link_libraries(granstudy-bench PRIVATE granstudy::engine granstudy::common granstudy::cli_args granstudy::warnings)

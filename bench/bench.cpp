@@ -35,6 +35,7 @@
 #include "engine/lammps_io.hpp"
 #include "engine/simulation.hpp"
 #include "cli/args.hpp"
+#include "common/process.hpp"
 
 using namespace granstudy;
 namespace fs = std::filesystem;
@@ -205,11 +206,18 @@ Timing lammps_run(const Options& o, const fs::path& dir, const std::string& tag,
     f << "write_data " << final_data << "\n";
     if (!start.write_restart.empty()) f << "write_restart " << start.write_restart << "\n";
   }
-  const std::string log = (dir / ("log." + tag)).string();
-  const std::string cmd = "cd '" + dir.string() + "' && OMP_NUM_THREADS=1 '" + o.lmp + "' -in " + in.filename().string() +
-                          " -log '" + log + "' -screen none";
-  std::fprintf(stderr, "running LAMMPS: %s\n", cmd.c_str());
-  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("LAMMPS failed; see " + log);
+  const std::string log = fs::absolute(dir / ("log." + tag)).string();  // the child runs in dir
+  // No shell: LAMMPS gets its arguments as they are, in the run's directory.
+  common::ProgramOptions in_dir;
+  in_dir.working_directory = dir.string();
+  in_dir.extra_environment = {{"OMP_NUM_THREADS", "1"}};
+  const std::vector<std::string> argv = {o.lmp, "-in", in.filename().string(), "-log", log, "-screen", "none"};
+  std::fprintf(stderr, "running LAMMPS in %s: OMP_NUM_THREADS=1 %s -in %s -log %s -screen none\n", dir.string().c_str(),
+               o.lmp.c_str(), in.filename().string().c_str(), log.c_str());
+  const common::ProcessResult r = common::run_program(argv, in_dir);
+  if (r.exit_status != 0)
+    throw std::runtime_error("LAMMPS failed (" + (r.exit_status < 0 ? r.err : "exit " + std::to_string(r.exit_status)) +
+                             "); see " + log);
   std::ifstream lf(log);
   std::string line;
   std::regex loop(R"(Loop time of ([0-9.eE+-]+) on 1 procs for ([0-9]+) steps with ([0-9]+) atoms)");

@@ -96,7 +96,7 @@ bool fig1(Context& cx) {
     << "set title '(a) initial, {/Symbol f}^i = " << fmt(p.phi_i, "%g") << " (lower portion)'\n"
     << "plot 'fig1.dat' index 0 using 1:2:3 with circles lc rgb '#4a90d9' notitle, "
        "'' index 1 using 1:2:3 with circles lc rgb 'black' notitle\n"
-    << "set title '(c) final, static, job " << job.substr(0, 8) << "'\n"
+    << "set title " << quote("(c) final, static, job " + job.substr(0, 8)) << "\n"
     << "plot 'fig1.dat' index 2 using 1:2:3 with circles lc rgb '#d9a04a' notitle, "
        "'' index 3 using 1:2:3 with circles lc rgb 'black' notitle\nunset multiplot";
   write_and_plot(cx.opt, "fig1", b.str(), "900,1000");

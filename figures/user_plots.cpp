@@ -2,6 +2,7 @@
 // (a result against a parameter, a series per value of another), drawn as
 // the paper's figures are (figures/plot.hpp): CSV, PNG, SVG and the script.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -28,8 +29,22 @@ FigureOptions options_for(const std::string& out, const std::string& gnuplot, st
   for (const char* ext : {".png", ".svg", ".csv"})
     if (name.size() > 4 && name.compare(name.size() - 4, 4, ext) == 0) name.resize(name.size() - 4);
   if (name.empty()) throw std::invalid_argument("--out " + out + ": names no file");
+  // The name is written into the gnuplot script, whose strings are one line:
+  // a line break (any control character) cannot be said there.
+  if (std::any_of(name.begin(), name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+    throw std::invalid_argument("--out: the file name '" + name +
+                                "' holds a line break or another control character, which a gnuplot script cannot "
+                                "name; the directory may hold one, the name may not");
   fs::create_directories(fo.out_dir);
   return fo;
+}
+
+// A default output name from a job id or a study name as a database holds it:
+// letters, digits, '-', '_' and '.' kept, anything else (a '/', a quote) '_'.
+std::string file_name_part(const std::string& s) {
+  std::string out;
+  for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
+  return out == "." || out == ".." ? std::string(out.size(), '_') : out;
 }
 
 std::string resolve_job(db::Database& d, const std::string& prefix) {
@@ -56,7 +71,7 @@ int plot_history(const HistoryPlotOptions& opt) {
   const SimParams p = params_from_json(nlohmann::json::parse(st.text(0)));
   const std::string state = st.text(1);
   std::string name;
-  const FigureOptions fo = options_for(opt.out_path.empty() ? "history-" + job.substr(0, 8) : opt.out_path, opt.gnuplot, name);
+  const FigureOptions fo = options_for(opt.out_path.empty() ? "history-" + file_name_part(job.substr(0, 8)) : opt.out_path, opt.gnuplot, name);
   const fs::path dir(fo.out_dir);
 
   std::string csv = common::csv_line(
@@ -88,10 +103,10 @@ int plot_history(const HistoryPlotOptions& opt) {
        << ", graph 1 fc rgb '#f4d8a8' fs solid 0.4 noborder behind\n"
        << "set label 1 " << quote("stall window (" + fmt(p.stall_time, "%g") + ")") << " at "
        << fmt(t_end - p.stall_time, "%.10g") << ", graph 0.95 offset 0.5,0 font ',9'\n";
-  gp << "plot '" << name << ".dat' using 1:2 with lines lw 2 lc rgb '#1f4e99' title 'KE per grain', \\\n"
+  gp << "plot " << quote(name + ".dat") << " using 1:2 with lines lw 2 lc rgb '#1f4e99' title 'KE per grain', \\\n"
      << "     " << fmt(p.ke_stop, "%.10g") << " with lines dt 2 lw 2 lc rgb '#b22222' title "
      << quote("ke_stop = " + fmt(p.ke_stop, "%g")) << " noenhanced, \\\n"
-     << "     '" << name << ".dat' using 1:3 axes x1y2 with lines lw 1 lc rgb '#888888' title 'contacts per grain'\n";
+     << "     " << quote(name + ".dat") << " using 1:3 axes x1y2 with lines lw 1 lc rgb '#888888' title 'contacts per grain'\n";
   write_and_plot(fo, name, gp.str(), "900,650", "granstudy plot " + job);
   std::fprintf(opt.out, "wrote %s/%s.{csv,png,svg} (%zu history rows to step %lld)\n", fo.out_dir.c_str(),
                name.c_str(), rows.size(), static_cast<long long>(rows.back().step));
@@ -168,7 +183,7 @@ int plot_study(const StudyPlotOptions& opt) {
     return 1;
   }
   std::string name;
-  const FigureOptions fo = options_for(opt.out_path.empty() ? opt.study + "-" + y + "-" + x : opt.out_path, opt.gnuplot, name);
+  const FigureOptions fo = options_for(opt.out_path.empty() ? file_name_part(opt.study + "-" + y + "-" + x) : opt.out_path, opt.gnuplot, name);
   std::string csv = common::csv_line({x, by.empty() ? "series" : by, y + "_mean", y + "_stderr", "seeds"});
   std::map<double, Series> series;
   for (const auto& [key, pt] : points) {

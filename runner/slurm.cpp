@@ -13,12 +13,16 @@
 #include "db/store.hpp"
 #include "common/files.hpp"
 #include "common/json_input.hpp"
-#include "runner/process.hpp"
+#include "common/process.hpp"
 #include "study/shard.hpp"
 
 namespace granstudy::runner {
 
 using study::Study;
+using common::find_program;
+using common::ProcessResult;
+using common::ProgramOptions;
+using common::run_program;
 
 namespace fs = std::filesystem;
 

@@ -91,6 +91,10 @@ add_test(NAME report.doctored_database
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_doctored.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/report_doctored
           ${PROJECT_SOURCE_DIR})
 add_test(NAME report.help COMMAND ${GS} report --help)
+# No shell runs on a path, a job id or a study name (issue 53, item 1).
+add_test(NAME cli.hostile_names_run_no_shell
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_names.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/hostile_names ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.hostile_names_run_no_shell PROPERTIES TIMEOUT 300)
 
 # Every SIMD path this CPU has gives the scalar engine's bits (golden MD5s).
 add_test(NAME engine.simd_paths_same_bits
