@@ -14,6 +14,7 @@
 #include "cli/commands.hpp"
 #include "db/database.hpp"
 #include "db/merge.hpp"
+#include "runner/sbatch_options.hpp"
 #include "runner/slurm.hpp"
 #include "study/study.hpp"
 
@@ -36,17 +37,6 @@ void check_time(const std::string& t) {
     throw UsageError("option --time = " + t + ": expected HH:MM:SS (or D-HH:MM:SS, as sbatch takes it)");
 }
 
-// An option for one #SBATCH line: it starts with '-', holds no line break and
-// is not one that granstudy writes itself (the array, its signal, its log).
-void check_sbatch_arg(const std::string& arg) {
-  const auto bad = [&](const std::string& why) { throw UsageError("sbatch option '" + arg + "': " + why); };
-  if (arg.empty() || arg[0] != '-') bad("an sbatch option starts with '-' (e.g. --sbatch-arg=--constraint=avx512)");
-  if (arg.find_first_of("\n\r") != std::string::npos) bad("one line, please");
-  for (const char* own : {"--array", "--signal", "--output", "--open-mode", "--requeue", "--cpus-per-task", "--time",
-                          "--partition", "--job-name", "--ntasks"})
-    if (arg.rfind(own, 0) == 0) bad(std::string("granstudy writes ") + own + " itself (see slurm submit --help)");
-}
-
 std::string this_executable() {
   std::error_code ec;
   const fs::path p = fs::read_symlink("/proc/self/exe", ec);
@@ -67,7 +57,13 @@ int slurm_submit_cmd(Args& a) {
   for (const char* name : {"account", "qos", "mem"})
     if (auto v = a.value(name); !v.empty()) opt.sbatch_args.push_back(std::string("--") + name + "=" + v);
   for (const auto& arg : a.values("sbatch-arg")) opt.sbatch_args.push_back(arg);
-  for (const auto& arg : opt.sbatch_args) check_sbatch_arg(arg);
+  for (const auto& arg : opt.sbatch_args) {
+    try {
+      runner::check_sbatch_arg(arg);
+    } catch (const runner::BatchValueError& e) {
+      throw UsageError(e.what());
+    }
+  }
   opt.dry_run = a.flag("dry-run");
   const auto pos = a.positionals();
   a.finish();

@@ -14,6 +14,7 @@
 #include "common/files.hpp"
 #include "common/json_input.hpp"
 #include "common/process.hpp"
+#include "runner/sbatch_options.hpp"
 #include "study/shard.hpp"
 
 namespace granstudy::runner {
@@ -61,7 +62,21 @@ std::string array_spec(const std::vector<int>& tasks, int max_running) {
   return array_ranges(tasks) + (max_running > 0 ? "%" + std::to_string(max_running) : "");
 }
 
+// Every value the script will hold, checked by the one function (no line
+// break, no control character) before anything is printed or written.
+void check_script_values(const nlohmann::json& m) {
+  const auto& o = m.at("sbatch");
+  check_batch_value("study name", m.at("study").get<std::string>());
+  check_batch_value("study file", m.at("study_file").get<std::string>());
+  check_batch_value("--dir", m.at("dir").get<std::string>());
+  check_batch_value("the granstudy binary's path", m.at("granstudy").get<std::string>());
+  check_batch_value("--partition", o.at("partition").get<std::string>());
+  check_batch_value("--time", o.at("time").get<std::string>());
+  for (const auto& arg : o.value("extra", nlohmann::json::array())) check_sbatch_arg(arg.get<std::string>());
+}
+
 std::string array_script(const nlohmann::json& m) {
+  check_script_values(m);
   const auto& o = m.at("sbatch");
   const std::string dir = m.at("dir").get<std::string>();
   const int shards = m.at("shards").get<int>();
@@ -72,18 +87,18 @@ std::string array_script(const nlohmann::json& m) {
     << "# Written by `granstudy slurm submit` for study " << m.at("study").get<std::string>() << ": one task per shard.\n"
     << "# Each task runs its shard into shards/shard-$SLURM_ARRAY_TASK_ID.db; at the time-limit warning (USR1)\n"
     << "# it checkpoints and requeues itself. `granstudy slurm status|resubmit` and `granstudy merge` read D.\n"
-    << "#SBATCH --job-name=" << "gs-" << m.at("study").get<std::string>() << "\n"
+    << "#SBATCH --job-name=" << sbatch_word("gs-" + m.at("study").get<std::string>()) << "\n"
     << "#SBATCH --array=" << array_spec(all, o.at("max_running").get<int>()) << "\n"
     << "#SBATCH --cpus-per-task=" << o.at("cpus_per_task").get<int>() << "\n"
     << "#SBATCH --ntasks=1\n";
-  if (!o.at("time").get<std::string>().empty()) s << "#SBATCH --time=" << o.at("time").get<std::string>() << "\n";
+  if (!o.at("time").get<std::string>().empty()) s << "#SBATCH --time=" << sbatch_word(o.at("time").get<std::string>()) << "\n";
   if (!o.at("partition").get<std::string>().empty())
-    s << "#SBATCH --partition=" << o.at("partition").get<std::string>() << "\n";
+    s << "#SBATCH --partition=" << sbatch_word(o.at("partition").get<std::string>()) << "\n";
   for (const auto& arg : o.value("extra", nlohmann::json::array())) s << "#SBATCH " << arg.get<std::string>() << "\n";
   s << "#SBATCH --signal=B:USR1@" << o.at("signal_lead_s").get<int>() << "\n"
     << "#SBATCH --requeue\n"
     << "#SBATCH --open-mode=append\n"
-    << "#SBATCH --output=" << (fs::path(dir) / "logs" / "shard-%a.log").string() << "\n"
+    << "#SBATCH --output=" << sbatch_word((fs::path(dir) / "logs" / "shard-%a.log").string()) << "\n"
     << "exec " << shell_quote(m.at("granstudy").get<std::string>()) << " run "
     << shell_quote(m.at("study_file").get<std::string>()) << " \\\n"
     << "  --shard \"${SLURM_ARRAY_TASK_ID}/" << shards << "\" \\\n"
@@ -279,6 +294,7 @@ int slurm_submit(const Study& study, const SlurmSubmitOptions& opt, std::FILE* o
   m["shard_cost"] = cost;
   m["submissions"] = nlohmann::json::array();
 
+  const std::string script = array_script(m);  // (every value checked: nothing printed before)
   double total = 0;
   for (double c : cost) total += c;
   std::vector<std::size_t> count(static_cast<std::size_t>(opt.shards), 0);
@@ -289,7 +305,6 @@ int slurm_submit(const Study& study, const SlurmSubmitOptions& opt, std::FILE* o
   for (int i = 0; i < opt.shards; ++i)
     std::fprintf(out, "  shard %d: %s, %.1f%%\n", i, common::count_of(count[static_cast<std::size_t>(i)], "job").c_str(),
                  total > 0 ? 100.0 * cost[static_cast<std::size_t>(i)] / total : 0.0);
-  const std::string script = array_script(m);
   if (opt.dry_run) {
     std::fprintf(out, "\n%s/array.sbatch would be:\n\n%s\n(dry run: nothing written, nothing submitted)\n",
                  dir.c_str(), script.c_str());

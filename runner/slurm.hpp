@@ -40,7 +40,7 @@ struct SlurmSubmitOptions {
   double checkpoint_every = 60;
   int max_requeues = 100;       // self-requeues per task at the time limit
   // More sbatch options, each one "#SBATCH" line as given: --account=A,
-  // --qos=Q, --mem=M, and every --sbatch-arg (checked: an option, one line).
+  // --qos=Q, --mem=M, and every --sbatch-arg (checked: runner/sbatch_options.hpp).
   std::vector<std::string> sbatch_args;
   bool dry_run = false;
 };

@@ -21,6 +21,7 @@ add_executable(granstudy_tests
   test_report.cpp
   test_sweep_board.cpp
   test_process.cpp
+  test_sbatch_options.cpp
   heap_count.cpp)
 target_link_libraries(granstudy_tests PRIVATE granstudy::cli_board granstudy::engine granstudy::db granstudy::study granstudy::runner granstudy::figures
   granstudy::report granstudy::warnings GTest::gtest_main)

@@ -90,7 +90,9 @@ cat > study.json <<'JSON'
 {"name": "slurmtest", "params": {"N": 300, "Lx": 5, "Ly": 5, "phi_i": 0.3, "bulk_bottom": 1, "bulk_top": 1,
  "ke_stop": 1e-8}, "grid": {"mu": [0, 0.5], "seed": [1, 2, 3]}}
 JSON
-D=$DIR/array
+# The array's directory holds a space, quotes and a command a shell would run:
+# the script quotes it (#SBATCH lines as sbatch splits them, the exec line as bash does).
+D="$DIR/array dir 'q' \"\$(touch PWNED)\""
 # Extra sbatch options: --account/--qos/--mem and --sbatch-arg become #SBATCH lines; one granstudy writes itself is refused.
 "$GS" slurm submit study.json --dir "$DIR/dry" --shards 3 --account proj42 --qos long --mem 2G \
   --sbatch-arg=--constraint=avx512 --dry-run > dry.txt
@@ -102,7 +104,25 @@ set +e
 "$GS" slurm submit study.json --dir "$DIR/dry" --shards 3 --sbatch-arg=--array=0-9 > bad.txt 2>&1
 rc=$?
 set -e
-[[ $rc -eq 2 ]] && grep -q "granstudy writes --array itself" bad.txt || fail "--sbatch-arg=--array=0-9: exit $rc, $(cat bad.txt)"
+[[ $rc -eq 2 ]] && grep -q "sets --array, which granstudy writes itself" bad.txt || fail "--sbatch-arg=--array=0-9: exit $rc, $(cat bad.txt)"
+# A line break in --partition or --dir would end the #SBATCH block (sbatch reads
+# no option after the first other line) and run the rest: refused, on the real
+# cluster, before anything is written or submitted; the short forms too.
+before=$(squeue -h | wc -l)
+for bad in "--partition=debug"$'\n'"touch PWNED" "--dir=$DIR/evil"$'\n'"touch PWNED" "--sbatch-arg=-a 0-99" \
+           "--sbatch-arg=-o out.txt" "--sbatch-arg=--no-requeue" "--sbatch-arg=--mem=1G -t 1"; do
+  set +e
+  dir_arg="--dir=$DIR/evil"
+  [[ $bad == --dir=* ]] && dir_arg=$bad
+  [[ $bad == --dir=* ]] && bad="--max-running=3"
+  "$GS" slurm submit study.json "$dir_arg" --shards 3 "$bad" > bad.txt 2>&1
+  rc=$?
+  set -e
+  [[ $rc -eq 2 ]] || fail "slurm submit $(printf %q "$bad"): exit $rc, $(cat bad.txt)"
+  grep -qE "holds a line break|which granstudy writes itself" bad.txt || fail "$(printf %q "$bad"): $(cat bad.txt)"
+done
+[[ ! -e $DIR/evil && ! -e "$DIR/evil"$'\n'"touch PWNED" ]] || fail "a refused submit wrote its directory"
+[[ $(squeue -h | wc -l) -eq $before ]] || fail "a refused submit reached the queue: $(squeue)"
 "$GS" slurm submit study.json --dir "$D" --shards 3 --cpus-per-task 1 --max-running 2 --time 00:20:00 \
   --signal-lead 30 --checkpoint-every 1 --sbatch-arg=--comment=granstudy-test > submit.txt
 cat submit.txt
@@ -159,5 +179,6 @@ grep -q "all 6 jobs of .*manifest.json ended" merge.txt || fail "merge did not f
 bash "$SRC/tests/science_tables.sh" single.db > single.txt
 bash "$SRC/tests/science_tables.sh" merged.db > merged.txt
 cmp single.txt merged.txt || fail "the merged database's science tables differ from a one-process run"
+[[ -z $(find "$DIR" -name PWNED) ]] || fail "a shell ran on the array's directory name: $(find "$DIR" -name PWNED)"
 echo "slurm array: 3 tasks, task 0 requeued itself at USR1 and resumed ($paused paused, $resumed resumed runs);" \
   "merged science tables equal a one-process run ($(wc -l < single.txt) rows)"
