@@ -1,4 +1,5 @@
 #include "db/merge.hpp"
+#include "db/stored_values.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -191,8 +192,8 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
         } else {
           // Compared as the engine reads them: a job written before a key
           // existed holds no such key, and takes its default.
-          const auto canonical = [](const std::string& text) {
-            return params_to_json(params_from_json(nlohmann::json::parse(text))).dump();
+          const auto canonical = [&](const std::string& text) {
+            return params_to_json(params_from_json(stored_params(text, id))).dump();
           };
           if (mine.text(0) != params && canonical(mine.text(0)) != canonical(params))
             throw MergeConflict("job " + id + ": different parameters in " + input_path + " and in " + out_name);

@@ -1,4 +1,5 @@
 #include "db/store.hpp"
+#include "db/stored_values.hpp"
 
 #include "common/text.hpp"
 #include "engine/arithmetic.hpp"
@@ -72,7 +73,7 @@ std::map<std::string, OutOfSteps> out_of_steps(Database& db) {
       "WHERE j.state = 'failed' AND j.reason LIKE 'not_converged:%' AND c.final = 1 AND c.step = j.max_steps "
       "AND c.step % j.ke_check_every = 0");
   while (st.step()) {
-    const std::string key = without_budget(nlohmann::json::parse(st.text(1)));
+    const std::string key = without_budget(stored_params(st.text(1), st.text(0)));
     auto& o = out[key];
     if (st.int64(2) > o.max_steps) o = {st.text(0), st.int64(2)};
   }
@@ -332,7 +333,7 @@ std::optional<Claim> claim_next(Database& db, std::int64_t study_id, const std::
       }
       Claim c;
       c.job_id = pick.text(0);
-      c.params = nlohmann::json::parse(pick.text(1));
+      c.params = stored_params(pick.text(1), c.job_id);
       claim = std::move(c);
       break;
     }

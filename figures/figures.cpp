@@ -6,6 +6,8 @@
 #include "common/text.hpp"
 #include "figures/figures.hpp"
 
+#include "db/stored_values.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -99,6 +101,14 @@ std::string query_text(const std::string& name) {
 }
 
 namespace {
+// Done jobs whose results cannot be read are in no figure, and said.
+void leave_out_unreadable(db::Database& d, std::FILE* out) {
+  const auto bad = db::leave_out_unreadable(d);
+  if (bad.empty()) return;
+  std::fprintf(out, "%s left out: their results cannot be read (db/stored_values.hpp):\n%s",
+               common::count_of(bad.size(), "done job").c_str(), db::describe(bad).c_str());
+}
+
 void print_stalled(const FigureOptions& opt, const Completeness& c) {
   if (c.stalled > 0)
     std::fprintf(opt.out, " (%zu stalled job%s left out: granstudy status lists why)", c.stalled,
@@ -109,6 +119,7 @@ void print_stalled(const FigureOptions& opt, const Completeness& c) {
 int draw(const std::string& name, const FigureOptions& opt) {
   const Figure& f = find_figure(name);
   db::Database d(opt.db_path, db::OpenMode::read_only);
+  leave_out_unreadable(d, opt.out);
   fs::create_directories(opt.out_dir);
   Context cx = context(d, f, opt);
   const Completeness c = completeness(d, opt, studies_needed(f, opt));
@@ -131,6 +142,7 @@ int draw(const std::string& name, const FigureOptions& opt) {
 
 int draw_all(const FigureOptions& opt) {
   db::Database d(opt.db_path, db::OpenMode::read_only);
+  leave_out_unreadable(d, opt.out);
   fs::create_directories(opt.out_dir);
   int drawn = 0;
   for (const Figure& f : kFigures) {

@@ -140,7 +140,7 @@ Fit fit_hard_sphere_approach(const std::vector<double>& k, const std::vector<dou
     std::vector<double> p0{z_last - 0.01, 0.0, a0};
     p0[1] = (z.front() - p0[0]) / std::exp(-a0 * u.front());
     Fit fit = levenberg_marquardt(f, g, u, z, sigma, p0);
-    if (fit.chi2 < best_chi) {
+    if (best.value.empty() || fit.chi2 < best_chi) {  // (a NaN chi2 still gives a fit, never none)
       best_chi = fit.chi2;
       best = fit;
     }
@@ -277,7 +277,7 @@ Fit fit_exp_decay(const std::vector<double>& x, const std::vector<double>& y, co
   for (double c0 : {1.0, 4.0, 10.0}) {
     std::vector<double> p0{y.back(), y.front() - y.back(), c0};
     Fit fit = levenberg_marquardt(f, g, x, y, sigma, p0);
-    if (fit.chi2 < best_chi) {
+    if (best.value.empty() || fit.chi2 < best_chi) {  // (a NaN chi2 still gives a fit, never none)
       best_chi = fit.chi2;
       best = fit;
     }

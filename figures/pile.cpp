@@ -1,6 +1,8 @@
 // One pile: figure 1 (side views of the initial and the settled pile) and figure 9 (profiles in height).
 #include "figures/plot.hpp"
 
+#include "db/stored_values.hpp"
+
 #include <sstream>
 
 #include "engine/scene.hpp"
@@ -55,7 +57,7 @@ bool fig1(Context& cx) {
   pick.bind_named(":study", cx.study);
   if (!pick.step()) return false;
   const std::string job = pick.text(0);
-  const SimParams p = params_from_json(nlohmann::json::parse(pick.text(1)));
+  const SimParams p = params_from_json(db::stored_params(pick.text(1), job));
   const double Ly = pick.real(2);
   const GrainState initial = p.start.empty() ? build_scene(p) : read_lammps_data(p.start);
   std::ostringstream csv;

@@ -11,7 +11,9 @@
 
 #include "common/csv.hpp"
 #include "common/files.hpp"
+#include "common/text.hpp"
 #include "db/store.hpp"
+#include "db/stored_values.hpp"
 #include "engine/params.hpp"
 #include "figures/plot.hpp"
 
@@ -68,7 +70,7 @@ int plot_history(const HistoryPlotOptions& opt) {
   db::Stmt st = d.prepare("SELECT params_json, state FROM jobs WHERE job_id = ?1");
   st.bind(1, job);
   st.step();
-  const SimParams p = params_from_json(nlohmann::json::parse(st.text(0)));
+  const SimParams p = params_from_json(db::stored_params(st.text(0), job));
   const std::string state = st.text(1);
   std::string name;
   const FigureOptions fo = options_for(opt.out_path.empty() ? "history-" + file_name_part(job.substr(0, 8)) : opt.out_path, opt.gnuplot, name);
@@ -137,6 +139,9 @@ std::string choose(const std::string& what, const std::string& given, const std:
 
 int plot_study(const StudyPlotOptions& opt) {
   db::Database d(opt.db_path, db::OpenMode::read_only);
+  if (const auto bad = db::leave_out_unreadable(d); !bad.empty())
+    std::fprintf(opt.out, "%s left out: their results cannot be read:\n%s",
+                 common::count_of(bad.size(), "done job").c_str(), db::describe(bad).c_str());
   std::vector<std::string> keys;
   for (const auto& info : param_table())
     if (info.type != "string") keys.emplace_back(info.name);  // numbers to draw against
@@ -148,7 +153,7 @@ int plot_study(const StudyPlotOptions& opt) {
   // a point, but for the seed: a point is a mean over seeds.
   const std::string col_x = x == "gamma_n" ? "gamma_n_given" : x, col_by = by == "gamma_n" ? "gamma_n_given" : by;
   db::Stmt st = d.prepare("SELECT v." + col_x + ", " + (by.empty() ? std::string("0") : "v." + col_by) + ", v." + y +
-                      ", j.params_json FROM study_results v JOIN jobs j USING (job_id) "
+                      ", j.params_json, j.job_id FROM study_results v JOIN jobs j USING (job_id) "
                       "WHERE v.study = ?1 AND v.state = 'done' ORDER BY 1, 2");
   st.bind(1, opt.study);
   struct Point {
@@ -159,7 +164,7 @@ int plot_study(const StudyPlotOptions& opt) {
   std::size_t jobs = 0;
   while (st.step()) {
     if (st.is_null(0) || st.is_null(2)) continue;
-    nlohmann::json rest = nlohmann::json::parse(st.text(3));
+    nlohmann::json rest = db::stored_params(st.text(3), st.text(4));
     for (const std::string& k : {x, by, std::string("seed")})
       if (!k.empty()) rest.erase(k);
     Point& pt = points[{st.real(0), st.is_null(1) ? 0.0 : st.real(1)}];

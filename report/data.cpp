@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "db/database.hpp"
+#include "db/stored_values.hpp"
 #include "engine/params.hpp"
 
 namespace granstudy::report {
@@ -23,30 +24,85 @@ bool same_value(const nlohmann::json& a, const nlohmann::json& b) {
   return a == b;
 }
 
-// Through the parameter table: a key added since the job ran reads as its default.
-nlohmann::json canonical_params(const std::string& params_json) {
+// Through the parameter table: a key added since the job ran reads as its
+// default. Stored parameters are input (db/stored_values.hpp).
+nlohmann::json canonical_params(const std::string& params_json, const std::string& job_id, const std::string& path) {
   SimParams sp;
-  const nlohmann::json stored = nlohmann::json::parse(params_json);
-  for (const auto& [k, v] : stored.items())
-    if (!v.is_null()) set_param_json(sp, k, v);
+  try {
+    const nlohmann::json stored = db::stored_params(params_json, job_id);
+    for (const auto& [k, v] : stored.items())
+      if (!v.is_null()) set_param_json(sp, k, v);
+  } catch (const db::StoredValueError& e) {
+    throw DataError(path + ": " + e.what());
+  } catch (const std::exception& e) {
+    throw DataError(path + ": job " + job_id + ": its stored parameters are not valid: " + e.what());
+  }
   return params_to_json(sp);
 }
 
-void read_one(const std::string& path, Data& data, std::map<std::string, std::size_t>& index,
-              std::map<std::string, std::size_t>& stalled_index) {
+// The values the report reads of a job, as one comparable row.
+std::vector<double> measured(const Job& j) {
+  return {j.coordination_number, j.phi_final, j.surface_height, j.sliding_fraction,
+          j.box_x,               j.box_y,     static_cast<double>(j.n_mobile), static_cast<double>(j.n_bulk)};
+}
+
+bool same_numbers(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (!(a[k] == b[k]) && !(std::isnan(a[k]) && std::isnan(b[k]))) return false;
+  return true;
+}
+
+bool same_bins(const std::map<std::string, std::vector<Bin>>& a, const std::map<std::string, std::vector<Bin>>& b) {
+  if (a.size() != b.size()) return false;
+  for (const auto& [kind, bins] : a) {
+    const auto it = b.find(kind);
+    if (it == b.end() || it->second.size() != bins.size()) return false;
+    for (std::size_t k = 0; k < bins.size(); ++k)
+      if (!same_numbers({bins[k].lo, bins[k].hi, bins[k].value},
+                        {it->second[k].lo, it->second[k].hi, it->second[k].value}))
+        return false;
+  }
+  return true;
+}
+
+[[noreturn]] void disagree(const std::string& id, const std::string& first, const std::string& second,
+                           const std::string& what) {
+  throw DataError("job " + id + " is done in both " + first + " and " + second + " with different " + what +
+                  ": the report reads one measurement per job (merge refuses the same; keep the file you trust, "
+                  "or forget the job in the other)");
+}
+
+struct Index {
+  std::map<std::string, std::size_t> done, stalled, unreadable;
+};
+
+void read_one(const std::string& path, Data& data, Index& index) {
   if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(path + ": no such database file");
   db::Database d(path, db::OpenMode::read_only);
+  std::map<std::string, std::string> unreadable;
+  for (const auto& u : db::unreadable_results(d)) unreadable[u.job_id] = u.why;
   db::Stmt st = d.prepare(
       "SELECT j.job_id, j.params_json, r.coordination_number, r.phi_final, r.surface_height, r.sliding_fraction, "
       "r.box_x, r.box_y, r.n_mobile, r.n_bulk FROM jobs j JOIN results r USING (job_id) "
       "WHERE j.state = 'done' ORDER BY j.job_id");
-  std::vector<std::size_t> fresh;  // jobs first read from this file: their distributions come from it
+  std::vector<std::size_t> fresh;          // jobs first read from this file: their distributions come from it
+  std::map<std::string, Job> seen_before;  // jobs an earlier file holds: compared with it
   while (st.step()) {
     const std::string id = st.text(0);
-    if (index.count(id)) continue;
+    if (const auto u = unreadable.find(id); u != unreadable.end()) {
+      if (index.done.count(id)) disagree(id, data.jobs[index.done[id]].source, path, "results (here " + u->second + ")");
+      if (!index.unreadable.count(id)) {
+        index.unreadable[id] = data.unreadable.size();
+        data.unreadable.push_back({id, path, u->second, canonical_params(st.text(1), id, path)});
+      }
+      continue;
+    }
+    if (const auto u = index.unreadable.find(id); u != index.unreadable.end())
+      disagree(id, data.unreadable[u->second].source, path, "results (there " + data.unreadable[u->second].why + ")");
     Job j;
     j.job_id = id;
-    j.params = canonical_params(st.text(1));
+    j.source = path;
     auto real = [&](int c) { return st.is_null(c) ? kNaN : st.real(c); };
     j.coordination_number = real(2);
     j.phi_final = real(3);
@@ -56,16 +112,23 @@ void read_one(const std::string& path, Data& data, std::map<std::string, std::si
     j.box_y = real(7);
     j.n_mobile = static_cast<int>(st.int64(8));
     j.n_bulk = static_cast<int>(st.int64(9));
-    index[id] = data.jobs.size();
+    if (const auto it = index.done.find(id); it != index.done.end()) {
+      if (!same_numbers(measured(data.jobs[it->second]), measured(j)))
+        disagree(id, data.jobs[it->second].source, path, "results");
+      seen_before.emplace(id, std::move(j));
+      continue;
+    }
+    j.params = canonical_params(st.text(1), id, path);
+    index.done[id] = data.jobs.size();
     fresh.push_back(data.jobs.size());
     data.jobs.push_back(std::move(j));
   }
   db::Stmt stalled = d.prepare("SELECT job_id, params_json FROM jobs WHERE state = 'stalled' ORDER BY job_id");
   while (stalled.step()) {
     const std::string id = stalled.text(0);
-    if (index.count(id) || stalled_index.count(id)) continue;  // done in an earlier file: done
-    stalled_index[id] = data.stalled.size();
-    data.stalled.push_back({id, {}, canonical_params(stalled.text(1))});
+    if (index.done.count(id) || index.stalled.count(id)) continue;  // done in an earlier file: done
+    index.stalled[id] = data.stalled.size();
+    data.stalled.push_back({id, {}, canonical_params(stalled.text(1), id, path)});
   }
   db::Stmt s = d.prepare(
       "SELECT sj.job_id, s.name FROM study_jobs sj JOIN studies s USING (study_id) ORDER BY s.name, sj.job_id");
@@ -73,8 +136,9 @@ void read_one(const std::string& path, Data& data, std::map<std::string, std::si
     if (std::find(list.begin(), list.end(), name) == list.end()) list.push_back(name);
   };
   while (s.step()) {
-    if (const auto it = index.find(s.text(0)); it != index.end()) add_study(data.jobs[it->second].studies, s.text(1));
-    if (const auto it = stalled_index.find(s.text(0)); it != stalled_index.end())
+    if (const auto it = index.done.find(s.text(0)); it != index.done.end())
+      add_study(data.jobs[it->second].studies, s.text(1));
+    if (const auto it = index.stalled.find(s.text(0)); it != index.stalled.end())
       add_study(data.stalled[it->second].studies, s.text(1));
   }
   db::Stmt ds = d.prepare(
@@ -83,10 +147,18 @@ void read_one(const std::string& path, Data& data, std::map<std::string, std::si
   std::vector<bool> is_fresh(data.jobs.size(), false);
   for (std::size_t k : fresh) is_fresh[k] = true;
   while (ds.step()) {
-    const auto it = index.find(ds.text(0));
-    if (it == index.end() || !is_fresh[it->second]) continue;
-    data.jobs[it->second].distributions[ds.text(1)].push_back({ds.real(2), ds.real(3), ds.real(4)});
+    const Bin bin{ds.real(2), ds.real(3), ds.real(4)};
+    if (const auto again = seen_before.find(ds.text(0)); again != seen_before.end()) {
+      again->second.distributions[ds.text(1)].push_back(bin);
+      continue;
+    }
+    const auto it = index.done.find(ds.text(0));
+    if (it == index.done.end() || !is_fresh[it->second]) continue;
+    data.jobs[it->second].distributions[ds.text(1)].push_back(bin);
   }
+  for (const auto& [id, j] : seen_before)
+    if (!same_bins(data.jobs[index.done[id]].distributions, j.distributions))
+      disagree(id, data.jobs[index.done[id]].source, path, "distributions");
 }
 
 }  // namespace
@@ -104,13 +176,15 @@ double Job::num(const std::string& key) const {
 
 Data load(const std::vector<std::string>& db_paths) {
   Data data;
-  std::map<std::string, std::size_t> index, stalled_index;
+  Index index;
   for (const auto& p : db_paths) {
-    read_one(p, data, index, stalled_index);
+    read_one(p, data, index);
     data.sources.push_back(p);
   }
   // A job stalled in one file and done in a later one is done.
-  std::erase_if(data.stalled, [&](const StalledJob& s) { return index.count(s.job_id) > 0; });
+  std::erase_if(data.stalled, [&](const StalledJob& s) { return index.done.count(s.job_id) > 0; });
+  std::sort(data.unreadable.begin(), data.unreadable.end(),
+            [](const UnreadableJob& a, const UnreadableJob& b) { return a.job_id < b.job_id; });
   for (auto& j : data.jobs) std::sort(j.studies.begin(), j.studies.end());
   for (auto& s : data.stalled) std::sort(s.studies.begin(), s.studies.end());
   std::sort(data.jobs.begin(), data.jobs.end(), [](const Job& a, const Job& b) { return a.job_id < b.job_id; });
@@ -128,17 +202,31 @@ Data load(const std::vector<std::string>& db_paths) {
   return data;
 }
 
-std::vector<const Job*> select(const Data& data, const Where& where) {
-  std::vector<const Job*> out;
-  for (const auto& j : data.jobs) {
-    bool ok = true;
-    for (auto it = where.begin(); it != where.end() && ok; ++it) {
-      const auto p = j.params.find(it.key());
-      ok = p != j.params.end() && same_value(*p, it.value());
-    }
-    if (ok) out.push_back(&j);
+namespace {
+
+bool matches(const nlohmann::json& params, const Where& where) {
+  for (auto it = where.begin(); it != where.end(); ++it) {
+    const auto p = params.find(it.key());
+    if (p == params.end() || !same_value(*p, it.value())) return false;
   }
+  return true;
+}
+
+}  // namespace
+
+std::vector<const Job*> select_readable(const Data& data, const Where& where) {
+  std::vector<const Job*> out;
+  for (const auto& j : data.jobs)
+    if (matches(j.params, where)) out.push_back(&j);
   return out;
+}
+
+std::vector<const Job*> select(const Data& data, const Where& where) {
+  for (const auto& u : data.unreadable)
+    if (matches(u.params, where))
+      throw UnreadableJobSelected("job " + u.job_id + " of " + u.source + ": " + u.why +
+                                  ": no verdict is drawn from it (fix or forget the job)");
+  return select_readable(data, where);
 }
 
 Point point_of(const std::vector<const Job*>& jobs, const std::function<double(const Job&)>& value) {

@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@ struct Bin {
 // One done job: its canonical parameters (defaults filled in) and what it measured.
 struct Job {
   std::string job_id;
+  std::string source;                // the first database file that holds it
   std::vector<std::string> studies;  // every study of every database that holds it
   nlohmann::json params;
   double coordination_number = 0, phi_final = 0, surface_height = 0, sliding_fraction = 0;
@@ -42,15 +44,37 @@ struct StalledJob {
   nlohmann::json params;  // canonical, as Job::params
 };
 
+// A done job whose results are no measurement (db/stored_values.hpp: NULL,
+// not a number, infinite, out of range): in no point; a claim that would
+// read it is open, and names it.
+struct UnreadableJob {
+  std::string job_id;
+  std::string source;  // the database file
+  std::string why;
+  nlohmann::json params;  // canonical, as Job::params
+};
+
 struct Data {
-  std::vector<std::string> sources;  // the database files read, as given
-  std::vector<Job> jobs;             // by job id
-  std::vector<StalledJob> stalled;   // by job id; not in `jobs`
+  std::vector<std::string> sources;     // the database files read, as given
+  std::vector<Job> jobs;                // by job id
+  std::vector<StalledJob> stalled;      // by job id; not in `jobs`
+  std::vector<UnreadableJob> unreadable;  // by job id; not in `jobs`
+};
+
+// A claim selected a job whose results cannot be read: the claim is open.
+struct UnreadableJobSelected : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+// The databases disagree on a job (done in two with different results), or
+// one holds parameters that cannot be read: no report from them.
+struct DataError : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 // Every done job (state 'done'; stalled jobs are left out, as in the figures,
 // and listed in `stalled`) of each database, read-only. A job in two files is
-// read once (the first); its study lists are joined.
+// read once (the first); its study lists are joined; if its results differ
+// between them, DataError names the job and both files (as merge refuses).
 Data load(const std::vector<std::string>& db_paths);
 
 // The jobs a claim is computed from: every parameter in `where` as given
@@ -60,7 +84,11 @@ using Where = nlohmann::json;
 
 // A job's parameters but its seed: what the jobs of one point share.
 nlohmann::json without_seed(nlohmann::json params);
+// Throws UnreadableJobSelected naming the job, its file and why when an
+// unreadable job matches `where`.
 std::vector<const Job*> select(const Data& data, const Where& where);
+// The same, unreadable jobs left out: for drawings, whose captions say so.
+std::vector<const Job*> select_readable(const Data& data, const Where& where);
 
 // A point: the jobs that differ only by seed, with the mean over seeds and
 // its standard error (NaN with one seed).

@@ -41,7 +41,7 @@ std::optional<ReportFigure> friction_sweep(const Data& d) {
     s.marker = colour == 1 ? 0 : 2;
     ++colour;
     for (std::size_t i = 0; i < mus.size(); ++i) {
-      const Point pt = point_of(select(d, scene({{"mu", mus[i]}, {"eps", eps}, {"kn", 2e5}, {"ke_stop", 1e-8}})),
+      const Point pt = point_of(select_readable(d, scene({{"mu", mus[i]}, {"eps", eps}, {"kn", 2e5}, {"ke_stop", 1e-8}})),
                                 coordination_number);
       if (pt.seeds() == 0) continue;
       s.pts.push_back({static_cast<double>(i), pt.mean, pt.stderr_});
@@ -111,7 +111,7 @@ std::optional<ReportFigure> frictional_limits(const Data& d) {
     SvgSeries s;
     s.colour = static_cast<int>(i) + 1;
     s.marker = static_cast<int>(i);  // the caption's symbols: circles, triangles, squares, diamonds
-    const auto pts = points_by(select(d, scene({{"mu", mu}, {"eps", eps}})), "kn", coordination_number);
+    const auto pts = points_by(select_readable(d, scene({{"mu", mu}, {"eps", eps}})), "kn", coordination_number);
     for (const auto& [k, pt] : pts) s.pts.push_back({k, pt.mean, pt.stderr_});
     if (s.pts.empty()) continue;
     any = true;
@@ -144,7 +144,7 @@ std::optional<ReportFigure> near_contact(const Data& d) {
   bool any = false;
   int colour = 1;
   for (double mu : {0.0, 0.5}) {
-    const auto jobs = select(d, scene({{"mu", mu}, {"eps", 0.88}, {"kn", 2e5}}));
+    const auto jobs = select_readable(d, scene({{"mu", mu}, {"eps", 0.88}, {"kn", 2e5}}));
     const Histogram h = mean_histogram(jobs, "g_near_contact");
     SvgSeries s{"ours, μ = " + fmt_g(mu), {}, false, false, colour, colour == 1 ? 0 : 2};
     ++colour;
@@ -167,7 +167,7 @@ std::optional<ReportFigure> initial_density(const Data& d) {
   p.title = "Figure 9: φᶠ against φⁱ (μ = 0.5, ε = 0.88, k_n = 2·10⁵)";
   p.xlabel = "φⁱ";
   p.ylabel = "φᶠ (bulk)";
-  const auto pts = points_by(select(d, fig9_scene()), "phi_i", phi_final);
+  const auto pts = points_by(select_readable(d, fig9_scene()), "phi_i", phi_final);
   if (pts.size() < 2) return std::nullopt;
   SvgSeries s{"ours (mean ± SE over seeds)", {}, false, false, 1, 0};
   for (const auto& [x, pt] : pts) s.pts.push_back({x, pt.mean, pt.stderr_});

@@ -57,6 +57,15 @@ std::string sources_text(const Data& d) {
     first = false;
   }
   o += ")";
+  if (!d.unreadable.empty()) {
+    o += "; " + std::to_string(d.unreadable.size()) + " done " + (d.unreadable.size() == 1 ? "job" : "jobs") +
+         " whose results cannot be read left out, a claim that reads one open (";
+    for (std::size_t k = 0; k < d.unreadable.size() && k < 10; ++k)
+      o += (k ? "; " : "") + d.unreadable[k].job_id + " of `" + fs::path(d.unreadable[k].source).filename().string() +
+           "`: " + d.unreadable[k].why;
+    if (d.unreadable.size() > 10) o += "; and " + std::to_string(d.unreadable.size() - 10) + " more";
+    o += ")";
+  }
   if (d.stalled.empty()) return o + ".";
   std::map<std::string, int> stalled_per_study;
   for (const auto& j : d.stalled)
@@ -227,6 +236,8 @@ std::string html(const Data& d, const std::vector<Judged>& js, const std::vector
 int write_report(const ReportOptions& opt) {
   if (opt.db_paths.empty()) throw std::runtime_error("report needs at least one database (--db FILE)");
   const Data d = load(opt.db_paths);
+  for (const auto& u : d.unreadable)
+    std::fprintf(opt.out, "report: job %s of %s left out: %s\n", u.job_id.c_str(), u.source.c_str(), u.why.c_str());
   std::vector<Judged> js;
   for (const Claim& c : claims()) {
     // A claim whose jobs cannot be read as points (two jobs of one point that
@@ -234,6 +245,10 @@ int write_report(const ReportOptions& opt) {
     Outcome o;
     try {
       o = c.judge(d);
+    } catch (const UnreadableJobSelected& e) {
+      o = Outcome{};
+      o.verdict = Verdict::open;
+      o.note = e.what();
     } catch (const std::exception& e) {
       o = Outcome{};
       o.verdict = Verdict::open;

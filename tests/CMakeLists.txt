@@ -92,6 +92,11 @@ add_test(NAME report.doctored_database
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_doctored.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/report_doctored
           ${PROJECT_SOURCE_DIR})
 add_test(NAME report.help COMMAND ${GS} report --help)
+# Values read from a database are input: no crash, no verdict or point from an
+# unreadable result, disagreeing files refused (issue 53, items 3 and 4).
+add_test(NAME report.hostile_values
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_values.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/hostile_values ${PROJECT_SOURCE_DIR})
+set_tests_properties(report.hostile_values PROPERTIES TIMEOUT 300)
 # No shell runs on a path, a job id or a study name (issue 53, item 1).
 add_test(NAME cli.hostile_names_run_no_shell
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_names.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/hostile_names ${PROJECT_SOURCE_DIR})
