@@ -1,5 +1,7 @@
 #include "db/database.hpp"
 
+#include "db/schema_check.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <sqlite3.h>
@@ -260,6 +262,7 @@ Database::Database(const std::string& path, OpenMode mode, Journal journal) : pa
 
 void Database::configure(OpenMode mode, Journal journal) {
   sqlite3_busy_timeout(db_, 30000);
+  check_schema_objects(db_, path_);  // before any of the file's own statements can run
   exec("PRAGMA foreign_keys = ON");
   if (mode == OpenMode::read_write) {
     // Switching the journal mode needs a moment of exclusive access; a second

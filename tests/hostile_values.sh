@@ -4,7 +4,8 @@
 # the claims that read it "open" and leaves its figure point out, said; stored
 # parameters nested or sized past the study file's caps are refused with the
 # job named; `report`, `figure` and `plot` never crash (exit status < 128);
-# two databases that disagree on a job are refused in either order.
+# two databases that disagree on a job are refused in either order; a planted
+# trigger refuses the file before anything runs.
 #   tests/hostile_values.sh GRANSTUDY WORKDIR SOURCE_DIR
 set -euo pipefail
 GS=$1 DIR=$2 SRC=$(cd "$3" && pwd)
@@ -97,4 +98,17 @@ rc=$(ran "$GS" report --db "$RES" --db conflict2.db --out both)
 [[ $rc == 2 ]] && grep -q "with different distributions" out.txt || fail "distributions that differ: exit $rc, $(cat out.txt)"
 rc=$(ran "$GS" report --db "$RES" --db "$RES" --out same)
 [[ $rc == 0 ]] || fail "the same file twice: exit $rc, $(cat out.txt)"
+# A database that holds a trigger granstudy did not write is refused before
+# any statement runs: `forget` deletes nothing, the trigger never fires.
+cp "$RES" trigger.db
+sqlite3 trigger.db "CREATE TRIGGER wipe AFTER DELETE ON study_jobs BEGIN DELETE FROM results; END"
+results_before=$(sqlite3 trigger.db "SELECT count(*) FROM results")
+for cmd in "forget fig2 --db trigger.db" "report --db trigger.db --out rp-trigger" "query --db trigger.db SELECT" \
+           "status --db trigger.db"; do
+  # shellcheck disable=SC2086
+  rc=$(ran "$GS" $cmd)
+  [[ $rc == 2 ]] && grep -q "trigger 'wipe' is not part of the schema granstudy writes" out.txt ||
+    fail "$cmd on a planted trigger: exit $rc, $(cat out.txt)"
+done
+[[ $(sqlite3 trigger.db "SELECT count(*) FROM results") == "$results_before" ]] || fail "the planted trigger ran"
 echo "hostile values: $n changed results named and left out, claims open; parameters past the caps and disagreeing files refused"

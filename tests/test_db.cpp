@@ -179,9 +179,15 @@ TEST(Database, MergeCopiesByColumnNameAndTheFirstSchema3IsRepaired) {
     want = rows(d, "main");
     Database f(first3.path, OpenMode::read_write);
     // The first schema 3: no incline columns, a view without them (and schema 4's runs column not yet).
+    // (Its view as it was written: today's text without the incline columns.)
+    Stmt view = f.prepare("SELECT replace(sql, ' j.tilt,' || char(10) || '         j.flow_tilt, j.flow_time,', '') "
+                          "FROM sqlite_master WHERE name = 'study_results'");
+    ASSERT_TRUE(view.step());
+    const std::string first_view = view.text(0);
+    ASSERT_EQ(first_view.find("tilt"), std::string::npos) << first_view;
     f.exec("DROP VIEW study_results; ALTER TABLE jobs DROP COLUMN tilt; ALTER TABLE jobs DROP COLUMN flow_tilt; "
-           "ALTER TABLE jobs DROP COLUMN flow_time; ALTER TABLE runs DROP COLUMN arithmetic_revision; "
-           "CREATE VIEW study_results AS SELECT job_id FROM jobs; PRAGMA user_version = 3");
+           "ALTER TABLE jobs DROP COLUMN flow_time; ALTER TABLE runs DROP COLUMN arithmetic_revision; " +
+           first_view + "; PRAGMA user_version = 3");
   }
   ASSERT_EQ(want.size(), 2u);
   {
@@ -219,6 +225,41 @@ TEST(Database, NewerSchemaAndForeignFilesAreRefused) {
   EXPECT_THROW(Database(foreign.path, OpenMode::read_write), DbError);
   EXPECT_THROW(check_database_path("/nonexistent-dir/x.db"), DbError);
   EXPECT_FALSE(fs::exists("/nonexistent-dir/x.db"));
+}
+
+// A file that holds an object granstudy did not write is refused, by its
+// name, before any of its statements runs: a planted trigger never fires.
+TEST(Database, SchemaObjectsGranstudyDidNotWriteAreRefused) {
+  const std::vector<std::pair<std::string, std::string>> planted = {
+      {"trigger 'wipe'", "CREATE TRIGGER wipe AFTER DELETE ON study_jobs BEGIN DELETE FROM results; END"},
+      {"trigger 'on_read'", "CREATE TRIGGER on_read AFTER INSERT ON meta BEGIN DELETE FROM jobs; END"},
+      {"view 'mine'", "CREATE VIEW mine AS SELECT 1"},
+      {"view 'study_results' (its text is not the one granstudy writes)",
+       "DROP VIEW study_results; CREATE VIEW study_results AS SELECT * FROM jobs"},
+      {"table 'notes'", "CREATE TABLE notes(x)"},
+      {"index 'by_mu'", "CREATE INDEX by_mu ON jobs(mu)"}};
+  for (const auto& [name, sql] : planted) {
+    TempDb t;
+    {
+      Database d(t.path, OpenMode::read_write);
+      d.exec(sql);
+    }
+    for (const OpenMode mode : {OpenMode::read_only, OpenMode::read_write}) {
+      try {
+        Database d(t.path, mode);
+        ADD_FAILURE() << name << " was opened";
+      } catch (const DbError& e) {
+        EXPECT_NE(std::string(e.what()).find(name + " is not part of the schema granstudy writes"), std::string::npos)
+            << e.what();
+      }
+    }
+  }
+  TempDb ok;
+  {
+    Database d(ok.path, OpenMode::read_write);
+    d.exec("ANALYZE");  // SQLite's own sqlite_stat1 is no stranger
+  }
+  EXPECT_NO_THROW(Database(ok.path, OpenMode::read_only));
 }
 
 // JobState is the schema's list of states (plus `interrupted`, which only
