@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Bounded libFuzzer runs of the inputs granstudy reads from users:
 #   scripts/fuzz.sh [SECONDS]    each target SECONDS (default 60)
-# Targets (tests/fuzz/): study files, LAMMPS data files, checkpoints. Builds
+# Targets (tests/fuzz/): study files, LAMMPS data files, checkpoints, results
+# databases (edits to a copy of studies/results/fig2.db, then the report). Builds
 # build-fuzz/ with clang (CXX, default clang++-14) and GRANSTUDY_SANITIZE=fuzzer
 # (coverage + ASan + UBSan), starts from the committed corpus
 # tests/fuzz/corpus/<target>/, and stops at the first crash, leak or hang
@@ -17,9 +18,9 @@ if ! command -v "$CXX" > /dev/null; then
 fi
 cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER="$CXX" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRANSTUDY_SANITIZE=fuzzer \
   -DGRANSTUDY_BUILD_BENCH=OFF -DGRANSTUDY_BUILD_TESTS=ON > /dev/null
-cmake --build build-fuzz -j"$(nproc)" --target fuzz_study fuzz_lammps_data fuzz_lammps_dump fuzz_checkpoint > /dev/null
+cmake --build build-fuzz -j"$(nproc)" --target fuzz_study fuzz_lammps_data fuzz_lammps_dump fuzz_checkpoint fuzz_results > /dev/null
 status=0
-for t in study lammps_data lammps_dump checkpoint; do
+for t in study lammps_data lammps_dump checkpoint results; do
   mkdir -p "build-fuzz/corpus/$t" "build-fuzz/crashes/$t"
   cp tests/fuzz/corpus/$t/* "build-fuzz/corpus/$t/"
   echo "fuzz: $t for ${secs}s" >&2
