@@ -192,9 +192,7 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
         } else {
           // Compared as the engine reads them: a job written before a key
           // existed holds no such key, and takes its default.
-          const auto canonical = [&](const std::string& text) {
-            return params_to_json(params_from_json(stored_params(text, id))).dump();
-          };
+          const auto canonical = [&](const std::string& text) { return canonical_params(text, id).dump(); };
           if (mine.text(0) != params && canonical(mine.text(0)) != canonical(params))
             throw MergeConflict("job " + id + ": different parameters in " + input_path + " and in " + out_name);
           const std::string have = mine.text(1);

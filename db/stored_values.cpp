@@ -3,6 +3,7 @@
 #include <set>
 
 #include "common/json_input.hpp"
+#include "engine/params.hpp"
 
 namespace granstudy::db {
 
@@ -21,6 +22,18 @@ nlohmann::json stored_params(const std::string& params_json, const std::string& 
   }
   if (!j.is_object()) refuse("are not a JSON object");
   return j;
+}
+
+nlohmann::json canonical_params(const std::string& params_json, const std::string& job_id) {
+  const nlohmann::json stored = stored_params(params_json, job_id);
+  SimParams p;
+  try {
+    for (const auto& [k, v] : stored.items())
+      if (!v.is_null()) set_param_json(p, k, v);
+  } catch (const std::exception& e) {
+    throw StoredValueError("job " + job_id + ": its stored parameters are not valid: " + e.what());
+  }
+  return params_to_json(p);
 }
 
 namespace {

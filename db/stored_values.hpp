@@ -27,6 +27,12 @@ struct StoredValueError : DbError {
 // JSON, not an object).
 nlohmann::json stored_params(const std::string& params_json, const std::string& job_id);
 
+// The same through today's parameter table (engine/params.hpp), as every
+// reader compares jobs: a key added since the job ran reads as its default,
+// a null as the default it stands for. Throws StoredValueError naming the
+// job for a key or a value the table refuses.
+nlohmann::json canonical_params(const std::string& params_json, const std::string& job_id);
+
 // A done job whose results cannot be read as a measurement, and why (the
 // first problem found: "coordination_number = 1e+308, outside [0, 12]").
 struct UnreadableResult {

@@ -164,7 +164,8 @@ int plot_study(const StudyPlotOptions& opt) {
   std::size_t jobs = 0;
   while (st.step()) {
     if (st.is_null(0) || st.is_null(2)) continue;
-    nlohmann::json rest = db::stored_params(st.text(3), st.text(4));
+    // Compared as the report compares them: a key added since a job ran is its default.
+    nlohmann::json rest = db::canonical_params(st.text(3), st.text(4));
     for (const std::string& k : {x, by, std::string("seed")})
       if (!k.empty()) rest.erase(k);
     Point& pt = points[{st.real(0), st.is_null(1) ? 0.0 : st.real(1)}];
@@ -174,6 +175,8 @@ int plot_study(const StudyPlotOptions& opt) {
       std::string differ;
       for (auto& [k, v] : a.items())
         if (b.value(k, nlohmann::json()) != v) differ = k;
+      for (auto& [k, v] : b.items())
+        if (differ.empty() && a.value(k, nlohmann::json()) != v) differ = k;
       throw std::invalid_argument("study " + opt.study + ": the jobs at " + x + " = " + fmt(st.real(0), "%g") +
                                   " differ in " + differ + " too: add --by " + differ +
                                   " (a point is a mean over seeds only)");

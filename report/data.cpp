@@ -24,20 +24,13 @@ bool same_value(const nlohmann::json& a, const nlohmann::json& b) {
   return a == b;
 }
 
-// Through the parameter table: a key added since the job ran reads as its
-// default. Stored parameters are input (db/stored_values.hpp).
+// Through the parameter table (db::canonical_params), the file named on a refusal.
 nlohmann::json canonical_params(const std::string& params_json, const std::string& job_id, const std::string& path) {
-  SimParams sp;
   try {
-    const nlohmann::json stored = db::stored_params(params_json, job_id);
-    for (const auto& [k, v] : stored.items())
-      if (!v.is_null()) set_param_json(sp, k, v);
+    return db::canonical_params(params_json, job_id);
   } catch (const db::StoredValueError& e) {
     throw DataError(path + ": " + e.what());
-  } catch (const std::exception& e) {
-    throw DataError(path + ": job " + job_id + ": its stored parameters are not valid: " + e.what());
   }
-  return params_to_json(sp);
 }
 
 // The values the report reads of a job, as one comparable row.

@@ -98,6 +98,17 @@ rc=$(ran "$GS" report --db "$RES" --db conflict2.db --out both)
 [[ $rc == 2 ]] && grep -q "with different distributions" out.txt || fail "distributions that differ: exit $rc, $(cat out.txt)"
 rc=$(ran "$GS" report --db "$RES" --db "$RES" --out same)
 [[ $rc == 0 ]] || fail "the same file twice: exit $rc, $(cat out.txt)"
+# Rows written before a key existed (tilt, flow_tilt, flow_time) average with
+# rows written after it: plot --study compares canonical parameters (item 8).
+cp "$RES" old_rows.db
+sqlite3 old_rows.db "UPDATE jobs SET params_json = json_remove(params_json, '\$.tilt', '\$.flow_tilt', '\$.flow_time')
+  WHERE seed = 1"
+rc=$(ran "$GS" plot --study fig2 --x mu --y coordination_number --by eps --db "$RES" --out plot-new)
+[[ $rc == 0 ]] || fail "plot --study on the committed file: exit $rc, $(cat out.txt)"
+rc=$(ran "$GS" plot --study fig2 --x mu --y coordination_number --by eps --db old_rows.db --out plot-old)
+[[ $rc == 0 ]] || fail "plot --study with rows from before a key existed: exit $rc, $(cat out.txt)"
+cmp -s plot-new.csv plot-old.csv || fail "old rows plot otherwise: $(diff plot-new.csv plot-old.csv | head -4)"
+
 # A database that holds a trigger granstudy did not write is refused before
 # any statement runs: `forget` deletes nothing, the trigger never fires.
 cp "$RES" trigger.db
