@@ -176,11 +176,13 @@ constexpr const char* kForgetHelp =
     "Says how many jobs it unlinked.\n";
 
 constexpr const char* kGcHelp =
-    "usage: granstudy gc [--db FILE] [--dry-run]\n"
+    "usage: granstudy gc [--db FILE] [--expired] [--dry-run]\n"
     "\n"
     "Deletes the jobs that belong to no study (forgotten, or left by an edited study file) and are\n"
-    "not running, with their runs, results, distributions, final grains, checkpoints and history.\n"
-    "Says what it deletes; --dry-run says what it would delete and deletes nothing.\n";
+    "not running, with their runs, results, distributions, final grains, checkpoints, history and\n"
+    "progress. Lists the jobs of no study left running by an owner that is gone (its lease expired,\n"
+    "or its process on this host died); --expired deletes those too. Says what it deletes; --dry-run\n"
+    "says what it would delete and deletes nothing.\n";
 
 constexpr const char* kPlotHelp =
     "usage: granstudy plot JOB [--db FILE] [--out PATH]\n"

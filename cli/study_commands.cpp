@@ -95,6 +95,15 @@ void print_live_jobs(const std::vector<db::LiveJob>& live) {
     if (!l.running) continue;
     if (!running) std::printf("\nrunning jobs (as their owners last wrote them, with each checkpoint):\n");
     running = true;
+    if (!l.owner_gone.empty()) {
+      // No ETA from a dead owner: its numbers stopped when it did.
+      std::printf("  %s  owner on %s gone (%s)", l.job_id.c_str(), db::owner_host(l.owner).c_str(),
+                  l.owner_gone.c_str());
+      if (l.progress)
+        std::printf(", last at step %lld (%s)", static_cast<long long>(l.progress->step), l.written_at.c_str());
+      std::printf(": the next run takes it over\n");
+      continue;
+    }
     if (!l.progress) {
       std::printf("  %s  %s\n", l.job_id.c_str(),
                   l.recorded ? "started, no checkpoint written yet"
@@ -323,17 +332,28 @@ int cmd_gc(int argc, char** argv) {
     Args a(argc, argv, 2);
     if (a.flag("help")) return show_help("gc");
     const std::string path = a.value("db", db::default_db_path());
-    const bool dry = a.flag("dry-run");
+    const bool dry = a.flag("dry-run"), expired = a.flag("expired");
     a.finish();
     db::check_database_path(path);
     if (!std::filesystem::exists(path)) throw UsageError("no database " + path);
     db::Database d(path, dry ? db::OpenMode::read_only : db::OpenMode::read_write,
                    dry ? db::Journal::wal : db::journal_of(path));  // a shard file keeps its journal
-    const db::GcReport r = db::collect_orphans(d, dry);
-    std::printf("%s %s of no study: %s, %s, %s, %zu history rows%s\n", dry ? "would delete" : "deleted",
-                common::count_of(r.jobs, "job").c_str(), common::count_of(r.runs, "run").c_str(),
-                common::count_of(r.results, "result").c_str(), common::count_of(r.checkpoints, "checkpoint").c_str(),
-                r.history_rows, dry ? " (dry run: nothing deleted)" : "");
+    const db::GcReport r = db::collect_orphans(d, dry, expired);
+    std::printf("%s %s of no study: %s, %s, %s, %s, %s, %zu history rows, %zu progress rows%s\n",
+                dry ? "would delete" : "deleted", common::count_of(r.jobs, "job").c_str(),
+                common::count_of(r.runs, "run").c_str(), common::count_of(r.results, "result").c_str(),
+                common::count_of(r.distributions, "distribution row").c_str(),
+                common::count_of(r.final_grains, "final grain").c_str(),
+                common::count_of(r.checkpoints, "checkpoint").c_str(), r.history_rows, r.progress_rows,
+                dry ? " (dry run: nothing deleted)" : "");
+    if (!r.abandoned.empty()) {
+      std::printf("%s of no study left running by an owner that is gone%s:\n",
+                  common::count_of(r.abandoned.size(), "job").c_str(),
+                  expired ? (dry ? " (would be deleted: --expired)" : " (deleted: --expired)")
+                          : " (kept; gc --expired deletes them)");
+      for (const auto& j : r.abandoned)
+        std::printf("  %s  owner on %s, %s\n", j.job_id.c_str(), db::owner_host(j.owner).c_str(), j.why.c_str());
+    }
     return 0;
   } catch (const std::exception& e) {
     return error(e);

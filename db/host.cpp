@@ -1,5 +1,7 @@
 #include "db/host.hpp"
 
+#include <ctime>
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -101,6 +103,26 @@ bool owner_is_dead(const std::string& owner) {
     return false;
   }
   return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
+std::string owner_host(const std::string& owner) { return owner.substr(0, owner.find(':')); }
+
+std::string owner_gone_why(const std::string& owner, const std::optional<double>& lease_expires, double now) {
+  if (!lease_expires || *lease_expires < now) {
+    if (!lease_expires) return "it holds no lease";
+    const auto t = static_cast<std::time_t>(*lease_expires);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return std::string("its lease expired at ") + buf;
+  }
+  if (owner_is_dead(owner)) {
+    const auto a = owner.find(':');
+    const auto b = owner.find(':', a + 1);
+    return "its process (pid " + owner.substr(a + 1, b - a - 1) + ") is gone";
+  }
+  return "";
 }
 
 }  // namespace granstudy::db

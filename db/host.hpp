@@ -3,6 +3,7 @@
 // liveness test that lets another process take over a dead owner's job.
 #pragma once
 
+#include <optional>
 #include <string>
 
 namespace granstudy::db {
@@ -20,5 +21,13 @@ std::string make_owner_id();
 // zombie (killed, not yet reaped), or whose PID now belongs to a process
 // started at another time.
 bool owner_is_dead(const std::string& owner);
+
+// Why a running job's owner is gone, or empty while it may still be alive:
+// "its lease expired at 2026-12-24T18:02:11Z" (any host), "its process
+// (pid 4711) is gone" (this host). The next run takes such a job over.
+std::string owner_gone_why(const std::string& owner, const std::optional<double>& lease_expires, double now);
+
+// The host an owner id names ("host:pid:start:nonce").
+std::string owner_host(const std::string& owner);
 
 }  // namespace granstudy::db

@@ -209,29 +209,49 @@ std::size_t forget_study(Database& db, const std::string& study) {
   return n;
 }
 
-GcReport collect_orphans(Database& db, bool dry_run) {
+GcReport collect_orphans(Database& db, bool dry_run, bool expired) {
   GcReport r;
-  // Jobs in no study, and not running (a job some process holds right now).
-  const char* orphans = "SELECT job_id FROM jobs WHERE state <> 'running' AND job_id NOT IN (SELECT job_id FROM study_jobs)";
-  const auto count = [&](const std::string& table) -> std::size_t {
-    if (!has_table(db, table)) return 0;  // (a version-2 database, read for a dry run)
-    Stmt st = db.prepare("SELECT count(*) FROM " + table + " WHERE job_id IN (" + orphans + ")");
-    st.step();
-    return static_cast<std::size_t>(st.int64(0));
-  };
   db.transaction([&] {
+    // The orphans' ids first: jobs in no study and not running (a job some
+    // process holds right now), and with `expired` those whose owner is gone;
+    // deleting their rows one table after another must not change which they are.
+    db.exec("CREATE TEMP TABLE IF NOT EXISTS gc_jobs(job_id TEXT PRIMARY KEY); DELETE FROM temp.gc_jobs");
+    db.exec("INSERT INTO temp.gc_jobs SELECT job_id FROM jobs WHERE state <> 'running' "
+            "AND job_id NOT IN (SELECT job_id FROM study_jobs)");
+    Stmt running = db.prepare(
+        "SELECT job_id, coalesce(claimed_by, ''), lease_expires FROM jobs WHERE state = 'running' "
+        "AND job_id NOT IN (SELECT job_id FROM study_jobs) ORDER BY job_id");
+    Stmt take = db.prepare("INSERT INTO temp.gc_jobs(job_id) VALUES (?1)");
+    const double now = now_unix();
+    while (running.step()) {
+      const std::string owner = running.text(1);
+      const std::string why = owner_gone_why(
+          owner, running.is_null(2) ? std::nullopt : std::optional<double>(running.real(2)), now);
+      if (why.empty()) continue;
+      r.abandoned.push_back({running.text(0), owner, why});
+      if (expired) {
+        take.reset();
+        take.bind(1, running.text(0)).run();
+      }
+    }
+    const auto count = [&](const std::string& table) -> std::size_t {
+      if (!has_table(db, table)) return 0;  // (a version-2 database, read for a dry run)
+      Stmt st = db.prepare("SELECT count(*) FROM " + table + " WHERE job_id IN (SELECT job_id FROM temp.gc_jobs)");
+      st.step();
+      return static_cast<std::size_t>(st.int64(0));
+    };
     r.jobs = count("jobs");
     r.runs = count("runs");
     r.results = count("results");
+    r.distributions = count("distributions");
+    r.final_grains = count("final_grains");
     r.checkpoints = count("checkpoints");
     r.history_rows = count("job_history");
-    if (dry_run || r.jobs == 0) return;
-    // The orphans' ids first: deleting their rows one table after another
-    // must not change which jobs they are.
-    db.exec(std::string("CREATE TEMP TABLE gc_jobs AS ") + orphans);
-    for (const char* t : {"job_history", "job_progress", "checkpoints", "final_grains", "distributions", "results",
-                          "runs", "study_jobs_left", "jobs"})
-      db.exec(std::string("DELETE FROM ") + t + " WHERE job_id IN (SELECT job_id FROM temp.gc_jobs)");
+    r.progress_rows = count("job_progress");
+    if (!dry_run && r.jobs > 0)
+      for (const char* t : {"job_history", "job_progress", "checkpoints", "final_grains", "distributions", "results",
+                            "runs", "study_jobs_left", "jobs"})
+        db.exec(std::string("DELETE FROM ") + t + " WHERE job_id IN (SELECT job_id FROM temp.gc_jobs)");
     db.exec("DROP TABLE temp.gc_jobs");
   });
   return r;
@@ -660,16 +680,21 @@ std::vector<LiveJob> live_jobs(Database& db, const std::optional<std::string>& s
   {
     const bool progress = has_table(db, "job_progress");
     Stmt st = db.prepare(std::string("SELECT j.job_id, ") +
-                         (progress ? "p.step, p.ke_per_grain, p.ke_stop, p.steps_per_s, p.eta_s, p.written_at "
+                         (progress ? "p.step, p.ke_per_grain, p.ke_stop, p.steps_per_s, p.eta_s, p.written_at, "
+                                     "coalesce(j.claimed_by, ''), j.lease_expires "
                                      "FROM jobs j LEFT JOIN job_progress p USING (job_id) "
-                                   : "NULL, NULL, NULL, NULL, NULL, NULL FROM jobs j ") +
+                                   : "NULL, NULL, NULL, NULL, NULL, NULL, coalesce(j.claimed_by, ''), j.lease_expires "
+                                     "FROM jobs j ") +
                          "WHERE j.state = 'running' AND " + in_study + " ORDER BY j.job_id");
     bind_study(st, study);
+    const double now = now_unix();
     while (st.step()) {
       LiveJob l;
       l.job_id = st.text(0);
       l.running = true;
       l.recorded = progress;
+      l.owner = st.text(7);
+      l.owner_gone = owner_gone_why(l.owner, st.is_null(8) ? std::nullopt : std::optional<double>(st.real(8)), now);
       if (!st.is_null(1)) {
         JobProgress p;
         p.step = st.int64(1);

@@ -83,11 +83,18 @@ MembershipChange membership_change(Database& db, const std::string& study, const
 std::size_t forget_study(Database& db, const std::string& study);
 
 // `granstudy gc`: the jobs that belong to no study (and are not running),
-// with every row of theirs; with dry_run only counted.
+// with every row of theirs; with dry_run only counted. A job of no study left
+// `running` by an owner that is gone (host.hpp owner_gone_why) is listed, and
+// deleted too with `expired`.
 struct GcReport {
-  std::size_t jobs = 0, runs = 0, results = 0, checkpoints = 0, history_rows = 0;
+  std::size_t jobs = 0, runs = 0, results = 0, distributions = 0, final_grains = 0, checkpoints = 0,
+              history_rows = 0, progress_rows = 0;
+  struct Abandoned {
+    std::string job_id, owner, why;
+  };
+  std::vector<Abandoned> abandoned;  // running, of no study, owner gone
 };
-GcReport collect_orphans(Database& db, bool dry_run);
+GcReport collect_orphans(Database& db, bool dry_run, bool expired = false);
 
 // `granstudy studies`: each study with its jobs by state and the CPU time of
 // every attempt at them (hours, one core per job).
@@ -159,6 +166,8 @@ struct LiveJob {
   std::string written_at;
   bool recorded = true;                 // false: a schema-2 database, whose writer records no progress
   std::int64_t paused_at = 0;           // not running: the checkpoint's step
+  std::string owner;                    // running: claimed_by, host:pid:start:nonce
+  std::string owner_gone;               // running: why its owner is gone (host.hpp owner_gone_why); empty: alive
 };
 std::vector<LiveJob> live_jobs(Database& db, const std::optional<std::string>& study);
 

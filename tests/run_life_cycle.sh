@@ -27,7 +27,7 @@ grep -qE '^life +4 +4 +0 +0 +0 +[0-9.]+ +2 ' studies.txt || fail "studies: $(cat
 "$GS" forget life --db l.db > forget.txt
 grep -q "forgot study life: 4 jobs unlinked" forget.txt || fail "forget: $(cat forget.txt)"
 "$GS" gc --db l.db --dry-run > gcdry.txt
-grep -q "would delete 6 jobs of no study: 6 runs, 6 results, 6 checkpoints" gcdry.txt || fail "gc --dry-run: $(cat gcdry.txt)"
+grep -qE "would delete 6 jobs of no study: 6 runs, 6 results, [0-9]+ distribution rows, [0-9]+ final grains, 6 checkpoints, [0-9]+ history rows, 0 progress rows" gcdry.txt || fail "gc --dry-run: $(cat gcdry.txt)"
 [[ $(q l.db "SELECT count(*) FROM jobs") == 6 ]] || fail "gc --dry-run deleted something"
 sqlite3 l.db "PRAGMA journal_mode = delete" > /dev/null  # as a shard file has it
 "$GS" gc --db l.db > gc.txt
@@ -56,3 +56,29 @@ grep -q "resuming at step 60000" long.txt || fail "the longer job did not contin
 fp() { q "$1" "SELECT r.steps, r.coordination_number, r.phi_final, r.contacts FROM results r JOIN study_jobs USING (job_id) JOIN studies s USING (study_id) WHERE s.name = 'long'"; q "$1" "SELECT g.id, g.x, g.y, g.z, g.vx FROM final_grains g JOIN study_jobs USING (job_id) JOIN studies s USING (study_id) WHERE s.name = 'long' ORDER BY g.id"; }
 diff <(fp c.db) <(fp straight.db) > /dev/null || fail "the continued job's results differ from one long run's"
 echo "continued from its final state at step 60000: the same results and final grains as one run of the larger budget"
+
+# A killed owner (item 9 of issue 53): `status` says the job's owner is gone
+# and that the next run takes it over (no ETA from a dead process); once its
+# study is forgotten, `gc` lists the job and keeps it, `gc --expired` deletes it.
+echo "{\"name\": \"killed\", \"params\": {\"N\": 3000, \"Lx\": 10, \"Ly\": 10, \"phi_i\": 0.3, \"mu\": 0.5}}" > killed.json
+"$GS" run killed.json --db k.db --checkpoint-every 0.3 --quiet > killed.txt 2>&1 &
+pid=$!
+for _ in $(seq 100); do
+  sleep 0.2
+  [[ $(q k.db "SELECT count(*) FROM job_progress" 2> /dev/null) == 1 ]] && break
+done
+kill -KILL "$pid"
+wait "$pid" 2> /dev/null || true
+"$GS" status --db k.db > dead.txt
+grep -qE "^  [0-9a-f]{16}  owner on $(hostname) gone \(its process \(pid $pid\) is gone\), last at step [0-9]+ .*: the next run takes it over$" dead.txt ||
+  fail "status of a killed owner's job: $(cat dead.txt)"
+grep -q "ETA" dead.txt && fail "status gives a dead owner's job an ETA: $(cat dead.txt)"
+"$GS" forget killed --db k.db > /dev/null
+"$GS" gc --db k.db > gc1.txt
+grep -q "1 job of no study left running by an owner that is gone (kept; gc --expired deletes them)" gc1.txt ||
+  fail "gc does not list the abandoned job: $(cat gc1.txt)"
+[[ $(q k.db "SELECT count(*) FROM jobs") == 1 ]] || fail "gc without --expired deleted the abandoned job"
+"$GS" gc --db k.db --expired > gc2.txt
+grep -q "deleted 1 job of no study" gc2.txt || fail "gc --expired: $(cat gc2.txt)"
+[[ $(q k.db "SELECT count(*) FROM jobs") == 0 ]] || fail "gc --expired left the abandoned job"
+echo "a killed owner: status says so, gc lists its job and --expired deletes it"

@@ -365,6 +365,20 @@ TEST(Store, DeadOwnerOnThisHostIsDetected) {
   EXPECT_FALSE(owner_is_dead(make_owner_id()));  // this process, in the current id format
 }
 
+// Why an owner is gone, as `status` and `gc` say it: an expired lease on any
+// host (its time in UTC), a dead process on this one; nothing while alive.
+TEST(Store, OwnerGoneSaysWhy) {
+  const BuildInfo b = this_build();
+  const std::string alive = make_owner_id();
+  EXPECT_EQ(owner_gone_why(alive, 2e9, 1.9e9), "");
+  EXPECT_EQ(owner_gone_why(alive, 1766599331.0, 1.9e9), "its lease expired at 2025-12-24T18:02:11Z");
+  EXPECT_EQ(owner_gone_why("other-host:1:1:1", 1766599331.0, 1.9e9), "its lease expired at 2025-12-24T18:02:11Z");
+  EXPECT_EQ(owner_gone_why("other-host:1:1:1", 2e9, 1.9e9), "");  // another host: the lease is trusted
+  EXPECT_EQ(owner_gone_why(b.host + ":999999999:1", 2e9, 1.9e9), "its process (pid 999999999) is gone");
+  EXPECT_EQ(owner_gone_why(alive, std::nullopt, 1.9e9), "it holds no lease");
+  EXPECT_EQ(owner_host("node7:42:1:9"), "node7");
+}
+
 // A killed owner its parent has not reaped yet (a zombie) is dead, and so is a
 // PID that now belongs to a process started at another time.
 TEST(Store, ZombieAndReusedPidAreNotLiveOwners) {
