@@ -125,6 +125,19 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
     Stmt carry = db.prepare(
         "INSERT INTO checkpoints(job_id, step, final, blob, saved_at) SELECT ?1, step, 0, blob, ?3 "
         "FROM checkpoints WHERE job_id = ?2 AND final = 1");
+    // With its start: the earlier job's history and attempts belong to the
+    // continued one too (its plot shows the pour; gc of the earlier job,
+    // now of no study, takes nothing the continued job needs).
+    Stmt carry_history = db.prepare(
+        "INSERT OR IGNORE INTO job_history(job_id, step, time, ke_per_grain, rotational_share, contacts_per_grain, "
+        "neighbor_builds) SELECT ?1, step, time, ke_per_grain, rotational_share, contacts_per_grain, neighbor_builds "
+        "FROM job_history WHERE job_id = ?2");
+    Stmt carry_runs = db.prepare(
+        "INSERT INTO runs(job_id, status, reason, started_at, ended_at, start_step, steps, wall_s, "
+        "particle_steps_per_s, host, granstudy_version, git_rev, compiler, build_type, arithmetic_revision) "
+        "SELECT ?1, status, reason, started_at, ended_at, start_step, steps, wall_s, particle_steps_per_s, host, "
+        "granstudy_version, git_rev, compiler, build_type, arithmetic_revision FROM runs WHERE job_id = ?2 "
+        "ORDER BY run_id");
     for (const auto& j : jobs) {
       const nlohmann::json params = params_to_json(j.params);
       ins.reset();
@@ -137,6 +150,10 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
         if (it != ran_out.end() && it->second.max_steps < j.params.max_steps) {
           carry.reset();
           carry.bind(1, j.job_id).bind(2, it->second.job_id).bind(3, now).run();
+          for (Stmt* s : {&carry_history, &carry_runs}) {
+            s->reset();
+            s->bind(1, j.job_id).bind(2, it->second.job_id).run();
+          }
           ++ch.continued;
         }
       }

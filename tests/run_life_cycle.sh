@@ -3,7 +3,8 @@
 # new (dry run and run), keeps the old membership queryable; `studies` lists
 # it; `forget` and `gc` delete what they say; a job that ran out of steps,
 # given a larger max_steps, continues from its final state and ends with the
-# bits of one run with the larger budget.
+# bits, and the history, of one run with the larger budget; a killed owner's
+# job is said to be taken over, and gc --expired removes it once of no study.
 set -euo pipefail
 GS=$1 DIR=$2
 rm -rf "$DIR" && mkdir -p "$DIR" && cd "$DIR"
@@ -55,6 +56,21 @@ grep -q "resuming at step 60000" long.txt || fail "the longer job did not contin
 "$GS" run long.json --db straight.db --quiet > /dev/null
 fp() { q "$1" "SELECT r.steps, r.coordination_number, r.phi_final, r.contacts FROM results r JOIN study_jobs USING (job_id) JOIN studies s USING (study_id) WHERE s.name = 'long'"; q "$1" "SELECT g.id, g.x, g.y, g.z, g.vx FROM final_grains g JOIN study_jobs USING (job_id) JOIN studies s USING (study_id) WHERE s.name = 'long' ORDER BY g.id"; }
 diff <(fp c.db) <(fp straight.db) > /dev/null || fail "the continued job's results differ from one long run's"
+# It carries its start (item 7 of issue 53): the same history as one long
+# run from step 0, the earlier attempt among its runs, and gc of the earlier
+# job (now of no study, as the run's message suggests) takes none of it.
+long_id=$(q c.db "SELECT job_id FROM study_jobs JOIN studies s USING (study_id) WHERE s.name = 'long'")
+hist() { q "$1" "SELECT h.step, h.time, h.ke_per_grain, h.contacts_per_grain FROM job_history h JOIN study_jobs USING (job_id) JOIN studies s USING (study_id) WHERE s.name = 'long' ORDER BY h.step"; }
+diff <(hist c.db) <(hist straight.db) > /dev/null ||
+  fail "the continued job's history is not one long run's (it starts at step $(hist c.db | head -1 | cut -d, -f1))"
+[[ $(q c.db "SELECT count(*) FROM runs WHERE job_id = '$long_id' AND start_step = 0") == 1 ]] ||
+  fail "the continued job does not carry its first attempt"
+"$GS" forget short --db c.db > /dev/null
+"$GS" gc --db c.db > /dev/null
+[[ $(q c.db "SELECT min(step) FROM job_history WHERE job_id = '$long_id'") == "$(hist straight.db | head -1 | cut -d, -f1)" ]] ||
+  fail "gc took the continued job's early history"
+"$GS" plot "$long_id" --db c.db --out cont > /dev/null
+[[ $(sed -n 2p cont.csv | cut -d, -f1) == "$(hist straight.db | head -1 | cut -d, -f1)" ]] || fail "plot of the continued job misses its start"
 echo "continued from its final state at step 60000: the same results and final grains as one run of the larger budget"
 
 # A killed owner (item 9 of issue 53): `status` says the job's owner is gone
