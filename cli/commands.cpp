@@ -47,7 +47,9 @@ constexpr const char* kQueryHelp =
 constexpr const char* kExportHelp =
     "usage: granstudy export JOB [--db FILE] [--format lammps-dump|csv] [--out FILE]\n\n"
                 "Writes a job's final configuration. JOB is its identity hash or a unique prefix of it.\n"
-                "The LAMMPS dump (ITEM: ATOMS id type x y z radius vx vy vz, %.17g) opens in OVITO.\n";
+                "The LAMMPS dump (ITEM: ATOMS id type x y z radius vx vy vz, %.17g) opens in OVITO. With\n"
+                "--out FILE, FILE.granstudy.json beside it holds the job's parameters (its bulk margins\n"
+                "among them), which `granstudy measure FILE` reads.\n";
 
 constexpr const char* kSlurmHelp =
     "usage: granstudy slurm submit STUDY.json --dir D --shards N [--partition P] [--time HH:MM:SS]\n"
@@ -147,10 +149,15 @@ constexpr const char* kMeasureHelp =
     "Precision: a contact is an overlap delta > 0, and a settled pile's mean overlap is ~1e-4 d at\n"
     "k_n = 2e5 (1e-6 d at 2e7). A dump's positions are known only to the digits it wrote: LAMMPS'\n"
     "default %g (6 digits) resolves 1e-4 d in a 42 d pile, and z comes out wrong (4.38 for 6.02).\n"
-    "measure estimates the resolution from the digits written and refuses (exit 2) a dump coarser\n"
-    "than a tenth of the packing's mean overlap, warns above a hundredth; --force measures anyway.\n"
+    "measure reads each coordinate column's digits from its grains' values (the digits at which\n"
+    "they round-trip: a %g dump re-printed with %.17g is still 6 digits; a column or half the atoms\n"
+    "at %g make the dump as coarse) and refuses (exit 2) a dump coarser than a tenth of the\n"
+    "packing's mean overlap, warns above a hundredth; --force measures anyway.\n"
     "Write dumps with `dump_modify ID format float %.17g`. A bulk of fewer than 500 grains is\n"
     "warned about (z and phi_f then carry a large sampling error; see bulk_bottom, bulk_top).\n"
+    "Beside a dump written by `granstudy export JOB --out FILE`, FILE.granstudy.json holds the job's\n"
+    "parameters: measure starts from them (--set over them), so an exported job measures as the\n"
+    "job did (its bulk margins), and says which parameters and bulk it used.\n"
     "\n"
     "Exit status: 0 measured, 2 bad input (a one-line error naming the file and line) or a dump\n"
     "too coarse to count contacts.\n";

@@ -1,5 +1,6 @@
 // granstudy simulate / scene / params.
 #include <cmath>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -10,6 +11,7 @@
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "common/files.hpp"
+#include "common/json_input.hpp"
 #include "cli/progress.hpp"
 #include "engine/measure.hpp"
 #include "engine/scene.hpp"
@@ -35,15 +37,17 @@ std::string history_table(const std::vector<Thermo>& rows) {
 }
 
 // Every --set KEY=VALUE applied to the defaults.
-SimParams params_from_set(Args& a) {
-  SimParams p;
-  for (const auto& kv : a.values("set")) {
+// Each --set KEY=VALUE over `p`.
+SimParams with_sets(const std::vector<std::string>& sets, SimParams p) {
+  for (const auto& kv : sets) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) bad("--set expects KEY=VALUE, got '" + kv + "'");
     set_param(p, kv.substr(0, eq), kv.substr(eq + 1));
   }
   return p;
 }
+
+SimParams params_from_set(Args& a) { return with_sets(a.values("set"), SimParams{}); }
 
 SimParams params_from(Args& a) {
   SimParams p = params_from_set(a);
@@ -82,6 +86,31 @@ void print_packing(const Measurements& m) {
   // Amorphous piles ~0.40; fcc 0.575, hcp 0.485 (engine/measure.hpp).
   std::printf("bond order q6        %.3f (mean over the bulk; ~0.40 amorphous, 0.575 fcc, 0.485 hcp)\n",
               m.bond_order_q6);
+}
+
+// `granstudy export --out F` writes F.granstudy.json beside the dump: the
+// job's parameters (its bulk margins among them), which `measure F` starts
+// from, so that it measures the pile as the job was measured.
+struct ExportSidecar {
+  std::string path, job_id;
+  SimParams params;
+};
+std::optional<ExportSidecar> read_sidecar(const std::string& file) {
+  ExportSidecar s;
+  s.path = file + ".granstudy.json";
+  if (!std::filesystem::exists(s.path)) return std::nullopt;
+  common::require_regular_file(s.path, "the export's parameter file");
+  try {
+    const nlohmann::json j = nlohmann::json(common::parse_json_input(common::read_file(s.path)));
+    if (!j.is_object() || j.value("granstudy_export", 0) != 1 || !j.contains("params") || !j["params"].is_object())
+      throw std::runtime_error("not a granstudy export's parameter file (granstudy_export 1, params)");
+    s.job_id = j.value("job_id", std::string());
+    for (const auto& [k, v] : j["params"].items())
+      if (!v.is_null()) set_param_json(s.params, k, v);
+  } catch (const std::exception& e) {
+    bad(s.path + ": " + e.what() + " (remove it to measure with the defaults and --set)");
+  }
+  return s;
 }
 
 int report_error(const std::exception& e) {
@@ -208,7 +237,7 @@ int cmd_measure(int argc, char** argv) {
   try {
     Args a(argc, argv, 2);
     if (a.flag("help")) return show_help("measure");
-    SimParams p = params_from_set(a);
+    const std::vector<std::string> sets = a.values("set");  // over the export's parameters, if any (below)
     const std::string json_out = a.value("json");
     const std::string bed_type_text = a.value("bed-type", "2");
     const bool force = a.flag("force");
@@ -228,6 +257,8 @@ int cmd_measure(int argc, char** argv) {
     if (*end != '\0' || bed_type < 1) bad("--bed-type " + bed_type_text + ": expected a positive atom type");
     if (!std::filesystem::exists(file)) bad(file + ": no such file");
     common::require_regular_file(file, "the packing file");
+    const std::optional<ExportSidecar> sidecar = read_sidecar(file);
+    SimParams p = with_sets(sets, sidecar ? sidecar->params : SimParams{});
     check_writable(json_out);
     // A dump starts with ITEM: TIMESTEP; anything else is read as a data file.
     std::string first;
@@ -260,8 +291,10 @@ int cmd_measure(int argc, char** argv) {
     char precision_line[240] = "";
     if (is_dump)
       std::snprintf(precision_line, sizeof precision_line,
-                    "positions written to %d significant digits: resolution %.2g d, %.2g of the mean overlap %.3g d",
-                    precision.significant_digits, precision.resolution, coarseness, m.mean_overlap);
+                    "positions written to x %d, y %d, z %d significant digits (as the values round-trip): resolution "
+                    "%.2g d, %.2g of the mean overlap %.3g d",
+                    precision.column_digits[0], precision.column_digits[1], precision.column_digits[2],
+                    precision.resolution, coarseness, m.mean_overlap);
     if (coarseness > 0.1 && !force)
       bad(file + ": " + precision_line +
           ": too coarse to count contacts (over a tenth); write the dump with `dump_modify ID format float %.17g`, "
@@ -276,8 +309,17 @@ int cmd_measure(int argc, char** argv) {
                    file.c_str(), static_cast<long long>(m.n_bulk));
     std::printf("file                 %s\n", file.c_str());
     if (is_dump)
-      std::printf("precision            %d significant digits: %.2g d (%.2g of the mean overlap)\n",
-                  precision.significant_digits, precision.resolution, coarseness);
+      std::printf("precision            x %d, y %d, z %d significant digits (as the values round-trip): %.2g d "
+                  "(%.2g of the mean overlap)\n",
+                  precision.column_digits[0], precision.column_digits[1], precision.column_digits[2],
+                  precision.resolution, coarseness);
+    if (sidecar)
+      std::printf("parameters           from %s (job %s); bulk from %g d above the bed to %g d below the surface\n",
+                  sidecar->path.c_str(), sidecar->job_id.c_str(), p.bulk_bottom, p.bulk_top);
+    else
+      std::printf("parameters           the defaults and --set; bulk from %g d above the bed to %g d below the surface "
+                  "(a job's own come with `granstudy export JOB --out F`)\n",
+                  p.bulk_bottom, p.bulk_top);
     std::printf("grains               %zu mobile, %zu bed, box %g x %g\n", sim.state().n_mobile, sim.state().n_bed(),
                 sim.state().Lx, sim.state().Ly);
     print_packing(m);
@@ -288,8 +330,10 @@ int cmd_measure(int argc, char** argv) {
       j["measurements"] = measurements_to_json(m);
       if (is_dump)
         j["precision"] = {{"significant_digits", precision.significant_digits},
+                          {"column_digits", precision.column_digits},
                           {"resolution", precision.resolution},
                           {"over_mean_overlap", coarseness}};
+      if (sidecar) j["parameters_from"] = sidecar->path;
       common::write_atomically(json_out, j.dump(1) + "\n");
     }
     return 0;

@@ -20,6 +20,7 @@
 #include "common/files.hpp"
 #include "db/database.hpp"
 #include "db/store.hpp"
+#include "db/stored_values.hpp"
 #include "engine/lammps_io.hpp"
 #include "cli/sweep_board.hpp"
 #include "runner/runner.hpp"
@@ -270,8 +271,20 @@ int cmd_export(int argc, char** argv) {
     if (out_path.empty()) {
       std::fputs(os.str().c_str(), stdout);
     } else {
+      // Beside the file, what `measure` needs to measure it as the job was
+      // measured (its bulk margins among its parameters): OUT.granstudy.json.
+      nlohmann::json side;
+      side["granstudy_export"] = 1;
+      side["job_id"] = job;
+      db::Stmt params = d.prepare("SELECT params_json FROM jobs WHERE job_id = ?1");
+      params.bind(1, job);
+      params.step();
+      side["params"] = db::canonical_params(params.text(0), job);
+      const std::string side_path = out_path + ".granstudy.json";
+      common::write_atomically(side_path, side.dump(1) + "\n");
       common::write_atomically(out_path, os.str());
-      std::fprintf(stderr, "wrote %s (%zu grains of job %s)\n", out_path.c_str(), s.size(), job.c_str());
+      std::fprintf(stderr, "wrote %s (%zu grains of job %s) and %s (its parameters, which `measure` reads)\n",
+                   out_path.c_str(), s.size(), job.c_str(), side_path.c_str());
     }
     return 0;
   } catch (const std::exception& e) {

@@ -1,6 +1,7 @@
 #include "engine/lammps_io.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -231,19 +232,32 @@ GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_t
 }
 
 namespace {
-// The significant digits a number was written with ("12.3456" 6, "0.00120" 3,
-// "4" 1: %g drops trailing zeros, so the most over many numbers is the format's).
-int significant_digits(const std::string& t) {
-  int n = 0;
+// The significant digits of the shortest text that reads back to x
+// ("0.50702100000000005" is 0.507021: 6; 0.5: 1).
+int round_trip_digits(double x) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  int n = 0, trailing_zeros = 0;
   bool leading = true;
-  for (const char c : t) {
-    if (c == 'e' || c == 'E') break;
-    if (c < '0' || c > '9') continue;
-    if (leading && c == '0') continue;
+  for (const char* c = buf; c != r.ptr; ++c) {
+    if (*c == 'e' || *c == 'E') break;
+    if (*c < '0' || *c > '9') continue;
+    if (leading && *c == '0') continue;
     leading = false;
     ++n;
+    trailing_zeros = *c == '0' ? trailing_zeros + 1 : 0;
   }
-  return n;
+  return n - trailing_zeros;  // "1e+20"'s zeros of the exponent are not read; 100 is 1 digit
+}
+
+// A column's digits from its values' (DumpPrecision): the 1 % quantile plus
+// 2, at most the most any value has.
+int column_digits(std::vector<int>& digits) {
+  if (digits.empty()) return 0;
+  std::sort(digits.begin(), digits.end());
+  const int most = digits.back();
+  const int quantile = digits[digits.size() / 100];
+  return std::min(most, quantile + 2);
 }
 }  // namespace
 
@@ -311,8 +325,8 @@ GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_t
     atoms.clear();
     atoms.reserve(static_cast<std::size_t>(std::min<long long>(n, 1'000'000)));
     std::vector<std::string> f(cols.size());
-    // Position precision of this snapshot: the most digits written, the largest magnitudes.
-    int digits = 0;
+    // Position precision of this snapshot: each grain value's digits, the largest magnitudes.
+    std::vector<int> digits[3];
     double biggest[3] = {0, 0, 0};
     for (long long k = 0; k < n; ++k) {
       next("an atom line (fewer atoms than the header says)");
@@ -333,11 +347,10 @@ GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_t
       a.id = static_cast<long long>(id);
       a.type = static_cast<int>(type);
       a.x = {num(cx), num(cy), num(cz)};
-      {
-        const int cc[3] = {cx, cy, cz};
+      if (precision && a.type != bed_type) {
         const double xyz[3] = {a.x.x, a.x.y, a.x.z};
         for (int d = 0; d < 3; ++d) {
-          digits = std::max(digits, significant_digits(f[static_cast<std::size_t>(cc[d])]));
+          if (xyz[d] != 0.0) digits[d].push_back(round_trip_digits(xyz[d]));
           biggest[d] = std::max(biggest[d], std::fabs(xyz[d]));
         }
       }
@@ -360,12 +373,17 @@ GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_t
       fail(path, lineno, "atom id " + std::to_string(*dup) + " twice in one snapshot");
     if (precision) {
       // A value v written with P significant digits is known to 10^(floor(log10 |v|) + 1 - P).
-      precision->significant_digits = digits;
-      precision->resolution = 0.0;
+      *precision = DumpPrecision{};
       for (int d = 0; d < 3; ++d) {
-        if (!(biggest[d] > 0.0) || digits == 0) continue;
-        const double q = std::pow(10.0, std::floor(std::log10(biggest[d])) + 1.0 - digits);
-        precision->resolution = std::max(precision->resolution, scaled ? q * (hi[d] - lo[d]) : q);
+        const int p = column_digits(digits[d]);
+        precision->column_digits[d] = p;
+        if (biggest[d] > 0.0 && p > 0) {
+          const double q = std::pow(10.0, std::floor(std::log10(biggest[d])) + 1.0 - p);
+          precision->column_resolution[d] = scaled ? q * (hi[d] - lo[d]) : q;
+        }
+        precision->resolution = std::max(precision->resolution, precision->column_resolution[d]);
+        if (p > 0 && (precision->significant_digits == 0 || p < precision->significant_digits))
+          precision->significant_digits = p;
       }
     }
     any = true;  // and on to the next snapshot, if any: the last one counts

@@ -39,12 +39,22 @@ std::string lammps_data_text(const GrainState& s);
 GrainState read_lammps_dump(const std::string& path, int bed_type = 2);
 GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_type = 2);
 
-// How finely a dump wrote its positions (the last snapshot): the most
-// significant digits of any position, and the resulting resolution, in d, of
-// the coarsest coordinate (a %g dump of a 42 d pile: 6 digits, 1e-4 d).
+// How finely a dump wrote its positions (the last snapshot), per coordinate
+// column, from the grains' values (the bed's are left out: a lattice bed has
+// short coordinates by nature). A value's digits are those at which it round-
+// trips (the shortest text that reads back to the same double), so a %g dump
+// re-printed with %.17g still reads as 6 digits. A column's digits are the
+// 1 % quantile of its values' plus 2 (a uniform format writes two trailing
+// zeros, which %g drops, in ~1 % of its values), at most the most any value
+// has: a column written half at %g, half at %.17g reads as %g (or a digit
+// more: the 1 % quantile falls in the coarse half). Its resolution
+// is a unit of that last digit at the column's largest magnitude, in d (a %g
+// dump of a 42 d pile: 6 digits, 1e-4 d).
 struct DumpPrecision {
-  int significant_digits = 0;
-  double resolution = 0.0;
+  int column_digits[3] = {0, 0, 0};        // x, y, z
+  double column_resolution[3] = {0, 0, 0};  // d
+  int significant_digits = 0;               // the fewest of the three
+  double resolution = 0.0;                  // the coarsest of the three
 };
 GrainState read_lammps_dump(std::istream& in, const std::string& path, int bed_type, DumpPrecision* precision);
 GrainState read_lammps_dump(const std::string& path, int bed_type, DumpPrecision* precision);

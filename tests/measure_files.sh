@@ -30,20 +30,23 @@ awk 'BEGIN{a=0} /^ITEM: ATOMS/{print "ITEM: ATOMS radius vz z mass y type x id v
 # %.8g. %g resolves 1e-4 d here, over the mean overlap: refused, exit 2, one
 # line saying how to write the dump; --force measures it with a warning. %.8g
 # (1e-6 d) is measured with a warning and gives the exact z; %.17g no warning.
-reformat() {  # FORMAT OUT: x y z of every atom written with FORMAT
-  python3 - "$1" "$2" <<'PY'
+reformat() {  # FORMAT OUT [IN [COLUMNS [EVERY]]]: the coordinates COLUMNS (default x y z) of every EVERY-th atom of IN written with FORMAT
+  python3 - "$1" "$2" "${3:-final.dump}" "${4:-2,3,4}" "${5:-1}" <<'PY'
 import sys
-fmt, out_path = sys.argv[1], sys.argv[2]
-out, atoms = [], False
-for line in open("final.dump"):
+fmt, out_path, in_path = sys.argv[1], sys.argv[2], sys.argv[3]
+cols, every = [int(c) for c in sys.argv[4].split(",")], int(sys.argv[5])
+out, atoms, n = [], False, 0
+for line in open(in_path):
     if line.startswith("ITEM:"):
         atoms = line.startswith("ITEM: ATOMS")
         out.append(line)
         continue
     if atoms:
         t = line.split()
-        for k in (2, 3, 4):
-            t[k] = fmt % float(t[k])
+        if n % every == 0:
+            for k in cols:
+                t[k] = fmt % float(t[k])
+        n += 1
         line = " ".join(t) + "\n"
     out.append(line)
 open(out_path, "w").writelines(out)
@@ -56,23 +59,49 @@ set +e
 rc=$?
 set -e
 [[ $rc -eq 2 && $(wc -l < err.txt) -eq 1 ]] || fail "%g dump: exit $rc: $(cat err.txt)"
-grep -q "6 significant digits: resolution 0.0001 d.*too coarse to count contacts.*format float %.17g" err.txt ||
+grep -q "x 6, y 6, z 6 significant digits (as the values round-trip): resolution 0.0001 d.*too coarse to count contacts.*format float %.17g" err.txt ||
   fail "%g dump: $(cat err.txt)"
 "$GS" measure g6.dump --set bulk_bottom=1.5 --set bulk_top=1.5 --set mu=0.5 --force > out.txt 2> err.txt ||
   fail "%g dump with --force: exit $?"
-grep -q "warning: g6.dump: positions written to 6 significant digits.*measured anyway: --force" err.txt ||
+grep -q "warning: g6.dump: positions written to x 6, y 6, z 6 significant digits.*measured anyway: --force" err.txt ||
   fail "%g --force: no warning: $(cat err.txt)"
 "$GS" measure g8.dump --set bulk_bottom=1.5 --set bulk_top=1.5 --set mu=0.5 --json m8.json > out.txt 2> err.txt ||
   fail "%.8g dump: exit $?"
-grep -q "warning: g8.dump: positions written to 8 significant digits: resolution 1e-06 d" err.txt ||
+grep -q "warning: g8.dump: positions written to x 8, y 8, z 8 significant digits (as the values round-trip): resolution 1e-06 d" err.txt ||
   fail "%.8g dump: no precision warning: $(cat err.txt)"
 [[ $(got m8.json | cut -d' ' -f1) == $(got m1.json | cut -d' ' -f1) ]] || fail "%.8g dump: z $(got m8.json), exact $(got m1.json)"
 "$GS" measure final.dump --set bulk_bottom=1.5 --set bulk_top=1.5 --set mu=0.5 > out.txt 2> err.txt
 ! grep -q "significant digits" err.txt || fail "%.17g dump warned about its precision: $(cat err.txt)"
-grep -q "precision            17 significant digits" out.txt || fail "%.17g: $(cat out.txt)"
+grep -q "precision            x 17, y 17, z 17 significant digits" out.txt || fail "%.17g: $(cat out.txt)"
 # A small bulk is warned about, and the bulk used is printed.
 grep -q "warning: final.dump: the bulk holds 201 grains (fewer than 500)" err.txt || fail "no small-bulk warning: $(cat err.txt)"
 grep -q "bulk 1.500 .. .* d, 201 grains" out.txt || fail "the bulk used is not printed: $(cat out.txt)"
+# The digits are read from the values, column by column (item 6 of issue 53):
+# a %g dump re-printed with %.17g, the z column alone at %g, half the atoms
+# at %g are each as coarse as %g, and refused.
+reformat "%.17g" g6as17.dump g6.dump
+reformat "%g" zonly.dump final.dump 4
+reformat "%g" half.dump final.dump 2,3,4 2
+for f in g6as17:"x 6, y 6, z 6" zonly:"x 17, y 17, z 6" half:"x [67], y [67], z [67]"; do
+  name=${f%%:*} digits=${f#*:}
+  set +e
+  "$GS" measure "$name.dump" --set bulk_bottom=1.5 --set bulk_top=1.5 --set mu=0.5 > out.txt 2> err.txt
+  rc=$?
+  set -e
+  [[ $rc -eq 2 ]] && grep -q "$digits significant digits (as the values round-trip).*too coarse" err.txt ||
+    fail "$name.dump: exit $rc, $(cat err.txt)"
+done
+# An exported job carries its parameters beside the dump (FILE.granstudy.json):
+# measure with no --set uses its bulk margins, says so, and gives the job's z
+# and phi_f to the last digit; without the file it says it used the defaults.
+"$GS" measure final.dump --json m0.json > out.txt 2> err.txt
+[[ $(got m0.json) == "$want" ]] || fail "the exported dump alone measures $(got m0.json), the job $want"
+grep -q "parameters           from final.dump.granstudy.json (job $job); bulk from 1.5 d above the bed to 1.5 d below the surface" out.txt ||
+  fail "measure does not say where its parameters came from: $(cat out.txt)"
+cp final.dump bare.dump
+"$GS" measure bare.dump > out.txt 2> err.txt
+grep -q "parameters           the defaults and --set; bulk from 4 d above the bed to 4 d below the surface" out.txt ||
+  fail "measure of a bare dump: $(cat out.txt)"
 
 # Bad files: one line on stderr, exit 2.
 check_bad() {  # FILE PATTERN
