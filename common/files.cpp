@@ -35,6 +35,7 @@ std::string not_regular_file_kind(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
+  if (ec == std::errc::too_many_symbolic_link_levels) return "a symbolic link loop";
   if (ec || !fs::exists(st) || fs::is_regular_file(st)) return {};
   switch (st.type()) {
     case fs::file_type::directory: return "a directory";

@@ -24,7 +24,8 @@ std::string read_file(const std::string& path);
 
 // What `path` is when it exists and is not a regular file (after symlinks):
 // "a directory", "a FIFO", "a character device", "a block device", "a
-// socket", "not a regular file"; empty for a regular file or a missing path.
+// socket", "a symbolic link loop", "not a regular file"; empty for a regular
+// file or a missing path.
 std::string not_regular_file_kind(const std::string& path);
 
 // Throws FileError "<path> is a FIFO, not a regular file" unless `path` is a

@@ -145,7 +145,8 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
       for (std::size_t k = 0; k < table.size(); ++k)
         bind_json(ins, static_cast<int>(k + 4), params.at(std::string(table[k].name)));
       ins.run();
-      if (db.changes() == 1 && !ran_out.empty()) {
+      const bool known = db.changes() == 0;
+      if (!known && !ran_out.empty()) {
         const auto it = ran_out.find(without_budget(params));
         if (it != ran_out.end() && it->second.max_steps < j.params.max_steps) {
           carry.reset();
@@ -161,6 +162,7 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
       link.bind(1, study_id).bind(2, j.job_id).run();
       if (db.changes() == 1) {
         ++ch.joined;
+        ch.back += known;
         back.reset();
         back.bind(1, study_id).bind(2, j.job_id).run();
       }
@@ -202,7 +204,15 @@ MembershipChange membership_change(Database& db, const std::string& study, const
   ex.step();
   ch.existed = ex.int64(0) != 0;
   const std::set<std::string> now(job_ids.begin(), job_ids.end());
-  for (const auto& id : now) ch.joined += !linked.count(id);
+  Stmt known = db.prepare("SELECT count(*) FROM jobs WHERE job_id = ?1");
+  for (const auto& id : now) {
+    if (linked.count(id)) continue;
+    ++ch.joined;
+    known.reset();
+    known.bind(1, id);
+    known.step();
+    ch.back += known.int64(0) != 0;
+  }
   for (const auto& id : linked) ch.left += !now.count(id);
   return ch;
 }
@@ -212,7 +222,14 @@ std::size_t forget_study(Database& db, const std::string& study) {
   db.transaction([&] {
     Stmt id = db.prepare("SELECT study_id FROM studies WHERE name = ?1");
     id.bind(1, study);
-    if (!id.step()) throw DbError(db.path() + ": no study " + study + " (granstudy studies lists them)");
+    if (!id.step()) {
+      std::vector<std::string> names;
+      Stmt all = db.prepare("SELECT name FROM studies ORDER BY name");
+      while (all.step()) names.push_back(all.text(0));
+      const std::string near = closest_name(study, std::vector<std::string_view>(names.begin(), names.end()));
+      throw DbError(db.path() + ": no study " + study + (near.empty() ? "" : " (did you mean " + near + "?)") +
+                    " (granstudy studies lists them)");
+    }
     const std::int64_t sid = id.int64(0);
     Stmt count = db.prepare("SELECT count(*) FROM study_jobs WHERE study_id = ?1");
     count.bind(1, sid);

@@ -72,6 +72,7 @@ struct Finished {
 struct MembershipChange {
   bool existed = false;  // the study was in the database before
   std::size_t joined = 0, left = 0, continued = 0;
+  std::size_t back = 0;  // of `joined`, jobs the database held already (an edit undone): not new
 };
 std::int64_t register_study(Database& db, const StudyRecord& study, const std::vector<JobRecord>& jobs,
                             bool whole = true, MembershipChange* change = nullptr);

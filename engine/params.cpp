@@ -295,7 +295,6 @@ const std::vector<ParamInfo>& param_table() {
 
 bool is_param_key(std::string_view key) { return find_entry(key) != nullptr; }
 
-namespace {
 // Levenshtein distance, case-insensitive (keys are short: O(|a| |b|) is nothing).
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -313,7 +312,6 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   }
   return row[b.size()];
 }
-}  // namespace
 
 std::string closest_name(std::string_view word, const std::vector<std::string_view>& names) {
   std::string best;

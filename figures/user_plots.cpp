@@ -137,8 +137,32 @@ std::string choose(const std::string& what, const std::string& given, const std:
 
 }  // namespace
 
+// The study as the database holds it: a file of an older schema has no
+// study_results view, a name it does not hold is said with the nearest one.
+void require_study(db::Database& d, const StudyPlotOptions& opt) {
+  {
+    db::Stmt view = d.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'view' AND name = 'study_results'");
+    view.step();
+    if (view.int64(0) == 0) {
+      db::Stmt v = d.prepare("PRAGMA user_version");
+      v.step();
+      throw std::invalid_argument(opt.db_path + " was written by an older granstudy (schema " +
+                                  std::to_string(v.int64(0)) + ") and has no study_results view: `granstudy merge " +
+                                  opt.db_path + " --into NEW.db` writes an upgraded copy to plot from");
+    }
+  }
+  std::vector<std::string> names;
+  db::Stmt st = d.prepare("SELECT name FROM studies ORDER BY name");
+  while (st.step()) names.push_back(st.text(0));
+  if (std::find(names.begin(), names.end(), opt.study) != names.end()) return;
+  const std::string near = closest_name(opt.study, std::vector<std::string_view>(names.begin(), names.end()));
+  throw std::invalid_argument("no study " + opt.study + " in " + opt.db_path +
+                              (near.empty() ? "" : " (did you mean " + near + "?)") + " (granstudy studies lists them)");
+}
+
 int plot_study(const StudyPlotOptions& opt) {
   db::Database d(opt.db_path, db::OpenMode::read_only);
+  require_study(d, opt);
   if (const auto bad = db::leave_out_unreadable(d); !bad.empty())
     std::fprintf(opt.out, "%s left out: their results cannot be read:\n%s",
                  common::count_of(bad.size(), "done job").c_str(), db::describe(bad).c_str());

@@ -71,7 +71,9 @@ struct Index {
 };
 
 void read_one(const std::string& path, Data& data, Index& index) {
-  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(path + ": no such database file");
+  db::require_database_file(path);  // a directory, a FIFO, a link loop: said as such
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw std::runtime_error(path + ": no such database file");
   db::Database d(path, db::OpenMode::read_only);
   std::map<std::string, std::string> unreadable;
   for (const auto& u : db::unreadable_results(d)) unreadable[u.job_id] = u.why;

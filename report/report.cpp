@@ -1,4 +1,5 @@
 #include "report/report.hpp"
+#include "common/text.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -235,6 +236,15 @@ std::string html(const Data& d, const std::vector<Judged>& js, const std::vector
 
 int write_report(const ReportOptions& opt) {
   if (opt.db_paths.empty()) throw std::runtime_error("report needs at least one database (--db FILE)");
+  if (opt.out_dir.empty()) throw std::runtime_error("--out: an empty directory name (give the directory to write)");
+  // Every place the page goes is checked before anything is written.
+  const fs::path dir(opt.out_dir);
+  for (const fs::path& f : {dir, dir / "figures"})
+    if (std::error_code ec; fs::exists(f, ec) && !fs::is_directory(f, ec))
+      throw std::runtime_error(f.string() + " is a file, not a directory: the report cannot be written there");
+  for (const fs::path& f : {dir / "report.md", dir / "report.html"})
+    if (const std::string kind = common::not_regular_file_kind(f.string()); !kind.empty())
+      throw std::runtime_error(f.string() + " is " + kind + ": the report cannot be written there");
   const Data d = load(opt.db_paths);
   for (const auto& u : d.unreadable)
     std::fprintf(opt.out, "report: job %s of %s left out: %s\n", u.job_id.c_str(), u.source.c_str(), u.why.c_str());
@@ -259,9 +269,18 @@ int write_report(const ReportOptions& opt) {
                  js.back().outcome.statistic.c_str());
   }
   const auto figs = report_figures(d);
-  const fs::path dir(opt.out_dir);
   fs::create_directories(dir / "figures");
   for (const auto& f : figs) common::write_atomically((dir / "figures" / (f.name + ".svg")).string(), f.svg);
+  // An earlier report's figures that this one does not draw would be read as its own: they go.
+  std::size_t stale = 0;
+  for (const auto& e : fs::directory_iterator(dir / "figures")) {
+    const std::string name = e.path().stem().string();
+    const bool ours = std::any_of(figs.begin(), figs.end(), [&](const ReportFigure& f) { return f.name == name; });
+    if (e.path().extension() == ".svg" && e.is_regular_file() && !ours && fs::remove(e.path())) ++stale;
+  }
+  if (stale > 0)
+    std::fprintf(opt.out, "report: removed %s of an earlier report from %s\n",
+                 common::count_of(stale, "figure").c_str(), (dir / "figures").string().c_str());
   common::write_atomically((dir / "report.md").string(), markdown(d, js, figs));
   common::write_atomically((dir / "report.html").string(), html(d, js, figs));
   std::fprintf(opt.out, "report: %s, %s and %zu figures in %s\n", (dir / "report.md").string().c_str(),

@@ -331,7 +331,11 @@ std::string describe_change(const std::string& study, const db::MembershipChange
   std::string s = "study " + study + " changed since its last run: ";
   if (c.left > 0) s += common::count_of(c.left, "job") + " left it (kept in study_jobs_left; `granstudy gc` removes jobs of no study)";
   if (c.left > 0 && c.joined > 0) s += ", ";
-  if (c.joined > 0) s += std::to_string(c.joined) + " new";
+  if (c.joined > c.back) s += std::to_string(c.joined - c.back) + " new";
+  if (c.joined > c.back && c.back > 0) s += ", ";
+  if (c.back > 0)
+    s += common::count_of(c.back, "job") + " back in it (the database holds " + (c.back == 1 ? "it" : "them") +
+         " already, as " + (c.back == 1 ? "it" : "they") + " ended)";
   if (c.continued > 0)
     s += " (" + std::to_string(c.continued) + " of them " + (c.continued == 1 ? "continues" : "continue") +
          " an earlier job that ran out of steps, from its final state)";
@@ -437,8 +441,14 @@ int report_end(const Context& cx, const db::StateCounts& c, int sig, std::size_t
   std::fprintf(cx.opt.out, "study %s%s: %s: %zu done, ", cx.study.name.c_str(), shard_label(cx.opt).c_str(),
                common::count_of(jobs, "job").c_str(), c[JobState::done]);
   if (c[JobState::stalled] > 0) std::fprintf(cx.opt.out, "%zu stalled, ", c[JobState::stalled]);
-  std::fprintf(cx.opt.out, "%zu failed, %zu not finished", c[JobState::failed], jobs - c.ended());
+  // A job the database no longer holds (another process's forget and gc) is
+  // not "not finished": it is said apart.
+  const std::size_t gone = jobs > c.total() ? jobs - c.total() : 0;
+  std::fprintf(cx.opt.out, "%zu failed, %zu not finished", c[JobState::failed], c.total() - c.ended());
   if (c[JobState::running] > 0) std::fprintf(cx.opt.out, " (%zu running in another process)", c[JobState::running]);
+  if (gone > 0)
+    std::fprintf(cx.opt.out, ", %s removed from the database meanwhile (another process forgot the study and ran gc)",
+                 common::count_of(gone, "job").c_str());
   std::fprintf(cx.opt.out, "\n");
   if (jobs > cx.study.jobs.size())
     std::fprintf(cx.opt.out,

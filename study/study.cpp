@@ -92,8 +92,16 @@ Axes read_grid(const ordered& spec, const SimParams& base, const std::string& fi
     if (v.empty()) throw StudyError(file, "grid." + k, "[]", "empty grid axis: the study would have no jobs");
     std::vector<nlohmann::json> vals;
     SimParams probe = base;
-    for (std::size_t i = 0; i < v.size(); ++i)
-      vals.push_back(apply(probe, file, "grid." + k + "[" + std::to_string(i) + "]", k, v[i], base_dir));
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::string at = "grid." + k + "[" + std::to_string(i) + "]";
+      nlohmann::json value = apply(probe, file, at, k, v[i], base_dir);
+      // [1, 1, 1.0] would be the same jobs three times: refused, not collapsed.
+      for (std::size_t j = 0; j < vals.size(); ++j)
+        if (vals[j] == value)
+          throw StudyError(file, at, short_value(v[i]),
+                           "the same value as grid." + k + "[" + std::to_string(j) + "]: each value once, please");
+      vals.push_back(std::move(value));
+    }
     total *= vals.size();
     check_job_count(total, file, "grid");
     axes.emplace_back(k, std::move(vals));

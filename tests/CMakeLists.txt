@@ -97,6 +97,10 @@ add_test(NAME report.help COMMAND ${GS} report --help)
 add_test(NAME report.hostile_values
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_values.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/hostile_values ${PROJECT_SOURCE_DIR})
 set_tests_properties(report.hostile_values PROPERTIES TIMEOUT 300)
+# Messages that said the wrong thing, each as a user meets it (issue 53, item 10).
+add_test(NAME cli.messages_say_what_is
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/messages.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/messages ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.messages_say_what_is PROPERTIES TIMEOUT 300)
 # No shell runs on a path, a job id or a study name (issue 53, item 1).
 add_test(NAME cli.hostile_names_run_no_shell
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_names.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/hostile_names ${PROJECT_SOURCE_DIR})
