@@ -1,7 +1,9 @@
 # granstudy::report — `granstudy report`: the paper's claims judged from the databases.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Boost.Math (header-only, Debian libboost-math-dev): the distributions of report/stats.cpp.
+find_package(Boost 1.74 REQUIRED)
 add_library(granstudy_report data.cpp stats.cpp analysis.cpp claims.cpp plots.cpp svg.cpp report.cpp)
 add_library(granstudy::report ALIAS granstudy_report)
 target_include_directories(granstudy_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(granstudy_report PUBLIC granstudy::engine granstudy::common granstudy::db granstudy::figures
-  Eigen3::Eigen PRIVATE granstudy::warnings)
+  Eigen3::Eigen PRIVATE Boost::headers granstudy::warnings)

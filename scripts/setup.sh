@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(g++ cmake make git libtbb-dev libeigen3-dev libsqlite3-dev sqlite3 nlohmann-json3-dev libgtest-dev
+packages=(g++ cmake make git libtbb-dev libeigen3-dev libsqlite3-dev sqlite3 nlohmann-json3-dev libgtest-dev libboost-math-dev
           gnuplot-nox fonts-dejavu-core python3
           slurmctld slurmd slurm-client)  # Slurm: the test suite starts a one-node cluster (tests/slurm_array.sh)
 if [[ "${1:-}" == "--with-lammps" ]]; then packages+=(lammps); fi

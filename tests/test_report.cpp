@@ -24,6 +24,71 @@ TEST(ReportStats, ChiSquareSurvivalMatchesTables) {
   EXPECT_THROW(chi2_survival(1.0, 0), std::invalid_argument);
 }
 
+// Student's t and chi-square quantiles against printed tables (Abramowitz &
+// Stegun 26.10 and 26.8; NIST/SEMATECH e-Handbook 1.3.6.7.2), fractional
+// degrees of freedom between their neighbours.
+TEST(ReportStats, QuantilesMatchTables) {
+  const std::pair<double, double> t975[] = {{1, 12.706205}, {2, 4.302653}, {3, 3.182446}, {4, 2.776445},
+                                            {5, 2.570582}, {10, 2.228139}, {30, 2.042272}, {120, 1.979930}};
+  for (const auto& [dof, t] : t975) EXPECT_NEAR(t_quantile(0.975, dof), t, 2e-6) << dof;
+  EXPECT_NEAR(t_quantile(0.95, 3), 2.353363, 2e-6);   // the 90 % interval of TOST at 4 seeds
+  EXPECT_NEAR(t_quantile(0.975, INFINITY), 1.959964, 2e-6);
+  EXPECT_GT(t_quantile(0.975, 2.5), t_quantile(0.975, 3));
+  EXPECT_LT(t_quantile(0.975, 2.5), t_quantile(0.975, 2));
+  EXPECT_NEAR(t_two_sided_p(2.776445, 4), 0.05, 1e-6);
+  EXPECT_NEAR(t_two_sided_p(-12.706205, 1), 0.05, 1e-6);
+  EXPECT_NEAR(chi2_quantile(0.95, 44), 60.480887, 1e-5);
+  EXPECT_NEAR(chi2_quantile(0.95, 1), 3.841459, 1e-6);
+  EXPECT_TRUE(std::isnan(t_quantile(0.975, 0)));
+}
+
+// Seed samples and the differences of the policy, by hand.
+TEST(ReportStats, SeedSamplesWelchPairedAndAgainstAValue) {
+  const SeedSample a = seed_sample({4.80, 4.84, 4.82, 4.86});
+  EXPECT_EQ(a.n, 4);
+  EXPECT_NEAR(a.mean, 4.83, 1e-12);
+  EXPECT_NEAR(a.sd, std::sqrt(0.002 / 3), 1e-12);
+  EXPECT_NEAR(a.se, a.sd / 2, 1e-12);
+  EXPECT_TRUE(std::isnan(seed_sample({1.0}).se));
+  // Welch: unequal variances and sizes; Satterthwaite's dof by the formula.
+  const SeedSample b = seed_sample({4.70, 4.90, 4.60, 5.00, 4.75, 4.85});
+  const Estimate w = welch_difference(a, b);
+  const double va = a.se * a.se, vb = b.se * b.se;
+  EXPECT_NEAR(w.value, a.mean - b.mean, 1e-12);
+  EXPECT_NEAR(w.se, std::sqrt(va + vb), 1e-12);
+  EXPECT_NEAR(w.dof, (va + vb) * (va + vb) / (va * va / 3 + vb * vb / 5), 1e-9);
+  EXPECT_GT(w.dof, 3.0);
+  EXPECT_LT(w.dof, 8.0);
+  // Paired: the scatter common to both sides cancels.
+  const Estimate p = paired_difference({4.80, 4.84, 4.82, 4.86}, {4.75, 4.80, 4.76, 4.82});
+  EXPECT_NEAR(p.value, 0.0475, 1e-12);
+  EXPECT_EQ(p.dof, 3);
+  EXPECT_LT(p.se, w.se);
+  EXPECT_THROW(paired_difference({1, 2}, {1}), std::invalid_argument);
+  // Against a value with its own error: Satterthwaite with the value exact.
+  const Estimate v = against_value(a, 4.80, 0.01);
+  EXPECT_NEAR(v.value, 0.03, 1e-12);
+  EXPECT_NEAR(v.se, std::sqrt(va + 1e-4), 1e-12);
+  EXPECT_NEAR(v.dof, (va + 1e-4) * (va + 1e-4) / (va * va / 3), 1e-6);
+  const Interval i = t_interval({1.0, 0.1, 4}, 0.95);
+  EXPECT_NEAR(i.lo, 1.0 - 0.2776445, 1e-6);
+  EXPECT_NEAR(i.hi, 1.0 + 0.2776445, 1e-6);
+}
+
+// TOST: equivalent only when the 90 % interval is inside the tolerance,
+// different only when the 95 % interval is wholly outside it.
+TEST(ReportStats, EquivalenceTestDecidesOnlyWhatTheIntervalsDecide) {
+  EXPECT_EQ(equivalence_test({0.001, 0.002, 3}, 0.01), Equivalence::equivalent);
+  EXPECT_EQ(equivalence_test({0.001, 0.004, 3}, 0.01), Equivalence::undecided);   // 90 %: ±0.0094 + 0.001
+  EXPECT_EQ(equivalence_test({0.05, 0.004, 3}, 0.01), Equivalence::different);    // 95 %: 0.037 .. 0.063
+  EXPECT_EQ(equivalence_test({-0.05, 0.004, 3}, 0.01), Equivalence::different);
+  EXPECT_EQ(equivalence_test({0.02, 0.004, 3}, 0.01), Equivalence::undecided);    // 95 % reaches 0.0073
+  // One degree of freedom (two seeds): an interval this wide decides nothing.
+  EXPECT_EQ(equivalence_test({0.0, 0.003, 1}, 0.01), Equivalence::undecided);
+  EXPECT_EQ(equivalence_test({0.0, NAN, 3}, 0.01), Equivalence::undecided);
+  EXPECT_EQ(equivalence_test({0.0, 0.001, 3}, 0), Equivalence::undecided);
+}
+
 TEST(ReportStats, NormalAndDifferences) {
   EXPECT_NEAR(normal_two_sided_p(1.959964), 0.05, 1e-6);
   EXPECT_NEAR(normal_two_sided_p(-1.959964), 0.05, 1e-6);
