@@ -152,6 +152,13 @@ std::string scale_of(const std::vector<const Job*>& jobs) {
       o += " in " + std::to_string(stalled_of.size()) + " points";
     }
   }
+  std::size_t not_counted = 0;
+  std::set<std::string> seen;
+  for (const Job* j : jobs)
+    if (seen.insert(without_seed(j->params).dump()).second) not_counted += j->seeds_not_counted.size();
+  if (not_counted > 0)
+    o += "; " + std::to_string(not_counted) + (not_counted == 1 ? " further seed" : " further seeds") +
+         " done, beyond the plan: shown in the figures, not counted";
   return o + "; the paper: N = 20,000 in 20 d × 20 d, ~50 d";
 }
 

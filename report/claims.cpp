@@ -31,12 +31,6 @@ std::string pm(double v, double e, int digits) {
   return (negative ? "−" : "") + text;
 }
 
-std::string sig(double s) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.1fσ", std::abs(s));
-  return (s < 0 ? "−" : "") + std::string(b);
-}
-
 Outcome not_run(const std::string& what) {
   Outcome o;
   o.verdict = Verdict::not_run;
@@ -46,7 +40,34 @@ Outcome not_run(const std::string& what) {
 
 Verdict by(bool ok) { return ok ? Verdict::reproduced : Verdict::not_reproduced; }
 
-// z = a value within 2σ of the paper's, the errors combined.
+// --- the policy (docs/reproduction.md "How a claim is judged") -------------
+
+// A number with `digits` decimals and a real minus sign.
+std::string num(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, std::abs(v));
+  const bool negative = v < 0 && std::string(b).find_first_not_of("0.") != std::string::npos;
+  return (negative ? "−" : "") + std::string(b);
+}
+
+std::string dof_text(double dof) {
+  if (std::isinf(dof)) return "ν = ∞";
+  char b[32];
+  std::snprintf(b, sizeof b, "ν = %.3g", dof);
+  return b;
+}
+
+std::string interval_text(const Interval& i, int digits) {
+  std::string s = "[";  // (built by appends: GCC 12 warns falsely on "literal" + string here)
+  s += num(i.lo, digits);
+  s += ", ";
+  s += num(i.hi, digits);
+  s += "]";
+  return s;
+}
+
+// Rule a, a value against the paper's: reproduced when the two-sided 95 %
+// t-interval of ours − paper (the paper's error taken as exact) holds 0.
 Outcome agree(const Point& p, double paper, double paper_err, int digits, const std::string& what) {
   if (p.seeds() == 0) return not_run(what);
   Outcome o;
@@ -57,19 +78,55 @@ Outcome agree(const Point& p, double paper, double paper_err, int digits, const 
     o.note = "one seed: no error yet";
     return o;
   }
-  const double s = sigmas_apart(p.mean, p.stderr_, paper, paper_err);
-  o.statistic = sig(s);
-  o.verdict = by(std::abs(s) <= 2);
+  const Estimate e = against_value(seed_sample(p.values), paper, paper_err);
+  const Interval i = t_interval(e, 0.95);
+  o.statistic = "ours − paper: 95 % t-interval " + interval_text(i, digits + 1) + " (" + dof_text(e.dof) + ")";
+  o.verdict = by(i.lo <= 0 && 0 <= i.hi);
   return o;
 }
 
-// A difference of two points against 0 (within 2σ: `zero`) or above it (by 2σ: `positive`).
-Outcome difference(const Point& a, const Point& b, bool zero, int digits, const std::string& what,
+// Two points that differ in one parameter but the seed are paired by seed
+// (the same seed: the same start and bed, velocities from their own stream).
+bool paired_by_seed(const Point& a, const Point& b) {
+  if (a.jobs.size() != b.jobs.size() || a.jobs.empty()) return false;
+  for (std::size_t k = 0; k < a.jobs.size(); ++k)
+    if (a.jobs[k]->seed() != b.jobs[k]->seed()) return false;
+  int keys = 0;
+  for (auto it = a.jobs.front()->params.begin(); it != a.jobs.front()->params.end(); ++it)
+    if (it.key() != "seed" && b.jobs.front()->params.value(it.key(), json()) != it.value()) ++keys;
+  return keys == 1;
+}
+
+// a − b: paired where the protocol pairs them (rule a), else Welch's.
+Estimate difference_of(const Point& a, const Point& b, bool& paired) {
+  paired = paired_by_seed(a, b);
+  return paired ? paired_difference(a.values, b.values) : welch_difference(seed_sample(a.values), seed_sample(b.values));
+}
+
+// Rule c: an equality judged by TOST against ±tolerance.
+Verdict by_equivalence(const Estimate& e, double tolerance) {
+  switch (equivalence_test(e, tolerance)) {
+    case Equivalence::equivalent: return Verdict::reproduced;
+    case Equivalence::different: return Verdict::not_reproduced;
+    case Equivalence::undecided: return Verdict::open;
+  }
+  return Verdict::open;
+}
+
+std::string equivalence_text(const Estimate& e, double tolerance, int digits) {
+  return "90 % t-interval " + interval_text(t_interval(e, 0.90), digits) + " against ±" + num(tolerance, digits) +
+         " (95 %: " + interval_text(t_interval(e, 0.95), digits) + ", " + dof_text(e.dof) + ")";
+}
+
+// A difference of two points: equal within ±tolerance (TOST, `tolerance` > 0),
+// or a − b above 0 (the 95 % interval's lower end above 0, `tolerance` = 0).
+Outcome difference(const Point& a, const Point& b, double tolerance, int digits, const std::string& what,
                    const std::string& label) {
   if (a.seeds() == 0 || b.seeds() == 0) return not_run(what);
   Outcome o;
-  const double d = a.mean - b.mean, e = std::hypot(a.stderr_, b.stderr_);
-  o.ours = label + " = " + pm(d, e, digits);
+  bool paired = false;
+  const Estimate e = difference_of(a, b, paired);
+  o.ours = label + " = " + pm(e.value, e.se, digits);
   std::vector<const Job*> all = a.jobs;
   all.insert(all.end(), b.jobs.begin(), b.jobs.end());
   o.scale = scale_of(all);
@@ -78,10 +135,20 @@ Outcome difference(const Point& a, const Point& b, bool zero, int digits, const 
     o.note = "one seed at a point: no error yet";
     return o;
   }
-  o.statistic = sig(d / e);
-  o.verdict = by(zero ? std::abs(d / e) <= 2 : d / e >= 2);
+  const std::string how = paired ? "paired by seed" : "Welch";
+  if (tolerance > 0) {
+    o.statistic = equivalence_text(e, tolerance, digits + 1) + ", " + how;
+    o.verdict = by_equivalence(e, tolerance);
+  } else {
+    const Interval i = t_interval(e, 0.95);
+    o.statistic = "95 % t-interval " + interval_text(i, digits + 1) + " (" + dof_text(e.dof) + ", " + how + ")";
+    o.verdict = by(i.lo > 0);
+  }
   return o;
 }
+
+// A fitted quantity (its error from the fit's covariance): normal, ν = ∞.
+Estimate from_fit(double value, double err) { return {value, err, INFINITY}; }
 
 json fig2_scene(double mu, double eps) { return scene({{"mu", mu}, {"eps", eps}, {"kn", 2e5}, {"ke_stop", 1e-8}}); }
 
@@ -94,10 +161,15 @@ Outcome z_frictionless(const Data& d, double eps) {
   return agree(z_at(d, fig2_scene(0, eps)), 6.144, 0.002, 3, "fig2, mu = 0");
 }
 
+// "Saturates for μ ≳ 1": z(10) and z(1) equal within what figures 2 and 3
+// resolve (kSaturationTolerance).
+constexpr double kSaturationTolerance[2] = {0.02, 0.001};  // z, φᶠ
+
 Outcome saturation(const Data& d, double eps, bool phi) {
   const auto q = phi ? phi_final : coordination_number;
   const Point a = point_of(select(d, fig2_scene(10, eps)), q), b = point_of(select(d, fig2_scene(1, eps)), q);
-  return difference(a, b, true, phi ? 4 : 3, "fig2, mu = 1 and 10", phi ? "φ(10) − φ(1)" : "z(10) − z(1)");
+  return difference(a, b, kSaturationTolerance[phi ? 1 : 0], phi ? 4 : 3, "fig2, mu = 1 and 10",
+                    phi ? "φ(10) − φ(1)" : "z(10) − z(1)");
 }
 
 // --- figure 4 --------------------------------------------------------------
@@ -123,7 +195,7 @@ Outcome two_contacts(const Data& d) {
 Outcome fewer_high_z(const Data& d) {
   const Point a = point_of(select(d, fig2_scene(0, 0.88)), share_z_at_least_8);
   const Point b = point_of(select(d, fig2_scene(1, 0.88)), share_z_at_least_8);
-  return difference(a, b, false, 4, "fig2, mu = 0 and 1", "P(z ≥ 8) at μ = 0 − at μ = 1");
+  return difference(a, b, 0, 4, "fig2, mu = 0 and 1", "P(z ≥ 8) at μ = 0 − at μ = 1");
 }
 
 Outcome shape_kept(const Data& d) {
@@ -137,8 +209,11 @@ Outcome shape_kept(const Data& d) {
   std::vector<const Job*> all = a.jobs;
   all.insert(all.end(), b.jobs.begin(), b.jobs.end());
   o.scale = scale_of(all);
-  o.statistic = "|ratio − 1| = " + fmt3(std::abs(r - 1));
-  o.verdict = by(std::abs(r - 1) <= 0.1);
+  // Equal widths within 10 % (TOST), the ratio's error by propagation on the fewer seeds' dof.
+  const Estimate e{r - 1, r * std::hypot(a.stderr_ / a.mean, b.stderr_ / b.mean),
+                   std::min(a.seeds(), b.seeds()) - 1.0};
+  o.statistic = "ratio − 1: " + equivalence_text(e, 0.1, 3);
+  o.verdict = by_equivalence(e, 0.1);
   return o;
 }
 
@@ -172,7 +247,7 @@ Outcome split_peak(const Data& d) {
 Outcome peaks_weaken(const Data& d) {
   const Point a = point_of(select(d, fig2_scene(0, 0.88)), g_at_root3_peak);
   const Point b = point_of(select(d, fig2_scene(10, 0.88)), g_at_root3_peak);
-  return difference(a, b, false, 3, "fig2, mu = 0 and 10", "g(√3 d) at μ = 0 − at μ = 10");
+  return difference(a, b, 0, 3, "fig2, mu = 0 and 10", "g(√3 d) at μ = 0 − at μ = 10");
 }
 
 // --- figure 6 --------------------------------------------------------------
@@ -253,14 +328,16 @@ Outcome isostatic_limit(const Data& d) {
     o.note = "the exponent is not bounded by the points";
     return o;
   }
-  const double s = (a->z_inf - 6.0) / a->z_inf_err;
-  o.statistic = sig(s);
-  o.verdict = by(std::abs(s) <= 2);
+  // "z = 6": equal within the paper's stated error of z_∞ (TOST, the fit's error).
+  const Estimate e = from_fit(a->z_inf - 6.0, a->z_inf_err);
+  o.statistic = "z_∞ − 6: " + equivalence_text(e, 0.02, 3);
+  o.verdict = by_equivalence(e, 0.02);
   const auto per = hard_sphere_approach(d, 0.0, 0.88, false);
-  if (per && per->constrained)
+  if (per && per->constrained) {
+    const Estimate ep = from_fit(per->z_inf - 6.0, per->z_inf_err);
     o.sensitivity.push_back("per-point seed weights: z_∞ = " + pm(per->z_inf, per->z_inf_err, 3) + ", " +
-                            sig((per->z_inf - 6.0) / per->z_inf_err) + ": " +
-                            to_string(by(std::abs((per->z_inf - 6.0) / per->z_inf_err) <= 2)));
+                            equivalence_text(ep, 0.02, 3) + ": " + to_string(by_equivalence(ep, 0.02)));
+  }
   return o;
 }
 
@@ -281,8 +358,10 @@ Outcome exponent_identity(const Data& d) {
     o.note = "the exponent is not bounded, or one seed";
     return o;
   }
-  o.statistic = sig(v / e);
-  o.verdict = by(std::abs(v / e) <= 2);
+  // An identity: 0 within the paper's error of α (TOST; the seeds' dof of α).
+  const Estimate est{v, e, g.seeds() - 1.0};
+  o.statistic = equivalence_text(est, 0.03, 3);
+  o.verdict = by_equivalence(est, 0.03);
   return o;
 }
 
@@ -297,9 +376,9 @@ Outcome hyperstatic(const Data& d, double mu, double eps) {
     o.note = "the exponent is not bounded by the points (k_n to " + fmt_e(a->k_max) + "): no z_∞ yet";
     return o;
   }
-  const double s = (a->z_inf - 4.0) / a->z_inf_err;
-  o.statistic = "z_∞ − 4 = " + sig(s);
-  o.verdict = by(s >= 2);
+  const Interval i = t_interval(from_fit(a->z_inf - 4.0, a->z_inf_err), 0.95);
+  o.statistic = "z_∞ − 4: 95 % interval " + interval_text(i, 3) + " (the fit's error)";
+  o.verdict = by(i.lo > 0);
   return o;
 }
 
@@ -351,14 +430,15 @@ Outcome slower_than_frictionless(const Data& d) {
     o.note = "an exponent not bounded";
     return o;
   }
-  o.statistic = sig(v / e);
-  o.verdict = by(v / e >= 2);
+  const Interval i = t_interval(from_fit(v, e), 0.95);
+  o.statistic = "95 % interval " + interval_text(i, 3) + " (the fits' errors)";
+  o.verdict = by(i.lo > 0);
   return o;
 }
 
 Outcome limits_vary(const Data& d) {
   // At the stiffest k_n where all four sets have two seeds: z in the order of
-  // the caption, each step down by 2σ.
+  // the caption, each step down: the lower end of its 95 % t-interval above 0.
   std::vector<std::map<double, Point>> sets;
   for (const auto& [mu, eps] : kFrictionalSets)
     sets.push_back(points_by(select(d, scene({{"mu", mu}, {"eps", eps}})), "kn", coordination_number));
@@ -372,20 +452,25 @@ Outcome limits_vary(const Data& d) {
   Outcome o;
   std::vector<const Job*> all;
   double least = std::numeric_limits<double>::infinity();
-  std::string text;
+  std::string text, least_text;
   for (std::size_t i = 0; i < sets.size(); ++i) {
     const Point& p = sets[i].at(k);
     all.insert(all.end(), p.jobs.begin(), p.jobs.end());
     text += (i ? ", " : "") + pm(p.mean, p.stderr_, 3);
     if (i > 0) {
-      const Point& q = sets[i - 1].at(k);
-      least = std::min(least, (q.mean - p.mean) / std::hypot(p.stderr_, q.stderr_));
+      bool paired = false;
+      const Estimate e = difference_of(sets[i - 1].at(k), p, paired);
+      const Interval iv = t_interval(e, 0.95);
+      if (iv.lo < least) {
+        least = iv.lo;
+        least_text = interval_text(iv, 3) + " (" + dof_text(e.dof) + (paired ? ", paired" : ", Welch") + ")";
+      }
     }
   }
   o.ours = "z at k_n = " + fmt_e(k) + ": " + text;
   o.scale = scale_of(all);
-  o.statistic = "smallest step " + sig(least);
-  o.verdict = by(least >= 2);
+  o.statistic = "the step with the lowest 95 % t-interval: " + least_text;
+  o.verdict = by(least > 0);
   o.note = "a proxy at finite k_n until every set's z_∞ is bounded";
   return o;
 }
@@ -410,13 +495,14 @@ Outcome few_sliding(const Data& d) {
     all.insert(all.end(), jobs.begin(), jobs.end());
     const Point p = point_of(jobs, [](const Job& j) { return 100 * j.sliding_fraction; });
     text += (text.empty() ? "" : ", ") + pm(p.mean, p.stderr_, 2) + " % (μ = " + fmt_g(mu) + ")";
-    worst = std::max(worst, p.mean + 2 * (std::isfinite(p.stderr_) ? p.stderr_ : 0));
+    const SeedSample s = seed_sample(p.values);
+    worst = std::max(worst, t_interval({s.mean, s.se, s.dof()}, 0.95).hi);
   }
   if (all.empty()) return not_run("fig2, mu > 0");
   o.ours = text;
   o.scale = scale_of(all);
-  o.statistic = "largest mean + 2 SE: " + fmt3(worst) + " %";
-  o.verdict = by(worst < 1.0);
+  o.statistic = "largest upper end of a 95 % t-interval: " + fmt3(worst) + " %";
+  o.verdict = std::isfinite(worst) ? by(worst < 1.0) : Verdict::open;
   return o;
 }
 
@@ -496,7 +582,7 @@ Outcome fig9_fit_with_sensitivity(const Data& d) {
 Outcome dilute_denser(const Data& d) {
   const auto pts = points_by(select(d, fig9_scene()), "phi_i", phi_final);
   if (pts.size() < 2) return not_run("fig9_tall");
-  return difference(pts.begin()->second, pts.rbegin()->second, false, 4, "fig9_tall",
+  return difference(pts.begin()->second, pts.rbegin()->second, 0, 4, "fig9_tall",
                     "φᶠ(φⁱ = " + fmt_g(pts.begin()->first) + ") − φᶠ(φⁱ = " + fmt_g(pts.rbegin()->first) + ")");
 }
 
@@ -507,25 +593,29 @@ Outcome extrapolated_not_isostatic(const Data& d) {
   o.ours = "z(φⁱ = φᶠ = " + fmt3(e->phi) + ") = " + pm(e->z, e->z_err, 3) + " (a line through z(φⁱ), " +
            std::to_string(e->points) + " points)";
   o.scale = e->scale;
-  const double s = (e->z - 4.0) / e->z_err;
-  o.statistic = "z − 4 = " + sig(s);
-  o.verdict = by(s >= 2);
+  const Interval i = t_interval(from_fit(e->z - 4.0, e->z_err), 0.95);
+  o.statistic = "z − 4: 95 % interval " + interval_text(i, 3) + " (the line's error)";
+  o.verdict = by(i.lo > 0);
   o.note = "extrapolated from φⁱ ≤ " + fmt_g(e->phi_i_max) + "; the error is the line's alone (φᶠ's is smaller)";
   const auto dense = z_extrapolated_to_phi_f(d, true);
-  if (dense)
-    o.sensitivity.push_back("a line through the densest half of the starts: " + pm(dense->z, dense->z_err, 3) + ", " +
-                            sig((dense->z - 4) / dense->z_err) + ": " + to_string(by((dense->z - 4) / dense->z_err >= 2)));
+  if (dense) {
+    const Interval di = t_interval(from_fit(dense->z - 4.0, dense->z_err), 0.95);
+    o.sensitivity.push_back("a line through the densest half of the starts: " + pm(dense->z, dense->z_err, 3) +
+                            ", z − 4: 95 % interval " + interval_text(di, 3) + ": " + to_string(by(di.lo > 0)));
+  }
   return o;
 }
 
 // --- the preparation: initial KE and Hertz ---------------------------------
 
 Outcome same_packing(const Data& d, const json& change, const std::string& what) {
+  // "Identical within sample-to-sample fluctuations": each paired difference
+  // (the same seed: the same start and bed) equal to 0 within twice the seed
+  // standard deviation of the piles at rest (TOST), for z and φᶠ at μ = 0 and 0.5.
   Outcome o;
   std::vector<const Job*> all;
-  double worst = 0;
-  std::string text;
-  bool any = false, open = false;
+  std::string text, tests;
+  bool any = false, open = false, different = false;
   for (double mu : {0.0, 0.5}) {
     json w = fig2_scene(mu, 0.88);
     for (const auto& [k, v] : change.items()) w[k] = v;
@@ -536,23 +626,24 @@ Outcome same_packing(const Data& d, const json& change, const std::string& what)
     for (bool phi : {false, true}) {
       const auto q = phi ? phi_final : coordination_number;
       const Point a = point_of(jobs, q), b = point_of(base, q);
-      const double diff = a.mean - b.mean, e = std::hypot(a.stderr_, b.stderr_);
-      text += (text.empty() ? "" : "; ") + std::string(phi ? "Δφ" : "Δz") + "(μ = " + fmt_g(mu) + ") = " +
-              pm(diff, e, phi ? 4 : 3);
-      if (a.seeds() < 2 || b.seeds() < 2) open = true;
-      else worst = std::max(worst, std::abs(diff / e));
+      const int digits = phi ? 4 : 3;
+      bool paired = false;
+      const Estimate e = difference_of(a, b, paired);
+      const double tolerance = 2 * seed_sample(b.values).sd;
+      const std::string name = std::string(phi ? "Δφ" : "Δz") + "(μ = " + fmt_g(mu) + ")";
+      text += (text.empty() ? "" : "; ") + name + " = " + pm(e.value, e.se, digits);
+      const Verdict v = by_equivalence(e, tolerance);
+      tests += (tests.empty() ? "" : "; ") + name + ": " + equivalence_text(e, tolerance, digits + 1) +
+               (paired ? ", paired" : ", Welch") + " → " + to_string(v);
+      open = open || v == Verdict::open;
+      different = different || v == Verdict::not_reproduced;
     }
   }
   if (!any) return not_run(what);
   o.ours = text;
   o.scale = scale_of(all);
-  if (open) {
-    o.verdict = Verdict::open;
-    o.note = "one seed at a point";
-    return o;
-  }
-  o.statistic = "largest |Δ| " + sig(worst);
-  o.verdict = by(worst <= 2);
+  o.statistic = tests;
+  o.verdict = different ? Verdict::not_reproduced : open ? Verdict::open : Verdict::reproduced;
   return o;
 }
 
@@ -566,14 +657,19 @@ Outcome hertz_conclusion(const Data& d) {
   }
   const Point a = z_at(d, w0), b = z_at(d, w5);
   if (a.seeds() == 0 || b.seeds() == 0) return not_run("preparation, contact = hertz");
-  Outcome o = difference(a, b, false, 3, "preparation", "Hertz: z(μ = 0) − z(μ = 0.5)");
+  Outcome o = difference(a, b, 0, 3, "preparation", "Hertz: z(μ = 0) − z(μ = 0.5)");
   o.ours += "; z(μ = 0.5) = " + pm(b.mean, b.stderr_, 3);
-  if (o.verdict == Verdict::reproduced && !((b.mean - 4) / b.stderr_ >= 2)) o.verdict = Verdict::not_reproduced;
+  if (b.seeds() >= 2) {
+    const SeedSample s = seed_sample(b.values);
+    const Interval i = t_interval({s.mean - 4.0, s.se, s.dof()}, 0.95);
+    o.statistic += "; z(μ = 0.5) − 4: 95 % t-interval " + interval_text(i, 3);
+    if (o.verdict == Verdict::reproduced && !(i.lo > 0)) o.verdict = Verdict::not_reproduced;
+  }
   return o;
 }
 
 std::vector<Claim> make_claims() {
-  const std::string two_sigma = "reproduced when ours is within 2σ of the paper's (errors combined)";
+  const std::string two_sigma = "reproduced when the 95 % t-interval of ours − paper holds 0 (the paper's error taken as exact)";
   std::vector<Claim> c;
   c.push_back({"fig2-z-frictionless-088", "fig 2", "z = 6.144 ± 0.002 for frictionless packings, for both ε", "6.144 ± 0.002",
                "fig2", "z at μ = 0, ε = 0.88, k_n = 2·10⁵: " + two_sigma,
@@ -584,11 +680,13 @@ std::vector<Claim> make_claims() {
                "4.90 ± 0.005 (its digits)", "fig2", "z at μ = 0.5, ε = 0.88: " + two_sigma,
                [](const Data& d) { return agree(z_at(d, fig2_scene(0.5, 0.88)), 4.90, 0.005, 3, "fig2, mu = 0.5"); }});
   c.push_back({"fig2-saturation-088", "fig 2", "z saturates for μ ≳ 1", "z(10) − z(1) = 0", "fig2",
-               "proxy z(μ = 10) − z(μ = 1) at ε = 0.88: reproduced when within 2σ of 0",
+               "proxy z(μ = 10) − z(μ = 1) at ε = 0.88, paired by seed: equal within ±0.02 (TOST; what fig 2 resolves), 8 seeds a point",
                [](const Data& d) { return saturation(d, 0.88, false); }});
+  c.back().planned_seeds = 8;
   c.push_back({"fig2-saturation-026", "fig 2", "z saturates for μ ≳ 1 (the ε = 0.26 curve)", "z(10) − z(1) = 0",
-               "fig2, fig2_saturation", "the same at ε = 0.26, every seed of both studies",
+               "fig2, fig2_saturation", "the same at ε = 0.26, 8 seeds a point",
                [](const Data& d) { return saturation(d, 0.26, false); }});
+  c.back().planned_seeds = 8;
   c.push_back({"fig3-phi-frictionless", "fig 3", "φᶠ ≈ 0.64 at μ = 0 (random close packing)", "0.64 ± 0.005 (its digits)",
                "fig2", "φᶠ at μ = 0, ε = 0.88: " + two_sigma,
                [](const Data& d) { return agree(phi_at(d, fig2_scene(0, 0.88)), 0.64, 0.005, 4, "fig2, mu = 0"); }});
@@ -596,21 +694,22 @@ std::vector<Claim> make_claims() {
                "0.61 ± 0.005 (its digits)", "fig2", "φᶠ at μ = 0.5, ε = 0.88: " + two_sigma,
                [](const Data& d) { return agree(phi_at(d, fig2_scene(0.5, 0.88)), 0.61, 0.005, 4, "fig2, mu = 0.5"); }});
   c.push_back({"fig3-saturation", "fig 3", "φᶠ saturates for μ ≳ 1", "φ(10) − φ(1) = 0", "fig2",
-               "proxy φᶠ(μ = 10) − φᶠ(μ = 1) at ε = 0.88: reproduced when within 2σ of 0",
+               "proxy φᶠ(μ = 10) − φᶠ(μ = 1) at ε = 0.88, paired by seed: equal within ±0.001 (TOST; what fig 3 resolves), 8 seeds a point",
                [](const Data& d) { return saturation(d, 0.88, true); }});
+  c.back().planned_seeds = 8;
   c.push_back({"fig4-two-contacts", "fig 4", "particles with as few as two contacts start to appear at μ = 0.5",
                "z = 2 present", "fig2", "proxy: at least one bulk grain with z = 2 in every μ = 0.5 pile",
                two_contacts});
   c.push_back({"fig4-fewer-eight", "fig 4", "the frequency of particles with eight or more neighbours reduces as μ increases",
-               "P(z ≥ 8) falls", "fig2", "proxy P(z ≥ 8) at μ = 0 minus at μ = 1: reproduced when above 0 by 2σ",
+               "P(z ≥ 8) falls", "fig2", "proxy P(z ≥ 8) at μ = 0 minus at μ = 1, paired by seed: the 95 % t-interval above 0",
                fewer_high_z});
   c.push_back({"fig4-shape", "fig 4", "the decrease in z is a shift of P(z), not a change of its shape and width",
-               "width kept", "fig2", "proxy: the standard deviation of P(z) at μ = 1 within 10 % of μ = 0's", shape_kept});
+               "width kept", "fig2", "proxy: the standard deviation of P(z) at μ = 1 equal to μ = 0's within ±10 % (TOST)", shape_kept});
   c.push_back({"fig5-split-peak", "fig 5", "the characteristic split second peak of g(r)", "sub-peaks at √3 d and 2 d",
                "fig2", "proxy: the seed-mean g(r) has a local maximum inside 1.65–1.80 d and inside 1.93–2.07 d at every μ",
                split_peak});
   c.push_back({"fig5-peaks-weaken", "fig 5", "as μ increases, the secondary peaks in g(r) diminish", "g(√3 d) falls",
-               "fig2", "proxy: the √3 d sub-peak's height at μ = 0 minus at μ = 10: reproduced when above 0 by 2σ",
+               "fig2", "proxy: the √3 d sub-peak's height at μ = 0 minus at μ = 10, paired by seed: the 95 % t-interval above 0",
                peaks_weaken});
   c.push_back({"fig6-alpha-frictional", "fig 6", "g(r) ∝ (r/d − 1)^−α near contact, α = 0.52 ± 0.03 (frictional)",
                "0.52 ± 0.03", "fig7_tall", "α fitted per seed over 10⁻⁴ ≤ h ≤ 10⁻² at μ = 0.5, k_n = 2·10⁵: " + two_sigma,
@@ -628,27 +727,27 @@ std::vector<Claim> make_claims() {
                "fit's covariance and the paper's curve's χ² (ã at its best) both give p ≥ 0.05",
                frictionless_limit_with_sensitivity});
   c.push_back({"fig7a-isostatic", "fig 7a", "the isostatic value z = 6 is obtained in the hard-sphere limit", "z_∞ = 6",
-               "fig7_tall", "our z_∞ within 2σ of 6", isostatic_limit});
+               "fig7_tall", "z_∞ − 6 equal to 0 within ±0.02, the paper's error (TOST, the fit's error)", isostatic_limit});
   c.push_back({"fig7a-identity", "fig 7a", "the exponent relation α_n = 1 − α", "α_n + α − 1 = 0", "fig7_tall",
-               "α_n from fig 7a, α from g near contact at the stiffest frictionless k_n: within 2σ of 0", exponent_identity});
+               "α_n from fig 7a, α from g near contact at the stiffest frictionless k_n: α_n + α − 1 equal to 0 within ±0.03, the paper's error of α (TOST)", exponent_identity});
   for (const auto& [mu, eps] : kFrictionalSets) {
     const std::string set = "[" + fmt_g(mu) + ", " + fmt_g(eps) + "]";
     c.push_back({"fig7b-hyperstatic-" + fmt_g(mu) + "-" + fmt_g(eps), "fig 7b",
                  "[μ, ε] = " + set + ": the hard-sphere limit remains firmly above the isostatic value of four", "z_∞ > 4",
                  mu == 0.5 && eps == 0.88 ? "fig7_tall" : "fig7b_tall",
-                 "z_∞ from the fit (pooled weights): reproduced when above 4 by 2σ; open while the exponent is unbounded",
+                 "z_∞ from the fit (pooled weights): its 95 % interval above 4; open while the exponent is unbounded",
                  [mu = mu, eps = eps](const Data& d) { return hyperstatic(d, mu, eps); }});
   }
   c.push_back({"fig7b-vary", "fig 7b", "the hard-sphere limits vary as a function of μ and ε", "four distinct limits",
                "fig7b_tall", "proxy: z at the stiffest k_n all four sets share falls in the caption's order, "
-               "[0.5, 0.88] > [0.5, 0.5] > [0.5, 0.26] > [10, 0.26], each step by 2σ",
+               "[0.5, 0.88] > [0.5, 0.5] > [0.5, 0.26] > [10, 0.26], each step's 95 % t-interval above 0",
                limits_vary});
   c.push_back({"fig7b-exponent", "fig 7b", "the fit yields a different exponent α_f ≈ 1/4 (the paper prints −1/4)",
                "α_f ≈ 0.25", "fig7_tall, fig7b_tall",
                "Δχ² of α = 1/4 in each set's profile, summed: reproduced when p ≥ 0.05; open while a set's exponent is unbounded",
                frictional_exponent});
   c.push_back({"fig7b-slower", "fig 7b", "a slower approach to the hard-sphere limit than without friction", "α_f < α_n",
-               "fig7_tall", "α_n − α_f ([0.5, 0.88]): reproduced when above 0 by 2σ", slower_than_frictionless});
+               "fig7_tall", "α_n − α_f ([0.5, 0.88]): its 95 % interval above 0 (the fits' errors)", slower_than_frictionless});
   c.push_back({"arrest-z", "flow arrest", "packings from the cessation of flow down an incline gave z = 4.69",
                "4.69 ± 0.005 (its digits)", "flow_arrest", "bulk z of the arrested piles: " + two_sigma,
                [](const Data& d) { return agree(z_at(d, arrested()), 4.69, 0.005, 3, "flow_arrest"); }});
@@ -656,12 +755,12 @@ std::vector<Claim> make_claims() {
                "bulk φ of the arrested piles: " + two_sigma,
                [](const Data& d) { return agree(phi_at(d, arrested()), 0.594, 0.0005, 4, "flow_arrest"); }});
   c.push_back({"arrest-below-poured", "flow arrest", "compared to z = 4.90 for the poured packings", "4.69 < 4.90",
-               "flow_arrest", "z poured (fig2's μ = 0.5 jobs) − z arrested: reproduced when above 0 by 2σ", [](const Data& d) {
-                 return difference(z_at(d, fig2_scene(0.5, 0.88)), z_at(d, arrested()), false, 3, "flow_arrest",
+               "flow_arrest", "z poured (fig2's μ = 0.5 jobs) − z arrested: the 95 % t-interval (Welch) above 0", [](const Data& d) {
+                 return difference(z_at(d, fig2_scene(0.5, 0.88)), z_at(d, arrested()), 0, 3, "flow_arrest",
                                    "z poured − z arrested");
                }});
   c.push_back({"fig8-below-threshold", "fig 8", "almost all contacts are below their frictional threshold ζ = 1",
-               "sliding share ≪ 1", "fig2", "the bulk share of contacts with ζ > 0.999: mean + 2 SE below 1 % at every μ > 0",
+               "sliding share ≪ 1", "fig2", "the bulk share of contacts with ζ > 0.999: the upper end of its 95 % t-interval below 1 % at every μ > 0",
                few_sliding});
   c.push_back({"fig8-collapse", "fig 8", "for μ ≥ 1 the distribution of F_t/F_n becomes independent of μ",
                "P(F_t/F_n) at μ = 1 = at μ = 10", "fig2",
@@ -673,18 +772,20 @@ std::vector<Claim> make_claims() {
                "curve's χ² against our points both give p ≥ 0.05",
                fig9_fit_with_sensitivity});
   c.push_back({"fig9-dilute-denser", "fig 9", "more dilute starting states lead to more compact final states",
-               "φᶠ falls with φⁱ", "fig9_tall", "φᶠ at the most dilute start minus at the densest: above 0 by 2σ", dilute_denser});
+               "φᶠ falls with φⁱ", "fig9_tall", "φᶠ at the most dilute start minus at the densest, paired by seed: the 95 % t-interval above 0", dilute_denser});
   c.push_back({"fig9-not-isostatic", "fig 9", "extrapolating z to the limit φⁱ = φᶠ does not result in isostaticity",
-               "z ≠ 4", "fig9_tall", "z(φⁱ) on a weighted line, taken to φⁱ = φᶠ(φⁱ) of our fit: above 4 by 2σ",
+               "z ≠ 4", "fig9_tall", "z(φⁱ) on a weighted line, taken to φⁱ = φᶠ(φⁱ) of our fit: its 95 % interval above 4",
                extrapolated_not_isostatic});
   c.push_back({"prep-init-ke-20", "method", "an initial KE per particle of 20 mgd gave identical results within sample-to-sample fluctuations",
-               "Δz = Δφ = 0", "preparation", "z and φᶠ at init_ke = 20 minus at rest, μ = 0 and 0.5: every difference within 2σ",
+               "Δz = Δφ = 0", "preparation", "z and φᶠ at init_ke = 20 minus at rest, paired by seed, μ = 0 and 0.5: every difference equal to 0 within twice the seed standard deviation of the piles at rest (TOST), 6 seeds a point",
                [](const Data& d) { return same_packing(d, {{"init_ke", 20.0}}, "preparation, init_ke = 20"); }});
-  c.push_back({"prep-init-ke-100", "method", "… and of 100 mgd", "Δz = Δφ = 0", "preparation", "the same at init_ke = 100",
+  c.back().planned_seeds = 6;
+  c.push_back({"prep-init-ke-100", "method", "… and of 100 mgd", "Δz = Δφ = 0", "preparation", "the same at init_ke = 100, 6 seeds a point",
                [](const Data& d) { return same_packing(d, {{"init_ke", 100.0}}, "preparation, init_ke = 100"); }});
+  c.back().planned_seeds = 6;
   c.push_back({"prep-hertz", "method", "with Hertzian contacts, z still reduces smoothly from six with friction",
                "z(0) > z(0.5) > 4", "preparation",
-               "Hertz (default γ_t, stall time 300 √(d/g)): z(μ = 0) − z(μ = 0.5) above 0 by 2σ and z(μ = 0.5) above 4 by 2σ", hertz_conclusion});
+               "Hertz (default γ_t, stall time 300 √(d/g)): z(μ = 0) − z(μ = 0.5), paired by seed, and z(μ = 0.5) − 4: both 95 % t-intervals above 0", hertz_conclusion});
   return c;
 }
 

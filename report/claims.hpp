@@ -38,6 +38,9 @@ struct Claim {
   std::string study;      // the study file whose jobs it reads
   std::string test;       // what is computed and the bar
   std::function<Outcome(const Data&)> judge;
+  // Seeds counted at each point (docs/reproduction.md "How a claim is judged",
+  // rule b): the judge reads with_planned_seeds(data, planned_seeds).
+  int planned_seeds = 4;
 };
 
 // Every claim, in the paper's order.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <set>
 #include <stdexcept>
 
 #include "db/database.hpp"
@@ -221,7 +222,48 @@ std::vector<const Job*> select(const Data& data, const Where& where) {
     if (matches(u.params, where))
       throw UnreadableJobSelected("job " + u.job_id + " of " + u.source + ": " + u.why +
                                   ": no verdict is drawn from it (fix or forget the job)");
+  for (const auto& p : data.incomplete)
+    if (matches(p.params, where))
+      throw IncompletePointSelected("the point of job " + p.job_id + " has " + std::to_string(p.counted) + " of its " +
+                                    std::to_string(p.planned) + " planned seeds done: no verdict until it has them");
   return select_readable(data, where);
+}
+
+Data with_planned_seeds(const Data& all, int planned) {
+  Data view;
+  view.sources = all.sources;
+  view.stalled = all.stalled;
+  view.unreadable = all.unreadable;
+  view.planned_seeds = planned;
+  std::map<std::string, std::vector<const Job*>> points;
+  for (const auto& j : all.jobs) points[without_seed(j.params).dump()].push_back(&j);
+  std::map<std::string, std::set<int>> stalled;
+  for (const auto& s : all.stalled) stalled[without_seed(s.params).dump()].insert(static_cast<int>(s.params.value("seed", 0.0)));
+  for (const auto& [key, jobs] : points) {
+    std::map<int, const Job*> by_seed;
+    for (const Job* j : jobs) by_seed[j->seed()] = j;
+    const std::set<int>& gone = stalled[key];
+    std::vector<const Job*> counted;
+    const int last = std::max(by_seed.rbegin()->first, gone.empty() ? 0 : *gone.rbegin());
+    for (int s = 1; s <= last && static_cast<int>(counted.size()) < planned; ++s) {
+      if (const auto it = by_seed.find(s); it != by_seed.end()) counted.push_back(it->second);
+      else if (!gone.count(s)) break;  // a seed neither done nor stalled: the point waits for it
+    }
+    if (static_cast<int>(counted.size()) < planned) {
+      view.incomplete.push_back({jobs.front()->job_id, without_seed(jobs.front()->params),
+                                 static_cast<int>(counted.size()), planned});
+      continue;
+    }
+    std::vector<int> extra;
+    for (const auto& [s, j] : by_seed)
+      if (std::find(counted.begin(), counted.end(), j) == counted.end()) extra.push_back(s);
+    for (const Job* j : counted) {
+      view.jobs.push_back(*j);
+      view.jobs.back().seeds_not_counted = extra;
+    }
+  }
+  std::sort(view.jobs.begin(), view.jobs.end(), [](const Job& a, const Job& b) { return a.job_id < b.job_id; });
+  return view;
 }
 
 Point point_of(const std::vector<const Job*>& jobs, const std::function<double(const Job&)>& value) {
@@ -239,6 +281,7 @@ Point point_of(const std::vector<const Job*>& jobs, const std::function<double(c
   std::sort(p.jobs.begin(), p.jobs.end(), [](const Job* a, const Job* b) { return a->seed() < b->seed(); });
   const double n = static_cast<double>(p.jobs.size());
   double sum = 0, sq = 0;
+  for (const Job* j : p.jobs) p.values.push_back(value(*j));
   for (const Job* j : p.jobs) sum += value(*j);
   p.mean = p.jobs.empty() ? kNaN : sum / n;
   for (const Job* j : p.jobs) sq += (value(*j) - p.mean) * (value(*j) - p.mean);

@@ -31,6 +31,9 @@ struct Job {
   // Seeds of the stalled jobs with this job's parameters but the seed: left out
   // of every point, and each claim says so (a point's seeds are a selection).
   std::vector<int> stalled_seeds;
+  // Done seeds of its point beyond the claim's plan: shown, never counted
+  // (with_planned_seeds; empty in the data as loaded).
+  std::vector<int> seeds_not_counted;
 
   double num(const std::string& key) const;  // a numeric parameter
   int seed() const { return static_cast<int>(num("seed")); }
@@ -54,17 +57,40 @@ struct UnreadableJob {
   nlohmann::json params;  // canonical, as Job::params
 };
 
+// A point (the jobs that differ only by seed) with fewer done seeds than a
+// claim plans: no claim reads it yet (with_planned_seeds).
+struct IncompletePoint {
+  std::string job_id;      // one of its done jobs, to name it
+  nlohmann::json params;   // canonical, without the seed
+  int counted = 0, planned = 0;
+};
+
 struct Data {
   std::vector<std::string> sources;     // the database files read, as given
   std::vector<Job> jobs;                // by job id
   std::vector<StalledJob> stalled;      // by job id; not in `jobs`
   std::vector<UnreadableJob> unreadable;  // by job id; not in `jobs`
+  int planned_seeds = 0;                  // 0: every done seed (as loaded); else with_planned_seeds's n
+  std::vector<IncompletePoint> incomplete;  // with_planned_seeds: points short of n
 };
 
-// A claim selected a job whose results cannot be read: the claim is open.
+// A claim selected a job whose results cannot be read, or a point short of
+// its planned seeds: the claim is open.
 struct UnreadableJobSelected : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+struct IncompletePointSelected : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The data a claim with `planned` seeds a point reads (docs/reproduction.md
+// "How a claim is judged", rule b): of each point, seeds 1, 2, … in order, a
+// stalled seed replaced by the next one, until `planned` are counted; done
+// seeds after those are kept on the counted jobs as seeds_not_counted (shown,
+// never counted), so adding seeds cannot move a verdict. A point that reaches
+// a seed neither done nor stalled first is incomplete: selecting it throws
+// IncompletePointSelected. Unreadable jobs stay as they are.
+Data with_planned_seeds(const Data& all, int planned);
 // The databases disagree on a job (done in two with different results), or
 // one holds parameters that cannot be read: no report from them.
 struct DataError : std::runtime_error {
@@ -85,7 +111,8 @@ using Where = nlohmann::json;
 // A job's parameters but its seed: what the jobs of one point share.
 nlohmann::json without_seed(nlohmann::json params);
 // Throws UnreadableJobSelected naming the job, its file and why when an
-// unreadable job matches `where`.
+// unreadable job matches `where`, IncompletePointSelected when a point short
+// of its planned seeds does.
 std::vector<const Job*> select(const Data& data, const Where& where);
 // The same, unreadable jobs left out: for drawings, whose captions say so.
 std::vector<const Job*> select_readable(const Data& data, const Where& where);
@@ -93,7 +120,8 @@ std::vector<const Job*> select_readable(const Data& data, const Where& where);
 // A point: the jobs that differ only by seed, with the mean over seeds and
 // its standard error (NaN with one seed).
 struct Point {
-  std::vector<const Job*> jobs;
+  std::vector<const Job*> jobs;  // by seed
+  std::vector<double> values;    // the value of each, in the same order
   double mean = 0, stderr_ = 0;
   int seeds() const { return static_cast<int>(jobs.size()); }
 };

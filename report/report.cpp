@@ -31,15 +31,23 @@ std::string md_cell(const std::string& s) {
 }
 
 const char* kRules =
-    "Each claim's test and bar were written into the claims table (`report/claims.cpp`) before its number was "
-    "looked at, and they do not move when a number moves. A value is compared with the paper's by the difference "
-    "in standard errors, ours (the standard error over seeds) and the paper's combined; where the paper states no "
-    "error, the error its digits imply (half a unit of the last digit) is used and said so. A fit is judged by "
+    "The policy is docs/reproduction.md's \"How a claim is judged\" (revision 2, fixed on 2026-12-24 before any "
+    "new seed ran; what it changed, claim by claim, is tabled there). Each claim plans its seeds a point (4, more "
+    "where the effect is small) and reads seeds 1 … n of each point only, a stalled seed replaced by the next: a "
+    "point with fewer done is **open**, and further seeds are shown, never counted, so adding seeds cannot move a "
+    "verdict. Seed statistics use Student's t on n − 1 degrees of freedom; a difference is paired by seed where "
+    "the two points differ in one parameter (the same seed: the same start and bed), else Welch's; bars are the "
+    "two-sided 95 % t-interval. A value against the paper's: reproduced when the interval of ours − paper holds 0 "
+    "(the paper's error taken as exact; where it states none, half a unit of its last digit). An equality "
+    "(\"saturates\", \"identical within fluctuations\", \"z = 6\") is an equivalence test with a tolerance from "
+    "the paper: reproduced when the 90 % interval lies inside ± the tolerance, not reproduced when the 95 % "
+    "interval lies wholly outside it, open otherwise. A fit is judged by "
     "the χ² of the paper's curve against our points and by the joint test of the fitted parameters against the "
     "paper's with the fit's covariance, both at p ≥ 0.05 — never one parameter at a time. A qualitative statement "
     "is judged through the stated proxy. Verdicts: **reproduced** (the bar is met), **not reproduced** (it is "
-    "not), **open** (the data are in but cannot decide yet: a fit whose exponent the points do not bound, one "
-    "seed), **not run** (no done job the claim needs). Every number is read from per-seed rows of the databases "
+    "not), **open** (the data cannot decide yet: a point short of its planned seeds, a fit whose exponent the "
+    "points do not bound, an equivalence neither shown nor refuted, a job whose results cannot be read), "
+    "**not run** (no done job the claim needs). Every number is read from per-seed rows of the databases "
     "named below (done jobs only; stalled jobs are left out as in the figures, and counted: below, and in the "
     "scale of each claim whose points they belong to, by seed); a job's identity is its parameters, so a job "
     "shared by two studies is read once.";
@@ -142,7 +150,8 @@ std::string markdown(const Data& d, const std::vector<Judged>& js, const std::ve
     const Outcome& r = j.outcome;
     o << "### <a id=\"" << c.id << "\"></a>" << c.id << " — " << to_string(r.verdict) << "\n\n"
       << "- **The paper** (" << c.figure << "): " << c.statement << "; " << c.paper << ".\n"
-      << "- **Test** (study `" << c.study << "`): " << c.test << ".\n";
+      << "- **Test** (study `" << c.study << "`): " << c.test << "; " << c.planned_seeds
+      << " seeds planned a point.\n";
     if (!r.ours.empty()) o << "- **Ours**: " << r.ours << ".\n";
     if (!r.statistic.empty()) o << "- **Outcome**: " << r.statistic << ".\n";
     if (!r.scale.empty()) o << "- **Scale**: " << r.scale << ".\n";
@@ -216,7 +225,7 @@ std::string html(const Data& d, const std::vector<Judged>& js, const std::vector
       << "<li><strong>The paper</strong> (" << html_escape(c.figure) << "): " << html_escape(c.statement) << "; "
       << html_escape(c.paper) << ".</li>\n"
       << "<li><strong>Test</strong> (study <code>" << html_escape(c.study) << "</code>): " << html_escape(c.test)
-      << ".</li>\n";
+      << "; " << c.planned_seeds << " seeds planned a point.</li>\n";
     if (!r.ours.empty()) o << "<li><strong>Ours</strong>: " << html_escape(r.ours) << ".</li>\n";
     if (!r.statistic.empty()) o << "<li><strong>Outcome</strong>: " << html_escape(r.statistic) << ".</li>\n";
     if (!r.scale.empty()) o << "<li><strong>Scale</strong>: " << html_escape(r.scale) << ".</li>\n";
@@ -249,12 +258,26 @@ int write_report(const ReportOptions& opt) {
   for (const auto& u : d.unreadable)
     std::fprintf(opt.out, "report: job %s of %s left out: %s\n", u.job_id.c_str(), u.source.c_str(), u.why.c_str());
   std::vector<Judged> js;
+  std::map<int, Data> planned;  // the data as each plan reads it (rule b), made once per number of seeds
   for (const Claim& c : claims()) {
+    auto view = planned.find(c.planned_seeds);
+    if (view == planned.end()) view = planned.emplace(c.planned_seeds, with_planned_seeds(d, c.planned_seeds)).first;
     // A claim whose jobs cannot be read as points (two jobs of one point that
     // differ in more than the seed) is open, with why; the others still stand.
     Outcome o;
     try {
-      o = c.judge(d);
+      o = c.judge(view->second);
+    } catch (const IncompletePointSelected& e) {
+      o = Outcome{};
+      o.verdict = Verdict::open;
+      o.note = std::string(e.what()) + " (" + std::to_string(c.planned_seeds) + " planned a point)";
+      // What the seeds done so far give is shown, never judged.
+      try {
+        const Outcome so_far = c.judge(d);
+        if (!so_far.ours.empty()) o.ours = so_far.ours + " (the seeds done so far: shown, not judged)";
+        o.scale = so_far.scale;
+      } catch (const std::exception&) {
+      }
     } catch (const UnreadableJobSelected& e) {
       o = Outcome{};
       o.verdict = Verdict::open;

@@ -40,17 +40,13 @@ for change in "phi_final = 1e308" "phi_final = 9e999" "phi_final = -0.5" "coordi
     grep -q "report: job $job of bad$n.db left out: ${change%% =*} = " out.txt || fail "$change: the job is not named: $(head -3 out.txt)"
     cp out.txt "r$n.log"
     # Every claim that reads the job is open and names it; none turns reproduced or not from it.
-    opened=0
     while read -r id _; do
       [[ -z $id || $id == report: ]] && continue
       now=$(verdict "$id" "r$n.log") was=$(verdict "$id" honest.log)
-      if [[ $now != "$was" ]]; then
-        [[ $now == open* ]] || fail "$change: $id went from '$was' to '$now'"
-        grep -A12 "id=\"$id\"" "r$n/report.html" | grep -q "job $job of bad$n.db" || fail "$change: $id's section does not name the job"
-        opened=$((opened + 1))
-      fi
+      [[ $now == "$was" || $now == open* ]] || fail "$change: $id went from '$was' to '$now'"
     done < honest.log
-    ((opened > 0)) || fail "$change on $job: no claim turned open"
+    named=$(grep -c "job $job of bad$n.db: ${change%% =*} = .*no verdict is drawn from it" "r$n/report.md" || true)
+    ((named > 0)) || fail "$change on $job: no claim's section names the job"
     rc=$(ran "$GS" figure fig9 --db "bad$n.db" --study fig9_tall --studies "$SRC/studies" --out "f$n")
     [[ $rc == 0 ]] && grep -q "job $job: ${change%% =*} = " out.txt || fail "figure fig9 on $change: exit $rc, $(cat out.txt)"
     rc=$(ran "$GS" plot --study fig2 --x mu --y coordination_number --by eps --db "bad$n.db" --out "p$n")

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # A claim turns "not reproduced" when the data say so: fig7_tall's committed
-# results, then the same file with every frictionless z lowered by 0.05 (a
-# doctored database). The frictionless z at k_n = 2e5 and the isostatic limit
-# are reproduced by the first and not by the second.
+# results, their frictionless jobs given the seeds their claims plan (4: seeds
+# 1 and 2 copied as 3 and 4, rows and distributions alike), then the same file
+# with every frictionless z lowered by 0.05 (a doctored database). The
+# frictionless z at k_n = 2e5 and the isostatic limit are reproduced by the
+# first and not by the second; with the committed two seeds they are open.
 #   tests/report_doctored.sh GRANSTUDY WORKDIR SOURCE_DIR
 set -euo pipefail
 GS=$1
@@ -11,28 +13,69 @@ SRC=$(cd "$3" && pwd)
 rm -rf "$DIR" && mkdir -p "$DIR"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 verdict() { awk -v id="$1" '$1 == id { $1 = ""; sub(/^ +/, ""); print; exit }' "$2"; }
+copy_seeds() {  # DB WHERE SEED_OFFSET SUFFIX DZ: the done jobs WHERE copied with their seed + SEED_OFFSET, z + DZ
+  python3 - "$@" <<'PY'
+import json, sqlite3, sys
+path, where, offset, suffix, dz = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4], float(sys.argv[5])
+db = sqlite3.connect(path)
+db.execute("PRAGMA foreign_keys = OFF")
+for (job, seed) in db.execute(f"SELECT job_id, seed FROM jobs WHERE state = 'done' AND {where}").fetchall():
+    new = job[:-len(suffix)] + suffix
+    for table in ("jobs", "results", "distributions", "study_jobs"):
+        cols = [r[1] for r in db.execute(f"PRAGMA table_info({table})")]
+        for row in db.execute(f"SELECT * FROM {table} WHERE job_id = ?", (job,)).fetchall():
+            r = dict(zip(cols, row))
+            r["job_id"] = new
+            if table == "jobs":
+                r["seed"] = seed + offset
+                p = json.loads(r["params_json"]); p["seed"] = seed + offset; r["params_json"] = json.dumps(p)
+            if table == "results":
+                r["coordination_number"] += dz
+            db.execute(f"INSERT INTO {table} ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})",
+                       [r[c] for c in cols])
+db.commit()
+PY
+}
+four_seeds() {  # DB: every mu = 0 job of seeds 1 and 2 copied as seeds 3 and 4
+  copy_seeds "$1" "mu = 0 AND seed = 1" 2 x 0
+  copy_seeds "$1" "mu = 0 AND seed = 2" 2 y 0
+}
+cp "$SRC/studies/results/fig7_tall.db" "$DIR/two.db"
 cp "$SRC/studies/results/fig7_tall.db" "$DIR/honest.db"
-cp "$SRC/studies/results/fig7_tall.db" "$DIR/doctored.db"
+four_seeds "$DIR/honest.db"
+cp "$DIR/honest.db" "$DIR/doctored.db"
 sqlite3 "$DIR/doctored.db" "UPDATE results SET coordination_number = coordination_number - 0.05
   WHERE job_id IN (SELECT job_id FROM jobs WHERE mu = 0)"
+"$GS" report --db "$DIR/two.db" --out "$DIR/two" > "$DIR/two.log"
 "$GS" report --db "$DIR/honest.db" --out "$DIR/honest" > "$DIR/honest.log"
 "$GS" report --db "$DIR/doctored.db" --out "$DIR/doctored" > "$DIR/doctored.log"
 for id in fig2-z-frictionless-088 fig7a-isostatic; do
+  [[ $(verdict $id "$DIR/two.log") == open* ]] || fail "$id on two seeds a point: $(verdict $id "$DIR/two.log")"
   [[ $(verdict $id "$DIR/honest.log") == reproduced* ]] || fail "$id on the honest file: $(verdict $id "$DIR/honest.log")"
   [[ $(verdict $id "$DIR/doctored.log") == "not reproduced"* ]] ||
     fail "$id on the doctored file: $(verdict $id "$DIR/doctored.log")"
   grep -q "id=\"$id\">$id — not reproduced<" "$DIR/doctored/report.html" || fail "$id's verdict is not in the doctored report.html"
 done
+grep -q "the point of job .* has 2 of its 4 planned seeds done" "$DIR/two/report.md" || fail "an open claim does not say why"
+grep -q "(the seeds done so far: shown, not judged)" "$DIR/two/report.md" || fail "an open claim does not show its seeds so far"
+# A fifth seed done does not move a verdict: it is named, not counted.
+cp "$DIR/doctored.db" "$DIR/five.db"
+copy_seeds "$DIR/five.db" "mu = 0 AND kn = 200000 AND seed = 1" 4 z 0.1
+"$GS" report --db "$DIR/five.db" --out "$DIR/five" > "$DIR/five.log"
+[[ $(verdict fig2-z-frictionless-088 "$DIR/five.log") == "$(verdict fig2-z-frictionless-088 "$DIR/doctored.log")" ]] ||
+  fail "a fifth seed moved a verdict: $(verdict fig2-z-frictionless-088 "$DIR/five.log")"
+grep -q "1 further seed done, beyond the plan: shown in the figures, not counted" "$DIR/five/report.md" ||
+  fail "the fifth seed is not named"
 # Two jobs of one point that differ in more than the seed (here stall_time)
-# are no point: the claim is open and says which jobs and which parameter,
-# and the rest of the report stands.
-cp "$SRC/studies/results/fig7_tall.db" "$DIR/mixed.db"
+# are two points, each short of its seeds: the claim is open, and the rest of
+# the report stands.
+cp "$DIR/honest.db" "$DIR/mixed.db"
 sqlite3 "$DIR/mixed.db" "UPDATE jobs SET params_json = json_set(params_json, '\$.stall_time', 50.0)
   WHERE job_id = (SELECT job_id FROM jobs WHERE mu = 0 AND kn = 200000 AND seed = 2)"
 "$GS" report --db "$DIR/mixed.db" --out "$DIR/mixed" > "$DIR/mixed.log"
 [[ $(verdict fig2-z-frictionless-088 "$DIR/mixed.log") == open* ]] ||
   fail "a mixed point: $(verdict fig2-z-frictionless-088 "$DIR/mixed.log")"
-grep -q "differ in stall_time, not only by seed" "$DIR/mixed/report.md" || fail "the mixed point's note does not say why"
+grep -q "planned seeds done" "$DIR/mixed/report.md" || fail "the mixed point's note does not say why"
 [[ $(verdict fig2-z-frictional "$DIR/mixed.log") == reproduced* ]] || fail "the rest of the report did not stand"
 # Stalled jobs are left out and said to be: in the header, and in the scale of
 # the claim whose point they belong to (fig7_tall has one, [0.5, 0.88] at
@@ -53,4 +96,4 @@ grep -q "; 2 stalled jobs left out (fig7_tall 2;" "$DIR/stalled/report.md" || fa
   fail "a job done in a later file is still counted stalled"
 # A claim without its jobs is "not run", never a verdict.
 [[ $(verdict arrest-z "$DIR/honest.log") == "not run"* ]] || fail "arrest-z without jobs: $(verdict arrest-z "$DIR/honest.log")"
-echo "doctored database: two claims turn not reproduced; a mixed point is open, saying why; stalled jobs are counted and named; a claim without jobs is not run"
+echo "doctored database: two claims open on two seeds, reproduced on their four, not reproduced doctored; a fifth seed named, not counted; a mixed point is open, saying why; stalled jobs are counted and named; a claim without jobs is not run"
