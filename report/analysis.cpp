@@ -209,6 +209,9 @@ Histogram mean_histogram(const std::vector<const Job*>& jobs, const std::string&
   if (jobs.empty() || bins == 0) return h;
   const auto& first = jobs.front()->distributions.at(kind);
   const double n = static_cast<double>(jobs.size());
+  double contacts = 0;
+  for (const Job* j : jobs) contacts += static_cast<double>(j->bulk_contacts);
+  h.seeds = static_cast<int>(jobs.size());
   for (std::size_t b = 0; b < bins; ++b) {
     double s = 0, sq = 0;
     for (const Job* j : jobs) s += j->distributions.at(kind)[b].value;
@@ -217,6 +220,7 @@ Histogram mean_histogram(const std::vector<const Job*>& jobs, const std::string&
     h.x.push_back(0.5 * (first[b].lo + first[b].hi));
     h.mean.push_back(m);
     h.err.push_back(jobs.size() > 1 ? std::sqrt(sq / (n - 1) / n) : kNaN);
+    h.counting_err.push_back(contacts > 0 ? std::sqrt(std::clamp(m, 0.0, 1.0) * (1 - std::clamp(m, 0.0, 1.0)) / contacts) : 0.0);
   }
   return h;
 }

@@ -40,6 +40,11 @@ SplitPeak split_second_peak(const std::vector<const Job*>& jobs);
 
 struct Histogram {
   std::vector<double> x, mean, err;  // bin centres; mean and standard error over seeds
+  // For a histogram of fractions of each job's bulk contacts: the counting
+  // (multinomial) error of each bin's mean over the contacts of all seeds,
+  // sqrt(p (1 - p) / M), M the contacts counted (0 where no job says M).
+  std::vector<double> counting_err;
+  int seeds = 0;
 };
 Histogram mean_histogram(const std::vector<const Job*>& jobs, const std::string& kind);
 

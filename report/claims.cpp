@@ -506,6 +506,11 @@ Outcome few_sliding(const Data& d) {
   return o;
 }
 
+// Rule d: a bin's error is the larger of its counting error over the pooled
+// contacts and its seed scatter; "independent of μ" is every bin equal within
+// ±kHistogramTolerance of the bulk contacts (TOST on the fewer seeds' dof).
+constexpr double kHistogramTolerance = 0.005;
+
 Outcome force_ratio_collapse(const Data& d) {
   const auto a = select(d, fig2_scene(1, 0.88)), b = select(d, fig2_scene(10, 0.88));
   if (a.empty() || b.empty()) return not_run("fig2, mu = 1 and 10");
@@ -514,43 +519,59 @@ Outcome force_ratio_collapse(const Data& d) {
   std::vector<const Job*> all = a;
   all.insert(all.end(), b.begin(), b.end());
   o.scale = scale_of(all);
-  // chi2 over the bins with a seed error, those below x_max.
-  const auto chi2_below = [&](double x_max, int& bins) {
-    double chi2 = 0;
-    bins = 0;
-    for (std::size_t i = 0; i < std::min(ha.mean.size(), hb.mean.size()); ++i) {
-      const double v = ha.err[i] * ha.err[i] + hb.err[i] * hb.err[i];
-      if (!(v > 0) || ha.x[i] >= x_max) continue;
-      chi2 += (ha.mean[i] - hb.mean[i]) * (ha.mean[i] - hb.mean[i]) / v;
-      ++bins;
-    }
-    return chi2;
+  const std::size_t bins = std::min(ha.mean.size(), hb.mean.size());
+  const double dof = std::min(ha.seeds, hb.seeds) - 1.0;
+  const auto bin_estimate = [&](std::size_t i) {
+    const auto err = [](const Histogram& h, std::size_t k) {
+      return std::max(h.counting_err[k], std::isfinite(h.err[k]) ? h.err[k] : 0.0);
+    };
+    return Estimate{ha.mean[i] - hb.mean[i], std::hypot(err(ha, i), err(hb, i)), dof};
   };
-  int bins = 0;
-  const double chi2 = chi2_below(std::numeric_limits<double>::infinity(), bins);
-  double gap = 0, peak = 0;
-  for (std::size_t i = 0; i < std::min(ha.mean.size(), hb.mean.size()); ++i) {
+  double gap = 0, peak = 0, chi2 = 0, chi2_cone = 0;
+  int with_error = 0, below = 0, equivalent = 0, different = 0;
+  std::string worst;
+  double worst_hi = -1;
+  for (std::size_t i = 0; i < bins; ++i) {
     gap = std::max(gap, std::abs(ha.mean[i] - hb.mean[i]));
     peak = std::max({peak, ha.mean[i], hb.mean[i]});
+    const Estimate e = bin_estimate(i);
+    if (!(e.se > 0)) {  // no contact in the bin at either μ: the same
+      ++equivalent;
+      continue;
+    }
+    chi2 += e.value * e.value / (e.se * e.se);
+    ++with_error;
+    if (ha.x[i] < 1.0) chi2_cone += e.value * e.value / (e.se * e.se), ++below;
+    const Equivalence q = equivalence_test(e, kHistogramTolerance);
+    equivalent += q == Equivalence::equivalent;
+    different += q == Equivalence::different;
+    const Interval i90 = t_interval(e, 0.90);
+    const double reach = std::max(std::abs(i90.lo), std::abs(i90.hi));
+    if (reach > worst_hi) {
+      worst_hi = reach;
+      worst = "the widest bin, F_t/F_n ≈ " + fmt3(ha.x[i]) + ": " + equivalence_text(e, kHistogramTolerance, 4);
+    }
   }
-  o.ours = "P(F_t/F_n) at μ = 1 and 10, " + std::to_string(bins) + " bins with a seed error; largest difference " +
-           fmt3(gap) + " of contacts in a bin (the peak: " + fmt3(peak) + ")";
-  if (bins == 0) {
+  o.ours = "P(F_t/F_n) at μ = 1 and 10, " + std::to_string(bins) + " bins; largest difference " + fmt3(gap) +
+           " of contacts in a bin (the peak: " + fmt3(peak) + ")";
+  if (dof < 1) {
     o.verdict = Verdict::open;
-    o.note = "one seed: no error yet";
+    o.note = "one seed: no seed error yet";
     return o;
   }
-  const double p = chi2_survival(chi2, bins);
-  o.statistic = "χ² = " + fmt3(chi2) + " on " + std::to_string(bins) + " dof, p = " + fmt_p(p);
-  o.verdict = by(p >= 0.05);
-  o.note = "each bin's error is the standard error of its seeds; with few seeds a bin whose seeds happen to agree "
-           "weighs very much, and above F_t/F_n = 1 the μ = 1 cone allows no contact while μ = 10 has a tail";
-  int below = 0;
-  const double chi2_cone = chi2_below(1.0, below);
-  if (below > 0)
-    o.sensitivity.push_back("bins below F_t/F_n = 1 only (where both cones allow contacts): χ² = " + fmt3(chi2_cone) +
-                            " on " + std::to_string(below) + " dof, p = " + fmt_p(chi2_survival(chi2_cone, below)) +
-                            ": " + to_string(by(chi2_survival(chi2_cone, below) >= 0.05)));
+  o.statistic = std::to_string(equivalent) + " of " + std::to_string(bins) + " bins equal within ±" +
+                num(kHistogramTolerance, 3) + ", " + std::to_string(different) + " different; " + worst;
+  o.verdict = different > 0 ? Verdict::not_reproduced
+              : equivalent == static_cast<int>(bins) ? Verdict::reproduced
+                                                     : Verdict::open;
+  o.note = "each bin's error is the larger of its counting error over the contacts of all seeds and its seed "
+           "error (rule d); above F_t/F_n = 1 the μ = 1 cone allows no contact while μ = 10 has a tail";
+  if (with_error > 0)
+    o.sensitivity.push_back("χ² of the difference with these errors: " + fmt3(chi2) + " on " +
+                            std::to_string(with_error) + " dof, p = " + fmt_p(chi2_survival(chi2, with_error)) +
+                            (below > 0 ? "; bins below F_t/F_n = 1 only: χ² = " + fmt3(chi2_cone) + " on " +
+                                             std::to_string(below) + " dof, p = " + fmt_p(chi2_survival(chi2_cone, below))
+                                       : std::string()));
   return o;
 }
 
@@ -764,7 +785,8 @@ std::vector<Claim> make_claims() {
                few_sliding});
   c.push_back({"fig8-collapse", "fig 8", "for μ ≥ 1 the distribution of F_t/F_n becomes independent of μ",
                "P(F_t/F_n) at μ = 1 = at μ = 10", "fig2",
-               "χ² of the two seed-mean histograms over bins with a seed error: reproduced when p ≥ 0.05",
+               "every bin of the two seed-mean histograms equal within ±0.005 of the bulk contacts (TOST; a bin's error the "
+               "larger of its counting error over the pooled contacts and its seed error)",
                force_ratio_collapse});
   c.push_back({"fig9-fit", "fig 9", "an empirical fit φᶠ = 0.5778 + 0.0567 exp(−4.3 φⁱ)",
                "A = 0.5778, B = 0.0567, C = 4.3 (their digits)", "fig9_tall",

@@ -80,7 +80,7 @@ void read_one(const std::string& path, Data& data, Index& index) {
   for (const auto& u : db::unreadable_results(d)) unreadable[u.job_id] = u.why;
   db::Stmt st = d.prepare(
       "SELECT j.job_id, j.params_json, r.coordination_number, r.phi_final, r.surface_height, r.sliding_fraction, "
-      "r.box_x, r.box_y, r.n_mobile, r.n_bulk FROM jobs j JOIN results r USING (job_id) "
+      "r.box_x, r.box_y, r.n_mobile, r.n_bulk, coalesce(r.bulk_contacts, 0) FROM jobs j JOIN results r USING (job_id) "
       "WHERE j.state = 'done' ORDER BY j.job_id");
   std::vector<std::size_t> fresh;          // jobs first read from this file: their distributions come from it
   std::map<std::string, Job> seen_before;  // jobs an earlier file holds: compared with it
@@ -108,6 +108,7 @@ void read_one(const std::string& path, Data& data, Index& index) {
     j.box_y = real(7);
     j.n_mobile = static_cast<int>(st.int64(8));
     j.n_bulk = static_cast<int>(st.int64(9));
+    j.bulk_contacts = st.int64(10);
     if (const auto it = index.done.find(id); it != index.done.end()) {
       if (!same_numbers(measured(data.jobs[it->second]), measured(j)))
         disagree(id, data.jobs[it->second].source, path, "results");

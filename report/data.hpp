@@ -4,6 +4,7 @@
 // the data, not a drawing of it).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <stdexcept>
@@ -27,6 +28,7 @@ struct Job {
   double coordination_number = 0, phi_final = 0, surface_height = 0, sliding_fraction = 0;
   double box_x = 0, box_y = 0;
   int n_mobile = 0, n_bulk = 0;
+  std::int64_t bulk_contacts = 0;    // what the contact-force histograms are fractions of
   std::map<std::string, std::vector<Bin>> distributions;  // by kind, in bin order
   // Seeds of the stalled jobs with this job's parameters but the seed: left out
   // of every point, and each claim says so (a point's seeds are a selection).
