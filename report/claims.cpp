@@ -416,23 +416,41 @@ Outcome frictional_exponent(const Data& d) {
   return o;
 }
 
+// Rule g: "a slower approach than without friction" covers every frictional
+// set of figure 7b: α_n − α_f above 0 (95 %, the fits' errors) in each.
 Outcome slower_than_frictionless(const Data& d) {
-  const auto n = hard_sphere_approach(d, 0.0, 0.88, true), f = hard_sphere_approach(d, 0.5, 0.88, true);
-  if (!n || !f) return not_run("fig7_tall");
+  const auto n = hard_sphere_approach(d, 0.0, 0.88, true);
+  if (!n) return not_run("fig7_tall, mu = 0");
   Outcome o;
-  const double v = n->alpha - f->alpha, e = std::hypot(n->alpha_err, f->alpha_err);
-  o.ours = "α_n − α_f = " + pm(v, e, 2) + " ([0.5, 0.88])";
-  std::vector<const Job*> both = n->jobs;
-  both.insert(both.end(), f->jobs.begin(), f->jobs.end());
-  o.scale = scale_of(both);
-  if (!n->constrained || !f->constrained) {
+  std::vector<const Job*> all = n->jobs;
+  std::string parts, open;
+  bool every = true, any = false;
+  for (const auto& [mu, eps] : kFrictionalSets) {
+    const auto f = hard_sphere_approach(d, mu, eps, true);
+    std::string name = "[";  // (built by appends: GCC 12 warns falsely on "literal" + string here)
+    name += fmt_g(mu) + ", " + fmt_g(eps) + "]";
+    if (!f) {
+      open += (open.empty() ? "" : ", ") + name + " not fitted";
+      continue;
+    }
+    any = true;
+    all.insert(all.end(), f->jobs.begin(), f->jobs.end());
+    const double v = n->alpha - f->alpha, e = std::hypot(n->alpha_err, f->alpha_err);
+    const Interval i = t_interval(from_fit(v, e), 0.95);
+    parts += (parts.empty() ? "" : "; ") + name + ": α_n − α_f = " + pm(v, e, 2) + ", 95 % " + interval_text(i, 3);
+    if (!n->constrained || !f->constrained) open += (open.empty() ? "" : ", ") + name + " exponent not bounded";
+    every = every && i.lo > 0;
+  }
+  if (!any) return not_run("fig7_tall, fig7b_tall");
+  o.ours = parts;
+  o.scale = scale_of(all);
+  o.statistic = every ? "above 0 in every set fitted" : "not above 0 in every set";
+  if (!open.empty()) {
     o.verdict = Verdict::open;
-    o.note = "an exponent not bounded";
+    o.note = open;
     return o;
   }
-  const Interval i = t_interval(from_fit(v, e), 0.95);
-  o.statistic = "95 % interval " + interval_text(i, 3) + " (the fits' errors)";
-  o.verdict = by(i.lo > 0);
+  o.verdict = by(every);
   return o;
 }
 
@@ -577,26 +595,43 @@ Outcome force_ratio_collapse(const Data& d) {
 
 // --- figure 9 --------------------------------------------------------------
 
-Outcome fig9_fit(const Data& d, bool pooled) {
-  const auto f = packing_against_phi_i(d, pooled);
-  if (!f) return not_run("fig9_tall, four phi_i with two seeds");
-  Outcome o;
-  o.ours = "φᶠ = " + pm(f->A, f->A_err, 4) + " + " + pm(f->B, f->B_err, 4) + " exp(−(" + pm(f->C, f->C_err, 1) + ") φⁱ)";
-  o.scale = f->scale;
-  const double joint = report::joint_chi2({f->A, f->B, f->C}, f->cov, {0.5778, 0.0567, 4.3}, {5e-5, 5e-5, 0.05});
-  const double pj = chi2_survival(joint, 3), pc = chi2_survival(f->paper_curve_chi2, f->points);
-  o.statistic = "joint (A, B, C): χ² = " + fmt3(joint) + ", p = " + fmt_p(pj) + "; the paper's curve: χ² = " +
-                fmt3(f->paper_curve_chi2) + " on " + std::to_string(f->points) + " dof, p = " + fmt_p(pc) +
-                "; largest |ours − paper's| at a point " + fmt3(f->largest_gap);
-  o.verdict = by(pj >= 0.05 && pc >= 0.05);
-  return o;
-}
+// Rule e: the paper states no error for its fit, so its curve is judged
+// against our points within a band stated in advance: every point's seed
+// mean equal to 0.5778 + 0.0567 exp(−4.3 φⁱ) within ±kFig9Band (TOST).
+constexpr double kFig9Band = 0.003;  // 5 % of the curve's span B = 0.0567
 
-Outcome fig9_fit_with_sensitivity(const Data& d) {
-  Outcome o = fig9_fit(d, true);
-  if (o.verdict == Verdict::not_run) return o;
-  const Outcome per = fig9_fit(d, false);
-  o.sensitivity.push_back("per-point seed weights: " + per.statistic + ": " + to_string(per.verdict));
+Outcome fig9_fit(const Data& d) {
+  const auto pts = points_by(select(d, fig9_scene()), "phi_i", phi_final);
+  if (pts.size() < 4) return not_run("fig9_tall, four phi_i");
+  Outcome o;
+  std::vector<const Job*> all;
+  std::string parts;
+  int equivalent = 0, different = 0;
+  for (const auto& [phi_i, p] : pts) {
+    all.insert(all.end(), p.jobs.begin(), p.jobs.end());
+    const double paper = 0.5778 + 0.0567 * std::exp(-4.3 * phi_i);
+    const Estimate e = against_value(seed_sample(p.values), paper, 0.0);
+    const Equivalence q = equivalence_test(e, kFig9Band);
+    equivalent += q == Equivalence::equivalent;
+    different += q == Equivalence::different;
+    parts += (parts.empty() ? "" : "; ") + std::string("φⁱ = ") + fmt_g(phi_i) + ": " + num(e.value, 4) + ", 90 % " +
+             interval_text(t_interval(e, 0.90), 4);
+  }
+  o.ours = "ours − the paper's curve: " + parts;
+  o.scale = scale_of(all);
+  o.statistic = std::to_string(equivalent) + " of " + std::to_string(pts.size()) + " points within ±" +
+                num(kFig9Band, 3) + ", " + std::to_string(different) + " outside";
+  o.verdict = different > 0 ? Verdict::not_reproduced
+              : equivalent == static_cast<int>(pts.size()) ? Verdict::reproduced
+                                                           : Verdict::open;
+  // The fit itself, beside: our (A, B, C) against the paper's digits.
+  if (const auto f = packing_against_phi_i(d, true)) {
+    const double joint = report::joint_chi2({f->A, f->B, f->C}, f->cov, {0.5778, 0.0567, 4.3}, {5e-5, 5e-5, 0.05});
+    o.sensitivity.push_back("our fit φᶠ = " + pm(f->A, f->A_err, 4) + " + " + pm(f->B, f->B_err, 4) + " exp(−(" +
+                            pm(f->C, f->C_err, 1) + ") φⁱ) (pooled weights); its joint test against the paper's "
+                            "digits: χ² = " + fmt3(joint) + ", p = " + fmt_p(chi2_survival(joint, 3)) +
+                            " (near-singular: the parameters correlate at |r| ≈ 0.98)");
+  }
   return o;
 }
 
@@ -768,7 +803,8 @@ std::vector<Claim> make_claims() {
                "Δχ² of α = 1/4 in each set's profile, summed: reproduced when p ≥ 0.05; open while a set's exponent is unbounded",
                frictional_exponent});
   c.push_back({"fig7b-slower", "fig 7b", "a slower approach to the hard-sphere limit than without friction", "α_f < α_n",
-               "fig7_tall", "α_n − α_f ([0.5, 0.88]): its 95 % interval above 0 (the fits' errors)", slower_than_frictionless});
+               "fig7_tall, fig7b_tall", "α_n − α_f in every frictional set of fig 7b: each 95 % interval above 0 (the fits' errors)",
+               slower_than_frictionless});
   c.push_back({"arrest-z", "flow arrest", "packings from the cessation of flow down an incline gave z = 4.69",
                "4.69 ± 0.005 (its digits)", "flow_arrest", "bulk z of the arrested piles: " + two_sigma,
                [](const Data& d) { return agree(z_at(d, arrested()), 4.69, 0.005, 3, "flow_arrest"); }});
@@ -790,9 +826,9 @@ std::vector<Claim> make_claims() {
                force_ratio_collapse});
   c.push_back({"fig9-fit", "fig 9", "an empirical fit φᶠ = 0.5778 + 0.0567 exp(−4.3 φⁱ)",
                "A = 0.5778, B = 0.0567, C = 4.3 (their digits)", "fig9_tall",
-               "pooled seed weights: reproduced when the joint test of (A, B, C) with the fit's covariance and the paper's "
-               "curve's χ² against our points both give p ≥ 0.05",
-               fig9_fit_with_sensitivity});
+               "every φⁱ point's seed mean equal to the paper's curve within ±0.003 (a band stated in advance, 5 % of the "
+               "curve's span; TOST); our own fit and its joint test beside it",
+               fig9_fit});
   c.push_back({"fig9-dilute-denser", "fig 9", "more dilute starting states lead to more compact final states",
                "φᶠ falls with φⁱ", "fig9_tall", "φᶠ at the most dilute start minus at the densest, paired by seed: the 95 % t-interval above 0", dilute_denser});
   c.push_back({"fig9-not-isostatic", "fig 9", "extrapolating z to the limit φⁱ = φᶠ does not result in isostaticity",
