@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <tuple>
 
 #include "figures/fit.hpp"
 #include "report/analysis.hpp"
@@ -256,11 +257,21 @@ Outcome near_contact_exponent(const Data& d, double mu, double kn) {
   const auto jobs = select(d, scene({{"mu", mu}, {"eps", 0.88}, {"kn", kn}}));
   const std::string what = "mu = " + fmt_g(mu) + ", k_n = " + fmt_e(kn);
   if (jobs.empty()) return not_run(what);
-  Outcome o = agree(point_of(jobs, [](const Job& j) { return near_contact_alpha(j, 1e-4, 1e-2); }), 0.52, 0.03, 2, what);
+  // Rule f: the window is fixed here, 10⁻⁴ ≤ h ≤ 10⁻² (the decades the paper's
+  // figure 6 fits), and the verdict is shown in the decade above and the one below.
+  const auto in_window = [&](double lo, double hi) {
+    return agree(point_of(jobs, [lo, hi](const Job& j) { return near_contact_alpha(j, lo, hi); }), 0.52, 0.03, 2, what);
+  };
+  Outcome o = in_window(1e-4, 1e-2);
   o.ours = "α = " + o.ours + " (10⁻⁴ ≤ h ≤ 10⁻², mean over seeds)";
-  const Outcome wide = agree(point_of(jobs, [](const Job& j) { return near_contact_alpha(j, 1e-3, 1e-1); }), 0.52, 0.03, 2, what);
-  o.sensitivity.push_back("fit window 10⁻³ ≤ h ≤ 10⁻¹: α = " + wide.ours + ", " + wide.statistic + ": " +
-                          to_string(wide.verdict));
+  bool depends = false;
+  for (const auto& [lo, hi, name] : {std::tuple{1e-3, 1e-1, "10⁻³ ≤ h ≤ 10⁻¹"}, std::tuple{1e-5, 1e-3, "10⁻⁵ ≤ h ≤ 10⁻³"}}) {
+    const Outcome other = in_window(lo, hi);
+    o.sensitivity.push_back(std::string("fit window ") + name + ": α = " + other.ours + ", " + other.statistic + ": " +
+                            to_string(other.verdict));
+    depends = depends || other.verdict != o.verdict;
+  }
+  if (depends && !o.statistic.empty()) o.statistic += "; the verdict depends on the window";
   return o;
 }
 
