@@ -735,6 +735,21 @@ Outcome hertz_conclusion(const Data& d) {
   return o;
 }
 
+// "There is no sudden drop from z = 6 as friction is turned on; rather there
+// is a gradual decrease": z at the smallest μ run (0.001) equal to z at μ = 0
+// within what figure 2 resolves (kSaturationTolerance), paired by seed.
+Outcome no_sudden_drop(const Data& d) {
+  const Point a = z_at(d, fig2_scene(0.001, 0.88)), b = z_at(d, fig2_scene(0, 0.88));
+  return difference(a, b, kSaturationTolerance[0], 3, "rev2_fig2, mu = 0.001", "z(μ = 0.001) − z(μ = 0)");
+}
+
+// "… accompanied by a similar decrease in the final volume fraction": φᶠ at
+// μ = 0 above φᶠ at μ = 1, paired by seed.
+Outcome phi_falls(const Data& d) {
+  const Point a = phi_at(d, fig2_scene(0, 0.88)), b = phi_at(d, fig2_scene(1, 0.88));
+  return difference(a, b, 0, 4, "fig2, mu = 0 and 1", "φᶠ(μ = 0) − φᶠ(μ = 1)");
+}
+
 std::vector<Claim> make_claims() {
   const std::string two_sigma = "reproduced when the 95 % t-interval of ours − paper holds 0 (the paper's error taken as exact)";
   std::vector<Claim> c;
@@ -754,12 +769,25 @@ std::vector<Claim> make_claims() {
                "fig2, fig2_saturation", "the same at ε = 0.26, 8 seeds a point",
                [](const Data& d) { return saturation(d, 0.26, false); }});
   c.back().planned_seeds = 8;
+  c.push_back({"fig2-no-sudden-drop", "fig 2", "there is no sudden drop from z = 6 as friction is turned on; rather "
+               "there is a gradual decrease", "z(μ → 0⁺) = z(0)", "rev2_fig2",
+               "z(μ = 0.001) − z(μ = 0) at ε = 0.88, paired by seed: equal within ±0.02 (TOST; what fig 2 resolves); "
+               "the points μ = 0.001, 0.01, 0.03 added for it (2026-12-24, before they ran)",
+               no_sudden_drop});
   c.push_back({"fig3-phi-frictionless", "fig 3", "φᶠ ≈ 0.64 at μ = 0 (random close packing)", "0.64 ± 0.005 (its digits)",
                "fig2", "φᶠ at μ = 0, ε = 0.88: " + two_sigma,
                [](const Data& d) { return agree(phi_at(d, fig2_scene(0, 0.88)), 0.64, 0.005, 4, "fig2, mu = 0"); }});
   c.push_back({"fig3-phi-frictional", "fig 3", "φ = 0.61 for the packings of this study (μ = 0.5, ε = 0.88)",
                "0.61 ± 0.005 (its digits)", "fig2", "φᶠ at μ = 0.5, ε = 0.88: " + two_sigma,
                [](const Data& d) { return agree(phi_at(d, fig2_scene(0.5, 0.88)), 0.61, 0.005, 4, "fig2, mu = 0.5"); }});
+  c.push_back({"fig3-phi-falls", "fig 3", "the decrease in z is accompanied by a similar decrease in φᶠ",
+               "φᶠ falls with μ", "fig2",
+               "φᶠ(μ = 0) − φᶠ(μ = 1) at ε = 0.88, paired by seed: the 95 % t-interval above 0", phi_falls});
+  c.push_back({"fig3-saturation-026", "fig 3", "φᶠ saturates for μ ≳ 1 (the ε = 0.26 curve)", "φ(10) − φ(1) = 0",
+               "fig2, fig2_saturation",
+               "φᶠ(μ = 10) − φᶠ(μ = 1) at ε = 0.26, paired by seed: equal within ±0.001 (TOST), 8 seeds a point",
+               [](const Data& d) { return saturation(d, 0.26, true); }});
+  c.back().planned_seeds = 8;
   c.push_back({"fig3-saturation", "fig 3", "φᶠ saturates for μ ≳ 1", "φ(10) − φ(1) = 0", "fig2",
                "proxy φᶠ(μ = 10) − φᶠ(μ = 1) at ε = 0.88, paired by seed: equal within ±0.001 (TOST; what fig 3 resolves), 8 seeds a point",
                [](const Data& d) { return saturation(d, 0.88, true); }});
