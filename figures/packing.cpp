@@ -98,10 +98,11 @@ bool fig8(Context& cx) {
   std::ostringstream b;
   b << "set multiplot layout 1,2\nset grid\nset key outside bottom center horizontal\nset bars small\n"
     << "set xlabel '{/Symbol z} = F_t / ({/Symbol m} F_n)'\nset ylabel 'P({/Symbol z}) / max'\nset xrange [0:1.02]\n"
-    << "set title 'almost all contacts below {/Symbol z} = 1'\n"
+    << "set title 'P({/Symbol z}) of bulk contacts at each {/Symbol m} (seed means ± SE)'\n"
     << "plot " << plot_series("fig8.dat", zeta, "yerrorlines", true) << "\n"
-    << "set xlabel 'F_t / F_n'\nset ylabel 'fraction of bulk contacts'\nset xrange [0:2]\n"
-    << "set title 'F_t / F_n: independent of {/Symbol m} for {/Symbol m} ≥ 1'\n"
+    // A log axis for the tail above F_t/F_n = 1, where μ ≥ 1 piles differ (empty bins are not drawn).
+    << "set xlabel 'F_t / F_n'\nset ylabel 'fraction of bulk contacts'\nset xrange [0:2]\nset logscale y\n"
+    << "set format y '10^{%L}'\nset title 'P(F_t / F_n) of bulk contacts at each {/Symbol m} (log scale)'\n"
     << "plot " << plot_series("fig8_ratio.dat", ratio, "yerrorlines", true) << "\nunset multiplot";
   write_and_plot(cx.opt, "fig8", b.str(), "1300,600");
   return true;
