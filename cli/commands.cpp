@@ -210,13 +210,14 @@ constexpr const char* kPlotHelp =
 constexpr const char* kReportHelp =
     "usage: granstudy report [--db FILE]... [--out DIR]\n\n"
     "Judges every claim of the paper from the databases' done jobs (per-seed rows; the claims\n"
-    "table is report/claims.cpp: the paper's value, the test and its bar, fixed before the\n"
-    "numbers) and writes DIR/report.md, a self-contained DIR/report.html (figures inlined as\n"
+    "table is report/claims.cpp: the paper's value, the test, its bar and its planned seeds, by\n"
+    "the policy of docs/reproduction.md) and writes DIR/report.md, a self-contained DIR/report.html (figures inlined as\n"
     "SVG: no script, style sheet or font from elsewhere) and DIR/figures/*.svg. Verdicts:\n"
     "reproduced, not reproduced, open (the data cannot decide yet), not run. --db may be given\n"
     "more than once (a job in two files is read once); without it, every studies/results/*.db.\n"
-    "--out defaults to report. The committed page: granstudy report --out studies/report\n"
-    "(regenerated from the committed results it is the same, byte for byte).\n\n"
+    "--out defaults to ./granstudy-report; a folder of the source tree's code (report/, db/, …)\n"
+    "is refused. The committed page: granstudy report --out studies/report (regenerated from\n"
+    "the committed results it is the same, byte for byte).\n\n"
     "Exit status: 0 written, 2 bad input (a file that is not a granstudy database, a bad option).\n";
 
 const std::vector<Command> kCommands = {

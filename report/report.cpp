@@ -123,9 +123,9 @@ std::string completing_text(const std::vector<Judged>& js) {
   if (names.empty()) return "";
   std::string o = "Claims not run wait for the done jobs of ";
   for (std::size_t i = 0; i < names.size(); ++i) o += (i ? ", " : "") + std::string("`") + names[i] + "`";
-  return o + ". To bring a study in: `granstudy run studies/NAME.json`, then "
-             "`granstudy merge granstudy.db --into studies/results/NAME.db --results-only` and "
-             "`granstudy report --out studies/report`.";
+  return o + ". To bring a study in: `granstudy run studies/NAME.json` (into ./granstudy.db), then "
+             "`granstudy report --db granstudy.db` with a `--db` for each results file to read beside it "
+             "(the report goes to ./granstudy-report).";
 }
 
 std::string markdown(const Data& d, const std::vector<Judged>& js, const std::vector<ReportFigure>& figs) {
@@ -246,6 +246,27 @@ std::string html(const Data& d, const std::vector<Judged>& js, const std::vector
 int write_report(const ReportOptions& opt) {
   if (opt.db_paths.empty()) throw std::runtime_error("report needs at least one database (--db FILE)");
   if (opt.out_dir.empty()) throw std::runtime_error("--out: an empty directory name (give the directory to write)");
+  // Not into the folders the product's code and tests live in (report/ is this
+  // library's own): the page goes beside them, never over them.
+  {
+    std::error_code ec;
+    const fs::path out = fs::weakly_canonical(fs::absolute(opt.out_dir), ec);
+    const fs::path source = fs::weakly_canonical(GRANSTUDY_SOURCE_DIR, ec);
+    for (const char* folder : {"engine", "common", "study", "db", "figures", "report", "runner", "cli", "bench", "tests",
+                               "cmake", "scripts", "docs", ".ci", ".git"}) {
+      const fs::path inside = source / folder;
+      const auto [end, _] = std::mismatch(inside.begin(), inside.end(), out.begin(), out.end());
+      if (!ec && end == inside.end()) {
+        std::string why = "--out ";  // (built by appends: GCC 12 warns falsely on "literal" + string here)
+        why += opt.out_dir;
+        why += " is inside the source tree's ";
+        why += folder;
+        why += "/ folder, where granstudy's own files live: write the report elsewhere (the default is "
+               "./granstudy-report)";
+        throw std::runtime_error(why);
+      }
+    }
+  }
   // Every place the page goes is checked before anything is written.
   const fs::path dir(opt.out_dir);
   for (const fs::path& f : {dir, dir / "figures"})

@@ -13,7 +13,7 @@ namespace granstudy::report {
 
 struct ReportOptions {
   std::vector<std::string> db_paths;  // read in order; a job in two files is read once
-  std::string out_dir = "report";
+  std::string out_dir = "granstudy-report";
   std::FILE* out = stdout;            // one line per claim and where the files went
 };
 

@@ -39,6 +39,10 @@ expect 2 "--out: an empty directory name" "$GS" report --db "$RES" --out ""
 mkdir -p stale/figures && echo '<svg/>' > stale/figures/fig4_old.svg
 expect 0 "report: removed 1 figure of an earlier report from stale/figures" "$GS" report --db "$RES" --out stale
 [[ ! -e stale/figures/fig4_old.svg ]] || fail "the stale figure stayed"
+# Not into the source tree's code folders; the default is ./granstudy-report.
+expect 2 "--out $SRC/report/x is inside the source tree's report/ folder" "$GS" report --db "$RES" --out "$SRC/report/x"
+[[ ! -e $SRC/report/x ]] || fail "a refused report wrote into the source tree"
+expect 0 "report: granstudy-report/report.md" "$GS" report --db "$RES"
 # help help; suggestions.
 expect 0 "^usage: granstudy COMMAND" "$GS" help help
 expect 2 "unknown command 's' \(did you mean one of status, studies, slurm, simulate, scene\?\)" "$GS" s
