@@ -1,6 +1,7 @@
 #include "common/text.hpp"
 #include "runner/slurm.hpp"
 
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -299,12 +300,22 @@ int slurm_submit(const Study& study, const SlurmSubmitOptions& opt, std::FILE* o
   for (double c : cost) total += c;
   std::vector<std::size_t> count(static_cast<std::size_t>(opt.shards), 0);
   for (int s : shard) ++count[static_cast<std::size_t>(s)];
-  std::fprintf(out, "study %s: %s in %s (estimated cost per shard, share of the study):\n", study.name.c_str(),
+  // Hours a shard: the study's estimate (measured job costs), shared as the cost model shares it.
+  const double hours = study.estimated_cpu_hours;
+  std::fprintf(out, "study %s: %s in %s (estimated cost per shard, share of the study%s):\n", study.name.c_str(),
                common::count_of(study.jobs.size(), "job").c_str(),
-               common::count_of(static_cast<std::size_t>(opt.shards), "shard").c_str());
-  for (int i = 0; i < opt.shards; ++i)
-    std::fprintf(out, "  shard %d: %s, %.1f%%\n", i, common::count_of(count[static_cast<std::size_t>(i)], "job").c_str(),
-                 total > 0 ? 100.0 * cost[static_cast<std::size_t>(i)] / total : 0.0);
+               common::count_of(static_cast<std::size_t>(opt.shards), "shard").c_str(),
+               hours > 0 ? (", of its estimated " + std::to_string(static_cast<long long>(std::lround(hours))) + " CPU h").c_str()
+                         : "; the study file states no estimated_cpu_hours, so no hours");
+  for (int i = 0; i < opt.shards; ++i) {
+    const double share = total > 0 ? cost[static_cast<std::size_t>(i)] / total : 0.0;
+    std::fprintf(out, "  shard %d: %s, %.1f%%", i, common::count_of(count[static_cast<std::size_t>(i)], "job").c_str(),
+                 100.0 * share);
+    if (hours > 0)
+      std::fprintf(out, ", ~%.1f CPU h (~%.1f h wall on %d cores)", share * hours,
+                   share * hours / std::max(1, opt.cpus_per_task), std::max(1, opt.cpus_per_task));
+    std::fprintf(out, "\n");
+  }
   if (opt.dry_run) {
     std::fprintf(out, "\n%s/array.sbatch would be:\n\n%s\n(dry run: nothing written, nothing submitted)\n",
                  dir.c_str(), script.c_str());

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <cmath>
 #include <set>
 #include <unordered_set>
 #include <sstream>
@@ -55,11 +56,11 @@ using Case = std::vector<std::pair<std::string, nlohmann::json>>;
 // The keys a study has, its name (a file-name-safe word), title, description.
 void read_header(Study& st, const ordered& spec, const std::string& file) {
   if (!spec.is_object()) throw StudyError(file, "top level", "", "a study is a JSON object");
-  const std::set<std::string> allowed = {"name", "title", "description", "params", "grid", "cases"};
+  const std::set<std::string> allowed = {"name", "title", "description", "estimated_cpu_hours", "params", "grid", "cases"};
   for (const auto& [k, v] : spec.items())
     if (!allowed.count(k))
       throw StudyError(file, k, short_value(v),
-                       "unknown key (a study has name, title, description, params, grid, cases)");
+                       "unknown key (a study has name, title, description, estimated_cpu_hours, params, grid, cases)");
   if (!spec.contains("name") || !spec["name"].is_string() || spec["name"].get<std::string>().empty())
     throw StudyError(file, "name", spec.contains("name") ? short_value(spec["name"]) : "", "a non-empty string is required");
   st.name = spec["name"].get<std::string>();
@@ -72,6 +73,13 @@ void read_header(Study& st, const ordered& spec, const std::string& file) {
   }
   if (spec.contains("description") && !spec["description"].is_string())
     throw StudyError(file, "description", short_value(spec["description"]), "must be a string");
+  if (spec.contains("estimated_cpu_hours")) {
+    const auto& e = spec["estimated_cpu_hours"];
+    if (!e.is_number() || !(e.get<double>() > 0) || !std::isfinite(e.get<double>()))
+      throw StudyError(file, "estimated_cpu_hours", short_value(e),
+                       "a number of CPU hours > 0 (the study's cost estimated from measured job costs)");
+    st.estimated_cpu_hours = e.get<double>();
+  }
 }
 
 void check_job_count(std::size_t total, const std::string& file, const std::string& where) {

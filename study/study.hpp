@@ -31,6 +31,9 @@ struct Job {
 
 struct Study {
   std::string file, name, title;
+  // The study file's estimate of its CPU hours (from measured job costs), 0
+  // when it states none; `slurm submit` shares it over the shards.
+  double estimated_cpu_hours = 0;
   nlohmann::json spec;     // the file's JSON
   std::vector<Job> jobs;   // in expansion order, duplicates removed
 };

@@ -100,6 +100,11 @@ for line in "--account=proj42" "--qos=long" "--mem=2G" "--constraint=avx512"; do
   grep -qx -- "#SBATCH $line" dry.txt || fail "the dry run's script lacks #SBATCH $line"
 done
 [[ ! -e $DIR/dry ]] || fail "a dry run wrote $DIR/dry"
+# A study that states its CPU hours gets hours per shard in the dry run.
+python3 -c "import json; s = json.load(open('study.json')); s['estimated_cpu_hours'] = 3; json.dump(s, open('hours.json', 'w'))"
+"$GS" slurm submit hours.json --dir "$DIR/dry" --shards 3 --dry-run > hours.txt
+grep -q "of its estimated 3 CPU h" hours.txt && grep -qE "^  shard 0: 2 jobs, [0-9.]+%, ~[0-9.]+ CPU h" hours.txt ||
+  fail "no hours per shard: $(head -4 hours.txt)"
 set +e
 "$GS" slurm submit study.json --dir "$DIR/dry" --shards 3 --sbatch-arg=--array=0-9 > bad.txt 2>&1
 rc=$?

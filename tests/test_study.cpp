@@ -54,6 +54,22 @@ TEST(Study, NoGridIsOneJob) {
   EXPECT_EQ(parse(R"({"name": "one", "params": {"N": 10}})").jobs.size(), 1u);
 }
 
+// A study may state its CPU hours (from measured job costs): read, and a value
+// that is no positive number refused, naming the key.
+TEST(Study, EstimatedCpuHoursIsReadOrRefused) {
+  EXPECT_EQ(parse(R"({"name": "s", "params": {"N": 60}})").estimated_cpu_hours, 0.0);
+  EXPECT_EQ(parse(R"({"name": "s", "estimated_cpu_hours": 6.5, "params": {"N": 60}})").estimated_cpu_hours, 6.5);
+  for (const char* bad : {R"({"name": "s", "estimated_cpu_hours": 0})", R"({"name": "s", "estimated_cpu_hours": "6"})",
+                          R"({"name": "s", "estimated_cpu_hours": -1})"}) {
+    try {
+      parse(bad);
+      ADD_FAILURE() << bad;
+    } catch (const StudyError& e) {
+      EXPECT_NE(std::string(e.what()).find("estimated_cpu_hours"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Identity, KeyOrderNumberFormAndDefaultsDoNotMatter) {
   const Study a = parse(R"({"name": "a", "params": {"N": 500, "mu": 1, "kn": 200000}})");
   const Study b = parse(R"({"name": "b", "params": {"kn": 2e5, "mu": 1.0, "N": 500.0, "eps": 0.88, "gamma_t": 0}})");
