@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # No shell runs on user data (issue 53, item 1): every path-taking command
-# given a directory and file names that hold ', ", $(…), `…`, ;, a space and a
-# newline, and a database whose job ids and study names hold them, writes its
+# (run, plot, figure, export, measure, report, query, status, studies, merge,
+# scene, simulate) given a directory and file names that hold ', ", $(…),
+# `…`, ;, a space and a newline, and a database whose job ids and study names hold them, writes its
 # files or gives a clear error, and no marker file appears. gnuplot runs
 # backquotes in double-quoted strings, so the figures' titles are tried too.
 set -euo pipefail
@@ -44,6 +45,16 @@ check_figure "$evil/fig-$evil/fig1"
 "$GS" export "$job" --db "$db" --out "$evil/e-$evil.dump" > e.txt 2>&1 || fail "export: $(cat e.txt)"
 [[ -s "$evil/e-$evil.dump" ]] || fail "export wrote nothing"
 "$GS" measure "$evil/e-$evil.dump" > m.txt 2>&1 || fail "measure: $(cat m.txt)"
+# The commands that only read or write files, each given the hostile paths too.
+"$GS" query --db "$db" "SELECT count(*) FROM jobs" --format csv > q.txt 2>&1 || fail "query: $(cat q.txt)"
+"$GS" status --db "$db" > st.txt 2>&1 || fail "status: $(cat st.txt)"
+"$GS" studies --db "$db" > ss.txt 2>&1 || fail "studies: $(cat ss.txt)"
+"$GS" merge "$db" --into "$evil/m-$name.db" > mg.txt 2>&1 || fail "merge: $(cat mg.txt)"
+[[ -s "$evil/m-$name.db" ]] || fail "merge wrote nothing"
+"$GS" scene --set N=60 --set Lx=4 --set Ly=4 --set phi_i=0.3 --out "$evil/s-$name.data" > sc.txt 2>&1 || fail "scene: $(cat sc.txt)"
+"$GS" simulate --start "$evil/s-$name.data" --set N=60 --set Lx=4 --set Ly=4 --steps 200 --json "$evil/j-$name.json" \
+  --log "$evil/l-$name.log" --dump "$evil/d-$name.dump" --quiet > si.txt 2>&1 || fail "simulate: $(cat si.txt)"
+[[ -s "$evil/j-$name.json" && -s "$evil/l-$name.log" && -s "$evil/d-$name.dump" ]] || fail "simulate wrote nothing"
 set +e
 "$GS" report --db "$db" --out "$evil/r-$evil" > r.txt 2>&1
 rc=$?
