@@ -125,6 +125,29 @@ std::vector<std::string> result_columns(db::Database& d) {
   return out;
 }
 
+// The names a physicist types for the result columns (z, phi): the column.
+std::string result_alias(const std::string& name) {
+  const std::pair<const char*, const char*> aliases[] = {
+      {"z", "coordination_number"}, {"phi", "phi_final"}, {"phi_f", "phi_final"}, {"sliding", "sliding_fraction"}};
+  for (const auto& [alias, column] : aliases)
+    if (name == alias) return column;
+  return name;
+}
+
+// An axis label: the paper's symbol and unit where it has one, else the name.
+std::string axis_label(const std::string& name) {
+  const std::pair<const char*, const char*> labels[] = {
+      {"mu", "friction coefficient μ"},      {"eps", "restitution ε"},
+      {"kn", "k_n (mg/d)"},                    {"phi_i", "initial packing fraction φⁱ"},
+      {"coordination_number", "coordination number z"}, {"phi_final", "packing fraction φᶠ"},
+      {"init_ke", "initial KE per grain (mgd)"}, {"N", "grains N"},
+      {"sliding_fraction", "share of sliding contacts"}, {"surface_height", "surface height (d)"},
+      {"mean_overlap", "mean overlap (d)"},    {"max_overlap", "largest overlap (d)"}};
+  for (const auto& [key, label] : labels)
+    if (name == key) return label;
+  return name;
+}
+
 std::string choose(const std::string& what, const std::string& given, const std::vector<std::string>& names) {
   if (std::find(names.begin(), names.end(), given) != names.end()) return given;
   std::vector<std::string_view> views(names.begin(), names.end());
@@ -171,7 +194,7 @@ int plot_study(const StudyPlotOptions& opt) {
     if (info.type != "string") keys.emplace_back(info.name);  // numbers to draw against
   const std::string x = choose("--x", opt.x, keys);
   const std::string by = opt.by.empty() ? "" : choose("--by", opt.by, keys);
-  const std::string y = choose("--y", opt.y, result_columns(d));
+  const std::string y = choose("--y", result_alias(opt.y), result_columns(d));
   if (!by.empty() && by == x) throw std::invalid_argument("--by " + by + " is the x axis too");
   // Every done job of the study; the rest of its parameters must agree within
   // a point, but for the seed: a point is a mean over seeds.
@@ -237,9 +260,11 @@ int plot_study(const StudyPlotOptions& opt) {
   common::write_atomically((dir / (name + ".csv")).string(), csv);
   write_dat(dir / (name + ".dat"), list);
   std::ostringstream gp;
-  gp << "set title " << quote("study " + opt.study + ": " + y + " against " + x + " (mean ± standard error over seeds)")
-     << "\nset termoption noenhanced\nset xlabel " << quote(x) << "\nset ylabel " << quote(y)
-     << "\nset key top right\nset grid\nset offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05\n";
+  gp << "set title " << quote("study " + opt.study + ": " + axis_label(y) + " against " + axis_label(x) +
+                              " (mean ± standard error over seeds)")
+     << "\nset termoption noenhanced\nset xlabel " << quote(axis_label(x)) << "\nset ylabel " << quote(axis_label(y))
+     // The axes span the data (and 3-5 % more), not gnuplot's next round tic.
+     << "\nset key top right\nset grid\nset autoscale fix\nset offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05\n";
   gp << "plot " << plot_series(name + ".dat", list, "yerrorlines", true) << "\n";
   write_and_plot(fo, name, gp.str(), "900,650",
                  "granstudy plot --study " + opt.study + " --x " + x + " --y " + y + (by.empty() ? "" : " --by " + by));

@@ -31,6 +31,10 @@ expect 2 "no study fig22 in .*fig2.db \(did you mean fig2\?\)" "$GS" plot --stud
 sqlite3 v1.db < "$SRC/tests/data/database_v1.sql"
 expect 2 "older granstudy \(schema 1\) and has no study_results view: .granstudy merge v1.db --into NEW.db" \
   "$GS" plot --study quick --x mu --y coordination_number --db v1.db
+# plot --study takes the physicist's names (z, phi) and labels its axes with the paper's symbols.
+expect 0 "wrote ./alias.\{csv,png,svg\}" "$GS" plot --study fig2 --x mu --y z --by eps --db "$RES" --out alias
+grep -q "set xlabel 'friction coefficient μ'" alias.gp && grep -q "set ylabel 'coordination number z'" alias.gp ||
+  fail "plot --study labels: $(grep label alias.gp)"
 # Where the report cannot go: said before anything is written.
 mkdir -p blocked/report.md
 expect 2 "blocked/report.md is a directory: the report cannot be written there" "$GS" report --db "$RES" --out blocked
