@@ -454,7 +454,13 @@ int read_only_authorizer(void* refused, int action, const char* a1, const char* 
     case SQLITE_ATTACH: return deny("ATTACH (and VACUUM INTO, which attaches its output) writes files");
     case SQLITE_TRANSACTION: return deny("a transaction statement");
     case SQLITE_INSERT: return deny(std::string("INSERT into ") + (a1 ? a1 : "?"));
-    case SQLITE_UPDATE: return deny(std::string("UPDATE of ") + (a1 ? a1 : "?"));
+    case SQLITE_UPDATE:
+      // A table-valued pragma (pragma_table_info('t')) connects its eponymous
+      // virtual table, which SQLite authorizes as an update of sqlite_master;
+      // no statement can write the schema table itself (writable_schema is a
+      // pragma refused above, and the connection is read-only).
+      if (a1 && std::string(a1) == "sqlite_master") return SQLITE_OK;
+      return deny(std::string("UPDATE of ") + (a1 ? a1 : "?"));
     case SQLITE_DELETE: return deny(std::string("DELETE from ") + (a1 ? a1 : "?"));
     default: return deny("a statement that changes the database (authorizer action " + std::to_string(action) + ")");
   }

@@ -35,6 +35,9 @@ expect 2 "older granstudy \(schema 1\) and has no study_results view: .granstudy
 expect 0 "wrote ./alias.\{csv,png,svg\}" "$GS" plot --study fig2 --x mu --y z --by eps --db "$RES" --out alias
 grep -q "set xlabel 'friction coefficient μ'" alias.gp && grep -q "set ylabel 'coordination number z'" alias.gp ||
   fail "plot --study labels: $(grep label alias.gp)"
+# query reads a table-valued pragma; the schema table itself stays unwritable.
+expect 0 "^study$" "$GS" query --db "$RES" "SELECT name FROM pragma_table_info('study_results')" --format csv
+expect 2 "sqlite_master may not be modified" "$GS" query --db "$RES" "UPDATE sqlite_master SET sql = 'x'"
 # Where the report cannot go: said before anything is written.
 mkdir -p blocked/report.md
 expect 2 "blocked/report.md is a directory: the report cannot be written there" "$GS" report --db "$RES" --out blocked
