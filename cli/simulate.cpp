@@ -24,9 +24,11 @@ namespace {
 
 [[noreturn]] void bad(const std::string& why) { throw UsageError(why); }
 
-// The history as a text table, the columns of the job_history table.
+// The history as a text table, the columns of the job_history table, their
+// names on the first line (no '#': pandas.read_csv(F, sep=r'\s+') names
+// the columns from it; gnuplot: `set key autotitle columnhead`).
 std::string history_table(const std::vector<Thermo>& rows) {
-  std::string out = "# step time ke_per_grain rotational_share contacts_per_grain neighbor_builds\n";
+  std::string out = "step time ke_per_grain rotational_share contacts_per_grain neighbor_builds\n";
   char buf[256];
   for (const Thermo& t : rows) {
     std::snprintf(buf, sizeof buf, "%lld %.10g %.10g %.6g %.6g %lld\n", static_cast<long long>(t.step), t.time,

@@ -51,7 +51,11 @@ job=$(q "SELECT job_id FROM jobs WHERE seed = 1")
 "$GS" simulate --set N=400 --set Lx=5 --set Ly=5 --set phi_i=0.3 --set bulk_bottom=1.5 --set bulk_top=1.5 \
   --set mu=0.5 --set seed=1 --quiet --log sim.log > sim.txt
 q "SELECT step, printf('%.10g', time), printf('%.10g', ke_per_grain), neighbor_builds FROM job_history WHERE job_id = '$job' ORDER BY step" > db_rows.txt
-grep -v '^#' sim.log | awk '{print $1 "," $2 "," $3 "," $6}' > log_rows.txt
+[[ $(head -1 sim.log) == "step time ke_per_grain rotational_share contacts_per_grain neighbor_builds" ]] ||
+  fail "simulate --log's header: $(head -1 sim.log)"
+python3 -c "import csv,sys; r = next(csv.reader(open('sim.log'), delimiter=' ')); sys.exit(r[0] != 'step')" ||
+  fail "the header does not name the first column step"
+tail -n +2 sim.log | awk '{print $1 "," $2 "," $3 "," $6}' > log_rows.txt
 diff -q db_rows.txt log_rows.txt > /dev/null || fail "simulate --log differs from the job's history: $(diff db_rows.txt log_rows.txt | head -5)"
 echo "simulate --log = the job's history ($(wc -l < log_rows.txt) rows)"
 
