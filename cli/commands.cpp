@@ -36,7 +36,10 @@ constexpr const char* kRunHelp =
     "130/143/138 stopped by SIGINT/SIGTERM/SIGUSR1.\n";
 
 constexpr const char* kStatusHelp =
-    "usage: granstudy status [--db FILE] [STUDY.json]\n\nJobs by state, per study.\n";
+    "usage: granstudy status [--db FILE] [STUDY.json | STUDY]\n\n"
+    "Jobs by state, per study (or one study: its file, or the name the database holds), running jobs'\n"
+    "step, KE, rate and ETA as their owners last wrote them (or that their owner is gone), paused\n"
+    "jobs, and why failed or stalled ones ended.\n";
 
 constexpr const char* kQueryHelp =
     "usage: granstudy query [--db FILE] \"SQL\" [--format csv|tsv|json|table]\n\n"

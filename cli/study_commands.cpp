@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <optional>
@@ -22,6 +23,7 @@
 #include "db/store.hpp"
 #include "db/stored_values.hpp"
 #include "engine/lammps_io.hpp"
+#include "engine/params.hpp"
 #include "cli/sweep_board.hpp"
 #include "runner/runner.hpp"
 #include "runner/slurm.hpp"
@@ -134,9 +136,21 @@ int cmd_status(int argc, char** argv) {
     const auto pos = a.positionals();
     a.finish();
     std::optional<std::string> name;
-    if (pos.size() > 1) throw UsageError("status takes at most one STUDY.json");
-    if (pos.size() == 1) name = study::load_study(pos[0]).name;
+    if (pos.size() > 1) throw UsageError("status takes at most one study (STUDY.json or its name)");
+    // A study is named as everywhere else: its file, or the name the database holds.
+    const bool is_file = pos.size() == 1 && (std::filesystem::exists(pos[0]) || pos[0].ends_with(".json"));
+    if (is_file) name = study::load_study(pos[0]).name;
     db::Database d(path, db::OpenMode::read_only);
+    if (pos.size() == 1 && !is_file) {
+      std::vector<std::string> names;
+      for (const auto& s : db::study_summaries(d)) names.push_back(s.name);
+      if (std::find(names.begin(), names.end(), pos[0]) == names.end()) {
+        const std::string near = closest_name(pos[0], std::vector<std::string_view>(names.begin(), names.end()));
+        throw UsageError("no study " + pos[0] + " in " + path + (near.empty() ? "" : " (did you mean " + near + "?)") +
+                         " (granstudy studies lists them; a study file is named by its path)");
+      }
+      name = pos[0];
+    }
     const auto rows = db::job_states(d, name);
     if (rows.empty()) {
       std::printf(name ? "study %s has no jobs in %s\n" : "%s%s: no studies\n", name ? name->c_str() : "",

@@ -62,6 +62,9 @@ done
 echo '{"name": "s1", "params": {"N": 60, "Lx": 4, "Ly": 4, "phi_i": 0.3}}' > s1.json
 "$GS" run s1.json --db m.db --quiet > /dev/null
 expect 2 "no study S1 \(did you mean s1\?\)" "$GS" forget S1 --db m.db
+# status takes a study's name as forget and plot do.
+expect 0 "^s1$" "$GS" status s1 --db m.db
+expect 2 "no study S1 in m.db \(did you mean s1\?\)" "$GS" status S1 --db m.db
 # A grid value given twice is refused, naming both.
 echo '{"name": "dup", "params": {"N": 60, "Lx": 4, "Ly": 4, "phi_i": 0.3}, "grid": {"mu": [1, 0.5, 1.0]}}' > dup.json
 expect 2 "grid.mu\[2\].*the same value as grid.mu\[0\]" "$GS" run dup.json --db m.db --dry-run
