@@ -3,12 +3,14 @@
 // that draws it), which jobs a figure still misses, and the two entry points.
 // A figure's query is db/queries/NAME.sql; its drawing lives with its family
 // (packing.cpp, hard_sphere.cpp, pile.cpp, accuracy.cpp; shared tools in plot.*).
+#include "common/json_input.hpp"
 #include "common/text.hpp"
 #include "figures/figures.hpp"
 
 #include "db/stored_values.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <stdexcept>
 
 #include "db/store.hpp"
@@ -72,11 +74,23 @@ Completeness completeness(db::Database& d, const FigureOptions& opt, const std::
   Completeness c;
   for (const auto& name : studies) {
     const fs::path file = fs::path(opt.studies_dir) / (name + ".json");
-    if (!fs::exists(file)) {
-      c.studies_missing.push_back(name + " (no study file " + file.string() + ")");
+    // The study file in --studies, or else the study as the database stored it
+    // at its last run (a study is named the same way everywhere).
+    std::optional<study::Study> found;
+    if (fs::exists(file)) {
+      found = study::load_study(file.string());
+    } else {
+      db::Stmt spec = d.prepare("SELECT spec_json FROM studies WHERE name = ?1");
+      spec.bind(1, name);
+      if (spec.step())
+        found = study::parse_study(common::parse_json_input(spec.text(0)), "the database's study " + name, ".");
+    }
+    if (!found) {
+      c.studies_missing.push_back(name + " (no study file " + file.string() + ", and the database holds no study " +
+                                  name + ")");
       continue;
     }
-    const study::Study st = study::load_study(file.string());
+    const study::Study& st = *found;
     std::vector<std::string> ids;
     for (const auto& j : st.jobs) ids.push_back(j.id);
     db::StateCounts counts;
