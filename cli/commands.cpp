@@ -107,7 +107,8 @@ constexpr const char* kFigureHelp =
                 "NAME.png and NAME.svg (gnuplot; NAME.gp is the script), NAME.fits.json where there are\n"
                 "fits. Names: fig1 ... fig9, accuracy. `all` draws every figure whose jobs are all done\n"
                 "and names the studies the others are missing. --out defaults to figures-out, --studies\n"
-                "(where the study files are, to know which jobs a figure needs) to studies. --study draws\n"
+                "(where the study files are, to know which jobs a figure needs; a study with no file there is\n"
+    "read as the database stored it) to studies. --study draws\n"
                 "from that study's jobs alone (figure 6 reads fig2 and fig7 without it), e.g. --study quick.\n";
 
 constexpr const char* kSimulateHelp =
