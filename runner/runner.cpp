@@ -463,7 +463,10 @@ int report_end(const Context& cx, const db::StateCounts& c, int sig, std::size_t
     std::fprintf(cx.opt.out, "stalled jobs ended without reaching ke_stop (their KE stopped falling): "
                              "`granstudy status` says why; figures leave them out\n");
   if (c[JobState::failed] > 0)
-    std::fprintf(cx.opt.out, "failed jobs run again with --retry-failed; `granstudy status` lists them\n");
+    std::fprintf(cx.opt.out,
+                 "failed jobs run again from step 0 with --retry-failed; one that ran out of steps (not_converged) "
+                 "goes on from its final state instead when its study raises max_steps; `granstudy status` lists "
+                 "them\n");
   return c[JobState::done] + c[JobState::stalled] == jobs ? 0 : 1;
 }
 

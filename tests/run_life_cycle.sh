@@ -51,6 +51,8 @@ set +e
 "$GS" run short.json --db c.db --quiet > short.txt 2>&1
 set -e
 [[ $(q c.db "SELECT state || ' ' || substr(reason, 1, 13) FROM jobs") == "failed not_converged" ]] || fail "the short job did not run out of steps"
+grep -q "goes on from its final state instead when its study raises max_steps" short.txt ||
+  fail "the run does not say how an exhausted job goes on: $(tail -3 short.txt)"
 "$GS" run long.json --db c.db > long.txt 2>&1
 grep -q "resuming at step 60000" long.txt || fail "the longer job did not continue from step 60000: $(cat long.txt)"
 "$GS" run long.json --db straight.db --quiet > /dev/null
