@@ -49,6 +49,7 @@ int cmd_run(int argc, char** argv) {
     opt.db_path = a.value("db", db::default_db_path());
     if (auto j = a.value("jobs"); !j.empty()) opt.jobs = option_int("jobs", j, 1);
     if (auto c = a.value("checkpoint-every"); !c.empty()) opt.checkpoint_every = option_number("checkpoint-every", c, 0);
+    if (auto c = a.value("progress-every"); !c.empty()) opt.progress_every = option_number("progress-every", c, 0);
     opt.dry_run = a.flag("dry-run");
     opt.retry_failed = a.flag("retry-failed");
     opt.retry_stalled = a.flag("retry-stalled");
@@ -90,13 +91,13 @@ int cmd_run(int argc, char** argv) {
 
 namespace {
 
-// Running jobs as their owners last wrote them (with each checkpoint), and
+// Running jobs as their owners last wrote them (every --progress-every s), and
 // jobs paused at a checkpoint.
 void print_live_jobs(const std::vector<db::LiveJob>& live) {
   bool running = false, paused = false;
   for (const auto& l : live) {
     if (!l.running) continue;
-    if (!running) std::printf("\nrunning jobs (as their owners last wrote them, with each checkpoint):\n");
+    if (!running) std::printf("\nrunning jobs (as their owners last wrote them, every few seconds):\n");
     running = true;
     if (!l.owner_gone.empty()) {
       // No ETA from a dead owner: its numbers stopped when it did.
@@ -109,7 +110,7 @@ void print_live_jobs(const std::vector<db::LiveJob>& live) {
     }
     if (!l.progress) {
       std::printf("  %s  %s\n", l.job_id.c_str(),
-                  l.recorded ? "started, no checkpoint written yet"
+                  l.recorded ? "started, no progress written yet"
                              : "running (a schema-2 database: its writer, an older granstudy, records no progress)");
       continue;
     }

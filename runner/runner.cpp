@@ -196,8 +196,20 @@ class JobRun {
                  trend_.eta_s(pr.ke_per_grain, pr.ke_stop, pr.steps_per_second)};
     cx_.progress.job_checked(worker_, pr);
     if (stop_signal() != 0 || cx_.storage.failed) return false;
-    if (std::chrono::duration<double>(clock_type::now() - last_checkpoint_).count() < cx_.opt.checkpoint_every)
+    const auto now = clock_type::now();
+    if (std::chrono::duration<double>(now - last_checkpoint_).count() < cx_.opt.checkpoint_every) {
+      // Progress on a cadence of its own, from the first check: `status` sees
+      // a starting job within seconds, not at its first checkpoint. (Only the
+      // progress row: the history rows go with the checkpoint.)
+      if (cx_.opt.progress_every > 0 &&
+          (!progress_written_ || std::chrono::duration<double>(now - last_progress_).count() >= cx_.opt.progress_every)) {
+        lost_ = !store(cx_, [&](db::Database& d) { return db::record_progress(d, claim_.job_id, cx_.owner, {}, progress_); });
+        progress_written_ = true;
+        last_progress_ = now;
+        return !lost_;
+      }
       return true;
+    }
     const std::string blob = sim.checkpoint();
     const bool ours = store(cx_, [&](db::Database& d) {
       return db::record_progress(d, claim_.job_id, cx_.owner, rows_, progress_) &&
@@ -298,7 +310,8 @@ class JobRun {
   Context& cx_;
   std::size_t worker_;
   const db::Claim& claim_;
-  clock_type::time_point t0_, last_checkpoint_{};
+  clock_type::time_point t0_, last_checkpoint_{}, last_progress_{};
+  bool progress_written_ = false;
   db::Finished f_;
   std::vector<Thermo> rows_;  // history rows not yet written
   KeTrend trend_;

@@ -22,6 +22,9 @@ struct RunOptions {
   bool retry_failed = false;
   bool retry_stalled = false;      // run stalled jobs again from step 0 (after a change of engine or stall rule)
   double checkpoint_every = 60.0;  // seconds between checkpoints of a running job
+  // Seconds between progress rows (step, KE, rate, ETA for `status`) of a
+  // running job, from its first KE check on; 0: with the checkpoints only.
+  double progress_every = 2.0;
   // Run only this shard's jobs (shard.hpp); only they are registered in the database.
   std::optional<study::Shard> shard;
   db::Journal journal = db::Journal::wal;  // rollback for a shard file on a cluster's shared filesystem

@@ -31,6 +31,22 @@ grep -qE '^  [0-9a-f]{16}  paused at step [0-9]+$' paused.txt || fail "a checkpo
 paused_step=$(sed -n 's/^  \([0-9a-f]\{16\}\)  paused at step \([0-9]*\)$/\2/p' paused.txt | head -1)
 [[ $(q "SELECT count(*) FROM job_progress") == 0 ]] || fail "a paused job kept its progress row"
 
+# With the default checkpoint cadence (60 s) a starting job's step, KE and ETA
+# show within ~5 s: progress has a cadence of its own (--progress-every, 2 s).
+echo '{"name": "slow", "params": {"N": 3000, "Lx": 10, "Ly": 10, "phi_i": 0.3, "mu": 0.5}}' > slow.json
+start=$(date +%s.%N)
+"$GS" run slow.json --db s.db --jobs 1 --quiet > slow.txt 2>&1 &
+spid=$!
+seen=""
+for _ in $(seq 40); do
+  sleep 0.25
+  "$GS" status --db s.db > sst.txt 2>&1 || true
+  if grep -qE '^  [0-9a-f]{16}  step [0-9]+ +KE/grain' sst.txt; then seen=$(date +%s.%N); break; fi
+done
+kill -TERM "$spid"; wait "$spid" || true
+[[ -n $seen ]] || fail "no progress within 10 s of the start at the default checkpoint cadence: $(cat sst.txt)"
+python3 -c "import sys; d = float(sys.argv[2]) - float(sys.argv[1]); sys.exit(0 if d < 5.0 else 1)" "$start" "$seen" ||
+  fail "progress showed only after 5 s"
 "$GS" run hist.json --db h.db --jobs 2 --quiet > run2.txt
 grep -q "2 done" run2.txt || fail "the resumed run: $(cat run2.txt)"
 for job in $(q "SELECT job_id FROM jobs ORDER BY job_id"); do
