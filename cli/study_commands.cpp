@@ -160,8 +160,9 @@ int cmd_status(int argc, char** argv) {
     }
     std::string current;
     for (const auto& r : rows) {
-      if (r.study != current) {
-        std::printf("%s%s\n", current.empty() ? "" : "\n", r.study.c_str());
+      if (r.study != current || &r == &rows.front()) {
+        std::printf("%s%s\n", &r == &rows.front() ? "" : "\n",
+                    r.study.empty() ? "(jobs of no study: `granstudy gc` removes them)" : r.study.c_str());
         current = r.study;
       }
       std::printf("  %-10s %lld\n", std::string(to_string(r.state)).c_str(), static_cast<long long>(r.count));
@@ -172,7 +173,8 @@ int cmd_status(int argc, char** argv) {
       for (const auto& f : db::jobs_ended_as(d, ended, name)) {
         if (!header) std::printf("\n%s jobs:\n", std::string(to_string(ended)).c_str());
         header = true;
-        std::printf("  %s  %s\n", f.job_id.c_str(), f.reason.c_str());
+        std::printf("  %s  [%s]  %s\n", f.job_id.c_str(), f.studies.empty() ? "of no study" : f.studies.c_str(),
+                    f.reason.c_str());
       }
     }
     return 0;

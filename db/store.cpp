@@ -606,9 +606,12 @@ void renew_leases(Database& db, const std::string& owner, double lease_s) {
 std::vector<StateCount> job_states(Database& db, const std::optional<std::string>& study) {
   std::vector<StateCount> out;
   Stmt st = db.prepare(
-      "SELECT s.name, j.state, count(*) FROM studies s JOIN study_jobs sj ON sj.study_id = s.study_id "
+      "SELECT * FROM (SELECT s.name, j.state, count(*) FROM studies s JOIN study_jobs sj ON sj.study_id = s.study_id "
       "JOIN jobs j ON j.job_id = sj.job_id WHERE ?1 IS NULL OR s.name = ?1 GROUP BY s.name, j.state "
-      "ORDER BY s.name, j.state");
+      "ORDER BY s.name, j.state) "
+      // Every study asked for: the jobs of no study too, as a block of their own, last.
+      "UNION ALL SELECT * FROM (SELECT '', state, count(*) FROM jobs WHERE ?1 IS NULL AND job_id NOT IN "
+      "(SELECT job_id FROM study_jobs) GROUP BY state ORDER BY state)");
   bind_study(st, study);
   while (st.step()) out.push_back({st.text(0), stored_state(st.text(1)), st.int64(2)});
   return out;
@@ -686,12 +689,14 @@ std::optional<FinalConfiguration> final_configuration(Database& db, const std::s
 std::vector<EndedJob> jobs_ended_as(Database& db, JobState state, const std::optional<std::string>& study) {
   std::vector<EndedJob> out;
   Stmt st = db.prepare(
-      "SELECT j.job_id, coalesce(j.reason, '') FROM jobs j WHERE j.state = ?2 AND (?1 IS NULL OR j.job_id IN "
+      "SELECT j.job_id, coalesce(j.reason, ''), coalesce((SELECT group_concat(s.name, ', ') FROM study_jobs sj "
+      "JOIN studies s ON s.study_id = sj.study_id WHERE sj.job_id = j.job_id), '') FROM jobs j WHERE j.state = ?2 "
+      "AND (?1 IS NULL OR j.job_id IN "
       "(SELECT job_id FROM study_jobs sj JOIN studies s ON s.study_id = sj.study_id WHERE s.name = ?1)) "
       "ORDER BY j.job_id");
   bind_study(st, study);
   st.bind(2, std::string(to_string(state)));
-  while (st.step()) out.push_back({st.text(0), st.text(1)});
+  while (st.step()) out.push_back({st.text(0), st.text(1), st.text(2)});
   return out;
 }
 

@@ -185,7 +185,7 @@ bool finish_job(Database& db, const Claim& claim, const std::string& owner, cons
 void renew_leases(Database& db, const std::string& owner, double lease_s);
 
 struct StateCount {
-  std::string study;
+  std::string study;  // empty: the jobs of no study (listed when every study is asked for)
   JobState state = JobState::pending;
   std::int64_t count = 0;
 };
@@ -222,6 +222,7 @@ std::optional<FinalConfiguration> final_configuration(Database& db, const std::s
 struct EndedJob {
   std::string job_id;
   std::string reason;
+  std::string studies;  // the studies it belongs to, ", "-joined; empty: of no study
 };
 // The jobs that ended in `state` (failed or stalled) with the reason
 // recorded, of one study or of all.

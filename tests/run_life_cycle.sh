@@ -27,6 +27,9 @@ grep -qE '^life +4 +4 +0 +0 +0 +[0-9.]+ +2 ' studies.txt || fail "studies: $(cat
 # forget and gc: say what they delete, and delete only that.
 "$GS" forget life --db l.db > forget.txt
 grep -q "forgot study life: 4 jobs unlinked" forget.txt || fail "forget: $(cat forget.txt)"
+"$GS" status --db l.db > orphans.txt
+grep -qx "(jobs of no study: \`granstudy gc\` removes them)" orphans.txt && grep -qE "^  done +6$" orphans.txt ||
+  fail "status does not show the jobs of no study as their own block: $(cat orphans.txt)"
 "$GS" gc --db l.db --dry-run > gcdry.txt
 grep -qE "would delete 6 jobs of no study: 6 runs, 6 results, [0-9]+ distribution rows, [0-9]+ final grains, 6 checkpoints, [0-9]+ history rows, 0 progress rows" gcdry.txt || fail "gc --dry-run: $(cat gcdry.txt)"
 [[ $(q l.db "SELECT count(*) FROM jobs") == 6 ]] || fail "gc --dry-run deleted something"

@@ -32,7 +32,7 @@ job=$(q "SELECT job_id FROM jobs WHERE state = 'stalled'")
 [[ $(awk '/ITEM: NUMBER OF ATOMS/{getline; print}' stalled.dump) == 12 ]] || fail "export of the stalled job"
 # status names it and says why.
 "$GS" status --db s.db > status.txt
-grep -q "stalled jobs:" status.txt && grep -q "$job  stalled at step" status.txt || { cat status.txt; fail "status"; }
+grep -q "stalled jobs:" status.txt && grep -qE "$job  \[[a-z]+\]  stalled at step" status.txt || { cat status.txt; fail "status"; }
 # A second run has nothing to do.
 again=$("$GS" run stall.json --db s.db --dry-run)
 grep -q "0 of 2 jobs would run" <<< "$again" || fail "a stalled job would run again: $again"
