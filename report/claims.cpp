@@ -774,6 +774,8 @@ std::vector<Claim> make_claims() {
                "z(μ = 0.001) − z(μ = 0) at ε = 0.88, paired by seed: equal within ±0.02 (TOST; what fig 2 resolves); "
                "the points μ = 0.001, 0.01, 0.03 added for it (2026-12-24, before they ran)",
                no_sudden_drop});
+  c.back().history = "new in revision 2 (2026-12-24), written with its points μ = 0.001, 0.01, 0.03, before any of "
+                     "them ran; its μ = 0 seeds 1–2 had run";
   c.push_back({"fig3-phi-frictionless", "fig 3", "φᶠ ≈ 0.64 at μ = 0 (random close packing)", "0.64 ± 0.005 (its digits)",
                "fig2", "φᶠ at μ = 0, ε = 0.88: " + two_sigma,
                [](const Data& d) { return agree(phi_at(d, fig2_scene(0, 0.88)), 0.64, 0.005, 4, "fig2, mu = 0"); }});
@@ -783,11 +785,15 @@ std::vector<Claim> make_claims() {
   c.push_back({"fig3-phi-falls", "fig 3", "the decrease in z is accompanied by a similar decrease in φᶠ",
                "φᶠ falls with μ", "fig2",
                "φᶠ(μ = 0) − φᶠ(μ = 1) at ε = 0.88, paired by seed: the 95 % t-interval above 0", phi_falls});
+  c.back().history = "new in revision 2 (2026-12-24), written after seeds 1–2 of both points had run (their φᶠ shown "
+                     "by figure 3); its seeds beyond those ran after it";
   c.push_back({"fig3-saturation-026", "fig 3", "φᶠ saturates for μ ≳ 1 (the ε = 0.26 curve)", "φ(10) − φ(1) = 0",
                "fig2, fig2_saturation",
                "φᶠ(μ = 10) − φᶠ(μ = 1) at ε = 0.26, paired by seed: equal within ±0.001 (TOST), 8 seeds a point",
                [](const Data& d) { return saturation(d, 0.26, true); }});
   c.back().planned_seeds = 8;
+  c.back().history = "new in revision 2 (2026-12-24), written after seeds 1–6 of both points had run (ours "
+                     "−0.0016 ± 0.0004 was in the referee's issue); seeds 7–8 run after it";
   c.push_back({"fig3-saturation", "fig 3", "φᶠ saturates for μ ≳ 1", "φ(10) − φ(1) = 0", "fig2",
                "proxy φᶠ(μ = 10) − φᶠ(μ = 1) at ε = 0.88, paired by seed: equal within ±0.001 (TOST; what fig 3 resolves), 8 seeds a point",
                [](const Data& d) { return saturation(d, 0.88, true); }});

@@ -41,6 +41,12 @@ struct Claim {
   // Seeds counted at each point (docs/reproduction.md "How a claim is judged",
   // rule b): the judge reads with_planned_seeds(data, planned_seeds).
   int planned_seeds = 4;
+  // When its test was written and what data existed then (docs/reproduction.md
+  // "How a claim is judged", item 2): printed in its section.
+  std::string history =
+      "its test is revision 2's (2026-12-24, after commit e54983f), written after the seeds then committed had run "
+      "(2 at most points, 4–7 at figure 7b's and fig2_saturation's) and its revision-1 verdict was seen (tabled in "
+      "docs/reproduction.md); the seeds it plans beyond those ran after it";
 };
 
 // Every claim, in the paper's order.

@@ -156,6 +156,7 @@ std::string markdown(const Data& d, const std::vector<Judged>& js, const std::ve
     if (!r.statistic.empty()) o << "- **Outcome**: " << r.statistic << ".\n";
     if (!r.scale.empty()) o << "- **Scale**: " << r.scale << ".\n";
     if (!r.note.empty()) o << "- **Note**: " << r.note << ".\n";
+    o << "- **History**: " << c.history << ".\n";
     for (const auto& s : r.sensitivity) o << "- **Sensitivity**: " << s << ".\n";
     o << "\n";
   }
@@ -230,6 +231,7 @@ std::string html(const Data& d, const std::vector<Judged>& js, const std::vector
     if (!r.statistic.empty()) o << "<li><strong>Outcome</strong>: " << html_escape(r.statistic) << ".</li>\n";
     if (!r.scale.empty()) o << "<li><strong>Scale</strong>: " << html_escape(r.scale) << ".</li>\n";
     if (!r.note.empty()) o << "<li><strong>Note</strong>: " << html_escape(r.note) << ".</li>\n";
+    o << "<li><strong>History</strong>: " << html_escape(c.history) << ".</li>\n";
     for (const auto& s : r.sensitivity) o << "<li><strong>Sensitivity</strong>: " << html_escape(s) << ".</li>\n";
     o << "</ul>\n";
   }
