@@ -92,7 +92,12 @@ std::vector<UnreadableResult> unreadable_results(Database& d) {
   Stmt st = d.prepare(check_sql() + " ORDER BY 1");
   while (st.step()) {
     const std::string type = st.text(3);
-    const std::string value = type == "null" ? "NULL" : type == "text" ? "'" + st.text(2) + "'" : st.text(2);
+    // (Built by appends: GCC 12 warns falsely on "literal" + string here.)
+    std::string value = type == "null" ? "NULL" : st.text(2);
+    if (type == "text") {
+      value.insert(value.begin(), '\'');
+      value.push_back('\'');
+    }
     add(st.text(0), st.text(1) + " = " + value +
                         (type == "integer" || type == "real" ? ", outside " + st.text(4) : ", not a number"));
   }
