@@ -143,13 +143,7 @@ int cmd_status(int argc, char** argv) {
     if (is_file) name = study::load_study(pos[0]).name;
     db::Database d(path, db::OpenMode::read_only);
     if (pos.size() == 1 && !is_file) {
-      std::vector<std::string> names;
-      for (const auto& s : db::study_summaries(d)) names.push_back(s.name);
-      if (std::find(names.begin(), names.end(), pos[0]) == names.end()) {
-        const std::string near = closest_name(pos[0], std::vector<std::string_view>(names.begin(), names.end()));
-        throw UsageError("no study " + pos[0] + " in " + path + (near.empty() ? "" : " (did you mean " + near + "?)") +
-                         " (granstudy studies lists them; a study file is named by its path)");
-      }
+      db::require_study(d, pos[0]);
       name = pos[0];
     }
     const auto rows = db::job_states(d, name);

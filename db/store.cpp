@@ -217,19 +217,22 @@ MembershipChange membership_change(Database& db, const std::string& study, const
   return ch;
 }
 
+void require_study(Database& db, const std::string& study) {
+  std::vector<std::string> names;
+  Stmt all = db.prepare("SELECT name FROM studies ORDER BY name");
+  while (all.step()) names.push_back(all.text(0));
+  if (std::find(names.begin(), names.end(), study) != names.end()) return;
+  const std::string near = closest_name(study, std::vector<std::string_view>(names.begin(), names.end()));
+  throw DbError("no study " + study + " in " + db.path() + (near.empty() ? "" : " (did you mean " + near + "?)") +
+                " (granstudy studies lists them)");
+}
+
 std::size_t forget_study(Database& db, const std::string& study) {
   std::size_t n = 0;
   db.transaction([&] {
     Stmt id = db.prepare("SELECT study_id FROM studies WHERE name = ?1");
     id.bind(1, study);
-    if (!id.step()) {
-      std::vector<std::string> names;
-      Stmt all = db.prepare("SELECT name FROM studies ORDER BY name");
-      while (all.step()) names.push_back(all.text(0));
-      const std::string near = closest_name(study, std::vector<std::string_view>(names.begin(), names.end()));
-      throw DbError(db.path() + ": no study " + study + (near.empty() ? "" : " (did you mean " + near + "?)") +
-                    " (granstudy studies lists them)");
-    }
+    if (!id.step()) require_study(db, study);
     const std::int64_t sid = id.int64(0);
     Stmt count = db.prepare("SELECT count(*) FROM study_jobs WHERE study_id = ?1");
     count.bind(1, sid);

@@ -78,6 +78,11 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
                             bool whole = true, MembershipChange* change = nullptr);
 MembershipChange membership_change(Database& db, const std::string& study, const std::vector<std::string>& job_ids);
 
+// Throws DbError "no study NAME in FILE (did you mean N?) (granstudy studies
+// lists them)" unless the database holds a study of that name: the one
+// message of every command that takes a study's name.
+void require_study(Database& db, const std::string& study);
+
 // `granstudy forget STUDY`: the study and its membership (study_jobs and
 // study_jobs_left) go; its jobs stay, shared or orphaned (gc). Returns how
 // many jobs were its members; DbError for an unknown study.

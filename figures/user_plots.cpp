@@ -174,13 +174,7 @@ void require_study(db::Database& d, const StudyPlotOptions& opt) {
                                   opt.db_path + " --into NEW.db` writes an upgraded copy to plot from");
     }
   }
-  std::vector<std::string> names;
-  db::Stmt st = d.prepare("SELECT name FROM studies ORDER BY name");
-  while (st.step()) names.push_back(st.text(0));
-  if (std::find(names.begin(), names.end(), opt.study) != names.end()) return;
-  const std::string near = closest_name(opt.study, std::vector<std::string_view>(names.begin(), names.end()));
-  throw std::invalid_argument("no study " + opt.study + " in " + opt.db_path +
-                              (near.empty() ? "" : " (did you mean " + near + "?)") + " (granstudy studies lists them)");
+  db::require_study(d, opt.study);
 }
 
 int plot_study(const StudyPlotOptions& opt) {

@@ -61,7 +61,7 @@ done
 # A study name off by case.
 echo '{"name": "s1", "params": {"N": 60, "Lx": 4, "Ly": 4, "phi_i": 0.3}}' > s1.json
 "$GS" run s1.json --db m.db --quiet > /dev/null
-expect 2 "no study S1 \(did you mean s1\?\)" "$GS" forget S1 --db m.db
+expect 2 "no study S1 in m.db \(did you mean s1\?\)" "$GS" forget S1 --db m.db
 # figure --study NAME reads the study the database stored when no file is in --studies.
 expect 0 "^fig2: wrote figs/fig2.\{csv,png,svg\}$" "$GS" figure fig2 --db "$RES" --study fig2 --studies /nonexistent --out figs
 # status takes a study's name as forget and plot do.
