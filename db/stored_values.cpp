@@ -55,6 +55,10 @@ constexpr Range kRanges[] = {
     {"box_y", "v > 0 AND v < 1e300", "a positive finite length"},
     {"n_mobile", "v >= 1", "at least 1 grain"},
     {"n_bulk", "v >= 0", "0 or more grains"},
+    {"steps", "v >= 0 AND v < 1e18", "0 or more steps"},
+    {"dt", "v > 0 AND v < 1e300", "a positive finite time step"},
+    {"mean_overlap", "v >= 0 AND v < 1", "[0, 1) d"},
+    {"max_overlap", "v >= 0 AND v < 1", "[0, 1) d"},
 };
 
 // `condition` with each word "v" replaced by `column`.

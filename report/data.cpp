@@ -37,7 +37,8 @@ nlohmann::json canonical_params(const std::string& params_json, const std::strin
 // The values the report reads of a job, as one comparable row.
 std::vector<double> measured(const Job& j) {
   return {j.coordination_number, j.phi_final, j.surface_height, j.sliding_fraction,
-          j.box_x,               j.box_y,     static_cast<double>(j.n_mobile), static_cast<double>(j.n_bulk)};
+          j.box_x,               j.box_y,     static_cast<double>(j.n_mobile), static_cast<double>(j.n_bulk),
+          static_cast<double>(j.steps), j.dt, j.mean_overlap, j.max_overlap};
 }
 
 bool same_numbers(const std::vector<double>& a, const std::vector<double>& b) {
@@ -80,7 +81,8 @@ void read_one(const std::string& path, Data& data, Index& index) {
   for (const auto& u : db::unreadable_results(d)) unreadable[u.job_id] = u.why;
   db::Stmt st = d.prepare(
       "SELECT j.job_id, j.params_json, r.coordination_number, r.phi_final, r.surface_height, r.sliding_fraction, "
-      "r.box_x, r.box_y, r.n_mobile, r.n_bulk, coalesce(r.bulk_contacts, 0) FROM jobs j JOIN results r USING (job_id) "
+      "r.box_x, r.box_y, r.n_mobile, r.n_bulk, coalesce(r.bulk_contacts, 0), r.steps, r.dt, r.mean_overlap, "
+      "r.max_overlap FROM jobs j JOIN results r USING (job_id) "
       "WHERE j.state = 'done' ORDER BY j.job_id");
   std::vector<std::size_t> fresh;          // jobs first read from this file: their distributions come from it
   std::map<std::string, Job> seen_before;  // jobs an earlier file holds: compared with it
@@ -109,6 +111,10 @@ void read_one(const std::string& path, Data& data, Index& index) {
     j.n_mobile = static_cast<int>(st.int64(8));
     j.n_bulk = static_cast<int>(st.int64(9));
     j.bulk_contacts = st.int64(10);
+    j.steps = st.int64(11);
+    j.dt = real(12);
+    j.mean_overlap = real(13);
+    j.max_overlap = real(14);
     if (const auto it = index.done.find(id); it != index.done.end()) {
       if (!same_numbers(measured(data.jobs[it->second]), measured(j)))
         disagree(id, data.jobs[it->second].source, path, "results");

@@ -28,6 +28,9 @@ struct Job {
   double coordination_number = 0, phi_final = 0, surface_height = 0, sliding_fraction = 0;
   double box_x = 0, box_y = 0;
   int n_mobile = 0, n_bulk = 0;
+  std::int64_t steps = 0;              // time steps to the end, all stages (the run length)
+  double dt = 0;                       // the time step, sqrt(d/g)
+  double mean_overlap = 0, max_overlap = 0;  // over the contacts at the end, d
   std::int64_t bulk_contacts = 0;    // what the contact-force histograms are fractions of
   std::map<std::string, std::vector<Bin>> distributions;  // by kind, in bin order
   // Seeds of the stalled jobs with this job's parameters but the seed: left out

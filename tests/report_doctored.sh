@@ -96,4 +96,21 @@ grep -q "; 2 stalled jobs left out (fig7_tall 2;" "$DIR/stalled/report.md" || fa
   fail "a job done in a later file is still counted stalled"
 # A claim without its jobs is "not run", never a verdict.
 [[ $(verdict arrest-z "$DIR/honest.log") == "not run"* ]] || fail "arrest-z without jobs: $(verdict arrest-z "$DIR/honest.log")"
-echo "doctored database: two claims open on two seeds, reproduced on their four, not reproduced doctored; a fifth seed named, not counted; a mixed point is open, saying why; stalled jobs are counted and named; a claim without jobs is not run"
+# Claims of the text turn with their numbers too (revision 2's new claims): on
+# the honest file without its k_n = 2e5 frictional jobs (marked failed: not
+# read), the run length (~10^6 steps against the paper's 3-8 10^6) is not
+# reproduced and the RCP proxy is; five times the steps, and phi_f lowered by
+# 0.05, turn both.
+cp "$DIR/honest.db" "$DIR/text.db"
+sqlite3 "$DIR/text.db" "UPDATE jobs SET state = 'failed', reason = 'left out by the test' WHERE mu > 0 AND kn = 200000"
+"$GS" report --db "$DIR/text.db" --out "$DIR/text" > "$DIR/text.log"
+[[ $(verdict method-run-length "$DIR/text.log") == "not reproduced"* ]] ||
+  fail "method-run-length at ~10^6 steps: $(verdict method-run-length "$DIR/text.log")"
+[[ $(verdict fig5-rcp "$DIR/text.log") == reproduced* ]] || fail "fig5-rcp on the honest file: $(verdict fig5-rcp "$DIR/text.log")"
+sqlite3 "$DIR/text.db" "UPDATE results SET steps = 5 * steps, phi_final = phi_final - 0.05
+  WHERE job_id IN (SELECT job_id FROM jobs WHERE mu = 0 AND kn = 200000)"
+"$GS" report --db "$DIR/text.db" --out "$DIR/text5" > "$DIR/text5.log"
+[[ $(verdict method-run-length "$DIR/text5.log") == reproduced* ]] ||
+  fail "method-run-length at ~5 10^6 steps: $(verdict method-run-length "$DIR/text5.log")"
+[[ $(verdict fig5-rcp "$DIR/text5.log") == "not reproduced"* ]] || fail "fig5-rcp at phi_f 0.59: $(verdict fig5-rcp "$DIR/text5.log")"
+echo "doctored database: two claims open on two seeds, reproduced on their four, not reproduced doctored; a fifth seed named, not counted; a mixed point is open, saying why; stalled jobs are counted and named; a claim without jobs is not run; two claims of the text turn with their numbers"
