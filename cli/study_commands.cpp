@@ -162,10 +162,12 @@ int cmd_status(int argc, char** argv) {
       std::printf("  %-10s %lld\n", std::string(to_string(r.state)).c_str(), static_cast<long long>(r.count));
     }
     print_live_jobs(db::live_jobs(d, name));
-    for (const db::JobState ended : {db::JobState::stalled, db::JobState::failed}) {
+    for (const db::JobState ended : {db::JobState::stalled, db::JobState::did_not_arrest, db::JobState::failed}) {
       bool header = false;
       for (const auto& f : db::jobs_ended_as(d, ended, name)) {
-        if (!header) std::printf("\n%s jobs:\n", std::string(to_string(ended)).c_str());
+        if (!header)
+          std::printf("\n%s jobs:\n", ended == db::JobState::did_not_arrest ? "did-not-arrest"
+                                                                           : std::string(to_string(ended)).c_str());
         header = true;
         std::printf("  %s  [%s]  %s\n", f.job_id.c_str(), f.studies.empty() ? "of no study" : f.studies.c_str(),
                     f.reason.c_str());

@@ -115,6 +115,8 @@ void SweepBoard::job_ended(std::size_t worker, JobState state, const db::Attempt
   const std::string took = std::to_string(a.steps) + " steps, " + short_duration(a.wall_s);
   if (state == JobState::done) line_locked("done   " + s.job_id + "  " + s.label + "  " + took);
   else if (state == JobState::stalled) line_locked("STALLED " + s.job_id + "  " + s.label + "  " + took + ": " + a.reason);
+  else if (state == JobState::did_not_arrest)
+    line_locked("DID NOT ARREST " + s.job_id + "  " + s.label + "  " + took + ": " + a.reason);
   else
     line_locked("FAILED " + s.job_id + "  " + s.label + "  " + std::string(to_string(a.status)) + ": " + a.reason);
 }
@@ -205,11 +207,13 @@ void SweepBoard::draw_locked() {
   const double work = std::isfinite(per_cost) && cost_to_go_ > 0.0 ? per_cost * cost_to_go_
                                                                    : per_job * static_cast<double>(remaining);
   const double eta_all = work / static_cast<double>(std::min(concurrency_, std::max<std::size_t>(remaining, 1)));
-  char stalled[40] = "";
-  if (counts_[JobState::stalled] > 0) std::snprintf(stalled, sizeof stalled, "%zu stalled, ", counts_[JobState::stalled]);
+  std::string ended_otherwise;  // "2 stalled, 1 did not arrest, "
+  if (counts_[JobState::stalled] > 0) ended_otherwise += std::to_string(counts_[JobState::stalled]) + " stalled, ";
+  if (counts_[JobState::did_not_arrest] > 0)
+    ended_otherwise += std::to_string(counts_[JobState::did_not_arrest]) + " did not arrest, ";
   char head[240];
   std::snprintf(head, sizeof head, "jobs: %zu done, %s%zu failed, %zu to go of %zu  (ETA ~%s)", counts_[JobState::done],
-                stalled, counts_[JobState::failed], remaining, total_, short_duration(eta_all).c_str());
+                ended_otherwise.c_str(), counts_[JobState::failed], remaining, total_, short_duration(eta_all).c_str());
   clear_locked();
   std::fprintf(out_, "%s\n", head);
   for (const auto& line : lines) std::fprintf(out_, "%s\n", line.c_str());

@@ -5,8 +5,8 @@
 namespace granstudy::db {
 
 namespace {
-constexpr std::array<std::string_view, kJobStates> kNames = {"pending", "running", "interrupted",
-                                                             "done",    "stalled", "failed"};
+constexpr std::array<std::string_view, kJobStates> kNames = {"pending", "running", "interrupted",   "done",
+                                                             "stalled", "did_not_arrest", "failed"};
 }
 
 std::string_view to_string(JobState s) { return kNames[static_cast<std::size_t>(s)]; }
@@ -21,6 +21,7 @@ JobState job_state_after(RunStatus s) {
   switch (s) {
     case RunStatus::converged: return JobState::done;
     case RunStatus::stalled: return JobState::stalled;
+    case RunStatus::did_not_arrest: return JobState::did_not_arrest;
     case RunStatus::interrupted: return JobState::pending;
     case RunStatus::not_converged:
     case RunStatus::failed: break;

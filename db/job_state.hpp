@@ -17,22 +17,23 @@ enum class JobState {
   interrupted,  // never stored: a running job whose owner is gone or whose lease ran out, as a reader sees it
   done,         // settled below ke_stop into a packing: has results
   stalled,      // its KE stopped falling (docs/model.md "Stopping"): has results, figures leave it out
+  did_not_arrest,  // a flow job still flowing at its arrest angle (docs/model.md "Flow arrest"): has results
   failed,       // an error, not a packing, or out of steps: the reason is kept
 };
-inline constexpr std::size_t kJobStates = 6;
+inline constexpr std::size_t kJobStates = 7;
 
 std::string_view to_string(JobState s);
 // The stored text ("done", …, and "interrupted"); nullopt for anything else.
 std::optional<JobState> parse_job_state(std::string_view text);
 
 // The state a job is left in when a run of it ends with `s`: converged → done,
-// stalled → stalled, interrupted (paused) → pending, not_converged and
+// stalled → stalled, did_not_arrest → did_not_arrest, interrupted (paused) → pending, not_converged and
 // failed → failed.
 JobState job_state_after(RunStatus s);
 
-// Done, stalled or failed: nothing more runs unless asked (--retry-*).
+// Done, stalled, did not arrest or failed: nothing more runs unless asked (--retry-*).
 constexpr bool has_ended(JobState s) {
-  return s == JobState::done || s == JobState::stalled || s == JobState::failed;
+  return s == JobState::done || s == JobState::stalled || s == JobState::did_not_arrest || s == JobState::failed;
 }
 
 // How many jobs are in each state.
@@ -40,7 +41,10 @@ struct StateCounts {
   std::array<std::size_t, kJobStates> n{};
   void add(JobState s, std::size_t k = 1) { n[static_cast<std::size_t>(s)] += k; }
   std::size_t operator[](JobState s) const { return n[static_cast<std::size_t>(s)]; }
-  std::size_t ended() const { return (*this)[JobState::done] + (*this)[JobState::stalled] + (*this)[JobState::failed]; }
+  std::size_t ended() const {
+    return (*this)[JobState::done] + (*this)[JobState::stalled] + (*this)[JobState::did_not_arrest] +
+           (*this)[JobState::failed];
+  }
   std::size_t total() const;
 };
 

@@ -13,11 +13,11 @@ namespace granstudy::db {
 
 namespace {
 
-// Higher is further along: a job that ended (done, or stalled: one job gives
-// one outcome) beats a failed one beats one still to run.
+// Higher is further along: a job that ended (done, stalled or did not arrest:
+// one job gives one outcome) beats a failed one beats one still to run.
 int progress_rank(const std::string& text) {
   const std::optional<JobState> state = parse_job_state(text);
-  if (state == JobState::done || state == JobState::stalled) return 3;
+  if (state == JobState::done || state == JobState::stalled || state == JobState::did_not_arrest) return 3;
   if (state == JobState::failed) return 2;
   return 1;  // pending, running (a stale lease in a copied file)
 }
@@ -142,22 +142,21 @@ void copy_history_if_missing(Database& db, const std::string& job_id) {
 
 }  // namespace
 
-void check_merge_input(const std::string& path) {
+int check_merge_input(const std::string& path) {
   Database in(path, OpenMode::read_only);  // refuses a missing file, schema 0 or a newer schema
-  {
-    Stmt v = in.prepare("PRAGMA user_version");
-    v.step();
-    if (v.int64(0) != kSchemaVersion)
-      throw DbError(path + ": schema version " + std::to_string(v.int64(0)) + ", this granstudy merges version " +
-                    std::to_string(kSchemaVersion) + " (open it once with `granstudy run` to migrate it)");
-  }
+  Stmt v = in.prepare("PRAGMA user_version");
+  v.step();
+  const int version = static_cast<int>(v.int64(0));
   Stmt ic = in.prepare("PRAGMA integrity_check");
   std::string report;
   while (ic.step()) report += (report.empty() ? "" : "; ") + ic.text(0);
   if (report != "ok") throw DbError(path + ": fails integrity_check: " + report.substr(0, 300));
+  return version;
 }
 
-MergeStats merge_database(Database& out, const std::string& input_path, const std::string& out_name) {
+MergeStats merge_database(Database& out, const std::string& input_path, const std::string& out_name,
+                          const std::string& input_name_arg) {
+  const std::string& input_name = input_name_arg.empty() ? input_path : input_name_arg;
   MergeStats stats;
   {
     Stmt at = out.prepare("ATTACH DATABASE ?1 AS src");
@@ -194,7 +193,7 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
           // existed holds no such key, and takes its default.
           const auto canonical = [&](const std::string& text) { return canonical_params(text, id).dump(); };
           if (mine.text(0) != params && canonical(mine.text(0)) != canonical(params))
-            throw MergeConflict("job " + id + ": different parameters in " + input_path + " and in " + out_name);
+            throw MergeConflict("job " + id + ": different parameters in " + input_name + " and in " + out_name);
           const std::string have = mine.text(1);
           const int r_in = progress_rank(state), r_out = progress_rank(have);
           if (r_in > r_out) {
@@ -210,7 +209,7 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
                               (!both_states || (same_rows(out, "final_grains", grain_cols, id) &&
                                                 same_final_state(out, id, out_name)));
             if (!same)
-              throw MergeConflict("job " + id + " is done in both " + input_path + " and " + out_name +
+              throw MergeConflict("job " + id + " is done in both " + input_name + " and " + out_name +
                                   " with different results");
             // The same job, and only the input holds its state: take it.
             take = state_in && !state_out;
@@ -290,7 +289,8 @@ std::string merge_target(const std::string& into) {
 MergeStats merge_files(const std::vector<std::string>& inputs, const std::string& into_arg, std::FILE* log,
                        const MergeOptions& opt) {
   namespace fs = std::filesystem;
-  for (const auto& in : inputs) check_merge_input(in);
+  std::vector<int> versions;
+  for (const auto& in : inputs) versions.push_back(check_merge_input(in));
   const std::string into = merge_target(into_arg);
   require_database_file(into);
   if (fs::exists(into)) {
@@ -301,10 +301,17 @@ MergeStats merge_files(const std::vector<std::string>& inputs, const std::string
     check_merge_input(into);
   }
   const std::string tmp = into + ".merging";
+  // An input of an older schema is read from a migrated copy (the file itself
+  // is left as it is); `into` is migrated in its copy, tmp, when opened.
+  const auto input_copy = [&](std::size_t k) { return tmp + ".input" + std::to_string(k); };
   const auto remove_tmp = [&] {
     std::error_code ec;
     fs::remove(tmp, ec);
     fs::remove(tmp + "-journal", ec);
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+      fs::remove(input_copy(k), ec);
+      fs::remove(input_copy(k) + "-journal", ec);
+    }
   };
   remove_tmp();
   MergeStats total;
@@ -316,12 +323,30 @@ MergeStats merge_files(const std::vector<std::string>& inputs, const std::string
     }
     {
       Database out(tmp, OpenMode::read_write, Journal::rollback);
-      for (const auto& in : inputs) {
-        const MergeStats s = merge_database(out, in, into);
+      for (std::size_t k = 0; k < inputs.size(); ++k) {
+        const std::string& in = inputs[k];
+        std::string read_from = in;
+        if (versions[k] < kSchemaVersion) {
+          read_from = input_copy(k);
+          {
+            Database src(in, OpenMode::read_only);
+            Stmt v = src.prepare("VACUUM INTO ?1");
+            v.bind(1, read_from).run();
+          }
+          Database migrated(read_from, OpenMode::read_write, Journal::rollback);  // migrates the copy
+        }
+        const MergeStats s = merge_database(out, read_from, into, in);
         if (log)
-          std::fprintf(log, "merged %s: %s new, %zu replaced, %zu identical, %zu kept, %s added\n", in.c_str(),
+          std::fprintf(log, "merged %s%s: %s new, %zu replaced, %zu identical, %zu kept, %s added\n", in.c_str(),
+                       versions[k] < kSchemaVersion
+                           ? (" (schema version " + std::to_string(versions[k]) + ", read from a migrated copy)").c_str()
+                           : "",
                        common::count_of(s.jobs_added, "job").c_str(), s.jobs_replaced, s.jobs_same, s.jobs_kept,
                        common::count_of(s.runs_added, "run").c_str());
+        if (read_from != in) {
+          std::error_code ec;
+          fs::remove(read_from, ec);
+        }
         total.jobs_added += s.jobs_added;
         total.jobs_replaced += s.jobs_replaced;
         total.jobs_same += s.jobs_same;
@@ -364,7 +389,7 @@ std::vector<std::string> jobs_not_ended(Database& db, const std::vector<std::str
       continue;
     }
     const std::optional<JobState> state = parse_job_state(st.text(0));
-    if (state != JobState::done && state != JobState::stalled) out.push_back(id);
+    if (state != JobState::done && state != JobState::stalled && state != JobState::did_not_arrest) out.push_back(id);
   }
   return out;
 }

@@ -28,16 +28,20 @@ struct MergeStats {
 };
 
 // An input is fit to merge: it exists, passes PRAGMA integrity_check and has
-// this granstudy's schema version. Throws DbError naming the file and why.
-void check_merge_input(const std::string& path);
+// a schema version this granstudy reads (at most its own: an older one is
+// merged from a migrated copy). Throws DbError naming the file and why;
+// returns the file's schema version.
+int check_merge_input(const std::string& path);
 
 // Merge one input into `out` in one transaction (all or nothing). A job done
 // in both with different science rows (results but their wall time,
 // distributions, final grains, the final state but its wall time) throws MergeConflict naming
 // the job and both files; the states are compared only where both files hold
 // them (a results-only file holds none), and a state only the input holds is taken.
-// `out_name` is how messages name the output (it may be written under a temporary name).
-MergeStats merge_database(Database& out, const std::string& input_path, const std::string& out_name);
+// `out_name` is how messages name the output (it may be written under a
+// temporary name), `input_name` the input (default: input_path; a migrated copy's original).
+MergeStats merge_database(Database& out, const std::string& input_path, const std::string& out_name,
+                          const std::string& input_name = "");
 
 struct MergeOptions {
   // Leave out the ended jobs' states (final grains and checkpoints): a file

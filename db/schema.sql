@@ -29,9 +29,11 @@ CREATE TABLE jobs (
   dt_factor REAL, ke_stop REAL, max_steps INTEGER, ke_check_every INTEGER, stall_time REAL, skin REAL,
   fast_path INTEGER, bulk_bottom REAL, bulk_top REAL, tilt REAL, flow_tilt REAL, flow_time REAL,
   -- done: reached ke_stop; stalled: its KE stopped falling (engine/stall.hpp),
-  -- measured and kept, left out of the figures; failed: see reason
+  -- measured and kept, left out of the figures; did_not_arrest: a flow job
+  -- still flowing at its arrest angle (docs/model.md "Flow arrest"), measured
+  -- and kept; failed: see reason
   state          TEXT NOT NULL DEFAULT 'pending'
-                 CHECK (state IN ('pending', 'running', 'done', 'stalled', 'failed')),
+                 CHECK (state IN ('pending', 'running', 'done', 'stalled', 'did_not_arrest', 'failed')),
   reason         TEXT,               -- why a job failed or stalled
   claimed_by     TEXT,               -- owner while running: host:pid:nonce
   lease_expires  REAL,               -- unix seconds; a running job whose lease passed is free again
@@ -50,7 +52,8 @@ CREATE TABLE runs (
   run_id               INTEGER PRIMARY KEY,
   job_id               TEXT NOT NULL REFERENCES jobs(job_id),
   status               TEXT NOT NULL
-                       CHECK (status IN ('running', 'converged', 'stalled', 'not_converged', 'failed', 'interrupted')),
+                       CHECK (status IN ('running', 'converged', 'stalled', 'did_not_arrest', 'not_converged', 'failed',
+                                         'interrupted')),
   reason               TEXT,
   started_at           TEXT NOT NULL,
   ended_at             TEXT,
@@ -144,8 +147,8 @@ CREATE TABLE job_progress (
   written_at    TEXT NOT NULL
 );
 
--- Each done or stalled job of each study with every parameter and every
--- result, one row per (study, job): the join a user's own plot needs
+-- Each done, stalled or did-not-arrest job of each study with every parameter
+-- and every result, one row per (study, job): the join a user's own plot needs
 -- (`granstudy plot --study`). Figures use done jobs only (state = 'done').
 CREATE VIEW study_results AS
   SELECT s.name AS study, j.job_id, j.N, j.Lx, j.Ly, j.phi_i, j.seed, j.init_ke, j.bed, j.gravity, j.start,
@@ -156,7 +159,7 @@ CREATE VIEW study_results AS
          r.bulk_contacts, r.mean_overlap, r.max_overlap, r.sliding_fraction, r.steps, r.ke_per_grain, r.wall_s,
          r.n_mobile, r.n_bed, r.box_x, r.box_y, r.dt, r.gamma_n
   FROM studies s JOIN study_jobs sj USING (study_id) JOIN jobs j USING (job_id) JOIN results r USING (job_id)
-  WHERE j.state IN ('done', 'stalled');
+  WHERE j.state IN ('done', 'stalled', 'did_not_arrest');
 
 -- Jobs that left a study (its file no longer holds them), with when: the old
 -- membership stays queryable; a job that comes back joins again.

@@ -43,7 +43,7 @@ KnownSchema known_schema() {
   KnownSchema k;
   const std::regex create(R"(CREATE\s+(UNIQUE\s+)?(TABLE|INDEX|VIEW|TRIGGER)\s+(IF\s+NOT\s+EXISTS\s+)?(\w+))",
                           std::regex::icase);
-  for (const char* text : {kSchemaSql, kMigration2Sql, kMigration3Sql, kMigration4Sql}) {
+  for (const char* text : {kSchemaSql, kMigration2Sql, kMigration3Sql, kMigration4Sql, kMigration5Sql}) {
     const std::string sql(text);
     for (auto it = std::sregex_iterator(sql.begin(), sql.end(), create); it != std::sregex_iterator(); ++it) {
       std::string kind = (*it)[2].str();

@@ -329,7 +329,7 @@ std::vector<StudySummary> study_summaries(Database& db) {
 std::vector<RecentJob> recent_job_walls(Database& db, std::int64_t study_id, std::size_t most) {
   Stmt st = db.prepare(
       "SELECT SUM(r.wall_s), MAX(r.ended_at) AS last, j.job_id FROM study_jobs s JOIN jobs j ON j.job_id = s.job_id "
-      "JOIN runs r ON r.job_id = j.job_id WHERE s.study_id = ?1 AND j.state IN ('done', 'stalled') "
+      "JOIN runs r ON r.job_id = j.job_id WHERE s.study_id = ?1 AND j.state IN ('done', 'stalled', 'did_not_arrest') "
       "AND r.wall_s IS NOT NULL GROUP BY j.job_id ORDER BY last DESC, j.job_id LIMIT ?2");
   st.bind(1, study_id).bind(2, static_cast<std::int64_t>(most));
   std::vector<RecentJob> walls;
@@ -541,7 +541,7 @@ bool finish_job(Database& db, const Claim& claim, const std::string& owner, cons
           "WHERE job_id = ?1 AND claimed_by = ?2");
       st.bind(1, claim.job_id).bind(2, owner).bind(3, std::string(to_string(state)));
       if (state == JobState::done) st.bind_null(4);
-      else if (state == JobState::stalled) st.bind(4, f.attempt.reason);
+      else if (state == JobState::stalled || state == JobState::did_not_arrest) st.bind(4, f.attempt.reason);
       else st.bind(4, std::string(to_string(f.attempt.status)) + ": " + f.attempt.reason);
       st.run();
     }

@@ -1,5 +1,7 @@
 #include "engine/simulation.hpp"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <chrono>
 #include <numbers>
@@ -18,6 +20,7 @@ std::string_view to_string(RunStatus s) {
   switch (s) {
     case RunStatus::converged: return "converged";
     case RunStatus::stalled: return "stalled";
+    case RunStatus::did_not_arrest: return "did_not_arrest";
     case RunStatus::not_converged: return "not_converged";
     case RunStatus::failed: return "failed";
     case RunStatus::interrupted: return "interrupted";
@@ -264,9 +267,15 @@ RunResult Simulation::run(const RunControl& control) {
     // rule start at its end (docs/model.md "Flow arrest").
     const bool flowing = step_ < flow_steps_;
     if (!flowing && ke < params_.ke_stop && stall_.pour_over(ke)) return finish(RunStatus::converged, {});
-    if (!flowing && stall_.observe(ke, step_, stall_steps))
-      return finish(RunStatus::stalled,
-                    describe_stall(state_, nl_, force_, stall_, step_, ke, params_.stall_time));
+    if (!flowing && stall_.observe(ke, step_, stall_steps)) {
+      std::string why = describe_stall(state_, nl_, force_, stall_, step_, ke, params_.stall_time);
+      if (flow_steps_ > 0 && still_flowing(state_, force_)) {
+        char head[96];
+        std::snprintf(head, sizeof head, "did not arrest at %g degrees (the KE spread over the pile): ", params_.tilt);
+        return finish(RunStatus::did_not_arrest, head + why);
+      }
+      return finish(RunStatus::stalled, std::move(why));
+    }
     if (step_ >= params_.max_steps)
       return finish(RunStatus::not_converged, "max_steps reached before ke_stop (KE per grain " +
                                                   std::to_string(ke) + ")");

@@ -24,7 +24,10 @@
 
 namespace granstudy {
 
-enum class RunStatus { converged, stalled, not_converged, failed, interrupted };
+// did_not_arrest: a flow job whose KE stopped falling after its incline was
+// lowered while the pile still flowed (stall.hpp still_flowing): measured and
+// kept, a finding of its own, not a stalled spinner (docs/model.md "Flow arrest").
+enum class RunStatus { converged, stalled, did_not_arrest, not_converged, failed, interrupted };
 std::string_view to_string(RunStatus s);
 
 struct RunProgress {

@@ -77,14 +77,30 @@ std::string describe_stall(const GrainState& s, const NeighborList& nl, const Fo
       out += buf;
     }
   }
-  // How concentrated the KE is: a rattler or a leak holds it in a few grains,
-  // a collective motion (creep, an avalanche) spreads it over many.
+  std::snprintf(buf, sizeof buf, "; half the KE in %zu of %zu grains", grains_holding_half_the_ke(s, fs), n);
+  return out + buf;
+}
+
+std::size_t grains_holding_half_the_ke(const GrainState& s, const ForceSettings& fs) {
+  const std::size_t n = s.n_mobile;
+  std::vector<double> ke(n);
+  double total = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    ke[i] = 0.5 * s.mass[i] * norm2(s.v[i]) +
+            (fs.tangential ? 0.5 * sphere_inertia(s.mass[i], s.radius[i]) * norm2(s.omega[i]) : 0.0);
+    total += ke[i];
+  }
   std::sort(ke.begin(), ke.end(), [](double a, double b) { return a > b; });
   double held = 0.0;
   std::size_t grains = 0;
   while (grains < n && held < 0.5 * total) held += ke[grains++];
-  std::snprintf(buf, sizeof buf, "; half the KE in %zu of %zu grains", grains, n);
-  return out + buf;
+  return grains;
+}
+
+bool still_flowing(const GrainState& s, const ForceSettings& fs) {
+  const std::size_t holding = grains_holding_half_the_ke(s, fs);
+  return holding >= StallWatch::kFlowingGrains &&
+         static_cast<double>(holding) >= StallWatch::kFlowingShare * static_cast<double>(s.n_mobile);
 }
 
 }  // namespace granstudy

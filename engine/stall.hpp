@@ -37,6 +37,14 @@ struct StallWatch {
   static constexpr double kPourOver = 0.5;
   bool pour_over(double ke) const { return ke_peak > 0.0 && std::min(ke_min, ke) < kPourOver * ke_peak; }
 
+  // A flow job (docs/model.md "Flow arrest") whose KE stops falling after the
+  // incline is lowered, with half of it held by at least this share of the
+  // grains and at least kFlowingGrains of them, is still flowing (a creep, an
+  // avalanche): it ends did_not_arrest. A spinner or a rattler holds it in a
+  // handful (1-2 of 5000 in every stalled pile measured).
+  static constexpr double kFlowingShare = 0.01;
+  static constexpr std::size_t kFlowingGrains = 10;
+
   // Takes one KE check; true when the job has stalled: no new minimum within
   // `window_steps` steps (window_steps <= 0: never).
   bool observe(double ke, std::int64_t step, std::int64_t window_steps) {
@@ -60,6 +68,14 @@ struct StallWatch {
 // normal: a grain spinning about the line through its contacts slides on
 // none of them, and nothing in the model brakes that spin (docs/model.md
 // "Stopping", the axial spinner). Rotation counts where fs.tangential is on.
+// How concentrated the KE is: the fewest grains whose KE (rotation included
+// where fs.tangential) adds to half the total. A rattler or a leak holds it in
+// a few grains, a collective motion (creep, an avalanche) spreads it over many.
+std::size_t grains_holding_half_the_ke(const GrainState& s, const ForceSettings& fs);
+// Half the KE in at least StallWatch::kFlowingShare of the grains, and in at
+// least StallWatch::kFlowingGrains.
+bool still_flowing(const GrainState& s, const ForceSettings& fs);
+
 std::string describe_stall(const GrainState& s, const NeighborList& nl, const ForceSettings& fs, const StallWatch& w,
                            std::int64_t step, double ke_per_grain, double window_time);
 

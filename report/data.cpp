@@ -69,7 +69,7 @@ bool same_bins(const std::map<std::string, std::vector<Bin>>& a, const std::map<
 }
 
 struct Index {
-  std::map<std::string, std::size_t> done, stalled, unreadable;
+  std::map<std::string, std::size_t> done, stalled, unreadable, not_arrested;
 };
 
 void read_one(const std::string& path, Data& data, Index& index) {
@@ -82,8 +82,8 @@ void read_one(const std::string& path, Data& data, Index& index) {
   db::Stmt st = d.prepare(
       "SELECT j.job_id, j.params_json, r.coordination_number, r.phi_final, r.surface_height, r.sliding_fraction, "
       "r.box_x, r.box_y, r.n_mobile, r.n_bulk, coalesce(r.bulk_contacts, 0), r.steps, r.dt, r.mean_overlap, "
-      "r.max_overlap FROM jobs j JOIN results r USING (job_id) "
-      "WHERE j.state = 'done' ORDER BY j.job_id");
+      "r.max_overlap, j.state, r.ke_per_grain FROM jobs j JOIN results r USING (job_id) "
+      "WHERE j.state IN ('done', 'did_not_arrest') ORDER BY j.job_id");
   std::vector<std::size_t> fresh;          // jobs first read from this file: their distributions come from it
   std::map<std::string, Job> seen_before;  // jobs an earlier file holds: compared with it
   while (st.step()) {
@@ -115,6 +115,15 @@ void read_one(const std::string& path, Data& data, Index& index) {
     j.dt = real(12);
     j.mean_overlap = real(13);
     j.max_overlap = real(14);
+    j.ke_per_grain = real(16);
+    if (st.text(15) == "did_not_arrest") {  // no packing: kept apart, counted by the arrest claims
+      if (!index.not_arrested.count(id)) {
+        j.params = canonical_params(st.text(1), id, path);
+        index.not_arrested[id] = data.not_arrested.size();
+        data.not_arrested.push_back(std::move(j));
+      }
+      continue;
+    }
     if (const auto it = index.done.find(id); it != index.done.end()) {
       if (!same_numbers(measured(data.jobs[it->second]), measured(j)))
         disagree(id, data.jobs[it->second].source, path, "results");
@@ -143,6 +152,8 @@ void read_one(const std::string& path, Data& data, Index& index) {
       add_study(data.jobs[it->second].studies, s.text(1));
     if (const auto it = index.stalled.find(s.text(0)); it != index.stalled.end())
       add_study(data.stalled[it->second].studies, s.text(1));
+    if (const auto it = index.not_arrested.find(s.text(0)); it != index.not_arrested.end())
+      add_study(data.not_arrested[it->second].studies, s.text(1));
   }
   db::Stmt ds = d.prepare(
       "SELECT job_id, kind, lo, hi, value FROM distributions "
@@ -189,6 +200,7 @@ Data load(const std::vector<std::string>& db_paths) {
   std::sort(data.unreadable.begin(), data.unreadable.end(),
             [](const UnreadableJob& a, const UnreadableJob& b) { return a.job_id < b.job_id; });
   for (auto& j : data.jobs) std::sort(j.studies.begin(), j.studies.end());
+  for (auto& j : data.not_arrested) std::sort(j.studies.begin(), j.studies.end());
   for (auto& s : data.stalled) std::sort(s.studies.begin(), s.studies.end());
   std::sort(data.jobs.begin(), data.jobs.end(), [](const Job& a, const Job& b) { return a.job_id < b.job_id; });
   std::sort(data.stalled.begin(), data.stalled.end(),
@@ -224,6 +236,13 @@ std::vector<const Job*> select_readable(const Data& data, const Where& where) {
   return out;
 }
 
+std::vector<const Job*> select_not_arrested(const Data& data, const Where& where) {
+  std::vector<const Job*> out;
+  for (const auto& j : data.not_arrested)
+    if (matches(j.params, where)) out.push_back(&j);
+  return out;
+}
+
 std::vector<const Job*> select(const Data& data, const Where& where) {
   for (const auto& u : data.unreadable)
     if (matches(u.params, where))
@@ -244,6 +263,12 @@ Data with_planned_seeds(const Data& all, int planned) {
   view.planned_seeds = planned;
   std::map<std::string, std::vector<const Job*>> points;
   for (const auto& j : all.jobs) points[without_seed(j.params).dump()].push_back(&j);
+  std::set<const Job*> flowing;  // the jobs that did not arrest
+  for (const auto& j : all.not_arrested) {
+    points[without_seed(j.params).dump()].push_back(&j);
+    flowing.insert(&j);
+  }
+  const auto arrested = [&](const Job* j) { return flowing.count(j) == 0; };
   std::map<std::string, std::set<int>> stalled;
   for (const auto& s : all.stalled) stalled[without_seed(s.params).dump()].insert(static_cast<int>(s.params.value("seed", 0.0)));
   for (const auto& [key, jobs] : points) {
@@ -265,11 +290,14 @@ Data with_planned_seeds(const Data& all, int planned) {
     for (const auto& [s, j] : by_seed)
       if (std::find(counted.begin(), counted.end(), j) == counted.end()) extra.push_back(s);
     for (const Job* j : counted) {
-      view.jobs.push_back(*j);
-      view.jobs.back().seeds_not_counted = extra;
+      std::vector<Job>& to = arrested(j) ? view.jobs : view.not_arrested;
+      to.push_back(*j);
+      to.back().seeds_not_counted = extra;
     }
   }
   std::sort(view.jobs.begin(), view.jobs.end(), [](const Job& a, const Job& b) { return a.job_id < b.job_id; });
+  std::sort(view.not_arrested.begin(), view.not_arrested.end(),
+            [](const Job& a, const Job& b) { return a.job_id < b.job_id; });
   return view;
 }
 

@@ -31,6 +31,7 @@ struct Job {
   std::int64_t steps = 0;              // time steps to the end, all stages (the run length)
   double dt = 0;                       // the time step, sqrt(d/g)
   double mean_overlap = 0, max_overlap = 0;  // over the contacts at the end, d
+  double ke_per_grain = 0;             // at the end, mgd
   std::int64_t bulk_contacts = 0;    // what the contact-force histograms are fractions of
   std::map<std::string, std::vector<Bin>> distributions;  // by kind, in bin order
   // Seeds of the stalled jobs with this job's parameters but the seed: left out
@@ -73,6 +74,11 @@ struct IncompletePoint {
 struct Data {
   std::vector<std::string> sources;     // the database files read, as given
   std::vector<Job> jobs;                // by job id
+  // Flow jobs still flowing at their arrest angle (state did_not_arrest,
+  // docs/model.md "Flow arrest"), by job id: no packing, so in no point, but
+  // each is a seed of its point (with_planned_seeds) and the arrest claims
+  // count them (select_not_arrested).
+  std::vector<Job> not_arrested;
   std::vector<StalledJob> stalled;      // by job id; not in `jobs`
   std::vector<UnreadableJob> unreadable;  // by job id; not in `jobs`
   int planned_seeds = 0;                  // 0: every done seed (as loaded); else with_planned_seeds's n
@@ -90,7 +96,8 @@ struct IncompletePointSelected : std::runtime_error {
 
 // The data a claim with `planned` seeds a point reads (docs/reproduction.md
 // "How a claim is judged", rule b): of each point, seeds 1, 2, … in order, a
-// stalled seed replaced by the next one, until `planned` are counted; done
+// stalled seed replaced by the next one, a seed that did not arrest counted
+// (kept in not_arrested: the arrest claims weigh it), until `planned` are counted; done
 // seeds after those are kept on the counted jobs as seeds_not_counted (shown,
 // never counted), so adding seeds cannot move a verdict. A point that reaches
 // a seed neither done nor stalled first is incomplete: selecting it throws
@@ -121,6 +128,9 @@ nlohmann::json without_seed(nlohmann::json params);
 std::vector<const Job*> select(const Data& data, const Where& where);
 // The same, unreadable jobs left out: for drawings, whose captions say so.
 std::vector<const Job*> select_readable(const Data& data, const Where& where);
+// The jobs of `where` that did not arrest (among the planned seeds, in a
+// with_planned_seeds view).
+std::vector<const Job*> select_not_arrested(const Data& data, const Where& where);
 
 // A point: the jobs that differ only by seed, with the mean over seeds and
 // its standard error (NaN with one seed).

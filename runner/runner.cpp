@@ -271,8 +271,9 @@ class JobRun {
     f_.ke_per_grain = r.ke_per_grain;
     f_.dt = sim.dt();
     f_.gamma_n = sim.gamma_n();
-    // A stalled job is measured and kept too: its final state is the finding.
-    if (r.status == RunStatus::converged || r.status == RunStatus::stalled) {
+    // A stalled job, and a flow that did not arrest, is measured and kept
+    // too: its final state is the finding.
+    if (r.status == RunStatus::converged || r.status == RunStatus::stalled || r.status == RunStatus::did_not_arrest) {
       f_.measurements = measure(sim);
       f_.final_state = &sim.state();
     }
@@ -454,6 +455,7 @@ int report_end(const Context& cx, const db::StateCounts& c, int sig, std::size_t
   std::fprintf(cx.opt.out, "study %s%s: %s: %zu done, ", cx.study.name.c_str(), shard_label(cx.opt).c_str(),
                common::count_of(jobs, "job").c_str(), c[JobState::done]);
   if (c[JobState::stalled] > 0) std::fprintf(cx.opt.out, "%zu stalled, ", c[JobState::stalled]);
+  if (c[JobState::did_not_arrest] > 0) std::fprintf(cx.opt.out, "%zu did not arrest, ", c[JobState::did_not_arrest]);
   // A job the database no longer holds (another process's forget and gc) is
   // not "not finished": it is said apart.
   const std::size_t gone = jobs > c.total() ? jobs - c.total() : 0;
@@ -475,12 +477,15 @@ int report_end(const Context& cx, const db::StateCounts& c, int sig, std::size_t
   if (c[JobState::stalled] > 0)
     std::fprintf(cx.opt.out, "stalled jobs ended without reaching ke_stop (their KE stopped falling): "
                              "`granstudy status` says why; figures leave them out\n");
+  if (c[JobState::did_not_arrest] > 0)
+    std::fprintf(cx.opt.out, "jobs that did not arrest still flowed at their arrest angle when their KE stopped "
+                             "falling: measured and kept (a finding, not an error); `granstudy status` says more\n");
   if (c[JobState::failed] > 0)
     std::fprintf(cx.opt.out,
                  "failed jobs run again from step 0 with --retry-failed; one that ran out of steps (not_converged) "
                  "goes on from its final state instead when its study raises max_steps; `granstudy status` lists "
                  "them\n");
-  return c[JobState::done] + c[JobState::stalled] == jobs ? 0 : 1;
+  return c[JobState::done] + c[JobState::stalled] + c[JobState::did_not_arrest] == jobs ? 0 : 1;
 }
 
 }  // namespace

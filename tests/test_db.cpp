@@ -140,6 +140,10 @@ TEST(Database, MigratesAVersionOneDatabase) {
   // What version 2 adds is accepted, and references are enforced again.
   d.exec("UPDATE jobs SET state = 'stalled' WHERE mu = 0");
   d.exec("UPDATE runs SET status = 'stalled' WHERE job_id IN (SELECT job_id FROM jobs WHERE mu = 0)");
+  // … and what version 5 adds (a flow that did not arrest), in both tables.
+  d.exec("UPDATE jobs SET state = 'did_not_arrest' WHERE mu = 0");
+  d.exec("UPDATE runs SET status = 'did_not_arrest' WHERE job_id IN (SELECT job_id FROM jobs WHERE mu = 0)");
+  EXPECT_EQ(count(d, "SELECT count(*) FROM study_results WHERE state = 'did_not_arrest'"), 1);
   EXPECT_THROW(d.exec("INSERT INTO study_jobs(study_id, job_id) VALUES (1, 'no-such-job')"), DbError);
   EXPECT_THROW(d.exec("UPDATE jobs SET state = 'lost'"), DbError);
 }
@@ -283,6 +287,10 @@ TEST(JobState, IsTheSchemasStatesAndEachRunOutcomeHasOne) {
   EXPECT_THROW(bad.run(), DbError);  // the CHECK holds no name JobState lacks (one probe)
   EXPECT_EQ(job_state_after(RunStatus::converged), JobState::done);
   EXPECT_EQ(job_state_after(RunStatus::stalled), JobState::stalled);
+  EXPECT_EQ(job_state_after(RunStatus::did_not_arrest), JobState::did_not_arrest);
+  EXPECT_EQ(to_string(JobState::did_not_arrest), "did_not_arrest");
+  EXPECT_EQ(parse_job_state("did_not_arrest"), JobState::did_not_arrest);
+  EXPECT_TRUE(has_ended(JobState::did_not_arrest));
   EXPECT_EQ(job_state_after(RunStatus::interrupted), JobState::pending);
   EXPECT_EQ(job_state_after(RunStatus::not_converged), JobState::failed);
   EXPECT_EQ(job_state_after(RunStatus::failed), JobState::failed);

@@ -110,6 +110,50 @@ TEST(Stall, SpinAxisAngleIsMeasuredFromTheNearestContactNormal) {
             std::string::npos);
 }
 
+// A flow job (docs/model.md "Flow arrest") whose KE stops falling after its
+// incline is lowered ends did_not_arrest when the KE is spread over the pile
+// (half of it in at least 10 grains and 1 % of them): here 20 grains drifting
+// alike, half the KE in 10 or 11. The same grains without a flow stage stall, and
+// two drifting grains after a flow stage stall too: too few to be a flow.
+GrainState drifting_layer(std::size_t n) {
+  GrainState s = test::grains({});
+  s.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.x[i] = {1.0 + 2.0 * static_cast<double>(i % 5), 1.0 + 2.0 * static_cast<double>(i / 5), 5.0};
+    s.v[i] = {0.3, 0.0, 0.0};
+    s.radius[i] = 0.5;
+    s.mass[i] = 1.0;
+    s.tag[i] = static_cast<std::int32_t>(i);
+  }
+  s.n_mobile = n;
+  return s;
+}
+
+TEST(Stall, AFlowStillMovingAtItsArrestAngleDidNotArrest) {
+  SimParams p = drifting();
+  p.flow_tilt = 22.0;
+  p.flow_time = 0.5;
+  p.tilt = 15.0;
+  Simulation flow(p, drifting_layer(20));
+  const RunResult r = flow.run();
+  ASSERT_EQ(r.status, RunStatus::did_not_arrest) << r.reason;
+  EXPECT_EQ(r.reason.rfind("did not arrest at 15 degrees (the KE spread over the pile): stalled at step", 0), 0u)
+      << r.reason;
+  // Equal shares: 10 of them hold half, 11 where rounding leaves the tenth's sum a hair short.
+  const std::size_t holding = grains_holding_half_the_ke(flow.state(), flow.force_settings());
+  EXPECT_TRUE(holding == 10u || holding == 11u) << holding;
+  EXPECT_NE(r.reason.find("half the KE in " + std::to_string(holding) + " of 20 grains"), std::string::npos) << r.reason;
+
+  SimParams poured = p;
+  poured.flow_time = 0.0;
+  Simulation still(poured, drifting_layer(20));
+  EXPECT_EQ(still.run().status, RunStatus::stalled);
+
+  Simulation two(p, two_drifting_grains());
+  const RunResult r2 = two.run();
+  EXPECT_EQ(r2.status, RunStatus::stalled) << r2.reason;
+}
+
 TEST(Stall, StallTimeZeroRunsToMaxSteps) {
   SimParams p = drifting();
   p.stall_time = 0.0;
