@@ -522,9 +522,16 @@ json arrested() {
                 {"tilt", 15.0}});
 }
 
+// The flow-arrest jobs that did not arrest, by seed.
+std::vector<const Job*> not_arrested_by_seed(const Data& d) {
+  auto flowing = select_not_arrested(d, arrested());
+  std::sort(flowing.begin(), flowing.end(), [](const Job* a, const Job* b) { return a->seed() < b->seed(); });
+  return flowing;
+}
+
 // How many of the planned seeds arrested: part of every arrest claim.
 std::string arrest_count(const Data& d) {
-  const auto stopped = select(d, arrested()), flowing = select_not_arrested(d, arrested());
+  const auto stopped = select(d, arrested()), flowing = not_arrested_by_seed(d);
   if (flowing.empty()) return "";
   std::string seeds;
   for (const Job* j : flowing) seeds += (seeds.empty() ? "" : ", ") + std::to_string(j->seed());
@@ -532,9 +539,17 @@ std::string arrest_count(const Data& d) {
          " planned seeds arrested; judged on those (seeds " + seeds + " did not: arrest-arrests)";
 }
 
+// A claim about the arrested packings is judged on the seeds that arrested;
+// with fewer than planned it cannot be reproduced (open), only not reproduced.
 Outcome with_arrest_count(const Data& d, Outcome o) {
   if (o.verdict == Verdict::not_run) return o;
-  if (const std::string n = arrest_count(d); !n.empty()) o.note += (o.note.empty() ? "" : "; ") + n;
+  if (const std::string n = arrest_count(d); !n.empty()) {
+    o.note += (o.note.empty() ? "" : "; ") + n;
+    if (o.verdict == Verdict::reproduced) {
+      o.verdict = Verdict::open;
+      o.note += "; fewer arrested seeds than planned: no \"reproduced\" from them";
+    }
+  }
   return o;
 }
 
@@ -543,7 +558,7 @@ Outcome with_arrest_count(const Data& d, Outcome o) {
 // seed still flowing when its KE stopped falling at the arrest angle is
 // did_not_arrest, and one is enough to fail the protocol.
 Outcome flow_arrests(const Data& d) {
-  const auto stopped = select(d, arrested()), flowing = select_not_arrested(d, arrested());
+  const auto stopped = select(d, arrested()), flowing = not_arrested_by_seed(d);
   if (stopped.empty() && flowing.empty()) return not_run("rev2_flow_arrest");
   Outcome o;
   std::vector<const Job*> all = stopped;

@@ -113,4 +113,21 @@ sqlite3 "$DIR/text.db" "UPDATE results SET steps = 5 * steps, phi_final = phi_fi
 [[ $(verdict method-run-length "$DIR/text5.log") == reproduced* ]] ||
   fail "method-run-length at ~5 10^6 steps: $(verdict method-run-length "$DIR/text5.log")"
 [[ $(verdict fig5-rcp "$DIR/text5.log") == "not reproduced"* ]] || fail "fig5-rcp at phi_f 0.59: $(verdict fig5-rcp "$DIR/text5.log")"
-echo "doctored database: two claims open on two seeds, reproduced on their four, not reproduced doctored; a fifth seed named, not counted; a mixed point is open, saying why; stalled jobs are counted and named; a claim without jobs is not run; two claims of the text turn with their numbers"
+# A flow that did not arrest is a seed of its point and fails arrest-arrests;
+# z is judged on the seeds that arrested, saying so. Revision 1's flow-arrest
+# file (schema 4: merged from a migrated copy, the file left as it is) with its
+# jobs moved to revision 2's incline and its two stalled, still-flowing seeds
+# marked did_not_arrest.
+cp "$SRC/studies/results/flow_arrest.db" "$DIR/fa_v4.db"
+"$GS" merge "$DIR/fa_v4.db" --into "$DIR/fa.db" > "$DIR/fa_merge.log" 2>&1
+grep -q "(schema version 4, read from a migrated copy)" "$DIR/fa_merge.log" || fail "merge of a version-4 file: $(cat "$DIR/fa_merge.log")"
+[[ $(sqlite3 "$DIR/fa_v4.db" "PRAGMA user_version") == 4 ]] || fail "merge migrated its input in place"
+sqlite3 "$DIR/fa.db" "UPDATE jobs SET flow_tilt = 22, params_json = json_set(params_json, '\$.flow_tilt', 22.0);
+  UPDATE jobs SET state = 'did_not_arrest' WHERE state = 'stalled'"
+"$GS" report --db "$SRC/studies/results/fig2.db" --db "$DIR/fa.db" --out "$DIR/fa" > "$DIR/fa.log"
+[[ $(verdict arrest-arrests "$DIR/fa.log") == "not reproduced"* ]] || fail "arrest-arrests: $(verdict arrest-arrests "$DIR/fa.log")"
+grep -q "2 of 4 seeds arrested; seed 2 did not: KE per grain 4.07 mgd" "$DIR/fa/report.md" || fail "arrest-arrests does not name the seeds"
+grep -q "2 of 4 planned seeds arrested; judged on those (seeds 2, 4 did not: arrest-arrests); fewer arrested" "$DIR/fa/report.md" ||
+  fail "arrest-z does not count the seeds that arrested"
+[[ $(verdict arrest-z "$DIR/fa.log") == open* ]] || fail "arrest-z on 2 arrested seeds of 4: $(verdict arrest-z "$DIR/fa.log")"
+echo "doctored database: two claims open on two seeds, reproduced on their four, not reproduced doctored; a fifth seed named, not counted; a mixed point is open, saying why; stalled jobs are counted and named; a claim without jobs is not run; two claims of the text turn with their numbers; flows that did not arrest are counted"
