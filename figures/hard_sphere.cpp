@@ -20,9 +20,32 @@ bool fig6(Context& cx) {
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const auto key = std::make_pair(t.at(r, "mu"), t.at(r, "kn"));
     auto& s = by[key];
-    s.title = "{/Symbol m} = " + fmt(key.first, "%g") + ", k_n = " + fmt(key.second, "%.0e");
+    s.title = "{/Symbol m} = " + fmt(key.first, "%g") + ", k_n = " + kn_label(key.second);
     s.pts.push_back({t.at(r, "h"), t.at(r, "g"), t.at(r, "g_stderr")});
   }
+  // The legend's alpha is the report's statistic (report/claims.cpp): a fit
+  // per seed over 1e-4 <= h <= 1e-2, then the mean and standard error over seeds.
+  const Table per_seed = run_query(cx.db, query_text("fig6_per_seed"), cx.study, cx.second_study);
+  std::map<std::pair<double, double>, std::map<double, std::vector<std::array<double, 2>>>> seed_bins;
+  for (std::size_t r = 0; r < per_seed.rows(); ++r)
+    seed_bins[{per_seed.at(r, "mu"), per_seed.at(r, "kn")}][per_seed.at(r, "seed")].push_back(
+        {per_seed.at(r, "h"), per_seed.at(r, "g")});
+  const auto seed_alpha = [&](const std::pair<double, double>& key) {
+    std::vector<double> alphas;
+    for (const auto& [seed, bins] : seed_bins[key]) {
+      std::vector<double> x, y;
+      for (const auto& [h, g] : bins)
+        if (h >= 1e-4 && h <= 1e-2 && g > 0) x.push_back(h), y.push_back(g);
+      if (x.size() >= 3) alphas.push_back(fit_power_law(x, y).value[0]);
+    }
+    double mean = 0, sq = 0;
+    for (double a : alphas) mean += a / static_cast<double>(alphas.size());
+    for (double a : alphas) sq += (a - mean) * (a - mean);
+    const double n = static_cast<double>(alphas.size());
+    const std::string error = alphas.size() > 1 ? " ± " + fmt(std::sqrt(sq / (n - 1) / n), "%.1g") : " (one seed)";
+    return alphas.empty() ? std::string(": no fit") : ": {/Symbol a} = " + fmt(mean, "%.2f") + error + " (" +
+                                                          std::to_string(alphas.size()) + " seeds)";
+  };
   // Each series is fitted over two windows: the plotted one, and 1e-3..1e-1,
   // which shows how far the power law reaches (docs/reproduction.md "Figure 6").
   constexpr std::array<std::array<double, 2>, 2> windows{{{1e-4, 1e-2}, {1e-3, 1e-1}}};
@@ -39,7 +62,7 @@ bool fig6(Context& cx) {
         }
       if (x.size() < 3) continue;
       const Fit f = fit_power_law(x, y);
-      if (w == 0) s.title += ": {/Symbol a} = " + fmt(f.value[0], "%.2f") + " ± " + fmt(f.error[0], "%.2f");
+      if (w == 0) s.title += seed_alpha(key);
       fits.push_back({{"mu", key.first}, {"kn", key.second}, {"h_lo", lo}, {"h_hi", hi}, {"alpha", f.value[0]},
                       {"alpha_err", f.error[0]}, {"points", x.size()}});
       std::fprintf(cx.opt.out, "fig6: mu = %g, k_n = %.0e, %g <= h <= %g: %s\n", key.first, key.second, lo, hi,
@@ -51,15 +74,16 @@ bool fig6(Context& cx) {
   write_dat(cx.dir / "fig6.dat", curves);
   std::ostringstream b;
   b << "set logscale xy\nset xlabel '(r - d) / d'\nset ylabel 'g'\nset xrange [1e-5:0.1]\nset grid\nset key outside right top font ',9'\nset bars small\n"
-    << "set format x '10^{%L}'\nset title 'g near contact; fits over 10^{-4} ≤ h ≤ 10^{-2}; paper: {/Symbol a} = 0.52 ± 0.03'\n"
+    << "set format x '10^{%L}'\nset title 'g near contact (seed means); {/Symbol a} fitted per seed over 10^{-4} ≤ h ≤ "
+       "10^{-2}, mean ± SE over seeds; paper: {/Symbol a} = 0.52 ± 0.03'\n"
     << "plot ";
   // Frictionless dashed with hollow circles, frictional solid with filled
-  // ones; one colour per k_n, light to dark with stiffness, the same in both.
+  // ones; one colour per k_n (Okabe-Ito, told apart by hue), the same in both.
   std::vector<double> kns;
   for (const auto& [key, s] : by)
     if (std::find(kns.begin(), kns.end(), key.second) == kns.end()) kns.push_back(key.second);
   std::sort(kns.begin(), kns.end());
-  const char* shades[] = {"#9ecae1", "#6baed6", "#4292c6", "#2171b5", "#08519c", "#08306b", "#041e42"};
+  const char* shades[] = {"#e69f00", "#56b4e9", "#009e73", "#d55e00", "#0072b2", "#cc79a7", "#000000"};
   std::size_t index = 0;
   for (const auto& [key, s] : by) {
     const auto k = static_cast<std::size_t>(std::find(kns.begin(), kns.end(), key.second) - kns.begin());
@@ -236,16 +260,16 @@ bool fig7(Context& cx) {
   b << "set multiplot layout 1,3\nset logscale x\nset xrange [1e5:1e10]\nset xlabel 'k_n (mg/d)'\nset grid\n"
     << "set key outside bottom center vertical Left reverse maxrows 8 font ',9'\nset format x '10^{%L}'\nset bars small\n"
     << "set title '(a) frictionless: z = z_∞ + a k_n^{-{/Symbol a}}'\nset ylabel 'z'\n";
-  if (panel_a.empty()) b << "plot 6.0 with lines dt 3 lc 'gray' title 'isostatic z = 6 (no frictionless series)'\n";
-  else b << "plot " << lines_a << ", \\\n     6.0 with lines dt 3 lc 'gray' title 'isostatic z = 6'\n";
+  if (panel_a.empty()) b << "plot 6.0 with lines dt 2 lw 1.5 lc 'red' title 'isostatic z = 6 (no frictionless series)'\n";
+  else b << "plot " << lines_a << ", \\\n     6.0 with lines dt 2 lw 1.5 lc 'red' title 'isostatic z = 6'\n";
   b << "set title '(a) on log axes: z - z_∞'\nset logscale y\nset ylabel 'z - z_∞'\nset format y '10^{%L}'\n";
   if (panel_log.empty()) b << "plot 1 with lines lc 'white' title 'no constrained frictionless fit'\n";
   else b << "plot 'fig7a_log.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "
          << quote(panel_log[0].title) << lines_log << "\n";
   b << "unset logscale y\nset format y '%g'\nset title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'\n"
     << "set ylabel 'z'\n";
-  if (panel_b.empty()) b << "plot 4.0 with lines dt 4 lc 'gray' title 'z = 4 (no frictional series)'\n";
-  else b << "plot " << lines_b << ", \\\n     4.0 with lines dt 4 lc 'gray' title 'z = 4'\n";
+  if (panel_b.empty()) b << "plot 4.0 with lines dt 2 lw 1.5 lc 'red' title 'z = 4 (no frictional series)'\n";
+  else b << "plot " << lines_b << ", \\\n     4.0 with lines dt 2 lw 1.5 lc 'red' title 'z = 4'\n";
   b << "unset multiplot";
   write_and_plot(cx.opt, "fig7", b.str(), "1800,720");
   return true;

@@ -5,8 +5,12 @@
 
 namespace granstudy::figures {
 
-// z or phi_f against mu (figures 2 and 3).
+// z or phi_f against mu (figures 2 and 3). mu = 0 cannot sit on the log axis:
+// its points (ours and the paper's value) are drawn at x = kMuZeroAt, a tick
+// labelled "0" left of the smallest mu run, the axis broken there by a gap.
 namespace {
+constexpr double kMuZeroAt = 3e-4;
+
 bool figure_vs_mu(Context& cx, const std::string& name, const std::string& col, const std::string& ylabel,
                   double paper_mu0, const std::string& paper_mu0_label, double paper_mu05) {
   const Table t = query_to_csv(cx, name);
@@ -14,23 +18,34 @@ bool figure_vs_mu(Context& cx, const std::string& name, const std::string& col, 
   std::vector<Series> curves = group(t, "eps", "mu", col, col + "_stderr",
                                      [](double e) { return "{/Symbol e} = " + fmt(e, "%g"); },
                                      [&](std::size_t r) { return t.at(r, "mu") > 0; });
-  std::string mu0_lines;
-  int lt = 1;
+  // The mu = 0 points, one series per eps in the same order (and colour) as the curves.
+  std::vector<Series> mu0;
   for (std::size_t r = 0; r < t.rows(); ++r)
     if (t.at(r, "mu") == 0) {
-      mu0_lines += ", \\\n     " + fmt(t.at(r, col), "%.6g") + " with lines dt 2 lw 1.5 lc " + std::to_string(lt++) +
-                   " title " + quote("ours, {/Symbol m} = 0, {/Symbol e} = " + fmt(t.at(r, "eps"), "%g") + ": " +
-                                     fmt(t.at(r, col), "%.4f"));
+      Series s;
+      s.title = "ours, {/Symbol m} = 0, {/Symbol e} = " + fmt(t.at(r, "eps"), "%g") + ": " + fmt(t.at(r, col), "%.4f");
+      // (Ours either side of the paper's diamond, so that none hides another.)
+      s.pts.push_back({kMuZeroAt * (mu0.empty() ? 0.8 : 1.25), t.at(r, col), t.at(r, col + "_stderr")});
+      mu0.push_back(s);
     }
-  write_dat(cx.dir / (name + ".dat"), curves);
+  std::vector<Series> all = curves;
+  all.insert(all.end(), mu0.begin(), mu0.end());
+  write_dat(cx.dir / (name + ".dat"), all);
   std::ostringstream b;
-  b << "set datafile missing 'nan'\nset logscale x\nset xrange [0.05:20]\n"
-    << "set xlabel '{/Symbol m}'\nset ylabel '" << ylabel << "'\nset key outside bottom center vertical maxrows 4\nset grid\n"
-    << "$paper << EOD\n0.5 " << paper_mu05 << "\nEOD\n"
-    << "plot " << plot_series(name + ".dat", curves, "yerrorlines", true) << mu0_lines << ", \\\n     "
-    << paper_mu0 << " with lines dt 3 lw 2 lc 'black' title " << quote(paper_mu0_label) << ", \\\n     "
-    << "$paper using 1:2 with points pt 9 ps 2 lc 'black' title "
-    << quote("paper, {/Symbol m} = 0.5, {/Symbol e} = 0.88: " + fmt(paper_mu05, "%g"));
+  b << "set datafile missing 'nan'\nset logscale x\nset xrange [1.5e-4:20]\n"
+    << "set xtics add ('0' " << fmt(kMuZeroAt, "%g") << ")\n"
+    << "set arrow from first 6e-4, graph 0 to first 6e-4, graph 1 nohead lw 2 dt 3 lc 'gray40'\n"
+    << "set offsets 0, 0, graph 0.05, graph 0.05\n"
+    << "set title " << quote(scale_caption(t) + ", k_n = 2·10^{5}, {/Symbol f}^i = 0.13") << "\n"
+    << "set xlabel '{/Symbol m} (0: left of the dotted break)'\nset ylabel '" << ylabel
+    << "'\nset key outside bottom center vertical maxrows 4\nset grid\n"
+    << "$paper << EOD\n" << fmt(kMuZeroAt, "%g") << " " << paper_mu0 << "\n0.5 " << paper_mu05 << "\nEOD\n"
+    << "plot " << plot_series(name + ".dat", curves, "yerrorlines", true);
+  for (std::size_t k = 0; k < mu0.size(); ++k)
+    b << ", \\\n     '" << name << ".dat' index " << curves.size() + k << " using 1:2:3 with yerrorbars pt "
+      << (k == 0 ? 7 : 5) << " ps 1.2 lc " << k + 1 << " title " << quote(mu0[k].title);
+  b << ", \\\n     $paper using 1:2 with points pt 9 ps 2 lc 'black' title "
+    << quote("paper: " + paper_mu0_label + "; {/Symbol m} = 0.5, {/Symbol e} = 0.88: " + fmt(paper_mu05, "%g"));
   write_and_plot(cx.opt, name, b.str());
   return true;
 }
@@ -38,12 +53,12 @@ bool figure_vs_mu(Context& cx, const std::string& name, const std::string& col, 
 }  // namespace
 
 bool fig2(Context& cx) {
-  return figure_vs_mu(cx, "fig2", "z", "z (bulk coordination number)", 6.144, "paper, {/Symbol m} = 0: 6.144", 4.90);
+  return figure_vs_mu(cx, "fig2", "z", "z (bulk coordination number)", 6.144, "{/Symbol m} = 0: 6.144", 4.90);
 }
 
 bool fig3(Context& cx) {
   return figure_vs_mu(cx, "fig3", "phi_f", "{/Symbol f}^f (bulk packing fraction)", 0.64,
-                      "paper, {/Symbol m} = 0: 0.64 (random close packing)", 0.61);
+                      "{/Symbol m} = 0: 0.64 (random close packing)", 0.61);
 }
 
 bool fig4(Context& cx) {

@@ -15,13 +15,17 @@ namespace granstudy::figures {
 bool fig9(Context& cx) {
   const Table t = query_to_csv(cx, "fig9");
   if (t.rows() == 0) return false;
-  Series phi, z;
-  phi.title = "ours, {/Symbol f}^f";
-  z.title = "ours, z";
+  // Points of one seed (no error bar) are drawn apart, hollow, and said.
+  Series phi, z, phi_one, z_one;
+  phi.title = "ours, {/Symbol f}^f (mean ± SE over seeds)";
+  z.title = "ours, z (mean ± SE over seeds)";
+  phi_one.title = "one seed: no error bar";
+  z_one.title = "one seed: no error bar";
   std::vector<double> x, y, e;
   for (std::size_t r = 0; r < t.rows(); ++r) {
-    phi.pts.push_back({t.at(r, "phi_i"), t.at(r, "phi_f"), t.at(r, "phi_f_stderr")});
-    z.pts.push_back({t.at(r, "phi_i"), t.at(r, "z"), t.at(r, "z_stderr")});
+    const bool one = t.at(r, "seeds") < 2;
+    (one ? phi_one : phi).pts.push_back({t.at(r, "phi_i"), t.at(r, "phi_f"), t.at(r, "phi_f_stderr")});
+    (one ? z_one : z).pts.push_back({t.at(r, "phi_i"), t.at(r, "z"), t.at(r, "z_stderr")});
     x.push_back(t.at(r, "phi_i"));
     y.push_back(t.at(r, "phi_f"));
     e.push_back(t.at(r, "phi_f_stderr"));
@@ -37,15 +41,21 @@ bool fig9(Context& cx) {
                quote("fit: " + fmt(f.value[0], "%.4f") + " + " + fmt(f.value[1], "%.4f") + " exp(-" +
                      fmt(f.value[2], "%.2f") + " {/Symbol f}^i)");
   }
-  write_dat(cx.dir / "fig9.dat", {phi, z});
+  write_dat(cx.dir / "fig9.dat", {phi, z, phi_one, z_one});
+  const auto singles = [](int index, int lc, const Series& s) {
+    return s.pts.empty() ? std::string()
+                         : ", \\\n     'fig9.dat' index " + std::to_string(index) + " using 1:2 with points pt 6 ps 1.5 lc " +
+                               std::to_string(lc) + " title " + quote(s.title);
+  };
   std::ostringstream b;
-  b << "set multiplot layout 1,2\nset grid\nset xlabel '{/Symbol f}^i'\nset xrange [0:0.32]\n"
+  b << "set multiplot layout 1,2 title " << quote(scale_caption(t) + "; {/Symbol m} = 0.5, {/Symbol e} = 0.88, k_n = 2·10^{5}")
+    << "\nset grid\nset xlabel '{/Symbol f}^i'\nset xrange [0:0.32]\n"
     << "set ylabel '{/Symbol f}^f'\nset key top right\n"
-    << "plot 'fig9.dat' index 0 using 1:2:3 with yerrorbars pt 7 lc 1 title " << quote(phi.title) << fit_line
-    << ", \\\n     0.5778 + 0.0567*exp(-4.3*x) with lines dt 2 lw 2 lc 'black' title "
+    << "plot 'fig9.dat' index 0 using 1:2:3 with yerrorbars pt 7 lc 1 title " << quote(phi.title) << singles(2, 1, phi_one)
+    << fit_line << ", \\\n     0.5778 + 0.0567*exp(-4.3*x) with lines dt 2 lw 2 lc 'black' title "
        "'paper: 0.5778 + 0.0567 exp(-4.3 {/Symbol f}^i)'\n"
     << "set ylabel 'z'\nplot 'fig9.dat' index 1 using 1:2:3 with yerrorlines pt 7 lc 2 title " << quote(z.title)
-    << "\nunset multiplot";
+    << singles(3, 2, z_one) << "\nunset multiplot";
   write_and_plot(cx.opt, "fig9", b.str(), "1300,550");
   return true;
 }

@@ -1,5 +1,6 @@
 #include "figures/plot.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -156,6 +157,31 @@ std::vector<Series> group(const Table& t, const std::string& key, const std::str
 }
 
 std::string mu_title(double mu) { return "{/Symbol m} = " + fmt(mu, "%g"); }
+
+std::string scale_caption(const Table& t) {
+  double n_lo = INFINITY, n_hi = -INFINITY, s_lo = INFINITY, s_hi = -INFINITY, bx = NAN, by = NAN;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    n_lo = std::min(n_lo, t.at(r, "grains"));
+    n_hi = std::max(n_hi, t.at(r, "grains"));
+    s_lo = std::min(s_lo, t.at(r, "seeds"));
+    s_hi = std::max(s_hi, t.at(r, "seeds"));
+    bx = t.at(r, "box_x");
+    by = t.at(r, "box_y");
+  }
+  if (t.rows() == 0) return "";
+  std::string out = "N = " + fmt(n_lo, "%.0f") + (n_hi > n_lo ? "–" + fmt(n_hi, "%.0f") : std::string()) + " in " +
+                    fmt(bx, "%g") + " d × " + fmt(by, "%g") + " d, " + fmt(s_lo, "%.0f") +
+                    (s_hi > s_lo ? "–" + fmt(s_hi, "%.0f") : std::string()) + (s_hi == 1 ? " seed" : " seeds") + " a point";
+  return out;
+}
+
+std::string kn_label(double kn) {
+  if (!(kn > 0)) return fmt(kn, "%g");
+  const int e = static_cast<int>(std::floor(std::log10(kn) + 1e-9));
+  const double m = kn / std::pow(10.0, e);
+  const std::string mant = std::abs(m - 1) < 1e-9 ? "" : fmt(m, "%.2g") + "·";
+  return mant + "10^{" + std::to_string(e) + "}";
+}
 
 std::string mu_colour(double mu) {
   const std::pair<double, const char*> table[] = {{0.0, "#000000"}, {0.1, "#56B4E9"}, {0.2, "#0072B2"},

@@ -69,6 +69,11 @@ std::vector<Series> group(const Table& t, const std::string& key, const std::str
                           const std::string& yerr, const std::function<std::string(double)>& title,
                           const std::function<bool(std::size_t)>& keep = {});
 std::string mu_title(double mu);
+// "N = 5000 in 10 d × 10 d, 2–4 seeds a point", from a table's columns
+// grains, box_x, box_y and seeds (every figure's caption states its scale).
+std::string scale_caption(const Table& t);
+// A stiffness as the paper writes it, in gnuplot's enhanced text: "2·10^{5}", "6.3·10^{7}".
+std::string kn_label(double kn);
 // One colour per friction coefficient, the same in every figure (Okabe-Ito,
 // told apart by colour-blind readers; black for the frictionless series).
 std::string mu_colour(double mu);

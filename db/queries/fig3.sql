@@ -4,7 +4,8 @@ SELECT j.eps, j.mu, count(*) AS seeds,
        avg(r.phi_final) AS phi_f,
        sqrt(max(avg(r.phi_final * r.phi_final) - avg(r.phi_final) * avg(r.phi_final), 0.0)
             / nullif(count(*) - 1, 0)) AS phi_f_stderr,
-       avg(r.surface_height) AS pile_height
+       avg(r.surface_height) AS pile_height,
+       avg(r.n_mobile) AS grains, min(r.box_x) AS box_x, min(r.box_y) AS box_y
 FROM jobs j JOIN results r USING (job_id)
 WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
   AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)

@@ -7,7 +7,8 @@ SELECT j.phi_i, count(*) AS seeds,
        avg(r.coordination_number) AS z,
        sqrt(max(avg(r.coordination_number * r.coordination_number)
                 - avg(r.coordination_number) * avg(r.coordination_number), 0.0)
-            / nullif(count(*) - 1, 0)) AS z_stderr
+            / nullif(count(*) - 1, 0)) AS z_stderr,
+       avg(r.n_mobile) AS grains, min(r.box_x) AS box_x, min(r.box_y) AS box_y
 FROM jobs j JOIN results r USING (job_id)
 WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
   AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)
