@@ -25,14 +25,15 @@ std::vector<std::array<double, 3>> curve(double lo, double hi, bool log, const s
 }
 
 std::optional<ReportFigure> friction_sweep(const Data& d) {
-  const std::vector<double> mus = {0, 0.1, 0.2, 0.5, 1, 10};
+  const std::vector<double> mus = {0, 0.001, 0.01, 0.03, 0.1, 0.2, 0.5, 1, 10};
   SvgPlot p;
   p.title = "Figure 2: z against μ (k_n = 2·10⁵)";
   p.xlabel = "μ (positions, not to scale)";
   p.ylabel = "z (bulk)";
   for (std::size_t i = 0; i < mus.size(); ++i) p.xticks.emplace_back(static_cast<double>(i), fmt_g(mus[i]));
-  p.xrange = std::array<double, 2>{-0.4, 5.4};
+  p.xrange = std::array<double, 2>{-0.4, static_cast<double>(mus.size()) - 0.6};
   bool any = false;
+  std::vector<const Job*> drawn;
   int colour = 1;
   for (double eps : {0.88, 0.26}) {
     SvgSeries s;
@@ -45,14 +46,16 @@ std::optional<ReportFigure> friction_sweep(const Data& d) {
                                 coordination_number);
       if (pt.seeds() == 0) continue;
       s.pts.push_back({static_cast<double>(i), pt.mean, pt.stderr_});
+      drawn.insert(drawn.end(), pt.jobs.begin(), pt.jobs.end());
       any = true;
     }
     p.series.push_back(s);
   }
   if (!any) return std::nullopt;
-  p.series.push_back({"the paper: 6.144 ± 0.002 (μ = 0), 4.90 (μ = 0.5, ε = 0.88)", {{0, 6.144, 0.002}, {3, 4.90, 0.005}},
+  p.series.push_back({"the paper: 6.144 ± 0.002 (μ = 0), 4.90 (μ = 0.5, ε = 0.88)", {{0, 6.144, 0.002}, {6, 4.90, 0.005}},
                       false, false, 0, 3});
-  return ReportFigure{"fig2", "z of the bulk against friction: the paper's two stated values (black diamonds) with ours.",
+  return ReportFigure{"fig2", "z of the bulk against friction, every done seed of each point: the paper's two stated "
+                              "values (black diamonds) with ours. " + scale_of(drawn) + ".",
                       render_svg(p)};
 }
 
@@ -170,15 +173,22 @@ std::optional<ReportFigure> initial_density(const Data& d) {
   const auto pts = points_by(select_readable(d, fig9_scene()), "phi_i", phi_final);
   if (pts.size() < 2) return std::nullopt;
   SvgSeries s{"ours (mean ± SE over seeds)", {}, false, false, 1, 0};
-  for (const auto& [x, pt] : pts) s.pts.push_back({x, pt.mean, pt.stderr_});
+  SvgSeries one{"ours, one seed (no error)", {}, false, false, 2, 2};
+  std::vector<const Job*> drawn;
+  for (const auto& [x, pt] : pts) {
+    (pt.seeds() < 2 ? one : s).pts.push_back({x, pt.mean, pt.stderr_});
+    drawn.insert(drawn.end(), pt.jobs.begin(), pt.jobs.end());
+  }
   p.series.push_back(s);
+  if (!one.pts.empty()) p.series.push_back(one);
   const auto f = packing_against_phi_i(d, true);
   if (f)
     p.series.push_back({"our fit: " + fmt3(f->A) + " + " + fmt3(f->B) + " exp(−" + fmt_g(std::round(f->C * 10) / 10) + " φⁱ)",
                         curve(0, 0.32, false, [&](double x) { return f->A + f->B * std::exp(-f->C * x); }), true, false, 1, 0});
   p.series.push_back({"the paper: 0.5778 + 0.0567 exp(−4.3 φⁱ)",
                       curve(0, 0.32, false, [](double x) { return 0.5778 + 0.0567 * std::exp(-4.3 * x); }), true, true, 0, 0});
-  return ReportFigure{"fig9", "The final packing fraction against the initial one, with the paper's empirical fit.",
+  return ReportFigure{"fig9", "The final packing fraction against the initial one, with the paper's empirical fit; every "
+                              "done seed of each point. " + scale_of(drawn) + ".",
                       render_svg(p)};
 }
 
