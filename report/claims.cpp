@@ -80,6 +80,9 @@ Outcome agree(const Point& p, double paper, double paper_err, int digits, const 
     return o;
   }
   const Estimate e = against_value(seed_sample(p.values), paper, paper_err);
+  const SeedSample ours = seed_sample(p.values);
+  o.estimate = Estimate{ours.mean, ours.se, ours.dof()};
+  o.estimate_name = "ours";
   const Interval i = t_interval(e, 0.95);
   o.statistic = "ours − paper: 95 % t-interval " + interval_text(i, digits + 1) + " (" + dof_text(e.dof) + ")";
   o.verdict = by(i.lo <= 0 && 0 <= i.hi);
@@ -128,6 +131,10 @@ Outcome difference(const Point& a, const Point& b, double tolerance, int digits,
   bool paired = false;
   const Estimate e = difference_of(a, b, paired);
   o.ours = label + " = " + pm(e.value, e.se, digits);
+  if (a.seeds() >= 2 && b.seeds() >= 2) {
+    o.estimate = e;
+    o.estimate_name = label;
+  }
   std::vector<const Job*> all = a.jobs;
   all.insert(all.end(), b.jobs.begin(), b.jobs.end());
   o.scale = scale_of(all);

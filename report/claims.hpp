@@ -6,10 +6,12 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "report/data.hpp"
+#include "report/stats.hpp"
 
 namespace granstudy::report {
 
@@ -28,6 +30,11 @@ struct Outcome {
   std::string scale;      // N, box, pile height, seeds; where ours differs from the paper's scale it says so
   std::string note;       // why open or not run, what else a reader needs
   std::vector<std::string> sensitivity;  // the same test under another stated choice
+  // The one number the test reads, where there is one (a point's mean, a
+  // difference of two points), with its error: the report's finite-size line
+  // compares it between the scales.
+  std::optional<Estimate> estimate;
+  std::string estimate_name;  // what it is: "z", "z(10) − z(1)"
 };
 
 struct Claim {

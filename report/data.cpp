@@ -255,6 +255,36 @@ std::vector<const Job*> select(const Data& data, const Where& where) {
   return select_readable(data, where);
 }
 
+Data at_scale(const Data& all, int n, double lx, double ly) {
+  const auto here = [&](const nlohmann::json& p) {
+    return p.value("N", 0.0) == n && p.value("Lx", 0.0) == lx && p.value("Ly", 0.0) == ly;
+  };
+  const auto as_today = [](nlohmann::json p) {
+    p["N"] = 5000;
+    p["Lx"] = 10.0;
+    p["Ly"] = 10.0;
+    return p;
+  };
+  Data view;
+  view.sources = all.sources;
+  view.planned_seeds = all.planned_seeds;
+  for (const auto& j : all.jobs)
+    if (here(j.params)) view.jobs.push_back(j), view.jobs.back().params = as_today(j.params);
+  for (const auto& j : all.not_arrested)
+    if (here(j.params)) view.not_arrested.push_back(j), view.not_arrested.back().params = as_today(j.params);
+  for (const auto& s : all.stalled)
+    if (here(s.params)) view.stalled.push_back(s), view.stalled.back().params = as_today(s.params);
+  for (const auto& u : all.unreadable)
+    if (here(u.params)) view.unreadable.push_back(u), view.unreadable.back().params = as_today(u.params);
+  for (auto& j : view.jobs) {  // a job's stalled neighbours, as load() marks them
+    j.stalled_seeds.clear();
+    for (const auto& s : view.stalled)
+      if (without_seed(s.params) == without_seed(j.params)) j.stalled_seeds.push_back(static_cast<int>(s.params.value("seed", 0.0)));
+    std::sort(j.stalled_seeds.begin(), j.stalled_seeds.end());
+  }
+  return view;
+}
+
 Data with_planned_seeds(const Data& all, int planned) {
   Data view;
   view.sources = all.sources;

@@ -103,6 +103,13 @@ struct IncompletePointSelected : std::runtime_error {
 // a seed neither done nor stalled first is incomplete: selecting it throws
 // IncompletePointSelected. Unreadable jobs stay as they are.
 Data with_planned_seeds(const Data& all, int planned);
+// The jobs of one scale (N grains in Lx d × Ly d), with those three parameters
+// rewritten to today's scene (N = 5000 in 10 d × 10 d: analysis.hpp `scene`),
+// so that every claim reads them as it reads today's; their results (n_mobile,
+// box_x, box_y) keep the truth, and each claim's scale states it. The paper's
+// scale is N = 20 000 in 20 d × 20 d (issue 52: the claims judged side by side).
+Data at_scale(const Data& all, int n, double lx, double ly);
+
 // The databases disagree on a job (done in two with different results), or
 // one holds parameters that cannot be read: no report from them.
 struct DataError : std::runtime_error {

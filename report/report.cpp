@@ -17,10 +17,70 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A claim judged at both scales (issue 52): `outcome` is the headline, the
+// paper's scale once its planned seeds are done, until then today's.
 struct Judged {
   const Claim* claim;
-  Outcome outcome;
+  Outcome outcome;           // the headline's
+  Outcome today, paper;      // N = 5000 in 10 d × 10 d; N = 20 000 in 20 d × 20 d
+  bool paper_decided = false;  // the paper's scale has its planned seeds (run, and not short of seeds)
+  const char* headline_scale() const { return paper_decided ? "20 d" : "10 d"; }
 };
+
+// The seeds of the test at one scale: its planned ones (rule b). A claim
+// short of them is open, and what its done seeds give is shown, not judged.
+Outcome judge_at(const Claim& c, const Data& all, std::map<int, Data>& planned, bool& short_of_seeds) {
+  auto view = planned.find(c.planned_seeds);
+  if (view == planned.end()) view = planned.emplace(c.planned_seeds, with_planned_seeds(all, c.planned_seeds)).first;
+  // A claim whose jobs cannot be read as points (two jobs of one point that
+  // differ in more than the seed) is open, with why; the others still stand.
+  short_of_seeds = false;
+  Outcome o;
+  try {
+    o = c.judge(view->second);
+  } catch (const IncompletePointSelected& e) {
+    short_of_seeds = true;
+    o = Outcome{};
+    o.verdict = Verdict::open;
+    o.note = std::string(e.what()) + " (" + std::to_string(c.planned_seeds) + " planned a point)";
+    try {
+      const Outcome so_far = c.judge(all);
+      if (!so_far.ours.empty()) o.ours = so_far.ours + " (the seeds done so far: shown, not judged)";
+      o.scale = so_far.scale;
+    } catch (const std::exception&) {
+    }
+  } catch (const UnreadableJobSelected& e) {
+    o = Outcome{};
+    o.verdict = Verdict::open;
+    o.note = e.what();
+  } catch (const std::exception& e) {
+    o = Outcome{};
+    o.verdict = Verdict::open;
+    o.note = std::string("the jobs do not make points: ") + e.what();
+  }
+  return o;
+}
+
+// The finite-size line: the test's number at the paper's scale minus today's.
+std::string finite_size_text(const Judged& j) {
+  if (!j.today.estimate || !j.paper.estimate) return "";
+  const Estimate e = estimate_difference(*j.paper.estimate, *j.today.estimate);
+  char b[200];
+  std::snprintf(b, sizeof b, "%s at 20 d − at 10 d = %.4g ± %.2g (95 %% t-interval [%.4g, %.4g], ν = %.3g)",
+                j.today.estimate_name.c_str(), e.value, e.se, t_interval(e, 0.95).lo, t_interval(e, 0.95).hi, e.dof);
+  return b;
+}
+
+std::string paper_scale_text(const Judged& j) {
+  if (j.paper.verdict == Verdict::not_run)
+    return "not run (no done jobs at N = 20 000 in 20 d × 20 d: `studies/paper_*.json`)";
+  std::string o = to_string(j.paper.verdict);
+  if (!j.paper.ours.empty()) o += "; ours " + j.paper.ours;
+  if (!j.paper.statistic.empty()) o += "; " + j.paper.statistic;
+  if (!j.paper.scale.empty()) o += "; " + j.paper.scale;
+  if (!j.paper.note.empty()) o += "; " + j.paper.note;
+  return o;
+}
 
 std::string html_escape(const std::string& s) { return xml_escape(s); }
 
@@ -50,7 +110,11 @@ const char* kRules =
     "**not run** (no done job the claim needs). Every number is read from per-seed rows of the databases "
     "named below (done jobs only; stalled jobs are left out as in the figures, and counted: below, and in the "
     "scale of each claim whose points they belong to, by seed); a job's identity is its parameters, so a job "
-    "shared by two studies is read once.";
+    "shared by two studies is read once. Each claim is judged at two scales, today's N = 5000 in 10 d × 10 d and "
+    "the paper's N = 20 000 in 20 d × 20 d (the same pile height), by the same test: the table gives both "
+    "verdicts, and the headline is the paper's scale once its planned seeds are done, until then today's, marked "
+    "(10 d); each claim's section gives the other scale and, where the test reads one number, the finite-size "
+    "line (that number at 20 d minus at 10 d, with its 95 % t-interval).";
 
 std::string sources_text(const Data& d) {
   std::map<std::string, int> per_study;
@@ -136,19 +200,22 @@ std::string markdown(const Data& d, const std::vector<Judged>& js, const std::ve
     << sources_text(d) << "\n\n**" << counts_text(js) << "**";
   if (const std::string c = completing_text(js); !c.empty()) o << " " << c;
   o << "\n\n## How a claim is judged\n\n" << kRules << "\n\n"
-    << "## Claims\n\n| claim | the paper | ours | test → outcome | verdict |\n| --- | --- | --- | --- | --- |\n";
+    << "## Claims\n\n| claim | the paper | ours | test → outcome | 10 d | 20 d | verdict |\n"
+    << "| --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& j : js) {
     const Claim& c = *j.claim;
     o << "| " << md_cell(c.figure + ": " + c.statement) << " [›](#" << c.id << ") | " << md_cell(c.paper) << " | "
       << md_cell(j.outcome.ours.empty() ? "—" : j.outcome.ours) << " | "
-      << md_cell(j.outcome.statistic.empty() ? "—" : j.outcome.statistic) << " | **" << to_string(j.outcome.verdict)
-      << "** |\n";
+      << md_cell(j.outcome.statistic.empty() ? "—" : j.outcome.statistic) << " | " << to_string(j.today.verdict)
+      << " | " << to_string(j.paper.verdict) << " | **" << to_string(j.outcome.verdict) << "** ("
+      << j.headline_scale() << ") |\n";
   }
   o << "\n## Each claim\n\n";
   for (const auto& j : js) {
     const Claim& c = *j.claim;
     const Outcome& r = j.outcome;
-    o << "### <a id=\"" << c.id << "\"></a>" << c.id << " — " << to_string(r.verdict) << "\n\n"
+    o << "### <a id=\"" << c.id << "\"></a>" << c.id << " — " << to_string(r.verdict) << " (" << j.headline_scale()
+      << ")\n\n"
       << "- **The paper** (" << c.figure << "): " << c.statement << "; " << c.paper << ".\n"
       << "- **Test** (study `" << c.study << "`): " << c.test << "; " << c.planned_seeds
       << " seeds planned a point.\n";
@@ -158,6 +225,9 @@ std::string markdown(const Data& d, const std::vector<Judged>& js, const std::ve
     if (!r.note.empty()) o << "- **Note**: " << r.note << ".\n";
     o << "- **History**: " << c.history << ".\n";
     for (const auto& s : r.sensitivity) o << "- **Sensitivity**: " << s << ".\n";
+    if (j.paper_decided) o << "- **At 10 d** (N = 5000 in 10 d × 10 d): " << to_string(j.today.verdict) << "; ours " << j.today.ours << ".\n";
+    else o << "- **At the paper's scale**: " << paper_scale_text(j) << ".\n";
+    if (const std::string f = finite_size_text(j); !f.empty()) o << "- **Finite-size line**: " << f << ".\n";
     o << "\n";
   }
   o << "## Figures\n\n";
@@ -209,20 +279,22 @@ std::string html(const Data& d, const std::vector<Judged>& js, const std::vector
   o << "</p>\n<h2>How a claim is judged</h2>\n<p>";
   const std::string rules = inline_marks_to_html(html_escape(kRules));
   o << rules << "</p>\n<h2>Claims</h2>\n<table>\n<tr><th>claim</th><th>the paper</th><th>ours</th>"
-    << "<th>test → outcome</th><th>verdict</th></tr>\n";
+    << "<th>test → outcome</th><th>10 d</th><th>20 d</th><th>verdict</th></tr>\n";
   for (const auto& j : js) {
     const Claim& c = *j.claim;
     o << "<tr class=\"" << css_class(j.outcome.verdict) << "\"><td><a href=\"#" << c.id << "\">"
       << html_escape(c.figure) << "</a>: " << html_escape(c.statement) << "</td><td>" << html_escape(c.paper)
       << "</td><td>" << html_escape(j.outcome.ours.empty() ? "—" : j.outcome.ours) << "</td><td>"
-      << html_escape(j.outcome.statistic.empty() ? "—" : j.outcome.statistic) << "</td><td><strong>"
-      << to_string(j.outcome.verdict) << "</strong></td></tr>\n";
+      << html_escape(j.outcome.statistic.empty() ? "—" : j.outcome.statistic) << "</td><td>" << to_string(j.today.verdict)
+      << "</td><td>" << to_string(j.paper.verdict) << "</td><td><strong>" << to_string(j.outcome.verdict)
+      << "</strong> (" << j.headline_scale() << ")</td></tr>\n";
   }
   o << "</table>\n<h2>Each claim</h2>\n";
   for (const auto& j : js) {
     const Claim& c = *j.claim;
     const Outcome& r = j.outcome;
-    o << "<h3 id=\"" << c.id << "\">" << c.id << " — " << to_string(r.verdict) << "</h3>\n<ul>\n"
+    o << "<h3 id=\"" << c.id << "\">" << c.id << " — " << to_string(r.verdict) << " (" << j.headline_scale()
+      << ")</h3>\n<ul>\n"
       << "<li><strong>The paper</strong> (" << html_escape(c.figure) << "): " << html_escape(c.statement) << "; "
       << html_escape(c.paper) << ".</li>\n"
       << "<li><strong>Test</strong> (study <code>" << html_escape(c.study) << "</code>): " << html_escape(c.test)
@@ -233,6 +305,14 @@ std::string html(const Data& d, const std::vector<Judged>& js, const std::vector
     if (!r.note.empty()) o << "<li><strong>Note</strong>: " << html_escape(r.note) << ".</li>\n";
     o << "<li><strong>History</strong>: " << html_escape(c.history) << ".</li>\n";
     for (const auto& s : r.sensitivity) o << "<li><strong>Sensitivity</strong>: " << html_escape(s) << ".</li>\n";
+    if (j.paper_decided)
+      o << "<li><strong>At 10 d</strong> (N = 5000 in 10 d × 10 d): " << to_string(j.today.verdict) << "; ours "
+        << html_escape(j.today.ours) << ".</li>\n";
+    else
+      o << "<li><strong>At the paper's scale</strong>: " << inline_marks_to_html(html_escape(paper_scale_text(j)))
+        << ".</li>\n";
+    if (const std::string f = finite_size_text(j); !f.empty())
+      o << "<li><strong>Finite-size line</strong>: " << html_escape(f) << ".</li>\n";
     o << "</ul>\n";
   }
   o << "<h2>Figures</h2>\n";
@@ -280,37 +360,19 @@ int write_report(const ReportOptions& opt) {
   const Data d = load(opt.db_paths);
   for (const auto& u : d.unreadable)
     std::fprintf(opt.out, "report: job %s of %s left out: %s\n", u.job_id.c_str(), u.source.c_str(), u.why.c_str());
+  // Each claim at both scales (issue 52): today's N = 5000 in 10 d × 10 d,
+  // and the paper's N = 20 000 in 20 d × 20 d read as today's scene.
+  const Data paper_scale = at_scale(d, 20000, 20.0, 20.0);
   std::vector<Judged> js;
-  std::map<int, Data> planned;  // the data as each plan reads it (rule b), made once per number of seeds
+  std::map<int, Data> planned_today, planned_paper;  // the data as each plan reads it (rule b), once per seed count
   for (const Claim& c : claims()) {
-    auto view = planned.find(c.planned_seeds);
-    if (view == planned.end()) view = planned.emplace(c.planned_seeds, with_planned_seeds(d, c.planned_seeds)).first;
-    // A claim whose jobs cannot be read as points (two jobs of one point that
-    // differ in more than the seed) is open, with why; the others still stand.
-    Outcome o;
-    try {
-      o = c.judge(view->second);
-    } catch (const IncompletePointSelected& e) {
-      o = Outcome{};
-      o.verdict = Verdict::open;
-      o.note = std::string(e.what()) + " (" + std::to_string(c.planned_seeds) + " planned a point)";
-      // What the seeds done so far give is shown, never judged.
-      try {
-        const Outcome so_far = c.judge(d);
-        if (!so_far.ours.empty()) o.ours = so_far.ours + " (the seeds done so far: shown, not judged)";
-        o.scale = so_far.scale;
-      } catch (const std::exception&) {
-      }
-    } catch (const UnreadableJobSelected& e) {
-      o = Outcome{};
-      o.verdict = Verdict::open;
-      o.note = e.what();
-    } catch (const std::exception& e) {
-      o = Outcome{};
-      o.verdict = Verdict::open;
-      o.note = std::string("the jobs do not make points: ") + e.what();
-    }
-    js.push_back({&c, o});
+    Judged j{&c, {}, {}, {}, false};
+    bool short_today = false, short_paper = false;
+    j.today = judge_at(c, d, planned_today, short_today);
+    j.paper = judge_at(c, paper_scale, planned_paper, short_paper);
+    j.paper_decided = j.paper.verdict != Verdict::not_run && !short_paper;
+    j.outcome = j.paper_decided ? j.paper : j.today;
+    js.push_back(j);
     std::fprintf(opt.out, "%-32s %-15s %s\n", c.id.c_str(), to_string(js.back().outcome.verdict),
                  js.back().outcome.statistic.c_str());
   }

@@ -115,6 +115,14 @@ Estimate paired_difference(const std::vector<double>& a, const std::vector<doubl
   return {s.mean, s.se, s.dof()};
 }
 
+Estimate estimate_difference(const Estimate& a, const Estimate& b) {
+  const double va = a.se * a.se, vb = b.se * b.se;
+  Estimate e{a.value - b.value, std::sqrt(va + vb), 0};
+  const double den = (std::isinf(a.dof) ? 0 : va * va / a.dof) + (std::isinf(b.dof) ? 0 : vb * vb / b.dof);
+  e.dof = den > 0 ? (va + vb) * (va + vb) / den : INFINITY;
+  return e;
+}
+
 Estimate against_value(const SeedSample& ours, double value, double value_err) {
   Estimate e;
   e.value = ours.mean - value;

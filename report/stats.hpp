@@ -54,6 +54,9 @@ Estimate welch_difference(const SeedSample& a, const SeedSample& b);
 // a[i] - b[i] for seeds the protocol pairs (the same seed: the same start and
 // bed): the mean difference on n - 1 degrees of freedom. Sizes must agree.
 Estimate paired_difference(const std::vector<double>& a, const std::vector<double>& b);
+// a - b for two independent estimates (two scales' outcomes): the errors in
+// quadrature, Satterthwaite's degrees of freedom.
+Estimate estimate_difference(const Estimate& a, const Estimate& b);
 // ours - value, where the value has its own standard error `value_err` (a
 // paper's stated error, taken as exact: infinitely many degrees of freedom).
 Estimate against_value(const SeedSample& ours, double value, double value_err);

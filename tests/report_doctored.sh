@@ -54,7 +54,7 @@ for id in fig2-z-frictionless-088 fig7a-isostatic; do
   [[ $(verdict $id "$DIR/honest.log") == reproduced* ]] || fail "$id on the honest file: $(verdict $id "$DIR/honest.log")"
   [[ $(verdict $id "$DIR/doctored.log") == "not reproduced"* ]] ||
     fail "$id on the doctored file: $(verdict $id "$DIR/doctored.log")"
-  grep -q "id=\"$id\">$id — not reproduced<" "$DIR/doctored/report.html" || fail "$id's verdict is not in the doctored report.html"
+  grep -q "id=\"$id\">$id — not reproduced (10 d)<" "$DIR/doctored/report.html" || fail "$id's verdict is not in the doctored report.html"
 done
 grep -q "the point of job .* has 2 of its 4 planned seeds done" "$DIR/two/report.md" || fail "an open claim does not say why"
 grep -q "(the seeds done so far: shown, not judged)" "$DIR/two/report.md" || fail "an open claim does not show its seeds so far"
@@ -130,4 +130,44 @@ grep -q "2 of 4 seeds arrested; seed 2 did not: KE per grain 4.07 mgd" "$DIR/fa/
 grep -q "2 of 4 planned seeds arrested; judged on those (seeds 2, 4 did not: arrest-arrests); fewer arrested" "$DIR/fa/report.md" ||
   fail "arrest-z does not count the seeds that arrested"
 [[ $(verdict arrest-z "$DIR/fa.log") == open* ]] || fail "arrest-z on 2 arrested seeds of 4: $(verdict arrest-z "$DIR/fa.log")"
-echo "doctored database: two claims open on two seeds, reproduced on their four, not reproduced doctored; a fifth seed named, not counted; a mixed point is open, saying why; stalled jobs are counted and named; a claim without jobs is not run; two claims of the text turn with their numbers; flows that did not arrest are counted"
+# Both scales side by side (issue 52): the honest file's frictionless jobs
+# copied as the paper's scale (N = 20000 in 20 d x 20 d, new identities), z
+# raised by 0.05 there. The headline is the paper's scale once its seeds are
+# done: not reproduced (20 d), today's reproduced beside it, and the finite-size
+# line gives the 0.05; a claim with no 20 d jobs keeps its 10 d headline.
+python3 - "$DIR/honest.db" "$DIR/paper.db" <<'PY'
+import json, shutil, sqlite3, sys
+shutil.copy(sys.argv[1], sys.argv[2])
+db = sqlite3.connect(sys.argv[2])
+db.execute("PRAGMA foreign_keys = OFF")
+for (job,) in db.execute("SELECT job_id FROM jobs WHERE state = 'done' AND mu = 0").fetchall():
+    new = "p" + job[1:]  # (no hex identity starts with p)
+    for table in ("jobs", "results", "distributions", "study_jobs"):
+        cols = [r[1] for r in db.execute(f"PRAGMA table_info({table})")]
+        for row in db.execute(f"SELECT * FROM {table} WHERE job_id = ?", (job,)).fetchall():
+            r = dict(zip(cols, row))
+            r["job_id"] = new
+            if table == "jobs":
+                r["N"], r["Lx"], r["Ly"] = 20000, 20.0, 20.0
+                p = json.loads(r["params_json"]); p.update({"N": 20000, "Lx": 20.0, "Ly": 20.0}); r["params_json"] = json.dumps(p)
+            if table == "results":
+                r["coordination_number"] += 0.05
+            db.execute(f"INSERT INTO {table} ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})", [r[c] for c in cols])
+db.execute("DELETE FROM study_jobs WHERE job_id NOT IN (SELECT job_id FROM jobs WHERE N = 20000)")
+db.execute("DELETE FROM results WHERE job_id NOT IN (SELECT job_id FROM jobs WHERE N = 20000)")
+db.execute("DELETE FROM distributions WHERE job_id NOT IN (SELECT job_id FROM jobs WHERE N = 20000)")
+for t in ("runs", "checkpoints", "final_grains", "job_history", "job_progress", "study_jobs_left"):
+    db.execute(f"DELETE FROM {t} WHERE job_id NOT IN (SELECT job_id FROM jobs WHERE N = 20000)")
+db.execute("DELETE FROM jobs WHERE N != 20000")
+db.commit()
+PY
+"$GS" report --db "$DIR/honest.db" --db "$DIR/paper.db" --out "$DIR/scales" > "$DIR/scales.log"
+[[ $(verdict fig2-z-frictionless-088 "$DIR/scales.log") == "not reproduced"* ]] ||
+  fail "the paper's scale is not the headline: $(verdict fig2-z-frictionless-088 "$DIR/scales.log")"
+grep -q "| reproduced | not reproduced | \*\*not reproduced\*\* (20 d) |" "$DIR/scales/report.md" || fail "the table lacks both scales"
+grep -q "### <a id=\"fig2-z-frictionless-088\"></a>fig2-z-frictionless-088 — not reproduced (20 d)" "$DIR/scales/report.md" ||
+  fail "the section's headline is not the paper's scale"
+grep -q "Finite-size line\*\*: ours at 20 d − at 10 d = 0.05 ±" "$DIR/scales/report.md" || fail "no finite-size line"
+grep -q "id=\"fig2-z-frictional\"></a>fig2-z-frictional — reproduced (10 d)" "$DIR/scales/report.md" ||
+  fail "a claim without 20 d jobs lost its 10 d headline"
+echo "doctored database: two claims open on two seeds, reproduced on their four, not reproduced doctored; a fifth seed named, not counted; a mixed point is open, saying why; stalled jobs are counted and named; a claim without jobs is not run; two claims of the text turn with their numbers; flows that did not arrest are counted; both scales side by side"
