@@ -163,6 +163,7 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
       if (db.changes() == 1) {
         ++ch.joined;
         ch.back += known;
+        ch.joined_params.push_back(params);
         back.reset();
         back.bind(1, study_id).bind(2, j.job_id).run();
       }
@@ -176,6 +177,12 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
         linked.bind(1, study_id);
         while (linked.step())
           if (!current.count(linked.text(0))) dropped.push_back(linked.text(0));
+      }
+      Stmt params_of = db.prepare("SELECT params_json FROM jobs WHERE job_id = ?1");
+      for (const auto& id : dropped) {
+        params_of.reset();
+        params_of.bind(1, id);
+        if (params_of.step()) ch.left_params.push_back(stored_params(params_of.text(0), id));
       }
       Stmt unlink = db.prepare("DELETE FROM study_jobs WHERE study_id = ?1 AND job_id = ?2");
       Stmt keep = db.prepare(
@@ -193,7 +200,28 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
   return study_id;
 }
 
-MembershipChange membership_change(Database& db, const std::string& study, const std::vector<std::string>& job_ids) {
+std::map<std::string, std::int64_t> continues_from(Database& db, const std::vector<JobRecord>& jobs) {
+  std::map<std::string, std::int64_t> out;
+  const auto ran_out = out_of_steps(db);
+  Stmt in_db = db.prepare("SELECT state FROM jobs WHERE job_id = ?1");
+  Stmt paused = db.prepare("SELECT max(step) FROM checkpoints WHERE job_id = ?1 AND final = 0");
+  for (const auto& j : jobs) {
+    in_db.reset();
+    in_db.bind(1, j.job_id);
+    if (in_db.step()) {
+      if (in_db.text(0) != "pending" && in_db.text(0) != "running") continue;
+      paused.reset();
+      paused.bind(1, j.job_id);
+      if (paused.step() && !paused.is_null(0) && paused.int64(0) > 0) out[j.job_id] = paused.int64(0);
+      continue;
+    }
+    const auto it = ran_out.find(without_budget(params_to_json(j.params)));
+    if (it != ran_out.end() && it->second.max_steps < j.params.max_steps) out[j.job_id] = it->second.max_steps;
+  }
+  return out;
+}
+
+MembershipChange membership_change(Database& db, const std::string& study, const std::vector<JobRecord>& jobs) {
   MembershipChange ch;
   Stmt st = db.prepare("SELECT sj.job_id FROM study_jobs sj JOIN studies s USING (study_id) WHERE s.name = ?1");
   st.bind(1, study);
@@ -203,17 +231,26 @@ MembershipChange membership_change(Database& db, const std::string& study, const
   ex.bind(1, study);
   ex.step();
   ch.existed = ex.int64(0) != 0;
-  const std::set<std::string> now(job_ids.begin(), job_ids.end());
+  std::map<std::string, const JobRecord*> now;
+  for (const auto& j : jobs) now[j.job_id] = &j;
   Stmt known = db.prepare("SELECT count(*) FROM jobs WHERE job_id = ?1");
-  for (const auto& id : now) {
+  for (const auto& [id, j] : now) {
     if (linked.count(id)) continue;
     ++ch.joined;
+    ch.joined_params.push_back(params_to_json(j->params));
     known.reset();
     known.bind(1, id);
     known.step();
     ch.back += known.int64(0) != 0;
   }
-  for (const auto& id : linked) ch.left += !now.count(id);
+  Stmt params_of = db.prepare("SELECT params_json FROM jobs WHERE job_id = ?1");
+  for (const auto& id : linked) {
+    if (now.count(id)) continue;
+    ++ch.left;
+    params_of.reset();
+    params_of.bind(1, id);
+    if (params_of.step()) ch.left_params.push_back(stored_params(params_of.text(0), id));
+  }
   return ch;
 }
 

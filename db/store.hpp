@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -73,10 +74,19 @@ struct MembershipChange {
   bool existed = false;  // the study was in the database before
   std::size_t joined = 0, left = 0, continued = 0;
   std::size_t back = 0;  // of `joined`, jobs the database held already (an edit undone): not new
+  // The parameter sets (every key, defaults filled) of the jobs that joined
+  // and of those that left, in job-id order: what an edit changed.
+  std::vector<nlohmann::json> joined_params, left_params;
 };
 std::int64_t register_study(Database& db, const StudyRecord& study, const std::vector<JobRecord>& jobs,
                             bool whole = true, MembershipChange* change = nullptr);
-MembershipChange membership_change(Database& db, const std::string& study, const std::vector<std::string>& job_ids);
+MembershipChange membership_change(Database& db, const std::string& study, const std::vector<JobRecord>& jobs);
+// The step each job would go on from when run now, by job id: a paused job's
+// checkpoint, or (for a job not yet in the database) the final state of an
+// earlier job that differs from it by a smaller max_steps alone and ran out
+// of steps (register_study carries that state over). Jobs starting at step 0
+// are not listed.
+std::map<std::string, std::int64_t> continues_from(Database& db, const std::vector<JobRecord>& jobs);
 
 // Throws DbError "no study NAME in FILE (did you mean N?) (granstudy studies
 // lists them)" unless the database holds a study of that name: the one

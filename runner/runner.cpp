@@ -340,6 +340,36 @@ void worker(Context& cx, std::size_t worker_index) {
 
 }  // namespace
 
+namespace {
+// Parameter sets as "mu=0.2 seed=3": the keys whose values differ among
+// them (with one set, the keys off their defaults); ten, then a count.
+std::string parameter_sets(const std::vector<nlohmann::json>& sets, const std::vector<nlohmann::json>& among) {
+  std::vector<std::string> keys;
+  if (among.size() > 1) {
+    for (const auto& [k, v] : among.front().items())
+      if (std::any_of(among.begin(), among.end(), [&](const nlohmann::json& p) { return p.value(k, nlohmann::json()) != v; }))
+        keys.push_back(k);
+  } else if (!among.empty()) {
+    const nlohmann::json defaults = params_to_json(SimParams{});
+    for (const auto& [k, v] : among.front().items())
+      if (defaults.value(k, nlohmann::json()) != v) keys.push_back(k);
+  }
+  std::string s;
+  for (std::size_t i = 0; i < sets.size() && i < 10; ++i) {
+    std::string one;
+    for (const auto& k : keys) {
+      const nlohmann::json v = sets[i].value(k, nlohmann::json());
+      char b[32];
+      if (v.is_number()) std::snprintf(b, sizeof b, "%g", v.get<double>());
+      one += (one.empty() ? "" : " ") + k + "=" + (v.is_number() ? std::string(b) : v.is_string() ? v.get<std::string>() : v.dump());
+    }
+    s += (i ? "; " : "") + (one.empty() ? std::string("(base parameters)") : one);
+  }
+  if (sets.size() > 10) s += "; and " + std::to_string(sets.size() - 10) + " more";
+  return s;
+}
+}  // namespace
+
 std::string describe_change(const std::string& study, const db::MembershipChange& c) {
   if (!c.existed || (c.joined == 0 && c.left == 0)) return "";
   std::string s = "study " + study + " changed since its last run: ";
@@ -353,6 +383,10 @@ std::string describe_change(const std::string& study, const db::MembershipChange
   if (c.continued > 0)
     s += " (" + std::to_string(c.continued) + " of them " + (c.continued == 1 ? "continues" : "continue") +
          " an earlier job that ran out of steps, from its final state)";
+  std::vector<nlohmann::json> all = c.left_params;
+  all.insert(all.end(), c.joined_params.begin(), c.joined_params.end());
+  if (!c.left_params.empty()) s += "\n  left: " + parameter_sets(c.left_params, all);
+  if (!c.joined_params.empty()) s += "\n  joined: " + parameter_sets(c.joined_params, all);
   return s;
 }
 
@@ -365,13 +399,16 @@ std::string shard_label(const RunOptions& opt) {
 
 int dry_run(const Study& study, const RunOptions& opt) {
   std::unordered_map<std::string, db::JobState> state;
+  std::map<std::string, std::int64_t> from;  // jobs that go on from a step > 0
   std::string changed;
   if (std::filesystem::exists(opt.db_path)) {
     db::Database d(opt.db_path, db::OpenMode::read_only);
     std::vector<std::string> ids;
-    for (const auto& j : study.jobs) ids.push_back(j.id);
+    std::vector<db::JobRecord> records;
+    for (const auto& j : study.jobs) ids.push_back(j.id), records.push_back({j.id, j.params});
     for (auto& [id, s] : db::states_of(d, ids)) state[id] = s;
-    if (!opt.shard) changed = describe_change(study.name, db::membership_change(d, study.name, ids));
+    from = db::continues_from(d, records);
+    if (!opt.shard) changed = describe_change(study.name, db::membership_change(d, study.name, records));
     if (const std::string other = db::describe_other_arithmetic(db::checkpoints_of_other_arithmetic(d, ids));
         !other.empty())
       changed += (changed.empty() ? "" : "\n") + other;
@@ -387,8 +424,12 @@ int dry_run(const Study& study, const RunOptions& opt) {
     const bool runs = !db::has_ended(s) || (s == db::JobState::failed && opt.retry_failed) ||
                       (s == db::JobState::stalled && opt.retry_stalled);
     would += runs;
+    const auto on = from.find(j.id);
+    const std::string action = !runs                ? "skip"
+                               : on != from.end() ? "would continue from step " + std::to_string(on->second)
+                                                  : "would run";
     std::fprintf(opt.out, "  %s  %-11s %-9s %s\n", j.id.c_str(), known ? std::string(to_string(s)).c_str() : "new",
-                 runs ? "would run" : "skip", describe(j.varying).c_str());
+                 action.c_str(), describe(j.varying).c_str());
   }
   std::fprintf(opt.out, "%zu of %s would run\n", would, common::count_of(study.jobs.size(), "job").c_str());
   return 0;

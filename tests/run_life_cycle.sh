@@ -17,6 +17,11 @@ echo "{\"name\": \"life\", \"params\": {$base}, \"grid\": {\"mu\": [0.5, 1], \"s
 "$GS" run life.json --db l.db --dry-run > dry.txt
 grep -q "study life changed since its last run: 2 jobs left it (kept in study_jobs_left; .*), 2 new" dry.txt ||
   fail "the dry run does not say what changed: $(head -3 dry.txt)"
+# … and which parameter sets: those that differ among the changed jobs.
+grep -qx "  left: mu=0 seed=1; mu=0 seed=2" dry.txt || grep -qx "  left: mu=0 seed=2; mu=0 seed=1" dry.txt ||
+  fail "the dry run does not list the sets that left: $(cat dry.txt)"
+grep -qx "  joined: mu=1 seed=1; mu=1 seed=2" dry.txt || grep -qx "  joined: mu=1 seed=2; mu=1 seed=1" dry.txt ||
+  fail "the dry run does not list the sets that joined: $(cat dry.txt)"
 "$GS" run life.json --db l.db --jobs 2 > run.txt 2>&1
 grep -q "study life changed since its last run: 2 jobs left it" run.txt || fail "the run does not say what changed: $(head -3 run.txt)"
 [[ $(q l.db "SELECT count(*) FROM study_jobs_left l JOIN jobs j USING (job_id) WHERE j.mu = 0") == 2 ]] ||
@@ -56,6 +61,8 @@ set -e
 [[ $(q c.db "SELECT state || ' ' || substr(reason, 1, 13) FROM jobs") == "failed not_converged" ]] || fail "the short job did not run out of steps"
 grep -q "goes on from its final state instead when its study raises max_steps" short.txt ||
   fail "the run does not say how an exhausted job goes on: $(tail -3 short.txt)"
+"$GS" run long.json --db c.db --dry-run > longdry.txt
+grep -qE "new +would continue from step 60000 " longdry.txt || fail "the dry run does not say the job continues: $(cat longdry.txt)"
 "$GS" run long.json --db c.db > long.txt 2>&1
 grep -q "resuming at step 60000" long.txt || fail "the longer job did not continue from step 60000: $(cat long.txt)"
 "$GS" run long.json --db straight.db --quiet > /dev/null
