@@ -123,7 +123,7 @@ std::string sources_text(const Data& d) {
   std::string o = "Read from ";
   for (std::size_t i = 0; i < d.sources.size(); ++i)
     o += (i ? ", " : "") + std::string("`") + fs::path(d.sources[i]).filename().string() + "`";
-  o += ": " + std::to_string(d.jobs.size()) + " done jobs (";
+  o += ": " + common::count_of(d.jobs.size(), "done job") + " (";
   bool first = true;
   for (const auto& [s, n] : per_study) {
     o += (first ? "" : ", ") + s + " " + std::to_string(n);
@@ -182,6 +182,39 @@ std::vector<std::string> missing_studies(const std::vector<Judged>& js) {
   return out;
 }
 
+// The scene every claim reads (analysis.hpp `scene`), said once at the top and in each test.
+const char* kScene =
+    "N = 5000 grains in 10 d × 10 d (or the paper's N = 20 000 in 20 d × 20 d), φⁱ = 0.13 (figure 9: its five φⁱ), "
+    "Hooke contacts (the Hertz claims: Hertz), poured from rest under gravity onto the rough bed (the flow-arrest "
+    "claims: onto the incline), dt_factor 0.05, the bulk 4 d from the bed and from the surface; μ, ε, k_n and "
+    "ke_stop as each test names them";
+
+// A database that holds none of the claims' scenes gets one line saying so
+// and what it holds instead: the claims are "not run", and this says why.
+std::string foreign_scenes_text(const Data& d) {
+  std::map<std::string, int> held;
+  for (const auto& j : d.jobs) {
+    const double n = j.num("N"), lx = j.num("Lx"), ly = j.num("Ly");
+    if ((n == 5000 && lx == 10 && ly == 10) || (n == 20000 && lx == 20 && ly == 20)) return "";
+    char b[96];
+    std::snprintf(b, sizeof b, "N = %g in %g d × %g d, φⁱ = %g", n, lx, ly, j.num("phi_i"));
+    ++held[b];
+  }
+  if (held.empty()) return "";
+  std::string o = "None of these databases' done jobs is of the scene the claims read (" + std::string(kScene) +
+                  "): they hold ";
+  std::size_t k = 0;
+  for (const auto& [scene, n] : held) {
+    if (k == 6) {
+      o += "; and " + std::to_string(held.size() - 6) + " more scenes";
+      break;
+    }
+    o += (k++ ? "; " : "") + scene + " (" + std::to_string(n) + (n == 1 ? " job)" : " jobs)");
+  }
+  return o + ". Every claim is therefore not run; the studies that run the claims' scene are in studies/ (each "
+             "claim names its own).";
+}
+
 std::string completing_text(const std::vector<Judged>& js) {
   const auto names = missing_studies(js);
   if (names.empty()) return "";
@@ -197,7 +230,9 @@ std::string markdown(const Data& d, const std::vector<Judged>& js, const std::ve
   o << "# The paper, judged by the data\n\n"
     << "Silbert, Ertaş, Grest, Halsey, Levine, \"Geometry of frictionless and frictional sphere packings\", "
        "PRE 65, 031304 (2002), against granstudy's jobs. Written by `granstudy report`; do not edit by hand.\n\n"
-    << sources_text(d) << "\n\n**" << counts_text(js) << "**";
+    << sources_text(d) << "\n\n";
+  if (const std::string f = foreign_scenes_text(d); !f.empty()) o << f << "\n\n";
+  o << "**" << counts_text(js) << "**";
   if (const std::string c = completing_text(js); !c.empty()) o << " " << c;
   o << "\n\n## How a claim is judged\n\n" << kRules << "\n\n"
     << "## Claims\n\n| claim | the paper | ours | test → outcome | 10 d | 20 d | verdict |\n"
@@ -218,7 +253,7 @@ std::string markdown(const Data& d, const std::vector<Judged>& js, const std::ve
       << ")\n\n"
       << "- **The paper** (" << c.figure << "): " << c.statement << "; " << c.paper << ".\n"
       << "- **Test** (study `" << c.study << "`): " << c.test << "; " << c.planned_seeds
-      << " seeds planned a point.\n";
+      << " seeds planned a point. Scene: " << kScene << ".\n";
     if (!r.ours.empty()) o << "- **Ours**: " << r.ours << ".\n";
     if (!r.statistic.empty()) o << "- **Outcome**: " << r.statistic << ".\n";
     if (!r.scale.empty()) o << "- **Scale**: " << r.scale << ".\n";
@@ -271,7 +306,9 @@ std::string html(const Data& d, const std::vector<Judged>& js, const std::vector
     << "<h1>The paper, judged by the data</h1>\n"
     << "<p>Silbert, Ertaş, Grest, Halsey, Levine, “Geometry of frictionless and frictional sphere packings”, PRE 65, "
        "031304 (2002), against granstudy’s jobs. Written by <code>granstudy report</code>.</p>\n"
-    << "<p>" << html_escape(sources_text(d)) << "</p>\n<p><strong>" << html_escape(counts_text(js))
+    << "<p>" << html_escape(sources_text(d)) << "</p>\n";
+  if (const std::string f = foreign_scenes_text(d); !f.empty()) o << "<p>" << html_escape(f) << "</p>\n";
+  o << "<p><strong>" << html_escape(counts_text(js))
     << "</strong>";
   if (const std::string c = completing_text(js); !c.empty()) {
     o << " " << inline_marks_to_html(html_escape(c));
@@ -298,7 +335,7 @@ std::string html(const Data& d, const std::vector<Judged>& js, const std::vector
       << "<li><strong>The paper</strong> (" << html_escape(c.figure) << "): " << html_escape(c.statement) << "; "
       << html_escape(c.paper) << ".</li>\n"
       << "<li><strong>Test</strong> (study <code>" << html_escape(c.study) << "</code>): " << html_escape(c.test)
-      << "; " << c.planned_seeds << " seeds planned a point.</li>\n";
+      << "; " << c.planned_seeds << " seeds planned a point. Scene: " << html_escape(kScene) << ".</li>\n";
     if (!r.ours.empty()) o << "<li><strong>Ours</strong>: " << html_escape(r.ours) << ".</li>\n";
     if (!r.statistic.empty()) o << "<li><strong>Outcome</strong>: " << html_escape(r.statistic) << ".</li>\n";
     if (!r.scale.empty()) o << "<li><strong>Scale</strong>: " << html_escape(r.scale) << ".</li>\n";
