@@ -84,7 +84,8 @@ int plot_history(const HistoryPlotOptions& opt) {
     csv += common::csv_line({std::to_string(t.step), fmt(t.time, "%.17g"), fmt(t.ke_per_grain, "%.17g"),
                              fmt(t.rotational_share, "%.17g"), fmt(t.contacts_per_grain, "%.17g"),
                              std::to_string(t.neighbor_builds)});
-    if (t.ke_per_grain > 0) dat << t.time << " " << t.ke_per_grain << " " << t.contacts_per_grain << "\n";
+    if (t.ke_per_grain > 0)
+      dat << t.time << " " << t.ke_per_grain << " " << t.contacts_per_grain << " " << t.rotational_share << "\n";
   }
   common::write_atomically((dir / (name + ".csv")).string(), csv);
   common::write_atomically((dir / (name + ".dat")).string(), dat.str());
@@ -96,8 +97,8 @@ int plot_history(const HistoryPlotOptions& opt) {
                               ", seed " + std::to_string(p.seed))
      << "\n";
   gp << "set xlabel 'time (d/g)^{1/2}'\nset ylabel 'kinetic energy per grain (mgd)'\nset logscale y\n"
-        "set format y '10^{%L}'\nset key top right\nset grid\n"
-        "set y2label 'contacts per grain'\nset y2tics\n";
+        "set format y '10^{%L}'\nset key outside bottom center vertical\nset grid\n"
+        "set y2label 'contacts per grain; rotational share of the KE'\nset y2tics\nset y2range [0:*]\n";
   // The stall window: the stretch before the end in which the KE must fall
   // below 0.9 x its lowest, or the job ends as stalled (docs/model.md "Stopping").
   if (p.stall_time > 0 && p.stall_time < t_end)
@@ -108,7 +109,11 @@ int plot_history(const HistoryPlotOptions& opt) {
   gp << "plot " << quote(name + ".dat") << " using 1:2 with lines lw 2 lc rgb '#1f4e99' title 'KE per grain', \\\n"
      << "     " << fmt(p.ke_stop, "%.10g") << " with lines dt 2 lw 2 lc rgb '#b22222' title "
      << quote("ke_stop = " + fmt(p.ke_stop, "%g")) << " noenhanced, \\\n"
-     << "     " << quote(name + ".dat") << " using 1:3 axes x1y2 with lines lw 1 lc rgb '#888888' title 'contacts per grain'\n";
+     << "     " << quote(name + ".dat")
+     << " using 1:3 axes x1y2 with lines lw 1 lc rgb '#888888' title 'contacts per grain (touching pairs, bed included, "
+        "per grain: about z/2; right axis)', \\\n"
+     << "     " << quote(name + ".dat")
+     << " using 1:4 axes x1y2 with lines lw 1 dt 3 lc rgb '#2e8b57' title 'rotational share of the KE (0-1; right axis)'\n";
   write_and_plot(fo, name, gp.str(), "900,650", "granstudy plot " + job);
   std::fprintf(opt.out, "wrote %s/%s.{csv,png,svg} (%zu history rows to step %lld)\n", fo.out_dir.c_str(),
                name.c_str(), rows.size(), static_cast<long long>(rows.back().step));
