@@ -92,6 +92,13 @@ add_test(NAME report.doctored_database
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_doctored.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/report_doctored
           ${PROJECT_SOURCE_DIR})
 add_test(NAME report.help COMMAND ${GS} report --help)
+# The committed report.html in headless Chromium (scripts/setup.sh installs
+# chromium-headless-shell): every figure laid out, nothing external, a
+# screenshot that is not blank (issue 54, item 9).
+add_test(NAME report.in_a_browser
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh ${PROJECT_SOURCE_DIR}/studies/report
+          ${CMAKE_CURRENT_BINARY_DIR}/report_browser)
+set_tests_properties(report.in_a_browser PROPERTIES TIMEOUT 300)
 # Values read from a database are input: no crash, no verdict or point from an
 # unreadable result, disagreeing files refused (issue 53, items 3 and 4).
 add_test(NAME report.hostile_values
