@@ -9,7 +9,7 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/migrations/5.sql GRANSTUDY_MIGRATION_5_SQL
 configure_file(schema_sql.hpp.in ${PROJECT_BINARY_DIR}/generated/db/schema_sql.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS schema.sql migrations/2.sql migrations/3.sql migrations/4.sql migrations/5.sql)
 
-add_library(granstudy_db database.cpp schema_check.cpp job_state.cpp study_life.cpp job_claims.cpp job_results.cpp
+add_library(granstudy_db database.cpp statement.cpp read_only_query.cpp schema_check.cpp job_state.cpp study_life.cpp job_claims.cpp job_results.cpp
             job_queries.cpp merge.cpp host.cpp stored_values.cpp)
 add_library(granstudy::db ALIAS granstudy_db)
 target_include_directories(granstudy_db PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_BINARY_DIR}/generated)
