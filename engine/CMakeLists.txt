@@ -5,6 +5,7 @@ add_library(granstudy_engine
   scene.cpp
   lammps_io.cpp
   neighbor.cpp
+  displacement.cpp
   force.cpp
   contact_kernels.cpp
   simd.cpp
