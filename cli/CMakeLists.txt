@@ -3,7 +3,7 @@
 add_library(granstudy_cli_args args.cpp)
 add_library(granstudy::cli_args ALIAS granstudy_cli_args)
 target_include_directories(granstudy_cli_args PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(granstudy_cli_args PUBLIC granstudy::engine PRIVATE granstudy::warnings)
+target_link_libraries(granstudy_cli_args PUBLIC granstudy::engine PRIVATE granstudy::common granstudy::warnings)
 
 # The sweep's progress board (`granstudy run`): a library of its own, so that
 # the tests read what it prints.

@@ -1,6 +1,7 @@
 #include "cli/args.hpp"
 
 #include <string_view>
+#include "common/names.hpp"
 
 #include "engine/params.hpp"
 
@@ -95,7 +96,7 @@ void Args::finish() const {
     if (!it.used) {
       if (it.name.empty()) throw UsageError("unexpected argument '" + it.value + "'");
       std::vector<std::string_view> names(known_.begin(), known_.end());
-      const std::string near = closest_name(it.name, names);
+      const std::string near = common::closest_name(it.name, names);
       throw UsageError("unknown option --" + it.name + (near.empty() ? "" : " (did you mean --" + near + "?)"));
     }
 }

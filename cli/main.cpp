@@ -1,5 +1,6 @@
 // granstudy: a thin driver over the libraries; the commands are cli/commands.cpp's list.
 #include <cstdio>
+#include "common/names.hpp"
 #include <string>
 #include <vector>
 
@@ -25,10 +26,10 @@ int unknown_command(const std::string& cmd) {
     names.push_back(c.name);
     if (std::string_view(c.name).substr(0, cmd.size()) == cmd) starting += (starting.empty() ? "" : ", ") + std::string(c.name);
   }
-  std::string near = granstudy::closest_name(cmd, names);
+  std::string near = granstudy::common::closest_name(cmd, names);
   // A short word, or a command that deletes: only one letter off.
   const bool deletes = near == "gc" || near == "forget";
-  if (!near.empty() && (cmd.size() < 3 || deletes) && granstudy::edit_distance(cmd, near) > 1) near.clear();
+  if (!near.empty() && (cmd.size() < 3 || deletes) && granstudy::common::edit_distance(cmd, near) > 1) near.clear();
   if (!starting.empty() && starting.find(',') != std::string::npos)
     std::fprintf(stderr, "granstudy: error: unknown command '%s' (did you mean one of %s?)\n", cmd.c_str(),
                  starting.c_str());

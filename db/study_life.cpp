@@ -2,6 +2,7 @@
 // changes, a job that goes on with a larger budget), forgetting it, collecting
 // the jobs of no study, the summaries, and the retries of ended jobs.
 #include "db/store.hpp"
+#include "common/names.hpp"
 #include "db/store_internal.hpp"
 #include "db/stored_values.hpp"
 
@@ -231,7 +232,7 @@ void require_study(Database& db, const std::string& study) {
   Stmt all = db.prepare("SELECT name FROM studies ORDER BY name");
   while (all.step()) names.push_back(all.text(0));
   if (std::find(names.begin(), names.end(), study) != names.end()) return;
-  const std::string near = closest_name(study, std::vector<std::string_view>(names.begin(), names.end()));
+  const std::string near = common::closest_name(study, std::vector<std::string_view>(names.begin(), names.end()));
   throw DbError("no study " + study + " in " + db.path() + (near.empty() ? "" : " (did you mean " + near + "?)") +
                 " (granstudy studies lists them)");
 }

@@ -19,7 +19,7 @@ add_library(granstudy::engine ALIAS granstudy_engine)
 target_include_directories(granstudy_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(granstudy_engine
   PUBLIC nlohmann_json::nlohmann_json granstudy::options
-  PRIVATE granstudy::warnings)
+  PRIVATE granstudy::common granstudy::warnings)
 
 # The force-law kernels (contact_kernels.cpp) are one SIMD loop each, compiled
 # for SSE2, AVX2 and AVX-512 in one portable binary (function target

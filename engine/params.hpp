@@ -99,11 +99,6 @@ const std::vector<ParamInfo>& param_table();
 bool is_param_key(std::string_view key);
 // "unknown parameter (did you mean kn?)": the reason for a key not in the table.
 std::string unknown_parameter_why(std::string_view key);
-// Levenshtein distance, case-insensitive.
-std::size_t edit_distance(std::string_view a, std::string_view b);
-// The name of `names` nearest to `word` by edit distance, if near enough to be
-// a typo of it (at most about a third of its letters); empty otherwise.
-std::string closest_name(std::string_view word, const std::vector<std::string_view>& names);
 
 // Set one key from text ("KEY=VALUE" from the command line). Throws ParamError.
 void set_param(SimParams& p, std::string_view key, std::string_view value);

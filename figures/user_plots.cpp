@@ -2,6 +2,7 @@
 // (a result against a parameter, a series per value of another), drawn as
 // the paper's figures are (figures/plot.hpp): CSV, PNG, SVG and the script.
 #include <algorithm>
+#include "common/names.hpp"
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -156,7 +157,7 @@ std::string axis_label(const std::string& name) {
 std::string choose(const std::string& what, const std::string& given, const std::vector<std::string>& names) {
   if (std::find(names.begin(), names.end(), given) != names.end()) return given;
   std::vector<std::string_view> views(names.begin(), names.end());
-  const std::string near = closest_name(given, views);
+  const std::string near = common::closest_name(given, views);
   std::string all;
   for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
   throw std::invalid_argument(what + " " + given + ": not one of " + all +
