@@ -82,7 +82,7 @@ void read_one(const std::string& path, Data& data, Index& index) {
   db::Stmt st = d.prepare(
       "SELECT j.job_id, j.params_json, r.coordination_number, r.phi_final, r.surface_height, r.sliding_fraction, "
       "r.box_x, r.box_y, r.n_mobile, r.n_bulk, coalesce(r.bulk_contacts, 0), r.steps, r.dt, r.mean_overlap, "
-      "r.max_overlap, j.state, r.ke_per_grain FROM jobs j JOIN results r USING (job_id) "
+      "r.max_overlap, j.state, r.ke_per_grain, r.wall_s FROM jobs j JOIN results r USING (job_id) "
       "WHERE j.state IN ('done', 'did_not_arrest') ORDER BY j.job_id");
   std::vector<std::size_t> fresh;          // jobs first read from this file: their distributions come from it
   std::map<std::string, Job> seen_before;  // jobs an earlier file holds: compared with it
@@ -116,6 +116,7 @@ void read_one(const std::string& path, Data& data, Index& index) {
     j.mean_overlap = real(13);
     j.max_overlap = real(14);
     j.ke_per_grain = real(16);
+    j.wall_s = real(17);
     if (st.text(15) == "did_not_arrest") {  // no packing: kept apart, counted by the arrest claims
       if (!index.not_arrested.count(id)) {
         j.params = canonical_params(st.text(1), id, path);

@@ -32,6 +32,7 @@ struct Job {
   double dt = 0;                       // the time step, sqrt(d/g)
   double mean_overlap = 0, max_overlap = 0;  // over the contacts at the end, d
   double ke_per_grain = 0;             // at the end, mgd
+  double wall_s = 0;                   // wall seconds of all its attempts (not compared between files: merge keeps either)
   std::int64_t bulk_contacts = 0;    // what the contact-force histograms are fractions of
   std::map<std::string, std::vector<Bin>> distributions;  // by kind, in bin order
   // Seeds of the stalled jobs with this job's parameters but the seed: left out

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/files.hpp"
+#include "report/accuracy.hpp"
 #include "report/claims.hpp"
 #include "report/plots.hpp"
 #include "report/svg.hpp"
@@ -225,7 +226,8 @@ std::string completing_text(const std::vector<Judged>& js) {
              "(the report goes to ./granstudy-report).";
 }
 
-std::string markdown(const Data& d, const std::vector<Judged>& js, const std::vector<ReportFigure>& figs) {
+std::string markdown(const Data& d, const std::vector<Judged>& js, const std::vector<ReportFigure>& figs,
+                     const AccuracyStudy& accuracy) {
   std::ostringstream o;
   o << "# The paper, judged by the data\n\n"
     << "Silbert, Ertaş, Grest, Halsey, Levine, \"Geometry of frictionless and frictional sphere packings\", "
@@ -265,7 +267,7 @@ std::string markdown(const Data& d, const std::vector<Judged>& js, const std::ve
     if (const std::string f = finite_size_text(j); !f.empty()) o << "- **Finite-size line**: " << f << ".\n";
     o << "\n";
   }
-  o << "## Figures\n\n";
+  o << "## Speed against error\n\n" << accuracy_section(accuracy) << "\n## Figures\n\n";
   for (const auto& f : figs) o << "![" << f.name << "](figures/" << f.name << ".svg)\n\n" << f.caption << "\n\n";
   return o.str();
 }
@@ -299,7 +301,8 @@ std::string css_class(Verdict v) {
   return s;
 }
 
-std::string html(const Data& d, const std::vector<Judged>& js, const std::vector<ReportFigure>& figs) {
+std::string html(const Data& d, const std::vector<Judged>& js, const std::vector<ReportFigure>& figs,
+                 const AccuracyStudy& accuracy) {
   std::ostringstream o;
   o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
     << "<title>The paper, judged by the data</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n"
@@ -352,6 +355,28 @@ std::string html(const Data& d, const std::vector<Judged>& js, const std::vector
       o << "<li><strong>Finite-size line</strong>: " << html_escape(f) << ".</li>\n";
     o << "</ul>\n";
   }
+  o << "<h2>Speed against error</h2>\n";
+  // (The section's table as rows, its prose as paragraphs.)
+  std::istringstream lines(accuracy_section(accuracy));
+  bool in_table = false;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("| ---", 0) == 0) continue;
+    if (line.rfind("| ", 0) == 0) {
+      if (!in_table) o << "<table>\n";
+      in_table = true;
+      o << "<tr>";
+      for (std::size_t at = 2; at < line.size();) {
+        const auto bar = line.find(" |", at);
+        o << "<td>" << inline_marks_to_html(html_escape(line.substr(at, bar - at))) << "</td>";
+        at = bar + 3;
+      }
+      o << "</tr>\n";
+      continue;
+    }
+    if (in_table) o << "</table>\n", in_table = false;
+    if (!line.empty()) o << "<p>" << inline_marks_to_html(html_escape(line)) << "</p>\n";
+  }
+  if (in_table) o << "</table>\n";
   o << "<h2>Figures</h2>\n";
   for (const auto& f : figs)
     o << "<figure id=\"figure-" << f.name << "\">\n" << f.svg << "<figcaption>" << html_escape(f.caption)
@@ -413,7 +438,9 @@ int write_report(const ReportOptions& opt) {
     std::fprintf(opt.out, "%-32s %-15s %s\n", c.id.c_str(), to_string(js.back().outcome.verdict),
                  js.back().outcome.statistic.c_str());
   }
-  const auto figs = report_figures(d);
+  auto figs = report_figures(d);
+  const AccuracyStudy accuracy = speed_against_error(d);
+  if (auto f = accuracy_figure(accuracy)) figs.push_back(std::move(*f));
   fs::create_directories(dir / "figures");
   for (const auto& f : figs) common::write_atomically((dir / "figures" / (f.name + ".svg")).string(), f.svg);
   // An earlier report's figures that this one does not draw would be read as its own: they go.
@@ -426,8 +453,8 @@ int write_report(const ReportOptions& opt) {
   if (stale > 0)
     std::fprintf(opt.out, "report: removed %s of an earlier report from %s\n",
                  common::count_of(stale, "figure").c_str(), (dir / "figures").string().c_str());
-  common::write_atomically((dir / "report.md").string(), markdown(d, js, figs));
-  common::write_atomically((dir / "report.html").string(), html(d, js, figs));
+  common::write_atomically((dir / "report.md").string(), markdown(d, js, figs, accuracy));
+  common::write_atomically((dir / "report.html").string(), html(d, js, figs, accuracy));
   std::fprintf(opt.out, "report: %s, %s and %zu figures in %s\n", (dir / "report.md").string().c_str(),
                (dir / "report.html").string().c_str(), figs.size(), (dir / "figures").string().c_str());
   return 0;

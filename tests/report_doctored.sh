@@ -170,4 +170,41 @@ grep -q "### <a id=\"fig2-z-frictionless-088\"></a>fig2-z-frictionless-088 — n
 grep -q "Finite-size line\*\*: ours at 20 d − at 10 d = 0.05 ±" "$DIR/scales/report.md" || fail "no finite-size line"
 grep -q "id=\"fig2-z-frictional\"></a>fig2-z-frictional — reproduced (10 d)" "$DIR/scales/report.md" ||
   fail "a claim without 20 d jobs lost its 10 d headline"
-echo "doctored database: two claims open on two seeds, reproduced on their four, not reproduced doctored; a fifth seed named, not counted; a mixed point is open, saying why; stalled jobs are counted and named; a claim without jobs is not run; two claims of the text turn with their numbers; flows that did not arrest are counted; both scales side by side"
+# Speed against error (issue 51, item 7): rev2's six μ = 0.5 piles copied as
+# each setting of rev2_accuracy.json, z offset per setting (dt_factor 0.01: 0,
+# 0.02: +0.001, 0.1: +0.004, 0.2: +0.06 — outside ±0.02 —, the rest +0.002,
+# with a ±0.001 jitter by seed) and the wall time as 1/dt_factor: the coarsest
+# time step equal to the finest is 0.1, the table and the figure say so.
+python3 - "$SRC/studies/results/rev2.db" "$DIR/acc.db" <<'PY'
+import json, shutil, sqlite3, sys
+shutil.copy(sys.argv[1], sys.argv[2])
+db = sqlite3.connect(sys.argv[2])
+db.execute("PRAGMA foreign_keys = OFF")
+base = db.execute("SELECT job_id, seed FROM jobs WHERE state = 'done' AND mu = 0.5 AND eps = 0.88 AND kn = 200000 AND "
+                  "init_ke = 0 AND contact = 'hooke' AND flow_tilt = 0 AND phi_i = 0.13 AND seed <= 6").fetchall()
+assert len(base) == 6, base
+settings = [("dt_factor", 0.01, 0.0), ("dt_factor", 0.02, 0.001), ("dt_factor", 0.1, 0.004), ("dt_factor", 0.2, 0.06),
+            ("skin", 0.05, 0.002), ("skin", 0.2, 0.002), ("skin", 0.3, 0.002), ("ke_check_every", 250, 0.002),
+            ("ke_check_every", 4000, 0.002)]
+for k, (knob, value, dz) in enumerate(settings):
+    for job, seed in base:
+        new = "a" + format(k, "x") + job[2:]
+        for table in ("jobs", "results", "study_jobs"):
+            cols = [r[1] for r in db.execute(f"PRAGMA table_info({table})")]
+            for row in db.execute(f"SELECT * FROM {table} WHERE job_id = ?", (job,)).fetchall():
+                r = dict(zip(cols, row)); r["job_id"] = new
+                if table == "jobs":
+                    r[knob] = value
+                    p = json.loads(r["params_json"]); p[knob] = value; r["params_json"] = json.dumps(p)
+                if table == "results":
+                    r["coordination_number"] += dz + (0.001 if seed % 2 else -0.001)
+                    r["wall_s"] = 10.0 / (value if knob == "dt_factor" else 0.05)
+                db.execute(f"INSERT INTO {table} ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})", [r[c] for c in cols])
+db.commit()
+PY
+"$GS" report --db "$DIR/acc.db" --out "$DIR/acc" > /dev/null
+grep -q "\*\*The coarsest time step whose z and φᶠ equal the finest's: dt_factor 0.1\*\*, a job 10.00 times as fast as at 0.01" "$DIR/acc/report.md" ||
+  fail "speed against error: $(grep -A14 '## Speed against error' "$DIR/acc/report.md")"
+grep -q "| dt_factor 0.2 | 6 | +0.060 .* | different, equal |" "$DIR/acc/report.md" || fail "dt_factor 0.2 is not different in z"
+[[ -s "$DIR/acc/figures/accuracy.svg" ]] || fail "no speed-against-error figure"
+echo "doctored database: two claims open on two seeds, reproduced on their four, not reproduced doctored; a fifth seed named, not counted; a mixed point is open, saying why; stalled jobs are counted and named; a claim without jobs is not run; two claims of the text turn with their numbers; flows that did not arrest are counted; both scales side by side; speed against error names the coarsest time step"

@@ -1,0 +1,191 @@
+#include "report/accuracy.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "report/analysis.hpp"
+#include "report/svg.hpp"
+
+namespace granstudy::report {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The scene of studies/rev2_accuracy.json with one knob set (the others at
+// their defaults: dt_factor 0.05, skin 0.1, a KE check every 1000 steps).
+Where setting_scene(const std::string& knob, double value) {
+  Where w = scene({{"mu", 0.5}, {"eps", 0.88}, {"kn", 2e5}, {"ke_stop", 1e-8}, {"skin", 0.1}, {"ke_check_every", 1000}});
+  w[knob] = knob == "ke_check_every" ? Where(static_cast<std::int64_t>(value)) : Where(value);
+  return w;
+}
+
+// The planned seeds of one setting, by seed (empty where one is short).
+std::map<int, const Job*> seeds_of(const Data& planned, const std::string& knob, double value) {
+  std::map<int, const Job*> out;
+  try {
+    for (const Job* j : select(planned, setting_scene(knob, value))) out[j->seed()] = j;
+  } catch (const IncompletePointSelected&) {
+    out.clear();
+  }
+  return out;
+}
+
+std::string num(double v, int digits) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*f", digits, std::abs(v));
+  std::string s = v < 0 ? "−" : "+";  // (built by appends: GCC 12 warns falsely on replace and "literal" + string)
+  s += b;
+  return s;
+}
+
+std::string interval90(const Estimate& e, int digits) {
+  const Interval i = t_interval(e, 0.90);
+  std::string s = "[";  // (built by appends: GCC 12 warns falsely on "literal" + string here)
+  s += num(i.lo, digits);
+  s += ", ";
+  s += num(i.hi, digits);
+  s += "]";
+  return s;
+}
+
+const char* said(Equivalence q) {
+  switch (q) {
+    case Equivalence::equivalent: return "equal";
+    case Equivalence::different: return "different";
+    case Equivalence::undecided: return "undecided";
+  }
+  return "?";
+}
+
+}  // namespace
+
+AccuracyStudy speed_against_error(const Data& d) {
+  AccuracyStudy a;
+  const Data planned = with_planned_seeds(d, a.planned);
+  const auto finest = seeds_of(planned, "dt_factor", 0.01);
+  a.finest_seeds = static_cast<int>(finest.size());
+  for (const auto& [s, j] : finest) a.finest_wall_s += j->wall_s / static_cast<double>(finest.size());
+  std::vector<const Job*> all;
+  for (const auto& [s, j] : finest) all.push_back(j);
+  const std::vector<std::pair<std::string, double>> knobs = {
+      {"dt_factor", 0.02}, {"dt_factor", 0.05}, {"dt_factor", 0.1}, {"dt_factor", 0.2}, {"skin", 0.05},
+      {"skin", 0.2},       {"skin", 0.3},       {"ke_check_every", 250}, {"ke_check_every", 4000}};
+  for (const auto& [knob, value] : knobs) {
+    AccuracySetting s;
+    s.knob = knob;
+    s.value = value;
+    s.label = knob + " " + fmt_g(value);
+    const auto jobs = seeds_of(planned, knob, value);
+    s.seeds = static_cast<int>(jobs.size());
+    s.complete = s.seeds == a.planned && a.finest_seeds == a.planned;
+    for (const auto& [seed, j] : jobs) {
+      s.wall_s += j->wall_s / static_cast<double>(jobs.size());
+      all.push_back(j);
+    }
+    if (s.complete) {
+      std::vector<double> z, zf, p, pf;
+      for (const auto& [seed, j] : jobs) {
+        z.push_back(j->coordination_number), p.push_back(j->phi_final);
+        zf.push_back(finest.at(seed)->coordination_number), pf.push_back(finest.at(seed)->phi_final);
+      }
+      s.dz = paired_difference(z, zf);
+      s.dphi = paired_difference(p, pf);
+      s.z_equal = equivalence_test(s.dz, a.z_tolerance);
+      s.phi_equal = equivalence_test(s.dphi, a.phi_tolerance);
+    }
+    a.settings.push_back(s);
+  }
+  a.scale = scale_of(all);
+  return a;
+}
+
+std::string accuracy_section(const AccuracyStudy& a) {
+  std::string o =
+      "The time step (dt_factor, the fraction of the collision time), the Verlet skin and the KE-check cadence, "
+      "each against the finest setting (dt_factor 0.01 at the default skin 0.1 and a check every 1000 steps) in "
+      "fig2's scene at μ = 0.5, ε = 0.88 (`studies/rev2_accuracy.json`): z and φᶠ of each setting minus the "
+      "finest's, paired by seed, " + std::to_string(a.planned) +
+      " seeds a setting (from the measured scatter: docs/reproduction.md \"Speed against error\"), equal when the "
+      "90 % t-interval lies inside ±" + fmt_g(a.z_tolerance) + " in z and ±" + fmt_g(a.phi_tolerance) +
+      " in φᶠ (the saturation claims' tolerances), different when the 95 % interval lies outside; the wall time "
+      "is a job's mean over its seeds (all attempts, one core each).\n\n";
+  if (a.finest_seeds < a.planned) {
+    o += "Not judged yet: the finest setting has " + std::to_string(a.finest_seeds) + " of its " +
+         std::to_string(a.planned) + " seeds done (`granstudy run studies/rev2_accuracy.json`).";
+    bool any = false;
+    for (const auto& s : a.settings) any = any || s.seeds > 0;
+    if (any) {
+      o += " Done so far:";
+      for (const auto& s : a.settings)
+        if (s.seeds > 0) o += " " + s.label + " " + std::to_string(s.seeds) + " seeds;";
+      o.back() = '.';
+    }
+    return o + "\n";
+  }
+  o += "| setting | seeds | z − z(finest) (90 % interval) | φᶠ − φᶠ(finest) (90 % interval) | z, φᶠ | wall s a job | "
+       "faster than the finest |\n| --- | --- | --- | --- | --- | --- | --- |\n";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.0f", a.finest_wall_s);
+  o += "| dt_factor 0.01 (the finest) | " + std::to_string(a.finest_seeds) + " | — | — | — | " + b + " | 1× |\n";
+  double coarsest = kNaN, coarsest_gain = kNaN;
+  for (const auto& s : a.settings) {
+    std::snprintf(b, sizeof b, "%.0f", s.wall_s);
+    std::string gain = "—";
+    if (s.wall_s > 0) {
+      char g[32];
+      std::snprintf(g, sizeof g, "%.2f×", a.finest_wall_s / s.wall_s);
+      gain = g;
+    }
+    if (!s.complete) {
+      o += "| " + s.label + " | " + std::to_string(s.seeds) + " | short of its seeds | | | " + b + " | " + gain + " |\n";
+      continue;
+    }
+    o += "| " + s.label + " | " + std::to_string(s.seeds) + " | " + num(s.dz.value, 3) + " " + interval90(s.dz, 3) +
+         " | " + num(s.dphi.value, 4) + " " + interval90(s.dphi, 4) + " | " + said(s.z_equal) + ", " +
+         said(s.phi_equal) + " | " + b + " | " + gain + " |\n";
+    if (s.knob == "dt_factor" && s.z_equal == Equivalence::equivalent && s.phi_equal == Equivalence::equivalent &&
+        !(s.value <= coarsest))
+      coarsest = s.value, coarsest_gain = a.finest_wall_s / s.wall_s;
+  }
+  o += "\n";
+  if (std::isfinite(coarsest)) {
+    std::snprintf(b, sizeof b, "%.2f", coarsest_gain);
+    o += "**The coarsest time step whose z and φᶠ equal the finest's: dt_factor " + fmt_g(coarsest) + "**, a job " +
+         b + " times as fast as at 0.01.";
+  } else {
+    o += "**No coarser time step is shown equal to the finest in both z and φᶠ** (each is different or undecided).";
+  }
+  return o + " " + a.scale + ".\n";
+}
+
+std::optional<ReportFigure> accuracy_figure(const AccuracyStudy& a) {
+  SvgPlot p;
+  p.title = "Speed against error: z − z(finest) against wall time a job";
+  p.xlabel = "wall seconds a job (one core)";
+  p.ylabel = "z − z(dt_factor 0.01)";
+  p.logx = true;
+  std::map<std::string, SvgSeries> by_knob;
+  int colour = 1;
+  double lo = INFINITY, hi = 0;
+  for (const auto& s : a.settings) {
+    if (!s.complete || !(s.wall_s > 0)) continue;
+    auto [it, fresh] = by_knob.try_emplace(s.knob);
+    if (fresh) it->second = SvgSeries{s.knob + " (90 % interval, paired by seed)", {}, false, false, colour, colour - 1}, ++colour;
+    const Interval i = t_interval(s.dz, 0.90);
+    it->second.pts.push_back({s.wall_s, s.dz.value, 0.5 * (i.hi - i.lo)});
+    lo = std::min(lo, s.wall_s), hi = std::max(hi, s.wall_s);
+  }
+  if (by_knob.empty()) return std::nullopt;
+  for (auto& [k, s] : by_knob) p.series.push_back(s);
+  lo = std::min(lo, a.finest_wall_s) / 1.5, hi = std::max(hi, a.finest_wall_s) * 1.5;
+  p.xrange = std::array<double, 2>{lo, hi};
+  p.series.push_back({"tolerance ±" + fmt_g(a.z_tolerance), {{lo, a.z_tolerance, kNaN}, {hi, a.z_tolerance, kNaN}}, true, true, 5, 0});
+  p.series.push_back({"", {{lo, -a.z_tolerance, kNaN}, {hi, -a.z_tolerance, kNaN}}, true, true, 5, 0});
+  return ReportFigure{"accuracy", "Each setting's z minus the finest's (bars: the 90 % t-interval of the paired "
+                                  "difference) against its wall time a job, with the tolerance band. " + a.scale + ".",
+                      render_svg(p)};
+}
+
+}  // namespace granstudy::report

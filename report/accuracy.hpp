@@ -1,0 +1,49 @@
+// Speed against error (issue 51, item 7; docs/reproduction.md "Speed against
+// error"): each setting of the time step, the Verlet skin and the KE-check
+// cadence against the finest setting, in the paper's scene
+// (studies/rev2_accuracy.json), paired by seed and judged by equivalence, with
+// the wall time a job took: the coarsest time step whose z and φᶠ are the
+// finest's within the tolerances, and what it saves.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "report/data.hpp"
+#include "report/plots.hpp"
+#include "report/stats.hpp"
+
+namespace granstudy::report {
+
+struct AccuracySetting {
+  std::string knob;          // "dt_factor", "skin", "ke_check_every"
+  double value = 0;          // the knob's value
+  std::string label;         // "dt_factor 0.1"
+  int seeds = 0;             // done among the planned ones (seeds 1 … planned)
+  bool complete = false;     // all planned seeds done, here and at the finest
+  Estimate dz, dphi;         // the setting minus the finest, paired by seed
+  Equivalence z_equal = Equivalence::undecided, phi_equal = Equivalence::undecided;
+  double wall_s = 0;         // mean wall seconds a job (all attempts)
+};
+
+struct AccuracyStudy {
+  int planned = 6;
+  double z_tolerance = 0.02, phi_tolerance = 0.001;
+  double finest_wall_s = 0;  // dt_factor 0.01
+  int finest_seeds = 0;
+  std::vector<AccuracySetting> settings;  // every setting but the finest, in the study's order
+  std::string scale;                      // N, box, pile height, seeds
+};
+
+// The settings of studies/rev2_accuracy.json read from the data (done jobs,
+// seeds 1 … planned of each point, a stalled seed replaced by the next).
+AccuracyStudy speed_against_error(const Data& d);
+
+// The report's section (markdown; `html` escapes the same text).
+std::string accuracy_section(const AccuracyStudy& a);
+// The figure: each setting's Δz ± its 90 % interval against its wall time a
+// job, the tolerance band; nothing while no setting has its seeds.
+std::optional<ReportFigure> accuracy_figure(const AccuracyStudy& a);
+
+}  // namespace granstudy::report
