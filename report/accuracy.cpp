@@ -28,6 +28,8 @@ std::map<int, const Job*> seeds_of(const Data& planned, const std::string& knob,
     for (const Job* j : select(planned, setting_scene(knob, value))) out[j->seed()] = j;
   } catch (const IncompletePointSelected&) {
     out.clear();
+  } catch (const UnreadableJobSelected&) {
+    out.clear();  // (a job whose results cannot be read: the header names it; the setting is not judged)
   }
   return out;
 }
