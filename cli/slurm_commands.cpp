@@ -65,6 +65,7 @@ int slurm_submit_cmd(Args& a) {
     }
   }
   opt.dry_run = a.flag("dry-run");
+  const std::string binary = a.value("binary");
   const auto pos = a.positionals();
   a.finish();
   if (pos.size() != 2) throw UsageError("slurm submit needs exactly one STUDY.json");
@@ -75,6 +76,16 @@ int slurm_submit_cmd(Args& a) {
   const study::Study study = study::load_study(pos[1]);
   opt.study_path = pos[1];
   opt.granstudy = this_executable();
+  if (!binary.empty()) {
+    // The copy a long study keeps beside its database (docs/cluster.md): the
+    // tasks run it, whichever granstudy submitted them.
+    std::error_code ec;
+    const fs::path b = fs::absolute(binary, ec);
+    if (ec || !fs::is_regular_file(b, ec))
+      throw UsageError("option --binary = " + binary + ": no such file (give the granstudy the tasks run)");
+    if (::access(b.c_str(), X_OK) != 0) throw UsageError("option --binary = " + binary + ": not executable");
+    opt.granstudy = b.lexically_normal().string();
+  }
   if (opt.shards > static_cast<int>(study.jobs.size()))
     throw UsageError("--shards " + shards + ": the study has only " + std::to_string(study.jobs.size()) + " jobs");
   return runner::slurm_submit(study, opt, stdout);

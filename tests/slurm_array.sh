@@ -100,6 +100,15 @@ for line in "--account=proj42" "--qos=long" "--mem=2G" "--constraint=avx512"; do
   grep -qx -- "#SBATCH $line" dry.txt || fail "the dry run's script lacks #SBATCH $line"
 done
 [[ ! -e $DIR/dry ]] || fail "a dry run wrote $DIR/dry"
+# --binary: the tasks run that copy (a long study keeps its binary, docs/cluster.md).
+cp "$GS" "$DIR/granstudy-copy"
+"$GS" slurm submit study.json --dir "$DIR/dry" --shards 3 --binary "$DIR/granstudy-copy" --dry-run > bin.txt
+grep -q "^exec '$DIR/granstudy-copy' run " bin.txt || fail "the script does not run the --binary copy: $(grep '^exec' bin.txt)"
+set +e
+"$GS" slurm submit study.json --dir "$DIR/dry" --shards 3 --binary "$DIR/no-such-binary" --dry-run > nobin.txt 2>&1
+rc=$?
+set -e
+[[ $rc -eq 2 ]] && grep -q "option --binary = .*no-such-binary: no such file" nobin.txt || fail "--binary of no file: exit $rc, $(cat nobin.txt)"
 # A study that states its CPU hours gets hours per shard in the dry run.
 python3 -c "import json; s = json.load(open('study.json')); s['estimated_cpu_hours'] = 3; json.dump(s, open('hours.json', 'w'))"
 "$GS" slurm submit hours.json --dir "$DIR/dry" --shards 3 --dry-run > hours.txt
