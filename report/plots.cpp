@@ -32,30 +32,40 @@ std::optional<ReportFigure> friction_sweep(const Data& d) {
   p.ylabel = "z (bulk)";
   for (std::size_t i = 0; i < mus.size(); ++i) p.xticks.emplace_back(static_cast<double>(i), fmt_g(mus[i]));
   p.xrange = std::array<double, 2>{-0.4, static_cast<double>(mus.size()) - 0.6};
+  // The paper's scale (issue 52) where its jobs exist, today's beside it in a lighter style.
+  const Data paper = at_scale(d, 20000, 20.0, 20.0);
+  const bool both = !paper.jobs.empty();
   bool any = false;
   std::vector<const Job*> drawn;
-  int colour = 1;
-  for (double eps : {0.88, 0.26}) {
-    SvgSeries s;
-    s.name = "ours, ε = " + fmt_g(eps) + " (mean ± SE over seeds)";
-    s.colour = colour;
-    s.marker = colour == 1 ? 0 : 2;
-    ++colour;
-    for (std::size_t i = 0; i < mus.size(); ++i) {
-      const Point pt = point_of(select_readable(d, scene({{"mu", mus[i]}, {"eps", eps}, {"kn", 2e5}, {"ke_stop", 1e-8}})),
-                                coordination_number);
-      if (pt.seeds() == 0) continue;
-      s.pts.push_back({static_cast<double>(i), pt.mean, pt.stderr_});
-      drawn.insert(drawn.end(), pt.jobs.begin(), pt.jobs.end());
-      any = true;
+  for (const Data* data : {&d, &paper}) {
+    if (data == &paper && !both) break;
+    int colour = 1;
+    for (double eps : {0.88, 0.26}) {
+      SvgSeries s;
+      s.name = std::string(both ? (data == &paper ? "N = 20 000 in 20 d × 20 d, " : "N = 5000 in 10 d × 10 d, ") : "ours, ") +
+               "ε = " + fmt_g(eps) + " (mean ± SE over seeds)";
+      s.colour = colour;
+      s.marker = colour == 1 ? 0 : 2;
+      s.light = both && data == &d;
+      ++colour;
+      for (std::size_t i = 0; i < mus.size(); ++i) {
+        const Point pt = point_of(select_readable(*data, scene({{"mu", mus[i]}, {"eps", eps}, {"kn", 2e5}, {"ke_stop", 1e-8}})),
+                                  coordination_number);
+        if (pt.seeds() == 0) continue;
+        s.pts.push_back({static_cast<double>(i), pt.mean, pt.stderr_});
+        drawn.insert(drawn.end(), pt.jobs.begin(), pt.jobs.end());
+        any = true;
+      }
+      p.series.push_back(s);
     }
-    p.series.push_back(s);
   }
   if (!any) return std::nullopt;
   p.series.push_back({"the paper: 6.144 ± 0.002 (μ = 0), 4.90 (μ = 0.5, ε = 0.88)", {{0, 6.144, 0.002}, {6, 4.90, 0.005}},
                       false, false, 0, 3});
   return ReportFigure{"fig2", "z of the bulk against friction, every done seed of each point: the paper's two stated "
-                              "values (black diamonds) with ours. " + scale_of(drawn) + ".",
+                              "values (black diamonds) with ours" +
+                                  std::string(both ? " at the paper's scale, today's 10 d piles lighter beside them" : "") +
+                                  ". " + scale_of(drawn) + ".",
                       render_svg(p)};
 }
 

@@ -180,6 +180,7 @@ std::string render_svg(const SvgPlot& p) {
   std::size_t row = 0;
   for (const auto& s : p.series) {
     const char* colour = kPalette[static_cast<std::size_t>(s.colour) % std::size(kPalette)];
+    if (s.light) o << "<g opacity=\"0.4\">";
     if (s.line) {
       std::string d;
       for (const auto& q : s.pts)
@@ -198,14 +199,17 @@ std::string render_svg(const SvgPlot& p) {
         o << marker(s.marker, X(q[0]), Y(q[1]), colour) << "\n";
       }
     }
+    if (s.light) o << "</g>\n";
     if (s.name.empty()) continue;
     const double ly = kTop + kPlotHeight + 50 + kLegendRow * static_cast<double>(row++);
+    if (s.light) o << "<g opacity=\"0.4\">";
     if (s.line)
       o << "<line x1=\"" << num(kLeft) << "\" y1=\"" << num(ly - 4) << "\" x2=\"" << num(kLeft + 24) << "\" y2=\""
         << num(ly - 4) << "\" stroke=\"" << colour << "\" stroke-width=\"1.5\""
         << (s.dashed ? " stroke-dasharray=\"6 4\"" : "") << "/>";
     else
       o << marker(s.marker, kLeft + 12, ly - 4, colour);
+    if (s.light) o << "</g>";
     o << "<text x=\"" << num(kLeft + 32) << "\" y=\"" << num(ly) << "\">" << escape(s.name) << "</text>\n";
   }
   o << "</svg>\n";

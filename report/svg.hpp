@@ -19,6 +19,7 @@ struct SvgSeries {
   bool dashed = false;
   int colour = 0;                            // index into the palette (Okabe-Ito, colour-blind safe)
   int marker = 0;                            // 0 circle, 1 triangle, 2 square, 3 diamond (the paper's symbols)
+  bool light = false;                        // drawn at 40 % opacity (another scale beside the headline's)
 };
 
 struct SvgPlot {

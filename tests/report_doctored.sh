@@ -170,6 +170,8 @@ grep -q "### <a id=\"fig2-z-frictionless-088\"></a>fig2-z-frictionless-088 — n
 grep -q "Finite-size line\*\*: ours at 20 d − at 10 d = 0.05 ±" "$DIR/scales/report.md" || fail "no finite-size line"
 grep -q "id=\"fig2-z-frictional\"></a>fig2-z-frictional — reproduced (10 d)" "$DIR/scales/report.md" ||
   fail "a claim without 20 d jobs lost its 10 d headline"
+grep -q "N = 20 000 in 20 d × 20 d, ε = 0.88" "$DIR/scales/figures/fig2.svg" && grep -q 'opacity="0.4"' "$DIR/scales/figures/fig2.svg" ||
+  fail "figure 2 does not draw the paper's scale with today's lighter beside it"
 # Speed against error (issue 51, item 7): rev2's six μ = 0.5 piles copied as
 # each setting of rev2_accuracy.json, z offset per setting (dt_factor 0.01: 0,
 # 0.02: +0.001, 0.1: +0.004, 0.2: +0.06 — outside ±0.02 —, the rest +0.002,
