@@ -17,7 +17,7 @@ std::vector<Claim> make_claims() {
   std::vector<Claim> c;
   c.push_back({"fig1-phi", "fig 1", "the final (static) configuration with φᶠ ≈ 0.60 (μ = 0.5, ε = 0.88, k_n = 2·10⁵)",
                "0.60 ± 0.005 (its digits)", "fig2", "φᶠ at μ = 0.5, ε = 0.88: " + two_sigma, figure1_phi});
-  c.back().history = "new in revision 2 (2026-12-24, after commit 9866326), written after the jobs it reads had run; its φᶠ (0.612 on seeds 1–2) was on the committed page as fig3-phi-frictional";
+  c.back().history = "new in revision 2 (2026-12-24, commit 479755b), written after the jobs it reads had run; its φᶠ (0.612 on seeds 1–2) was on the committed page as fig3-phi-frictional";
   c.push_back({"fig2-z-frictionless-088", "fig 2", "z = 6.144 ± 0.002 for frictionless packings, for both ε", "6.144 ± 0.002",
                "fig2", "z at μ = 0, ε = 0.88, k_n = 2·10⁵: " + two_sigma,
                [](const Data& d) { return z_frictionless(d, 0.88); }});
@@ -46,7 +46,7 @@ std::vector<Claim> make_claims() {
                "z(0.88) > z(0.26) at μ > 0", "fig2, rev2_fig2",
                "z(ε = 0.88) − z(ε = 0.26) at every μ > 0 of fig 2 (0.1, 0.2, 0.5, 1, 10), paired by seed: each 95 % "
                "t-interval above 0 (rule g)", lower_eps_lower_z});
-  c.back().history = "new in revision 2 (2026-12-24, after commit 9866326), written after the jobs it reads had run; seeds 1–2 at most points (figure 2 drew them); its seeds 3–4 at ε = 0.26 ran after it";
+  c.back().history = "new in revision 2 (2026-12-24, commit 479755b), written after the jobs it reads had run; seeds 1–2 at most points (figure 2 drew them); its seeds 3–4 at ε = 0.26 ran after it";
   c.push_back({"fig3-phi-frictionless", "fig 3", "φᶠ ≈ 0.64 at μ = 0 (random close packing)", "0.64 ± 0.005 (its digits)",
                "fig2", "φᶠ at μ = 0, ε = 0.88: " + two_sigma,
                [](const Data& d) { return agree(phi_at(d, fig2_scene(0, 0.88)), 0.64, 0.005, 4, "fig2, mu = 0"); }});
@@ -84,7 +84,7 @@ std::vector<Claim> make_claims() {
                "packing (RCP), at φᶠ ≈ 0.64", "the RCP split second peak", "fig2",
                "proxy at μ = 0, ε = 0.88: the seed-mean g(r)'s sub-peaks within ±0.02 d of √3 d and 2 d, and φᶠ against "
                "Berryman's φ_RCP = 0.64 ± 0.02 (its 95 % t-interval of ours − 0.64 holds 0)", random_close_packing});
-  c.back().history = "new in revision 2 (2026-12-24, after commit 9866326), written after the jobs it reads had run. A first test, "
+  c.back().history = "new in revision 2 (2026-12-24, commit 479755b), written after the jobs it reads had run. A first test, "
                      "g(√3 d) above g(2 d), was computed once before this one (−0.34 ± 0.02: not reproduced) and replaced "
                      "before it was committed: the two sub-peaks' heights are a cusp and a step whose binned values follow "
                      "the bin width, and no reference for their order was at hand; positions and φᶠ do not depend on it";
@@ -114,7 +114,7 @@ std::vector<Claim> make_claims() {
                "proxy at k_n = 2·10⁵: z at μ = 0 with ε = 0.26, and with 100 mgd per grain at the start, each minus z "
                "at ε = 0.88 from rest, paired by seed: equal within ±0.02 (TOST; what fig 2 resolves; rule g)",
                frictionless_any_history});
-  c.back().history = "new in revision 2 (2026-12-24, after commit 9866326), written after the jobs it reads had run; ε = 0.26's z at μ = 0 (fig2-z-frictionless-026) and the initial-KE differences at μ = 0 were on the committed page";
+  c.back().history = "new in revision 2 (2026-12-24, commit 479755b), written after the jobs it reads had run; ε = 0.26's z at μ = 0 (fig2-z-frictionless-026) and the initial-KE differences at μ = 0 were on the committed page";
   c.push_back({"fig7a-identity", "fig 7a", "the exponent relation α_n = 1 − α", "α_n + α − 1 = 0", "fig7_tall",
                "α_n from fig 7a, α from g near contact at the stiffest frictionless k_n: α_n + α − 1 equal to 0 within ±0.03, the paper's error of α (TOST)", exponent_identity});
   for (const auto& [mu, eps] : kFrictionalSets) {
@@ -141,29 +141,29 @@ std::vector<Claim> make_claims() {
                "in every frictional set, α_f (its fit) + α (g near contact at its stiffest k_n) − 1 outside ±0.03, "
                "the paper's error of α: the 95 % interval wholly outside (TOST's \"different\"; rule g)",
                frictional_identity_fails});
-  c.back().history = "new in revision 2 (2026-12-24, after commit 9866326), written after the jobs it reads had run; the identity for [0.5, 0.88] (+0.02 ± 0.15) and the other three sets was in the referee's issue";
+  c.back().history = "new in revision 2 (2026-12-24, commit 479755b), written after the jobs it reads had run; the identity for [0.5, 0.88] (+0.02 ± 0.15) and the other three sets was in the referee's issue";
   c.push_back({"fig7-overlaps", "§III C", "the stiffest spheres, k_n = 2·10⁹ mg/d, experience strains δ/d ≲ 10⁻⁸",
                "δ/d ≲ 10⁻⁸", "fig7_tall, fig7b_tall",
                "each set's mean overlap at its stiffest k_n, scaled to 2·10⁹ by Hooke's law at the same forces: every "
                "95 % t-interval's upper end below √10·10⁻⁸ (\"≲\": within half a decade; rule g)", stiffest_overlaps});
-  c.back().history = "new in revision 2 (2026-12-24, after commit 9866326), written after the jobs it reads had run; the mean overlaps at the stiffest k_n were looked at (≈ 4·10⁻⁸ at 6.3·10⁸) before the scaling and the bound were chosen";
+  c.back().history = "new in revision 2 (2026-12-24, commit 479755b), written after the jobs it reads had run; the mean overlaps at the stiffest k_n were looked at (≈ 4·10⁻⁸ at 6.3·10⁸) before the scaling and the bound were chosen";
   c.push_back({"arrest-arrests", "flow arrest", "packings generated by the cessation of flow down an inclined plane",
                "the flow arrests", "rev2_flow_arrest",
                "flowing at 22° for 500 √(d/g), then at 15°: every planned seed arrests (KE per grain below 10⁻⁸ mgd); "
                "one still flowing when its KE stops falling (did_not_arrest) fails it", flow_arrests});
-  c.back().history = "new in revision 2 (2026-12-24, after commit 9866326), written with the flow-arrest protocol of "
+  c.back().history = "new in revision 2 (2026-12-24, commit 08f6fc8), written with the flow-arrest protocol of "
                      "revision 2 and before its seeds ran";
   c.push_back({"arrest-z", "flow arrest", "packings from the cessation of flow down an incline gave z = 4.69",
                "4.69 ± 0.005 (its digits)", "rev2_flow_arrest", "bulk z of the arrested piles: " + two_sigma,
                [](const Data& d) { return with_arrest_count(d, agree(z_at(d, arrested()), 4.69, 0.005, 3, "rev2_flow_arrest")); }});
   c.back().history = "its test is revision 2's (2026-12-24, after commit e54983f); its protocol too (a flow at 22°, "
-                     "not 24°, and did_not_arrest jobs counted, commit after 9866326), fixed after revision 1's two "
+                     "not 24°, and did_not_arrest jobs counted, commit 08f6fc8), fixed after revision 1's two "
                      "arrested seeds (z 4.695) and two that never arrested were seen, before any seed of it ran";
   c.push_back({"arrest-phi", "flow arrest", "… and φ = 0.594", "0.594 ± 0.0005 (its digits)", "rev2_flow_arrest",
                "bulk φ of the arrested piles: " + two_sigma,
                [](const Data& d) { return with_arrest_count(d, agree(phi_at(d, arrested()), 0.594, 0.0005, 4, "rev2_flow_arrest")); }});
   c.back().history = "its test is revision 2's (2026-12-24, after commit e54983f); its protocol too (a flow at 22°, "
-                     "not 24°, and did_not_arrest jobs counted, commit after 9866326), fixed after revision 1's two "
+                     "not 24°, and did_not_arrest jobs counted, commit 08f6fc8), fixed after revision 1's two "
                      "arrested seeds (z 4.695) and two that never arrested were seen, before any seed of it ran";
   c.push_back({"arrest-below-poured", "flow arrest", "compared to z = 4.90 for the poured packings", "4.69 < 4.90",
                "rev2_flow_arrest", "z poured (fig2's μ = 0.5 jobs) − z arrested: the 95 % t-interval (Welch) above 0", [](const Data& d) {
@@ -171,7 +171,7 @@ std::vector<Claim> make_claims() {
                                                         "rev2_flow_arrest", "z poured − z arrested"));
                }});
   c.back().history = "its test is revision 2's (2026-12-24, after commit e54983f); its protocol too (a flow at 22°, "
-                     "not 24°, and did_not_arrest jobs counted, commit after 9866326), fixed after revision 1's two "
+                     "not 24°, and did_not_arrest jobs counted, commit 08f6fc8), fixed after revision 1's two "
                      "arrested seeds (z 4.695) and two that never arrested were seen, before any seed of it ran";
   c.push_back({"arrest-phi-below-poured", "flow arrest", "… and φ = 0.594 against 0.61 for the poured packings",
                "0.594 < 0.61", "rev2_flow_arrest",
@@ -179,15 +179,15 @@ std::vector<Claim> make_claims() {
                  return with_arrest_count(d, difference(phi_at(d, fig2_scene(0.5, 0.88)), phi_at(d, arrested()), 0, 4,
                                                         "rev2_flow_arrest", "φ poured − φ arrested"));
                }});
-  c.back().history = "new in revision 2 (2026-12-24, after commit 9866326), written with the flow-arrest protocol of "
-                     "revision 2 and before its seeds ran";
+  c.back().history = "new in revision 2 (2026-12-24, commit 479755b; its protocol commit 08f6fc8), written with the flow-arrest "
+                     "protocol of revision 2 and before its seeds ran";
   c.push_back({"arrest-pzeta", "§III D", "a similar distribution of ζ was observed for a static packing created from "
                "flow arrest", "P(ζ) alike", "rev2_flow_arrest",
                "every bin of the arrested and the poured (μ = 0.5) seed-mean P(ζ) equal within ±0.01 of the bulk "
                "contacts (TOST; each bin's error as fig 8's, rule d; twice its tolerance: \"similar\")",
                arrested_zeta_like_poured});
-  c.back().history = "new in revision 2 (2026-12-24, after commit 9866326), written with the flow-arrest protocol of "
-                     "revision 2 and before its seeds ran";
+  c.back().history = "new in revision 2 (2026-12-24, commit 479755b; its protocol commit 08f6fc8), written with the flow-arrest "
+                     "protocol of revision 2 and before its seeds ran";
   c.push_back({"fig8-below-threshold", "fig 8", "almost all contacts are below their frictional threshold ζ = 1",
                "sliding share ≪ 1", "fig2", "the bulk share of contacts with ζ > 0.999: the upper end of its 95 % t-interval below 1 % at every μ > 0",
                few_sliding});
@@ -208,15 +208,15 @@ std::vector<Claim> make_claims() {
                extrapolated_not_isostatic});
   c.push_back({"method-time-step", "method", "for k_n = 2·10⁵ mg/d, δt ≈ 10⁻⁴ √(d/g)", "10⁻⁴ (one digit)",
                "fig2", "δt of the μ = 0.5 jobs inside [0.95·10⁻⁴, 1.5·10⁻⁴), what the one digit resolves", time_step});
-  c.back().history = "new in revision 2 (2026-12-24, after commit 9866326), written after the jobs it reads had run; the time step is the protocol's, known before";
+  c.back().history = "new in revision 2 (2026-12-24, commit 479755b), written after the jobs it reads had run; the time step is the protocol's, known before";
   c.push_back({"method-run-length", "method", "run until the KE per particle was less than 10⁻⁸ mgd for small k_n: "
                "this requires 3–8·10⁶ δt", "3–8·10⁶ steps", "fig2, rev2_fig2",
                "steps at every μ of fig 2 (ε = 0.88, k_n = 2·10⁵): reproduced when each 95 % t-interval reaches "
                "[3·10⁶, 8·10⁶], not when one lies wholly outside (rule g)", run_length});
-  c.back().history = "new in revision 2 (2026-12-24, after commit 9866326), written after the jobs it reads had run; the steps of every fig 2 point were looked at (0.35–1.5·10⁶) before the test was written";
+  c.back().history = "new in revision 2 (2026-12-24, commit 479755b), written after the jobs it reads had run; the steps of every fig 2 point were looked at (0.35–1.5·10⁶) before the test was written";
   c.push_back({"method-run-length-stiff", "method", "… and 4–8·10⁷ δt for k_n = 2·10⁹ mg/d", "4–8·10⁷ steps",
                "fig7_full", "the same for every set of fig 7 at k_n = 2·10⁹ (a cluster's study)", run_length_stiff});
-  c.back().history = "new in revision 2 (2026-12-24, after commit 9866326), written before any k_n = 2·10⁹ job ran";
+  c.back().history = "new in revision 2 (2026-12-24, commit 479755b), written before any k_n = 2·10⁹ job ran";
   c.push_back({"prep-init-ke-20", "method", "an initial KE per particle of 20 mgd gave identical results within sample-to-sample fluctuations",
                "Δz = Δφ = 0", "preparation", "z and φᶠ at init_ke = 20 minus at rest, paired by seed, μ = 0 and 0.5: every difference equal to 0 within twice the seed standard deviation of the piles at rest (TOST), 6 seeds a point",
                [](const Data& d) { return same_packing(d, {{"init_ke", 20.0}}, "preparation, init_ke = 20"); }});
@@ -231,7 +231,7 @@ std::vector<Claim> make_claims() {
                "en route to a static packing (footnote 7)", "t(Hertz) > t(Hooke)", "preparation, rev2_fig2",
                "time to a static packing (steps × δt) of Hertz piles minus Hooke piles at μ = 0 and 0.5: each 95 % "
                "t-interval (Welch) above 0 (rule g)", hertz_harder_to_drain});
-  c.back().history = "new in revision 2 (2026-12-24, after commit 9866326), written after the jobs it reads had run; their steps and time steps were looked at (Hertz ~ 550–740 √(d/g), Hooke ~ 80–110) before the test was written";
+  c.back().history = "new in revision 2 (2026-12-24, commit 479755b), written after the jobs it reads had run; their steps and time steps were looked at (Hertz ~ 550–740 √(d/g), Hooke ~ 80–110) before the test was written";
   return c;
 }
 
