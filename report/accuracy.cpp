@@ -5,6 +5,7 @@
 #include <map>
 
 #include "report/analysis.hpp"
+#include "report/judging.hpp"
 #include "report/svg.hpp"
 
 namespace granstudy::report {
@@ -34,23 +35,7 @@ std::map<int, const Job*> seeds_of(const Data& planned, const std::string& knob,
   return out;
 }
 
-std::string num(double v, int digits) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*f", digits, std::abs(v));
-  std::string s = v < 0 ? "−" : "+";  // (built by appends: GCC 12 warns falsely on replace and "literal" + string)
-  s += b;
-  return s;
-}
-
-std::string interval90(const Estimate& e, int digits) {
-  const Interval i = t_interval(e, 0.90);
-  std::string s = "[";  // (built by appends: GCC 12 warns falsely on "literal" + string here)
-  s += num(i.lo, digits);
-  s += ", ";
-  s += num(i.hi, digits);
-  s += "]";
-  return s;
-}
+std::string interval90(const Estimate& e, int digits) { return judging::interval_text(t_interval(e, 0.90), digits); }
 
 const char* said(Equivalence q) {
   switch (q) {
@@ -144,8 +129,8 @@ std::string accuracy_section(const AccuracyStudy& a) {
       o += "| " + s.label + " | " + std::to_string(s.seeds) + " | short of its seeds | | | " + b + " | " + gain + " |\n";
       continue;
     }
-    o += "| " + s.label + " | " + std::to_string(s.seeds) + " | " + num(s.dz.value, 3) + " " + interval90(s.dz, 3) +
-         " | " + num(s.dphi.value, 4) + " " + interval90(s.dphi, 4) + " | " + said(s.z_equal) + ", " +
+    o += "| " + s.label + " | " + std::to_string(s.seeds) + " | " + judging::num(s.dz.value, 3) + " " + interval90(s.dz, 3) +
+         " | " + judging::num(s.dphi.value, 4) + " " + interval90(s.dphi, 4) + " | " + said(s.z_equal) + ", " +
          said(s.phi_equal) + " | " + b + " | " + gain + " |\n";
     if (s.knob == "dt_factor" && s.z_equal == Equivalence::equivalent && s.phi_equal == Equivalence::equivalent &&
         !(s.value <= coarsest))

@@ -178,29 +178,15 @@ Outcome random_close_packing(const Data& d) {
 // z at ε = 0.88 from rest within ±0.02 (TOST, paired by seed; rule g).
 
 Outcome lower_eps_lower_z(const Data& d) {
-  Outcome o;
-  std::vector<const Job*> all;
-  std::string text, tests;
-  bool open = false, different = false, any = false;
+  EveryPart every;
   for (double mu : {0.1, 0.2, 0.5, 1.0, 10.0}) {
     const Point a = z_at(d, fig2_scene(mu, 0.88)), b = z_at(d, fig2_scene(mu, 0.26));
     if (a.seeds() == 0 || b.seeds() == 0) continue;
-    any = true;
-    all.insert(all.end(), a.jobs.begin(), a.jobs.end());
-    all.insert(all.end(), b.jobs.begin(), b.jobs.end());
-    const Outcome one = difference(a, b, 0, 3, "", "μ = " + fmt_g(mu));
-    text += (text.empty() ? "" : "; ") + one.ours;
-    tests += (tests.empty() ? "" : "; ") + std::string("μ = ") + fmt_g(mu) + ": " +
-             (one.statistic.empty() ? one.note : one.statistic) + " → " + to_string(one.verdict);
-    open = open || one.verdict == Verdict::open;
-    different = different || one.verdict == Verdict::not_reproduced;
+    std::vector<const Job*> both = a.jobs;
+    both.insert(both.end(), b.jobs.begin(), b.jobs.end());
+    every.add("μ = " + fmt_g(mu), difference(a, b, 0, 3, "", "μ = " + fmt_g(mu)), both);
   }
-  if (!any) return not_run("fig2, both eps");
-  o.ours = "z(ε = 0.88) − z(ε = 0.26): " + text;
-  o.scale = scale_of(all);
-  o.statistic = tests;
-  o.verdict = different ? Verdict::not_reproduced : open ? Verdict::open : Verdict::reproduced;
-  return o;
+  return every.outcome("fig2, both eps", "z(ε = 0.88) − z(ε = 0.26): ");
 }
 
 // "The exponent identity does not hold for frictional spheres": in every

@@ -226,27 +226,16 @@ Outcome frictionless_any_history(const Data& d) {
   hot["init_ke"] = 100.0;
   const std::vector<std::pair<std::string, Point>> others = {{"ε = 0.26", z_at(d, fig2_scene(0, 0.26))},
                                                              {"init KE 100 mgd", z_at(d, hot)}};
-  Outcome o;
-  std::vector<const Job*> all = base.jobs;
-  std::string text, tests;
-  bool open = false, different = false, any = false;
+  EveryPart every;
   for (const auto& [name, p] : others) {
     if (p.seeds() == 0 || base.seeds() == 0) continue;
-    any = true;
-    all.insert(all.end(), p.jobs.begin(), p.jobs.end());
-    const Outcome one = difference(p, base, kSaturationTolerance[0], 3, "", "z(" + name + ") − z(ε = 0.88, at rest)");
-    text += (text.empty() ? "" : "; ") + one.ours;
-    tests += (tests.empty() ? "" : "; ") + name + ": " + (one.statistic.empty() ? one.note : one.statistic) + " → " +
-             to_string(one.verdict);
-    open = open || one.verdict == Verdict::open;
-    different = different || one.verdict == Verdict::not_reproduced;
+    std::vector<const Job*> both = p.jobs;
+    both.insert(both.end(), base.jobs.begin(), base.jobs.end());
+    every.add(name, difference(p, base, kSaturationTolerance[0], 3, "", "z(" + name + ") − z(ε = 0.88, at rest)"), both);
   }
-  if (!any) return not_run("fig2, preparation: mu = 0");
-  o.ours = text;
-  o.scale = scale_of(all);
-  o.statistic = tests;
-  o.verdict = different ? Verdict::not_reproduced : open ? Verdict::open : Verdict::reproduced;
-  o.note = "at k_n = 2·10⁵: the hard-sphere limit itself is fitted at ε = 0.88 from rest only (fig7a-isostatic)";
+  Outcome o = every.outcome("fig2, preparation: mu = 0");
+  if (o.verdict != Verdict::not_run)
+    o.note = "at k_n = 2·10⁵: the hard-sphere limit itself is fitted at ε = 0.88 from rest only (fig7a-isostatic)";
   return o;
 }
 
@@ -258,10 +247,7 @@ Outcome frictionless_any_history(const Data& d) {
 // seed); how many stalled is shown.
 
 Outcome hertz_harder_to_drain(const Data& d) {
-  Outcome o;
-  std::vector<const Job*> all;
-  std::string text, tests;
-  bool open = false, different = false, any = false;
+  EveryPart every;
   const auto settle_time = [](const Job& j) { return static_cast<double>(j.steps) * j.dt; };
   for (double mu : {0.0, 0.5}) {
     json hertz = fig2_scene(mu, 0.88);
@@ -269,23 +255,15 @@ Outcome hertz_harder_to_drain(const Data& d) {
     hertz["stall_time"] = 300.0;
     const Point a = point_of(select(d, hertz), settle_time), b = point_of(select(d, fig2_scene(mu, 0.88)), settle_time);
     if (a.seeds() == 0 || b.seeds() == 0) continue;
-    any = true;
-    all.insert(all.end(), a.jobs.begin(), a.jobs.end());
-    all.insert(all.end(), b.jobs.begin(), b.jobs.end());
+    std::vector<const Job*> both = a.jobs;
+    both.insert(both.end(), b.jobs.begin(), b.jobs.end());
     const Outcome one = difference(a, b, 0, 0, "", "t(Hertz) − t(Hooke) at μ = " + fmt_g(mu));
-    text += (text.empty() ? "" : "; ") + one.ours + " √(d/g) (Hooke: " + pm(b.mean, b.stderr_, 0) + ")";
-    tests += (tests.empty() ? "" : "; ") + std::string("μ = ") + fmt_g(mu) + ": " +
-             (one.statistic.empty() ? one.note : one.statistic) + " → " + to_string(one.verdict);
-    open = open || one.verdict == Verdict::open;
-    different = different || one.verdict == Verdict::not_reproduced;
+    every.add("μ = " + fmt_g(mu), one, both, one.ours + " √(d/g) (Hooke: " + pm(b.mean, b.stderr_, 0) + ")");
   }
-  if (!any) return not_run("preparation, contact = hertz");
-  o.ours = text;
-  o.scale = scale_of(all);
-  o.statistic = tests;
-  o.verdict = different ? Verdict::not_reproduced : open ? Verdict::open : Verdict::reproduced;
-  o.note = "time to KE per grain < 10⁻⁸ mgd; the Hertz piles run with the stall rule at 300 √(d/g) "
-           "(at 100 their slow surfaces stalled, studies/preparation.json)";
+  Outcome o = every.outcome("preparation, contact = hertz");
+  if (o.verdict != Verdict::not_run)
+    o.note = "time to KE per grain < 10⁻⁸ mgd; the Hertz piles run with the stall rule at 300 √(d/g) "
+             "(at 100 their slow surfaces stalled, studies/preparation.json)";
   return o;
 }
 

@@ -26,6 +26,17 @@ inline constexpr double kHistogramTolerance = 0.005;
 inline const std::vector<std::pair<double, double>> kFrictionalSets = {{0.5, 0.88}, {0.5, 0.5}, {0.5, 0.26}, {10.0, 0.26}};
 
 // --- the policy (judging_policy.cpp) ---
+// Rule g: a statement about several sets holds in every one. Each part's
+// outcome is added with its name; the whole is not reproduced if one part is
+// not, open if one is open, else reproduced (not run without any part).
+struct EveryPart {
+  std::vector<const Job*> jobs;
+  std::string ours, tests;
+  bool open = false, different = false, any = false;
+  void add(const std::string& name, const Outcome& part, const std::vector<const Job*>& part_jobs,
+           const std::string& ours_text = "");
+  Outcome outcome(const std::string& what, const std::string& ours_head = "") const;
+};
 std::string pm(double v, double e, int digits);
 Outcome not_run(const std::string& what);
 Verdict by(bool ok);

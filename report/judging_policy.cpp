@@ -319,4 +319,25 @@ Outcome within_range(const std::vector<std::pair<std::string, Point>>& points, d
 // which is a number of the protocol, not of a seed: inside what the one digit
 // of "10⁻⁴" resolves, [0.95, 1.5)·10⁻⁴.
 
+void EveryPart::add(const std::string& name, const Outcome& part, const std::vector<const Job*>& part_jobs,
+                    const std::string& ours_text) {
+  any = true;
+  for (const Job* j : part_jobs)  // (a point shared by two parts counted once)
+    if (std::find(jobs.begin(), jobs.end(), j) == jobs.end()) jobs.push_back(j);
+  ours += (ours.empty() ? "" : "; ") + (ours_text.empty() ? part.ours : ours_text);
+  tests += (tests.empty() ? "" : "; ") + name + ": " + (part.statistic.empty() ? part.note : part.statistic) + " → " +
+           to_string(part.verdict);
+  open = open || part.verdict == Verdict::open;
+  different = different || part.verdict == Verdict::not_reproduced;
+}
+
+Outcome EveryPart::outcome(const std::string& what, const std::string& ours_head) const {
+  if (!any) return not_run(what);
+  Outcome o;
+  o.ours = ours_head + ours;
+  o.scale = scale_of(jobs);
+  o.statistic = tests;
+  o.verdict = different ? Verdict::not_reproduced : open ? Verdict::open : Verdict::reproduced;
+  return o;
+}
 }  // namespace granstudy::report::judging

@@ -207,6 +207,6 @@ PY
 "$GS" report --db "$DIR/acc.db" --out "$DIR/acc" > /dev/null
 grep -q "\*\*The coarsest time step whose z and φᶠ equal the finest's: dt_factor 0.1\*\*, a job 10.00 times as fast as at 0.01" "$DIR/acc/report.md" ||
   fail "speed against error: $(grep -A14 '## Speed against error' "$DIR/acc/report.md")"
-grep -q "| dt_factor 0.2 | 6 | +0.060 .* | different, equal |" "$DIR/acc/report.md" || fail "dt_factor 0.2 is not different in z"
+grep -q "| dt_factor 0.2 | 6 | 0.060 .* | different, equal |" "$DIR/acc/report.md" || fail "dt_factor 0.2 is not different in z"
 [[ -s "$DIR/acc/figures/accuracy.svg" ]] || fail "no speed-against-error figure"
 echo "doctored database: two claims open on two seeds, reproduced on their four, not reproduced doctored; a fifth seed named, not counted; a mixed point is open, saying why; stalled jobs are counted and named; a claim without jobs is not run; two claims of the text turn with their numbers; flows that did not arrest are counted; both scales side by side; speed against error names the coarsest time step"
