@@ -6,6 +6,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,5 +59,11 @@ struct Claim {
 
 // Every claim, in the paper's order.
 const std::vector<Claim>& claims();
+
+// One claim judged on `all` with its planned seeds (rule b; `planned` caches
+// the data each number of seeds reads): short of them it is open, what its
+// done seeds give shown and marked, and short_of_seeds is set; a job that
+// cannot be read, or jobs that make no points, leave it open, saying why.
+Outcome judge_claim(const Claim& c, const Data& all, std::map<int, Data>& planned, bool& short_of_seeds);
 
 }  // namespace granstudy::report

@@ -28,40 +28,6 @@ struct Judged {
   const char* headline_scale() const { return paper_decided ? "20 d" : "10 d"; }
 };
 
-// The seeds of the test at one scale: its planned ones (rule b). A claim
-// short of them is open, and what its done seeds give is shown, not judged.
-Outcome judge_at(const Claim& c, const Data& all, std::map<int, Data>& planned, bool& short_of_seeds) {
-  auto view = planned.find(c.planned_seeds);
-  if (view == planned.end()) view = planned.emplace(c.planned_seeds, with_planned_seeds(all, c.planned_seeds)).first;
-  // A claim whose jobs cannot be read as points (two jobs of one point that
-  // differ in more than the seed) is open, with why; the others still stand.
-  short_of_seeds = false;
-  Outcome o;
-  try {
-    o = c.judge(view->second);
-  } catch (const IncompletePointSelected& e) {
-    short_of_seeds = true;
-    o = Outcome{};
-    o.verdict = Verdict::open;
-    o.note = std::string(e.what()) + " (" + std::to_string(c.planned_seeds) + " planned a point)";
-    try {
-      const Outcome so_far = c.judge(all);
-      if (!so_far.ours.empty()) o.ours = so_far.ours + " (the seeds done so far: shown, not judged)";
-      o.scale = so_far.scale;
-    } catch (const std::exception&) {
-    }
-  } catch (const UnreadableJobSelected& e) {
-    o = Outcome{};
-    o.verdict = Verdict::open;
-    o.note = e.what();
-  } catch (const std::exception& e) {
-    o = Outcome{};
-    o.verdict = Verdict::open;
-    o.note = std::string("the jobs do not make points: ") + e.what();
-  }
-  return o;
-}
-
 // The finite-size line: the test's number at the paper's scale minus today's.
 std::string finite_size_text(const Judged& j) {
   if (!j.today.estimate || !j.paper.estimate) return "";
@@ -430,8 +396,8 @@ int write_report(const ReportOptions& opt) {
   for (const Claim& c : claims()) {
     Judged j{&c, {}, {}, {}, false};
     bool short_today = false, short_paper = false;
-    j.today = judge_at(c, d, planned_today, short_today);
-    j.paper = judge_at(c, paper_scale, planned_paper, short_paper);
+    j.today = judge_claim(c, d, planned_today, short_today);
+    j.paper = judge_claim(c, paper_scale, planned_paper, short_paper);
     j.paper_decided = j.paper.verdict != Verdict::not_run && !short_paper;
     j.outcome = j.paper_decided ? j.paper : j.today;
     js.push_back(j);
