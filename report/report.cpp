@@ -275,7 +275,7 @@ std::string html(const Data& d, const std::vector<Judged>& js, const std::vector
     << "<h1>The paper, judged by the data</h1>\n"
     << "<p>Silbert, Ertaş, Grest, Halsey, Levine, “Geometry of frictionless and frictional sphere packings”, PRE 65, "
        "031304 (2002), against granstudy’s jobs. Written by <code>granstudy report</code>.</p>\n"
-    << "<p>" << html_escape(sources_text(d)) << "</p>\n";
+    << "<p>" << inline_marks_to_html(html_escape(sources_text(d))) << "</p>\n";
   if (const std::string f = foreign_scenes_text(d); !f.empty()) o << "<p>" << html_escape(f) << "</p>\n";
   o << "<p><strong>" << html_escape(counts_text(js))
     << "</strong>";

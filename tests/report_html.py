@@ -51,6 +51,11 @@ class Check(HTMLParser):
     def handle_data(self, data):
         if self.stack and self.stack[-1][0] == "style" and ("@import" in data or "url(" in data):
             self.errors.append("the style sheet fetches something")
+        # No literal markdown in the page's text (issue 51, item 6): bold and code marks are tags.
+        if not (self.stack and self.stack[-1][0] in ("style", "svg", "text", "code")):
+            for mark in ("**", "`", "](#"):
+                if mark in data:
+                    self.errors.append(f"literal markdown {mark!r} in the text: {data.strip()[:80]!r}")
 
 
 def main():
