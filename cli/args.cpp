@@ -5,16 +5,33 @@
 
 #include "engine/params.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 
 namespace granstudy::cli {
 
+namespace {
+// "--name" or "--name=value" with a name of letters, digits, '-' and '_': an SQL
+// string that starts with a "-- comment" line is a positional, not an option.
+bool is_option(const std::string& a) {
+  if (a.size() < 3 || a.rfind("--", 0) != 0) return false;
+  const std::string name = a.substr(2, a.find('=') - 2);
+  if (name.empty()) return false;
+  for (char c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_')) return false;
+  return true;
+}
+}  // namespace
+
 Args::Args(int argc, char** argv, int first) {
+  bool options_end = false;  // after a bare "--" every token is a positional
   for (int i = first; i < argc; ++i) {
     std::string a = argv[i];
-    if (a.rfind("--", 0) == 0 && a.size() > 2) {
+    if (!options_end && a == "--") {
+      options_end = true;
+    } else if (!options_end && is_option(a)) {
       Item it;
       auto eq = a.find('=');
       if (eq != std::string::npos) {
@@ -25,7 +42,7 @@ Args::Args(int argc, char** argv, int first) {
         it.name = a.substr(2);
         // A following token that is not an option is this option's value; flags
         // are resolved when asked for (see flag()).
-        if (i + 1 < argc && std::string(argv[i + 1]).rfind("--", 0) != 0) {
+        if (i + 1 < argc && std::string(argv[i + 1]).rfind("--", 0) != 0) {  // "--x" or "-- SQL": not a value
           it.value = argv[++i];
           it.has_value = true;
           it.from_next = true;

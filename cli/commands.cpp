@@ -47,7 +47,9 @@ constexpr const char* kQueryHelp =
     "usage: granstudy query [--db FILE] \"SQL\" [--format csv|tsv|json|table]\n\n"
                 "Runs one SQL statement that only reads (SELECT, WITH, read-only pragmas such as table_info;\n"
                 "no ATTACH, VACUUM INTO or writes: exit 2) on the database opened read-only\n"
-                "(default format: table on a terminal, csv otherwise).\n";
+                "(default format: table on a terminal, csv otherwise; a table shows reals to 6 significant\n"
+                "digits, csv, tsv and json every digit). SQL that begins with a \"-- comment\" is SQL, not an\n"
+                "option; after a bare -- every argument is SQL.\n";
 
 constexpr const char* kExportHelp =
     "usage: granstudy export JOB [--db FILE] [--format lammps-dump|csv] [--out FILE]\n\n"

@@ -213,7 +213,16 @@ int cmd_query(int argc, char** argv) {
         jrows.push_back(row);
       } else {
         std::vector<std::string> row;
-        for (int c = 0; c < nc; ++c) row.push_back(st.cell_text(c));
+        for (int c = 0; c < nc; ++c) {
+          // A table is read by eye: six significant digits (csv, tsv and json keep every digit).
+          if (format == "table" && st.column_type(c) == db::Stmt::ColumnType::real) {
+            char buf[32];
+            std::snprintf(buf, sizeof buf, "%.6g", st.real(c));
+            row.emplace_back(buf);
+          } else {
+            row.push_back(st.cell_text(c));
+          }
+        }
         rows.push_back(std::move(row));
       }
     }
@@ -318,13 +327,13 @@ int cmd_studies(int argc, char** argv) {
       return 0;
     }
     using db::JobState;
-    std::printf("%-24s %6s %6s %7s %6s %7s %8s  %-10s %s\n", "study", "jobs", "done", "stalled", "failed", "to run",
-                "CPU h", "left it", "last run");
+    std::printf("%-24s %6s %6s %7s %14s %6s %7s %8s  %-10s %s\n", "study", "jobs", "done", "stalled",
+                "did not arrest", "failed", "to run", "CPU h", "left it", "last run");
     for (const auto& s : all) {
       const std::size_t to_run = s.states.total() - s.states.ended();
-      std::printf("%-24s %6zu %6zu %7zu %6zu %7zu %8.2f  %-10zu %s\n", s.name.c_str(), s.states.total(),
-                  s.states[JobState::done], s.states[JobState::stalled], s.states[JobState::failed], to_run,
-                  s.cpu_hours, s.left, s.updated_at.c_str());
+      std::printf("%-24s %6zu %6zu %7zu %14zu %6zu %7zu %8.2f  %-10zu %s\n", s.name.c_str(), s.states.total(),
+                  s.states[JobState::done], s.states[JobState::stalled], s.states[JobState::did_not_arrest],
+                  s.states[JobState::failed], to_run, s.cpu_hours, s.left, s.updated_at.c_str());
     }
     return 0;
   } catch (const std::exception& e) {

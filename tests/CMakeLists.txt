@@ -77,7 +77,7 @@ add_test(NAME cli.run_help COMMAND ${GS} run --help)
 add_test(NAME figure.on_the_quick_study
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figure_smoke.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/figure_smoke
           ${PROJECT_SOURCE_DIR})
-set_tests_properties(figure.on_the_quick_study PROPERTIES TIMEOUT 900)
+set_tests_properties(figure.on_the_quick_study PROPERTIES TIMEOUT 900 FIXTURES_SETUP quick_db)
 # The committed figures are what the committed results (studies/results/) give.
 add_test(NAME figure.committed_results
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/committed_results.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/committed_results
@@ -248,9 +248,13 @@ add_test(NAME bench.cost_table_summary_needs_a_log
   COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cost_against_n.sh --summary ${CMAKE_CURRENT_BINARY_DIR}/no_such.log)
 set_tests_properties(bench.cost_table_summary_needs_a_log PROPERTIES
   PASS_REGULAR_EXPRESSION "--summary needs the output of an earlier run")
-add_test(NAME cli.readme_python_snippet
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_python.sh ${GS} ${PROJECT_SOURCE_DIR}/README.md
-          ${PROJECT_SOURCE_DIR}/studies/results/fig7_tall.db ${CMAKE_CURRENT_BINARY_DIR}/readme_python)
+# Every example of README.md and db/README.md runs as printed (on the quick study's database, the
+# fixture below, and the README's own study in a smaller pile) and answers the question it asks.
+add_test(NAME cli.readme_examples
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples.py ${GS} ${PROJECT_SOURCE_DIR}/README.md
+          ${PROJECT_SOURCE_DIR}/db/README.md ${CMAKE_CURRENT_BINARY_DIR}/figure_smoke/tiny.db
+          ${CMAKE_CURRENT_BINARY_DIR}/readme_examples)
+set_tests_properties(cli.readme_examples PROPERTIES FIXTURES_REQUIRED quick_db)
 # cmake --install puts the binary, the docs and the example studies in place, and the installed binary runs.
 add_test(NAME build.install
   COMMAND bash -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/install' && '${CMAKE_COMMAND}' --install '${PROJECT_BINARY_DIR}' --prefix '${CMAKE_CURRENT_BINARY_DIR}/install' > /dev/null && cd '${CMAKE_CURRENT_BINARY_DIR}/install' && test -x bin/granstudy && test -f share/doc/granstudy/README.md && test -f share/doc/granstudy/model.md && test -f share/doc/granstudy/LICENSE && test -f share/granstudy/studies/quick.json && bin/granstudy run share/granstudy/studies/quick.json --dry-run --db none.db | tail -1")

@@ -130,6 +130,10 @@ grep -q "2 of 4 seeds arrested; seed 2 did not: KE per grain 4.07 mgd" "$DIR/fa/
 grep -q "2 of 4 planned seeds arrested; judged on those (seeds 2, 4 did not: arrest-arrests); fewer arrested" "$DIR/fa/report.md" ||
   fail "arrest-z does not count the seeds that arrested"
 [[ $(verdict arrest-z "$DIR/fa.log") == open* ]] || fail "arrest-z on 2 arrested seeds of 4: $(verdict arrest-z "$DIR/fa.log")"
+# `studies` counts them in a column of their own.
+"$GS" studies --db "$DIR/fa.db" > "$DIR/fa_studies.txt"
+grep -q "did not arrest" "$DIR/fa_studies.txt" && awk '$1 == "flow_arrest" && $5 == 2 && $6 == 0 { ok = 1 } END { exit !ok }' "$DIR/fa_studies.txt" ||
+  fail "studies: no did-not-arrest column of 2: $(cat "$DIR/fa_studies.txt")"
 # Both scales side by side (issue 52): the honest file's frictionless jobs
 # copied as the paper's scale (N = 20000 in 20 d x 20 d, new identities), z
 # raised by 0.05 there. The headline is the paper's scale once its seeds are

@@ -27,7 +27,7 @@ grep -q "study life changed since its last run: 2 jobs left it" run.txt || fail 
 [[ $(q l.db "SELECT count(*) FROM study_jobs_left l JOIN jobs j USING (job_id) WHERE j.mu = 0") == 2 ]] ||
   fail "the jobs that left are not in study_jobs_left"
 "$GS" studies --db l.db > studies.txt
-grep -qE '^life +4 +4 +0 +0 +0 +[0-9.]+ +2 ' studies.txt || fail "studies: $(cat studies.txt)"
+grep -qE '^life +4 +4 +0 +0 +0 +0 +[0-9.]+ +2 ' studies.txt || fail "studies: $(cat studies.txt)"
 
 # forget and gc: say what they delete, and delete only that.
 "$GS" forget life --db l.db > forget.txt
