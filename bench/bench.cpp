@@ -62,7 +62,7 @@ void usage() {
       "                       [--repeat R] [--dense-repeat R] [--tile K] [--no-lammps-settle] [--keep-subnormals]\n"
       "                       [--no-lammps] [--seeds S1,S2,...] [--lmp PATH] [--workdir DIR]\n"
       "                       [--dense-from FILE [--copies M]] [--dense-out FILE] [--dense-warmup W]\n"
-      "                       [--detection one-pass|two-pass|flat|automatic] [--unfolded]\n"
+      "                       [--detection one-pass|two-pass|flat|automatic] [--unfolded] [--progress-ab R]\n"
       "\n"
       "Default scene: N = 2000 grains in 10 d x 10 d, phi_i = 0.13, mu = 0.5, eps = 0.88, k_n = 2e5,\n"
       "settled to ke_stop = 1e-8 (checked every 1000 steps) by granstudy and by LAMMPS from the same\n"
@@ -97,6 +97,9 @@ void usage() {
       "--unfolded: granstudy ends each step and starts the next in passes over all grains after the\n"
       "force stage, instead of folded into it grain by grain (the same bits): to measure the fold.\n"
       "--keep-subnormals: granstudy without the flush-to-zero of subnormals (to measure what it saves).\n"
+      "--progress-ab R: no LAMMPS; the scene's whole job through the runner R times with progress rows\n"
+      "every 2 s (run's default) and R times with none between checkpoints, taking turns (AB, BA, ...):\n"
+      "each pair, the medians, and the mean paired difference with its 95 % t-interval.\n"
       "Prints the CPU, the SIMD path, wall seconds, particle-steps per second (mobile grains x steps /\n"
       "loop seconds), granstudy's time per grain-step by stage, and the ratios to LAMMPS.");
 }
@@ -122,6 +125,7 @@ Options read_options(int argc, char** argv, bool& help) {
   if (auto v = a.value("dense-warmup"); !v.empty()) o.dense_warmup = cli::option_count("dense-warmup", v, 1);
   if (auto v = a.value("tile"); !v.empty()) o.tile = option_int("tile", v, 1);
   if (auto v = a.value("copies"); !v.empty()) o.copies = option_int("copies", v, 1);
+  if (auto v = a.value("progress-ab"); !v.empty()) o.progress_pairs = option_int("progress-ab", v, 1);
   o.simd = a.value("simd");
   if (auto v = a.value("detection"); !v.empty()) {
     if (v == "one-pass") o.detection = Detection::one_pass;
@@ -328,6 +332,10 @@ int main(int argc, char** argv) {
     }
     const fs::path dir = fs::absolute(o.workdir);
     fs::create_directories(dir);
+    if (o.progress_pairs > 0) {
+      progress_ab(o, dir);
+      return 0;
+    }
     if (o.copies > 1) {
       dense_copies(o);
       return 0;

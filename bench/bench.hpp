@@ -59,6 +59,7 @@ struct Options {
   std::string dense_out;   // --dense-out: granstudy's pile at the end of the dense phase, as a data file
   std::int64_t dense_warmup = 0;  // --dense-warmup: untimed steps by each code before the timed dense runs
   std::vector<std::uint64_t> seeds;  // --seeds: settle from one start per seed (default: the one of --set seed)
+  int progress_pairs = 0;  // --progress-ab: A/B pairs of the runner's progress rows on and off (progress_ab.cpp)
 };
 
 struct Timing {
@@ -95,5 +96,6 @@ void print_cpu_and_scene(const Simulation& sim, const SimParams& p);
 void dense_from_file(const Options& o, const fs::path& dir);
 GrainState shifted(GrainState s, double fx, double fy);
 void dense_copies(const Options& o);
+void progress_ab(const Options& o, const fs::path& dir);
 
 }  // namespace granstudy::bench

@@ -22,6 +22,7 @@ int cmd_figure(int argc, char** argv) {
     opt.out_dir = a.value("out", opt.out_dir);
     opt.studies_dir = a.value("studies", opt.studies_dir);
     opt.study = a.value("study");
+    opt.beside = a.value("beside");
     const auto pos = a.positionals();
     a.finish();
     if (pos.size() != 1) throw UsageError("figure needs one NAME (fig1 ... fig9, accuracy) or all");

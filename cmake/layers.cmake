@@ -14,7 +14,7 @@ function(granstudy_layer_rules)
   set(GS_ALLOW_granstudy_figures "granstudy_engine;granstudy_common;granstudy_study;granstudy_db;SQLite::SQLite3;Eigen3::Eigen" PARENT_SCOPE)
   set(GS_ALLOW_granstudy_report  "granstudy_engine;granstudy_common;granstudy_study;granstudy_db;granstudy_figures;SQLite::SQLite3;Eigen3::Eigen" PARENT_SCOPE)
   set(GS_ALLOW_granstudy_runner  "granstudy_engine;granstudy_common;granstudy_study;granstudy_db;SQLite::SQLite3;TBB::tbb;Threads::Threads" PARENT_SCOPE)
-  set(GS_ALLOW_granstudy-bench   "granstudy_engine;granstudy_common;granstudy_cli_args" PARENT_SCOPE)
+  set(GS_ALLOW_granstudy-bench   "granstudy_engine;granstudy_common;granstudy_cli_args;granstudy_runner;granstudy_study;granstudy_db;SQLite::SQLite3;TBB::tbb;Threads::Threads" PARENT_SCOPE)
   set(GS_ALLOW_granstudy_cli_args "granstudy_engine;granstudy_common" PARENT_SCOPE)
   set(GS_ALLOW_granstudy_cli_board "granstudy_engine;granstudy_common;granstudy_study;granstudy_db;granstudy_runner;SQLite::SQLite3;TBB::tbb;Threads::Threads" PARENT_SCOPE)
   # What counts as a layer: a link to anything else (nlohmann_json, the

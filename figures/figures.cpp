@@ -27,19 +27,20 @@ struct Figure {
   std::string_view study;  // the study it is drawn from unless --study says otherwise
   std::string_view second_study;   // another study whose jobs it needs too ("" for none)
   bool (*draw)(Context&);
+  bool beside = false;  // draws a --beside study lighter beside its own
 };
 
 // Adding a figure: one row here, its query in db/queries/, its function in its family's file.
 constexpr Figure kFigures[] = {
     {"fig1", "fig2", "", fig1},
-    {"fig2", "fig2", "", fig2},
-    {"fig3", "fig2", "", fig3},
-    {"fig4", "fig2", "", fig4},
-    {"fig5", "fig2", "", fig5},
+    {"fig2", "fig2", "", fig2, true},
+    {"fig3", "fig2", "", fig3, true},
+    {"fig4", "fig2", "", fig4, true},
+    {"fig5", "fig2", "", fig5, true},
     {"fig6", "fig2", "fig7_tall", fig6},  // the near-contact g of both studies' k_n
     {"fig7", "fig7_tall", "fig7b_tall", fig7},  // the paper's pile height, both panels (a 17 d pile: --study fig7)
-    {"fig8", "fig2", "", fig8},
-    {"fig9", "fig9", "", fig9},
+    {"fig8", "fig2", "", fig8, true},
+    {"fig9", "fig9", "", fig9, true},
     {"accuracy", "accuracy", "", accuracy},
 };
 
@@ -59,7 +60,20 @@ std::vector<std::string> studies_needed(const Figure& f, const FigureOptions& op
 
 Context context(db::Database& d, const Figure& f, const FigureOptions& opt) {
   const std::vector<std::string> studies = studies_needed(f, opt);
-  return Context{d, opt, fs::path(opt.out_dir), studies.front(), studies.size() > 1 ? studies[1] : std::string()};
+  return Context{d, opt, fs::path(opt.out_dir), studies.front(), studies.size() > 1 ? studies[1] : std::string(),
+                 f.beside ? opt.beside : std::string()};
+}
+
+// --beside names a study: its file in --studies or its name in the database.
+void require_beside(db::Database& d, const FigureOptions& opt) {
+  if (opt.beside.empty()) return;
+  if (fs::exists(fs::path(opt.studies_dir) / (opt.beside + ".json"))) return;
+  db::Stmt st = d.prepare("SELECT 1 FROM studies WHERE name = ?1");
+  st.bind(1, opt.beside);
+  if (!st.step())
+    throw std::invalid_argument("--beside " + opt.beside + ": no study file " +
+                                (fs::path(opt.studies_dir) / (opt.beside + ".json")).string() +
+                                " and the database holds no study " + opt.beside);
 }
 
 // ------------------------------------------------------------ missing jobs
@@ -132,7 +146,10 @@ void print_stalled(const FigureOptions& opt, const Completeness& c) {
 
 int draw(const std::string& name, const FigureOptions& opt) {
   const Figure& f = find_figure(name);
+  if (!opt.beside.empty() && !f.beside)
+    throw std::invalid_argument("--beside: " + name + " draws no second study (figures 2, 3, 4, 5, 8 and 9 do)");
   db::Database d(opt.db_path, db::OpenMode::read_only);
+  require_beside(d, opt);
   leave_out_unreadable(d, opt.out);
   fs::create_directories(opt.out_dir);
   Context cx = context(d, f, opt);
@@ -150,12 +167,18 @@ int draw(const std::string& name, const FigureOptions& opt) {
     for (const auto& m : c.studies_missing) std::fprintf(opt.out, " %s", m.c_str());
   }
   print_stalled(opt, c);
+  if (!cx.beside.empty()) {
+    const Completeness cb = completeness(d, opt, {cx.beside});
+    std::fprintf(opt.out, "; beside it, lighter: %s (%zu of %s done)", cx.beside.c_str(), cb.done,
+                 common::count_of(cb.total, "job").c_str());
+  }
   std::fprintf(opt.out, "\n");
   return 0;
 }
 
 int draw_all(const FigureOptions& opt) {
   db::Database d(opt.db_path, db::OpenMode::read_only);
+  require_beside(d, opt);  // (drawn beside figures 2, 3, 4, 5, 8 and 9; the others alone)
   leave_out_unreadable(d, opt.out);
   fs::create_directories(opt.out_dir);
   int drawn = 0;

@@ -16,6 +16,7 @@ struct FigureOptions {
   std::string studies_dir = "studies";
   std::string gnuplot = "gnuplot";
   std::string study;  // draw from this study instead of the figure's own (fig2, fig7, fig9, accuracy)
+  std::string beside;  // a second study drawn lighter beside it (figures 2, 3, 4, 5, 8, 9; "": none)
   std::FILE* out = stdout;
 };
 

@@ -42,20 +42,37 @@ bool fig9(Context& cx) {
                      fmt(f.value[2], "%.2f") + " {/Symbol f}^i)");
   }
   write_dat(cx.dir / "fig9.dat", {phi, z, phi_one, z_one});
+  // The --beside study: its phi_f and z against phi_i, lighter.
+  const Table bt = beside_to_csv(cx, "fig9");
+  std::vector<Series> beside(2);
+  beside[0].title = "{/Symbol f}^f";
+  beside[1].title = "z";
+  beside[0].colour = beside[1].colour = "";
+  for (std::size_t r = 0; r < bt.rows(); ++r) {
+    beside[0].pts.push_back({bt.at(r, "phi_i"), bt.at(r, "phi_f"), bt.at(r, "phi_f_stderr")});
+    beside[1].pts.push_back({bt.at(r, "phi_i"), bt.at(r, "z"), bt.at(r, "z_stderr")});
+  }
+  make_beside(beside, pile_label(bt));  // gnuplot's colours 1 and 2, as ours
+  if (bt.rows() > 0) write_dat(cx.dir / "fig9-beside.dat", beside);
+  const auto also = [&](std::size_t k) {
+    return bt.rows() == 0 ? std::string()
+                          : ", \\\n     " + plot_beside("fig9-beside.dat", {beside[k]}, "yerrorlines", true, k);
+  };
   const auto singles = [](int index, int lc, const Series& s) {
     return s.pts.empty() ? std::string()
                          : ", \\\n     'fig9.dat' index " + std::to_string(index) + " using 1:2 with points pt 6 ps 1.5 lc " +
                                std::to_string(lc) + " title " + quote(s.title);
   };
   std::ostringstream b;
-  b << "set multiplot layout 1,2 title " << quote(scale_caption(t) + "; {/Symbol m} = 0.5, {/Symbol e} = 0.88, k_n = 2·10^{5}")
+  b << "set multiplot layout 1,2 title "
+    << quote(scale_caption(t) + "; {/Symbol m} = 0.5, {/Symbol e} = 0.88, k_n = 2·10^{5}" + beside_caption(bt))
     << "\nset grid\nset xlabel '{/Symbol f}^i'\nset xrange [0:0.32]\n"
     << "set ylabel '{/Symbol f}^f'\nset key top right\n"
     << "plot 'fig9.dat' index 0 using 1:2:3 with yerrorbars pt 7 lc 1 title " << quote(phi.title) << singles(2, 1, phi_one)
-    << fit_line << ", \\\n     0.5778 + 0.0567*exp(-4.3*x) with lines dt 2 lw 2 lc 'black' title "
+    << fit_line << also(0) << ", \\\n     0.5778 + 0.0567*exp(-4.3*x) with lines dt 2 lw 2 lc 'black' title "
        "'paper: 0.5778 + 0.0567 exp(-4.3 {/Symbol f}^i)'\n"
     << "set ylabel 'z'\nplot 'fig9.dat' index 1 using 1:2:3 with yerrorlines pt 7 lc 2 title " << quote(z.title)
-    << singles(3, 2, z_one) << "\nunset multiplot";
+    << singles(3, 2, z_one) << also(1) << "\nunset multiplot";
   write_and_plot(cx.opt, "fig9", b.str(), "1300,550");
   return true;
 }

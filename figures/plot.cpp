@@ -132,6 +132,57 @@ Table query_to_csv(Context& cx, const std::string& name) {
   return t;
 }
 
+Table beside_to_csv(Context& cx, const std::string& name) {
+  if (cx.beside.empty()) return {};
+  Table t = run_query(cx.db, query_text(name), cx.beside, cx.beside);
+  write_csv(cx.dir / (name + "-beside.csv"), t);
+  return t;
+}
+
+namespace {
+// gnuplot's default line colours, in its order (lc 1, 2, ...).
+constexpr const char* kDefaultColours[] = {"#9400D3", "#009E73", "#56B4E9", "#E69F00",
+                                           "#F0E442", "#0072B2", "#E51E10", "#000000"};
+
+// "#RRGGBB" 60 % of the way to white (a tint: the same in PNG and SVG, unlike an alpha).
+std::string tint(const std::string& hex) {
+  const unsigned v = static_cast<unsigned>(std::stoul(hex.substr(1, 6), nullptr, 16));
+  char out[8];
+  const auto mix = [](unsigned c) { return static_cast<unsigned>(c + 0.6 * (255.0 - c) + 0.5); };
+  std::snprintf(out, sizeof out, "#%02X%02X%02X", mix((v >> 16) & 0xFF), mix((v >> 8) & 0xFF), mix(v & 0xFF));
+  return out;
+}
+}  // namespace
+
+std::string default_colour(std::size_t index) {
+  return std::string("rgb '") + kDefaultColours[index % 8] + "'";
+}
+
+void make_beside(std::vector<Series>& series, const std::string& scale) {
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    Series& s = series[i];
+    const auto hash = s.colour.find('#');
+    const std::string hex = hash == std::string::npos ? kDefaultColours[i % 8] : s.colour.substr(hash, 7);
+    s.colour = "rgb '" + tint(hex) + "'";
+    s.title = scale + ": " + s.title;
+  }
+}
+
+std::string plot_beside(const std::string& dat, const std::vector<Series>& series, const std::string& with,
+                        bool errors, std::size_t first_index) {
+  std::string s;
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    if (!s.empty()) s += ", \\\n     ";
+    s += quote(dat) + " index " + std::to_string(first_index + i) + (errors ? " using 1:2:3" : " using 1:2") + " with " + with +
+         " lw 1 dt 2 pt 6 ps 0.8 lc " + series[i].colour + " title " + quote(series[i].title);
+  }
+  return s;
+}
+
+std::string beside_caption(const Table& beside) {
+  return beside.rows() == 0 ? std::string() : "; lighter: " + scale_caption(beside);
+}
+
 void save_fits(Context& cx, const std::string& name) {
   if (!cx.fits.contains(name)) return;
   common::write_atomically((cx.dir / (name + ".fits.json")).string(), cx.fits[name].dump(1) + "\n");
@@ -173,6 +224,12 @@ std::string scale_caption(const Table& t) {
                     fmt(bx, "%g") + " d × " + fmt(by, "%g") + " d, " + fmt(s_lo, "%.0f") +
                     (s_hi > s_lo ? "–" + fmt(s_hi, "%.0f") : std::string()) + (s_hi == 1 ? " seed" : " seeds") + " a point";
   return out;
+}
+
+std::string pile_label(const Table& t) {
+  if (t.rows() == 0) return "";
+  return "N = " + fmt(t.at(0, "grains"), "%.0f") + " in " + fmt(t.at(0, "box_x"), "%g") + " d × " +
+         fmt(t.at(0, "box_y"), "%g") + " d";
 }
 
 std::string kn_label(double kn) {

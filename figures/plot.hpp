@@ -86,11 +86,27 @@ struct Context {
   fs::path dir;
   std::string study;  // bound to :study in the queries
   std::string second_study;   // bound to :second_study: the other study the figure needs ("": none)
+  std::string beside;         // the study drawn lighter beside the figure's own (--beside; "": none)
   nlohmann::json fits = nlohmann::json::object();
 };
 
 // The figure's query run and its result written as NAME.csv.
 Table query_to_csv(Context& cx, const std::string& name);
+// The same query on the --beside study, written as NAME-beside.csv; no rows when there is none.
+Table beside_to_csv(Context& cx, const std::string& name);
+// The beside study's series: titled with its scale first, each in a pale tint
+// of its colour (a series without one: gnuplot's default colour `index + 1`).
+void make_beside(std::vector<Series>& series, const std::string& scale);
+// Plot commands for them: thin, dashed, hollow points (the figure's own: plot_series).
+// `first_index`: the .dat index of series[0] (a panel that draws only some of them).
+std::string plot_beside(const std::string& dat, const std::vector<Series>& series, const std::string& with,
+                        bool errors, std::size_t first_index = 0);
+// gnuplot's default colour `lc index + 1`, as "rgb '#RRGGBB'".
+std::string default_colour(std::size_t index);
+// "N = 5000 in 10 d × 10 d" (a legend's name for a scale).
+std::string pile_label(const Table& t);
+// "; lighter: N = 5000 in 10 d × 10 d, 4 seeds a point" for a caption ("" when nothing is beside).
+std::string beside_caption(const Table& beside);
 // NAME.fits.json, when the figure fitted anything.
 void save_fits(Context& cx, const std::string& name);
 

@@ -206,6 +206,14 @@ if(TARGET granstudy-bench)
       grep -q 'not with --pour-steps' \"$d/refused.err\"; \
       grep -E 'steps after 10 [+] 1 untimed' \"$d/warm.out\"")
   set_tests_properties(bench.dense_warmup_keeps_the_history PROPERTIES PASS_REGULAR_EXPRESSION "20 steps after 10 [+] 1 untimed")
+  # --progress-ab runs a whole job through the runner with and without progress
+  # rows (one pair of a 150-grain pile, ~1 s): both end in the same packing
+  # (else it exits 2), and it prints the pair and the medians.
+  add_test(NAME bench.progress_ab_runs
+    COMMAND $<TARGET_FILE:granstudy-bench> --set N=150 --set Lx=4 --set Ly=4 --progress-ab 1
+            --workdir ${CMAKE_CURRENT_BINARY_DIR}/progress_ab)
+  set_tests_properties(bench.progress_ab_runs PROPERTIES
+    PASS_REGULAR_EXPRESSION "pair 1 \\(AB\\): A [0-9.]+ s  B [0-9.]+ s .*z [0-9.]+ both\\).*median wall: A")
 endif()
 # The cost-against-N table from the committed run behind docs/performance.md's
 # (its poured 500,000 cells as the doc gives them), and a --summary without

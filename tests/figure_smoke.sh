@@ -14,6 +14,55 @@ for f in fig1 fig2 fig3 fig4 fig5 fig6 fig8; do
   [[ $(wc -l < out/$f.csv) -ge 2 ]] || { echo "$f: CSV has no rows"; exit 1; }
   head -c 8 out/$f.png | od -An -c | grep -q "P   N   G" || { echo "$f: not a PNG"; exit 1; }
 done
+# --beside: a second study drawn lighter beside (issue 52, item 4). A copy of
+# the quick study's jobs under new identities as a study of 4000 grains in
+# 16 d x 16 d, z raised by 0.1: its series are in NAME-beside.csv, drawn thin
+# and dashed, its scale in the caption; a figure that draws nothing beside, or
+# a study that does not exist, is refused (exit 2).
+python3 - tiny.db beside.db <<'PY'
+import json, shutil, sqlite3, sys
+shutil.copy(sys.argv[1], sys.argv[2])
+db = sqlite3.connect(sys.argv[2])
+db.execute("PRAGMA foreign_keys = OFF")
+db.execute("INSERT INTO studies (name, title, spec_json, created_at, updated_at) SELECT 'quick_wide', title, "
+           "json_set(spec_json, '$.name', 'quick_wide'), created_at, updated_at FROM studies WHERE name = 'quick'")
+wide = db.execute("SELECT study_id FROM studies WHERE name = 'quick_wide'").fetchone()[0]
+for (job,) in db.execute("SELECT job_id FROM study_results WHERE study = 'quick'").fetchall():
+    new = "w" + job[1:]  # (no hex identity starts with w)
+    for table in ("jobs", "results", "distributions", "study_jobs"):
+        cols = [r[1] for r in db.execute(f"PRAGMA table_info({table})")]
+        for row in db.execute(f"SELECT * FROM {table} WHERE job_id = ?", (job,)).fetchall():
+            r = dict(zip(cols, row))
+            r["job_id"] = new
+            if table == "jobs":
+                r["N"], r["Lx"], r["Ly"] = 4000, 16.0, 16.0
+                p = json.loads(r["params_json"]); p.update({"N": 4000, "Lx": 16.0, "Ly": 16.0}); r["params_json"] = json.dumps(p)
+            if table == "results":
+                r["coordination_number"] += 0.1
+                r["n_mobile"], r["box_x"], r["box_y"] = 4000, 16.0, 16.0
+            if table == "study_jobs":
+                r["study_id"] = wide
+            db.execute(f"INSERT INTO {table} ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})", [r[c] for c in cols])
+db.commit()
+PY
+for f in fig2 fig3 fig4 fig5 fig8; do
+  "$GS" figure $f --db beside.db --study quick --beside quick_wide --studies studies --out beside > beside-$f.txt
+  grep -q "beside it, lighter: quick_wide (0 of 0 jobs done)\|beside it, lighter: quick_wide" beside-$f.txt || { echo "$f --beside: $(cat beside-$f.txt)"; exit 1; }
+  [[ $(wc -l < beside/$f-beside.csv) -ge 2 ]] || { echo "$f: no beside rows"; exit 1; }
+  grep -q "lighter: N = 4000 in 16 d × 16 d" beside/$f.gp || { echo "$f: the caption does not state the beside scale"; exit 1; }
+  grep -q "beside.dat' index 0 using .* lw 1 dt 2 .*title 'N = 4000 in 16 d × 16 d: " beside/$f.gp ||
+    { echo "$f: the beside series are not drawn lighter"; grep beside beside/$f.gp; exit 1; }
+  [[ -s beside/$f.png && -s beside/$f.svg ]] || { echo "$f --beside: no PNG or SVG"; exit 1; }
+done
+z_beside=$(awk -F, 'NR == 2 { print $4 }' beside/fig2-beside.csv)
+z_ours=$(awk -F, 'NR == 2 { print $4 }' beside/fig2.csv)
+python3 -c "import sys; sys.exit(abs($z_beside - $z_ours - 0.1) > 1e-9)" || { echo "fig2-beside.csv z $z_beside, ours $z_ours: not +0.1"; exit 1; }
+set +e
+"$GS" figure fig7 --db beside.db --beside quick_wide --studies studies --out beside 2> refused7.txt; rc7=$?
+"$GS" figure fig2 --db beside.db --study quick --beside no_such --studies studies --out beside 2> refused.txt; rc=$?
+set -e
+[[ $rc7 -eq 2 ]] && grep -q "fig7 draws no second study" refused7.txt || { echo "fig7 --beside: rc $rc7 $(cat refused7.txt)"; exit 1; }
+[[ $rc -eq 2 ]] && grep -q "the database holds no study no_such" refused.txt || { echo "--beside no_such: rc $rc $(cat refused.txt)"; exit 1; }
 # `all` with the paper's studies absent names what is missing and draws nothing.
 set +e
 "$GS" figure all --db tiny.db --studies studies --out out-all > all.txt

@@ -3,7 +3,8 @@
 -- study fig2). Mean and standard error over seeds, per bin.
 WITH per_bin AS (
   SELECT j.mu, d.kind, d.bin, (d.lo + d.hi) / 2 AS x, count(*) AS seeds, avg(d.value) AS p,
-         sqrt(max(avg(d.value * d.value) - avg(d.value) * avg(d.value), 0.0) / nullif(count(*) - 1, 0)) AS p_stderr
+         sqrt(max(avg(d.value * d.value) - avg(d.value) * avg(d.value), 0.0) / nullif(count(*) - 1, 0)) AS p_stderr,
+         avg(j.N) AS grains, min(j.Lx) AS box_x, min(j.Ly) AS box_y  -- the caption's scale
   FROM jobs j JOIN distributions d USING (job_id)
   WHERE d.kind IN ('zeta', 'ft_over_fn') AND j.eps = 0.88 AND j.mu > 0
     AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
@@ -11,6 +12,6 @@ WITH per_bin AS (
   GROUP BY j.mu, d.kind, d.bin
 )
 SELECT mu, kind, x, seeds, p, p_stderr, p / nullif(max(p) OVER (PARTITION BY mu, kind), 0) AS p_over_max,
-       p_stderr / nullif(max(p) OVER (PARTITION BY mu, kind), 0) AS p_over_max_stderr
+       p_stderr / nullif(max(p) OVER (PARTITION BY mu, kind), 0) AS p_over_max_stderr, grains, box_x, box_y
 FROM per_bin
 ORDER BY kind DESC, mu, bin;
