@@ -312,8 +312,9 @@ int slurm_submit(const Study& study, const SlurmSubmitOptions& opt, std::FILE* o
     std::fprintf(out, "  shard %d: %s, %.1f%%", i, common::count_of(count[static_cast<std::size_t>(i)], "job").c_str(),
                  100.0 * share);
     if (hours > 0)
-      std::fprintf(out, ", ~%.1f CPU h (~%.1f h wall on %d cores)", share * hours,
-                   share * hours / std::max(1, opt.cpus_per_task), std::max(1, opt.cpus_per_task));
+      std::fprintf(out, ", ~%.1f CPU h (~%.1f h wall on %s)", share * hours,
+                   share * hours / std::max(1, opt.cpus_per_task),
+                   common::count_of(static_cast<std::size_t>(std::max(1, opt.cpus_per_task)), "core").c_str());
     std::fprintf(out, "\n");
   }
   if (opt.dry_run) {
