@@ -404,6 +404,8 @@ int write_report(const ReportOptions& opt) {
     std::fprintf(opt.out, "%-32s %-15s %s\n", c.id.c_str(), to_string(js.back().outcome.verdict),
                  js.back().outcome.statistic.c_str());
   }
+  // (The page says it too; a terminal's user sees why every claim is "not run" without opening it.)
+  if (const std::string f = foreign_scenes_text(d); !f.empty()) std::fprintf(opt.out, "report: %s\n", f.c_str());
   auto figs = report_figures(d);
   const AccuracyStudy accuracy = speed_against_error(d);
   if (auto f = accuracy_figure(accuracy)) figs.push_back(std::move(*f));

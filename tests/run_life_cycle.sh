@@ -85,7 +85,9 @@ diff <(hist c.db) <(hist straight.db) > /dev/null ||
 [[ $(sed -n 2p cont.csv | cut -d, -f1) == "$(hist straight.db | head -1 | cut -d, -f1)" ]] || fail "plot of the continued job misses its start"
 echo "continued from its final state at step 60000: the same results and final grains as one run of the larger budget"
 # A report on a database of other scenes says so in one line, naming what it holds.
-"$GS" report --db c.db --out rep > /dev/null
+"$GS" report --db c.db --out rep > rep.txt
+grep -q "^report: None of these databases' done jobs is of the scene the claims read .*they hold N = 250 in 5 d × 5 d" rep.txt ||
+  fail "report does not say on its output that its scenes are not the claims': $(tail -3 rep.txt)"
 grep -q "None of these databases' done jobs is of the scene the claims read (N = 5000 grains in 10 d × 10 d" rep/report.md &&
   grep -q "they hold N = 250 in 5 d × 5 d, φⁱ = 0.3 (1 job)" rep/report.md || fail "the report does not say its scenes are not the claims': $(sed -n 5,7p rep/report.md)"
 
