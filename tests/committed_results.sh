@@ -42,11 +42,11 @@ done <<'LIST'
 fig7_tall+fig7b_tall fig7 - fig7
 fig7_tall fig6 fig7_tall fig6_tall
 accuracy accuracy accuracy accuracy
-fig2 fig2 fig2 fig2
-fig2 fig3 fig2 fig3
-fig2 fig4 fig2 fig4
-fig2 fig5 fig2 fig5
-fig2 fig8 fig2 fig8
+rev2 fig2 rev2_fig2 fig2
+rev2 fig3 rev2_fig2 fig3
+rev2 fig4 rev2_fig2 fig4
+rev2 fig5 rev2_fig2 fig5
+rev2 fig8 rev2_fig2 fig8
 fig2 fig9 fig9_tall fig9_tall
 LIST
 echo "committed results: $n committed files redrawn byte for byte"

@@ -63,6 +63,26 @@ set +e
 set -e
 [[ $rc7 -eq 2 ]] && grep -q "fig7 draws no second study" refused7.txt || { echo "fig7 --beside: rc $rc7 $(cat refused7.txt)"; exit 1; }
 [[ $rc -eq 2 ]] && grep -q "the database holds no study no_such" refused.txt || { echo "--beside no_such: rc $rc $(cat refused.txt)"; exit 1; }
+# A study's preparation cases (init_ke, Hertz, an incline) are not points of
+# figures 2-5 and 8: a quick job copied as each, z 100, changes no CSV.
+cp beside/fig2.csv fig2-before.csv
+python3 - beside.db <<'PY'
+import sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+db.execute("PRAGMA foreign_keys = OFF")
+job = db.execute("SELECT job_id FROM study_results WHERE study = 'quick' ORDER BY job_id LIMIT 1").fetchone()[0]
+for k, change in enumerate(["init_ke = 20", "contact = 'hertz'", "tilt = 15, flow_tilt = 22"]):
+    new = "xyz"[k] + job[1:]
+    for table in ("jobs", "results", "distributions", "study_jobs"):
+        cols = [r[1] for r in db.execute(f"PRAGMA table_info({table})")]
+        db.execute(f"INSERT INTO {table} ({', '.join(cols)}) SELECT {', '.join('?' if c == 'job_id' else c for c in cols)} "
+                   f"FROM {table} WHERE job_id = ?", (new, job))
+    db.execute(f"UPDATE jobs SET {change} WHERE job_id = ?", (new,))
+    db.execute("UPDATE results SET coordination_number = 100 WHERE job_id = ?", (new,))
+db.commit()
+PY
+"$GS" figure fig2 --db beside.db --study quick --beside quick_wide --studies studies --out beside > /dev/null
+cmp -s fig2-before.csv beside/fig2.csv || { echo "fig2 took a preparation case as a point: $(diff fig2-before.csv beside/fig2.csv)"; exit 1; }
 # `all` with the paper's studies absent names what is missing and draws nothing.
 set +e
 "$GS" figure all --db tiny.db --studies studies --out out-all > all.txt

@@ -2,7 +2,7 @@
 set encoding utf8
 set terminal pngcairo size 1300,600 enhanced font 'DejaVu Sans,11'
 set output 'fig8.png'
-set multiplot layout 1,2
+set multiplot layout 1,2 title 'N = 5000 in 10 d × 10 d, 4–8 seeds a point, k_n = 2·10^{5}, {/Symbol e} = 0.88'
 set grid
 set key outside bottom center horizontal
 set bars small
@@ -10,29 +10,35 @@ set xlabel '{/Symbol z} = F_t / ({/Symbol m} F_n)'
 set ylabel 'P({/Symbol z}) / max'
 set xrange [0:1.02]
 set title 'P({/Symbol z}) of bulk contacts at each {/Symbol m} (seed means ± SE)'
-plot 'fig8.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title '{/Symbol m} = 0.1', \
-     'fig8.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title '{/Symbol m} = 0.2', \
-     'fig8.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
-     'fig8.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title '{/Symbol m} = 1', \
-     'fig8.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#D55E00' title '{/Symbol m} = 10'
+plot 'fig8.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.001', \
+     'fig8.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.01', \
+     'fig8.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.03', \
+     'fig8.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title '{/Symbol m} = 0.1', \
+     'fig8.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title '{/Symbol m} = 0.2', \
+     'fig8.dat' index 5 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
+     'fig8.dat' index 6 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title '{/Symbol m} = 1', \
+     'fig8.dat' index 7 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#D55E00' title '{/Symbol m} = 10'
 set xlabel 'F_t / F_n'
 set ylabel 'fraction of bulk contacts'
 set xrange [0:2]
 set logscale y
 set format y '10^{%L}'
 set title 'P(F_t / F_n) of bulk contacts at each {/Symbol m} (log scale)'
-plot 'fig8_ratio.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title '{/Symbol m} = 0.1', \
-     'fig8_ratio.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title '{/Symbol m} = 0.2', \
-     'fig8_ratio.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
-     'fig8_ratio.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title '{/Symbol m} = 1', \
-     'fig8_ratio.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#D55E00' title '{/Symbol m} = 10'
+plot 'fig8_ratio.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.001', \
+     'fig8_ratio.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.01', \
+     'fig8_ratio.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.03', \
+     'fig8_ratio.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title '{/Symbol m} = 0.1', \
+     'fig8_ratio.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title '{/Symbol m} = 0.2', \
+     'fig8_ratio.dat' index 5 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
+     'fig8_ratio.dat' index 6 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title '{/Symbol m} = 1', \
+     'fig8_ratio.dat' index 7 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#D55E00' title '{/Symbol m} = 10'
 unset multiplot
 unset output
 reset
 set encoding utf8
 set terminal svg size 1300,600 enhanced font 'DejaVu Sans,11'
 set output 'fig8.svg'
-set multiplot layout 1,2
+set multiplot layout 1,2 title 'N = 5000 in 10 d × 10 d, 4–8 seeds a point, k_n = 2·10^{5}, {/Symbol e} = 0.88'
 set grid
 set key outside bottom center horizontal
 set bars small
@@ -40,21 +46,27 @@ set xlabel '{/Symbol z} = F_t / ({/Symbol m} F_n)'
 set ylabel 'P({/Symbol z}) / max'
 set xrange [0:1.02]
 set title 'P({/Symbol z}) of bulk contacts at each {/Symbol m} (seed means ± SE)'
-plot 'fig8.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title '{/Symbol m} = 0.1', \
-     'fig8.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title '{/Symbol m} = 0.2', \
-     'fig8.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
-     'fig8.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title '{/Symbol m} = 1', \
-     'fig8.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#D55E00' title '{/Symbol m} = 10'
+plot 'fig8.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.001', \
+     'fig8.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.01', \
+     'fig8.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.03', \
+     'fig8.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title '{/Symbol m} = 0.1', \
+     'fig8.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title '{/Symbol m} = 0.2', \
+     'fig8.dat' index 5 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
+     'fig8.dat' index 6 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title '{/Symbol m} = 1', \
+     'fig8.dat' index 7 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#D55E00' title '{/Symbol m} = 10'
 set xlabel 'F_t / F_n'
 set ylabel 'fraction of bulk contacts'
 set xrange [0:2]
 set logscale y
 set format y '10^{%L}'
 set title 'P(F_t / F_n) of bulk contacts at each {/Symbol m} (log scale)'
-plot 'fig8_ratio.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title '{/Symbol m} = 0.1', \
-     'fig8_ratio.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title '{/Symbol m} = 0.2', \
-     'fig8_ratio.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
-     'fig8_ratio.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title '{/Symbol m} = 1', \
-     'fig8_ratio.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#D55E00' title '{/Symbol m} = 10'
+plot 'fig8_ratio.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.001', \
+     'fig8_ratio.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.01', \
+     'fig8_ratio.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.03', \
+     'fig8_ratio.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title '{/Symbol m} = 0.1', \
+     'fig8_ratio.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title '{/Symbol m} = 0.2', \
+     'fig8_ratio.dat' index 5 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
+     'fig8_ratio.dat' index 6 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title '{/Symbol m} = 1', \
+     'fig8_ratio.dat' index 7 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#D55E00' title '{/Symbol m} = 10'
 unset multiplot
 unset output
