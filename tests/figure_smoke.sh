@@ -19,32 +19,9 @@ done
 # 16 d x 16 d, z raised by 0.1: its series are in NAME-beside.csv, drawn thin
 # and dashed, its scale in the caption; a figure that draws nothing beside, or
 # a study that does not exist, is refused (exit 2).
-python3 - tiny.db beside.db <<'PY'
-import json, shutil, sqlite3, sys
-shutil.copy(sys.argv[1], sys.argv[2])
-db = sqlite3.connect(sys.argv[2])
-db.execute("PRAGMA foreign_keys = OFF")
-db.execute("INSERT INTO studies (name, title, spec_json, created_at, updated_at) SELECT 'quick_wide', title, "
-           "json_set(spec_json, '$.name', 'quick_wide'), created_at, updated_at FROM studies WHERE name = 'quick'")
-wide = db.execute("SELECT study_id FROM studies WHERE name = 'quick_wide'").fetchone()[0]
-for (job,) in db.execute("SELECT job_id FROM study_results WHERE study = 'quick'").fetchall():
-    new = "w" + job[1:]  # (no hex identity starts with w)
-    for table in ("jobs", "results", "distributions", "study_jobs"):
-        cols = [r[1] for r in db.execute(f"PRAGMA table_info({table})")]
-        for row in db.execute(f"SELECT * FROM {table} WHERE job_id = ?", (job,)).fetchall():
-            r = dict(zip(cols, row))
-            r["job_id"] = new
-            if table == "jobs":
-                r["N"], r["Lx"], r["Ly"] = 4000, 16.0, 16.0
-                p = json.loads(r["params_json"]); p.update({"N": 4000, "Lx": 16.0, "Ly": 16.0}); r["params_json"] = json.dumps(p)
-            if table == "results":
-                r["coordination_number"] += 0.1
-                r["n_mobile"], r["box_x"], r["box_y"] = 4000, 16.0, 16.0
-            if table == "study_jobs":
-                r["study_id"] = wide
-            db.execute(f"INSERT INTO {table} ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})", [r[c] for c in cols])
-db.commit()
-PY
+cp tiny.db beside.db
+python3 "$SRC/tests/copy_jobs.py" beside.db --jobs "SELECT job_id FROM study_results WHERE study = 'quick'" \
+  --prefix w --scale 4000 16 16 --dz 0.1 --study quick_wide > /dev/null
 for f in fig2 fig3 fig4 fig5 fig8; do
   "$GS" figure $f --db beside.db --study quick --beside quick_wide --studies studies --out beside > beside-$f.txt
   grep -q "beside it, lighter: quick_wide (0 of 0 jobs done)\|beside it, lighter: quick_wide" beside-$f.txt || { echo "$f --beside: $(cat beside-$f.txt)"; exit 1; }

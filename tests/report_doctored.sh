@@ -139,24 +139,13 @@ grep -q "did not arrest" "$DIR/fa_studies.txt" && awk '$1 == "flow_arrest" && $5
 # raised by 0.05 there. The headline is the paper's scale once its seeds are
 # done: not reproduced (20 d), today's reproduced beside it, and the finite-size
 # line gives the 0.05; a claim with no 20 d jobs keeps its 10 d headline.
-python3 - "$DIR/honest.db" "$DIR/paper.db" <<'PY'
-import json, shutil, sqlite3, sys
-shutil.copy(sys.argv[1], sys.argv[2])
-db = sqlite3.connect(sys.argv[2])
+cp "$DIR/honest.db" "$DIR/paper.db"
+python3 "$SRC/tests/copy_jobs.py" "$DIR/paper.db" --jobs "SELECT job_id FROM jobs WHERE state = 'done' AND mu = 0" \
+  --prefix p --scale 20000 20 20 --dz 0.05 > /dev/null
+python3 - "$DIR/paper.db" <<'PY'
+import sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
 db.execute("PRAGMA foreign_keys = OFF")
-for (job,) in db.execute("SELECT job_id FROM jobs WHERE state = 'done' AND mu = 0").fetchall():
-    new = "p" + job[1:]  # (no hex identity starts with p)
-    for table in ("jobs", "results", "distributions", "study_jobs"):
-        cols = [r[1] for r in db.execute(f"PRAGMA table_info({table})")]
-        for row in db.execute(f"SELECT * FROM {table} WHERE job_id = ?", (job,)).fetchall():
-            r = dict(zip(cols, row))
-            r["job_id"] = new
-            if table == "jobs":
-                r["N"], r["Lx"], r["Ly"] = 20000, 20.0, 20.0
-                p = json.loads(r["params_json"]); p.update({"N": 20000, "Lx": 20.0, "Ly": 20.0}); r["params_json"] = json.dumps(p)
-            if table == "results":
-                r["coordination_number"] += 0.05
-            db.execute(f"INSERT INTO {table} ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})", [r[c] for c in cols])
 db.execute("DELETE FROM study_jobs WHERE job_id NOT IN (SELECT job_id FROM jobs WHERE N = 20000)")
 db.execute("DELETE FROM results WHERE job_id NOT IN (SELECT job_id FROM jobs WHERE N = 20000)")
 db.execute("DELETE FROM distributions WHERE job_id NOT IN (SELECT job_id FROM jobs WHERE N = 20000)")
