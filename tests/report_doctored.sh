@@ -14,27 +14,8 @@ rm -rf "$DIR" && mkdir -p "$DIR"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 verdict() { awk -v id="$1" '$1 == id { $1 = ""; sub(/^ +/, ""); print; exit }' "$2"; }
 copy_seeds() {  # DB WHERE SEED_OFFSET SUFFIX DZ: the done jobs WHERE copied with their seed + SEED_OFFSET, z + DZ
-  python3 - "$@" <<'PY'
-import json, sqlite3, sys
-path, where, offset, suffix, dz = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4], float(sys.argv[5])
-db = sqlite3.connect(path)
-db.execute("PRAGMA foreign_keys = OFF")
-for (job, seed) in db.execute(f"SELECT job_id, seed FROM jobs WHERE state = 'done' AND {where}").fetchall():
-    new = job[:-len(suffix)] + suffix
-    for table in ("jobs", "results", "distributions", "study_jobs"):
-        cols = [r[1] for r in db.execute(f"PRAGMA table_info({table})")]
-        for row in db.execute(f"SELECT * FROM {table} WHERE job_id = ?", (job,)).fetchall():
-            r = dict(zip(cols, row))
-            r["job_id"] = new
-            if table == "jobs":
-                r["seed"] = seed + offset
-                p = json.loads(r["params_json"]); p["seed"] = seed + offset; r["params_json"] = json.dumps(p)
-            if table == "results":
-                r["coordination_number"] += dz
-            db.execute(f"INSERT INTO {table} ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})",
-                       [r[c] for c in cols])
-db.commit()
-PY
+  python3 "$SRC/tests/copy_jobs.py" "$1" --jobs "SELECT job_id FROM jobs WHERE state = 'done' AND $2" \
+    --seed-offset "$3" --suffix "$4" --dz "$5" > /dev/null
 }
 four_seeds() {  # DB: every mu = 0 job of seeds 1 and 2 copied as seeds 3 and 4
   copy_seeds "$1" "mu = 0 AND seed = 1" 2 x 0
