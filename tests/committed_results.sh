@@ -11,8 +11,9 @@ SRC=$3
 rm -rf "$DIR" && mkdir -p "$DIR"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 n=0
-# results file (studies/results/NAME.db, or A+B merged), figure, study (-: the figure's own), the committed name (studies/figures/NAME.*)
-while read -r results fig study name; do
+# results file (studies/results/NAME.db, or A+B merged), figure, study (-: the figure's own), the committed name
+# (studies/figures/NAME.*), and a study drawn lighter beside it (--beside; none when absent)
+while read -r results fig study name beside; do
   [[ -z $results || $results == \#* ]] && continue
   # a+b: the results files merged first (a figure drawn from two studies' files).
   inputs=()
@@ -27,15 +28,16 @@ while read -r results fig study name; do
     db="$DIR/$results.db"
     "$GS" merge "${inputs[@]}" --into "$db" --results-only > /dev/null
   fi
-  out="$DIR/$results-$fig"
+  out="$DIR/$results-$fig-${name//\//-}"
   args=()
   [[ $study == - ]] || args=(--study "$study")
+  [[ -z ${beside:-} ]] || args+=(--beside "$beside")
   "$GS" figure "$fig" --db "$db" "${args[@]}" --studies "$SRC/studies" --out "$out" > /dev/null
   [[ $(cat "${inputs[@]}" | md5sum) == "$before" ]] || fail "drawing $fig changed ${inputs[*]}"
-  for ext in csv fits.json; do
-    [[ -f "$SRC/studies/figures/$name.$ext" ]] || continue
-    cmp -s "$out/$fig.$ext" "$SRC/studies/figures/$name.$ext" ||
-      fail "$fig from $results.db differs from studies/figures/$name.$ext: $(diff "$out/$fig.$ext" "$SRC/studies/figures/$name.$ext" | head -4)"
+  for ext in .csv .fits.json -beside.csv; do
+    [[ -f "$SRC/studies/figures/$name$ext" ]] || continue
+    cmp -s "$out/$fig$ext" "$SRC/studies/figures/$name$ext" ||
+      fail "$fig from $results.db differs from studies/figures/$name$ext: $(diff "$out/$fig$ext" "$SRC/studies/figures/$name$ext" | head -4)"
     n=$((n + 1))
   done
 done <<'LIST'
