@@ -189,7 +189,8 @@ std::string arrest_count(const Data& d) {
   std::string seeds;
   for (const Job* j : flowing) seeds += (seeds.empty() ? "" : ", ") + std::to_string(j->seed());
   return std::to_string(stopped.size()) + " of " + std::to_string(stopped.size() + flowing.size()) +
-         " planned seeds arrested; judged on those (seeds " + seeds + " did not: arrest-arrests)";
+         " planned seeds arrested; judged on those (" + (flowing.size() == 1 ? "seed " : "seeds ") + seeds +
+         " did not: arrest-arrests)";
 }
 
 // A claim about the arrested packings is judged on the seeds that arrested;
