@@ -1,25 +1,30 @@
 #!/usr/bin/env bash
 # The reproduction's long studies (revision 2 at 10 d, the paper's scale at
-# 20 d) as a queue that outlives a session: two lanes of one core each, niced
-# so that builds and tests keep their share, each running its studies in turn
-# into a database outside the work tree. Every run resumes its jobs from their
-# checkpoints, so `start` after a reboot or a new session goes on where the
-# lanes stopped.
+# 20 d) as a queue that outlives a session: one list of studies, worked
+# through in order by W workers (one core each, niced so that builds and tests
+# keep their share), each running `granstudy run --jobs 1` on the list's
+# studies in turn. Workers on one study share its jobs (a job is claimed by
+# one process: db/README.md "Concurrency"), so no core idles at a study's
+# tail; every run resumes its jobs from their checkpoints, so `start` after a
+# reboot or a new session goes on where the workers stopped.
 #
 #   scripts/background_queue.sh start [--dry-run]   seed a missing database from its committed
-#                                                   snapshot, copy the binary, start the lanes not running
-#   scripts/background_queue.sh status              each database's studies, each lane's last lines
+#                                                   snapshot, copy the binary, start the workers not running
+#   scripts/background_queue.sh stop                each worker checkpoints its job and exits (SIGTERM)
+#   scripts/background_queue.sh status              each database's studies, each worker's last lines
 #   scripts/background_queue.sh snapshot            results-only copies into studies/results/ (to commit)
 #
-# DIR: $GRANSTUDY_QUEUE_DIR, else /var/tmp/granstudy. The lanes run DIR/bin/granstudy-REV,
-# a copy of build/granstudy taken at start, so a rebuild does not change what runs.
+# DIR: $GRANSTUDY_QUEUE_DIR, else /var/tmp/granstudy. W: $GRANSTUDY_QUEUE_WORKERS, else the
+# machine's cores. The workers run DIR/bin/granstudy-REV, a copy of build/granstudy taken at
+# start, so a rebuild does not change what runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DIR=${GRANSTUDY_QUEUE_DIR:-/var/tmp/granstudy}
-# lane: database, then its studies in order (issue 51's data first, then issue 52's, fig 2 family first).
-LANE_A=(rev2.db rev2_flow_arrest rev2_fig7_fig9 rev2_accuracy)
-LANE_B=(paper.db paper_fig2 paper_fig9 paper_preparation paper_flow_arrest)
-# the committed files a missing database starts from (rev2_fig7_fig9 reuses fig7b_tall's jobs)
+WORKERS=${GRANSTUDY_QUEUE_WORKERS:-$(nproc)}
+# The list, in order (issue 51's data at 10 d, then issue 52's at 20 d, the fig 2 family first): DATABASE:STUDY.
+QUEUE=(rev2.db:rev2_flow_arrest rev2.db:rev2_fig7_fig9 rev2.db:rev2_accuracy
+       paper.db:paper_fig2 paper.db:paper_fig9 paper.db:paper_preparation paper.db:paper_flow_arrest)
+# The committed files a missing database starts from (rev2_fig7_fig9 reuses fig7b_tall's jobs).
 SEED_rev2=(studies/results/rev2.db studies/results/fig7b_tall.db)
 SEED_paper=(studies/results/paper.db)
 
@@ -30,48 +35,37 @@ dry=0
 [[ ${2:-} == --dry-run ]] && dry=1
 GS=build/granstudy
 
-running() {  # DB: the pid of a `granstudy run` on it, if any
-  pgrep -f "granstudy[^ ]* run studies/[^ ]*\.json --db $DIR/$1" | head -1 || true
+databases() { for q in "${QUEUE[@]}"; do echo "${q%%:*}"; done | awk '!seen[$0]++'; }
+
+worker_pid() {  # K: the pid of worker K, if it runs
+  local f=$DIR/worker-$1.pid
+  [[ -f $f ]] && kill -0 "$(cat "$f")" 2> /dev/null && cat "$f" || true
 }
 
-lane_script() {  # NAME DB BINARY STUDY...: the lane's loop, as a script of its own
-  local name=$1 db=$2 bin=$3
-  shift 3
+worker_script() {  # BINARY: the list's loop, as a script of its own
   echo "#!/usr/bin/env bash"
-  echo "# lane $name (written by scripts/background_queue.sh): its studies in turn into $DIR/$db"
+  echo "# a worker of scripts/background_queue.sh: the list's studies in turn, one job at a time"
   echo "cd '$PWD'"
-  for s in "$@"; do
+  echo "trap 'kill -TERM \$child 2> /dev/null; wait \$child; exit 143' TERM INT"
+  for q in "${QUEUE[@]}"; do
+    local db=${q%%:*} s=${q#*:}
     echo "echo \"=== $s \$(date -u +%FT%TZ)\""
-    echo "nice -n 10 '$bin' run studies/$s.json --db '$DIR/$db' --jobs 1 --checkpoint-every 60"
+    echo "nice -n 10 '$1' run studies/$s.json --db '$DIR/$db' --jobs 1 --checkpoint-every 60 & child=\$!; wait \$child"
     echo "echo \"=== $s ended \$? \$(date -u +%FT%TZ)\""
   done
 }
 
-start_lane() {  # NAME DB STUDY...
-  local name=$1 db=$2
-  shift 2
-  local pid
-  pid=$(running "$db")
-  if [[ -n $pid ]]; then
-    echo "lane $name: running (pid $pid) on $DIR/$db"
-    return
-  fi
-  local base=${db%.db} seeds
+seed_database() {  # DB: from its committed snapshot when it is missing
+  local db=$1 base=${1%.db} seeds have=()
+  [[ -f $DIR/$db ]] && return
   eval "seeds=(\"\${SEED_$base[@]}\")"
-  if [[ ! -f $DIR/$db ]]; then
-    local have=()
-    for f in "${seeds[@]}"; do [[ -f $f ]] && have+=("$f"); done
-    if (( ${#have[@]} > 0 )); then
-      echo "lane $name: $DIR/$db from ${have[*]}"
-      (( dry )) || "$GS" merge "${have[@]}" --into "$DIR/$db" > /dev/null
-    else
-      echo "lane $name: $DIR/$db new (no committed snapshot)"
-    fi
+  for f in "${seeds[@]}"; do [[ -f $f ]] && have+=("$f"); done
+  if (( ${#have[@]} > 0 )); then
+    echo "$DIR/$db from ${have[*]}"
+    (( dry )) || "$GS" merge "${have[@]}" --into "$DIR/$db" > /dev/null
+  else
+    echo "$DIR/$db new (no committed snapshot)"
   fi
-  echo "lane $name: $* into $DIR/$db (log $DIR/lane-$name.log)"
-  (( dry )) && return
-  lane_script "$name" "$db" "$BIN" "$@" > "$DIR/lane-$name.sh"
-  nohup setsid bash "$DIR/lane-$name.sh" >> "$DIR/lane-$name.log" 2>&1 < /dev/null &
 }
 
 case $cmd in
@@ -84,22 +78,48 @@ case $cmd in
       mkdir -p "$DIR/bin"
       [[ -x $BIN ]] || cp "$GS" "$BIN"
     fi
-    start_lane A "${LANE_A[@]}"
-    start_lane B "${LANE_B[@]}"
+    for db in $(databases); do seed_database "$db"; done
+    echo "queue: ${QUEUE[*]}"
+    (( dry )) || worker_script "$BIN" > "$DIR/worker.sh"
+    for ((k = 1; k <= WORKERS; ++k)); do
+      pid=$(worker_pid "$k")
+      if [[ -n $pid ]]; then
+        echo "worker $k: running (pid $pid)"
+        continue
+      fi
+      echo "worker $k: started (log $DIR/worker-$k.log)"
+      (( dry )) && continue
+      nohup setsid bash "$DIR/worker.sh" >> "$DIR/worker-$k.log" 2>&1 < /dev/null &
+      echo $! > "$DIR/worker-$k.pid"
+    done
+    ;;
+  stop)
+    for f in "$DIR"/worker-*.pid; do
+      [[ -f $f ]] || continue
+      pid=$(cat "$f")
+      if kill -0 "$pid" 2> /dev/null; then
+        echo "worker ${f##*/worker-}: stopping (pid $pid)"
+        kill -TERM "$pid"
+      fi
+    done
     ;;
   status)
-    for db in "${LANE_A[0]}" "${LANE_B[0]}"; do
+    for db in $(databases); do
       [[ -f $DIR/$db ]] || { echo "$DIR/$db: none yet"; continue; }
-      pid=$(running "$db")
-      if [[ -n $pid ]]; then echo "== $DIR/$db (a lane runs on it, pid $pid)"; else echo "== $DIR/$db (no lane runs on it)"; fi
+      echo "== $DIR/$db"
       "$GS" studies --db "$DIR/$db"
     done
-    for log in "$DIR"/lane-*.log; do
-      [[ -f $log ]] && { echo "== $log"; tail -n 2 "$log"; }
+    for log in "$DIR"/worker-*.log; do
+      [[ -f $log ]] || continue
+      k=${log##*/worker-}
+      k=${k%.log}
+      pid=$(worker_pid "$k")
+      echo "== worker $k (${pid:+pid }${pid:-not running})"
+      tail -n 2 "$log"
     done
     ;;
   snapshot)
-    for db in "${LANE_A[0]}" "${LANE_B[0]}"; do
+    for db in $(databases); do
       [[ -f $DIR/$db ]] || continue
       echo "studies/results/$db from $DIR/$db (results only; running jobs keep their checkpoint)"
       (( dry )) || "$GS" merge "$DIR/$db" --into "studies/results/$db" --results-only > /dev/null

@@ -279,11 +279,12 @@ add_test(NAME run.study_life_cycle
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_life_cycle.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_life_cycle)
 set_tests_properties(run.study_life_cycle PROPERTIES TIMEOUT 300)
 # The background queue of the long studies (scripts/background_queue.sh): a dry
-# start into an empty directory names both lanes, seeds the revision-2 database
-# from the committed snapshots, and every study it would run has its file.
+# start into an empty directory seeds the revision-2 database from the
+# committed snapshots, names its workers, and every study of its list has its file.
 add_test(NAME scripts.background_queue_dry_run
-  COMMAND bash -c "set -e; out=$(GRANSTUDY_QUEUE_DIR='${CMAKE_CURRENT_BINARY_DIR}/queue' '${PROJECT_SOURCE_DIR}/scripts/background_queue.sh' start --dry-run); \
+  COMMAND bash -c "set -e; out=$(GRANSTUDY_QUEUE_DIR='${CMAKE_CURRENT_BINARY_DIR}/queue' GRANSTUDY_QUEUE_WORKERS=2 '${PROJECT_SOURCE_DIR}/scripts/background_queue.sh' start --dry-run); \
     echo \"$out\"; echo \"$out\" | grep -q 'rev2.db from studies/results/rev2.db studies/results/fig7b_tall.db'; \
-    for s in $(echo \"$out\" | sed -n 's/^lane [AB]: \\(.*\\) into .*/\\1/p'); do test -f '${PROJECT_SOURCE_DIR}/studies/'$s.json || { echo no study file $s; exit 1; }; done; \
+    echo \"$out\" | grep -q '^worker 2: started'; \
+    for q in $(echo \"$out\" | sed -n 's/^queue: //p'); do test -f '${PROJECT_SOURCE_DIR}/studies/'\${q#*:}.json || { echo no study file $q; exit 1; }; done; \
     test ! -e '${CMAKE_CURRENT_BINARY_DIR}/queue/rev2.db'")
-set_tests_properties(scripts.background_queue_dry_run PROPERTIES PASS_REGULAR_EXPRESSION "lane B: paper_fig2 paper_fig9")
+set_tests_properties(scripts.background_queue_dry_run PROPERTIES PASS_REGULAR_EXPRESSION "queue: rev2.db:rev2_flow_arrest .*paper.db:paper_fig2")
