@@ -102,7 +102,8 @@ constexpr const char* kMergeHelp =
     "read it; merged into a database it brings its jobs as done, so a resumed study runs only the\n"
     "rest; export and figure 1 need the states. A job not yet ended keeps its last checkpoint, so\n"
     "a study in progress continues from it (with a binary of the checkpoint's arithmetic revision).\n"
-    "A job done in two files is compared on its results where one of them holds no state.\n"
+    "A job done in two files is compared on its results where one of them holds no state, and its\n"
+    "distributions on the kinds both hold: a kind measured since (q6) comes from the file that has it.\n"
     "\n"
     "Exit status: 0 merged (and every manifest job done), 1 merged but manifest jobs missing,\n"
     "2 bad input or a conflict (OUT.db unchanged).\n";

@@ -41,11 +41,14 @@ std::string science_columns(Database& db, const std::string& table) {
   return cols;
 }
 
-// Rows of `table` for job ?1 that are in one schema and not the other.
-bool same_rows(Database& db, const std::string& table, const std::string& cols, const std::string& job_id) {
+// Rows of `table` for job ?1 that are in one schema and not the other
+// (`also`: a further condition on the rows compared).
+bool same_rows(Database& db, const std::string& table, const std::string& cols, const std::string& job_id,
+               const std::string& also = "") {
   for (const auto& [a, b] : {std::pair{"main", "src"}, std::pair{"src", "main"}}) {
-    Stmt st = db.prepare("SELECT count(*) FROM (SELECT " + cols + " FROM " + a + "." + table +
-                         " WHERE job_id = ?1 EXCEPT SELECT " + cols + " FROM " + b + "." + table + " WHERE job_id = ?1)");
+    Stmt st = db.prepare("SELECT count(*) FROM (SELECT " + cols + " FROM " + a + "." + table + " WHERE job_id = ?1" +
+                         also + " EXCEPT SELECT " + cols + " FROM " + b + "." + table + " WHERE job_id = ?1" + also +
+                         ")");
     st.bind(1, job_id);
     st.step();
     if (st.int64(0) != 0) return false;
@@ -134,6 +137,19 @@ void copy_job_rows(Database& db, const std::string& job_id) {
   }
 }
 
+// Distributions are compared on the kinds both files hold: a job measured
+// before a kind existed (q6, since 2026-12-17) and the same job run again
+// since are one job, the same bits (its results are compared whole).
+constexpr const char* kCommonKinds =
+    " AND kind IN (SELECT kind FROM main.distributions WHERE job_id = ?1 "
+    "INTERSECT SELECT kind FROM src.distributions WHERE job_id = ?1)";
+
+// The kinds only the input holds, added to main; returns whether there were any.
+bool add_missing_kinds(Database& db, const std::string& job_id) {
+  copy_rows(db, "distributions", job_id, " AND kind NOT IN (SELECT kind FROM main.distributions WHERE job_id = ?1)");
+  return db.changes() > 0;  // (copy_rows is one INSERT ... SELECT)
+}
+
 // A job kept from main that has no history where the input has one (a job
 // finished before schema 3 in main, again since): the input's history.
 void copy_history_if_missing(Database& db, const std::string& job_id) {
@@ -205,7 +221,7 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
             const bool state_in = has_state(out, "src", id), state_out = has_state(out, "main", id);
             const bool both_states = state_in && state_out;
             const bool same = same_rows(out, "results", result_cols, id) &&
-                              same_rows(out, "distributions", dist_cols, id) &&
+                              same_rows(out, "distributions", dist_cols, id, kCommonKinds) &&
                               (!both_states || (same_rows(out, "final_grains", grain_cols, id) &&
                                                 same_final_state(out, id, out_name)));
             if (!same)
@@ -213,7 +229,10 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
                                   " with different results");
             // The same job, and only the input holds its state: take it.
             take = state_in && !state_out;
-            if (!take) copy_history_if_missing(out, id);
+            if (!take) {
+              copy_history_if_missing(out, id);
+              if (add_missing_kinds(out, id)) ++stats.jobs_completed;
+            }
             ++(take ? stats.jobs_replaced : stats.jobs_same);
           } else if (r_in == r_out && r_in == 1) {
             // Both still to run: keep the checkpoint that got further.
@@ -343,6 +362,9 @@ MergeStats merge_files(const std::vector<std::string>& inputs, const std::string
                            : "",
                        common::count_of(s.jobs_added, "job").c_str(), s.jobs_replaced, s.jobs_same, s.jobs_kept,
                        common::count_of(s.runs_added, "run").c_str());
+        if (log && s.jobs_completed > 0)
+          std::fprintf(log, "  %s identical but for distribution kinds measured since (q6): taken from %s\n",
+                       common::count_of(s.jobs_completed, "job").c_str(), in.c_str());
         if (read_from != in) {
           std::error_code ec;
           fs::remove(read_from, ec);
@@ -351,6 +373,7 @@ MergeStats merge_files(const std::vector<std::string>& inputs, const std::string
         total.jobs_replaced += s.jobs_replaced;
         total.jobs_same += s.jobs_same;
         total.jobs_kept += s.jobs_kept;
+        total.jobs_completed += s.jobs_completed;
         total.runs_added += s.runs_added;
       }
       if (opt.results_only) {

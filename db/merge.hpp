@@ -24,6 +24,7 @@ struct MergeStats {
   std::size_t jobs_replaced = 0;  // the input had gone further (done where the output was not)
   std::size_t jobs_same = 0;      // already there, identical
   std::size_t jobs_kept = 0;      // the output had gone further
+  std::size_t jobs_completed = 0;  // identical, and given distribution kinds only the input measured (counted in jobs_same)
   std::size_t runs_added = 0;
 };
 

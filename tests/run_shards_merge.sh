@@ -62,6 +62,26 @@ grep -q "into slim_states.db: 0 jobs new, 8 replaced" <<< "$out" || fail "the st
 bash "$SRC/tests/science_tables.sh" slim_states.db | cmp -s - single.txt || fail "states merged back differ"
 "$GS" run tiny.json --db slim.db --dry-run | grep -q "0 of 8 jobs would run" || fail "a study on the results-only file reruns jobs"
 
+# A job measured before a distribution kind existed (q6, 2026-12-17) and the
+# same job run since are one job: merged either way round as identical, the
+# kind the older file lacks taken from the newer; a differing bin of a kind
+# both hold is still a conflict.
+cp slim.db old.db
+job=$(sqlite3 old.db "SELECT job_id FROM results ORDER BY job_id LIMIT 1")
+q6=$(sqlite3 old.db "SELECT count(*) FROM distributions WHERE job_id = '$job' AND kind = 'q6'")
+[[ $q6 -gt 0 ]] || fail "no q6 rows to take away"
+sqlite3 old.db "DELETE FROM distributions WHERE job_id = '$job' AND kind = 'q6'"
+cp old.db old_copy.db
+out=$("$GS" merge old.db --into slim.db 2>&1)
+grep -q "into slim.db: 0 jobs new, 0 replaced, 8 already there" <<< "$out" || fail "merging the older file: $out"
+out=$("$GS" merge slim.db --into old.db 2>&1)
+grep -q "1 job identical but for distribution kinds measured since (q6)" <<< "$out" || fail "the newer kinds: $out"
+[[ $(sqlite3 old.db "SELECT count(*) FROM distributions WHERE job_id = '$job' AND kind = 'q6'") == "$q6" ]] ||
+  fail "the older file did not get the q6 rows"
+sqlite3 old_copy.db "UPDATE distributions SET value = value + 1e-9 WHERE job_id = '$job' AND kind = 'g_r' AND bin = 100"
+out=$("$GS" merge old_copy.db --into slim.db 2>&1) && fail "a differing g(r) bin merged as identical"
+grep -q "job $job is done in both old_copy.db and slim.db with different results" <<< "$out" || fail "the g(r) conflict: $out"
+
 # A conflict names the job and leaves the output untouched.
 cp s0.db bad.db
 job=$(sqlite3 bad.db "SELECT job_id FROM results ORDER BY job_id LIMIT 1")
