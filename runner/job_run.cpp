@@ -79,6 +79,8 @@ class JobRun {
       nlohmann::json varying = nlohmann::json::object();
       for (const auto& k : cx_.varying_keys)
         if (claim_.params.contains(k)) varying[k] = claim_.params[k];
+      for (const auto& [k, v] : cx_.study.fixed.items())
+        if (claim_.params.contains(k) && claim_.params[k] != v) varying[k] = claim_.params[k];
       j.label = describe(varying) + " (joined the study later)";
       j.joined_later = true;
       try {

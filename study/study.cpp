@@ -178,6 +178,27 @@ bool next_point(std::vector<std::size_t>& idx, const Axes& axes) {
   return false;
 }
 
+// A key every job holds with one value says nothing about a job (cases that
+// spell out every parameter): only the keys that tell the jobs apart stay in
+// `varying`, what a job is called in listings and messages.
+// (Compared as parameter values: a case that leaves a key out has its default.)
+void drop_constant_keys(std::vector<Job>& jobs, nlohmann::json& fixed) {
+  if (jobs.size() < 2) return;
+  std::set<std::string> keys;
+  for (const Job& j : jobs)
+    for (const auto& [k, v] : j.varying.items()) keys.insert(k);
+  std::vector<nlohmann::json> values;
+  values.reserve(jobs.size());
+  for (const Job& j : jobs) values.push_back(params_to_json(j.params));
+  for (const std::string& k : keys) {
+    const bool same = std::all_of(values.begin() + 1, values.end(),
+                                  [&](const nlohmann::json& v) { return v.value(k, nlohmann::json()) == values.front().value(k, nlohmann::json()); });
+    if (!same) continue;
+    fixed[k] = values.front().value(k, nlohmann::json());
+    for (Job& j : jobs) j.varying.erase(k);
+  }
+}
+
 }  // namespace
 
 Study parse_study(const ordered& spec, const std::string& file, const std::string& base_dir) {
@@ -203,6 +224,7 @@ Study parse_study(const ordered& spec, const std::string& file, const std::strin
       if (seen.insert(job.id).second) st.jobs.push_back(std::move(job));
     } while (next_point(idx, axes));
   }
+  drop_constant_keys(st.jobs, st.fixed);
   return st;
 }
 

@@ -26,7 +26,7 @@ struct StudyError : std::runtime_error {
 struct Job {
   std::string id;          // identity hash, 16 hex digits
   SimParams params;
-  nlohmann::json varying;      // the grid and case keys of this job, for display
+  nlohmann::json varying;      // the grid and case keys that tell this job from the study's others, for display
 };
 
 struct Study {
@@ -36,6 +36,9 @@ struct Study {
   double estimated_cpu_hours = 0;
   nlohmann::json spec;     // the file's JSON
   std::vector<Job> jobs;   // in expansion order, duplicates removed
+  // Grid and case keys every job holds with one value (left out of `varying`):
+  // a job that joins the study later is told apart by them too.
+  nlohmann::json fixed = nlohmann::json::object();
 };
 
 inline constexpr std::size_t kMaxJobsPerStudy = 100000;

@@ -50,6 +50,25 @@ TEST(Study, GridTimesCasesExpansion) {
   EXPECT_EQ(ids.size(), s.jobs.size());
 }
 
+// Cases that spell out every key (a study assembled from others' jobs): a job
+// is named by the keys that tell it apart; the others are the study's fixed
+// keys (a case that leaves a key out has its default: 0.88 for eps).
+TEST(Study, JobsAreNamedByTheKeysThatVary) {
+  const Study s = parse(R"({"name": "c", "params": {"N": 60}, "cases": [
+    {"mu": 0.5, "eps": 0.88, "kn": 2e5, "seed": 1},
+    {"mu": 0.5, "eps": 0.88, "kn": 2e6, "seed": 1},
+    {"mu": 0.5, "kn": 2e7, "seed": 2}]})");
+  ASSERT_EQ(s.jobs.size(), 3u);
+  for (const auto& j : s.jobs) {
+    EXPECT_FALSE(j.varying.contains("mu")) << j.varying.dump();
+    EXPECT_FALSE(j.varying.contains("eps")) << j.varying.dump();
+    EXPECT_TRUE(j.varying.contains("kn") && j.varying.contains("seed")) << j.varying.dump();
+  }
+  EXPECT_EQ(s.fixed, nlohmann::json::parse(R"({"eps": 0.88, "mu": 0.5})"));
+  // One job keeps its keys: nothing to tell it from.
+  EXPECT_TRUE(parse(R"({"name": "o", "params": {"N": 60}, "cases": [{"mu": 0.5}]})").jobs[0].varying.contains("mu"));
+}
+
 TEST(Study, NoGridIsOneJob) {
   EXPECT_EQ(parse(R"({"name": "one", "params": {"N": 10}})").jobs.size(), 1u);
 }
