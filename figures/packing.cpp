@@ -56,13 +56,18 @@ bool figure_vs_mu(Context& cx, const std::string& name, const std::string& col, 
     << "set xlabel '{/Symbol m} (0: left of the dotted break)'\nset ylabel '" << ylabel
     << "'\nset key outside bottom center vertical maxrows " << (beside.empty() ? 4 : 5) << "\nset grid\n"
     << "$paper << EOD\n" << fmt(kMuZeroAt, "%g") << " " << paper_mu0 << "\n0.5 " << paper_mu05 << "\nEOD\n"
-    << "plot " << plot_series(name + ".dat", curves, "yerrorlines", true);
+    << "plot ";
+  // (Each clause that has something to draw: a study may hold only mu = 0, or no mu = 0.)
+  std::vector<std::string> clauses;
+  if (!curves.empty()) clauses.push_back(plot_series(name + ".dat", curves, "yerrorlines", true));
   for (std::size_t k = 0; k < mu0.size(); ++k)
-    b << ", \\\n     '" << name << ".dat' index " << curves.size() + k << " using 1:2:3 with yerrorbars pt "
-      << (k == 0 ? 7 : 5) << " ps 1.2 lc " << k + 1 << " title " << quote(mu0[k].title);
-  if (!beside.empty()) b << ", \\\n     " << plot_beside(name + "-beside.dat", beside, "yerrorlines", true);
-  b << ", \\\n     $paper using 1:2 with points pt 9 ps 2 lc 'black' title "
-    << quote("paper: " + paper_mu0_label + "; {/Symbol m} = 0.5, {/Symbol e} = 0.88: " + fmt(paper_mu05, "%g"));
+    clauses.push_back("'" + name + ".dat' index " + std::to_string(curves.size() + k) +
+                      " using 1:2:3 with yerrorbars pt " + (k == 0 ? "7" : "5") + " ps 1.2 lc " +
+                      std::to_string(k + 1) + " title " + quote(mu0[k].title));
+  if (!beside.empty()) clauses.push_back(plot_beside(name + "-beside.dat", beside, "yerrorlines", true));
+  clauses.push_back("$paper using 1:2 with points pt 9 ps 2 lc 'black' title " +
+                    quote("paper: " + paper_mu0_label + "; {/Symbol m} = 0.5, {/Symbol e} = 0.88: " + fmt(paper_mu05, "%g")));
+  for (std::size_t k = 0; k < clauses.size(); ++k) b << (k ? ", \\\n     " : "") << clauses[k];
   write_and_plot(cx.opt, name, b.str(), beside.empty() ? "900,650" : "1100,800");  // (room for the longer key)
   return true;
 }

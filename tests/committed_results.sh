@@ -50,5 +50,9 @@ rev2 fig4 rev2_fig2 fig4
 rev2 fig5 rev2_fig2 fig5
 rev2 fig8 rev2_fig2 fig8
 fig2 fig9 fig9_tall fig9_tall
+rev2+paper fig2 paper_fig2 paper/fig2 rev2_fig2
+rev2+paper fig3 paper_fig2 paper/fig3 rev2_fig2
+rev2+paper fig4 paper_fig2 paper/fig4 rev2_fig2
+rev2+paper fig5 paper_fig2 paper/fig5 rev2_fig2
 LIST
 echo "committed results: $n committed files redrawn byte for byte"

@@ -40,6 +40,12 @@ set +e
 set -e
 [[ $rc7 -eq 2 ]] && grep -q "fig7 draws no second study" refused7.txt || { echo "fig7 --beside: rc $rc7 $(cat refused7.txt)"; exit 1; }
 [[ $rc -eq 2 ]] && grep -q "the database holds no study no_such" refused.txt || { echo "--beside no_such: rc $rc $(cat refused.txt)"; exit 1; }
+# A study of frictionless piles only: figure 2 draws its points (no curve to draw).
+python3 "$SRC/tests/copy_jobs.py" beside.db --jobs "SELECT job_id FROM study_results WHERE study = 'quick' AND mu = 0" \
+  --prefix v --study quick_mu0 > /dev/null
+"$GS" figure fig2 --db beside.db --study quick_mu0 --studies studies --out mu0 > /dev/null ||
+  { echo "fig2 of a frictionless study failed: $(cat mu0/fig2.gnuplot.log 2>/dev/null)"; exit 1; }
+[[ -s mu0/fig2.png ]] || { echo "fig2 of a frictionless study: no PNG"; exit 1; }
 # A study's preparation cases (init_ke, Hertz, an incline) are not points of
 # figures 2-5 and 8: a quick job copied as each, z 100, changes no CSV.
 cp beside/fig2.csv fig2-before.csv
