@@ -16,5 +16,8 @@ WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) W
   -- init_ke, Hertz or incline cases are not this figure's points)
   AND coalesce(j.contact, 'hooke') = 'hooke' AND coalesce(j.init_ke, 0) = 0
   AND coalesce(j.tilt, 0) = 0 AND coalesce(j.flow_tilt, 0) = 0
+  -- figure 9's grains (its caption's): a study that also holds other mu, eps or
+  -- k_n (rev2_fig7_fig9 holds figure 7's) does not average them into a phi_i point
+  AND j.mu = 0.5 AND j.eps = 0.88 AND j.kn = 200000
 GROUP BY j.phi_i
 ORDER BY j.phi_i;
