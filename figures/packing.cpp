@@ -52,7 +52,7 @@ bool figure_vs_mu(Context& cx, const std::string& name, const std::string& col, 
     << "set xtics add ('0' " << fmt(kMuZeroAt, "%g") << ")\n"
     << "set arrow from first 6e-4, graph 0 to first 6e-4, graph 1 nohead lw 2 dt 3 lc 'gray40'\n"
     << "set offsets 0, 0, graph 0.05, graph 0.05\n"
-    << "set title " << quote(scale_caption(t) + ", k_n = 2·10^{5}, {/Symbol f}^i = 0.13" + beside_caption(bt)) << "\n"
+    << "set title " << quote(scale_caption(t) + ", " + grains_caption(t) + beside_caption(bt)) << "\n"
     << "set xlabel '{/Symbol m} (0: left of the dotted break)'\nset ylabel '" << ylabel
     << "'\nset key outside bottom center vertical maxrows " << (beside.empty() ? 4 : 5) << "\nset grid\n"
     << "$paper << EOD\n" << fmt(kMuZeroAt, "%g") << " " << paper_mu0 << "\n0.5 " << paper_mu05 << "\nEOD\n"
@@ -97,7 +97,8 @@ bool fig4(Context& cx) {
   std::ostringstream b;
   b << "set xlabel 'contacts z of a bulk grain'\nset ylabel 'P(z)'\nset xrange [-0.5:12.5]\nset xtics 1\n"
     << "set grid\nset key top right\nset title "
-    << quote("P(z) of bulk grains, " + scale_caption(t) + ", k_n = 2·10^5, {/Symbol e} = 0.88" + beside_caption(bt))
+    << quote("P(z) of bulk grains, " + scale_caption(t) + ", " + grains_caption(t) + ", {/Symbol e} = 0.88" +
+             beside_caption(bt))
     << "\nplot " << plot_series("fig4.dat", curves, "yerrorlines", true);
   if (!beside.empty()) b << ", \\\n     " << plot_beside("fig4-beside.dat", beside, "yerrorlines", true);
   write_and_plot(cx.opt, "fig4", b.str());
@@ -137,7 +138,8 @@ bool fig5(Context& cx) {
     << "set arrow from sqrt(3), graph 0 to sqrt(3), graph 1 nohead dt 3 lc 'gray'\n"
     << "set arrow from 2, graph 0 to 2, graph 1 nohead dt 3 lc 'gray'\n"
     << "set label '√3 d' at sqrt(3), graph 0.95 offset -4,0\nset label '2 d' at 2, graph 0.95 offset 0.5,0\n"
-    << "set title " << quote("g(r) of bulk grains, " + scale_caption(t) + ", {/Symbol e} = 0.88" + beside_caption(bt))
+    << "set title " << quote("g(r) of bulk grains, " + scale_caption(t) + ", " + grains_caption(t) + ", {/Symbol e} = 0.88" +
+             beside_caption(bt))
     << "\nplot " << plot_series("fig5.dat", curves, "lines", false);
   if (!beside.empty()) b << ", \\\n     " << plot_beside("fig5-beside.dat", beside, "lines", false);
   write_and_plot(cx.opt, "fig5", b.str());
@@ -171,7 +173,7 @@ bool fig8(Context& cx) {
     return s.empty() ? std::string() : ", \\\n     " + plot_beside(dat, s, "yerrorlines", true);
   };
   std::ostringstream b;
-  b << "set multiplot layout 1,2 title " << quote(scale_caption(t) + ", k_n = 2·10^{5}, {/Symbol e} = 0.88" + beside_caption(bt))
+  b << "set multiplot layout 1,2 title " << quote(scale_caption(t) + ", " + grains_caption(t) + ", {/Symbol e} = 0.88" + beside_caption(bt))
     << "\nset grid\nset key outside bottom center horizontal\nset bars small\n"
     << "set xlabel '{/Symbol z} = F_t / ({/Symbol m} F_n)'\nset ylabel 'P({/Symbol z}) / max'\nset xrange [0:1.02]\n"
     << "set title 'P({/Symbol z}) of bulk contacts at each {/Symbol m} (seed means ± SE)'\n"

@@ -226,6 +226,19 @@ std::string scale_caption(const Table& t) {
   return out;
 }
 
+std::string grains_caption(const Table& t) {
+  if (t.rows() == 0) return "";
+  double kn = INFINITY, kn_max = -INFINITY, phi = INFINITY, phi_max = -INFINITY;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    kn = std::min(kn, t.at(r, "kn"));
+    kn_max = std::max(kn_max, t.at(r, "kn_max"));
+    phi = std::min(phi, t.at(r, "phi_i"));
+    phi_max = std::max(phi_max, t.at(r, "phi_i_max"));
+  }
+  return "k_n = " + kn_label(kn) + (kn_max > kn ? "–" + kn_label(kn_max) : std::string()) + ", {/Symbol f}^i = " +
+         fmt(phi, "%g") + (phi_max > phi ? "–" + fmt(phi_max, "%g") : std::string());
+}
+
 std::string pile_label(const Table& t) {
   if (t.rows() == 0) return "";
   return "N = " + fmt(t.at(0, "grains"), "%.0f") + " in " + fmt(t.at(0, "box_x"), "%g") + " d × " +

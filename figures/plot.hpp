@@ -103,6 +103,9 @@ std::string plot_beside(const std::string& dat, const std::vector<Series>& serie
                         bool errors, std::size_t first_index = 0);
 // gnuplot's default colour `lc index + 1`, as "rgb '#RRGGBB'".
 std::string default_colour(std::size_t index);
+// "k_n = 2·10^{5}, {/Symbol f}^i = 0.13" from a table's kn, kn_max, phi_i and
+// phi_i_max columns (a range where the jobs differ): the caption says the jobs' own.
+std::string grains_caption(const Table& t);
 // "N = 5000 in 10 d × 10 d" (a legend's name for a scale).
 std::string pile_label(const Table& t);
 // "; lighter: N = 5000 in 10 d × 10 d, 4 seeds a point" for a caption ("" when nothing is beside).

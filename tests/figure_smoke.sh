@@ -14,6 +14,9 @@ for f in fig1 fig2 fig3 fig4 fig5 fig6 fig8; do
   [[ $(wc -l < out/$f.csv) -ge 2 ]] || { echo "$f: CSV has no rows"; exit 1; }
   head -c 8 out/$f.png | od -An -c | grep -q "P   N   G" || { echo "$f: not a PNG"; exit 1; }
 done
+# Captions state the jobs' own grains: the quick study pours from phi_i = 0.3.
+grep -q "set title 'N = 1000 in 8 d × 8 d, 2 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.3'" out/fig2.gp ||
+  { echo "fig2's caption is not the quick study's: $(grep 'set title' out/fig2.gp | head -1)"; exit 1; }
 # --beside: a second study drawn lighter beside (issue 52, item 4). A copy of
 # the quick study's jobs under new identities as a study of 4000 grains in
 # 16 d x 16 d, z raised by 0.1: its series are in NAME-beside.csv, drawn thin

@@ -8,7 +8,8 @@ SELECT j.eps, j.mu, count(*) AS seeds,
        sum(r.n_bulk) AS bulk_grains,
        avg(r.surface_height) AS pile_height,
        sum(r.wall_s) AS cpu_s,
-       avg(r.n_mobile) AS grains, min(r.box_x) AS box_x, min(r.box_y) AS box_y
+       avg(r.n_mobile) AS grains, min(r.box_x) AS box_x, min(r.box_y) AS box_y,
+       min(j.kn) AS kn, max(j.kn) AS kn_max, min(j.phi_i) AS phi_i, max(j.phi_i) AS phi_i_max  -- the caption's
 FROM jobs j JOIN results r USING (job_id)
 WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
   AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)

@@ -3,7 +3,8 @@
 SELECT j.mu, d.bin AS contacts, count(*) AS seeds,
        avg(d.value) AS P,
        sqrt(max(avg(d.value * d.value) - avg(d.value) * avg(d.value), 0.0) / nullif(count(*) - 1, 0)) AS P_stderr,
-       avg(j.N) AS grains, min(j.Lx) AS box_x, min(j.Ly) AS box_y  -- the caption's scale
+       avg(j.N) AS grains, min(j.Lx) AS box_x, min(j.Ly) AS box_y,  -- the caption's scale
+       min(j.kn) AS kn, max(j.kn) AS kn_max, min(j.phi_i) AS phi_i, max(j.phi_i) AS phi_i_max
 FROM jobs j JOIN distributions d USING (job_id)
 WHERE d.kind = 'P_z' AND j.eps = 0.88
   AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)

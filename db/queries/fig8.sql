@@ -4,7 +4,8 @@
 WITH per_bin AS (
   SELECT j.mu, d.kind, d.bin, (d.lo + d.hi) / 2 AS x, count(*) AS seeds, avg(d.value) AS p,
          sqrt(max(avg(d.value * d.value) - avg(d.value) * avg(d.value), 0.0) / nullif(count(*) - 1, 0)) AS p_stderr,
-         avg(j.N) AS grains, min(j.Lx) AS box_x, min(j.Ly) AS box_y  -- the caption's scale
+         avg(j.N) AS grains, min(j.Lx) AS box_x, min(j.Ly) AS box_y,  -- the caption's scale
+         min(j.kn) AS kn, max(j.kn) AS kn_max, min(j.phi_i) AS phi_i, max(j.phi_i) AS phi_i_max
   FROM jobs j JOIN distributions d USING (job_id)
   WHERE d.kind IN ('zeta', 'ft_over_fn') AND j.eps = 0.88 AND j.mu > 0
     AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
@@ -16,6 +17,7 @@ WITH per_bin AS (
   GROUP BY j.mu, d.kind, d.bin
 )
 SELECT mu, kind, x, seeds, p, p_stderr, p / nullif(max(p) OVER (PARTITION BY mu, kind), 0) AS p_over_max,
-       p_stderr / nullif(max(p) OVER (PARTITION BY mu, kind), 0) AS p_over_max_stderr, grains, box_x, box_y
+       p_stderr / nullif(max(p) OVER (PARTITION BY mu, kind), 0) AS p_over_max_stderr, grains, box_x, box_y,
+       kn, kn_max, phi_i, phi_i_max
 FROM per_bin
 ORDER BY kind DESC, mu, bin;
