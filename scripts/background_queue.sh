@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The reproduction's long studies (revision 2 at 10 d, the paper's scale at
 # 20 d) as a queue that outlives a session: one list of studies, worked
-# through in order by W workers (one core each, niced so that builds and tests
-# keep their share), each running `granstudy run --jobs 1` on the list's
+# through in order by W workers (one core each, niced, their sessions' autogroups
+# too, so that builds and tests keep their share), each running `granstudy run --jobs 1` on the list's
 # studies in turn. Workers on one study share its jobs (a job is claimed by
 # one process: db/README.md "Concurrency"), so no core idles at a study's
 # tail; every run resumes its jobs from their checkpoints, so `start` after a
@@ -46,6 +46,10 @@ worker_script() {  # BINARY: the list's loop, as a script of its own
   echo "#!/usr/bin/env bash"
   echo "# a worker of scripts/background_queue.sh: the list's studies in turn, one job at a time"
   echo "cd '$PWD'"
+  # (setsid gives the worker a session of its own, and with the kernel's autogroups a session's
+  # processes share one CPU weight whatever their nice: the group is niced too, or a worker takes
+  # as much CPU as a build in the foreground.)
+  echo "echo 19 > /proc/self/autogroup 2> /dev/null || true"
   echo "trap 'kill -TERM \$child 2> /dev/null; wait \$child; exit 143' TERM INT"
   for q in "${QUEUE[@]}"; do
     local db=${q%%:*} s=${q#*:}
