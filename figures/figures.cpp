@@ -196,6 +196,7 @@ int draw_all(const FigureOptions& opt) {
       save_fits(cx, name);
       std::fprintf(opt.out, "%s: wrote %s/%s.{csv,png,svg}", name.c_str(), opt.out_dir.c_str(), name.c_str());
       print_stalled(opt, c);
+      if (!opt.beside.empty() && !f.beside) std::fprintf(opt.out, " (nothing beside it: %s draws one study)", name.c_str());
       std::fprintf(opt.out, "\n");
       ++drawn;
     }
