@@ -2,7 +2,7 @@
 set encoding utf8
 set terminal pngcairo size 1300,600 enhanced font 'DejaVu Sans,11'
 set output 'fig8.png'
-set multiplot layout 1,2 title 'N = 5000 in 10 d × 10 d, 4–8 seeds a point, k_n = 2·10^{5}, {/Symbol e} = 0.88'
+set multiplot layout 1,2 title 'N = 5000 in 10 d × 10 d, 4–8 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88'
 set grid
 set key outside bottom center horizontal
 set bars small
@@ -38,7 +38,7 @@ reset
 set encoding utf8
 set terminal svg size 1300,600 enhanced font 'DejaVu Sans,11'
 set output 'fig8.svg'
-set multiplot layout 1,2 title 'N = 5000 in 10 d × 10 d, 4–8 seeds a point, k_n = 2·10^{5}, {/Symbol e} = 0.88'
+set multiplot layout 1,2 title 'N = 5000 in 10 d × 10 d, 4–8 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88'
 set grid
 set key outside bottom center horizontal
 set bars small
