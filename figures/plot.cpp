@@ -111,16 +111,24 @@ void write_and_plot(const FigureOptions& opt, const std::string& name, const std
 }
 
 // Plot commands for every series of a .dat file.
-std::string plot_series(const std::string& dat, const std::vector<Series>& series, const std::string& with,
-                        bool errors) {
+namespace {
+// One plot clause per series of a .dat file, each in `style` and its colour (if any).
+std::string plot_clauses(const std::string& dat, const std::vector<Series>& series, const std::string& with,
+                         bool errors, const std::string& style, std::size_t first_index) {
   std::string s;
   for (std::size_t i = 0; i < series.size(); ++i) {
     if (!s.empty()) s += ", \\\n     ";
-    s += quote(dat) + " index " + std::to_string(i) + (errors ? " using 1:2:3" : " using 1:2") + " with " + with +
-         " lw 2 pt 7 ps 0.8" + (series[i].colour.empty() ? "" : " lc " + series[i].colour) + " title " +
+    s += quote(dat) + " index " + std::to_string(first_index + i) + (errors ? " using 1:2:3" : " using 1:2") +
+         " with " + with + style + (series[i].colour.empty() ? "" : " lc " + series[i].colour) + " title " +
          quote(series[i].title);
   }
   return s;
+}
+}  // namespace
+
+std::string plot_series(const std::string& dat, const std::vector<Series>& series, const std::string& with,
+                        bool errors) {
+  return plot_clauses(dat, series, with, errors, " lw 2 pt 7 ps 0.8", 0);
 }
 
 
@@ -170,13 +178,7 @@ void make_beside(std::vector<Series>& series, const std::string& scale) {
 
 std::string plot_beside(const std::string& dat, const std::vector<Series>& series, const std::string& with,
                         bool errors, std::size_t first_index) {
-  std::string s;
-  for (std::size_t i = 0; i < series.size(); ++i) {
-    if (!s.empty()) s += ", \\\n     ";
-    s += quote(dat) + " index " + std::to_string(first_index + i) + (errors ? " using 1:2:3" : " using 1:2") + " with " + with +
-         " lw 1 dt 2 pt 6 ps 0.8 lc " + series[i].colour + " title " + quote(series[i].title);
-  }
-  return s;
+  return plot_clauses(dat, series, with, errors, " lw 1 dt 2 pt 6 ps 0.8", first_index);  // (make_beside set every colour)
 }
 
 std::string beside_caption(const Table& beside) {
