@@ -299,7 +299,13 @@ int slurm_submit(const Study& study, const SlurmSubmitOptions& opt, std::FILE* o
   double total = 0;
   for (double c : cost) total += c;
   std::vector<std::size_t> count(static_cast<std::size_t>(opt.shards), 0);
-  for (int s : shard) ++count[static_cast<std::size_t>(s)];
+  // A shard's wall time is bounded below by its longest job (one engine is one thread).
+  std::vector<double> longest(static_cast<std::size_t>(opt.shards), 0.0);
+  for (std::size_t k = 0; k < shard.size(); ++k) {
+    const auto s = static_cast<std::size_t>(shard[k]);
+    ++count[s];
+    longest[s] = std::max(longest[s], study::estimated_cost(study.jobs[k].params));
+  }
   // Hours a shard: the study's estimate (measured job costs), shared as the cost model shares it.
   const double hours = study.estimated_cpu_hours;
   std::fprintf(out, "study %s: %s in %s (estimated cost per shard, share of the study%s):\n", study.name.c_str(),
@@ -311,10 +317,14 @@ int slurm_submit(const Study& study, const SlurmSubmitOptions& opt, std::FILE* o
     const double share = total > 0 ? cost[static_cast<std::size_t>(i)] / total : 0.0;
     std::fprintf(out, "  shard %d: %s, %.1f%%", i, common::count_of(count[static_cast<std::size_t>(i)], "job").c_str(),
                  100.0 * share);
-    if (hours > 0)
-      std::fprintf(out, ", ~%.1f CPU h (~%.1f h wall on %s)", share * hours,
-                   share * hours / std::max(1, opt.cpus_per_task),
-                   common::count_of(static_cast<std::size_t>(std::max(1, opt.cpus_per_task)), "core").c_str());
+    if (hours > 0) {
+      const double wall = share * hours / std::max(1, opt.cpus_per_task);
+      const double longest_h = total > 0 ? longest[static_cast<std::size_t>(i)] / total * hours : 0.0;
+      std::fprintf(out, ", ~%.1f CPU h (~%.1f h wall on %s; its longest job ~%.1f h)", share * hours,
+                   std::max(wall, longest_h),
+                   common::count_of(static_cast<std::size_t>(std::max(1, opt.cpus_per_task)), "core").c_str(),
+                   longest_h);
+    }
     std::fprintf(out, "\n");
   }
   if (opt.dry_run) {

@@ -278,6 +278,11 @@ set_tests_properties(run.history_and_progress PROPERTIES TIMEOUT 300)
 add_test(NAME run.study_life_cycle
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_life_cycle.sh ${GS} ${CMAKE_CURRENT_BINARY_DIR}/run_life_cycle)
 set_tests_properties(run.study_life_cycle PROPERTIES TIMEOUT 300)
+# The long studies' estimated_cpu_hours agree with the committed results' measured costs
+# (scripts/estimate_cpu_hours.py), and a stale estimate is refused.
+add_test(NAME scripts.estimates_current
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/estimates_current.sh ${GS} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/estimates)
+set_tests_properties(scripts.estimates_current PROPERTIES PASS_REGULAR_EXPRESSION "estimates current; a stale one refused")
 # The background queue of the long studies (scripts/background_queue.sh): a dry
 # start into an empty directory seeds the revision-2 database from the
 # committed snapshots, names its workers, and every study of its list has its file.

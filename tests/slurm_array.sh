@@ -112,7 +112,8 @@ set -e
 # A study that states its CPU hours gets hours per shard in the dry run.
 python3 -c "import json; s = json.load(open('study.json')); s['estimated_cpu_hours'] = 3; json.dump(s, open('hours.json', 'w'))"
 "$GS" slurm submit hours.json --dir "$DIR/dry" --shards 3 --dry-run > hours.txt
-grep -q "of its estimated 3 CPU h" hours.txt && grep -qE "^  shard 0: 2 jobs, [0-9.]+%, ~[0-9.]+ CPU h" hours.txt ||
+grep -q "of its estimated 3 CPU h" hours.txt &&
+  grep -qE "^  shard 0: 2 jobs, [0-9.]+%, ~[0-9.]+ CPU h \(~[0-9.]+ h wall on 1 core; its longest job ~[0-9.]+ h\)" hours.txt ||
   fail "no hours per shard: $(head -4 hours.txt)"
 set +e
 "$GS" slurm submit study.json --dir "$DIR/dry" --shards 3 --sbatch-arg=--array=0-9 > bad.txt 2>&1

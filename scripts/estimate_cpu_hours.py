@@ -1,0 +1,203 @@
+#!/usr/bin/env python3
+"""A study's CPU hours from measured job costs (issue 52, item 5).
+
+    scripts/estimate_cpu_hours.py STUDY.json --db A.db [--db B.db ...] [--check]
+        [--granstudy build/granstudy] [--ratio-frictional R] [--ratio-frictionless R]
+
+Each job of the study (expanded by `granstudy run --dry-run`, so exactly the jobs a run
+would make) is costed by the first rule that applies:
+  measured   the mean wall time of the done jobs of the results files with the job's
+             parameters, its seed aside;
+  scaled     no such job at its scale (N, Lx, Ly): the mean at N = 5000 in 10 d x 10 d
+             times the measured ratio of the two scales for its friction class (mu = 0,
+             mu > 0) -- the mean over every point done at both scales of (its mean there)
+             / (its mean at 10 d); --ratio-CLASS states a ratio for a class with no such
+             point (and says where it came from in the study's description);
+  stiffer    no job at this k_n: the stiffest measured k_n of the same set, times
+             sqrt(k_n / k_n measured) (steps grow as sqrt(k_n): docs/cluster.md), then
+             scaled as above where the scale differs.
+It prints a row per point (the study's varying keys, seed aside) and the total. A job's
+wall time in the results files is its CPU time (one engine is one thread) as measured on
+the machine that ran it, beside whatever else ran there. --check exits 1 when the study
+file's estimated_cpu_hours differs from this estimate by more than 15 %: the committed
+results have moved on and the file's estimate is stale (ctest scripts.estimates_current).
+"""
+import argparse
+import json
+import math
+import re
+import sqlite3
+import subprocess
+import sys
+
+# Keys that say nothing about a job's cost at one scale: the seed (a point's seeds are
+# its samples) and the scale itself; max_steps and stall_time only cap a job that stops
+# draining its KE (docs/model.md "Stopping").
+NOT_COST_KEYS = {"seed", "N", "Lx", "Ly", "max_steps", "stall_time"}
+SCALE_10D = (5000, 10.0, 10.0)
+
+
+def same(a, b):
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool):
+        return a == b or abs(a - b) <= 1e-3 * max(abs(a), abs(b))
+    return a == b
+
+
+def point_key(params, drop=()):
+    return tuple(sorted((k, v) for k, v in params.items() if k not in NOT_COST_KEYS and k not in drop))
+
+
+def matches(p, q, drop=()):
+    # null (gamma_n, gamma_t: derived from the other keys, as the job stores a Hertz
+    # job's) is taken to match whatever the other side derives.
+    return all(same(p[k], q.get(k)) for k in p
+               if k not in NOT_COST_KEYS and k not in drop and p[k] is not None and q.get(k) is not None)
+
+
+def scale_of(p):
+    return (int(p["N"]), float(p["Lx"]), float(p["Ly"]))
+
+
+def study_jobs(granstudy, path):
+    spec = json.load(open(path))
+    defaults = json.loads(subprocess.run([granstudy, "params", "--json"], check=True, capture_output=True,
+                                         text=True).stdout)
+    base = dict(defaults)
+    base.update(spec.get("params", {}))
+    out = subprocess.run([granstudy, "run", path, "--dry-run", "--db", ":memory:"], capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(f"estimate_cpu_hours: `granstudy run {path} --dry-run` failed: {out.stderr.strip()}")
+    jobs = []
+    for line in out.stdout.splitlines():
+        if not re.match(r"\s+[0-9a-f]{16}\s.* would ", line):
+            continue
+        p = dict(base)
+        varying = {}
+        for tok in line.split(" would ", 1)[1].split()[1:]:
+            k, _, v = tok.partition("=")
+            if k not in defaults:
+                continue
+            try:
+                varying[k] = json.loads(v)
+            except json.JSONDecodeError:
+                varying[k] = v
+        p.update(varying)
+        jobs.append((p, varying))
+    if not jobs:
+        sys.exit(f"estimate_cpu_hours: `granstudy run {path} --dry-run` listed no jobs")
+    return spec, jobs, defaults
+
+
+def measured_jobs(dbs, defaults):
+    done = []
+    for db in dbs:
+        con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
+        for params_json, wall_s in con.execute(
+                "SELECT j.params_json, r.wall_s FROM jobs j JOIN results r USING (job_id) "
+                "WHERE j.state = 'done' AND r.wall_s > 0"):
+            # A job written before a key existed ran at that key's default.
+            done.append((dict(defaults, **json.loads(params_json)), wall_s))
+        con.close()
+    # A job held by two files (a snapshot and the study it was merged from) counts once.
+    seen, unique = set(), []
+    for p, w in done:
+        key = json.dumps(p, sort_keys=True)
+        if key not in seen:
+            seen.add(key)
+            unique.append((p, w))
+    return unique
+
+
+def mean_cost(done, p, scale, drop=()):
+    ws = [w for q, w in done if scale_of(q) == scale and matches(p, q, drop)]
+    return (sum(ws) / len(ws), len(ws)) if ws else (None, 0)
+
+
+def friction_class(p):
+    return "frictionless" if p["mu"] == 0 else "frictional"
+
+
+def scale_ratios(done, stated):
+    """(20 d mean) / (10 d mean) per friction class over the points done at both scales."""
+    ratios = {"frictionless": [], "frictional": []}
+    points = {}
+    for q, _ in done:
+        if scale_of(q) != SCALE_10D:
+            points.setdefault((scale_of(q), point_key(q)), q)
+    for (scale, _), q in points.items():
+        there, _ = mean_cost(done, q, scale)
+        here, _ = mean_cost(done, q, SCALE_10D)
+        if there and here:
+            ratios[friction_class(q)].append((scale, there / here))
+    out = {}
+    for cls, rs in ratios.items():
+        if rs:
+            out[cls] = (sum(r for _, r in rs) / len(rs), f"measured ({len(rs)} point{'s' * (len(rs) != 1)})")
+        elif stated.get(cls):
+            out[cls] = (stated[cls], "stated (--ratio-" + cls + ")")
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("study")
+    ap.add_argument("--db", action="append", required=True)
+    ap.add_argument("--granstudy", default="build/granstudy")
+    ap.add_argument("--ratio-frictional", type=float)
+    ap.add_argument("--ratio-frictionless", type=float)
+    ap.add_argument("--check", action="store_true")
+    a = ap.parse_args()
+    spec, jobs, defaults = study_jobs(a.granstudy, a.study)
+    done = measured_jobs(a.db, defaults)
+    ratios = scale_ratios(done, {"frictional": a.ratio_frictional, "frictionless": a.ratio_frictionless})
+    for cls, (r, how) in sorted(ratios.items()):
+        print(f"scale ratio ({cls}, N = 20000 in 20 d x 20 d over N = 5000 in 10 d x 10 d): {r:.2f}, {how}")
+    rows, total, missing = {}, 0.0, []
+    for p, varying in jobs:
+        scale = scale_of(p)
+        ratio = 1.0 if scale == SCALE_10D else ratios.get(friction_class(p), (None, ""))[0]
+        s, n = mean_cost(done, p, scale)
+        how = f"measured, {n} jobs"
+        if s is None:
+            s, n = mean_cost(done, p, SCALE_10D)
+            how = f"10 d x {ratio:.2f}, {n} jobs" if ratio else ""
+            s = s * ratio if s is not None and ratio else None
+        if s is None:
+            kns = sorted({q["kn"] for q, _ in done if scale_of(q) == SCALE_10D and q["kn"] < p["kn"]
+                          and matches(p, q, drop=("kn", "ke_stop"))})
+            for kn in reversed(kns):
+                base = dict(p, kn=kn)
+                m, n = mean_cost(done, base, SCALE_10D, drop=("ke_stop",))
+                if m is not None and (ratio or scale == SCALE_10D):
+                    s = m * math.sqrt(p["kn"] / kn) * (ratio or 1.0)
+                    how = f"k_n {kn:.3g} x sqrt({p['kn'] / kn:.3g})" + (f" x {ratio:.2f}" if ratio != 1.0 else "") + \
+                          f", {n} jobs"
+                    break
+        label = " ".join(f"{k}={v}" for k, v in sorted(varying.items()) if k != "seed") or "(every job)"
+        if s is None:
+            missing.append(label)
+            continue
+        row = rows.setdefault(label, [0, 0.0, how])
+        row[0] += 1
+        row[1] += s
+        total += s
+    print(f"study {spec['name']}: {len(jobs)} jobs, from {len(done)} done jobs of {len(a.db)} results files")
+    for label, (n, s, how) in rows.items():
+        print(f"  {label:<58} {n:>3} jobs {s / 3600:7.2f} CPU h  ({s / n:7.0f} s a job: {how})")
+    if missing:
+        print(f"no measured cost for {len(missing)} jobs (no done job of their set at either scale):")
+        for label in sorted(set(missing)):
+            print(f"  {label}")
+        sys.exit(2)
+    hours = total / 3600
+    stated = spec.get("estimated_cpu_hours")
+    print(f"estimate: {hours:.1f} CPU h" + (f" (the study file states {stated})" if stated else ""))
+    if a.check:
+        if not stated or abs(stated - hours) > 0.15 * hours:
+            print(f"estimate_cpu_hours: {a.study}'s estimated_cpu_hours ({stated}) is not within 15 % of "
+                  f"{hours:.1f}, the estimate from the measured costs: update it", file=sys.stderr)
+            sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()
