@@ -267,7 +267,9 @@ bool fig7(Context& cx) {
   else b << "plot 'fig7a_log.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title "
          << quote(panel_log[0].title) << lines_log << "\n";
   b << "unset logscale y\nset format y '%g'\nset title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'\n"
-    << "set ylabel 'z'\n";
+    << "set ylabel 'z'\n"
+    // z = 4 is the frictional limit from above: keep it off the frame, where it would not show.
+    << "set yrange [3.9:*]\n";
   if (panel_b.empty()) b << "plot 4.0 with lines dt 2 lw 1.5 lc 'red' title 'z = 4 (no frictional series)'\n";
   else b << "plot " << lines_b << ", \\\n     4.0 with lines dt 2 lw 1.5 lc 'red' title 'z = 4'\n";
   b << "unset multiplot";

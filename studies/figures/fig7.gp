@@ -27,6 +27,7 @@ unset logscale y
 set format y '%g'
 set title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'
 set ylabel 'z'
+set yrange [3.9:*]
 plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title '[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.556 ± 0.018, {/Symbol a} = 0.288 (Δχ^2 = 1: 0.24 … 0.34)', \
      [200000:2e9] 4.555679082 + 7.798443417*x**(-0.2880352986) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
      'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title '[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.583 ± 0.015, {/Symbol a} = 0.283 (Δχ^2 = 1: 0.23 … 0.34)', \
@@ -67,6 +68,7 @@ unset logscale y
 set format y '%g'
 set title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'
 set ylabel 'z'
+set yrange [3.9:*]
 plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '#009E73' title '[{/Symbol m}, {/Symbol e}] = [0.5, 0.26]: z_∞ = 4.556 ± 0.018, {/Symbol a} = 0.288 (Δχ^2 = 1: 0.24 … 0.34)', \
      [200000:2e9] 4.555679082 + 7.798443417*x**(-0.2880352986) with lines dt 2 lw 1.5 lc rgb '#009E73' notitle, \
      'fig7b.dat' index 1 using 1:2:3 with yerrorbars lw 1.5 pt 9 ps 1.1 lc rgb '#D55E00' title '[{/Symbol m}, {/Symbol e}] = [0.5, 0.5]: z_∞ = 4.583 ± 0.015, {/Symbol a} = 0.283 (Δχ^2 = 1: 0.23 … 0.34)', \
