@@ -256,11 +256,14 @@ std::string kn_label(double kn) {
 }
 
 std::string mu_colour(double mu) {
-  const std::pair<double, const char*> table[] = {{0.0, "#000000"}, {0.1, "#56B4E9"}, {0.2, "#0072B2"},
-                                                  {0.5, "#009E73"}, {1.0, "#E69F00"}, {10.0, "#D55E00"}};
+  // The smoothness claim's small mu (0.001, 0.01, 0.03) each their own colour: one shared
+  // colour drew three curves of fig 8 as one.
+  const std::pair<double, const char*> table[] = {{0.0, "#000000"},   {0.001, "#CC79A7"}, {0.01, "#882255"},
+                                                  {0.03, "#999933"}, {0.1, "#56B4E9"},   {0.2, "#0072B2"},
+                                                  {0.5, "#009E73"},  {1.0, "#E69F00"},   {10.0, "#D55E00"}};
   for (const auto& [m, c] : table)
     if (std::abs(mu - m) < 1e-9) return std::string("rgb '") + c + "'";
-  return "rgb '#CC79A7'";
+  return "rgb '#777777'";
 }
 
 void colour_by_mu(std::vector<Series>& series) {

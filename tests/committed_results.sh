@@ -11,8 +11,7 @@ SRC=$3
 rm -rf "$DIR" && mkdir -p "$DIR"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 n=0
-# results file (studies/results/NAME.db, or A+B merged), figure, study (-: the figure's own), the committed name
-# (studies/figures/NAME.*), and a study drawn lighter beside it (--beside; none when absent)
+# studies/figures/committed.list: results file(s), figure, study, committed name, beside (its header says more)
 while read -r results fig study name beside; do
   [[ -z $results || $results == \#* ]] && continue
   # a+b: the results files merged first (a figure drawn from two studies' files).
@@ -40,19 +39,5 @@ while read -r results fig study name beside; do
       fail "$fig from $results.db differs from studies/figures/$name$ext: $(diff "$out/$fig$ext" "$SRC/studies/figures/$name$ext" | head -4)"
     n=$((n + 1))
   done
-done <<'LIST'
-fig7_tall+fig7b_tall fig7 - fig7
-fig7_tall fig6 fig7_tall fig6_tall
-accuracy accuracy accuracy accuracy
-rev2 fig2 rev2_fig2 fig2
-rev2 fig3 rev2_fig2 fig3
-rev2 fig4 rev2_fig2 fig4
-rev2 fig5 rev2_fig2 fig5
-rev2 fig8 rev2_fig2 fig8
-fig2 fig9 fig9_tall fig9_tall
-rev2+paper fig2 paper_fig2 paper/fig2 rev2_fig2
-rev2+paper fig3 paper_fig2 paper/fig3 rev2_fig2
-rev2+paper fig4 paper_fig2 paper/fig4 rev2_fig2
-rev2+paper fig5 paper_fig2 paper/fig5 rev2_fig2
-LIST
+done < "$SRC/studies/figures/committed.list"
 echo "committed results: $n committed files redrawn byte for byte"

@@ -11,8 +11,8 @@ set key top right
 set title 'P(z) of bulk grains, N = 5000 in 10 d × 10 d, 4–8 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88'
 plot 'fig4.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#000000' title '{/Symbol m} = 0', \
      'fig4.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.001', \
-     'fig4.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.01', \
-     'fig4.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.03', \
+     'fig4.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#882255' title '{/Symbol m} = 0.01', \
+     'fig4.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#999933' title '{/Symbol m} = 0.03', \
      'fig4.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title '{/Symbol m} = 0.1', \
      'fig4.dat' index 5 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title '{/Symbol m} = 0.2', \
      'fig4.dat' index 6 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
@@ -32,8 +32,8 @@ set key top right
 set title 'P(z) of bulk grains, N = 5000 in 10 d × 10 d, 4–8 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88'
 plot 'fig4.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#000000' title '{/Symbol m} = 0', \
      'fig4.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.001', \
-     'fig4.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.01', \
-     'fig4.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.03', \
+     'fig4.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#882255' title '{/Symbol m} = 0.01', \
+     'fig4.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#999933' title '{/Symbol m} = 0.03', \
      'fig4.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title '{/Symbol m} = 0.1', \
      'fig4.dat' index 5 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title '{/Symbol m} = 0.2', \
      'fig4.dat' index 6 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \

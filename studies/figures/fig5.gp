@@ -13,8 +13,8 @@ set label '2 d' at 2, graph 0.95 offset 0.5,0
 set title 'g(r) of bulk grains, N = 5000 in 10 d × 10 d, 4–8 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88'
 plot 'fig5.dat' index 0 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#000000' title '{/Symbol m} = 0', \
      'fig5.dat' index 1 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.001 (+2)', \
-     'fig5.dat' index 2 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.01 (+4)', \
-     'fig5.dat' index 3 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.03 (+6)', \
+     'fig5.dat' index 2 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#882255' title '{/Symbol m} = 0.01 (+4)', \
+     'fig5.dat' index 3 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#999933' title '{/Symbol m} = 0.03 (+6)', \
      'fig5.dat' index 4 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title '{/Symbol m} = 0.1 (+8)', \
      'fig5.dat' index 5 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title '{/Symbol m} = 0.2 (+10)', \
      'fig5.dat' index 6 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5 (+12)', \
@@ -36,8 +36,8 @@ set label '2 d' at 2, graph 0.95 offset 0.5,0
 set title 'g(r) of bulk grains, N = 5000 in 10 d × 10 d, 4–8 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88'
 plot 'fig5.dat' index 0 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#000000' title '{/Symbol m} = 0', \
      'fig5.dat' index 1 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.001 (+2)', \
-     'fig5.dat' index 2 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.01 (+4)', \
-     'fig5.dat' index 3 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.03 (+6)', \
+     'fig5.dat' index 2 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#882255' title '{/Symbol m} = 0.01 (+4)', \
+     'fig5.dat' index 3 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#999933' title '{/Symbol m} = 0.03 (+6)', \
      'fig5.dat' index 4 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title '{/Symbol m} = 0.1 (+8)', \
      'fig5.dat' index 5 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title '{/Symbol m} = 0.2 (+10)', \
      'fig5.dat' index 6 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5 (+12)', \

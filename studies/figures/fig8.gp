@@ -11,8 +11,8 @@ set ylabel 'P({/Symbol z}) / max'
 set xrange [0:1.02]
 set title 'P({/Symbol z}) of bulk contacts at each {/Symbol m} (seed means ± SE)'
 plot 'fig8.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.001', \
-     'fig8.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.01', \
-     'fig8.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.03', \
+     'fig8.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#882255' title '{/Symbol m} = 0.01', \
+     'fig8.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#999933' title '{/Symbol m} = 0.03', \
      'fig8.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title '{/Symbol m} = 0.1', \
      'fig8.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title '{/Symbol m} = 0.2', \
      'fig8.dat' index 5 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
@@ -25,8 +25,8 @@ set logscale y
 set format y '10^{%L}'
 set title 'P(F_t / F_n) of bulk contacts at each {/Symbol m} (log scale)'
 plot 'fig8_ratio.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.001', \
-     'fig8_ratio.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.01', \
-     'fig8_ratio.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.03', \
+     'fig8_ratio.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#882255' title '{/Symbol m} = 0.01', \
+     'fig8_ratio.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#999933' title '{/Symbol m} = 0.03', \
      'fig8_ratio.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title '{/Symbol m} = 0.1', \
      'fig8_ratio.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title '{/Symbol m} = 0.2', \
      'fig8_ratio.dat' index 5 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
@@ -47,8 +47,8 @@ set ylabel 'P({/Symbol z}) / max'
 set xrange [0:1.02]
 set title 'P({/Symbol z}) of bulk contacts at each {/Symbol m} (seed means ± SE)'
 plot 'fig8.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.001', \
-     'fig8.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.01', \
-     'fig8.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.03', \
+     'fig8.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#882255' title '{/Symbol m} = 0.01', \
+     'fig8.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#999933' title '{/Symbol m} = 0.03', \
      'fig8.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title '{/Symbol m} = 0.1', \
      'fig8.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title '{/Symbol m} = 0.2', \
      'fig8.dat' index 5 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
@@ -61,8 +61,8 @@ set logscale y
 set format y '10^{%L}'
 set title 'P(F_t / F_n) of bulk contacts at each {/Symbol m} (log scale)'
 plot 'fig8_ratio.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.001', \
-     'fig8_ratio.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.01', \
-     'fig8_ratio.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#CC79A7' title '{/Symbol m} = 0.03', \
+     'fig8_ratio.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#882255' title '{/Symbol m} = 0.01', \
+     'fig8_ratio.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#999933' title '{/Symbol m} = 0.03', \
      'fig8_ratio.dat' index 3 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#56B4E9' title '{/Symbol m} = 0.1', \
      'fig8_ratio.dat' index 4 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#0072B2' title '{/Symbol m} = 0.2', \
      'fig8_ratio.dat' index 5 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \

@@ -12,8 +12,8 @@ set title 'P(z) of bulk grains, N = 20000 in 20 d × 20 d, 1 seed a point, k_n =
 plot 'fig4.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#000000' title '{/Symbol m} = 0', \
      'fig4-beside.dat' index 0 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#999999' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0', \
      'fig4-beside.dat' index 1 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#EBC9DC' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.001', \
-     'fig4-beside.dat' index 2 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#EBC9DC' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.01', \
-     'fig4-beside.dat' index 3 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#EBC9DC' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.03', \
+     'fig4-beside.dat' index 2 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#CFA7BB' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.01', \
+     'fig4-beside.dat' index 3 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#D6D6AD' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.03', \
      'fig4-beside.dat' index 4 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#BBE1F6' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.1', \
      'fig4-beside.dat' index 5 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#99C7E0' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.2', \
      'fig4-beside.dat' index 6 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#99D8C7' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.5', \
@@ -34,8 +34,8 @@ set title 'P(z) of bulk grains, N = 20000 in 20 d × 20 d, 1 seed a point, k_n =
 plot 'fig4.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#000000' title '{/Symbol m} = 0', \
      'fig4-beside.dat' index 0 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#999999' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0', \
      'fig4-beside.dat' index 1 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#EBC9DC' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.001', \
-     'fig4-beside.dat' index 2 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#EBC9DC' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.01', \
-     'fig4-beside.dat' index 3 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#EBC9DC' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.03', \
+     'fig4-beside.dat' index 2 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#CFA7BB' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.01', \
+     'fig4-beside.dat' index 3 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#D6D6AD' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.03', \
      'fig4-beside.dat' index 4 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#BBE1F6' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.1', \
      'fig4-beside.dat' index 5 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#99C7E0' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.2', \
      'fig4-beside.dat' index 6 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#99D8C7' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.5', \
