@@ -109,14 +109,17 @@ constexpr const char* kMergeHelp =
     "2 bad input or a conflict (OUT.db unchanged).\n";
 
 constexpr const char* kFigureHelp =
-    "usage: granstudy figure NAME|all [--db FILE] [--out DIR] [--studies DIR] [--study NAME] [--beside NAME]\n\n"
+    "usage: granstudy figure NAME|all [--db FILE] [--out DIR] [--studies DIR] [--study NAME[,NAME...]]\n"
+    "                        [--beside NAME[,NAME...]]\n\n"
                 "Regenerates a figure of the paper from the database: NAME.csv (the query's result),\n"
                 "NAME.png and NAME.svg (gnuplot; NAME.gp is the script), NAME.fits.json where there are\n"
                 "fits. Names: fig1 ... fig9, accuracy. `all` draws every figure whose jobs are all done\n"
                 "and names the studies the others are missing. --out defaults to figures-out, --studies\n"
                 "(where the study files are, to know which jobs a figure needs; a study with no file there is\n"
     "read as the database stored it) to studies. --study draws\n"
-                "from that study's jobs alone (figure 6 reads fig2 and fig7 without it), e.g. --study quick.\n"
+                "from that study's jobs alone (figure 6 reads fig2 and fig7 without it), e.g. --study quick;\n"
+                "a comma list draws from the union of its studies' jobs (a point's seeds run in two studies:\n"
+                "--study fig9_tall,rev2_fig7_fig9).\n"
                 "--beside draws a second study's series lighter (thin, dashed, pale) beside them, its scale in\n"
                 "the legend and the caption (figures 2, 3, 4, 5, 8, 9), e.g. the paper's scale with today's:\n"
                 "  granstudy figure fig2 --study paper_fig2 --beside rev2_fig2\n";

@@ -50,16 +50,36 @@ const Figure& find_figure(const std::string& name) {
   throw std::invalid_argument("unknown figure '" + name + "' (fig1 ... fig9, accuracy, all)");
 }
 
-// A figure's own studies, or only the one that --study names.
+// --study and --beside take a study or a comma list of them (a figure's points from the
+// union of their jobs: figure 9's seeds 1-2 in fig9_tall, 3-4 in rev2_fig7_fig9); the
+// queries test membership in the list (db/queries/*.sql). Names hold no comma (study/study.cpp).
+std::vector<std::string> split_studies(const std::string& list, const char* option) {
+  std::vector<std::string> out;
+  std::size_t from = 0;
+  while (true) {
+    const std::size_t comma = list.find(',', from);
+    const std::string name = list.substr(from, comma == std::string::npos ? std::string::npos : comma - from);
+    if (name.empty()) throw std::invalid_argument(std::string(option) + " " + list + ": an empty study name in the list");
+    out.push_back(name);
+    if (comma == std::string::npos) return out;
+    from = comma + 1;
+  }
+}
+
+// A figure's own studies, or only those that --study names.
 std::vector<std::string> studies_needed(const Figure& f, const FigureOptions& opt) {
-  if (!opt.study.empty()) return {opt.study};
+  if (!opt.study.empty()) return split_studies(opt.study, "--study");
   std::vector<std::string> out{std::string(f.study)};
   if (!f.second_study.empty()) out.emplace_back(f.second_study);
   return out;
 }
 
+// The queries' :study is the figure's study, or the whole --study list; :second_study the
+// figure's second one (figures 6 and 7 without --study).
 Context context(db::Database& d, const Figure& f, const FigureOptions& opt) {
   const std::vector<std::string> studies = studies_needed(f, opt);
+  if (!opt.study.empty())
+    return Context{d, opt, fs::path(opt.out_dir), opt.study, std::string(), f.beside ? opt.beside : std::string()};
   return Context{d, opt, fs::path(opt.out_dir), studies.front(), studies.size() > 1 ? studies[1] : std::string(),
                  f.beside ? opt.beside : std::string()};
 }
@@ -67,13 +87,15 @@ Context context(db::Database& d, const Figure& f, const FigureOptions& opt) {
 // --beside names a study: its file in --studies or its name in the database.
 void require_beside(db::Database& d, const FigureOptions& opt) {
   if (opt.beside.empty()) return;
-  if (fs::exists(fs::path(opt.studies_dir) / (opt.beside + ".json"))) return;
-  db::Stmt st = d.prepare("SELECT 1 FROM studies WHERE name = ?1");
-  st.bind(1, opt.beside);
-  if (!st.step())
-    throw std::invalid_argument("--beside " + opt.beside + ": no study file " +
-                                (fs::path(opt.studies_dir) / (opt.beside + ".json")).string() +
-                                " and the database holds no study " + opt.beside);
+  for (const std::string& name : split_studies(opt.beside, "--beside")) {
+    if (fs::exists(fs::path(opt.studies_dir) / (name + ".json"))) continue;
+    db::Stmt st = d.prepare("SELECT 1 FROM studies WHERE name = ?1");
+    st.bind(1, name);
+    if (!st.step())
+      throw std::invalid_argument("--beside " + opt.beside + ": no study file " +
+                                  (fs::path(opt.studies_dir) / (name + ".json")).string() +
+                                  " and the database holds no study " + name);
+  }
 }
 
 // ------------------------------------------------------------ missing jobs
@@ -168,7 +190,7 @@ int draw(const std::string& name, const FigureOptions& opt) {
   }
   print_stalled(opt, c);
   if (!cx.beside.empty()) {
-    const Completeness cb = completeness(d, opt, {cx.beside});
+    const Completeness cb = completeness(d, opt, split_studies(cx.beside, "--beside"));
     std::fprintf(opt.out, "; beside it, lighter: %s (%zu of %s done)", cx.beside.c_str(), cb.done,
                  common::count_of(cb.total, "job").c_str());
   }

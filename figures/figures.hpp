@@ -15,8 +15,8 @@ struct FigureOptions {
   std::string out_dir = "figures-out";
   std::string studies_dir = "studies";
   std::string gnuplot = "gnuplot";
-  std::string study;  // draw from this study instead of the figure's own (fig2, fig7, fig9, accuracy)
-  std::string beside;  // a second study drawn lighter beside it (figures 2, 3, 4, 5, 8, 9; "": none)
+  std::string study;   // draw from this study (or comma list of studies) instead of the figure's own
+  std::string beside;  // a second study (or list) drawn lighter beside it (figures 2, 3, 4, 5, 8, 9; "": none)
   std::FILE* out = stdout;
 };
 

@@ -49,6 +49,19 @@ python3 "$SRC/tests/copy_jobs.py" beside.db --jobs "SELECT job_id FROM study_res
 "$GS" figure fig2 --db beside.db --study quick_mu0 --studies studies --out mu0 > /dev/null ||
   { echo "fig2 of a frictionless study failed: $(cat mu0/fig2.gnuplot.log 2>/dev/null)"; exit 1; }
 [[ -s mu0/fig2.png ]] || { echo "fig2 of a frictionless study: no PNG"; exit 1; }
+# --study A,B: a point's seeds from the union of two studies' jobs (figure 9's run in
+# fig9_tall and rev2_fig7_fig9). The quick jobs copied as seeds 11-12 of a study
+# quick_more: figure 2 from both has 4 seeds a point; an empty name is refused.
+python3 "$SRC/tests/copy_jobs.py" beside.db --jobs "SELECT job_id FROM study_results WHERE study = 'quick'" \
+  --prefix u --seed-offset 10 --study quick_more > /dev/null
+"$GS" figure fig2 --db beside.db --study quick,quick_more --studies studies --out union > union.txt
+[[ $(awk -F, 'NR > 1 { print $3 }' union/fig2.csv | sort -u) == 4 ]] ||
+  { echo "fig2 --study quick,quick_more: seeds $(awk -F, 'NR > 1 { print $3 }' union/fig2.csv | sort -u | tr '\n' ' ')"; exit 1; }
+grep -q "4 seeds a point" union/fig2.gp || { echo "fig2 of two studies: caption $(grep 'set title' union/fig2.gp | head -1)"; exit 1; }
+set +e
+"$GS" figure fig2 --db beside.db --study quick,,quick_more --studies studies --out union 2> union-bad.txt; rc=$?
+set -e
+[[ $rc -eq 2 ]] && grep -q "an empty study name in the list" union-bad.txt || { echo "--study quick,,quick_more: rc $rc $(cat union-bad.txt)"; exit 1; }
 # A study's preparation cases (init_ke, Hertz, an incline) are not points of
 # figures 2-5 and 8: a quick job copied as each, z 100, changes no CSV.
 cp beside/fig2.csv fig2-before.csv

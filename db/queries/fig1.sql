@@ -3,7 +3,7 @@
 SELECT j.job_id, j.params_json, r.box_y
 FROM jobs j JOIN results r USING (job_id)
 WHERE j.mu = 0.5 AND j.eps = 0.88
-  AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
+  AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE instr(',' || :study || ',', ',' || name || ',') > 0)
   AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)
   -- the paper's preparation only: Hooke contacts, poured from rest onto the flat bed (a study's
   -- init_ke, Hertz or incline cases are not this figure's points)

@@ -5,7 +5,7 @@ SELECT j.mu, (d.lo + d.hi) / 2 AS r, count(*) AS seeds, avg(d.value) AS g,
        min(j.kn) AS kn, max(j.kn) AS kn_max, min(j.phi_i) AS phi_i, max(j.phi_i) AS phi_i_max
 FROM jobs j JOIN distributions d USING (job_id)
 WHERE d.kind = 'g_r' AND j.eps = 0.88
-  AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
+  AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE instr(',' || :study || ',', ',' || name || ',') > 0)
   AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)
   -- the paper's preparation only: Hooke contacts, poured from rest onto the flat bed (a study's
   -- init_ke, Hertz or incline cases are not this figure's points)

@@ -10,7 +10,7 @@ SELECT j.phi_i, count(*) AS seeds,
             / nullif(count(*) - 1, 0)) AS z_stderr,
        avg(r.n_mobile) AS grains, min(r.box_x) AS box_x, min(r.box_y) AS box_y
 FROM jobs j JOIN results r USING (job_id)
-WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE name = :study)
+WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE instr(',' || :study || ',', ',' || name || ',') > 0)
   AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)
   -- the paper's preparation only: Hooke contacts, poured from rest onto the flat bed (a study's
   -- init_ke, Hertz or incline cases are not this figure's points)

@@ -2,37 +2,33 @@
 set encoding utf8
 set terminal pngcairo size 1300,550 enhanced font 'DejaVu Sans,11'
 set output 'fig9_tall.png'
-set multiplot layout 1,2 title 'N = 5000 in 10 d × 10 d, 1–2 seeds a point; {/Symbol m} = 0.5, {/Symbol e} = 0.88, k_n = 2·10^{5}'
+set multiplot layout 1,2 title 'N = 5000 in 10 d × 10 d, 4–6 seeds a point; {/Symbol m} = 0.5, {/Symbol e} = 0.88, k_n = 2·10^{5}'
 set grid
 set xlabel '{/Symbol f}^i'
 set xrange [0:0.32]
 set ylabel '{/Symbol f}^f'
 set key top right
 plot 'fig9_tall.dat' index 0 using 1:2:3 with yerrorbars pt 7 lc 1 title 'ours, {/Symbol f}^f (mean ± SE over seeds)', \
-     'fig9_tall.dat' index 2 using 1:2 with points pt 6 ps 1.5 lc 1 title 'one seed: no error bar', \
-     0.5662447725 + 0.06690971184*exp(-2.965442167*x) with lines lw 2 lc 1 title 'fit: 0.5662 + 0.0669 exp(-2.97 {/Symbol f}^i)', \
+     0.5677162288 + 0.06583744954*exp(-3.084311615*x) with lines lw 2 lc 1 title 'fit: 0.5677 + 0.0658 exp(-3.08 {/Symbol f}^i)', \
      0.5778 + 0.0567*exp(-4.3*x) with lines dt 2 lw 2 lc 'black' title 'paper: 0.5778 + 0.0567 exp(-4.3 {/Symbol f}^i)'
 set ylabel 'z'
-plot 'fig9_tall.dat' index 1 using 1:2:3 with yerrorlines pt 7 lc 2 title 'ours, z (mean ± SE over seeds)', \
-     'fig9_tall.dat' index 3 using 1:2 with points pt 6 ps 1.5 lc 2 title 'one seed: no error bar'
+plot 'fig9_tall.dat' index 1 using 1:2:3 with yerrorlines pt 7 lc 2 title 'ours, z (mean ± SE over seeds)'
 unset multiplot
 unset output
 reset
 set encoding utf8
 set terminal svg size 1300,550 enhanced font 'DejaVu Sans,11'
 set output 'fig9_tall.svg'
-set multiplot layout 1,2 title 'N = 5000 in 10 d × 10 d, 1–2 seeds a point; {/Symbol m} = 0.5, {/Symbol e} = 0.88, k_n = 2·10^{5}'
+set multiplot layout 1,2 title 'N = 5000 in 10 d × 10 d, 4–6 seeds a point; {/Symbol m} = 0.5, {/Symbol e} = 0.88, k_n = 2·10^{5}'
 set grid
 set xlabel '{/Symbol f}^i'
 set xrange [0:0.32]
 set ylabel '{/Symbol f}^f'
 set key top right
 plot 'fig9_tall.dat' index 0 using 1:2:3 with yerrorbars pt 7 lc 1 title 'ours, {/Symbol f}^f (mean ± SE over seeds)', \
-     'fig9_tall.dat' index 2 using 1:2 with points pt 6 ps 1.5 lc 1 title 'one seed: no error bar', \
-     0.5662447725 + 0.06690971184*exp(-2.965442167*x) with lines lw 2 lc 1 title 'fit: 0.5662 + 0.0669 exp(-2.97 {/Symbol f}^i)', \
+     0.5677162288 + 0.06583744954*exp(-3.084311615*x) with lines lw 2 lc 1 title 'fit: 0.5677 + 0.0658 exp(-3.08 {/Symbol f}^i)', \
      0.5778 + 0.0567*exp(-4.3*x) with lines dt 2 lw 2 lc 'black' title 'paper: 0.5778 + 0.0567 exp(-4.3 {/Symbol f}^i)'
 set ylabel 'z'
-plot 'fig9_tall.dat' index 1 using 1:2:3 with yerrorlines pt 7 lc 2 title 'ours, z (mean ± SE over seeds)', \
-     'fig9_tall.dat' index 3 using 1:2 with points pt 6 ps 1.5 lc 2 title 'one seed: no error bar'
+plot 'fig9_tall.dat' index 1 using 1:2:3 with yerrorlines pt 7 lc 2 title 'ours, z (mean ± SE over seeds)'
 unset multiplot
 unset output
