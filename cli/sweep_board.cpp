@@ -72,6 +72,7 @@ void SweepBoard::job_started(std::size_t worker, const runner::JobStart& j) {
   s.start_step = j.start_step;
   s.ke_stop = j.ke_stop;
   s.cost = j.estimated_cost;
+  s.trend.expect_steps(j.seed_siblings_steps);
   if (j.joined_later) {
     ++total_;
     cost_to_go_ += j.estimated_cost;
@@ -88,7 +89,7 @@ void SweepBoard::job_checked(std::size_t worker, const RunProgress& p) {
   s.ke_stop = p.ke_stop;
   s.steps_per_s = p.steps_per_second;
   s.trend.add(p);
-  s.eta_s = s.trend.eta_s(p.ke_per_grain, p.ke_stop, p.steps_per_second);
+  s.eta_s = s.trend.eta_s(p.step, p.ke_per_grain, p.ke_stop, p.steps_per_second);
   s.flow_steps_left = p.flow_steps_left;
 }
 

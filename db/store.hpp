@@ -37,6 +37,9 @@ struct Claim {
   std::optional<std::string> checkpoint;  // resume from here when set
   std::int64_t start_step = 0;
   std::int64_t run_id = 0;
+  // The steps of the done jobs with its parameters but another seed: what it
+  // will likely take, for its ETA (runner/ke_trend.hpp). Empty: none done yet.
+  std::vector<std::int64_t> seed_siblings_steps;
 };
 
 struct Attempt {

@@ -92,6 +92,8 @@ class JobRun {
     }
     j.start_step = claim_.checkpoint ? claim_.start_step : 0;
     j.ke_stop = claim_.params.value("ke_stop", 0.0);
+    j.seed_siblings_steps = claim_.seed_siblings_steps;
+    trend_.expect_steps(claim_.seed_siblings_steps);
     cx_.progress.job_started(worker_, j);
   }
 
@@ -119,7 +121,7 @@ class JobRun {
     if (history_keeps(pr.step / every_)) rows_.push_back(pr.thermo);
     trend_.add(pr);
     progress_ = {pr.step, pr.ke_per_grain, pr.ke_stop, pr.steps_per_second,
-                 trend_.eta_s(pr.ke_per_grain, pr.ke_stop, pr.steps_per_second)};
+                 trend_.eta_s(pr.step, pr.ke_per_grain, pr.ke_stop, pr.steps_per_second)};
     cx_.progress.job_checked(worker_, pr);
     if (stop_signal() != 0 || cx_.storage.failed) return false;
     const auto now = clock_type::now();

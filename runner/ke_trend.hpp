@@ -1,14 +1,21 @@
-// An ETA for a settling job: log KE extrapolated linearly in steps to
-// log ke_stop over the recent KE checks (KE falls roughly exponentially once
-// a pile is dense). The board shows it; the owner writes it to job_progress.
-// A flow stage's checks are not part of the trend (its KE is meant to stay
-// high, docs/model.md "Flow arrest"): the trend starts when the flow ends.
+// An ETA for a settling job. Where its other seeds are done (the same
+// parameters, db::Claim::seed_siblings_steps), the steps they took: the
+// median's still to go, past the median the largest's. Otherwise, or past
+// them all, log KE extrapolated linearly in steps to log ke_stop over the
+// recent KE checks (KE falls roughly exponentially once a pile is dense, but
+// a stiff pile's KE plateaus and falls in bursts: that ETA jumps from minutes
+// to hours where its seeds' steps hold). The board shows it; the owner writes
+// it to job_progress. A flow stage's checks are not part of the trend (its
+// KE is meant to stay high, docs/model.md "Flow arrest"): the trend starts
+// when the flow ends.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <deque>
 #include <utility>
+#include <vector>
 
 #include "engine/simulation.hpp"
 
@@ -26,8 +33,19 @@ class KeTrend {
       history_.emplace_back(static_cast<double>(check.step), std::log(check.ke_per_grain));
     while (history_.size() > 50) history_.pop_front();
   }
-  // Seconds to ke_stop at steps_per_s; NaN when there is no falling trend yet.
-  double eta_s(double ke, double ke_stop, double steps_per_s) const {
+  // The steps its done seeds took (any order; empty: none).
+  void expect_steps(std::vector<std::int64_t> seed_siblings) {
+    std::sort(seed_siblings.begin(), seed_siblings.end());
+    siblings_ = std::move(seed_siblings);
+  }
+  // Seconds to ke_stop from step at steps_per_s; NaN when neither its seeds
+  // nor a falling trend say.
+  double eta_s(std::int64_t step, double ke, double ke_stop, double steps_per_s) const {
+    if (steps_per_s > 0 && !siblings_.empty()) {
+      const std::int64_t median = siblings_[(siblings_.size() - 1) / 2];
+      const std::int64_t to = step < median ? median : siblings_.back();
+      if (step < to) return static_cast<double>(to - step) / steps_per_s;
+    }
     if (history_.size() < 5 || steps_per_s <= 0 || ke <= 0 || ke_stop <= 0) return NAN;
     double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
     for (const auto& [x, y] : history_) {
@@ -42,6 +60,7 @@ class KeTrend {
 
  private:
   std::deque<std::pair<double, double>> history_;  // (step, log KE)
+  std::vector<std::int64_t> siblings_;              // its done seeds' steps, ascending
 };
 
 }  // namespace granstudy::runner

@@ -48,6 +48,7 @@ struct JobStart {
   // (another run of an edited copy added it): one job more than the file's.
   bool joined_later = false;
   double estimated_cost = 0.0;  // study::estimated_cost of its parameters (0: not known)
+  std::vector<std::int64_t> seed_siblings_steps;  // its done seeds' steps (db::Claim), for the ETA
 };
 
 class SweepProgress {

@@ -2,6 +2,7 @@
 // checkpoints, results, and refusal of newer schemas.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 #include <sqlite3.h>
 #include <sys/wait.h>
@@ -561,6 +562,35 @@ TEST(Store, RecentJobWallsSumEachEndedJobsAttemptsNewestFirst) {
   EXPECT_EQ(walls(2), (std::vector<double>{400.0, 50.0}));
   EXPECT_EQ(recent_job_walls(d, sid, 1).front().job_id, ids[0]);  // (the newest, with its identity)
   EXPECT_TRUE(recent_job_walls(d, other + 1, 4).empty());
+}
+
+// A claim carries the steps its done seeds took (its ETA, runner/ke_trend.hpp):
+// the jobs of its parameters with another seed, not another mu's, not its own.
+TEST(Store, AClaimCarriesItsDoneSeedsSteps) {
+  TempDb t;
+  Database d(t.path, OpenMode::read_write);
+  std::vector<JobRecord> jobs;
+  for (const auto& [mu, seed] : std::vector<std::pair<double, int>>{{0.5, 1}, {0.5, 2}, {0.5, 3}, {0.0, 4}}) {
+    SimParams p;
+    p.mu = mu;
+    p.seed = static_cast<std::uint64_t>(seed);
+    jobs.push_back({study::job_identity(p), p});
+  }
+  const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, jobs);
+  for (std::size_t k = 0; k < 2; ++k) {
+    d.exec("UPDATE jobs SET state = 'done' WHERE job_id = '" + jobs[k].job_id + "'");
+    d.exec("INSERT INTO results(job_id, steps) VALUES ('" + jobs[k].job_id + "', " + std::to_string(100000 * (k + 1)) + ")");
+  }
+  const auto third = claim_next(d, sid, "host:1:a", 60, this_build());
+  ASSERT_TRUE(third);
+  EXPECT_EQ(third->job_id, jobs[2].job_id);
+  std::vector<std::int64_t> steps = third->seed_siblings_steps;
+  std::sort(steps.begin(), steps.end());
+  EXPECT_EQ(steps, (std::vector<std::int64_t>{100000, 200000}));
+  const auto other_mu = claim_next(d, sid, "host:1:b", 60, this_build());
+  ASSERT_TRUE(other_mu);
+  EXPECT_EQ(other_mu->job_id, jobs[3].job_id);
+  EXPECT_TRUE(other_mu->seed_siblings_steps.empty());
 }
 
 TEST(Store, FinishedJobRoundTrip) {

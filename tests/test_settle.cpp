@@ -238,7 +238,7 @@ TEST(Incline, AFlowingPileIsArrestedIntoAPacking) {
     if (pr.step > p.flow_steps() / 2 && pr.step < p.flow_steps()) ke_in_flow = std::max(ke_in_flow, pr.ke_per_grain);
     left_counted = left_counted && pr.flow_steps_left == std::max<std::int64_t>(0, p.flow_steps() - pr.step);
     trend.add(pr);
-    const bool eta = std::isfinite(trend.eta_s(pr.ke_per_grain, pr.ke_stop, 1000.0));
+    const bool eta = std::isfinite(trend.eta_s(pr.step, pr.ke_per_grain, pr.ke_stop, 1000.0));
     (pr.flow_steps_left > 0 ? eta_in_flow : eta_after) |= eta;
     return true;
   };

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <stdexcept>
@@ -84,6 +85,33 @@ TEST(SweepBoard, AResumedJobShowsNoEtaUntilItsKeFalls) {
   // At the fifth check KE 1e-8: two decades to go, 200,000 steps, 200 s.
   const std::string five = resumed_after(5);
   EXPECT_NE(five.find("ETA ~3m"), std::string::npos) << five;
+}
+
+// Where the job's other seeds are done (runner/ke_trend.hpp), its ETA is their
+// steps still to go at its rate, from its first check on: the median's, past it
+// the largest's, past them all the KE trend's (here none yet: "?").
+std::string with_seeds_done_at(std::int64_t step) {
+  return printed([&](cli::SweepBoard& board) {
+    board.sweep_started(sweep_of(4));
+    runner::JobStart job = resumed_job();
+    job.seed_siblings_steps = {2000000, 1000000, 1400000};
+    board.job_started(0, job);
+    RunProgress p;
+    p.ke_stop = job.ke_stop;
+    p.steps_per_second = 1000;
+    p.step = step;
+    p.ke_per_grain = 1e-5;
+    board.job_checked(0, p);
+  });
+}
+
+TEST(SweepBoard, AJobsEtaIsItsDoneSeedsStepsToGo) {
+  const std::string early = with_seeds_done_at(600000);  // 800,000 steps to the median: 800 s
+  EXPECT_NE(early.find("ETA ~13m"), std::string::npos) << early;
+  const std::string past_median = with_seeds_done_at(1500000);  // 500,000 to the largest
+  EXPECT_NE(past_median.find("ETA ~8m"), std::string::npos) << past_median;
+  const std::string past_all = with_seeds_done_at(2100000);
+  EXPECT_NE(past_all.find("ETA ~?"), std::string::npos) << past_all;
 }
 
 // `job` started on worker 0 and done at step 800,000 after `wall_s`.
