@@ -327,13 +327,17 @@ int cmd_studies(int argc, char** argv) {
       return 0;
     }
     using db::JobState;
-    std::printf("%-24s %6s %6s %7s %14s %6s %7s %8s  %-10s %s\n", "study", "jobs", "done", "stalled",
-                "did not arrest", "failed", "to run", "CPU h", "left it", "last run");
+    // CPU h: measured, every run of its jobs (shared jobs count in each study);
+    // estimated: the study file's estimated_cpu_hours ("-": it states none).
+    std::printf("%-24s %6s %6s %7s %14s %6s %7s %8s %9s  %-10s %s\n", "study", "jobs", "done", "stalled",
+                "did not arrest", "failed", "to run", "CPU h", "estimated", "left it", "last run");
     for (const auto& s : all) {
       const std::size_t to_run = s.states.total() - s.states.ended();
-      std::printf("%-24s %6zu %6zu %7zu %14zu %6zu %7zu %8.2f  %-10zu %s\n", s.name.c_str(), s.states.total(),
+      char estimated[32] = "-";
+      if (s.estimated_cpu_hours > 0) std::snprintf(estimated, sizeof estimated, "%.1f", s.estimated_cpu_hours);
+      std::printf("%-24s %6zu %6zu %7zu %14zu %6zu %7zu %8.2f %9s  %-10zu %s\n", s.name.c_str(), s.states.total(),
                   s.states[JobState::done], s.states[JobState::stalled], s.states[JobState::did_not_arrest],
-                  s.states[JobState::failed], to_run, s.cpu_hours, s.left, s.updated_at.c_str());
+                  s.states[JobState::failed], to_run, s.cpu_hours, estimated, s.left, s.updated_at.c_str());
     }
     return 0;
   } catch (const std::exception& e) {

@@ -120,7 +120,8 @@ GcReport collect_orphans(Database& db, bool dry_run, bool expired = false);
 struct StudySummary {
   std::string name, title, updated_at;
   StateCounts states;
-  double cpu_hours = 0.0;
+  double cpu_hours = 0.0;            // measured: every run of its jobs
+  double estimated_cpu_hours = 0.0;  // the study file's, as last run (0: it states none)
   std::size_t left = 0;  // jobs that left it (study_jobs_left)
 };
 std::vector<StudySummary> study_summaries(Database& db);

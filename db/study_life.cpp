@@ -306,7 +306,7 @@ GcReport collect_orphans(Database& db, bool dry_run, bool expired) {
 
 std::vector<StudySummary> study_summaries(Database& db) {
   std::vector<StudySummary> out;
-  Stmt st = db.prepare("SELECT study_id, name, coalesce(title, ''), updated_at FROM studies ORDER BY name");
+  Stmt st = db.prepare("SELECT study_id, name, coalesce(title, ''), updated_at, spec_json FROM studies ORDER BY name");
   Stmt states = db.prepare(
       "SELECT j.state, count(*) FROM study_jobs sj JOIN jobs j USING (job_id) WHERE sj.study_id = ?1 GROUP BY j.state");
   Stmt cpu = db.prepare(
@@ -318,6 +318,11 @@ std::vector<StudySummary> study_summaries(Database& db) {
     s.name = st.text(1);
     s.title = st.text(2);
     s.updated_at = st.text(3);
+    // The estimate the study file stated (a file from before estimates, or one
+    // that cannot be read as JSON, states none).
+    const nlohmann::json spec = nlohmann::json::parse(st.text(4), nullptr, false);
+    if (spec.is_object() && spec.contains("estimated_cpu_hours") && spec["estimated_cpu_hours"].is_number())
+      s.estimated_cpu_hours = spec["estimated_cpu_hours"].get<double>();
     states.reset();
     states.bind(1, sid);
     while (states.step()) s.states.add(stored_state(states.text(0)), static_cast<std::size_t>(states.int64(1)));

@@ -13,7 +13,7 @@ q() { "$GS" query --db "$1" "$2" --format csv | tail -n +2; }
 base='"N": 250, "Lx": 5, "Ly": 5, "phi_i": 0.3, "bulk_bottom": 1.5, "bulk_top": 1.5'
 echo "{\"name\": \"life\", \"params\": {$base}, \"grid\": {\"mu\": [0, 0.5], \"seed\": [1, 2]}}" > life.json
 "$GS" run life.json --db l.db --jobs 2 --quiet > /dev/null
-echo "{\"name\": \"life\", \"params\": {$base}, \"grid\": {\"mu\": [0.5, 1], \"seed\": [1, 2]}}" > life.json
+echo "{\"name\": \"life\", \"estimated_cpu_hours\": 0.5, \"params\": {$base}, \"grid\": {\"mu\": [0.5, 1], \"seed\": [1, 2]}}" > life.json
 "$GS" run life.json --db l.db --dry-run > dry.txt
 grep -q "study life changed since its last run: 2 jobs left it (kept in study_jobs_left; .*), 2 new" dry.txt ||
   fail "the dry run does not say what changed: $(head -3 dry.txt)"
@@ -27,7 +27,8 @@ grep -q "study life changed since its last run: 2 jobs left it" run.txt || fail 
 [[ $(q l.db "SELECT count(*) FROM study_jobs_left l JOIN jobs j USING (job_id) WHERE j.mu = 0") == 2 ]] ||
   fail "the jobs that left are not in study_jobs_left"
 "$GS" studies --db l.db > studies.txt
-grep -qE '^life +4 +4 +0 +0 +0 +0 +[0-9.]+ +2 ' studies.txt || fail "studies: $(cat studies.txt)"
+# (the estimate is the study file's as last run: the edited file's 0.5)
+grep -qE '^life +4 +4 +0 +0 +0 +0 +[0-9.]+ +0\.5 +2 ' studies.txt || fail "studies: $(cat studies.txt)"
 
 # forget and gc: say what they delete, and delete only that.
 "$GS" forget life --db l.db > forget.txt
