@@ -59,7 +59,10 @@ def scale_of(p):
 
 
 def study_jobs(granstudy, path):
-    spec = json.load(open(path))
+    try:
+        spec = json.load(open(path))
+    except (OSError, json.JSONDecodeError) as e:
+        sys.exit(f"estimate_cpu_hours: study file {path}: {e}")
     defaults = json.loads(subprocess.run([granstudy, "params", "--json"], check=True, capture_output=True,
                                          text=True).stdout)
     base = dict(defaults)
@@ -91,13 +94,17 @@ def study_jobs(granstudy, path):
 def measured_jobs(dbs, defaults):
     done = []
     for db in dbs:
-        con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
-        for params_json, wall_s in con.execute(
+        try:
+            con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
+            rows = con.execute(
                 "SELECT j.params_json, r.wall_s FROM jobs j JOIN results r USING (job_id) "
-                "WHERE j.state = 'done' AND r.wall_s > 0"):
+                "WHERE j.state = 'done' AND r.wall_s > 0").fetchall()
+            con.close()
+        except sqlite3.Error as e:
+            sys.exit(f"estimate_cpu_hours: results file {db}: {e} (a granstudy database?)")
+        for params_json, wall_s in rows:
             # A job written before a key existed ran at that key's default.
             done.append((dict(defaults, **json.loads(params_json)), wall_s))
-        con.close()
     # A job held by two files (a snapshot and the study it was merged from) counts once.
     seen, unique = set(), []
     for p, w in done:
