@@ -74,8 +74,9 @@ bool fig6(Context& cx) {
   write_dat(cx.dir / "fig6.dat", curves);
   std::ostringstream b;
   b << "set logscale xy\nset xlabel '(r - d) / d'\nset ylabel 'g'\nset xrange [1e-5:0.1]\nset grid\nset key outside right top font ',9'\nset bars small\n"
-    << "set format x '10^{%L}'\nset title 'g near contact (seed means); {/Symbol a} fitted per seed over 10^{-4} ≤ h ≤ "
-       "10^{-2}, mean ± SE over seeds; paper: {/Symbol a} = 0.52 ± 0.03'\n"
+    // (Two lines: in one, the title ran off the canvas's left edge.)
+    << "set format x '10^{%L}'\nset title \"g near contact (seed means)\\n{/Symbol a} fitted per seed over 10^{-4} ≤ h ≤ "
+       "10^{-2}, mean ± SE over seeds; paper: {/Symbol a} = 0.52 ± 0.03\"\n"
     << "plot ";
   // Frictionless dashed with hollow circles, frictional solid with filled
   // ones; one colour per k_n (Okabe-Ito, told apart by hue), the same in both.
