@@ -282,6 +282,15 @@ TEST_F(Queries, Fig2And3MeansAndStandardErrorsOverSeeds) {
   const auto other = q("fig2", "other");
   ASSERT_EQ(other.size(), 1u);
   EXPECT_NEAR(other[0].at("z"), 9.9, 1e-12);
+  // A comma list (--study fig2,other) sees the union; a name is matched whole
+  // ("oth" is no study, though "other" begins with it).
+  const auto both = q("fig2", "fig2,other");
+  ASSERT_EQ(both.size(), 3u);
+  EXPECT_EQ(both[1].at("seeds"), 3);
+  EXPECT_NEAR(both[1].at("z"), (4.8 + 5.0 + 9.9) / 3, 1e-12);
+  const auto prefix = q("fig2", "fig2,oth");
+  ASSERT_EQ(prefix.size(), 3u);
+  EXPECT_EQ(prefix[1].at("seeds"), 2);
 }
 
 TEST_F(Queries, DistributionFigures) {

@@ -4,7 +4,7 @@
 SELECT j.mu, j.kn, j.seed, sqrt(d.lo * d.hi) AS h, d.value AS g
 FROM jobs j JOIN distributions d USING (job_id)
 WHERE d.kind = 'g_near_contact' AND j.eps = 0.88
-  AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE instr(',' || :study || ',' || :second_study || ',', ',' || name || ',') > 0)
+  AND j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE instr(',' || :study || ',' || coalesce(:second_study, '') || ',', ',' || name || ',') > 0)
   AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)
   -- the paper's preparation only: Hooke contacts, poured from rest onto the flat bed (a study's
   -- init_ke, Hertz or incline cases are not this figure's points)

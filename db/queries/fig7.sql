@@ -9,7 +9,7 @@ SELECT j.mu, j.eps, j.kn, count(*) AS seeds,
        avg(r.mean_overlap) AS mean_overlap,
        sum(r.wall_s) AS cpu_s
 FROM jobs j JOIN results r USING (job_id)
-WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE instr(',' || :study || ',' || :second_study || ',', ',' || name || ',') > 0)
+WHERE j.job_id IN (SELECT job_id FROM study_jobs JOIN studies USING (study_id) WHERE instr(',' || :study || ',' || coalesce(:second_study, '') || ',', ',' || name || ',') > 0)
   AND j.state = 'done'  -- stalled jobs are left out (engine/stall.hpp)
   -- the paper's preparation only: Hooke contacts, poured from rest onto the flat bed (a study's
   -- init_ke, Hertz or incline cases are not this figure's points)
