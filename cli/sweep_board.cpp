@@ -38,6 +38,8 @@ void SweepBoard::sweep_started(const runner::SweepStart& s) {
     earlier_per_job_ = sum / static_cast<double>(s.recent_walls.size());
   }
   cost_to_go_ = s.cost_to_go;
+  known_jobs_ = s.known_jobs;
+  known_wall_to_go_ = s.known_wall_to_go;
   if (!s.recent_walls.empty() && s.recent_costs.size() == s.recent_walls.size()) {
     double walls = 0.0, costs = 0.0;
     bool known = true;
@@ -72,10 +74,16 @@ void SweepBoard::job_started(std::size_t worker, const runner::JobStart& j) {
   s.start_step = j.start_step;
   s.ke_stop = j.ke_stop;
   s.cost = j.estimated_cost;
+  s.expected_wall_s = j.expected_wall_s;
   s.trend.expect_steps(j.seed_siblings_steps);
   if (j.joined_later) {
     ++total_;
-    cost_to_go_ += j.estimated_cost;
+    if (j.expected_wall_s > 0) {
+      ++known_jobs_;
+      known_wall_to_go_ += j.expected_wall_s;
+    } else {
+      cost_to_go_ += j.estimated_cost;
+    }
   }
   line_locked("start  " + j.job_id + "  " + j.label +
               (j.start_step > 0 ? "  (resuming at step " + std::to_string(j.start_step) + ")" : ""));
@@ -112,7 +120,12 @@ void SweepBoard::job_ended(std::size_t worker, JobState state, const db::Attempt
   ++finished_here_;
   finished_cost_ += s.cost;
   finished_costs_known_ = finished_costs_known_ && s.cost > 0.0;
-  cost_to_go_ = std::max(0.0, cost_to_go_ - s.cost);
+  if (s.expected_wall_s > 0 && known_jobs_ > 0) {
+    --known_jobs_;
+    known_wall_to_go_ = std::max(0.0, known_wall_to_go_ - s.expected_wall_s);
+  } else {
+    cost_to_go_ = std::max(0.0, cost_to_go_ - s.cost);
+  }
   const std::string took = std::to_string(a.steps) + " steps, " + short_duration(a.wall_s);
   if (state == JobState::done) line_locked("done   " + s.job_id + "  " + s.label + "  " + took);
   else if (state == JobState::stalled) line_locked("STALLED " + s.job_id + "  " + s.label + "  " + took + ": " + a.reason);
@@ -202,11 +215,15 @@ void SweepBoard::draw_locked() {
   // of the jobs ended here, or before one has, of the study's last ones in
   // the database (a resumed sweep is not blind for an hour), so that the
   // stiff jobs at a study's end are not timed by its soft ones; where a
-  // cost is not known, the mean job's wall times the jobs to go.
+  // cost is not known, the mean job's wall times the jobs to go. A job whose
+  // other seeds are done counts their median wall instead (known_*).
   const double per_cost = wall_per_cost();
   const double per_job = finished_here_ > 0 ? finished_wall_ / static_cast<double>(finished_here_) : earlier_per_job_;
-  const double work = std::isfinite(per_cost) && cost_to_go_ > 0.0 ? per_cost * cost_to_go_
-                                                                   : per_job * static_cast<double>(remaining);
+  const std::size_t unknown = remaining > known_jobs_ ? remaining - known_jobs_ : 0;
+  const double work =
+      known_wall_to_go_ + (unknown == 0                                      ? 0.0
+                           : std::isfinite(per_cost) && cost_to_go_ > 0.0 ? per_cost * cost_to_go_
+                                                                            : per_job * static_cast<double>(unknown));
   const double eta_all = work / static_cast<double>(std::min(concurrency_, std::max<std::size_t>(remaining, 1)));
   std::string ended_otherwise;  // "2 stalled, 1 did not arrest, "
   if (counts_[JobState::stalled] > 0) ended_otherwise += std::to_string(counts_[JobState::stalled]) + " stalled, ";

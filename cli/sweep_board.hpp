@@ -44,6 +44,7 @@ class SweepBoard final : public runner::SweepProgress {
     double eta_s = NAN;  // none before the trend has five checks (a resumed job's first lines too)
     std::int64_t flow_steps_left = 0;  // RunProgress::flow_steps_left at the last check
     double cost = 0.0;  // runner::JobStart::estimated_cost
+    double expected_wall_s = 0.0;  // runner::JobStart::expected_wall_s (0: timed by its cost)
     runner::KeTrend trend;
   };
   Slot& slot(std::size_t worker);  // (grows: a worker index past the count given is shown too)
@@ -67,6 +68,9 @@ class SweepBoard final : public runner::SweepProgress {
   double cost_to_go_ = 0.0, finished_cost_ = 0.0;
   double earlier_per_cost_ = NAN;
   bool finished_costs_known_ = true;
+  // The jobs to go timed by their done seeds' walls (runner::SweepStart::known_*).
+  std::size_t known_jobs_ = 0;
+  double known_wall_to_go_ = 0.0;
   // Wall seconds a unit of cost takes, or NaN.
   double wall_per_cost() const;
 };

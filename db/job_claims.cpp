@@ -47,25 +47,9 @@ std::optional<Claim> claim_next(Database& db, std::int64_t study_id, const std::
       break;
     }
     if (!claim) return;
-    {
-      // Its other seeds, done: the same parameters once the seed is set aside
-      // (compared canonical, so that a job stored before a key existed matches).
-      nlohmann::json mine = canonical_params(claim->params.dump(), claim->job_id);
-      mine.erase("seed");
-      Stmt sib = db.prepare(
-          "SELECT j.job_id, j.params_json, r.steps FROM jobs j JOIN results r USING (job_id) "
-          "WHERE j.state = 'done' AND j.job_id != ?1 AND j.N = ?2 AND j.kn = ?3 AND r.steps > 0");
-      sib.bind(1, claim->job_id).bind(2, claim->params.value("N", std::int64_t{0}))
-          .bind(3, claim->params.value("kn", 0.0));
-      while (sib.step()) {
-        try {
-          nlohmann::json theirs = canonical_params(sib.text(1), sib.text(0));
-          theirs.erase("seed");
-          if (theirs == mine) claim->seed_siblings_steps.push_back(sib.int64(2));
-        } catch (const StoredValueError&) {
-          // (a job whose parameters cannot be read is no sibling; leave_out_unreadable says so)
-        }
-      }
+    for (const SeedSibling& s : seed_siblings(db, claim->job_id, claim->params)) {
+      claim->seed_siblings_steps.push_back(s.steps);
+      claim->seed_siblings_wall_s.push_back(s.wall_s);
     }
     {
       Stmt cp = db.prepare("SELECT step, blob FROM checkpoints WHERE job_id = ?1 AND final = 0");

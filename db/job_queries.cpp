@@ -213,4 +213,29 @@ std::string describe_other_arithmetic(const OtherArithmetic& o) {
          " and restarts them from step 0. To continue them, run the binary that wrote them.";
 }
 
+std::vector<SeedSibling> seed_siblings(Database& db, const std::string& job_id, const nlohmann::json& params) {
+  std::vector<SeedSibling> out;
+  nlohmann::json mine;
+  try {
+    mine = canonical_params(params.dump(), job_id);
+  } catch (const StoredValueError&) {
+    return out;  // (parameters that cannot be read have no siblings; the run reports them)
+  }
+  mine.erase("seed");
+  Stmt sib = db.prepare(
+      "SELECT j.job_id, j.params_json, r.steps, coalesce(r.wall_s, 0) FROM jobs j JOIN results r USING (job_id) "
+      "WHERE j.state = 'done' AND j.job_id != ?1 AND j.N = ?2 AND j.kn = ?3 AND r.steps > 0");
+  sib.bind(1, job_id).bind(2, params.value("N", std::int64_t{0})).bind(3, params.value("kn", 0.0));
+  while (sib.step()) {
+    try {
+      nlohmann::json theirs = canonical_params(sib.text(1), sib.text(0));
+      theirs.erase("seed");
+      if (theirs == mine) out.push_back({sib.int64(2), sib.real(3)});
+    } catch (const StoredValueError&) {
+      // (a job whose parameters cannot be read is no sibling; leave_out_unreadable says so)
+    }
+  }
+  return out;
+}
+
 }  // namespace granstudy::db

@@ -37,9 +37,10 @@ struct Claim {
   std::optional<std::string> checkpoint;  // resume from here when set
   std::int64_t start_step = 0;
   std::int64_t run_id = 0;
-  // The steps of the done jobs with its parameters but another seed: what it
-  // will likely take, for its ETA (runner/ke_trend.hpp). Empty: none done yet.
+  // The done jobs with its parameters but another seed (seed_siblings): what
+  // it will likely take, for its ETA (runner/ke_trend.hpp). Empty: none done yet.
   std::vector<std::int64_t> seed_siblings_steps;
+  std::vector<double> seed_siblings_wall_s;  // aligned: each one's whole wall time
 };
 
 struct Attempt {
@@ -135,6 +136,16 @@ struct RecentJob {
   std::string job_id;
 };
 std::vector<RecentJob> recent_job_walls(Database& db, std::int64_t study_id, std::size_t most);
+
+// The done jobs with these parameters but another seed (the same parameters
+// once the seed is set aside, compared canonical, so that a job stored before
+// a key existed matches), job_id itself aside: the steps and whole wall time
+// each took, what a job of these parameters will likely take (its ETA).
+struct SeedSibling {
+  std::int64_t steps = 0;
+  double wall_s = 0.0;  // all its attempts (results.wall_s)
+};
+std::vector<SeedSibling> seed_siblings(Database& db, const std::string& job_id, const nlohmann::json& params);
 
 // The jobs the database holds for the study now, in the order they joined it
 // (claim_next's order). More than a run's own study file holds when another

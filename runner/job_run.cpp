@@ -93,6 +93,7 @@ class JobRun {
     j.start_step = claim_.checkpoint ? claim_.start_step : 0;
     j.ke_stop = claim_.params.value("ke_stop", 0.0);
     j.seed_siblings_steps = claim_.seed_siblings_steps;
+    j.expected_wall_s = lower_median(claim_.seed_siblings_wall_s);
     trend_.expect_steps(claim_.seed_siblings_steps);
     cx_.progress.job_started(worker_, j);
   }

@@ -21,6 +21,14 @@
 
 namespace granstudy::runner {
 
+// The lower of the middle two: a typical seed's, not pulled up by one slow one.
+template <class T>
+T lower_median(std::vector<T> v) {
+  if (v.empty()) return T{};
+  std::sort(v.begin(), v.end());
+  return v[(v.size() - 1) / 2];
+}
+
 class KeTrend {
  public:
   // One KE check; a flow stage's (flow_steps_left > 0) restarts the trend.
@@ -42,7 +50,7 @@ class KeTrend {
   // nor a falling trend say.
   double eta_s(std::int64_t step, double ke, double ke_stop, double steps_per_s) const {
     if (steps_per_s > 0 && !siblings_.empty()) {
-      const std::int64_t median = siblings_[(siblings_.size() - 1) / 2];
+      const std::int64_t median = lower_median(siblings_);
       const std::int64_t to = step < median ? median : siblings_.back();
       if (step < to) return static_cast<double>(to - step) / steps_per_s;
     }

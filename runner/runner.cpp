@@ -145,10 +145,29 @@ int run_study(const Study& whole_study, const RunOptions& opt) {
     start.jobs = study.jobs.size();
     // The ETA's costs (SweepStart::cost_to_go): the jobs still to end, and
     // the recent ones of this study file (a job no longer in it counts 0).
-    const auto states = store(cx, [&](db::Database& d) { return db::states_of(d, ids); });
+    // A job whose other seeds are done is timed by their median wall instead
+    // (db::seed_siblings): a stiff point's cost is what its seeds took.
+    std::map<std::string, double> seeds_wall;
+    const auto states = store(cx, [&](db::Database& d) {
+      auto all = db::states_of(d, ids);
+      for (const auto& [id, s] : all) {
+        if (db::has_ended(s)) continue;
+        std::vector<double> walls;
+        for (const auto& sib : db::seed_siblings(d, id, params_to_json(cx.by_id.at(id)->params)))
+          walls.push_back(sib.wall_s);
+        if (const double w = lower_median(walls); w > 0) seeds_wall[id] = w;
+      }
+      return all;
+    });
     for (const auto& [id, s] : states) {
       start.states.add(s);
-      if (!db::has_ended(s)) start.cost_to_go += study::estimated_cost(cx.by_id.at(id)->params);
+      if (db::has_ended(s)) continue;
+      if (const auto known = seeds_wall.find(id); known != seeds_wall.end()) {
+        ++start.known_jobs;
+        start.known_wall_to_go += known->second;
+      } else {
+        start.cost_to_go += study::estimated_cost(cx.by_id.at(id)->params);
+      }
     }
     for (const auto& r : recent) {
       start.recent_walls.push_back(r.wall_s);

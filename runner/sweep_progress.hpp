@@ -33,6 +33,11 @@ struct SweepStart {
   // stiff jobs are not timed by its soft ones. Empty or 0: by job count.
   std::vector<double> recent_costs;
   double cost_to_go = 0.0;
+  // The jobs still to end whose other seeds are done (db::seed_siblings):
+  // their count and their seeds' median wall times summed. They are timed by
+  // those, and left out of cost_to_go.
+  std::size_t known_jobs = 0;
+  double known_wall_to_go = 0.0;
 };
 
 // "study X changed since its last run: 6 jobs left it (kept in
@@ -49,6 +54,7 @@ struct JobStart {
   bool joined_later = false;
   double estimated_cost = 0.0;  // study::estimated_cost of its parameters (0: not known)
   std::vector<std::int64_t> seed_siblings_steps;  // its done seeds' steps (db::Claim), for the ETA
+  double expected_wall_s = 0.0;  // their median wall time (0: no seed done): what the sweep's ETA counted
 };
 
 class SweepProgress {

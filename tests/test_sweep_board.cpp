@@ -195,6 +195,34 @@ TEST(SweepBoard, TheSweepsEtaWeighsTheJobsToGoByTheirCost) {
   EXPECT_NE(after.find("jobs: 3 done, 0 failed, 1 to go of 4  (ETA ~50m)"), std::string::npos) << after;
 }
 
+// Jobs to go whose other seeds are done are timed by those seeds' walls
+// (runner::SweepStart::known_*), the others by cost as above: two ended jobs
+// of cost 1 took 100 s each; to go, one of cost 10 (1000 s) and two known
+// ones of 3000 s and 1800 s, on two workers: 5800 s / 2, 48 min. The known
+// 3000 s job ends (in 2500 s): 1800 s + the cost-10 job at this sweep's own
+// wall per cost (2500 s for 10 units: 2500 s), over two workers, 36 min.
+TEST(SweepBoard, TheSweepsEtaTimesAJobByItsDoneSeeds) {
+  const auto sweep = [] {
+    runner::SweepStart start = resumed_sweep_of(5, {100.0, 100.0});
+    start.recent_costs = {1.0, 1.0};
+    start.cost_to_go = 10.0;
+    start.known_jobs = 2;
+    start.known_wall_to_go = 3000.0 + 1800.0;
+    return start;
+  };
+  const std::string before = printed([&](cli::SweepBoard& board) { board.sweep_started(sweep()); });
+  EXPECT_NE(before.find("jobs: 2 done, 0 failed, 3 to go of 5  (ETA ~48m)"), std::string::npos) << before;
+  const std::string after = printed([&](cli::SweepBoard& board) {
+    board.sweep_started(sweep());
+    runner::JobStart job = resumed_job();
+    job.start_step = 0;
+    job.estimated_cost = 10.0;
+    job.expected_wall_s = 3000.0;
+    run_to_step_800000(board, job, 2500.0);
+  });
+  EXPECT_NE(after.find("jobs: 3 done, 0 failed, 2 to go of 5  (ETA ~36m)"), std::string::npos) << after;
+}
+
 // A job that joined the study after this run read its file (another run of
 // an edited copy added it) is one more job than the file's: the board counts
 // it, so that "to go of" does not read as the study's end.
