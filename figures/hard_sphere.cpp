@@ -75,7 +75,8 @@ bool fig6(Context& cx) {
   std::ostringstream b;
   b << "set logscale xy\nset xlabel '(r - d) / d'\nset ylabel 'g'\nset xrange [1e-5:0.1]\nset grid\nset key outside right top font ',9'\nset bars small\n"
     // (Two lines: in one, the title ran off the canvas's left edge.)
-    << "set format x '10^{%L}'\nset title \"g near contact (seed means)\\n{/Symbol a} fitted per seed over 10^{-4} ≤ h ≤ "
+    << "set format x '10^{%L}'\nset title \"g near contact (seed means), " << pile_caption(per_seed)
+    << ", {/Symbol e} = 0.88\\n{/Symbol a} fitted per seed over 10^{-4} ≤ h ≤ "
        "10^{-2}, mean ± SE over seeds; paper: {/Symbol a} = 0.52 ± 0.03\"\n"
     << "plot ";
   // Frictionless dashed with hollow circles, frictional solid with filled
@@ -258,7 +259,8 @@ bool fig7(Context& cx) {
   write_dat(cx.dir / "fig7b.dat", panel_b);
   write_dat(cx.dir / "fig7a_log.dat", panel_log);
   std::ostringstream b;
-  b << "set multiplot layout 1,3\nset logscale x\nset xrange [1e5:1e10]\nset xlabel 'k_n (mg/d)'\nset grid\n"
+  b << "set multiplot layout 1,3 title " << quote(pile_caption(t) + "; " + seeds_caption(t))
+    << "\nset logscale x\nset xrange [1e5:1e10]\nset xlabel 'k_n (mg/d)'\nset grid\n"
     << "set key outside bottom center vertical Left reverse maxrows 8 font ',9'\nset format x '10^{%L}'\nset bars small\n"
     << "set title '(a) frictionless: z = z_∞ + a k_n^{-{/Symbol a}}'\nset ylabel 'z'\n";
   if (panel_a.empty()) b << "plot 6.0 with lines dt 2 lw 1.5 lc 'red' title 'isostatic z = 6 (no frictionless series)'\n";

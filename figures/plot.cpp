@@ -211,21 +211,40 @@ std::vector<Series> group(const Table& t, const std::string& key, const std::str
 
 std::string mu_title(double mu) { return "{/Symbol m} = " + fmt(mu, "%g"); }
 
-std::string scale_caption(const Table& t) {
-  double n_lo = INFINITY, n_hi = -INFINITY, s_lo = INFINITY, s_hi = -INFINITY, bx = NAN, by = NAN;
+namespace {
+// "5000" or "4000–5000": a column's range over a table's rows, in `format`.
+std::string range_of(const Table& t, const std::string& lo_col, const std::string& hi_col, const char* format) {
+  double lo = INFINITY, hi = -INFINITY;
   for (std::size_t r = 0; r < t.rows(); ++r) {
-    n_lo = std::min(n_lo, t.at(r, "grains"));
-    n_hi = std::max(n_hi, t.at(r, "grains"));
-    s_lo = std::min(s_lo, t.at(r, "seeds"));
-    s_hi = std::max(s_hi, t.at(r, "seeds"));
-    bx = t.at(r, "box_x");
-    by = t.at(r, "box_y");
+    lo = std::min(lo, t.at(r, lo_col));
+    hi = std::max(hi, t.at(r, hi_col));
   }
+  return fmt(lo, format) + (hi > lo ? "–" + fmt(hi, format) : std::string());
+}
+// "N = 5000 in 10 d × 10 d" (the box: the last row's).
+std::string grains_in_box(const Table& t) {
+  const std::size_t last = t.rows() - 1;
+  return "N = " + range_of(t, "grains", "grains", "%.0f") + " in " + fmt(t.at(last, "box_x"), "%g") + " d × " +
+         fmt(t.at(last, "box_y"), "%g") + " d";
+}
+}  // namespace
+
+std::string seeds_caption(const Table& t) {
   if (t.rows() == 0) return "";
-  std::string out = "N = " + fmt(n_lo, "%.0f") + (n_hi > n_lo ? "–" + fmt(n_hi, "%.0f") : std::string()) + " in " +
-                    fmt(bx, "%g") + " d × " + fmt(by, "%g") + " d, " + fmt(s_lo, "%.0f") +
-                    (s_hi > s_lo ? "–" + fmt(s_hi, "%.0f") : std::string()) + (s_hi == 1 ? " seed" : " seeds") + " a point";
-  return out;
+  double s_hi = -INFINITY;
+  for (std::size_t r = 0; r < t.rows(); ++r) s_hi = std::max(s_hi, t.at(r, "seeds"));
+  return range_of(t, "seeds", "seeds", "%.0f") + (s_hi == 1 ? " seed" : " seeds") + " a point";
+}
+
+std::string scale_caption(const Table& t) {
+  if (t.rows() == 0) return "";
+  return grains_in_box(t) + ", " + seeds_caption(t);
+}
+
+std::string pile_caption(const Table& t) {
+  if (t.rows() == 0) return "";
+  const bool has_max = std::find(t.columns.begin(), t.columns.end(), "phi_i_max") != t.columns.end();
+  return grains_in_box(t) + ", {/Symbol f}^i = " + range_of(t, "phi_i", has_max ? "phi_i_max" : "phi_i", "%g");
 }
 
 std::string grains_caption(const Table& t) {

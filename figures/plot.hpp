@@ -72,6 +72,12 @@ std::string mu_title(double mu);
 // "N = 5000 in 10 d × 10 d, 2–4 seeds a point", from a table's columns
 // grains, box_x, box_y and seeds (every figure's caption states its scale).
 std::string scale_caption(const Table& t);
+// "2–4 seeds a point" alone.
+std::string seeds_caption(const Table& t);
+// "N = 5000 in 10 d × 10 d, {/Symbol f}^i = 0.13", from columns grains, box_x,
+// box_y, phi_i and, where a row's jobs differ, phi_i_max (a figure whose
+// series state their own seeds, or with scale_caption's seeds beside it).
+std::string pile_caption(const Table& t);
 // A stiffness as the paper writes it, in gnuplot's enhanced text: "2·10^{5}", "6.3·10^{7}".
 std::string kn_label(double kn);
 // One colour per friction coefficient, the same in every figure (Okabe-Ito,

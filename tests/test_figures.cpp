@@ -202,6 +202,8 @@ class Queries : public ::testing::Test {
     // fig7: mu = 0, k_n = 2e6: z 6.05 and 6.07.
     job("f", 2, 0.88, 0.0, 2e6, 0.13, 0.05, 0.1, 1000, 6.05, 0.64);
     job("g", 2, 0.88, 0.0, 2e6, 0.13, 0.05, 0.1, 1000, 6.07, 0.64);
+    // and one of another phi_i (figure 9's, as rev2_fig7_fig9 holds them): not a point of figure 7.
+    job("y", 2, 0.88, 0.0, 2e6, 0.3, 0.05, 0.1, 1000, 9.0, 0.64);
     // fig9: phi_i = 0.02: phi_f 0.63 and 0.62.
     job("h", 3, 0.88, 0.5, 2e5, 0.02, 0.05, 0.1, 1000, 5.1, 0.63);
     job("i", 3, 0.88, 0.5, 2e5, 0.02, 0.05, 0.1, 1000, 5.3, 0.62);
@@ -324,6 +326,8 @@ TEST_F(Queries, Fig7Fig9AndAccuracy) {
   const auto k = q("fig7", "fig7");
   ASSERT_EQ(k.size(), 1u);
   EXPECT_EQ(k[0].at("kn"), 2e6);
+  EXPECT_EQ(k[0].at("seeds"), 2);  // the phi_i = 0.3 job left out: figure 7 is at one phi_i
+  EXPECT_EQ(k[0].at("phi_i"), 0.13);
   EXPECT_NEAR(k[0].at("z"), 6.06, 1e-12);
   EXPECT_NEAR(k[0].at("z_stderr"), 0.01, 1e-9);
   const auto p = q("fig9", "fig9");

@@ -10,7 +10,7 @@ set grid
 set key outside right top font ',9'
 set bars small
 set format x '10^{%L}'
-set title "g near contact (seed means)\n{/Symbol a} fitted per seed over 10^{-4} ≤ h ≤ 10^{-2}, mean ± SE over seeds; paper: {/Symbol a} = 0.52 ± 0.03"
+set title "g near contact (seed means), N = 5000 in 10 d × 10 d, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88\n{/Symbol a} fitted per seed over 10^{-4} ≤ h ≤ 10^{-2}, mean ± SE over seeds; paper: {/Symbol a} = 0.52 ± 0.03"
 plot 'fig6_tall.dat' index 0 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#e69f00' title '{/Symbol m} = 0, k_n = 2·10^{5}: {/Symbol a} = 0.18 ± 0.05 (2 seeds)', \
      'fig6_tall.dat' index 1 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#56b4e9' title '{/Symbol m} = 0, k_n = 6.3·10^{5}: {/Symbol a} = 0.31 ± 0.02 (2 seeds)', \
      'fig6_tall.dat' index 2 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#009e73' title '{/Symbol m} = 0, k_n = 2·10^{6}: {/Symbol a} = 0.33 ± 0.03 (2 seeds)', \
@@ -37,7 +37,7 @@ set grid
 set key outside right top font ',9'
 set bars small
 set format x '10^{%L}'
-set title "g near contact (seed means)\n{/Symbol a} fitted per seed over 10^{-4} ≤ h ≤ 10^{-2}, mean ± SE over seeds; paper: {/Symbol a} = 0.52 ± 0.03"
+set title "g near contact (seed means), N = 5000 in 10 d × 10 d, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88\n{/Symbol a} fitted per seed over 10^{-4} ≤ h ≤ 10^{-2}, mean ± SE over seeds; paper: {/Symbol a} = 0.52 ± 0.03"
 plot 'fig6_tall.dat' index 0 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#e69f00' title '{/Symbol m} = 0, k_n = 2·10^{5}: {/Symbol a} = 0.18 ± 0.05 (2 seeds)', \
      'fig6_tall.dat' index 1 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#56b4e9' title '{/Symbol m} = 0, k_n = 6.3·10^{5}: {/Symbol a} = 0.31 ± 0.02 (2 seeds)', \
      'fig6_tall.dat' index 2 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#009e73' title '{/Symbol m} = 0, k_n = 2·10^{6}: {/Symbol a} = 0.33 ± 0.03 (2 seeds)', \

@@ -2,7 +2,7 @@
 set encoding utf8
 set terminal pngcairo size 1800,720 enhanced font 'DejaVu Sans,11'
 set output 'fig7.png'
-set multiplot layout 1,3
+set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, {/Symbol f}^i = 0.13; 2–7 seeds a point'
 set logscale x
 set xrange [1e5:1e10]
 set xlabel 'k_n (mg/d)'
@@ -43,7 +43,7 @@ reset
 set encoding utf8
 set terminal svg size 1800,720 enhanced font 'DejaVu Sans,11'
 set output 'fig7.svg'
-set multiplot layout 1,3
+set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, {/Symbol f}^i = 0.13; 2–7 seeds a point'
 set logscale x
 set xrange [1e5:1e10]
 set xlabel 'k_n (mg/d)'
