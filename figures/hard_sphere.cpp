@@ -166,6 +166,10 @@ bool fig7(Context& cx) {
   const char* symbols[] = {"7", "9", "5", "13", "6"};
   int others = 0;
   for (auto& [key, s] : by) {
+    // A set of one k_n is no approach to the hard-sphere limit: a study that
+    // also holds figure 2's mu (rev2_fig2, drawn beside for its k_n = 2e5
+    // seeds) gives its points to the sets of figure 7, not sets of its own.
+    if (s.pts.size() < 2) continue;
     const bool frictionless = key.first == 0.0;
     const auto in_caption = std::find(caption.begin(), caption.end(), key);
     const int set = in_caption != caption.end() ? static_cast<int>(in_caption - caption.begin()) : 4 + others++;

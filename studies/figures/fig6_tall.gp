@@ -12,17 +12,19 @@ set bars small
 set format x '10^{%L}'
 set title "g near contact (seed means), N = 5000 in 10 d × 10 d, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88\n{/Symbol a} fitted per seed over 10^{-4} ≤ h ≤ 10^{-2}, mean ± SE over seeds; paper: {/Symbol a} = 0.52 ± 0.03"
 plot 'fig6_tall.dat' index 0 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#e69f00' title '{/Symbol m} = 0, k_n = 2·10^{5}: {/Symbol a} = 0.18 ± 0.05 (2 seeds)', \
-     'fig6_tall.dat' index 1 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#56b4e9' title '{/Symbol m} = 0, k_n = 6.3·10^{5}: {/Symbol a} = 0.31 ± 0.02 (2 seeds)', \
-     'fig6_tall.dat' index 2 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#009e73' title '{/Symbol m} = 0, k_n = 2·10^{6}: {/Symbol a} = 0.33 ± 0.03 (2 seeds)', \
-     'fig6_tall.dat' index 3 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#d55e00' title '{/Symbol m} = 0, k_n = 6.3·10^{6}: {/Symbol a} = 0.36 ± 0.02 (2 seeds)', \
+     'fig6_tall.dat' index 1 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#56b4e9' title '{/Symbol m} = 0, k_n = 6.3·10^{5}: {/Symbol a} = 0.29 ± 0.01 (4 seeds)', \
+     'fig6_tall.dat' index 2 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#009e73' title '{/Symbol m} = 0, k_n = 2·10^{6}: {/Symbol a} = 0.31 ± 0.02 (4 seeds)', \
+     'fig6_tall.dat' index 3 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#d55e00' title '{/Symbol m} = 0, k_n = 6.3·10^{6}: {/Symbol a} = 0.35 ± 0.01 (4 seeds)', \
      'fig6_tall.dat' index 4 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#0072b2' title '{/Symbol m} = 0, k_n = 2·10^{7}: {/Symbol a} = 0.38 ± 0.002 (2 seeds)', \
-     'fig6_tall.dat' index 5 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#cc79a7' title '{/Symbol m} = 0, k_n = 6.3·10^{7}: {/Symbol a} = 0.37 ± 0.004 (2 seeds)', \
-     'fig6_tall.dat' index 6 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#e69f00' title '{/Symbol m} = 0.5, k_n = 2·10^{5}: {/Symbol a} = 0.53 ± 0.007 (4 seeds)', \
-     'fig6_tall.dat' index 7 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#56b4e9' title '{/Symbol m} = 0.5, k_n = 6.3·10^{5}: {/Symbol a} = 0.64 ± 0.01 (4 seeds)', \
-     'fig6_tall.dat' index 8 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#009e73' title '{/Symbol m} = 0.5, k_n = 2·10^{6}: {/Symbol a} = 0.71 ± 0.02 (4 seeds)', \
-     'fig6_tall.dat' index 9 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#d55e00' title '{/Symbol m} = 0.5, k_n = 6.3·10^{6}: {/Symbol a} = 0.69 ± 0.007 (4 seeds)', \
-     'fig6_tall.dat' index 10 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#0072b2' title '{/Symbol m} = 0.5, k_n = 2·10^{7}: {/Symbol a} = 0.66 ± 0.02 (3 seeds)', \
-     'fig6_tall.dat' index 11 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#cc79a7' title '{/Symbol m} = 0.5, k_n = 6.3·10^{7}: {/Symbol a} = 0.63 ± 0.02 (4 seeds)', \
+     'fig6_tall.dat' index 5 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#cc79a7' title '{/Symbol m} = 0, k_n = 6.3·10^{7}: {/Symbol a} = 0.37 ± 0.01 (4 seeds)', \
+     'fig6_tall.dat' index 6 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#000000' title '{/Symbol m} = 0, k_n = 2·10^{8}: {/Symbol a} = 0.34 ± 0.02 (2 seeds)', \
+     'fig6_tall.dat' index 7 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#e69f00' title '{/Symbol m} = 0.5, k_n = 2·10^{5}: {/Symbol a} = 0.53 ± 0.007 (4 seeds)', \
+     'fig6_tall.dat' index 8 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#56b4e9' title '{/Symbol m} = 0.5, k_n = 6.3·10^{5}: {/Symbol a} = 0.64 ± 0.01 (4 seeds)', \
+     'fig6_tall.dat' index 9 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#009e73' title '{/Symbol m} = 0.5, k_n = 2·10^{6}: {/Symbol a} = 0.71 ± 0.02 (4 seeds)', \
+     'fig6_tall.dat' index 10 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#d55e00' title '{/Symbol m} = 0.5, k_n = 6.3·10^{6}: {/Symbol a} = 0.69 ± 0.007 (4 seeds)', \
+     'fig6_tall.dat' index 11 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#0072b2' title '{/Symbol m} = 0.5, k_n = 2·10^{7}: {/Symbol a} = 0.66 ± 0.01 (4 seeds)', \
+     'fig6_tall.dat' index 12 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#cc79a7' title '{/Symbol m} = 0.5, k_n = 6.3·10^{7}: {/Symbol a} = 0.63 ± 0.02 (4 seeds)', \
+     'fig6_tall.dat' index 13 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#000000' title '{/Symbol m} = 0.5, k_n = 2·10^{8}: {/Symbol a} = 0.63 ± 0.01 (4 seeds)', \
      0.3*x**(-0.5) with lines dt 4 lw 2 lc 'black' title 'slope -1/2'
 unset output
 reset
@@ -39,16 +41,18 @@ set bars small
 set format x '10^{%L}'
 set title "g near contact (seed means), N = 5000 in 10 d × 10 d, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88\n{/Symbol a} fitted per seed over 10^{-4} ≤ h ≤ 10^{-2}, mean ± SE over seeds; paper: {/Symbol a} = 0.52 ± 0.03"
 plot 'fig6_tall.dat' index 0 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#e69f00' title '{/Symbol m} = 0, k_n = 2·10^{5}: {/Symbol a} = 0.18 ± 0.05 (2 seeds)', \
-     'fig6_tall.dat' index 1 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#56b4e9' title '{/Symbol m} = 0, k_n = 6.3·10^{5}: {/Symbol a} = 0.31 ± 0.02 (2 seeds)', \
-     'fig6_tall.dat' index 2 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#009e73' title '{/Symbol m} = 0, k_n = 2·10^{6}: {/Symbol a} = 0.33 ± 0.03 (2 seeds)', \
-     'fig6_tall.dat' index 3 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#d55e00' title '{/Symbol m} = 0, k_n = 6.3·10^{6}: {/Symbol a} = 0.36 ± 0.02 (2 seeds)', \
+     'fig6_tall.dat' index 1 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#56b4e9' title '{/Symbol m} = 0, k_n = 6.3·10^{5}: {/Symbol a} = 0.29 ± 0.01 (4 seeds)', \
+     'fig6_tall.dat' index 2 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#009e73' title '{/Symbol m} = 0, k_n = 2·10^{6}: {/Symbol a} = 0.31 ± 0.02 (4 seeds)', \
+     'fig6_tall.dat' index 3 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#d55e00' title '{/Symbol m} = 0, k_n = 6.3·10^{6}: {/Symbol a} = 0.35 ± 0.01 (4 seeds)', \
      'fig6_tall.dat' index 4 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#0072b2' title '{/Symbol m} = 0, k_n = 2·10^{7}: {/Symbol a} = 0.38 ± 0.002 (2 seeds)', \
-     'fig6_tall.dat' index 5 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#cc79a7' title '{/Symbol m} = 0, k_n = 6.3·10^{7}: {/Symbol a} = 0.37 ± 0.004 (2 seeds)', \
-     'fig6_tall.dat' index 6 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#e69f00' title '{/Symbol m} = 0.5, k_n = 2·10^{5}: {/Symbol a} = 0.53 ± 0.007 (4 seeds)', \
-     'fig6_tall.dat' index 7 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#56b4e9' title '{/Symbol m} = 0.5, k_n = 6.3·10^{5}: {/Symbol a} = 0.64 ± 0.01 (4 seeds)', \
-     'fig6_tall.dat' index 8 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#009e73' title '{/Symbol m} = 0.5, k_n = 2·10^{6}: {/Symbol a} = 0.71 ± 0.02 (4 seeds)', \
-     'fig6_tall.dat' index 9 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#d55e00' title '{/Symbol m} = 0.5, k_n = 6.3·10^{6}: {/Symbol a} = 0.69 ± 0.007 (4 seeds)', \
-     'fig6_tall.dat' index 10 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#0072b2' title '{/Symbol m} = 0.5, k_n = 2·10^{7}: {/Symbol a} = 0.66 ± 0.02 (3 seeds)', \
-     'fig6_tall.dat' index 11 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#cc79a7' title '{/Symbol m} = 0.5, k_n = 6.3·10^{7}: {/Symbol a} = 0.63 ± 0.02 (4 seeds)', \
+     'fig6_tall.dat' index 5 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#cc79a7' title '{/Symbol m} = 0, k_n = 6.3·10^{7}: {/Symbol a} = 0.37 ± 0.01 (4 seeds)', \
+     'fig6_tall.dat' index 6 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#000000' title '{/Symbol m} = 0, k_n = 2·10^{8}: {/Symbol a} = 0.34 ± 0.02 (2 seeds)', \
+     'fig6_tall.dat' index 7 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#e69f00' title '{/Symbol m} = 0.5, k_n = 2·10^{5}: {/Symbol a} = 0.53 ± 0.007 (4 seeds)', \
+     'fig6_tall.dat' index 8 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#56b4e9' title '{/Symbol m} = 0.5, k_n = 6.3·10^{5}: {/Symbol a} = 0.64 ± 0.01 (4 seeds)', \
+     'fig6_tall.dat' index 9 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#009e73' title '{/Symbol m} = 0.5, k_n = 2·10^{6}: {/Symbol a} = 0.71 ± 0.02 (4 seeds)', \
+     'fig6_tall.dat' index 10 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#d55e00' title '{/Symbol m} = 0.5, k_n = 6.3·10^{6}: {/Symbol a} = 0.69 ± 0.007 (4 seeds)', \
+     'fig6_tall.dat' index 11 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#0072b2' title '{/Symbol m} = 0.5, k_n = 2·10^{7}: {/Symbol a} = 0.66 ± 0.01 (4 seeds)', \
+     'fig6_tall.dat' index 12 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#cc79a7' title '{/Symbol m} = 0.5, k_n = 6.3·10^{7}: {/Symbol a} = 0.63 ± 0.02 (4 seeds)', \
+     'fig6_tall.dat' index 13 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#000000' title '{/Symbol m} = 0.5, k_n = 2·10^{8}: {/Symbol a} = 0.63 ± 0.01 (4 seeds)', \
      0.3*x**(-0.5) with lines dt 4 lw 2 lc 'black' title 'slope -1/2'
 unset output
