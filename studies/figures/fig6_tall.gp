@@ -15,9 +15,9 @@ plot 'fig6_tall.dat' index 0 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.
      'fig6_tall.dat' index 1 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#56b4e9' title '{/Symbol m} = 0, k_n = 6.3·10^{5}: {/Symbol a} = 0.29 ± 0.01 (4 seeds)', \
      'fig6_tall.dat' index 2 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#009e73' title '{/Symbol m} = 0, k_n = 2·10^{6}: {/Symbol a} = 0.31 ± 0.02 (4 seeds)', \
      'fig6_tall.dat' index 3 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#d55e00' title '{/Symbol m} = 0, k_n = 6.3·10^{6}: {/Symbol a} = 0.35 ± 0.01 (4 seeds)', \
-     'fig6_tall.dat' index 4 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#0072b2' title '{/Symbol m} = 0, k_n = 2·10^{7}: {/Symbol a} = 0.38 ± 0.002 (2 seeds)', \
+     'fig6_tall.dat' index 4 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#0072b2' title '{/Symbol m} = 0, k_n = 2·10^{7}: {/Symbol a} = 0.38 ± 0.006 (4 seeds)', \
      'fig6_tall.dat' index 5 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#cc79a7' title '{/Symbol m} = 0, k_n = 6.3·10^{7}: {/Symbol a} = 0.37 ± 0.01 (4 seeds)', \
-     'fig6_tall.dat' index 6 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#000000' title '{/Symbol m} = 0, k_n = 2·10^{8}: {/Symbol a} = 0.34 ± 0.02 (2 seeds)', \
+     'fig6_tall.dat' index 6 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#000000' title '{/Symbol m} = 0, k_n = 2·10^{8}: {/Symbol a} = 0.35 ± 0.02 (4 seeds)', \
      'fig6_tall.dat' index 7 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#e69f00' title '{/Symbol m} = 0.5, k_n = 2·10^{5}: {/Symbol a} = 0.53 ± 0.007 (4 seeds)', \
      'fig6_tall.dat' index 8 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#56b4e9' title '{/Symbol m} = 0.5, k_n = 6.3·10^{5}: {/Symbol a} = 0.64 ± 0.01 (4 seeds)', \
      'fig6_tall.dat' index 9 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#009e73' title '{/Symbol m} = 0.5, k_n = 2·10^{6}: {/Symbol a} = 0.71 ± 0.02 (4 seeds)', \
@@ -44,9 +44,9 @@ plot 'fig6_tall.dat' index 0 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.
      'fig6_tall.dat' index 1 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#56b4e9' title '{/Symbol m} = 0, k_n = 6.3·10^{5}: {/Symbol a} = 0.29 ± 0.01 (4 seeds)', \
      'fig6_tall.dat' index 2 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#009e73' title '{/Symbol m} = 0, k_n = 2·10^{6}: {/Symbol a} = 0.31 ± 0.02 (4 seeds)', \
      'fig6_tall.dat' index 3 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#d55e00' title '{/Symbol m} = 0, k_n = 6.3·10^{6}: {/Symbol a} = 0.35 ± 0.01 (4 seeds)', \
-     'fig6_tall.dat' index 4 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#0072b2' title '{/Symbol m} = 0, k_n = 2·10^{7}: {/Symbol a} = 0.38 ± 0.002 (2 seeds)', \
+     'fig6_tall.dat' index 4 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#0072b2' title '{/Symbol m} = 0, k_n = 2·10^{7}: {/Symbol a} = 0.38 ± 0.006 (4 seeds)', \
      'fig6_tall.dat' index 5 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#cc79a7' title '{/Symbol m} = 0, k_n = 6.3·10^{7}: {/Symbol a} = 0.37 ± 0.01 (4 seeds)', \
-     'fig6_tall.dat' index 6 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#000000' title '{/Symbol m} = 0, k_n = 2·10^{8}: {/Symbol a} = 0.34 ± 0.02 (2 seeds)', \
+     'fig6_tall.dat' index 6 using 1:2:3 with yerrorlines lw 1.5 dt 2 pt 6 ps 0.7 lc rgb '#000000' title '{/Symbol m} = 0, k_n = 2·10^{8}: {/Symbol a} = 0.35 ± 0.02 (4 seeds)', \
      'fig6_tall.dat' index 7 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#e69f00' title '{/Symbol m} = 0.5, k_n = 2·10^{5}: {/Symbol a} = 0.53 ± 0.007 (4 seeds)', \
      'fig6_tall.dat' index 8 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#56b4e9' title '{/Symbol m} = 0.5, k_n = 6.3·10^{5}: {/Symbol a} = 0.64 ± 0.01 (4 seeds)', \
      'fig6_tall.dat' index 9 using 1:2:3 with yerrorlines lw 1.5 dt 1 pt 7 ps 0.7 lc rgb '#009e73' title '{/Symbol m} = 0.5, k_n = 2·10^{6}: {/Symbol a} = 0.71 ± 0.02 (4 seeds)', \

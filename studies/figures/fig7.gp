@@ -2,7 +2,7 @@
 set encoding utf8
 set terminal pngcairo size 1800,720 enhanced font 'DejaVu Sans,11'
 set output 'fig7.png'
-set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, {/Symbol f}^i = 0.13; 2–8 seeds a point'
+set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, {/Symbol f}^i = 0.13; 3–8 seeds a point'
 set logscale x
 set xrange [1e5:1e10]
 set xlabel 'k_n (mg/d)'
@@ -12,17 +12,17 @@ set format x '10^{%L}'
 set bars small
 set title '(a) frictionless: z = z_∞ + a k_n^{-{/Symbol a}}'
 set ylabel 'z'
-plot 'fig7a.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title '[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.008 ± 0.002, {/Symbol a} = 0.514 (Δχ^2 = 1: 0.49 … 0.54)', \
-     [200000:2e9] 6.008454035 + 69.91094447*x**(-0.5144187434) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
-     [200000:2e9] 6.01 + 55.93521792*x**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper: z_∞ = 6.01, {/Symbol a} = 0.498 (ã fitted to ours)", \
+plot 'fig7a.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title '[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.010 ± 0.002, {/Symbol a} = 0.524 (Δχ^2 = 1: 0.50 … 0.55)', \
+     [200000:2e9] 6.009976684 + 77.58857301*x**(-0.5239119733) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
+     [200000:2e9] 6.01 + 55.9698361*x**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper: z_∞ = 6.01, {/Symbol a} = 0.498 (ã fitted to ours)", \
      6.0 with lines dt 2 lw 1.5 lc 'red' title 'isostatic z = 6'
 set title '(a) on log axes: z - z_∞'
 set logscale y
 set ylabel 'z - z_∞'
 set format y '10^{%L}'
-plot 'fig7a_log.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title 'z - 6.008 (ours)', \
-     [200000:2e9] 69.91094447*x**(-0.5144187434) with lines dt 2 lw 1.5 lc rgb '#0072B2' title 'our fit', \
-     [200000:2e9] 0.1310979741*(x/200000)**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper's slope −0.498"
+plot 'fig7a_log.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title 'z - 6.010 (ours)', \
+     [200000:2e9] 77.58857301*x**(-0.5239119733) with lines dt 2 lw 1.5 lc rgb '#0072B2' title 'our fit', \
+     [200000:2e9] 0.1295760328*(x/200000)**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper's slope −0.498"
 unset logscale y
 set format y '%g'
 set title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'
@@ -34,8 +34,8 @@ plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '
      [200000:2e9] 4.583129233 + 7.225687818*x**(-0.2828518816) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
      'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title '[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.789 ± 0.011, {/Symbol a} = 0.462 (Δχ^2 = 1: 0.34 … 0.60)', \
      [200000:2e9] 4.788780399 + 28.78979238*x**(-0.4620135921) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
-     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title '[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.204 ± 0.113, {/Symbol a} = 0.109 (Δχ^2 = 1: 0.07 … 0.14)', \
-     [200000:2e9] 4.203915754 + 1.400841599*x**(-0.1086791409) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
+     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title '[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.266 ± 0.076, {/Symbol a} = 0.137 (Δχ^2 = 1: 0.10 … 0.17)', \
+     [200000:2e9] 4.265882073 + 1.649498709*x**(-0.1369045302) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
      4.0 with lines dt 2 lw 1.5 lc 'red' title 'z = 4'
 unset multiplot
 unset output
@@ -43,7 +43,7 @@ reset
 set encoding utf8
 set terminal svg size 1800,720 enhanced font 'DejaVu Sans,11'
 set output 'fig7.svg'
-set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, {/Symbol f}^i = 0.13; 2–8 seeds a point'
+set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, {/Symbol f}^i = 0.13; 3–8 seeds a point'
 set logscale x
 set xrange [1e5:1e10]
 set xlabel 'k_n (mg/d)'
@@ -53,17 +53,17 @@ set format x '10^{%L}'
 set bars small
 set title '(a) frictionless: z = z_∞ + a k_n^{-{/Symbol a}}'
 set ylabel 'z'
-plot 'fig7a.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title '[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.008 ± 0.002, {/Symbol a} = 0.514 (Δχ^2 = 1: 0.49 … 0.54)', \
-     [200000:2e9] 6.008454035 + 69.91094447*x**(-0.5144187434) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
-     [200000:2e9] 6.01 + 55.93521792*x**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper: z_∞ = 6.01, {/Symbol a} = 0.498 (ã fitted to ours)", \
+plot 'fig7a.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title '[{/Symbol m}, {/Symbol e}] = [0, 0.88]: z_∞ = 6.010 ± 0.002, {/Symbol a} = 0.524 (Δχ^2 = 1: 0.50 … 0.55)', \
+     [200000:2e9] 6.009976684 + 77.58857301*x**(-0.5239119733) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
+     [200000:2e9] 6.01 + 55.9698361*x**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper: z_∞ = 6.01, {/Symbol a} = 0.498 (ã fitted to ours)", \
      6.0 with lines dt 2 lw 1.5 lc 'red' title 'isostatic z = 6'
 set title '(a) on log axes: z - z_∞'
 set logscale y
 set ylabel 'z - z_∞'
 set format y '10^{%L}'
-plot 'fig7a_log.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title 'z - 6.008 (ours)', \
-     [200000:2e9] 69.91094447*x**(-0.5144187434) with lines dt 2 lw 1.5 lc rgb '#0072B2' title 'our fit', \
-     [200000:2e9] 0.1310979741*(x/200000)**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper's slope −0.498"
+plot 'fig7a_log.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title 'z - 6.010 (ours)', \
+     [200000:2e9] 77.58857301*x**(-0.5239119733) with lines dt 2 lw 1.5 lc rgb '#0072B2' title 'our fit', \
+     [200000:2e9] 0.1295760328*(x/200000)**(-0.498) with lines dt 4 lw 1.5 lc 'black' title "the paper's slope −0.498"
 unset logscale y
 set format y '%g'
 set title '(b) frictional: four [{/Symbol m}, {/Symbol e}] sets'
@@ -75,8 +75,8 @@ plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '
      [200000:2e9] 4.583129233 + 7.225687818*x**(-0.2828518816) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
      'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title '[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.789 ± 0.011, {/Symbol a} = 0.462 (Δχ^2 = 1: 0.34 … 0.60)', \
      [200000:2e9] 4.788780399 + 28.78979238*x**(-0.4620135921) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
-     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title '[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.204 ± 0.113, {/Symbol a} = 0.109 (Δχ^2 = 1: 0.07 … 0.14)', \
-     [200000:2e9] 4.203915754 + 1.400841599*x**(-0.1086791409) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
+     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title '[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.266 ± 0.076, {/Symbol a} = 0.137 (Δχ^2 = 1: 0.10 … 0.17)', \
+     [200000:2e9] 4.265882073 + 1.649498709*x**(-0.1369045302) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
      4.0 with lines dt 2 lw 1.5 lc 'red' title 'z = 4'
 unset multiplot
 unset output
