@@ -50,7 +50,7 @@ class KeTrend {
   // nor a falling trend say.
   double eta_s(std::int64_t step, double ke, double ke_stop, double steps_per_s) const {
     if (steps_per_s > 0 && !siblings_.empty()) {
-      const std::int64_t median = lower_median(siblings_);
+      const std::int64_t median = siblings_[(siblings_.size() - 1) / 2];  // (sorted by expect_steps)
       const std::int64_t to = step < median ? median : siblings_.back();
       if (step < to) return static_cast<double>(to - step) / steps_per_s;
     }
