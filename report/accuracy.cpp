@@ -1,5 +1,6 @@
 #include "report/accuracy.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -35,6 +36,12 @@ std::map<int, const Job*> seeds_of(const Data& planned, const std::string& knob,
   return out;
 }
 
+std::string fixed(double v, int decimals) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
+}
+
 std::string interval90(const Estimate& e, int digits) { return judging::interval_text(t_interval(e, 0.90), digits); }
 
 const char* said(Equivalence q) {
@@ -53,7 +60,10 @@ AccuracyStudy speed_against_error(const Data& d) {
   const Data planned = with_planned_seeds(d, a.planned);
   const auto finest = seeds_of(planned, "dt_factor", 0.01);
   a.finest_seeds = static_cast<int>(finest.size());
-  for (const auto& [s, j] : finest) a.finest_wall_s += j->wall_s / static_cast<double>(finest.size());
+  for (const auto& [s, j] : finest) {
+    a.finest_wall_s += j->wall_s / static_cast<double>(finest.size());
+    a.finest_steps += static_cast<double>(j->steps) / static_cast<double>(finest.size());
+  }
   std::vector<const Job*> all;
   for (const auto& [s, j] : finest) all.push_back(j);
   const std::vector<std::pair<std::string, double>> knobs = {
@@ -69,6 +79,7 @@ AccuracyStudy speed_against_error(const Data& d) {
     s.complete = s.seeds == a.planned && a.finest_seeds == a.planned;
     for (const auto& [seed, j] : jobs) {
       s.wall_s += j->wall_s / static_cast<double>(jobs.size());
+      s.steps += static_cast<double>(j->steps) / static_cast<double>(jobs.size());
       all.push_back(j);
     }
     if (s.complete) {
@@ -96,8 +107,10 @@ std::string accuracy_section(const AccuracyStudy& a) {
       "finest's, paired by seed, " + std::to_string(a.planned) +
       " seeds a setting (from the measured scatter: docs/reproduction.md \"Speed against error\"), equal when the "
       "90 % t-interval lies inside ±" + fmt_g(a.z_tolerance) + " in z and ±" + fmt_g(a.phi_tolerance) +
-      " in φᶠ (the saturation claims' tolerances), different when the 95 % interval lies outside; the wall time "
-      "is a job's mean over its seeds (all attempts, one core each).\n\n";
+      " in φᶠ (the saturation claims' tolerances), different when the 95 % interval lies outside. A job's cost is "
+      "the mean over its seeds of its wall seconds (all attempts, one core each, as the queue ran them: beside "
+      "other jobs on a shared machine, so ±30 % a job) and of its time steps, the cost free of the machine's load "
+      "(a step at one time step costs what it costs at another, to the neighbour-list rebuilds).\n\n";
   if (a.finest_seeds < a.planned) {
     o += "Not judged yet: the finest setting has " + std::to_string(a.finest_seeds) + " of its " +
          std::to_string(a.planned) + " seeds done (`granstudy run studies/rev2_accuracy.json`).";
@@ -112,46 +125,48 @@ std::string accuracy_section(const AccuracyStudy& a) {
     return o + "\n";
   }
   o += "| setting | seeds | z − z(finest) (90 % interval) | φᶠ − φᶠ(finest) (90 % interval) | z, φᶠ | wall s a job | "
-       "faster than the finest |\n| --- | --- | --- | --- | --- | --- | --- |\n";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.0f", a.finest_wall_s);
-  o += "| dt_factor 0.01 (the finest) | " + std::to_string(a.finest_seeds) + " | — | — | — | " + b + " | 1× |\n";
-  double coarsest = kNaN, coarsest_gain = kNaN;
+       "10⁶ steps a job | faster than the finest (wall; steps) |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  o += "| dt_factor 0.01 (the finest) | " + std::to_string(a.finest_seeds) + " | — | — | — | " +
+       fixed(a.finest_wall_s, 0) + " | " + fixed(a.finest_steps / 1e6, 2) + " | 1× |\n";
+  const AccuracySetting* coarsest = nullptr;
   for (const auto& s : a.settings) {
-    std::snprintf(b, sizeof b, "%.0f", s.wall_s);
-    std::string gain = "—";
-    if (s.wall_s > 0) {
-      char g[32];
-      std::snprintf(g, sizeof g, "%.2f×", a.finest_wall_s / s.wall_s);
-      gain = g;
-    }
+    const std::string gain = s.wall_s > 0 && s.steps > 0 ? fixed(a.finest_wall_s / s.wall_s, 2) + "×; " +
+                                                               fixed(a.finest_steps / s.steps, 2) + "×"
+                                                         : "—";
+    const std::string cost = fixed(s.wall_s, 0) + " | " + fixed(s.steps / 1e6, 2) + " | " + gain;
     if (!s.complete) {
-      o += "| " + s.label + " | " + std::to_string(s.seeds) + " | short of its seeds | | | " + b + " | " + gain + " |\n";
+      o += "| " + s.label + " | " + std::to_string(s.seeds) + " | short of its seeds | | | " + cost + " |\n";
       continue;
     }
     o += "| " + s.label + " | " + std::to_string(s.seeds) + " | " + judging::num(s.dz.value, 3) + " " + interval90(s.dz, 3) +
          " | " + judging::num(s.dphi.value, 4) + " " + interval90(s.dphi, 4) + " | " + said(s.z_equal) + ", " +
-         said(s.phi_equal) + " | " + b + " | " + gain + " |\n";
+         said(s.phi_equal) + " | " + cost + " |\n";
     if (s.knob == "dt_factor" && s.z_equal == Equivalence::equivalent && s.phi_equal == Equivalence::equivalent &&
-        !(s.value <= coarsest))
-      coarsest = s.value, coarsest_gain = a.finest_wall_s / s.wall_s;
+        (coarsest == nullptr || s.value > coarsest->value))
+      coarsest = &s;
   }
   o += "\n";
-  if (std::isfinite(coarsest)) {
-    std::snprintf(b, sizeof b, "%.2f", coarsest_gain);
-    o += "**The coarsest time step whose z and φᶠ equal the finest's: dt_factor " + fmt_g(coarsest) + "**, a job " +
-         b + " times as fast as at 0.01.";
+  if (coarsest != nullptr) {
+    o += "**The coarsest time step whose z and φᶠ equal the finest's: dt_factor " + fmt_g(coarsest->value) +
+         "**, a job " + fixed(a.finest_wall_s / coarsest->wall_s, 2) + " times as fast as at 0.01 in wall time (" +
+         fixed(a.finest_steps / coarsest->steps, 2) + " times fewer steps).";
   } else {
     o += "**No coarser time step is shown equal to the finest in both z and φᶠ** (each is different or undecided).";
   }
   return o + " " + a.scale + ".\n";
 }
 
-std::optional<ReportFigure> accuracy_figure(const AccuracyStudy& a) {
+namespace {
+
+// One panel: each complete setting's difference of `what` (z or φᶠ) from the
+// finest, its 90 % interval as the bar, against its wall time a job.
+ReportFigure difference_figure(const AccuracyStudy& a, bool phi) {
   SvgPlot p;
-  p.title = "Speed against error: z − z(finest) against wall time a job";
+  const std::string q = phi ? "φᶠ" : "z";
+  const double tolerance = phi ? a.phi_tolerance : a.z_tolerance;
+  p.title = "Speed against error: " + q + " − " + q + "(finest) against wall time a job";
   p.xlabel = "wall seconds a job (one core)";
-  p.ylabel = "z − z(dt_factor 0.01)";
+  p.ylabel = q + " − " + q + "(dt_factor 0.01)";
   p.logx = true;
   std::map<std::string, SvgSeries> by_knob;
   int colour = 1;
@@ -160,19 +175,29 @@ std::optional<ReportFigure> accuracy_figure(const AccuracyStudy& a) {
     if (!s.complete || !(s.wall_s > 0)) continue;
     auto [it, fresh] = by_knob.try_emplace(s.knob);
     if (fresh) it->second = SvgSeries{s.knob + " (90 % interval, paired by seed)", {}, false, false, colour, colour - 1}, ++colour;
-    const Interval i = t_interval(s.dz, 0.90);
-    it->second.pts.push_back({s.wall_s, s.dz.value, 0.5 * (i.hi - i.lo)});
+    const Estimate& e = phi ? s.dphi : s.dz;
+    const Interval i = t_interval(e, 0.90);
+    it->second.pts.push_back({s.wall_s, e.value, 0.5 * (i.hi - i.lo)});
     lo = std::min(lo, s.wall_s), hi = std::max(hi, s.wall_s);
   }
-  if (by_knob.empty()) return std::nullopt;
   for (auto& [k, s] : by_knob) p.series.push_back(s);
   lo = std::min(lo, a.finest_wall_s) / 1.5, hi = std::max(hi, a.finest_wall_s) * 1.5;
   p.xrange = std::array<double, 2>{lo, hi};
-  p.series.push_back({"tolerance ±" + fmt_g(a.z_tolerance), {{lo, a.z_tolerance, kNaN}, {hi, a.z_tolerance, kNaN}}, true, true, 5, 0});
-  p.series.push_back({"", {{lo, -a.z_tolerance, kNaN}, {hi, -a.z_tolerance, kNaN}}, true, true, 5, 0});
-  return ReportFigure{"accuracy", "Each setting's z minus the finest's (bars: the 90 % t-interval of the paired "
-                                  "difference) against its wall time a job, with the tolerance band. " + a.scale + ".",
+  p.series.push_back({"tolerance ±" + fmt_g(tolerance), {{lo, tolerance, kNaN}, {hi, tolerance, kNaN}}, true, true, 5, 0});
+  p.series.push_back({"", {{lo, -tolerance, kNaN}, {hi, -tolerance, kNaN}}, true, true, 5, 0});
+  return ReportFigure{phi ? "accuracy_phi" : "accuracy",
+                      "Each setting's " + q + " minus the finest's (bars: the 90 % t-interval of the paired "
+                      "difference) against its wall time a job, with the tolerance band. " + a.scale + ".",
                       render_svg(p)};
+}
+
+}  // namespace
+
+std::vector<ReportFigure> accuracy_figures(const AccuracyStudy& a) {
+  const bool any = std::any_of(a.settings.begin(), a.settings.end(),
+                               [](const AccuracySetting& s) { return s.complete && s.wall_s > 0; });
+  if (!any) return {};
+  return {difference_figure(a, false), difference_figure(a, true)};
 }
 
 }  // namespace granstudy::report

@@ -6,7 +6,6 @@
 // finest's within the tolerances, and what it saves.
 #pragma once
 
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,12 +24,14 @@ struct AccuracySetting {
   Estimate dz, dphi;         // the setting minus the finest, paired by seed
   Equivalence z_equal = Equivalence::undecided, phi_equal = Equivalence::undecided;
   double wall_s = 0;         // mean wall seconds a job (all attempts)
+  double steps = 0;          // mean time steps a job: the cost free of the machine's load
 };
 
 struct AccuracyStudy {
   int planned = 6;
   double z_tolerance = 0.02, phi_tolerance = 0.001;
   double finest_wall_s = 0;  // dt_factor 0.01
+  double finest_steps = 0;
   int finest_seeds = 0;
   std::vector<AccuracySetting> settings;  // every setting but the finest, in the study's order
   std::string scale;                      // N, box, pile height, seeds
@@ -42,8 +43,9 @@ AccuracyStudy speed_against_error(const Data& d);
 
 // The report's section (markdown; `html` escapes the same text).
 std::string accuracy_section(const AccuracyStudy& a);
-// The figure: each setting's Δz ± its 90 % interval against its wall time a
-// job, the tolerance band; nothing while no setting has its seeds.
-std::optional<ReportFigure> accuracy_figure(const AccuracyStudy& a);
+// The figures: each setting's Δz (accuracy.svg) and Δφᶠ (accuracy_phi.svg)
+// ± its 90 % interval against its wall time a job, the tolerance band; none
+// while no setting has its seeds.
+std::vector<ReportFigure> accuracy_figures(const AccuracyStudy& a);
 
 }  // namespace granstudy::report

@@ -408,7 +408,7 @@ int write_report(const ReportOptions& opt) {
   if (const std::string f = foreign_scenes_text(d); !f.empty()) std::fprintf(opt.out, "report: %s\n", f.c_str());
   auto figs = report_figures(d);
   const AccuracyStudy accuracy = speed_against_error(d);
-  if (auto f = accuracy_figure(accuracy)) figs.push_back(std::move(*f));
+  for (auto& f : accuracy_figures(accuracy)) figs.push_back(std::move(f));
   fs::create_directories(dir / "figures");
   for (const auto& f : figs) common::write_atomically((dir / "figures" / (f.name + ".svg")).string(), f.svg);
   // An earlier report's figures that this one does not draw would be read as its own: they go.

@@ -1,10 +1,15 @@
-// The report's statistics against tabulated values, and its SVG plotter's
-// determinism and escaping (the end-to-end checks are tests/report_*.sh).
+// The report's statistics against tabulated values, its SVG plotter's
+// determinism and escaping, and its speed-against-error table on known
+// answers (the end-to-end checks are tests/report_*.sh).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdint>
 #include <limits>
 
+#include "report/accuracy.hpp"
+#include "report/analysis.hpp"
 #include "report/stats.hpp"
 #include "report/svg.hpp"
 
@@ -127,4 +132,71 @@ TEST(ReportSvg, SameInputSameBytesAndTextEscaped) {
   std::size_t circles = 0;
   for (std::size_t at = a.find("<circle"); at != std::string::npos; at = a.find("<circle", at + 1)) ++circles;
   EXPECT_EQ(circles, 3u + 1u);  // the three points and the legend's marker
+}
+
+// Speed against error (report/accuracy.hpp) on made-up jobs whose answer is
+// known: every time step within the tolerances of the finest but dt_factor
+// 0.2, whose z is 0.08 off; a seventh seed at 0.2 that agrees with the finest
+// (shown, never counted: rule b), and a skin short of its seeds.
+TEST(ReportAccuracy, TheCoarsestEqualTimeStepItsGainAndOnlyThePlannedSeeds) {
+  Data d;
+  int id = 0;
+  const auto add = [&](const std::string& knob, double value, int seed, double dz, double dphi, double wall_s,
+                       std::int64_t steps) {
+    Job j;
+    char name[32];
+    std::snprintf(name, sizeof name, "job%04d", id++);
+    j.job_id = name;
+    j.studies = {"rev2_accuracy"};
+    j.params = scene({{"mu", 0.5}, {"eps", 0.88}, {"kn", 2e5}, {"ke_stop", 1e-8}, {"skin", 0.1},
+                      {"ke_check_every", 1000}, {"seed", seed}});
+    j.params[knob] = knob == "ke_check_every" ? Where(static_cast<std::int64_t>(value)) : Where(value);
+    // The seeds scatter by 0.01 in z and 0.0005 in φᶠ; a setting's difference from the finest is
+    // its offset and a pair noise of ±0.002 (±0.0001), alternating with the seed.
+    const double sign = seed % 2 == 0 ? 1.0 : -1.0;
+    j.coordination_number = 4.9 + 0.01 * seed + dz + (dz == 0 ? 0 : 0.002 * sign);
+    j.phi_final = 0.61 + 0.0005 * seed + dphi + (dphi == 0 ? 0 : 0.0001 * sign);
+    j.wall_s = wall_s, j.steps = steps;
+    j.n_mobile = 5000, j.box_x = 10, j.box_y = 10, j.surface_height = 42;
+    d.jobs.push_back(j);
+  };
+  for (int seed = 1; seed <= 6; ++seed) {
+    add("dt_factor", 0.01, seed, 0, 0, 1000, 3'000'000);
+    add("dt_factor", 0.02, seed, 0.001, 0.00005, 500, 1'500'000);
+    add("dt_factor", 0.05, seed, 0.003, 0.0001, 200, 600'000);
+    add("dt_factor", 0.1, seed, 0.005, 0.0002, 125, 300'000);
+    add("dt_factor", 0.2, seed, 0.08, 0.0002, 60, 150'000);
+  }
+  add("dt_factor", 0.2, 7, 0.0001, 0.0001, 60, 150'000);
+  for (int seed = 1; seed <= 4; ++seed) add("skin", 0.3, seed, 0.001, 0.0001, 210, 600'000);
+
+  const AccuracyStudy a = speed_against_error(d);
+  ASSERT_EQ(a.finest_seeds, 6);
+  EXPECT_DOUBLE_EQ(a.finest_steps, 3e6);
+  const auto at = [&](const std::string& label) {
+    for (const auto& s : a.settings)
+      if (s.label == label) return s;
+    ADD_FAILURE() << "no setting " << label;
+    return AccuracySetting{};
+  };
+  EXPECT_EQ(at("dt_factor 0.1").z_equal, Equivalence::equivalent);
+  EXPECT_EQ(at("dt_factor 0.1").phi_equal, Equivalence::equivalent);
+  EXPECT_NEAR(at("dt_factor 0.1").dz.value, 0.005, 1e-12);
+  EXPECT_EQ(at("dt_factor 0.2").seeds, 6);  // the seventh is not counted
+  EXPECT_EQ(at("dt_factor 0.2").z_equal, Equivalence::different);
+  EXPECT_FALSE(at("skin 0.3").complete);
+  EXPECT_EQ(at("skin 0.3").seeds, 0);  // a point short of its seeds is not read
+
+  const std::string text = accuracy_section(a);
+  EXPECT_NE(text.find("dt_factor 0.1**, a job 8.00 times as fast as at 0.01 in wall time (10.00 times fewer steps)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("| dt_factor 0.2 | 6 | 0.080 "), std::string::npos) << text;
+  EXPECT_NE(text.find("| skin 0.3 | 0 | short of its seeds"), std::string::npos) << text;
+
+  const auto figures = accuracy_figures(a);
+  ASSERT_EQ(figures.size(), 2u);
+  EXPECT_EQ(figures[0].name, "accuracy");
+  EXPECT_EQ(figures[1].name, "accuracy_phi");
+  EXPECT_NE(figures[1].svg.find("tolerance ±0.001"), std::string::npos);
 }
