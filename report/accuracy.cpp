@@ -133,9 +133,10 @@ std::string accuracy_section(const AccuracyStudy& a) {
     const std::string gain = s.wall_s > 0 && s.steps > 0 ? fixed(a.finest_wall_s / s.wall_s, 2) + "×; " +
                                                                fixed(a.finest_steps / s.steps, 2) + "×"
                                                          : "—";
-    const std::string cost = fixed(s.wall_s, 0) + " | " + fixed(s.steps / 1e6, 2) + " | " + gain;
+    const std::string cost =
+        s.seeds == 0 ? "— | — | —" : fixed(s.wall_s, 0) + " | " + fixed(s.steps / 1e6, 2) + " | " + gain;
     if (!s.complete) {
-      o += "| " + s.label + " | " + std::to_string(s.seeds) + " | short of its seeds | | | " + cost + " |\n";
+      o += "| " + s.label + " | " + std::to_string(s.seeds) + " | short of its seeds | — | — | " + cost + " |\n";
       continue;
     }
     o += "| " + s.label + " | " + std::to_string(s.seeds) + " | " + judging::num(s.dz.value, 3) + " " + interval90(s.dz, 3) +

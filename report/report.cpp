@@ -331,10 +331,12 @@ std::string html(const Data& d, const std::vector<Judged>& js, const std::vector
       if (!in_table) o << "<table>\n";
       in_table = true;
       o << "<tr>";
-      for (std::size_t at = 2; at < line.size();) {
-        const auto bar = line.find(" |", at);
-        o << "<td>" << inline_marks_to_html(html_escape(line.substr(at, bar - at))) << "</td>";
-        at = bar + 3;
+      // (Cells split at each bar, trimmed: an empty cell is an empty cell. No cell holds a bar.)
+      for (std::size_t at = 1, bar; (bar = line.find('|', at)) != std::string::npos; at = bar + 1) {
+        std::string cell = line.substr(at, bar - at);
+        cell.erase(0, cell.find_first_not_of(' '));
+        cell.erase(cell.find_last_not_of(' ') + 1);
+        o << "<td>" << inline_marks_to_html(html_escape(cell)) << "</td>";
       }
       o << "</tr>\n";
       continue;

@@ -175,12 +175,27 @@ for k, (knob, value, dz) in enumerate(settings):
                 if table == "results":
                     r["coordination_number"] += dz + (0.001 if seed % 2 else -0.001)
                     r["wall_s"] = 10.0 / (value if knob == "dt_factor" else 0.05)
+                    r["steps"] = int(30000 / (value if knob == "dt_factor" else 0.05))
                 db.execute(f"INSERT INTO {table} ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})", [r[c] for c in cols])
 db.commit()
 PY
 "$GS" report --db "$DIR/acc.db" --out "$DIR/acc" > /dev/null
-grep -q "\*\*The coarsest time step whose z and φᶠ equal the finest's: dt_factor 0.1\*\*, a job 10.00 times as fast as at 0.01" "$DIR/acc/report.md" ||
+grep -q "\*\*The coarsest time step whose z and φᶠ equal the finest's: dt_factor 0.1\*\*, a job 10.00 times as fast as at 0.01 in wall time (10.00 times fewer steps)" "$DIR/acc/report.md" ||
   fail "speed against error: $(grep -A14 '## Speed against error' "$DIR/acc/report.md")"
 grep -q "| dt_factor 0.2 | 6 | 0.060 .* | different, equal |" "$DIR/acc/report.md" || fail "dt_factor 0.2 is not different in z"
-[[ -s "$DIR/acc/figures/accuracy.svg" ]] || fail "no speed-against-error figure"
+[[ -s "$DIR/acc/figures/accuracy.svg" && -s "$DIR/acc/figures/accuracy_phi.svg" ]] || fail "no speed-against-error figures"
+grep -q "| dt_factor 0.01 (the finest) | 6 | — | — | — | 1000 | 3.00 | 1× |" "$DIR/acc/report.md" || fail "the finest setting's row"
+# report.html: the same table as cells, none of them a stray bar or markdown
+grep -q "<tr><td>dt_factor 0.2</td><td>6</td><td>0.060 " "$DIR/acc/report.html" || fail "report.html: dt_factor 0.2's row"
+! grep -q "<td>|</td>\|<td>| \|\*\*The coarsest" "$DIR/acc/report.html" || fail "report.html: markdown left in the speed-against-error section"
+grep -q "<strong>The coarsest time step" "$DIR/acc/report.html" || fail "report.html: the coarsest time step is not stated"
+# A setting short of its seeds is a row that says so, in both pages.
+cp "$DIR/acc.db" "$DIR/acc_short.db"
+sqlite3 "$DIR/acc_short.db" "DELETE FROM results WHERE job_id IN (SELECT job_id FROM jobs WHERE dt_factor = 0.02);
+  DELETE FROM study_jobs WHERE job_id IN (SELECT job_id FROM jobs WHERE dt_factor = 0.02);
+  DELETE FROM jobs WHERE dt_factor = 0.02"
+"$GS" report --db "$DIR/acc_short.db" --out "$DIR/acc_short" > /dev/null
+grep -q "| dt_factor 0.02 | 0 | short of its seeds | — | — | — | — | —" "$DIR/acc_short/report.md" || fail "a setting short of its seeds"
+grep -q "<tr><td>dt_factor 0.02</td><td>0</td><td>short of its seeds</td><td>—</td><td>—</td>" "$DIR/acc_short/report.html" ||
+  fail "report.html: a setting short of its seeds"
 echo "doctored database: two claims open on two seeds, reproduced on their four, not reproduced doctored; a fifth seed named, not counted; a mixed point is open, saying why; stalled jobs are counted and named; a claim without jobs is not run; two claims of the text turn with their numbers; flows that did not arrest are counted; both scales side by side; speed against error names the coarsest time step"
