@@ -1,5 +1,7 @@
 # granstudy::figures — figure queries, fits (Eigen) and gnuplot plots.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Boost.Math (header-only): the t quantile of the accuracy figure's intervals, as report/ reads them.
+find_package(Boost 1.74 REQUIRED)
 set(GRANSTUDY_QUERY_ENTRIES "")
 file(GLOB query_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/db/queries/*.sql)
 list(SORT query_files)
@@ -16,4 +18,4 @@ add_library(granstudy_figures figures.cpp plot.cpp packing.cpp hard_sphere.cpp p
 add_library(granstudy::figures ALIAS granstudy_figures)
 target_include_directories(granstudy_figures PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(granstudy_figures PUBLIC granstudy::engine granstudy::common granstudy::study granstudy::db Eigen3::Eigen
-  PRIVATE granstudy::warnings)
+  PRIVATE Boost::headers granstudy::warnings)

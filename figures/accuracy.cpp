@@ -1,10 +1,13 @@
-// The accuracy figure: packing and binary-collision errors against the time step, skin and KE-check interval.
+// The accuracy figure: binary-collision errors, and the pile's z and φᶠ minus the finest setting's (paired by
+// seed, 90 % t-intervals, the report's tolerance band), against wall time, for the time step, skin and KE-check cadence.
 #include "figures/plot.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <utility>
+
+#include <boost/math/distributions/students_t.hpp>
 
 #include "engine/collision.hpp"
 #include "engine/restitution.hpp"
@@ -32,6 +35,23 @@ std::pair<double, double> collision_errors(double dt_factor, double eps, double 
   return {e_err, t_err};
 }
 
+// The tolerances the report judges a setting by (docs/reproduction.md "Speed
+// against error": the saturation claims' ±0.02 in z and ±0.001 in φᶠ).
+constexpr double kZTolerance = 0.02, kPhiTolerance = 0.001;
+
+// A paired difference's bar: the two-sided 90 % t-interval's half-width on n − 1
+// degrees of freedom, as the report's equivalence test reads it (none with one seed).
+double half_width_90(double stderr_, double seeds) {
+  if (!(seeds >= 2) || !std::isfinite(stderr_)) return NAN;
+  return boost::math::quantile(boost::math::students_t_distribution<double>(seeds - 1), 0.95) * stderr_;
+}
+
+// The band as two more curves of a plot command: ", 0.02 title ..., -0.02 notitle".
+std::string tolerance_band(double tolerance) {
+  return ", " + fmt(tolerance, "%g") + " title 'tolerance ±" + fmt(tolerance, "%g") + "' dt 2 lc rgb '#777777', " +
+         fmt(-tolerance, "%g") + " notitle dt 2 lc rgb '#777777'";
+}
+
 }  // namespace
 
 bool accuracy(Context& cx) {
@@ -48,11 +68,16 @@ bool accuracy(Context& cx) {
     t.text[r].push_back(nlohmann::json(te).dump());
   }
   write_csv(cx.dir / "accuracy.csv", t);
-  std::vector<Series> collision(2), packing(2);
+  // The finest setting: the smallest dt_factor at the default skin and cadence (the query's reference).
+  const auto default_knobs = [&](std::size_t r) { return t.at(r, "skin") == 0.1 && t.at(r, "ke_check_every") == 1000; };
+  double finest_dt = INFINITY;
+  for (std::size_t r = 0; r < t.rows(); ++r)
+    if (default_knobs(r)) finest_dt = std::min(finest_dt, t.at(r, "dt_factor"));
+  std::vector<Series> collision(2), dz(3), dphi(3);
   collision[0].title = "|{/Symbol e} error| (binary collision)";
   collision[1].title = "|t_{col} error| (binary collision)";
-  packing[0].title = "|z - z_{finest}|";
-  packing[1].title = "|{/Symbol f}^f - {/Symbol f}^f_{finest}| × 10";
+  const char* knob_titles[3] = {"dt\\_factor", "skin", "KE-check cadence"};
+  for (int k = 0; k < 3; ++k) dz[k].title = dphi[k].title = knob_titles[k];
   std::ostringstream labels;
   struct Tag {
     double w, dz;
@@ -61,19 +86,20 @@ bool accuracy(Context& cx) {
   std::vector<Tag> tags;
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const double w = t.at(r, "wall_s");
-    const bool dt_row = t.at(r, "skin") == 0.1 && t.at(r, "ke_check_every") == 1000;
+    const bool dt_row = default_knobs(r);
     if (dt_row) {
       collision[0].pts.push_back({w, t.at(r, "collision_eps_err"), NAN});
       collision[1].pts.push_back({w, t.at(r, "collision_tcol_err"), NAN});
     }
-    // The finest setting is the reference itself: no deviation to show on log axes.
-    if (t.at(r, "dz") == 0.0 && t.at(r, "dphi_f") == 0.0) continue;
-    packing[0].pts.push_back({w, std::fabs(t.at(r, "dz")), t.at(r, "z_stderr")});
-    packing[1].pts.push_back({w, 10 * std::fabs(t.at(r, "dphi_f")), 10 * t.at(r, "phi_f_stderr")});
+    if (dt_row && t.at(r, "dt_factor") == finest_dt) continue;  // the reference itself
+    const int k = dt_row ? 0 : t.at(r, "skin") != 0.1 ? 1 : 2;
+    const double seeds = t.at(r, "seeds");
+    dz[k].pts.push_back({w, t.at(r, "dz"), half_width_90(t.at(r, "dz_stderr"), seeds)});
+    dphi[k].pts.push_back({w, t.at(r, "dphi_f"), half_width_90(t.at(r, "dphi_f_stderr"), seeds)});
     std::string lab = dt_row ? "dt " + fmt(t.at(r, "dt_factor"), "%g")
-                      : t.at(r, "skin") != 0.1 ? "skin " + fmt(t.at(r, "skin"), "%g")
-                                               : "check " + fmt(t.at(r, "ke_check_every"), "%g");
-    tags.push_back({w, std::max(std::fabs(t.at(r, "dz")), 1e-4), lab});
+                      : k == 1 ? "skin " + fmt(t.at(r, "skin"), "%g")
+                               : "check " + fmt(t.at(r, "ke_check_every"), "%g");
+    tags.push_back({w, t.at(r, "dz"), lab});
   }
   // Settings whose wall times are close would print over each other: stack
   // their labels a line apart (in order of wall time), with a thin leader.
@@ -84,20 +110,36 @@ bool accuracy(Context& cx) {
     labels << "set label " << quote(tags[i].text) << " at " << tags[i].w << "," << tags[i].dz << " offset 0.6,"
            << fmt(0.6 + 1.1 * stacked, "%.1f") << " font ',9' front\n";
   }
+  // Empty knobs drop out (a study of time steps alone); the .dat keeps their order.
+  const auto drawn = [](std::vector<Series> v) {
+    v.erase(std::remove_if(v.begin(), v.end(), [](const Series& s) { return s.pts.empty(); }), v.end());
+    return v;
+  };
+  dz = drawn(dz), dphi = drawn(dphi);
   write_dat(cx.dir / "accuracy_collision.dat", collision);
-  write_dat(cx.dir / "accuracy_packing.dat", packing);
+  write_dat(cx.dir / "accuracy_dz.dat", dz);
+  write_dat(cx.dir / "accuracy_dphi.dat", dphi);
   std::ostringstream b;
-  b << "set multiplot layout 1,2\nset grid\nset logscale xy\nset xlabel 'wall time per job (s)'\n"
-    << "set ylabel 'relative error'\nset key top right\nset title 'binary collision vs dt\\_factor (0.01 ... 0.2)'\n"
+  b << "set multiplot layout 1,3 title " << quote(scale_caption(t) + " (the finest: dt\\_factor " + fmt(finest_dt, "%g") + ")")
+    << "\nset grid\nset logscale xy\nset xlabel 'wall time per job (s)'\n"
+    << "set ylabel 'relative error'\nset key top right\nset title 'binary collision vs dt\\_factor'\n"
     << "plot " << plot_series("accuracy_collision.dat", collision, "linespoints", false) << "\n"
-    << "set ylabel 'deviation from the finest setting'\nset title 'pile: error bars = seed standard error'\n"
-    << labels.str();
-  if (packing[0].pts.empty())
-    b << "unset logscale\nset xrange [0:1]\nset yrange [0:1]\nset label 'only the finest setting is done' at 0.3, 0.5\nplot -1 notitle";
-  else
-    b << "plot " << plot_series("accuracy_packing.dat", packing, "yerrorbars", true);
+    << "unset logscale y\nset key bottom right\n";
+  if (dz.empty()) {
+    b << "unset logscale\nset xrange [0:1]\nset yrange [0:1]\nset label 'only the finest setting is done' at 0.3, 0.5\n"
+         "plot -1 notitle\nplot -1 notitle";
+  } else {
+    // (An explicit range: gnuplot samples the band's lines over the data's range, not the axis's.)
+    double lo = INFINITY, hi = 0;
+    for (std::size_t r = 0; r < t.rows(); ++r) lo = std::min(lo, t.at(r, "wall_s")), hi = std::max(hi, t.at(r, "wall_s"));
+    b << "set xrange [" << fmt(lo / 1.5, "%.4g") << ":" << fmt(hi * 1.5, "%.4g") << "]\n";
+    b << "set ylabel 'z - z_{finest}'\nset title 'z: paired by seed, bars = 90 % t-interval'\n" << labels.str()
+      << "plot " << plot_series("accuracy_dz.dat", dz, "yerrorbars", true) << tolerance_band(kZTolerance) << "\nunset label\n"
+      << "set ylabel '{/Symbol f}^f - {/Symbol f}^f_{finest}'\nset title '{/Symbol f}^f: paired by seed, bars = 90 % t-interval'\n"
+      << "plot " << plot_series("accuracy_dphi.dat", dphi, "yerrorbars", true) << tolerance_band(kPhiTolerance);
+  }
   b << "\nunset multiplot";
-  write_and_plot(cx.opt, "accuracy", b.str(), "1300,600");
+  write_and_plot(cx.opt, "accuracy", b.str(), "1900,600");
   return true;
 }
 

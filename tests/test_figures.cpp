@@ -207,13 +207,15 @@ class Queries : public ::testing::Test {
     // fig9: phi_i = 0.02: phi_f 0.63 and 0.62.
     job("h", 3, 0.88, 0.5, 2e5, 0.02, 0.05, 0.1, 1000, 5.1, 0.63);
     job("i", 3, 0.88, 0.5, 2e5, 0.02, 0.05, 0.1, 1000, 5.3, 0.62);
-    // accuracy: finest dt 0.01 (z 5.0, 5.2), dt 0.1 (z 4.8, 4.8), skin 0.3 at dt 0.05 (z 5.3, 5.5).
-    job("j", 4, 0.88, 0.5, 2e5, 0.3, 0.01, 0.1, 1000, 5.0, 0.60, 50);
-    job("k", 4, 0.88, 0.5, 2e5, 0.3, 0.01, 0.1, 1000, 5.2, 0.62, 70);
-    job("l", 4, 0.88, 0.5, 2e5, 0.3, 0.10, 0.1, 1000, 4.8, 0.59, 5);
-    job("m", 4, 0.88, 0.5, 2e5, 0.3, 0.10, 0.1, 1000, 4.8, 0.59, 7);
-    job("n", 4, 0.88, 0.5, 2e5, 0.3, 0.05, 0.3, 1000, 5.3, 0.61, 9);
-    job("o", 4, 0.88, 0.5, 2e5, 0.3, 0.05, 0.3, 1000, 5.5, 0.61, 11);
+    // accuracy, seeds 1 and 2: finest dt 0.01 (z 5.0, 5.2), dt 0.1 (z 4.8, 4.8), skin 0.3 at dt 0.05 (z 5.3,
+    // 5.6), and a seed 3 of skin 0.3 that the finest lacks (z 9.0: no pair, not read).
+    job("j", 4, 0.88, 0.5, 2e5, 0.3, 0.01, 0.1, 1000, 5.0, 0.60, 50, 1);
+    job("k", 4, 0.88, 0.5, 2e5, 0.3, 0.01, 0.1, 1000, 5.2, 0.62, 70, 2);
+    job("l", 4, 0.88, 0.5, 2e5, 0.3, 0.10, 0.1, 1000, 4.8, 0.59, 5, 1);
+    job("m", 4, 0.88, 0.5, 2e5, 0.3, 0.10, 0.1, 1000, 4.8, 0.59, 7, 2);
+    job("n", 4, 0.88, 0.5, 2e5, 0.3, 0.05, 0.3, 1000, 5.3, 0.61, 9, 1);
+    job("o", 4, 0.88, 0.5, 2e5, 0.3, 0.05, 0.3, 1000, 5.6, 0.61, 11, 2);
+    job("p", 4, 0.88, 0.5, 2e5, 0.3, 0.05, 0.3, 1000, 9.0, 0.61, 11, 3);
     // Distributions for (0.88, 0.5): P_z bin 4: 0.3 and 0.5; zeta bins 0, 1: (0.2, 0.4) and (0.4, 0.4).
     dist("c", "P_z", 4, 3.5, 4.5, 0.3);
     dist("d", "P_z", 4, 3.5, 4.5, 0.5);
@@ -231,15 +233,17 @@ class Queries : public ::testing::Test {
     for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(path + s);
   }
   void job(const std::string& id, int study, double eps, double mu, double kn, double phi_i, double dt, double skin,
-           int check, double z, double phi, double wall = 1.0) {
+           int check, double z, double phi, double wall = 1.0, int seed = 0) {
     char sql[1024];
+    const std::string seed_sql = seed > 0 ? std::to_string(seed) : "NULL";  // (0: no seed stored)
     std::snprintf(sql, sizeof sql,
-                  "INSERT INTO jobs(job_id, params_json, eps, mu, kn, phi_i, dt_factor, skin, ke_check_every, state, "
-                  "created_at) VALUES ('%s', '{}', %.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %d, 'done', 'now');"
+                  "INSERT INTO jobs(job_id, params_json, eps, mu, kn, phi_i, dt_factor, skin, ke_check_every, seed, "
+                  "state, created_at) VALUES ('%s', '{}', %.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %d, %s, 'done', 'now');"
                   "INSERT INTO study_jobs VALUES (%d, '%s');"
                   "INSERT INTO results(job_id, coordination_number, phi_final, n_bulk, surface_height, wall_s, steps, "
                   "mean_overlap) VALUES ('%s', %.17g, %.17g, 100, 50, %.17g, 1000, 1e-5);",
-                  id.c_str(), eps, mu, kn, phi_i, dt, skin, check, study, id.c_str(), id.c_str(), z, phi, wall);
+                  id.c_str(), eps, mu, kn, phi_i, dt, skin, check, seed_sql.c_str(), study, id.c_str(), id.c_str(), z,
+                  phi, wall);
     d->exec(sql);
   }
   void dist(const std::string& id, const char* kind, int bin, double lo, double hi, double v) {
@@ -341,10 +345,13 @@ TEST_F(Queries, Fig7Fig9AndAccuracy) {
   EXPECT_NEAR(a[0].at("wall_s"), 60.0, 1e-12);
   EXPECT_EQ(a[1].at("dt_factor"), 0.1);
   EXPECT_NEAR(a[1].at("dz"), 4.8 - 5.1, 1e-12);
+  EXPECT_NEAR(a[1].at("dz_stderr"), 0.1, 1e-9);  // differences -0.2 and -0.4
   EXPECT_NEAR(a[1].at("dphi_f"), 0.59 - 0.61, 1e-12);
   EXPECT_EQ(a[2].at("skin"), 0.3);
-  EXPECT_NEAR(a[2].at("dz"), 5.4 - 5.1, 1e-12);
-  EXPECT_NEAR(a[2].at("z_stderr"), 0.1, 1e-9);
+  EXPECT_EQ(a[2].at("seeds"), 2);  // seed 3 has no finest seed 3
+  EXPECT_NEAR(a[2].at("dz"), 0.35, 1e-12);
+  // Paired: the differences 0.3 and 0.4 (unpaired, the two settings' spreads would give 0.18).
+  EXPECT_NEAR(a[2].at("dz_stderr"), 0.05, 1e-9);
 }
 
 }  // namespace
