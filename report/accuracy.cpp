@@ -83,13 +83,16 @@ AccuracyStudy speed_against_error(const Data& d) {
       all.push_back(j);
     }
     if (s.complete) {
+      // Paired where both count the same seeds; a stalled seed replaced by the next on one side only
+      // (rule b) leaves seeds without a pair: then Welch's difference, as the claims do (rule a).
+      bool same_seeds = true;
+      for (const auto& [seed, j] : jobs) same_seeds = same_seeds && finest.count(seed) == 1;
       std::vector<double> z, zf, p, pf;
-      for (const auto& [seed, j] : jobs) {
-        z.push_back(j->coordination_number), p.push_back(j->phi_final);
-        zf.push_back(finest.at(seed)->coordination_number), pf.push_back(finest.at(seed)->phi_final);
-      }
-      s.dz = paired_difference(z, zf);
-      s.dphi = paired_difference(p, pf);
+      for (const auto& [seed, j] : jobs) z.push_back(j->coordination_number), p.push_back(j->phi_final);
+      for (const auto& [seed, j] : finest) zf.push_back(j->coordination_number), pf.push_back(j->phi_final);
+      s.paired = same_seeds;
+      s.dz = same_seeds ? paired_difference(z, zf) : welch_difference(seed_sample(z), seed_sample(zf));
+      s.dphi = same_seeds ? paired_difference(p, pf) : welch_difference(seed_sample(p), seed_sample(pf));
       s.z_equal = equivalence_test(s.dz, a.z_tolerance);
       s.phi_equal = equivalence_test(s.dphi, a.phi_tolerance);
     }
@@ -139,7 +142,8 @@ std::string accuracy_section(const AccuracyStudy& a) {
       o += "| " + s.label + " | " + std::to_string(s.seeds) + " | short of its seeds | — | — | " + cost + " |\n";
       continue;
     }
-    o += "| " + s.label + " | " + std::to_string(s.seeds) + " | " + judging::num(s.dz.value, 3) + " " + interval90(s.dz, 3) +
+    o += "| " + s.label + (s.paired ? "" : " (Welch: a stalled seed replaced)") + " | " + std::to_string(s.seeds) +
+         " | " + judging::num(s.dz.value, 3) + " " + interval90(s.dz, 3) +
          " | " + judging::num(s.dphi.value, 4) + " " + interval90(s.dphi, 4) + " | " + said(s.z_equal) + ", " +
          said(s.phi_equal) + " | " + cost + " |\n";
     if (s.knob == "dt_factor" && s.z_equal == Equivalence::equivalent && s.phi_equal == Equivalence::equivalent &&

@@ -22,6 +22,7 @@ struct AccuracySetting {
   int seeds = 0;             // done among the planned ones (seeds 1 … planned)
   bool complete = false;     // all planned seeds done, here and at the finest
   Estimate dz, dphi;         // the setting minus the finest, paired by seed
+  bool paired = true;        // false: their counted seeds differ (a stalled one replaced), Welch's difference
   Equivalence z_equal = Equivalence::undecided, phi_equal = Equivalence::undecided;
   double wall_s = 0;         // mean wall seconds a job (all attempts)
   double steps = 0;          // mean time steps a job: the cost free of the machine's load

@@ -137,7 +137,9 @@ TEST(ReportSvg, SameInputSameBytesAndTextEscaped) {
 // Speed against error (report/accuracy.hpp) on made-up jobs whose answer is
 // known: every time step within the tolerances of the finest but dt_factor
 // 0.2, whose z is 0.08 off; a seventh seed at 0.2 that agrees with the finest
-// (shown, never counted: rule b), and a skin short of its seeds.
+// (shown, never counted: rule b), a skin whose seed 3 stalled and was replaced
+// by seed 7 (no longer the finest's seeds: Welch's difference, not a crash),
+// and a skin short of its seeds.
 TEST(ReportAccuracy, TheCoarsestEqualTimeStepItsGainAndOnlyThePlannedSeeds) {
   Data d;
   int id = 0;
@@ -169,6 +171,15 @@ TEST(ReportAccuracy, TheCoarsestEqualTimeStepItsGainAndOnlyThePlannedSeeds) {
   }
   add("dt_factor", 0.2, 7, 0.0001, 0.0001, 60, 150'000);
   for (int seed = 1; seed <= 4; ++seed) add("skin", 0.3, seed, 0.001, 0.0001, 210, 600'000);
+  // skin 0.05: seed 3 stalled, replaced by seed 7 (rule b): its seeds are not the finest's, so Welch's.
+  for (int seed : {1, 2, 4, 5, 6, 7}) add("skin", 0.05, seed, 0.001, 0.0001, 230, 640'000);
+  StalledJob stalled;
+  stalled.job_id = "stalled3";
+  stalled.params = d.jobs.back().params;
+  stalled.params["seed"] = 3;
+  d.stalled.push_back(stalled);
+  for (auto& j : d.jobs)
+    if (j.params.value("skin", 0.0) == 0.05) j.stalled_seeds = {3};
 
   const AccuracyStudy a = speed_against_error(d);
   ASSERT_EQ(a.finest_seeds, 6);
@@ -184,6 +195,11 @@ TEST(ReportAccuracy, TheCoarsestEqualTimeStepItsGainAndOnlyThePlannedSeeds) {
   EXPECT_NEAR(at("dt_factor 0.1").dz.value, 0.005, 1e-12);
   EXPECT_EQ(at("dt_factor 0.2").seeds, 6);  // the seventh is not counted
   EXPECT_EQ(at("dt_factor 0.2").z_equal, Equivalence::different);
+  EXPECT_TRUE(at("dt_factor 0.1").paired);
+  EXPECT_TRUE(at("skin 0.05").complete);
+  EXPECT_FALSE(at("skin 0.05").paired);
+  // Unpaired, the seeds' own scatter (0.01 a seed) enters: ±0.023 at 90 %, wider than the tolerance.
+  EXPECT_EQ(at("skin 0.05").z_equal, Equivalence::undecided);
   EXPECT_FALSE(at("skin 0.3").complete);
   EXPECT_EQ(at("skin 0.3").seeds, 0);  // a point short of its seeds is not read
 
@@ -193,6 +209,7 @@ TEST(ReportAccuracy, TheCoarsestEqualTimeStepItsGainAndOnlyThePlannedSeeds) {
       << text;
   EXPECT_NE(text.find("| dt_factor 0.2 | 6 | 0.080 "), std::string::npos) << text;
   EXPECT_NE(text.find("| skin 0.3 | 0 | short of its seeds"), std::string::npos) << text;
+  EXPECT_NE(text.find("| skin 0.05 (Welch: a stalled seed replaced) | 6 | "), std::string::npos) << text;
 
   const auto figures = accuracy_figures(a);
   ASSERT_EQ(figures.size(), 2u);
