@@ -287,7 +287,7 @@ set_tests_properties(scripts.estimates_current PROPERTIES PASS_REGULAR_EXPRESSIO
 # (scripts/sync_reproduction_table.py writes it after each regeneration).
 add_test(NAME docs.reproduction_table_current
   COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/sync_reproduction_table.py --check)
-set_tests_properties(docs.reproduction_table_current PROPERTIES PASS_REGULAR_EXPRESSION "revision-2 column is the report's, [0-9]+ claims")
+set_tests_properties(docs.reproduction_table_current PROPERTIES PASS_REGULAR_EXPRESSION "revision-2 column and table of the two scales are the report's, [0-9]+ claims")
 # The background queue of the long studies (scripts/background_queue.sh): a dry
 # start into an empty directory seeds the revision-2 database from the
 # committed snapshots, names its workers, and every study of its list has its file.

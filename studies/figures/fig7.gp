@@ -2,7 +2,7 @@
 set encoding utf8
 set terminal pngcairo size 1800,720 enhanced font 'DejaVu Sans,11'
 set output 'fig7.png'
-set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, {/Symbol f}^i = 0.13; 3–8 seeds a point'
+set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, {/Symbol f}^i = 0.13; 4–8 seeds a point'
 set logscale x
 set xrange [1e5:1e10]
 set xlabel 'k_n (mg/d)'
@@ -34,8 +34,8 @@ plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '
      [200000:2e9] 4.583129233 + 7.225687818*x**(-0.2828518816) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
      'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title '[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.789 ± 0.011, {/Symbol a} = 0.462 (Δχ^2 = 1: 0.34 … 0.60)', \
      [200000:2e9] 4.788780399 + 28.78979238*x**(-0.4620135921) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
-     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title '[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.266 ± 0.076, {/Symbol a} = 0.137 (Δχ^2 = 1: 0.10 … 0.17)', \
-     [200000:2e9] 4.265882073 + 1.649498709*x**(-0.1369045302) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
+     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title '[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.257 ± 0.074, {/Symbol a} = 0.132 (Δχ^2 = 1: 0.10 … 0.17)', \
+     [200000:2e9] 4.257005689 + 1.607155463*x**(-0.1324531639) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
      4.0 with lines dt 2 lw 1.5 lc 'red' title 'z = 4'
 unset multiplot
 unset output
@@ -43,7 +43,7 @@ reset
 set encoding utf8
 set terminal svg size 1800,720 enhanced font 'DejaVu Sans,11'
 set output 'fig7.svg'
-set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, {/Symbol f}^i = 0.13; 3–8 seeds a point'
+set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, {/Symbol f}^i = 0.13; 4–8 seeds a point'
 set logscale x
 set xrange [1e5:1e10]
 set xlabel 'k_n (mg/d)'
@@ -75,8 +75,8 @@ plot 'fig7b.dat' index 0 using 1:2:3 with yerrorbars lw 1.5 pt 5 ps 1.1 lc rgb '
      [200000:2e9] 4.583129233 + 7.225687818*x**(-0.2828518816) with lines dt 2 lw 1.5 lc rgb '#D55E00' notitle, \
      'fig7b.dat' index 2 using 1:2:3 with yerrorbars lw 1.5 pt 7 ps 1.1 lc rgb '#0072B2' title '[{/Symbol m}, {/Symbol e}] = [0.5, 0.88]: z_∞ = 4.789 ± 0.011, {/Symbol a} = 0.462 (Δχ^2 = 1: 0.34 … 0.60)', \
      [200000:2e9] 4.788780399 + 28.78979238*x**(-0.4620135921) with lines dt 2 lw 1.5 lc rgb '#0072B2' notitle, \
-     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title '[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.266 ± 0.076, {/Symbol a} = 0.137 (Δχ^2 = 1: 0.10 … 0.17)', \
-     [200000:2e9] 4.265882073 + 1.649498709*x**(-0.1369045302) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
+     'fig7b.dat' index 3 using 1:2:3 with yerrorbars lw 1.5 pt 13 ps 1.1 lc rgb '#CC79A7' title '[{/Symbol m}, {/Symbol e}] = [10, 0.26]: z_∞ = 4.257 ± 0.074, {/Symbol a} = 0.132 (Δχ^2 = 1: 0.10 … 0.17)', \
+     [200000:2e9] 4.257005689 + 1.607155463*x**(-0.1324531639) with lines dt 2 lw 1.5 lc rgb '#CC79A7' notitle, \
      4.0 with lines dt 2 lw 1.5 lc 'red' title 'z = 4'
 unset multiplot
 unset output
