@@ -15,7 +15,8 @@
 #   scripts/background_queue.sh snapshot            results-only copies into studies/results/ (to commit)
 #
 # DIR: $GRANSTUDY_QUEUE_DIR, else /var/tmp/granstudy. W: $GRANSTUDY_QUEUE_WORKERS, else the
-# machine's cores. The workers run DIR/bin/granstudy-REV, a copy of build/granstudy taken at
+# machine's cores (more is allowed, with a warning: a job's wall time, the cost the estimates read, then
+# exceeds its CPU time). The workers run DIR/bin/granstudy-REV, a copy of build/granstudy taken at
 # start, so a rebuild does not change what runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -84,6 +85,10 @@ case $cmd in
     fi
     for db in $(databases); do seed_database "$db"; done
     echo "queue: ${QUEUE[*]}"
+    # (A job's cost is its wall time, one core each: more workers than cores and it is more than its CPU time,
+    # which the study files' estimates and measured CPU hours are taken to be.)
+    (( WORKERS <= $(nproc) )) ||
+      echo "warning: $WORKERS workers on $(nproc) cores: each job's wall time, its measured cost, will exceed its CPU time" >&2
     (( dry )) || worker_script "$BIN" > "$DIR/worker.sh"
     for ((k = 1; k <= WORKERS; ++k)); do
       pid=$(worker_pid "$k")
@@ -91,8 +96,8 @@ case $cmd in
         echo "worker $k: running (pid $pid)"
         continue
       fi
+      (( dry )) && { echo "worker $k: would start (log $DIR/worker-$k.log)"; continue; }
       echo "worker $k: started (log $DIR/worker-$k.log)"
-      (( dry )) && continue
       nohup setsid bash "$DIR/worker.sh" >> "$DIR/worker-$k.log" 2>&1 < /dev/null &
       echo $! > "$DIR/worker-$k.pid"
     done

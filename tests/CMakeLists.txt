@@ -290,11 +290,13 @@ add_test(NAME docs.reproduction_table_current
 set_tests_properties(docs.reproduction_table_current PROPERTIES PASS_REGULAR_EXPRESSION "revision-2 column and table of the two scales are the report's, [0-9]+ claims")
 # The background queue of the long studies (scripts/background_queue.sh): a dry
 # start into an empty directory seeds the revision-2 database from the
-# committed snapshots, names its workers, and every study of its list has its file.
+# committed snapshots, names its workers and its list (revision 2's, then the
+# paper's), and every study of its list has its file.
 add_test(NAME scripts.background_queue_dry_run
   COMMAND bash -c "set -e; out=$(GRANSTUDY_QUEUE_DIR='${CMAKE_CURRENT_BINARY_DIR}/queue' GRANSTUDY_QUEUE_WORKERS=2 '${PROJECT_SOURCE_DIR}/scripts/background_queue.sh' start --dry-run); \
     echo \"$out\"; echo \"$out\" | grep -q 'rev2.db from studies/results/rev2.db studies/results/fig7b_tall.db'; \
-    echo \"$out\" | grep -q '^worker 2: started'; \
+    echo \"$out\" | grep -q '^worker 2: would start'; \
+    echo \"$out\" | grep -q '^queue: rev2.db:rev2_flow_arrest .*paper.db:paper_fig2'; \
     for q in $(echo \"$out\" | sed -n 's/^queue: //p'); do test -f '${PROJECT_SOURCE_DIR}/studies/'\${q#*:}.json || { echo no study file $q; exit 1; }; done; \
     test ! -e '${CMAKE_CURRENT_BINARY_DIR}/queue/rev2.db'")
-set_tests_properties(scripts.background_queue_dry_run PROPERTIES PASS_REGULAR_EXPRESSION "queue: rev2.db:rev2_flow_arrest .*paper.db:paper_fig2")
+# (Its checks are the command's exit status: a PASS_REGULAR_EXPRESSION would override it.)
