@@ -52,6 +52,17 @@ std::string tolerance_band(double tolerance) {
          fmt(-tolerance, "%g") + " notitle dt 2 lc rgb '#777777'";
 }
 
+// A panel's y range: every point with its bar, and the whole band with a margin (autoscale would cut it).
+std::string y_range(const std::vector<Series>& series, double tolerance) {
+  double lo = -1.5 * tolerance, hi = 1.5 * tolerance;
+  for (const auto& s : series)
+    for (const auto& [x, y, e] : s.pts) {
+      const double bar = std::isfinite(e) ? e : 0.0;
+      lo = std::min(lo, y - 1.1 * bar), hi = std::max(hi, y + 1.1 * bar);
+    }
+  return "set yrange [" + fmt(lo, "%.4g") + ":" + fmt(hi, "%.4g") + "]\n";
+}
+
 }  // namespace
 
 bool accuracy(Context& cx) {
@@ -134,9 +145,11 @@ bool accuracy(Context& cx) {
     for (std::size_t r = 0; r < t.rows(); ++r) lo = std::min(lo, t.at(r, "wall_s")), hi = std::max(hi, t.at(r, "wall_s"));
     b << "set xrange [" << fmt(lo / 1.5, "%.4g") << ":" << fmt(hi * 1.5, "%.4g") << "]\n";
     b << "set ylabel 'z - z_{finest}'\nset title 'z: paired by seed, bars = 90 % t-interval'\n" << labels.str()
-      << "plot " << plot_series("accuracy_dz.dat", dz, "yerrorbars", true) << tolerance_band(kZTolerance) << "\nunset label\n"
+      << y_range(dz, kZTolerance) << "plot " << plot_series("accuracy_dz.dat", dz, "yerrorbars", true)
+      << tolerance_band(kZTolerance) << "\nunset label\n"
       << "set ylabel '{/Symbol f}^f - {/Symbol f}^f_{finest}'\nset title '{/Symbol f}^f: paired by seed, bars = 90 % t-interval'\n"
-      << "plot " << plot_series("accuracy_dphi.dat", dphi, "yerrorbars", true) << tolerance_band(kPhiTolerance);
+      << y_range(dphi, kPhiTolerance) << "plot " << plot_series("accuracy_dphi.dat", dphi, "yerrorbars", true)
+      << tolerance_band(kPhiTolerance);
   }
   b << "\nunset multiplot";
   write_and_plot(cx.opt, "accuracy", b.str(), "1900,600");

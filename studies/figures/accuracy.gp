@@ -24,12 +24,14 @@ set label 'check 10000' at 7.361,0.0964415 offset 0.6,2.8 font ',9' front
 set label 'skin 0.3' at 8.89182,0.030683 offset 0.6,3.9 font ',9' front
 set label 'skin 0.05' at 9.51623,0.0896789 offset 0.6,5.0 font ',9' front
 set label 'dt 0.02' at 15.5848,0.0639644 offset 0.6,0.6 font ',9' front
+set yrange [-0.7223:0.7705]
 plot 'accuracy_dz.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'dt\_factor', \
      'accuracy_dz.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'skin', \
      'accuracy_dz.dat' index 2 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'KE-check cadence', 0.02 title 'tolerance ±0.02' dt 2 lc rgb '#777777', -0.02 notitle dt 2 lc rgb '#777777'
 unset label
 set ylabel '{/Symbol f}^f - {/Symbol f}^f_{finest}'
 set title '{/Symbol f}^f: paired by seed, bars = 90 % t-interval'
+set yrange [-0.0333:0.03141]
 plot 'accuracy_dphi.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'dt\_factor', \
      'accuracy_dphi.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'skin', \
      'accuracy_dphi.dat' index 2 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'KE-check cadence', 0.001 title 'tolerance ±0.001' dt 2 lc rgb '#777777', -0.001 notitle dt 2 lc rgb '#777777'
@@ -61,12 +63,14 @@ set label 'check 10000' at 7.361,0.0964415 offset 0.6,2.8 font ',9' front
 set label 'skin 0.3' at 8.89182,0.030683 offset 0.6,3.9 font ',9' front
 set label 'skin 0.05' at 9.51623,0.0896789 offset 0.6,5.0 font ',9' front
 set label 'dt 0.02' at 15.5848,0.0639644 offset 0.6,0.6 font ',9' front
+set yrange [-0.7223:0.7705]
 plot 'accuracy_dz.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'dt\_factor', \
      'accuracy_dz.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'skin', \
      'accuracy_dz.dat' index 2 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'KE-check cadence', 0.02 title 'tolerance ±0.02' dt 2 lc rgb '#777777', -0.02 notitle dt 2 lc rgb '#777777'
 unset label
 set ylabel '{/Symbol f}^f - {/Symbol f}^f_{finest}'
 set title '{/Symbol f}^f: paired by seed, bars = 90 % t-interval'
+set yrange [-0.0333:0.03141]
 plot 'accuracy_dphi.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'dt\_factor', \
      'accuracy_dphi.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'skin', \
      'accuracy_dphi.dat' index 2 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'KE-check cadence', 0.001 title 'tolerance ±0.001' dt 2 lc rgb '#777777', -0.001 notitle dt 2 lc rgb '#777777'
