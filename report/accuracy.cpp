@@ -36,6 +36,13 @@ std::map<int, const Job*> seeds_of(const Data& planned, const std::string& knob,
   return out;
 }
 
+// Every done seed of one setting, the plan aside (for what is shown so far).
+std::map<int, const Job*> done_seeds_of(const Data& all, const std::string& knob, double value) {
+  std::map<int, const Job*> out;
+  for (const Job* j : select_readable(all, setting_scene(knob, value))) out[j->seed()] = j;
+  return out;
+}
+
 std::string fixed(double v, int decimals) {
   char b[64];
   std::snprintf(b, sizeof b, "%.*f", decimals, v);
@@ -64,6 +71,8 @@ AccuracyStudy speed_against_error(const Data& d) {
     a.finest_wall_s += j->wall_s / static_cast<double>(finest.size());
     a.finest_steps += static_cast<double>(j->steps) / static_cast<double>(finest.size());
   }
+  const auto finest_done = done_seeds_of(d, "dt_factor", 0.01);
+  a.finest_done = static_cast<int>(finest_done.size());
   std::vector<const Job*> all;
   for (const auto& [s, j] : finest) all.push_back(j);
   const std::vector<std::pair<std::string, double>> knobs = {
@@ -76,6 +85,17 @@ AccuracyStudy speed_against_error(const Data& d) {
     s.label = knob + " " + fmt_g(value);
     const auto jobs = seeds_of(planned, knob, value);
     s.seeds = static_cast<int>(jobs.size());
+    const auto done = done_seeds_of(d, knob, value);
+    s.done = static_cast<int>(done.size());
+    std::vector<double> z_done, zf_done, phi_done, phif_done;  // (the pairs so far)
+    for (const auto& [seed, j] : done)
+      if (const auto f = finest_done.find(seed); f != finest_done.end()) {
+        z_done.push_back(j->coordination_number), phi_done.push_back(j->phi_final);
+        zf_done.push_back(f->second->coordination_number), phif_done.push_back(f->second->phi_final);
+      }
+    s.pairs = static_cast<int>(z_done.size());
+    if (s.pairs > 0)
+      s.dz_so_far = paired_difference(z_done, zf_done), s.dphi_so_far = paired_difference(phi_done, phif_done);
     s.complete = s.seeds == a.planned && a.finest_seeds == a.planned;
     for (const auto& [seed, j] : jobs) {
       s.wall_s += j->wall_s / static_cast<double>(jobs.size());
@@ -115,17 +135,23 @@ std::string accuracy_section(const AccuracyStudy& a) {
       "other jobs on a shared machine, so ±30 % a job) and of its time steps, the cost free of the machine's load "
       "(a step at one time step costs what it costs at another, to the neighbour-list rebuilds).\n\n";
   if (a.finest_seeds < a.planned) {
-    o += "Not judged yet: the finest setting has " + std::to_string(a.finest_seeds) + " of its " +
+    o += "Not judged yet: the finest setting has " + std::to_string(a.finest_done) + " of its " +
          std::to_string(a.planned) + " seeds done (`granstudy run studies/rev2_accuracy.json`).";
     bool any = false;
-    for (const auto& s : a.settings) any = any || s.seeds > 0;
-    if (any) {
-      o += " Done so far:";
-      for (const auto& s : a.settings)
-        if (s.seeds > 0) o += " " + s.label + " " + std::to_string(s.seeds) + " seeds;";
-      o.back() = '.';
+    for (const auto& s : a.settings) any = any || s.pairs > 0;
+    if (!any) return o + "\n";
+    o += " So far, each setting's done seeds paired with the finest's (shown, not judged: the plan's seeds are "
+         "not all done):\n\n| setting | seeds done | pairs | z − z(finest) | φᶠ − φᶠ(finest) |\n"
+         "| --- | --- | --- | --- | --- |\n";
+    for (const auto& s : a.settings) {
+      if (s.pairs == 0) continue;
+      const auto shown = [&](const Estimate& e, int digits) {
+        return judging::num(e.value, digits) + (s.pairs >= 2 ? " " + interval90(e, digits) : std::string(" (one pair)"));
+      };
+      o += "| " + s.label + " | " + std::to_string(s.done) + " | " + std::to_string(s.pairs) + " | " +
+           shown(s.dz_so_far, 3) + " | " + shown(s.dphi_so_far, 4) + " |\n";
     }
-    return o + "\n";
+    return o;
   }
   o += "| setting | seeds | z − z(finest) (90 % interval) | φᶠ − φᶠ(finest) (90 % interval) | z, φᶠ | wall s a job | "
        "10⁶ steps a job | faster than the finest (wall; steps) |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";

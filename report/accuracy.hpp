@@ -23,6 +23,10 @@ struct AccuracySetting {
   bool complete = false;     // all planned seeds done, here and at the finest
   Estimate dz, dphi;         // the setting minus the finest, paired by seed
   bool paired = true;        // false: their counted seeds differ (a stalled one replaced), Welch's difference
+  // So far (every done seed, the plan aside): shown while the plan is short, never judged.
+  int done = 0;              // done seeds
+  int pairs = 0;             // of them, those whose seed the finest has done too
+  Estimate dz_so_far, dphi_so_far;  // paired over those (NaN error with one pair)
   Equivalence z_equal = Equivalence::undecided, phi_equal = Equivalence::undecided;
   double wall_s = 0;         // mean wall seconds a job (all attempts)
   double steps = 0;          // mean time steps a job: the cost free of the machine's load
@@ -33,7 +37,8 @@ struct AccuracyStudy {
   double z_tolerance = 0.02, phi_tolerance = 0.001;
   double finest_wall_s = 0;  // dt_factor 0.01
   double finest_steps = 0;
-  int finest_seeds = 0;
+  int finest_seeds = 0;      // counted (all planned done, else 0)
+  int finest_done = 0;       // done so far
   std::vector<AccuracySetting> settings;  // every setting but the finest, in the study's order
   std::string scale;                      // N, box, pile height, seeds
 };

@@ -140,11 +140,14 @@ TEST(ReportSvg, SameInputSameBytesAndTextEscaped) {
 // (shown, never counted: rule b), a skin whose seed 3 stalled and was replaced
 // by seed 7 (no longer the finest's seeds: Welch's difference, not a crash),
 // and a skin short of its seeds.
-TEST(ReportAccuracy, TheCoarsestEqualTimeStepItsGainAndOnlyThePlannedSeeds) {
+namespace {
+// One made-up done job of the accuracy scene with one knob set; z and φᶠ the
+// seed's (0.01 and 0.0005 a seed) plus the setting's offset and a pair noise.
+struct AccuracyJobs {
   Data d;
   int id = 0;
-  const auto add = [&](const std::string& knob, double value, int seed, double dz, double dphi, double wall_s,
-                       std::int64_t steps) {
+  void add(const std::string& knob, double value, int seed, double dz, double dphi, double wall_s,
+           std::int64_t steps) {
     Job j;
     char name[32];
     std::snprintf(name, sizeof name, "job%04d", id++);
@@ -161,7 +164,15 @@ TEST(ReportAccuracy, TheCoarsestEqualTimeStepItsGainAndOnlyThePlannedSeeds) {
     j.wall_s = wall_s, j.steps = steps;
     j.n_mobile = 5000, j.box_x = 10, j.box_y = 10, j.surface_height = 42;
     d.jobs.push_back(j);
-  };
+  }
+};
+}  // namespace
+
+TEST(ReportAccuracy, TheCoarsestEqualTimeStepItsGainAndOnlyThePlannedSeeds) {
+  AccuracyJobs made;
+  Data& d = made.d;
+  const auto add = [&](const std::string& knob, double value, int seed, double dz, double dphi, double wall_s,
+                       std::int64_t steps) { made.add(knob, value, seed, dz, dphi, wall_s, steps); };
   for (int seed = 1; seed <= 6; ++seed) {
     add("dt_factor", 0.01, seed, 0, 0, 1000, 3'000'000);
     add("dt_factor", 0.02, seed, 0.001, 0.00005, 500, 1'500'000);
@@ -217,3 +228,23 @@ TEST(ReportAccuracy, TheCoarsestEqualTimeStepItsGainAndOnlyThePlannedSeeds) {
   EXPECT_EQ(figures[1].name, "accuracy_phi");
   EXPECT_NE(figures[1].svg.find("tolerance ±0.001"), std::string::npos);
 }
+
+// While the finest setting is short of its planned seeds nothing is judged,
+// and what is done so far is shown: each setting's done seeds paired with the
+// finest's done ones.
+TEST(ReportAccuracy, ShortOfThePlanItShowsThePairsSoFarAndJudgesNothing) {
+  AccuracyJobs made;
+  for (int seed = 1; seed <= 3; ++seed) made.add("dt_factor", 0.01, seed, 0, 0, 1000, 3'000'000);
+  for (int seed = 1; seed <= 6; ++seed) made.add("dt_factor", 0.05, seed, 0.003, 0.0001, 200, 600'000);
+  made.add("dt_factor", 0.2, 5, 0.08, 0.0002, 60, 150'000);  // a seed the finest has not done: no pair
+  const AccuracyStudy a = speed_against_error(made.d);
+  EXPECT_EQ(a.finest_seeds, 0);
+  EXPECT_EQ(a.finest_done, 3);
+  const std::string text = accuracy_section(a);
+  EXPECT_NE(text.find("Not judged yet: the finest setting has 3 of its 6 seeds done"), std::string::npos) << text;
+  EXPECT_NE(text.find("| dt_factor 0.05 | 6 | 3 | 0.002 ["), std::string::npos) << text;
+  EXPECT_EQ(text.find("| dt_factor 0.2 |"), std::string::npos) << text;
+  EXPECT_EQ(text.find("coarsest"), std::string::npos) << text;
+  EXPECT_TRUE(accuracy_figures(a).empty());
+}
+
