@@ -191,8 +191,9 @@ constexpr const char* kStudiesHelp =
     "usage: granstudy studies [--db FILE]\n"
     "\n"
     "Every study in the database: its jobs by state (done, stalled, did not arrest, failed, still to\n"
-    "run), the CPU hours of every attempt at them (one core per job), beside them the CPU hours its\n"
-    "study file estimated (estimated_cpu_hours, as last run; -: none), how many jobs left it since\n"
+    "run), the CPU hours of every attempt at them (each attempt's thread CPU seconds; an attempt of a\n"
+    "database before schema 6, its wall seconds), beside them the CPU hours its study file estimated\n"
+    "(estimated_cpu_hours, as last run; -: none), how many jobs left it since\n"
     "(an edited study file: they are kept in the study_jobs_left table) and when it last ran.\n";
 
 constexpr const char* kForgetHelp =

@@ -6,8 +6,9 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/migrations/2.sql GRANSTUDY_MIGRATION_2_SQL
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/migrations/3.sql GRANSTUDY_MIGRATION_3_SQL)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/migrations/4.sql GRANSTUDY_MIGRATION_4_SQL)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/migrations/5.sql GRANSTUDY_MIGRATION_5_SQL)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/migrations/6.sql GRANSTUDY_MIGRATION_6_SQL)
 configure_file(schema_sql.hpp.in ${PROJECT_BINARY_DIR}/generated/db/schema_sql.hpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS schema.sql migrations/2.sql migrations/3.sql migrations/4.sql migrations/5.sql)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS schema.sql migrations/2.sql migrations/3.sql migrations/4.sql migrations/5.sql migrations/6.sql)
 
 add_library(granstudy_db database.cpp statement.cpp read_only_query.cpp schema_check.cpp job_state.cpp study_life.cpp job_claims.cpp job_results.cpp
             job_queries.cpp merge.cpp host.cpp stored_values.cpp)

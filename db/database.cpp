@@ -202,8 +202,8 @@ int Database::changes() const { return sqlite3_changes(db_); }
 // the current version; an older one is migrated a version at a time:
 // migrations[v] takes version v to v + 1 (db/migrations/).
 void Database::migrate() {
-  static constexpr const char* migrations[kSchemaVersion] = {nullptr, kMigration2Sql, kMigration3Sql, kMigration4Sql,
-                                                                          kMigration5Sql};
+  static constexpr const char* migrations[kSchemaVersion] = {nullptr,        kMigration2Sql, kMigration3Sql,
+                                                                          kMigration4Sql, kMigration5Sql, kMigration6Sql};
   // A migration rebuilds tables that others refer to: foreign keys are off
   // meanwhile (a no-op inside a transaction, so set here) and checked at the end.
   exec("PRAGMA foreign_keys = OFF");

@@ -14,7 +14,7 @@ struct sqlite3_stmt;
 
 namespace granstudy::db {
 
-inline constexpr int kSchemaVersion = 5;
+inline constexpr int kSchemaVersion = 6;
 
 struct DbError : std::runtime_error {
   using std::runtime_error::runtime_error;

@@ -27,13 +27,15 @@ namespace {
 void close_run(Database& db, std::int64_t run_id, const Attempt& a) {
   Stmt st = db.prepare(
       "UPDATE runs SET status = ?2, reason = ?3, ended_at = ?4, steps = ?5, wall_s = ?6, "
-      "particle_steps_per_s = ?7, start_step = coalesce(?8, start_step) WHERE run_id = ?1");
+      "particle_steps_per_s = ?7, start_step = coalesce(?8, start_step), cpu_s = ?9 WHERE run_id = ?1");
   st.bind(1, run_id).bind(2, std::string(to_string(a.status)));
   if (a.reason.empty()) st.bind_null(3);
   else st.bind(3, a.reason);
   st.bind(4, now_iso8601()).bind(5, a.steps).bind(6, a.wall_s).bind(7, a.particle_steps_per_s);
   if (a.start_step) st.bind(8, *a.start_step);
   else st.bind_null(8);
+  if (std::isfinite(a.cpu_s)) st.bind(9, a.cpu_s);
+  else st.bind_null(9);
   st.run();
 }
 }  // namespace

@@ -268,10 +268,11 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
       // Every attempt, once.
       Stmt runs = out.prepare(
           "INSERT INTO main.runs(job_id, status, reason, started_at, ended_at, start_step, steps, wall_s, "
-          "particle_steps_per_s, host, granstudy_version, git_rev, compiler, build_type, arithmetic_revision) "
+          "particle_steps_per_s, host, granstudy_version, git_rev, compiler, build_type, arithmetic_revision, cpu_s) "
           "SELECT r.job_id, CASE r.status WHEN 'running' THEN 'interrupted' ELSE r.status END, r.reason, "
           "r.started_at, r.ended_at, r.start_step, r.steps, r.wall_s, r.particle_steps_per_s, r.host, "
-          "r.granstudy_version, r.git_rev, r.compiler, r.build_type, r.arithmetic_revision FROM src.runs r WHERE NOT EXISTS ("
+          "r.granstudy_version, r.git_rev, r.compiler, r.build_type, r.arithmetic_revision, r.cpu_s FROM src.runs r "
+          "WHERE NOT EXISTS ("
           "SELECT 1 FROM main.runs m WHERE m.job_id = r.job_id AND m.started_at = r.started_at AND "
           "m.host = r.host AND m.start_step = r.start_step AND m.steps IS r.steps AND m.ended_at IS r.ended_at) "
           "ORDER BY r.run_id");

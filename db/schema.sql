@@ -66,7 +66,8 @@ CREATE TABLE runs (
   git_rev              TEXT NOT NULL,
   compiler             TEXT NOT NULL,
   build_type           TEXT NOT NULL,
-  arithmetic_revision  INTEGER                      -- engine/arithmetic.hpp; NULL: an attempt before schema 4
+  arithmetic_revision  INTEGER,                     -- engine/arithmetic.hpp; NULL: an attempt before schema 4
+  cpu_s                REAL                         -- CPU seconds of the thread that ran it; NULL: before schema 6
 );
 CREATE INDEX runs_job ON runs(job_id);
 

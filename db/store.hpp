@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <map>
+#include <limits>
 #include <optional>
 #include <set>
 #include <string>
@@ -52,6 +53,9 @@ struct Attempt {
   // The step this attempt really started from, when it differs from the
   // claim's (a rejected checkpoint: the job started over from step 0).
   std::optional<std::int64_t> start_step;
+  // The CPU seconds of the thread that ran this attempt (NaN: not measured):
+  // the wall time less what other work took from its core.
+  double cpu_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct Finished {

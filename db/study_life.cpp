@@ -107,9 +107,9 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
         "FROM job_history WHERE job_id = ?2");
     Stmt carry_runs = db.prepare(
         "INSERT INTO runs(job_id, status, reason, started_at, ended_at, start_step, steps, wall_s, "
-        "particle_steps_per_s, host, granstudy_version, git_rev, compiler, build_type, arithmetic_revision) "
+        "particle_steps_per_s, host, granstudy_version, git_rev, compiler, build_type, arithmetic_revision, cpu_s) "
         "SELECT ?1, status, reason, started_at, ended_at, start_step, steps, wall_s, particle_steps_per_s, host, "
-        "granstudy_version, git_rev, compiler, build_type, arithmetic_revision FROM runs WHERE job_id = ?2 "
+        "granstudy_version, git_rev, compiler, build_type, arithmetic_revision, cpu_s FROM runs WHERE job_id = ?2 "
         "ORDER BY run_id");
     for (const auto& j : jobs) {
       const nlohmann::json params = params_to_json(j.params);
@@ -310,7 +310,8 @@ std::vector<StudySummary> study_summaries(Database& db) {
   Stmt states = db.prepare(
       "SELECT j.state, count(*) FROM study_jobs sj JOIN jobs j USING (job_id) WHERE sj.study_id = ?1 GROUP BY j.state");
   Stmt cpu = db.prepare(
-      "SELECT coalesce(sum(r.wall_s), 0) FROM runs r WHERE r.job_id IN (SELECT job_id FROM study_jobs WHERE study_id = ?1)");
+      "SELECT coalesce(sum(coalesce(r.cpu_s, r.wall_s)), 0) FROM runs r "
+      "WHERE r.job_id IN (SELECT job_id FROM study_jobs WHERE study_id = ?1)");  // (an attempt before schema 6: its wall time)
   const bool left_table = has_table(db, "study_jobs_left");
   while (st.step()) {
     StudySummary s;

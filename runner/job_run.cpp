@@ -11,7 +11,9 @@
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <unordered_map>
 #include <memory>
@@ -34,6 +36,14 @@ using clock_type = std::chrono::steady_clock;
 
 namespace {
 
+// The CPU seconds this thread has used (POSIX's per-thread clock): a job's
+// cost free of what other processes took from its core.
+double thread_cpu_seconds() {
+  timespec ts{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return std::numeric_limits<double>::quiet_NaN();
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 // How a job left its worker: it ended (f holds what to write), was paused or
 // lost (written, or not ours), or the storage failed.
 enum class Exit { ended, paused, lost, abandoned };
@@ -46,6 +56,7 @@ class JobRun {
       : cx_(cx), worker_(worker), claim_(claim), t0_(clock_type::now()) {}
 
   void operator()() {
+    cpu0_ = thread_cpu_seconds();  // (this thread runs the whole attempt: the engine is single-threaded)
     announce();
     Exit exit = Exit::abandoned;
     try {
@@ -65,6 +76,7 @@ class JobRun {
 
  private:
   double elapsed() const { return std::chrono::duration<double>(clock_type::now() - t0_).count(); }
+  double cpu_elapsed() const { return thread_cpu_seconds() - cpu0_; }
 
   void announce() {
     auto it = cx_.by_id.find(claim_.job_id);
@@ -170,6 +182,7 @@ class JobRun {
     f_.attempt.reason = restarted_.empty() ? r.reason : r.reason.empty() ? restarted_ : restarted_ + "; " + r.reason;
     f_.attempt.steps = r.steps;
     f_.attempt.wall_s = elapsed();
+    f_.attempt.cpu_s = cpu_elapsed();
     f_.attempt.particle_steps_per_s =
         f_.attempt.wall_s > 0 ? static_cast<double>(r.steps - start_step_) *
                                     static_cast<double>(sim.state().n_mobile) / f_.attempt.wall_s
@@ -228,6 +241,7 @@ class JobRun {
     f_.attempt.status = RunStatus::failed;
     f_.attempt.reason = why;
     f_.attempt.wall_s = elapsed();
+    f_.attempt.cpu_s = cpu_elapsed();
     f_.attempt.steps = claim_.start_step;
     try {
       const bool ours = store(cx_, [&](db::Database& d) { return db::finish_job(d, claim_, cx_.owner, f_); });
@@ -241,6 +255,7 @@ class JobRun {
   std::size_t worker_;
   const db::Claim& claim_;
   clock_type::time_point t0_, last_checkpoint_{}, last_progress_{};
+  double cpu0_ = 0.0;  // thread_cpu_seconds() when the attempt began
   bool progress_written_ = false;
   db::Finished f_;
   std::vector<Thermo> rows_;  // history rows not yet written

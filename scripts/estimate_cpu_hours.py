@@ -6,7 +6,7 @@
 
 Each job of the study (expanded by `granstudy run --dry-run`, so exactly the jobs a run
 would make) is costed by the first rule that applies:
-  measured   the mean wall time of the done jobs of the results files with the job's
+  measured   the mean cost of the done jobs of the results files with the job's
              parameters, its seed aside;
   scaled     no such job at its scale (N, Lx, Ly): the mean at N = 5000 in 10 d x 10 d
              times the measured ratio of the two scales for its friction class (mu = 0,
@@ -17,8 +17,9 @@ would make) is costed by the first rule that applies:
              sqrt(k_n / k_n measured) (steps grow as sqrt(k_n): docs/cluster.md), then
              scaled as above where the scale differs.
 It prints a row per point (the study's varying keys, seed aside) and the total. A job's
-wall time in the results files is its CPU time (one engine is one thread) as measured on
-the machine that ran it, beside whatever else ran there. --check exits 1 when the study
+cost is the CPU seconds its attempts recorded (runs.cpu_s, schema 6: one engine is one
+thread), or, for a job from before them, its wall time, which is its CPU time only where
+no more jobs ran than there were cores and little else ran beside them. --check exits 1 when the study
 file's estimated_cpu_hours differs from this estimate by more than 15 %: the committed
 results have moved on and the file's estimate is stale (ctest scripts.estimates_current).
 """
@@ -96,8 +97,13 @@ def measured_jobs(dbs, defaults):
     for db in dbs:
         try:
             con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
+            # A job's cost: its attempts' CPU seconds where every attempt recorded them (schema 6),
+            # else its wall seconds, all attempts (results.wall_s).
+            has_cpu = any(c[1] == "cpu_s" for c in con.execute("PRAGMA table_info(runs)"))
+            cpu = ("(SELECT CASE WHEN count(*) > 0 AND count(u.cpu_s) = count(*) THEN sum(u.cpu_s) END "
+                   "FROM runs u WHERE u.job_id = j.job_id)" if has_cpu else "NULL")
             rows = con.execute(
-                "SELECT j.params_json, r.wall_s FROM jobs j JOIN results r USING (job_id) "
+                f"SELECT j.params_json, coalesce({cpu}, r.wall_s) FROM jobs j JOIN results r USING (job_id) "
                 "WHERE j.state = 'done' AND r.wall_s > 0").fetchall()
             con.close()
         except sqlite3.Error as e:

@@ -39,7 +39,7 @@ refuse "BEGIN" "a transaction statement"
 refuse "CREATE TEMP TABLE t(x)" "only reads"
 [[ ! -e copy.db && ! -e sh.db-journal && ! -e other.db ]] || fail "a refused query wrote a file: $(ls)"
 [[ $("$GS" query --db sh.db "SELECT count(*) FROM results" --format csv | tail -1) == 2 ]] || fail "results changed"
-[[ $("$GS" query --db sh.db "PRAGMA user_version" --format csv | tail -1) == 5 ]] || fail "a read-only pragma"
+[[ $("$GS" query --db sh.db "PRAGMA user_version" --format csv | tail -1) == 6 ]] || fail "a read-only pragma"
 "$GS" query --db sh.db "PRAGMA table_info(jobs)" --format csv | grep -q "^0,job_id" || fail "PRAGMA table_info"
 "$GS" query --db sh.db "SELECT 1; -- a comment after the one statement" --format csv > /dev/null || fail "a trailing comment"
 

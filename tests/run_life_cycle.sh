@@ -26,6 +26,11 @@ grep -qx "  joined: mu=1 seed=1; mu=1 seed=2" dry.txt || grep -qx "  joined: mu=
 grep -q "study life changed since its last run: 2 jobs left it" run.txt || fail "the run does not say what changed: $(head -3 run.txt)"
 [[ $(q l.db "SELECT count(*) FROM study_jobs_left l JOIN jobs j USING (job_id) WHERE j.mu = 0") == 2 ]] ||
   fail "the jobs that left are not in study_jobs_left"
+# Each attempt records its thread's CPU seconds beside its wall seconds: more than nothing, at most its
+# wall time (a thread cannot run longer than the clock, to the clocks' resolution).
+[[ $(q l.db "SELECT count(*) FROM runs WHERE status = 'converged'") -gt 0 ]] || fail "no converged runs"
+[[ $(q l.db "SELECT count(*) FROM runs WHERE status = 'converged' AND NOT (cpu_s > 0 AND cpu_s <= wall_s + 0.01)") == 0 ]] ||
+  fail "runs' CPU seconds: $(q l.db "SELECT status, wall_s, cpu_s FROM runs")"
 "$GS" studies --db l.db > studies.txt
 # (the estimate is the study file's as last run: the edited file's 0.5)
 grep -qE '^life +4 +4 +0 +0 +0 +0 +[0-9.]+ +0\.5 +2 ' studies.txt || fail "studies: $(cat studies.txt)"

@@ -183,7 +183,7 @@ TEST(Database, MergeCopiesByColumnNameAndTheFirstSchema3IsRepaired) {
     Database d(migrated.path, OpenMode::read_write);  // 1 -> 3: tilt, flow_tilt, flow_time at the end
     want = rows(d, "main");
     Database f(first3.path, OpenMode::read_write);
-    // The first schema 3: no incline columns, a view without them (and schema 4's runs column not yet).
+    // The first schema 3: no incline columns, a view without them (and schema 4's and 6's runs columns not yet).
     // (Its view as it was written: today's text without the incline columns.)
     Stmt view = f.prepare("SELECT replace(sql, ' j.tilt,' || char(10) || '         j.flow_tilt, j.flow_time,', '') "
                           "FROM sqlite_master WHERE name = 'study_results'");
@@ -191,7 +191,7 @@ TEST(Database, MergeCopiesByColumnNameAndTheFirstSchema3IsRepaired) {
     const std::string first_view = view.text(0);
     ASSERT_EQ(first_view.find("tilt"), std::string::npos) << first_view;
     f.exec("DROP VIEW study_results; ALTER TABLE jobs DROP COLUMN tilt; ALTER TABLE jobs DROP COLUMN flow_tilt; "
-           "ALTER TABLE jobs DROP COLUMN flow_time; ALTER TABLE runs DROP COLUMN arithmetic_revision; " +
+           "ALTER TABLE jobs DROP COLUMN flow_time; ALTER TABLE runs DROP COLUMN arithmetic_revision; ALTER TABLE runs DROP COLUMN cpu_s; " +
            first_view + "; PRAGMA user_version = 3");
   }
   ASSERT_EQ(want.size(), 2u);
