@@ -24,6 +24,14 @@ inline bool has_table(Database& db, const std::string& name) {
   return st.int64(0) != 0;
 }
 
+// So is a column of a newer schema (an older database opened read-only is not migrated).
+inline bool has_column(Database& db, const std::string& table, const std::string& column) {
+  Stmt st = db.prepare("SELECT count(*) FROM pragma_table_info(?1) WHERE name = ?2");
+  st.bind(1, table).bind(2, column);
+  st.step();
+  return st.int64(0) != 0;
+}
+
 // ?1 of a query over one study or all (NULL: every study).
 inline void bind_study(Stmt& st, const std::optional<std::string>& study) {
   if (study) st.bind(1, *study);

@@ -309,9 +309,10 @@ std::vector<StudySummary> study_summaries(Database& db) {
   Stmt st = db.prepare("SELECT study_id, name, coalesce(title, ''), updated_at, spec_json FROM studies ORDER BY name");
   Stmt states = db.prepare(
       "SELECT j.state, count(*) FROM study_jobs sj JOIN jobs j USING (job_id) WHERE sj.study_id = ?1 GROUP BY j.state");
-  Stmt cpu = db.prepare(
-      "SELECT coalesce(sum(coalesce(r.cpu_s, r.wall_s)), 0) FROM runs r "
-      "WHERE r.job_id IN (SELECT job_id FROM study_jobs WHERE study_id = ?1)");  // (an attempt before schema 6: its wall time)
+  // (An attempt before schema 6 counts its wall time; a file of that schema, read-only, has no cpu_s.)
+  const std::string cost = has_column(db, "runs", "cpu_s") ? "coalesce(r.cpu_s, r.wall_s)" : "r.wall_s";
+  Stmt cpu = db.prepare("SELECT coalesce(sum(" + cost + "), 0) FROM runs r "
+                        "WHERE r.job_id IN (SELECT job_id FROM study_jobs WHERE study_id = ?1)");
   const bool left_table = has_table(db, "study_jobs_left");
   while (st.step()) {
     StudySummary s;

@@ -211,6 +211,29 @@ TEST(Database, MergeCopiesByColumnNameAndTheFirstSchema3IsRepaired) {
   }
 }
 
+// A database of schema 5 (before runs.cpu_s), opened read-only, is not
+// migrated: what reads it does without the column (its wall time stands for
+// the CPU time), and the file stays as it was.
+TEST(Database, AnOlderSchemaReadOnlyIsReadWithoutItsNewerColumns) {
+  TempDb t;
+  {
+    Database d(t.path, OpenMode::read_write);
+    d.exec("INSERT INTO studies(study_id, name, spec_json, created_at, updated_at) VALUES (1, 's', '{}', 'now', 'now');"
+           "INSERT INTO jobs(job_id, params_json, state, created_at) VALUES ('a', '{}', 'done', 'now');"
+           "INSERT INTO study_jobs VALUES (1, 'a');"
+           "INSERT INTO runs(job_id, status, started_at, wall_s, host, granstudy_version, git_rev, compiler, build_type) "
+           "VALUES ('a', 'converged', 'now', 7200, 'h', 'v', 'g', 'c', 'b');"
+           "ALTER TABLE runs DROP COLUMN cpu_s; PRAGMA user_version = 5");
+  }
+  Database ro(t.path, OpenMode::read_only);
+  const auto s = study_summaries(ro);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_DOUBLE_EQ(s[0].cpu_hours, 2.0);
+  Stmt v = ro.prepare("PRAGMA user_version");
+  ASSERT_TRUE(v.step());
+  EXPECT_EQ(v.int64(0), 5);
+}
+
 TEST(Database, NewerSchemaAndForeignFilesAreRefused) {
   TempDb t;
   {
