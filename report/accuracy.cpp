@@ -177,12 +177,21 @@ std::string accuracy_section(const AccuracyStudy& a) {
       coarsest = &s;
   }
   o += "\n";
+  // (A time step still short of its seeds may yet be the coarsest equal one: then the verdict is so far.)
+  int steps_judged = 0, steps_all = 0;
+  for (const auto& s : a.settings)
+    if (s.knob == "dt_factor") ++steps_all, steps_judged += s.complete ? 1 : 0;
+  if (steps_judged < steps_all)
+    o += "So far (" + std::to_string(steps_judged) + " of the " + std::to_string(steps_all) +
+         " coarser time steps have their seeds): ";
   if (coarsest != nullptr) {
     o += "**The coarsest time step whose z and φᶠ equal the finest's: dt_factor " + fmt_g(coarsest->value) +
          "**, a job " + fixed(a.finest_wall_s / coarsest->wall_s, 2) + " times as fast as at 0.01 in wall time (" +
          fixed(a.finest_steps / coarsest->steps, 2) + " times fewer steps).";
   } else {
-    o += "**No coarser time step is shown equal to the finest in both z and φᶠ** (each is different or undecided).";
+    o += std::string(steps_judged < steps_all ? "**no coarser time step judged is shown equal to the finest in both z and φᶠ**"
+                                              : "**No coarser time step is shown equal to the finest in both z and φᶠ**") +
+         " (each is different or undecided).";
   }
   return o + " " + a.scale + ".\n";
 }

@@ -221,6 +221,7 @@ TEST(ReportAccuracy, TheCoarsestEqualTimeStepItsGainAndOnlyThePlannedSeeds) {
   EXPECT_NE(text.find("| dt_factor 0.2 | 6 | 0.080 "), std::string::npos) << text;
   EXPECT_NE(text.find("| skin 0.3 | 0 | short of its seeds"), std::string::npos) << text;
   EXPECT_NE(text.find("| skin 0.05 (Welch: a stalled seed replaced) | 6 | "), std::string::npos) << text;
+  EXPECT_EQ(text.find("So far ("), std::string::npos) << text;  // every time step has its seeds
 
   const auto figures = accuracy_figures(a);
   ASSERT_EQ(figures.size(), 2u);
@@ -246,5 +247,20 @@ TEST(ReportAccuracy, ShortOfThePlanItShowsThePairsSoFarAndJudgesNothing) {
   EXPECT_EQ(text.find("| dt_factor 0.2 |"), std::string::npos) << text;
   EXPECT_EQ(text.find("coarsest"), std::string::npos) << text;
   EXPECT_TRUE(accuracy_figures(a).empty());
+}
+
+// With the finest done but a coarser time step short of its seeds, the
+// coarsest equal one is said to be so far (the one still running may be it).
+TEST(ReportAccuracy, ACoarserTimeStepShortOfItsSeedsMakesTheVerdictSoFar) {
+  AccuracyJobs made;
+  for (int seed = 1; seed <= 6; ++seed) {
+    made.add("dt_factor", 0.01, seed, 0, 0, 1000, 3'000'000);
+    made.add("dt_factor", 0.05, seed, 0.003, 0.0001, 200, 600'000);
+  }
+  const std::string text = accuracy_section(speed_against_error(made.d));
+  EXPECT_NE(text.find("So far (1 of the 4 coarser time steps have their seeds): **The coarsest time step whose z and "
+                      "φᶠ equal the finest's: dt_factor 0.05**"),
+            std::string::npos)
+      << text;
 }
 

@@ -2,7 +2,7 @@
 set encoding utf8
 set terminal pngcairo size 1900,600 enhanced font 'DejaVu Sans,11'
 set output 'accuracy_rev2.png'
-set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, 4 seeds a point (the finest: dt\_factor 0.01)'
+set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, 6 seeds a point (the finest: dt\_factor 0.01)'
 set grid
 set logscale xy
 set xlabel 'wall time per job (s)'
@@ -13,11 +13,11 @@ plot 'accuracy_rev2_collision.dat' index 0 using 1:2 with linespoints lw 2 pt 7 
      'accuracy_rev2_collision.dat' index 1 using 1:2 with linespoints lw 2 pt 7 ps 0.8 title '|t_{col} error| (binary collision)'
 unset logscale y
 set key bottom right
-set xrange [130.1:2109]
+set xrange [142.6:1954]
 set ylabel 'z - z_{finest}'
 set title 'z: paired by seed, bars = 90 % t-interval'
-set label 'dt 0.05' at 195.121,-0.004939 offset 0.6,0.6 font ',9' front
-set yrange [-0.04092:0.03104]
+set label 'dt 0.05' at 213.877,-0.00708644 offset 0.6,0.6 font ',9' front
+set yrange [-0.03:0.03]
 plot 'accuracy_rev2_dz.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'dt\_factor', 0.02 title 'tolerance ±0.02' dt 2 lc rgb '#777777', -0.02 notitle dt 2 lc rgb '#777777'
 unset label
 set ylabel '{/Symbol f}^f - {/Symbol f}^f_{finest}'
@@ -30,7 +30,7 @@ reset
 set encoding utf8
 set terminal svg size 1900,600 enhanced font 'DejaVu Sans,11'
 set output 'accuracy_rev2.svg'
-set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, 4 seeds a point (the finest: dt\_factor 0.01)'
+set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, 6 seeds a point (the finest: dt\_factor 0.01)'
 set grid
 set logscale xy
 set xlabel 'wall time per job (s)'
@@ -41,11 +41,11 @@ plot 'accuracy_rev2_collision.dat' index 0 using 1:2 with linespoints lw 2 pt 7 
      'accuracy_rev2_collision.dat' index 1 using 1:2 with linespoints lw 2 pt 7 ps 0.8 title '|t_{col} error| (binary collision)'
 unset logscale y
 set key bottom right
-set xrange [130.1:2109]
+set xrange [142.6:1954]
 set ylabel 'z - z_{finest}'
 set title 'z: paired by seed, bars = 90 % t-interval'
-set label 'dt 0.05' at 195.121,-0.004939 offset 0.6,0.6 font ',9' front
-set yrange [-0.04092:0.03104]
+set label 'dt 0.05' at 213.877,-0.00708644 offset 0.6,0.6 font ',9' front
+set yrange [-0.03:0.03]
 plot 'accuracy_rev2_dz.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'dt\_factor', 0.02 title 'tolerance ±0.02' dt 2 lc rgb '#777777', -0.02 notitle dt 2 lc rgb '#777777'
 unset label
 set ylabel '{/Symbol f}^f - {/Symbol f}^f_{finest}'
