@@ -186,8 +186,8 @@ std::string accuracy_section(const AccuracyStudy& a) {
          " coarser time steps have their seeds): ";
   if (coarsest != nullptr) {
     o += "**The coarsest time step whose z and φᶠ equal the finest's: dt_factor " + fmt_g(coarsest->value) +
-         "**, a job " + fixed(a.finest_wall_s / coarsest->wall_s, 2) + " times as fast as at 0.01 in wall time (" +
-         fixed(a.finest_steps / coarsest->steps, 2) + " times fewer steps).";
+         "**: a job takes " + fixed(a.finest_steps / coarsest->steps, 2) + " times fewer steps than at 0.01 (" +
+         fixed(a.finest_wall_s / coarsest->wall_s, 2) + " times less wall time, as the jobs ran).";
   } else {
     o += std::string(steps_judged < steps_all ? "**no coarser time step judged is shown equal to the finest in both z and φᶠ**"
                                               : "**No coarser time step is shown equal to the finest in both z and φᶠ**") +

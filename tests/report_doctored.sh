@@ -185,7 +185,7 @@ for k, (knob, value, dz) in enumerate(settings):
 db.commit()
 PY
 "$GS" report --db "$DIR/acc.db" --out "$DIR/acc" > /dev/null
-grep -q "\*\*The coarsest time step whose z and φᶠ equal the finest's: dt_factor 0.1\*\*, a job 10.00 times as fast as at 0.01 in wall time (10.00 times fewer steps)" "$DIR/acc/report.md" ||
+grep -q "\*\*The coarsest time step whose z and φᶠ equal the finest's: dt_factor 0.1\*\*: a job takes 10.00 times fewer steps than at 0.01 (10.00 times less wall time, as the jobs ran)" "$DIR/acc/report.md" ||
   fail "speed against error: $(grep -A14 '## Speed against error' "$DIR/acc/report.md")"
 grep -q "| dt_factor 0.2 | 6 | 0.060 .* | different, equal |" "$DIR/acc/report.md" || fail "dt_factor 0.2 is not different in z"
 [[ -s "$DIR/acc/figures/accuracy.svg" && -s "$DIR/acc/figures/accuracy_phi.svg" ]] || fail "no speed-against-error figures"

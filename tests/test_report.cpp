@@ -215,7 +215,7 @@ TEST(ReportAccuracy, TheCoarsestEqualTimeStepItsGainAndOnlyThePlannedSeeds) {
   EXPECT_EQ(at("skin 0.3").seeds, 0);  // a point short of its seeds is not read
 
   const std::string text = accuracy_section(a);
-  EXPECT_NE(text.find("dt_factor 0.1**, a job 8.00 times as fast as at 0.01 in wall time (10.00 times fewer steps)"),
+  EXPECT_NE(text.find("dt_factor 0.1**: a job takes 10.00 times fewer steps than at 0.01 (8.00 times less wall time, as the jobs ran)"),
             std::string::npos)
       << text;
   EXPECT_NE(text.find("| dt_factor 0.2 | 6 | 0.080 "), std::string::npos) << text;
