@@ -97,7 +97,9 @@ std::string superscript(const std::string& digits) {
 Where scene(const Where& extra) {
   Where w = {{"N", 5000},          {"Lx", 10.0},      {"Ly", 10.0},        {"phi_i", 0.13},     {"contact", "hooke"},
              {"init_ke", 0.0},     {"tilt", 0.0},     {"flow_tilt", 0.0},  {"flow_time", 0.0},  {"start", ""},
-             {"dt_factor", 0.05},  {"bulk_bottom", 4.0}, {"bulk_top", 4.0}, {"gravity", 1.0},   {"bed", true}};
+             {"dt_factor", 0.05},  {"bulk_bottom", 4.0}, {"bulk_top", 4.0}, {"gravity", 1.0},   {"bed", true},
+             // (the defaults the speed-against-error study varies: its other settings are not the claims' jobs)
+             {"skin", 0.1},        {"ke_check_every", 1000}};
   for (const auto& [k, v] : extra.items()) w[k] = v;
   return w;
 }

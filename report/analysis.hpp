@@ -14,7 +14,8 @@ namespace granstudy::report {
 
 // The scene of fig2 and fig7_tall at our scale (docs/reproduction.md):
 // N = 5000 in 10 d × 10 d, φⁱ = 0.13, Hooke, poured from rest, no incline,
-// bulk 4 d from bed and surface; `extra` adds or replaces keys.
+// bulk 4 d from bed and surface, dt_factor 0.05, skin 0.1, a KE check every
+// 1000 steps; `extra` adds or replaces keys.
 Where scene(const Where& extra);
 // Figure 9's: the scene at μ = 0.5, ε = 0.88, k_n = 2·10⁵ with φⁱ free.
 Where fig9_scene();

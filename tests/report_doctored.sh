@@ -184,7 +184,11 @@ for k, (knob, value, dz) in enumerate(settings):
                 db.execute(f"INSERT INTO {table} ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})", [r[c] for c in cols])
 db.commit()
 PY
-"$GS" report --db "$DIR/acc.db" --out "$DIR/acc" > /dev/null
+"$GS" report --db "$DIR/acc.db" --out "$DIR/acc" > "$DIR/acc.log"
+# The settings' jobs are no jobs of the claims (the scene fixes the skin and the KE-check cadence too):
+# the claims read the default setting's jobs as before.
+[[ $(verdict fig2-z-frictional "$DIR/acc.log") == reproduced* && $(verdict fig1-phi "$DIR/acc.log") == "not reproduced"* ]] ||
+  fail "the speed-against-error settings entered the claims: $(verdict fig2-z-frictional "$DIR/acc.log")"
 grep -q "\*\*The coarsest time step whose z and φᶠ equal the finest's: dt_factor 0.1\*\*: a job takes 10.00 times fewer steps than at 0.01 (10.00 times less wall time, as the jobs ran)" "$DIR/acc/report.md" ||
   fail "speed against error: $(grep -A14 '## Speed against error' "$DIR/acc/report.md")"
 grep -q "| dt_factor 0.2 | 6 | 0.060 .* | different, equal |" "$DIR/acc/report.md" || fail "dt_factor 0.2 is not different in z"

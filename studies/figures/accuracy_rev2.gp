@@ -2,7 +2,7 @@
 set encoding utf8
 set terminal pngcairo size 1900,600 enhanced font 'DejaVu Sans,11'
 set output 'accuracy_rev2.png'
-set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, 6 seeds a point (the finest: dt\_factor 0.01)'
+set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, 5–6 seeds a point (the finest: dt\_factor 0.01)'
 set grid
 set logscale xy
 set xlabel 'wall time per job (s)'
@@ -13,24 +13,36 @@ plot 'accuracy_rev2_collision.dat' index 0 using 1:2 with linespoints lw 2 pt 7 
      'accuracy_rev2_collision.dat' index 1 using 1:2 with linespoints lw 2 pt 7 ps 0.8 title '|t_{col} error| (binary collision)'
 unset logscale y
 set key bottom right
-set xrange [142.6:1954]
+set xrange [32.11:1954]
 set ylabel 'z - z_{finest}'
 set title 'z: paired by seed, bars = 90 % t-interval'
+set label 'dt 0.2' at 48.1724,0.00523366 offset 0.6,0.6 font ',9' front
+set label 'dt 0.1' at 73.907,0.00211985 offset 0.6,0.6 font ',9' front
+set label 'check 250' at 90.5543,-0.00700388 offset 0.6,1.7 font ',9' front
+set label 'skin 0.3' at 127.028,0.00853119 offset 0.6,0.6 font ',9' front
+set label 'skin 0.05' at 133.842,-0.00141078 offset 0.6,1.7 font ',9' front
+set label 'check 4000' at 134.643,-0.00641914 offset 0.6,2.8 font ',9' front
+set label 'skin 0.2' at 147.334,-0.00517008 offset 0.6,3.9 font ',9' front
 set label 'dt 0.05' at 213.877,-0.00708644 offset 0.6,0.6 font ',9' front
+set label 'dt 0.02' at 425.7,0.00229309 offset 0.6,0.6 font ',9' front
 set yrange [-0.03:0.03]
-plot 'accuracy_rev2_dz.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'dt\_factor', 0.02 title 'tolerance ±0.02' dt 2 lc rgb '#777777', -0.02 notitle dt 2 lc rgb '#777777'
+plot 'accuracy_rev2_dz.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'dt\_factor', \
+     'accuracy_rev2_dz.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'skin', \
+     'accuracy_rev2_dz.dat' index 2 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'KE-check cadence', 0.02 title 'tolerance ±0.02' dt 2 lc rgb '#777777', -0.02 notitle dt 2 lc rgb '#777777'
 unset label
 set ylabel '{/Symbol f}^f - {/Symbol f}^f_{finest}'
 set title '{/Symbol f}^f: paired by seed, bars = 90 % t-interval'
 set yrange [-0.0015:0.0015]
-plot 'accuracy_rev2_dphi.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'dt\_factor', 0.001 title 'tolerance ±0.001' dt 2 lc rgb '#777777', -0.001 notitle dt 2 lc rgb '#777777'
+plot 'accuracy_rev2_dphi.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'dt\_factor', \
+     'accuracy_rev2_dphi.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'skin', \
+     'accuracy_rev2_dphi.dat' index 2 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'KE-check cadence', 0.001 title 'tolerance ±0.001' dt 2 lc rgb '#777777', -0.001 notitle dt 2 lc rgb '#777777'
 unset multiplot
 unset output
 reset
 set encoding utf8
 set terminal svg size 1900,600 enhanced font 'DejaVu Sans,11'
 set output 'accuracy_rev2.svg'
-set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, 6 seeds a point (the finest: dt\_factor 0.01)'
+set multiplot layout 1,3 title 'N = 5000 in 10 d × 10 d, 5–6 seeds a point (the finest: dt\_factor 0.01)'
 set grid
 set logscale xy
 set xlabel 'wall time per job (s)'
@@ -41,16 +53,28 @@ plot 'accuracy_rev2_collision.dat' index 0 using 1:2 with linespoints lw 2 pt 7 
      'accuracy_rev2_collision.dat' index 1 using 1:2 with linespoints lw 2 pt 7 ps 0.8 title '|t_{col} error| (binary collision)'
 unset logscale y
 set key bottom right
-set xrange [142.6:1954]
+set xrange [32.11:1954]
 set ylabel 'z - z_{finest}'
 set title 'z: paired by seed, bars = 90 % t-interval'
+set label 'dt 0.2' at 48.1724,0.00523366 offset 0.6,0.6 font ',9' front
+set label 'dt 0.1' at 73.907,0.00211985 offset 0.6,0.6 font ',9' front
+set label 'check 250' at 90.5543,-0.00700388 offset 0.6,1.7 font ',9' front
+set label 'skin 0.3' at 127.028,0.00853119 offset 0.6,0.6 font ',9' front
+set label 'skin 0.05' at 133.842,-0.00141078 offset 0.6,1.7 font ',9' front
+set label 'check 4000' at 134.643,-0.00641914 offset 0.6,2.8 font ',9' front
+set label 'skin 0.2' at 147.334,-0.00517008 offset 0.6,3.9 font ',9' front
 set label 'dt 0.05' at 213.877,-0.00708644 offset 0.6,0.6 font ',9' front
+set label 'dt 0.02' at 425.7,0.00229309 offset 0.6,0.6 font ',9' front
 set yrange [-0.03:0.03]
-plot 'accuracy_rev2_dz.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'dt\_factor', 0.02 title 'tolerance ±0.02' dt 2 lc rgb '#777777', -0.02 notitle dt 2 lc rgb '#777777'
+plot 'accuracy_rev2_dz.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'dt\_factor', \
+     'accuracy_rev2_dz.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'skin', \
+     'accuracy_rev2_dz.dat' index 2 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'KE-check cadence', 0.02 title 'tolerance ±0.02' dt 2 lc rgb '#777777', -0.02 notitle dt 2 lc rgb '#777777'
 unset label
 set ylabel '{/Symbol f}^f - {/Symbol f}^f_{finest}'
 set title '{/Symbol f}^f: paired by seed, bars = 90 % t-interval'
 set yrange [-0.0015:0.0015]
-plot 'accuracy_rev2_dphi.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'dt\_factor', 0.001 title 'tolerance ±0.001' dt 2 lc rgb '#777777', -0.001 notitle dt 2 lc rgb '#777777'
+plot 'accuracy_rev2_dphi.dat' index 0 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'dt\_factor', \
+     'accuracy_rev2_dphi.dat' index 1 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'skin', \
+     'accuracy_rev2_dphi.dat' index 2 using 1:2:3 with yerrorbars lw 2 pt 7 ps 0.8 title 'KE-check cadence', 0.001 title 'tolerance ±0.001' dt 2 lc rgb '#777777', -0.001 notitle dt 2 lc rgb '#777777'
 unset multiplot
 unset output
