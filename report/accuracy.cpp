@@ -43,12 +43,6 @@ std::map<int, const Job*> done_seeds_of(const Data& all, const std::string& knob
   return out;
 }
 
-std::string fixed(double v, int decimals) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
-}
-
 std::string interval90(const Estimate& e, int digits) { return judging::interval_text(t_interval(e, 0.90), digits); }
 
 const char* said(Equivalence q) {
@@ -156,14 +150,14 @@ std::string accuracy_section(const AccuracyStudy& a) {
   o += "| setting | seeds | z − z(finest) (90 % interval) | φᶠ − φᶠ(finest) (90 % interval) | z, φᶠ | wall s a job | "
        "10⁶ steps a job | faster than the finest (wall; steps) |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   o += "| dt_factor 0.01 (the finest) | " + std::to_string(a.finest_seeds) + " | — | — | — | " +
-       fixed(a.finest_wall_s, 0) + " | " + fixed(a.finest_steps / 1e6, 2) + " | 1× |\n";
+       judging::num(a.finest_wall_s, 0) + " | " + judging::num(a.finest_steps / 1e6, 2) + " | 1× |\n";
   const AccuracySetting* coarsest = nullptr;
   for (const auto& s : a.settings) {
-    const std::string gain = s.wall_s > 0 && s.steps > 0 ? fixed(a.finest_wall_s / s.wall_s, 2) + "×; " +
-                                                               fixed(a.finest_steps / s.steps, 2) + "×"
+    const std::string gain = s.wall_s > 0 && s.steps > 0 ? judging::num(a.finest_wall_s / s.wall_s, 2) + "×; " +
+                                                               judging::num(a.finest_steps / s.steps, 2) + "×"
                                                          : "—";
     const std::string cost =
-        s.seeds == 0 ? "— | — | —" : fixed(s.wall_s, 0) + " | " + fixed(s.steps / 1e6, 2) + " | " + gain;
+        s.seeds == 0 ? "— | — | —" : judging::num(s.wall_s, 0) + " | " + judging::num(s.steps / 1e6, 2) + " | " + gain;
     if (!s.complete) {
       o += "| " + s.label + " | " + std::to_string(s.seeds) + " | short of its seeds | — | — | " + cost + " |\n";
       continue;
@@ -186,8 +180,8 @@ std::string accuracy_section(const AccuracyStudy& a) {
          " coarser time steps have their seeds): ";
   if (coarsest != nullptr) {
     o += "**The coarsest time step whose z and φᶠ equal the finest's: dt_factor " + fmt_g(coarsest->value) +
-         "**: a job takes " + fixed(a.finest_steps / coarsest->steps, 2) + " times fewer steps than at 0.01 (" +
-         fixed(a.finest_wall_s / coarsest->wall_s, 2) + " times less wall time, as the jobs ran).";
+         "**: a job takes " + judging::num(a.finest_steps / coarsest->steps, 2) + " times fewer steps than at 0.01 (" +
+         judging::num(a.finest_wall_s / coarsest->wall_s, 2) + " times less wall time, as the jobs ran).";
   } else {
     o += std::string(steps_judged < steps_all ? "**no coarser time step judged is shown equal to the finest in both z and φᶠ**"
                                               : "**No coarser time step is shown equal to the finest in both z and φᶠ**") +
