@@ -82,6 +82,9 @@ struct MembershipChange {
   bool existed = false;  // the study was in the database before
   std::size_t joined = 0, left = 0, continued = 0;
   std::size_t back = 0;  // of `joined`, jobs the database held already (an edit undone): not new
+  // The file orders its jobs otherwise than they ran: they now run in the
+  // file's order (with `whole` only; the jobs that joined count in `joined`).
+  bool reordered = false;
   // The parameter sets (every key, defaults filled) of the jobs that joined
   // and of those that left, in job-id order: what an edit changed.
   std::vector<nlohmann::json> joined_params, left_params;

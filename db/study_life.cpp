@@ -53,6 +53,29 @@ std::map<std::string, OutOfSteps> out_of_steps(Database& db) {
   return out;
 }
 
+// The study's linked jobs in the order they run (claim_next takes them by
+// study_jobs' rowid), and whether that order differs from the file's: jobs
+// the file holds, kept in its order, the others (a shard's run, or jobs that
+// left) where they stand.
+std::vector<std::string> linked_in_run_order(Database& db, std::int64_t study_id) {
+  std::vector<std::string> out;
+  Stmt st = db.prepare("SELECT job_id FROM study_jobs WHERE study_id = ?1 ORDER BY rowid");
+  st.bind(1, study_id);
+  while (st.step()) out.push_back(st.text(0));
+  return out;
+}
+bool order_differs(const std::vector<std::string>& linked, const std::vector<JobRecord>& jobs) {
+  std::unordered_set<std::string> in_file;
+  for (const auto& j : jobs) in_file.insert(j.job_id);
+  std::vector<std::string> file_order, run_order;
+  std::unordered_set<std::string> seen;
+  for (const auto& j : jobs)
+    if (seen.insert(j.job_id).second) file_order.push_back(j.job_id);
+  for (const auto& id : linked)
+    if (in_file.count(id)) run_order.push_back(id);
+  return run_order != file_order;
+}
+
 }  // namespace
 
 std::int64_t register_study(Database& db, const StudyRecord& study, const std::vector<JobRecord>& jobs, bool whole,
@@ -167,6 +190,18 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
         keep.bind(1, study_id).bind(2, id).bind(3, now).run();
       }
       ch.left = dropped.size();
+      // The file's order is the order its jobs run: a study edited to put
+      // some cases first (or one whose cases joined at the end) is relinked
+      // in the file's order. Only the order changes; no job joins or leaves.
+      if (order_differs(linked_in_run_order(db, study_id), jobs)) {
+        ch.reordered = ch.existed;
+        Stmt clear = db.prepare("DELETE FROM study_jobs WHERE study_id = ?1");
+        clear.bind(1, study_id).run();
+        for (const auto& j : jobs) {
+          link.reset();
+          link.bind(1, study_id).bind(2, j.job_id).run();
+        }
+      }
     }
   });
   if (change) *change = ch;
@@ -223,6 +258,16 @@ MembershipChange membership_change(Database& db, const std::string& study, const
     params_of.reset();
     params_of.bind(1, id);
     if (params_of.step()) ch.left_params.push_back(stored_params(params_of.text(0), id));
+  }
+  if (ch.existed) {
+    Stmt sid = db.prepare("SELECT study_id FROM studies WHERE name = ?1");
+    sid.bind(1, study);
+    sid.step();
+    // Jobs that would join go at the end before the relink: compare as register_study will.
+    std::vector<std::string> order = linked_in_run_order(db, sid.int64(0));
+    for (const auto& j : jobs)
+      if (!linked.count(j.job_id)) order.push_back(j.job_id);
+    ch.reordered = order_differs(order, jobs);
   }
   return ch;
 }

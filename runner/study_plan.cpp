@@ -55,8 +55,10 @@ std::string parameter_sets(const std::vector<nlohmann::json>& sets, const std::v
 }  // namespace
 
 std::string describe_change(const std::string& study, const db::MembershipChange& c) {
-  if (!c.existed || (c.joined == 0 && c.left == 0)) return "";
+  if (!c.existed || (c.joined == 0 && c.left == 0 && !c.reordered)) return "";
   std::string s = "study " + study + " changed since its last run: ";
+  if (c.joined == 0 && c.left == 0)
+    return s + "the same jobs, in a new order: they run in the file's order (those done stay done)";
   if (c.left > 0) s += common::count_of(c.left, "job") + " left it (kept in study_jobs_left; `granstudy gc` removes jobs of no study)";
   if (c.left > 0 && c.joined > 0) s += ", ";
   if (c.joined > c.back) s += std::to_string(c.joined - c.back) + " new";
@@ -67,6 +69,7 @@ std::string describe_change(const std::string& study, const db::MembershipChange
   if (c.continued > 0)
     s += " (" + std::to_string(c.continued) + " of them " + (c.continued == 1 ? "continues" : "continue") +
          " an earlier job that ran out of steps, from its final state)";
+  if (c.reordered) s += "; the jobs run in the file's order";
   std::vector<nlohmann::json> all = c.left_params;
   all.insert(all.end(), c.joined_params.begin(), c.joined_params.end());
   if (!c.left_params.empty()) s += "\n  left: " + parameter_sets(c.left_params, all);

@@ -34,6 +34,15 @@ grep -q "study life changed since its last run: 2 jobs left it" run.txt || fail 
 "$GS" studies --db l.db > studies.txt
 # (the estimate is the study file's as last run: the edited file's 0.5)
 grep -qE '^life +4 +4 +0 +0 +0 +0 +[0-9.]+ +0\.5 +2 ' studies.txt || fail "studies: $(cat studies.txt)"
+# The same cases in another order: said so (dry run and run), and the jobs then run in the file's order.
+echo "{\"name\": \"life\", \"estimated_cpu_hours\": 0.5, \"params\": {$base}, \"grid\": {\"mu\": [1, 0.5], \"seed\": [1, 2]}}" > life.json
+"$GS" run life.json --db l.db --dry-run > dry2.txt
+grep -q "study life changed since its last run: the same jobs, in a new order: they run in the file's order" dry2.txt ||
+  fail "the dry run does not say the order changed: $(head -3 dry2.txt)"
+"$GS" run life.json --db l.db --jobs 1 > run2.txt 2>&1
+grep -q "the same jobs, in a new order" run2.txt || fail "the run does not say the order changed: $(head -3 run2.txt)"
+[[ $(q l.db "SELECT j.mu FROM study_jobs s JOIN jobs j USING (job_id) ORDER BY s.rowid LIMIT 1") == 1.0 ]] ||
+  fail "the first job to run is not the file's first: $(q l.db "SELECT j.mu FROM study_jobs s JOIN jobs j USING (job_id) ORDER BY s.rowid")"
 
 # forget and gc: say what they delete, and delete only that.
 "$GS" forget life --db l.db > forget.txt

@@ -360,6 +360,44 @@ TEST(Store, RegisterIsIdempotentAndSharesJobsBetweenStudies) {
   EXPECT_EQ(shard.int64(0), 2);
 }
 
+TEST(Store, AnEditedOrderIsTheOrderItsJobsRun) {
+  TempDb t;
+  Database d(t.path, OpenMode::read_write);
+  const BuildInfo b = this_build();
+  const auto first = jobs_for({0.0, 0.5, 1.0});
+  const auto sid = register_study(d, {"s", "", nlohmann::json::object()}, first);
+  const auto c0 = claim_next(d, sid, "host:1:a", 60, b);
+  ASSERT_TRUE(c0);
+  EXPECT_EQ(c0->job_id, first[0].job_id);  // the file's first case runs first
+  // The same cases, the last moved first: the change says so, and the next claim follows the file.
+  const std::vector<JobRecord> moved = {first[2], first[0], first[1]};
+  const MembershipChange seen = membership_change(d, "s", moved);
+  EXPECT_TRUE(seen.reordered);
+  EXPECT_EQ(seen.joined + seen.left, 0u);
+  MembershipChange ch;
+  register_study(d, {"s", "", nlohmann::json::object()}, moved, true, &ch);
+  EXPECT_TRUE(ch.reordered);
+  EXPECT_EQ(ch.joined + ch.left, 0u);
+  const auto c1 = claim_next(d, sid, "host:1:b", 60, b);
+  ASSERT_TRUE(c1);
+  EXPECT_EQ(c1->job_id, first[2].job_id);
+  // The claimed job kept its claim through the relink (no state is touched).
+  Stmt st = d.prepare("SELECT claimed_by FROM jobs WHERE job_id = ?1");
+  st.bind(1, c0->job_id);
+  ASSERT_TRUE(st.step());
+  EXPECT_EQ(st.text(0), "host:1:a");
+  // The same order again changes nothing; a new case put first runs first.
+  EXPECT_FALSE(membership_change(d, "s", moved).reordered);
+  const auto extra = jobs_for({2.0});
+  const std::vector<JobRecord> grown = {extra[0], first[2], first[0], first[1]};
+  EXPECT_TRUE(membership_change(d, "s", grown).reordered);
+  register_study(d, {"s", "", nlohmann::json::object()}, grown, true, &ch);
+  EXPECT_EQ(ch.joined, 1u);
+  const auto c2 = claim_next(d, sid, "host:1:c", 60, b);
+  ASSERT_TRUE(c2);
+  EXPECT_EQ(c2->job_id, extra[0].job_id);
+}
+
 TEST(Store, ClaimsAreExclusiveAndLeasesExpire) {
   TempDb t;
   Database d(t.path, OpenMode::read_write);
