@@ -69,8 +69,11 @@ int slurm_submit_cmd(Args& a) {
   const auto pos = a.positionals();
   a.finish();
   if (pos.size() != 2) throw UsageError("slurm submit needs exactly one STUDY.json");
-  if (opt.dir.empty()) throw UsageError("slurm submit needs --dir D (a directory on the cluster's shared filesystem)");
-  if (shards.empty()) throw UsageError("slurm submit needs --shards N");
+  // Every missing option at once, so that one retry suffices.
+  std::string missing;
+  if (opt.dir.empty()) missing += "--dir D (a directory on the cluster's shared filesystem)";
+  if (shards.empty()) missing += std::string(missing.empty() ? "" : " and ") + "--shards N (how many array tasks)";
+  if (!missing.empty()) throw UsageError("slurm submit needs " + missing);
   opt.shards = option_int("shards", shards, 1);
   check_time(opt.time);
   const study::Study study = study::load_study(pos[1]);

@@ -134,6 +134,11 @@ add_test(NAME slurm.array_requeue_merge
 set_tests_properties(run.shards_merge PROPERTIES TIMEOUT 300)
 set_tests_properties(slurm.array_requeue_merge PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 add_test(NAME cli.slurm_help COMMAND ${GS} slurm --help)
+# A submit missing both of its required options names both, in one line.
+add_test(NAME cli.slurm_submit_names_every_missing_option
+  COMMAND ${GS} slurm submit ${PROJECT_SOURCE_DIR}/studies/fig7_full.json --dry-run)
+set_tests_properties(cli.slurm_submit_names_every_missing_option PROPERTIES
+  PASS_REGULAR_EXPRESSION "slurm submit needs --dir D \\(a directory on the cluster's shared filesystem\\) and --shards N")
 add_test(NAME cli.merge_help COMMAND ${GS} merge --help)
 
 # A database that cannot grow (ulimit -f: writes fail as on a full disk):
