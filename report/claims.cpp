@@ -265,6 +265,9 @@ Outcome judge_claim(const Claim& c, const Data& all, std::map<int, Data>& planne
     o.note = std::string(e.what()) + " (" + std::to_string(c.planned_seeds) + " planned a point)";
     try {
       const Outcome so_far = c.judge(all);
+      // A claim with nothing to judge even from every seed done (a point it reads
+      // is short, but its test needs jobs this scale has not run) is not run.
+      if (so_far.verdict == Verdict::not_run) return so_far;
       if (!so_far.ours.empty()) o.ours = so_far.ours + " (the seeds done so far: shown, not judged)";
       o.scale = so_far.scale;
     } catch (const std::exception&) {

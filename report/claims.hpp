@@ -36,6 +36,9 @@ struct Outcome {
   // compares it between the scales.
   std::optional<Estimate> estimate;
   std::string estimate_name;  // what it is: "z", "z(10) − z(1)"
+  // Some of the points (μ, sets) the test names have no jobs at this scale:
+  // not yet the scale's verdict (the paper's scale does not head the claim).
+  bool parts_missing = false;
 };
 
 struct Claim {

@@ -35,6 +35,12 @@ Outcome near_contact_exponent(const Data& d, double mu, double kn) {
   return o;
 }
 
+// "The largest k_n studied" (the paper's 2·10⁹): a series that reaches within
+// a decade of it, where Hooke's law at the same forces carries an overlap to
+// 2·10⁹. A scale whose stiffest jobs are fig 2's k_n = 2·10⁵ (the paper's,
+// whose fig 7 series is studies/fig7_full.json) has not run these claims.
+constexpr double kStiffFloor = 2e8;
+
 // The stiffest k_n with at least two done seeds in a series.
 double stiffest(const std::map<double, Point>& pts) {
   double k = kNaN;
@@ -46,7 +52,8 @@ double stiffest(const std::map<double, Point>& pts) {
 Outcome stiff_near_contact_exponent(const Data& d, double mu) {
   const auto pts = points_by(select(d, scene({{"mu", mu}, {"eps", 0.88}})), "kn", coordination_number);
   const double k = stiffest(pts);
-  if (!std::isfinite(k)) return not_run("fig7_tall, mu = " + fmt_g(mu));
+  if (!(k >= kStiffFloor))
+    return not_run("fig7_tall, mu = " + fmt_g(mu) + ": no k_n ≥ 2·10⁸ with two seeds at this scale");
   Outcome o = near_contact_exponent(d, mu, k);
   o.note = "at the stiffest k_n with two seeds, " + fmt_e(k);
   return o;
@@ -268,12 +275,18 @@ Outcome stiffest_overlaps(const Data& d) {
   Outcome o;
   std::vector<const Job*> all;
   std::string text, above;
+  std::vector<std::string> absent;
   bool one_seed = false, any = false;
   double largest_max = 0;
   const double bound = std::sqrt(10.0) * 1e-8;
   for (const auto& [mu, eps] : figure7_sets()) {
     const auto pts = points_by(select(d, scene({{"mu", mu}, {"eps", eps}})), "kn", coordination_number);
-    if (pts.empty()) continue;
+    if (pts.empty() || pts.rbegin()->first < kStiffFloor) {
+      std::string set = "[";  // (built by appends: GCC 12 warns falsely on "literal" + string here)
+      set += fmt_g(mu) + ", " + fmt_g(eps) + "]";
+      absent.push_back(set);
+      continue;
+    }
     const double k = pts.rbegin()->first;
     const auto jobs = select(d, scene({{"mu", mu}, {"eps", eps}, {"kn", k}}));
     const Point p = point_of(jobs, [k](const Job& j) { return j.mean_overlap * k / 2e9 * 1e8; });
@@ -291,7 +304,7 @@ Outcome stiffest_overlaps(const Data& d) {
     const Interval i = t_interval({s.mean, s.se, s.dof()}, 0.95);
     if (!(i.hi * 1e-8 < bound)) above += (above.empty() ? "" : ", ") + name + " up to " + fmt3(i.hi) + "·10⁻⁸";
   }
-  if (!any) return not_run("fig7_tall, fig7b_tall");
+  if (!any) return not_run("fig7_tall, fig7b_tall: no set run at k_n ≥ 2·10⁸ at this scale");
   o.ours = "mean δ/d at k_n = 2·10⁹: " + text;
   o.scale = scale_of(all);
   o.statistic = above.empty() ? "every set's 95 % upper end below √10·10⁻⁸ = 3.16·10⁻⁸"
@@ -302,6 +315,7 @@ Outcome stiffest_overlaps(const Data& d) {
   o.note = std::string(one_seed ? "one seed at a point: no error yet; " : "") +
            "scaled from the stiffest k_n run (Hooke: δ = F/k_n at the same forces); the largest single overlap, "
            "scaled the same way: " + b + " d";
+  mark_parts_not_run(o, absent);
   return o;
 }
 

@@ -85,10 +85,14 @@ Outcome split_peak(const Data& d) {
   Outcome o;
   std::vector<const Job*> all;
   std::string found;
+  std::vector<std::string> absent;
   bool every = true, any = false;
   for (double mu : {0.0, 0.1, 0.2, 0.5, 1.0, 10.0}) {
     const auto jobs = select(d, fig2_scene(mu, 0.88));
-    if (jobs.empty()) continue;
+    if (jobs.empty()) {
+      absent.push_back("μ = " + fmt_g(mu));
+      continue;
+    }
     any = true;
     all.insert(all.end(), jobs.begin(), jobs.end());
     const SplitPeak s = split_second_peak(jobs);
@@ -103,6 +107,7 @@ Outcome split_peak(const Data& d) {
   o.scale = scale_of(all);
   o.statistic = every ? "both sub-peaks at every μ" : "a sub-peak missing";
   o.verdict = by(every);
+  mark_parts_not_run(o, absent);
   return o;
 }
 
@@ -120,9 +125,13 @@ Outcome few_sliding(const Data& d) {
   std::vector<const Job*> all;
   double worst = -1;
   std::string text;
+  std::vector<std::string> absent;
   for (double mu : {0.1, 0.2, 0.5, 1.0, 10.0}) {
     const auto jobs = select(d, fig2_scene(mu, 0.88));
-    if (jobs.empty()) continue;
+    if (jobs.empty()) {
+      absent.push_back("μ = " + fmt_g(mu));
+      continue;
+    }
     all.insert(all.end(), jobs.begin(), jobs.end());
     const Point p = point_of(jobs, [](const Job& j) { return 100 * j.sliding_fraction; });
     text += (text.empty() ? "" : ", ") + pm(p.mean, p.stderr_, 2) + " % (μ = " + fmt_g(mu) + ")";
@@ -134,6 +143,7 @@ Outcome few_sliding(const Data& d) {
   o.scale = scale_of(all);
   o.statistic = "largest upper end of a 95 % t-interval: " + fmt3(worst) + " %";
   o.verdict = std::isfinite(worst) ? by(worst < 1.0) : Verdict::open;
+  mark_parts_not_run(o, absent);
   return o;
 }
 
@@ -190,7 +200,10 @@ Outcome lower_eps_lower_z(const Data& d) {
   EveryPart every;
   for (double mu : {0.1, 0.2, 0.5, 1.0, 10.0}) {
     const Point a = z_at(d, fig2_scene(mu, 0.88)), b = z_at(d, fig2_scene(mu, 0.26));
-    if (a.seeds() == 0 || b.seeds() == 0) continue;
+    if (a.seeds() == 0 || b.seeds() == 0) {
+      every.add_absent("μ = " + fmt_g(mu));
+      continue;
+    }
     std::vector<const Job*> both = a.jobs;
     both.insert(both.end(), b.jobs.begin(), b.jobs.end());
     every.add("μ = " + fmt_g(mu), difference(a, b, 0, 3, "", "μ = " + fmt_g(mu)), both);

@@ -110,11 +110,15 @@ Outcome same_packing(const Data& d, const json& change, const std::string& what)
   std::vector<const Job*> all;
   std::string text, tests;
   bool any = false, open = false, different = false;
+  std::vector<std::string> absent;
   for (double mu : {0.0, 0.5}) {
     json w = fig2_scene(mu, 0.88);
     for (const auto& [k, v] : change.items()) w[k] = v;
     const auto jobs = select(d, w), base = select(d, fig2_scene(mu, 0.88));
-    if (jobs.empty() || base.empty()) continue;
+    if (jobs.empty() || base.empty()) {
+      absent.push_back("μ = " + fmt_g(mu));
+      continue;
+    }
     any = true;
     all.insert(all.end(), jobs.begin(), jobs.end());
     for (bool phi : {false, true}) {
@@ -138,6 +142,7 @@ Outcome same_packing(const Data& d, const json& change, const std::string& what)
   o.scale = scale_of(all);
   o.statistic = tests;
   o.verdict = different ? Verdict::not_reproduced : open ? Verdict::open : Verdict::reproduced;
+  mark_parts_not_run(o, absent);
   return o;
 }
 
@@ -195,7 +200,9 @@ Outcome run_length(const Data& d) {
   if (o.verdict != Verdict::not_run)
     o.note += std::string(o.note.empty() ? "" : "; ") +
               "steps from the pour to KE per grain < 10⁻⁸ mgd (after the KE fell below half its peak, docs/model.md "
-              "\"Stopping\"); the settling time is set by the pile's height, which is the paper's, not by its area";
+              "\"Stopping\"); the run length depends on the pile's width as well as its height: frictionless piles of "
+              "20 d × 20 d took two to three times the steps of those of 10 d × 10 d (docs/reproduction.md \"The two "
+              "scales\")";
   return o;
 }
 
@@ -228,14 +235,18 @@ Outcome frictionless_any_history(const Data& d) {
                                                              {"init KE 100 mgd", z_at(d, hot)}};
   EveryPart every;
   for (const auto& [name, p] : others) {
-    if (p.seeds() == 0 || base.seeds() == 0) continue;
+    if (p.seeds() == 0 || base.seeds() == 0) {
+      every.add_absent(name);
+      continue;
+    }
     std::vector<const Job*> both = p.jobs;
     both.insert(both.end(), base.jobs.begin(), base.jobs.end());
     every.add(name, difference(p, base, kSaturationTolerance[0], 3, "", "z(" + name + ") − z(ε = 0.88, at rest)"), both);
   }
   Outcome o = every.outcome("fig2, preparation: mu = 0");
   if (o.verdict != Verdict::not_run)
-    o.note = "at k_n = 2·10⁵: the hard-sphere limit itself is fitted at ε = 0.88 from rest only (fig7a-isostatic)";
+    o.note += std::string(o.note.empty() ? "" : "; ") +
+              "at k_n = 2·10⁵: the hard-sphere limit itself is fitted at ε = 0.88 from rest only (fig7a-isostatic)";
   return o;
 }
 
@@ -254,7 +265,10 @@ Outcome hertz_harder_to_drain(const Data& d) {
     hertz["contact"] = "hertz";
     hertz["stall_time"] = 300.0;
     const Point a = point_of(select(d, hertz), settle_time), b = point_of(select(d, fig2_scene(mu, 0.88)), settle_time);
-    if (a.seeds() == 0 || b.seeds() == 0) continue;
+    if (a.seeds() == 0 || b.seeds() == 0) {
+      every.add_absent("μ = " + fmt_g(mu));
+      continue;
+    }
     std::vector<const Job*> both = a.jobs;
     both.insert(both.end(), b.jobs.begin(), b.jobs.end());
     const Outcome one = difference(a, b, 0, 0, "", "t(Hertz) − t(Hooke) at μ = " + fmt_g(mu));
@@ -262,8 +276,9 @@ Outcome hertz_harder_to_drain(const Data& d) {
   }
   Outcome o = every.outcome("preparation, contact = hertz");
   if (o.verdict != Verdict::not_run)
-    o.note = "time to KE per grain < 10⁻⁸ mgd; the Hertz piles run with the stall rule at 300 √(d/g) "
-             "(at 100 their slow surfaces stalled, studies/preparation.json)";
+    o.note += std::string(o.note.empty() ? "" : "; ") +
+              "time to KE per grain < 10⁻⁸ mgd; the Hertz piles run with the stall rule at 300 √(d/g) "
+              "(at 100 their slow surfaces stalled, studies/preparation.json)";
   return o;
 }
 

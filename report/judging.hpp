@@ -33,12 +33,18 @@ struct EveryPart {
   std::vector<const Job*> jobs;
   std::string ours, tests;
   bool open = false, different = false, any = false;
+  std::vector<std::string> absent;  // parts the claim names with no jobs at this scale
   void add(const std::string& name, const Outcome& part, const std::vector<const Job*>& part_jobs,
            const std::string& ours_text = "");
+  void add_absent(const std::string& name) { absent.push_back(name); }
   Outcome outcome(const std::string& what, const std::string& ours_head = "") const;
 };
 std::string pm(double v, double e, int digits);
 Outcome not_run(const std::string& what);
+// A claim over several parts (points, μ, sets) with some run and others not at
+// a scale (the paper's, while its studies run): open unless a part run
+// already refutes it, and marked parts_missing; the note names the parts.
+void mark_parts_not_run(Outcome& o, const std::vector<std::string>& absent);
 Verdict by(bool ok);
 std::string num(double v, int digits);
 std::string dof_text(double dof);

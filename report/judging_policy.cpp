@@ -293,9 +293,13 @@ Outcome within_range(const std::vector<std::pair<std::string, Point>>& points, d
   Outcome o;
   std::vector<const Job*> all;
   std::string text, outside;
+  std::vector<std::string> absent;
   bool one_seed = false;
   for (const auto& [name, p] : points) {
-    if (p.seeds() == 0) continue;
+    if (p.seeds() == 0) {
+      absent.push_back(name);
+      continue;
+    }
     all.insert(all.end(), p.jobs.begin(), p.jobs.end());
     text += std::string(text.empty() ? "(" : ", (") + pm(p.mean, p.stderr_, digits) + ")" + unit + " (" + name + ")";
     if (p.seeds() < 2) {
@@ -313,6 +317,7 @@ Outcome within_range(const std::vector<std::pair<std::string, Point>>& points, d
                                 : "95 % t-intervals wholly outside the range: " + outside;
   o.verdict = !outside.empty() ? Verdict::not_reproduced : one_seed ? Verdict::open : Verdict::reproduced;
   if (one_seed && outside.empty()) o.note = "one seed at a point: no error yet";
+  mark_parts_not_run(o, absent);
   return o;
 }
 
@@ -339,6 +344,16 @@ Outcome EveryPart::outcome(const std::string& what, const std::string& ours_head
   o.scale = scale_of(jobs);
   o.statistic = tests;
   o.verdict = different ? Verdict::not_reproduced : open ? Verdict::open : Verdict::reproduced;
+  mark_parts_not_run(o, absent);
   return o;
+}
+
+void mark_parts_not_run(Outcome& o, const std::vector<std::string>& absent) {
+  if (absent.empty()) return;
+  o.parts_missing = true;
+  if (o.verdict == Verdict::reproduced) o.verdict = Verdict::open;
+  std::string s = "not run yet at this scale: ";
+  for (std::size_t i = 0; i < absent.size(); ++i) s += (i ? ", " : "") + absent[i];
+  o.note += (o.note.empty() ? "" : "; ") + s;
 }
 }  // namespace granstudy::report::judging

@@ -2,6 +2,7 @@
 #include "common/text.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include "common/files.hpp"
 #include "report/accuracy.hpp"
 #include "report/claims.hpp"
+#include "report/judging.hpp"
 #include "report/plots.hpp"
 #include "report/svg.hpp"
 
@@ -24,7 +26,7 @@ struct Judged {
   const Claim* claim;
   Outcome outcome;           // the headline's
   Outcome today, paper;      // N = 5000 in 10 d × 10 d; N = 20 000 in 20 d × 20 d
-  bool paper_decided = false;  // the paper's scale has its planned seeds (run, and not short of seeds)
+  bool paper_decided = false;  // the paper's scale has its planned seeds at every point the test names
   const char* headline_scale() const { return paper_decided ? "20 d" : "10 d"; }
 };
 
@@ -32,15 +34,26 @@ struct Judged {
 std::string finite_size_text(const Judged& j) {
   if (!j.today.estimate || !j.paper.estimate) return "";
   const Estimate e = estimate_difference(*j.paper.estimate, *j.today.estimate);
-  char b[200];
-  std::snprintf(b, sizeof b, "%s at 20 d − at 10 d = %.4g ± %.2g (95 %% t-interval [%.4g, %.4g], ν = %.3g)",
-                j.today.estimate_name.c_str(), e.value, e.se, t_interval(e, 0.95).lo, t_interval(e, 0.95).hi, e.dof);
-  return b;
+  // Decimals for two significant figures of the error, the interval's ends to the same.
+  const int digits = std::isfinite(e.se) && e.se > 0
+                         ? std::clamp(1 - static_cast<int>(std::floor(std::log10(e.se))), 0, 8) : 4;
+  std::string o = j.today.estimate_name;
+  o += " at 20 d − at 10 d = ";
+  o += judging::pm(e.value, e.se, digits);
+  o += " (95 % t-interval ";
+  o += judging::interval_text(t_interval(e, 0.95), digits);
+  o += ", ";
+  o += judging::dof_text(e.dof);
+  o += ")";
+  return o;
 }
 
 std::string paper_scale_text(const Judged& j) {
-  if (j.paper.verdict == Verdict::not_run)
-    return "not run (no done jobs at N = 20 000 in 20 d × 20 d: `studies/paper_*.json`)";
+  if (j.paper.verdict == Verdict::not_run) {
+    std::string o = "not run at N = 20 000 in 20 d × 20 d (`studies/paper_*.json`)";
+    if (!j.paper.note.empty()) o += ": " + j.paper.note;  // what it needs, in the 10 d studies' names
+    return o;
+  }
   std::string o = to_string(j.paper.verdict);
   if (!j.paper.ours.empty()) o += "; ours " + j.paper.ours;
   if (!j.paper.statistic.empty()) o += "; " + j.paper.statistic;
@@ -400,7 +413,7 @@ int write_report(const ReportOptions& opt) {
     bool short_today = false, short_paper = false;
     j.today = judge_claim(c, d, planned_today, short_today);
     j.paper = judge_claim(c, paper_scale, planned_paper, short_paper);
-    j.paper_decided = j.paper.verdict != Verdict::not_run && !short_paper;
+    j.paper_decided = j.paper.verdict != Verdict::not_run && !short_paper && !j.paper.parts_missing;
     j.outcome = j.paper_decided ? j.paper : j.today;
     js.push_back(j);
     std::fprintf(opt.out, "%-32s %-15s %s\n", c.id.c_str(), to_string(js.back().outcome.verdict),

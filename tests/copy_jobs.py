@@ -2,13 +2,14 @@
 """Copy done jobs of a database as other jobs: another scale, other seeds (tests only).
 
   copy_jobs.py DB --jobs SQL (--prefix P | --suffix S) [--scale N LX LY] [--seed-offset K]
-               [--dz DZ] [--study NAME]
+               [--dz DZ] [--mu MU] [--study NAME]
 
 Each job that SQL selects (a query giving job_id) is copied under a new
 identity (its id with the first character replaced by P, or its last ones by
 S: no hex identity holds a letter past f), its jobs, results, distributions
 and study_jobs rows with it: with --scale N, Lx, Ly set (and params_json, and
 the results' n_mobile, box_x, box_y); with --seed-offset its seed raised by K;
+with --mu its friction set to MU (the same packing read as another point);
 z raised by DZ. With --study the copies belong to a new study NAME (the first
 copied job's study's spec under that name) instead of the original's. Used by
 figure_smoke.sh (--beside) and report_doctored.sh (more seeds; both scales).
@@ -25,6 +26,7 @@ ap.add_argument("--suffix")
 ap.add_argument("--scale", nargs=3, type=float, metavar=("N", "LX", "LY"))
 ap.add_argument("--seed-offset", type=int, default=0)
 ap.add_argument("--dz", type=float, default=0.0)
+ap.add_argument("--mu", type=float)
 ap.add_argument("--study")
 a = ap.parse_args()
 mark = a.prefix or a.suffix
@@ -52,6 +54,9 @@ for job in jobs:
                 if a.scale:
                     r["N"], r["Lx"], r["Ly"] = int(a.scale[0]), a.scale[1], a.scale[2]
                     p.update({"N": r["N"], "Lx": r["Lx"], "Ly": r["Ly"]})
+                if a.mu is not None:
+                    r["mu"] = a.mu
+                    p["mu"] = a.mu
                 r["seed"] += a.seed_offset
                 p["seed"] = r["seed"]
                 r["params_json"] = json.dumps(p)

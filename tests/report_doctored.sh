@@ -91,8 +91,23 @@ sqlite3 "$DIR/text.db" "UPDATE jobs SET state = 'failed', reason = 'left out by 
 sqlite3 "$DIR/text.db" "UPDATE results SET steps = 5 * steps, phi_final = phi_final - 0.05
   WHERE job_id IN (SELECT job_id FROM jobs WHERE mu = 0 AND kn = 200000)"
 "$GS" report --db "$DIR/text.db" --out "$DIR/text5" > "$DIR/text5.log"
-[[ $(verdict method-run-length "$DIR/text5.log") == reproduced* ]] ||
-  fail "method-run-length at ~5 10^6 steps: $(verdict method-run-length "$DIR/text5.log")"
+# (its μ > 0 points left out: open, naming them — a claim over points judges all of them or none)
+[[ $(verdict method-run-length "$DIR/text5.log") == open* ]] ||
+  fail "method-run-length at ~5 10^6 steps, its mu > 0 points left out: $(verdict method-run-length "$DIR/text5.log")"
+grep -A12 'id="method-run-length"' "$DIR/text5/report.md" | grep -q "not run yet at this scale: μ = 0.1, μ = 0.2, μ = 0.5, μ = 1, μ = 10" ||
+  fail "method-run-length does not name the points left out"
+# … and with every point back (the file holds μ = 0 and 0.5: its μ = 0.5 piles copied as fig 2's other μ),
+# each at ~5 10^6 steps: reproduced.
+sqlite3 "$DIR/text.db" "UPDATE jobs SET state = 'done', reason = NULL WHERE reason = 'left out by the test'"
+for m in 0.1:g 0.2:h 1:i 10:j; do
+  python3 "$SRC/tests/copy_jobs.py" "$DIR/text.db" --prefix "${m#*:}" --mu "${m%%:*}" \
+    --jobs "SELECT job_id FROM jobs WHERE state = 'done' AND mu = 0.5 AND kn = 200000 AND eps = 0.88" > /dev/null
+done
+sqlite3 "$DIR/text.db" "UPDATE results SET steps = 5000000 + 100000 * (rowid % 5)
+  WHERE job_id IN (SELECT job_id FROM jobs WHERE kn = 200000)"
+"$GS" report --db "$DIR/text.db" --out "$DIR/text5all" > "$DIR/text5all.log"
+[[ $(verdict method-run-length "$DIR/text5all.log") == reproduced* ]] ||
+  fail "method-run-length at ~5 10^6 steps: $(verdict method-run-length "$DIR/text5all.log")"
 [[ $(verdict fig5-rcp "$DIR/text5.log") == "not reproduced"* ]] || fail "fig5-rcp at phi_f 0.59: $(verdict fig5-rcp "$DIR/text5.log")"
 # A flow that did not arrest is a seed of its point and fails arrest-arrests;
 # z is judged on the seeds that arrested, saying so. Revision 1's flow-arrest
@@ -141,9 +156,20 @@ PY
 grep -q "| reproduced | not reproduced | \*\*not reproduced\*\* (20 d) |" "$DIR/scales/report.md" || fail "the table lacks both scales"
 grep -q "### <a id=\"fig2-z-frictionless-088\"></a>fig2-z-frictionless-088 — not reproduced (20 d)" "$DIR/scales/report.md" ||
   fail "the section's headline is not the paper's scale"
-grep -q "Finite-size line\*\*: ours at 20 d − at 10 d = 0.05 ±" "$DIR/scales/report.md" || fail "no finite-size line"
+grep -qE "Finite-size line\*\*: ours at 20 d − at 10 d = 0\.050* ± " "$DIR/scales/report.md" ||
+  fail "no finite-size line: $(grep 'Finite-size' "$DIR/scales/report.md" | head -2)"
 grep -q "id=\"fig2-z-frictional\"></a>fig2-z-frictional — reproduced (10 d)" "$DIR/scales/report.md" ||
   fail "a claim without 20 d jobs lost its 10 d headline"
+# A claim over several points with only some run at 20 d (the split peak "at every μ", μ = 0 alone) is open
+# there, naming the points not run, and keeps its 10 d headline; claims of fig 7's stiff series, which the
+# paper's scale has not run (its μ = 0 jobs are fig 2's k_n = 2·10⁵), are not run there, not judged from 2·10⁵.
+grep -qE "\| open \| \*\*[a-z ]+\*\* \(10 d\) \|$" <(grep '(#fig5-split-peak)' "$DIR/scales/report.md") ||
+  fail "fig5-split-peak at 20 d with μ = 0 alone: $(grep '(#fig5-split-peak)' "$DIR/scales/report.md" | tail -c 80)"
+grep -A14 'id="fig5-split-peak"' "$DIR/scales/report.md" | grep -q "not run yet at this scale: μ = 0.1, μ = 0.2, μ = 0.5, μ = 1, μ = 10" ||
+  fail "fig5-split-peak does not name the points not run at 20 d"
+for c in fig7-overlaps fig6-alpha-stiff-frictionless; do
+  grep "(#$c)" "$DIR/scales/report.md" | grep -q "| not run | \*\*" || fail "$c is judged at 20 d from k_n = 2·10⁵ alone"
+done
 grep -q "N = 20 000 in 20 d × 20 d, ε = 0.88" "$DIR/scales/figures/fig2.svg" && grep -q 'opacity="0.4"' "$DIR/scales/figures/fig2.svg" ||
   fail "figure 2 does not draw the paper's scale with today's lighter beside it"
 # Speed against error (issue 51, item 7): rev2's six μ = 0.5 piles copied as
