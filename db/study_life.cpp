@@ -54,9 +54,8 @@ std::map<std::string, OutOfSteps> out_of_steps(Database& db) {
 }
 
 // The study's linked jobs in the order they run (claim_next takes them by
-// study_jobs' rowid), and whether that order differs from the file's: jobs
-// the file holds, kept in its order, the others (a shard's run, or jobs that
-// left) where they stand.
+// study_jobs' rowid), and whether that order, read over the jobs the file
+// holds (linked jobs it no longer holds are leaving), differs from the file's.
 std::vector<std::string> linked_in_run_order(Database& db, std::int64_t study_id) {
   std::vector<std::string> out;
   Stmt st = db.prepare("SELECT job_id FROM study_jobs WHERE study_id = ?1 ORDER BY rowid");
