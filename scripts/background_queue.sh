@@ -10,7 +10,7 @@
 #
 #   scripts/background_queue.sh start [--dry-run]   seed a missing database from its committed
 #                                                   snapshot, copy the binary, start the workers not running
-#   scripts/background_queue.sh stop                each worker checkpoints its job and exits (SIGTERM)
+#   scripts/background_queue.sh stop                each worker checkpoints its job and exits (SIGTERM; waits for them)
 #   scripts/background_queue.sh status              each database's studies, each worker's last lines
 #   scripts/background_queue.sh snapshot            results-only copies into studies/results/ (to commit)
 #
@@ -103,14 +103,24 @@ case $cmd in
     done
     ;;
   stop)
+    stopping=()
     for f in "$DIR"/worker-*.pid; do
       [[ -f $f ]] || continue
       pid=$(cat "$f")
       if kill -0 "$pid" 2> /dev/null; then
-        echo "worker ${f##*/worker-}: stopping (pid $pid)"
+        k=${f##*/worker-}
+        echo "worker ${k%.pid}: stopping (pid $pid)"
         kill -TERM "$pid"
+        stopping+=("$pid")
       fi
     done
+    # Until each has checkpointed its job and exited (a `start` right after would otherwise find
+    # it still running, start nothing, and leave no worker once it exits).
+    for pid in "${stopping[@]}"; do
+      for _ in $(seq 1 120); do kill -0 "$pid" 2> /dev/null || break; sleep 1; done
+      kill -0 "$pid" 2> /dev/null && echo "worker pid $pid: still running after 120 s" >&2
+    done
+    if [[ ${#stopping[@]} -gt 0 ]]; then echo "stopped: ${#stopping[@]} worker(s), their jobs checkpointed"; fi
     ;;
   status)
     for db in $(databases); do
