@@ -21,7 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // A claim judged at both scales (issue 52): `outcome` is the headline, the
-// paper's scale once its planned seeds are done, until then today's.
+// paper's scale once its planned seeds are done at every point the test
+// names, until then today's.
 struct Judged {
   const Claim* claim;
   Outcome outcome;           // the headline's
@@ -92,8 +93,9 @@ const char* kRules =
     "scale of each claim whose points they belong to, by seed); a job's identity is its parameters, so a job "
     "shared by two studies is read once. Each claim is judged at two scales, today's N = 5000 in 10 d × 10 d and "
     "the paper's N = 20 000 in 20 d × 20 d (the same pile height), by the same test: the table gives both "
-    "verdicts, and the headline is the paper's scale once its planned seeds are done, until then today's, marked "
-    "(10 d); each claim's section gives the other scale and, where the test reads one number, the finite-size "
+    "verdicts, and the headline is the paper's scale once its planned seeds are done at every point its test "
+    "names, until then today's, marked (10 d) (a claim over several points with some not run at a scale is open "
+    "there, naming them); each claim's section gives the other scale and, where the test reads one number, the finite-size "
     "line (that number at 20 d minus at 10 d, with its 95 % t-interval).";
 
 std::string sources_text(const Data& d) {
