@@ -9,8 +9,9 @@ GS=$1 SRC=$2 WORK=$3
 cd "$SRC"
 dbs=()
 for f in studies/results/*.db; do dbs+=(--db "$f"); done
-# No frictional paper-scale job had ended on 2026-12-25: the frictional ratio is issue 52's
-# measured settle (572 s at N = 20 000 against 128 s at N = 5000); a measured one replaces it.
+# --ratio-frictional (issue 52's settle: 572 s at N = 20 000 against 128 s at N = 5000) is the
+# fallback for a results file with no frictional paper-scale job; since 2026-12-25 the committed
+# one has them, and the measured ratio (paper_fig2's mu = 0.5) replaces it.
 for s in fig7_full paper_fig2 paper_fig9 paper_preparation paper_flow_arrest; do
   scripts/estimate_cpu_hours.py "studies/$s.json" "${dbs[@]}" --granstudy "$GS" --ratio-frictional 4.47 --check | tail -n 1
 done
