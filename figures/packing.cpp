@@ -65,7 +65,8 @@ bool figure_vs_mu(Context& cx, const std::string& name, const std::string& col, 
                       " using 1:2:3 with yerrorbars pt " + (k == 0 ? "7" : "5") + " ps 1.2 lc " +
                       std::to_string(k + 1) + " title " + quote(mu0[k].title));
   if (!beside.empty()) clauses.push_back(plot_beside(name + "-beside.dat", beside, "yerrorlines", true));
-  clauses.push_back("$paper using 1:2 with points pt 9 ps 2 lc 'black' title " +
+  // (An open triangle: a point of ours under the paper's stays visible.)
+  clauses.push_back("$paper using 1:2 with points pt 8 ps 2.2 lw 2 lc 'black' title " +
                     quote("paper: " + paper_mu0_label + "; {/Symbol m} = 0.5, {/Symbol e} = 0.88: " + fmt(paper_mu05, "%g")));
   for (std::size_t k = 0; k < clauses.size(); ++k) b << (k ? ", \\\n     " : "") << clauses[k];
   write_and_plot(cx.opt, name, b.str(), beside.empty() ? "900,650" : "1100,800");  // (room for the longer key)

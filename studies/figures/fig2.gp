@@ -21,7 +21,7 @@ plot 'fig2.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title '{/S
      'fig2.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title '{/Symbol e} = 0.26', \
      'fig2.dat' index 2 using 1:2:3 with yerrorbars pt 7 ps 1.2 lc 1 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.88: 6.1398', \
      'fig2.dat' index 3 using 1:2:3 with yerrorbars pt 5 ps 1.2 lc 2 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.26: 6.1371', \
-     $paper using 1:2 with points pt 9 ps 2 lc 'black' title 'paper: {/Symbol m} = 0: 6.144; {/Symbol m} = 0.5, {/Symbol e} = 0.88: 4.9'
+     $paper using 1:2 with points pt 8 ps 2.2 lw 2 lc 'black' title 'paper: {/Symbol m} = 0: 6.144; {/Symbol m} = 0.5, {/Symbol e} = 0.88: 4.9'
 unset output
 reset
 set encoding utf8
@@ -46,5 +46,5 @@ plot 'fig2.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title '{/S
      'fig2.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title '{/Symbol e} = 0.26', \
      'fig2.dat' index 2 using 1:2:3 with yerrorbars pt 7 ps 1.2 lc 1 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.88: 6.1398', \
      'fig2.dat' index 3 using 1:2:3 with yerrorbars pt 5 ps 1.2 lc 2 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.26: 6.1371', \
-     $paper using 1:2 with points pt 9 ps 2 lc 'black' title 'paper: {/Symbol m} = 0: 6.144; {/Symbol m} = 0.5, {/Symbol e} = 0.88: 4.9'
+     $paper using 1:2 with points pt 8 ps 2.2 lw 2 lc 'black' title 'paper: {/Symbol m} = 0: 6.144; {/Symbol m} = 0.5, {/Symbol e} = 0.88: 4.9'
 unset output

@@ -21,7 +21,7 @@ plot 'fig3.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title '{/S
      'fig3.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title '{/Symbol e} = 0.26', \
      'fig3.dat' index 2 using 1:2:3 with yerrorbars pt 7 ps 1.2 lc 1 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.88: 0.6399', \
      'fig3.dat' index 3 using 1:2:3 with yerrorbars pt 5 ps 1.2 lc 2 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.26: 0.6392', \
-     $paper using 1:2 with points pt 9 ps 2 lc 'black' title 'paper: {/Symbol m} = 0: 0.64 (random close packing); {/Symbol m} = 0.5, {/Symbol e} = 0.88: 0.61'
+     $paper using 1:2 with points pt 8 ps 2.2 lw 2 lc 'black' title 'paper: {/Symbol m} = 0: 0.64 (random close packing); {/Symbol m} = 0.5, {/Symbol e} = 0.88: 0.61'
 unset output
 reset
 set encoding utf8
@@ -46,5 +46,5 @@ plot 'fig3.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title '{/S
      'fig3.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title '{/Symbol e} = 0.26', \
      'fig3.dat' index 2 using 1:2:3 with yerrorbars pt 7 ps 1.2 lc 1 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.88: 0.6399', \
      'fig3.dat' index 3 using 1:2:3 with yerrorbars pt 5 ps 1.2 lc 2 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.26: 0.6392', \
-     $paper using 1:2 with points pt 9 ps 2 lc 'black' title 'paper: {/Symbol m} = 0: 0.64 (random close packing); {/Symbol m} = 0.5, {/Symbol e} = 0.88: 0.61'
+     $paper using 1:2 with points pt 8 ps 2.2 lw 2 lc 'black' title 'paper: {/Symbol m} = 0: 0.64 (random close packing); {/Symbol m} = 0.5, {/Symbol e} = 0.88: 0.61'
 unset output

@@ -23,7 +23,7 @@ plot 'fig3.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title '{/S
      'fig3-beside.dat' index 1 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#99D8C7' title 'N = 5000 in 10 d × 10 d: {/Symbol e} = 0.26', \
      'fig3-beside.dat' index 2 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#D499ED' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0, {/Symbol e} = 0.88: 0.6399', \
      'fig3-beside.dat' index 3 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#99D8C7' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0, {/Symbol e} = 0.26: 0.6392', \
-     $paper using 1:2 with points pt 9 ps 2 lc 'black' title 'paper: {/Symbol m} = 0: 0.64 (random close packing); {/Symbol m} = 0.5, {/Symbol e} = 0.88: 0.61'
+     $paper using 1:2 with points pt 8 ps 2.2 lw 2 lc 'black' title 'paper: {/Symbol m} = 0: 0.64 (random close packing); {/Symbol m} = 0.5, {/Symbol e} = 0.88: 0.61'
 unset output
 reset
 set encoding utf8
@@ -50,5 +50,5 @@ plot 'fig3.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title '{/S
      'fig3-beside.dat' index 1 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#99D8C7' title 'N = 5000 in 10 d × 10 d: {/Symbol e} = 0.26', \
      'fig3-beside.dat' index 2 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#D499ED' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0, {/Symbol e} = 0.88: 0.6399', \
      'fig3-beside.dat' index 3 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#99D8C7' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0, {/Symbol e} = 0.26: 0.6392', \
-     $paper using 1:2 with points pt 9 ps 2 lc 'black' title 'paper: {/Symbol m} = 0: 0.64 (random close packing); {/Symbol m} = 0.5, {/Symbol e} = 0.88: 0.61'
+     $paper using 1:2 with points pt 8 ps 2.2 lw 2 lc 'black' title 'paper: {/Symbol m} = 0: 0.64 (random close packing); {/Symbol m} = 0.5, {/Symbol e} = 0.88: 0.61'
 unset output
