@@ -102,7 +102,7 @@ bool fig4(Context& cx) {
              beside_caption(bt))
     << "\nplot " << plot_series("fig4.dat", curves, "yerrorlines", true);
   if (!beside.empty()) b << ", \\\n     " << plot_beside("fig4-beside.dat", beside, "yerrorlines", true);
-  write_and_plot(cx.opt, "fig4", b.str());
+  write_and_plot(cx.opt, "fig4", b.str(), beside.empty() ? "900,650" : "1150,700");  // (the two scales' title)
   return true;
 }
 
@@ -143,7 +143,7 @@ bool fig5(Context& cx) {
              beside_caption(bt))
     << "\nplot " << plot_series("fig5.dat", curves, "lines", false);
   if (!beside.empty()) b << ", \\\n     " << plot_beside("fig5-beside.dat", beside, "lines", false);
-  write_and_plot(cx.opt, "fig5", b.str());
+  write_and_plot(cx.opt, "fig5", b.str(), beside.empty() ? "900,650" : "1150,700");
   return true;
 }
 
