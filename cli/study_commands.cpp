@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <map>
 #include <optional>
 #include <cstdio>
 #include <filesystem>
@@ -91,9 +92,17 @@ int cmd_run(int argc, char** argv) {
 
 namespace {
 
+// A job's grid and case keys ("eps=0.88 mu=0 seed=7") where the study file is
+// at hand (`status STUDY.json`), after its id; nothing otherwise.
+using Labels = std::map<std::string, std::string>;
+std::string label_of(const Labels& labels, const std::string& job_id) {
+  const auto it = labels.find(job_id);
+  return it == labels.end() ? std::string() : "  " + it->second;
+}
+
 // Running jobs as their owners last wrote them (every --progress-every s), and
 // jobs paused at a checkpoint.
-void print_live_jobs(const std::vector<db::LiveJob>& live) {
+void print_live_jobs(const std::vector<db::LiveJob>& live, const Labels& labels) {
   bool running = false, paused = false;
   for (const auto& l : live) {
     if (!l.running) continue;
@@ -115,15 +124,17 @@ void print_live_jobs(const std::vector<db::LiveJob>& live) {
       continue;
     }
     const db::JobProgress& p = *l.progress;
-    std::printf("  %s  step %-10lld KE/grain %.2e -> %.0e  %6.0f steps/s  ETA ~%s  (at %s)\n", l.job_id.c_str(),
+    std::printf("  %s  step %-10lld KE/grain %.2e -> %.0e  %6.0f steps/s  ETA ~%s  (at %s)%s\n", l.job_id.c_str(),
                 static_cast<long long>(p.step), p.ke_per_grain, p.ke_stop, p.steps_per_s,
-                short_duration(p.eta_s ? *p.eta_s : NAN).c_str(), l.written_at.c_str());
+                short_duration(p.eta_s ? *p.eta_s : NAN).c_str(), l.written_at.c_str(),
+                label_of(labels, l.job_id).c_str());
   }
   for (const auto& l : live) {
     if (l.running) continue;
     if (!paused) std::printf("\npaused jobs (pending, resume from their checkpoint):\n");
     paused = true;
-    std::printf("  %s  paused at step %lld\n", l.job_id.c_str(), static_cast<long long>(l.paused_at));
+    std::printf("  %s  paused at step %lld%s\n", l.job_id.c_str(), static_cast<long long>(l.paused_at),
+                label_of(labels, l.job_id).c_str());
   }
 }
 
@@ -140,7 +151,12 @@ int cmd_status(int argc, char** argv) {
     if (pos.size() > 1) throw UsageError("status takes at most one study (STUDY.json or its name)");
     // A study is named as everywhere else: its file, or the name the database holds.
     const bool is_file = pos.size() == 1 && (std::filesystem::exists(pos[0]) || pos[0].ends_with(".json"));
-    if (is_file) name = study::load_study(pos[0]).name;
+    Labels labels;
+    if (is_file) {
+      const study::Study study = study::load_study(pos[0]);
+      name = study.name;
+      for (const auto& j : study.jobs) labels[j.id] = runner::describe(j.varying);
+    }
     db::Database d(path, db::OpenMode::read_only);
     if (pos.size() == 1 && !is_file) {
       db::require_study(d, pos[0]);
@@ -161,7 +177,7 @@ int cmd_status(int argc, char** argv) {
       }
       std::printf("  %-10s %lld\n", std::string(to_string(r.state)).c_str(), static_cast<long long>(r.count));
     }
-    print_live_jobs(db::live_jobs(d, name));
+    print_live_jobs(db::live_jobs(d, name), labels);
     for (const db::JobState ended : {db::JobState::stalled, db::JobState::did_not_arrest, db::JobState::failed}) {
       bool header = false;
       for (const auto& f : db::jobs_ended_as(d, ended, name)) {
@@ -169,8 +185,8 @@ int cmd_status(int argc, char** argv) {
           std::printf("\n%s jobs:\n", ended == db::JobState::did_not_arrest ? "did-not-arrest"
                                                                            : std::string(to_string(ended)).c_str());
         header = true;
-        std::printf("  %s  [%s]  %s\n", f.job_id.c_str(), f.studies.empty() ? "of no study" : f.studies.c_str(),
-                    f.reason.c_str());
+        std::printf("  %s  [%s]%s  %s\n", f.job_id.c_str(), f.studies.empty() ? "of no study" : f.studies.c_str(),
+                    label_of(labels, f.job_id).c_str(), f.reason.c_str());
       }
     }
     return 0;

@@ -19,9 +19,6 @@
 
 namespace granstudy::runner {
 
-// A job's varying keys as "mu=0.5 seed=3" ("(base parameters)" when none vary).
-std::string describe(const nlohmann::json& varying);
-
 // The first storage error (disk full, I/O error, read-only file): every
 // worker stops, no job is marked failed for it, the process exits 1.
 struct StorageHealth {

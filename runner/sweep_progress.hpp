@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "db/job_state.hpp"
 #include "db/store.hpp"
 #include "engine/simulation.hpp"
@@ -43,6 +45,8 @@ struct SweepStart {
 // "study X changed since its last run: 6 jobs left it (kept in
 // study_jobs_left), 6 new", or "" when nothing changed (or it is new).
 std::string describe_change(const std::string& study, const db::MembershipChange& c);
+// A job's varying keys as "mu=0.5 seed=3" ("(base parameters)" when none vary).
+std::string describe(const nlohmann::json& varying);
 
 struct JobStart {
   std::string job_id;

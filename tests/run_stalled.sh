@@ -33,6 +33,10 @@ job=$(q "SELECT job_id FROM jobs WHERE state = 'stalled'")
 # status names it and says why.
 "$GS" status --db s.db > status.txt
 grep -q "stalled jobs:" status.txt && grep -qE "$job  \[[a-z]+\]  stalled at step" status.txt || { cat status.txt; fail "status"; }
+# … and, given the study file, which of its jobs it is.
+"$GS" status stall.json --db s.db > status_file.txt
+grep -qE "$job  \[stall\]  bed=false gravity=0 init_ke=1 seed=2  stalled at step" status_file.txt ||
+  { cat status_file.txt; fail "status STUDY.json does not name the stalled job's keys"; }
 # A second run has nothing to do.
 again=$("$GS" run stall.json --db s.db --dry-run)
 grep -q "0 of 2 jobs would run" <<< "$again" || fail "a stalled job would run again: $again"
