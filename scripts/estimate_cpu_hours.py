@@ -92,7 +92,7 @@ def study_jobs(granstudy, path):
     return spec, jobs, defaults
 
 
-def measured_jobs(dbs, defaults):
+def measured_jobs(dbs, defaults, state="done"):
     done = []
     for db in dbs:
         try:
@@ -104,7 +104,7 @@ def measured_jobs(dbs, defaults):
                    "FROM runs u WHERE u.job_id = j.job_id)" if has_cpu else "NULL")
             rows = con.execute(
                 f"SELECT j.params_json, coalesce({cpu}, r.wall_s) FROM jobs j JOIN results r USING (job_id) "
-                "WHERE j.state = 'done' AND r.wall_s > 0").fetchall()
+                "WHERE j.state = ? AND r.wall_s > 0", (state,)).fetchall()
             con.close()
         except sqlite3.Error as e:
             sys.exit(f"estimate_cpu_hours: results file {db}: {e} (a granstudy database?)")
@@ -202,6 +202,15 @@ def main():
         for label in sorted(set(missing)):
             print(f"  {label}")
         sys.exit(2)
+    # What stalls have cost so far: a stalled job of the study is costed above as its point's done ones,
+    # and its replacement by rule b joins the file only later, so a point whose piles stall costs more
+    # than this estimate says.
+    stalled = [w for q, w in measured_jobs(a.db, defaults, "stalled")
+               if any(scale_of(p) == scale_of(q) and p["seed"] == q["seed"] and matches(p, q) for p, _ in jobs)]
+    if stalled:
+        print(f"stalled so far at its jobs' parameters and seeds (stall_time aside): {len(stalled)} jobs, "
+              f"{sum(stalled) / 3600:.2f} CPU h, not in the estimate (each replaced by the next seed, rule b: a job "
+              "the file gains)")
     hours = total / 3600
     stated = spec.get("estimated_cpu_hours")
     print(f"estimate: {hours:.1f} CPU h" + (f" (the study file states {stated})" if stated else ""))
