@@ -209,8 +209,8 @@ def main():
                if any(scale_of(p) == scale_of(q) and p["seed"] == q["seed"] and matches(p, q) for p, _ in jobs)]
     if stalled:
         print(f"stalled so far at its jobs' parameters and seeds (stall_time aside): {len(stalled)} jobs, "
-              f"{sum(stalled) / 3600:.2f} CPU h, not in the estimate (each replaced by the next seed, rule b: a job "
-              "the file gains)")
+              f"{sum(stalled) / 3600:.2f} CPU h as they ran (the estimate costs each as its point's done jobs; each "
+              "is replaced by the next seed, rule b, a job the file gains)")
     hours = total / 3600
     stated = spec.get("estimated_cpu_hours")
     print(f"estimate: {hours:.1f} CPU h" + (f" (the study file states {stated})" if stated else ""))
