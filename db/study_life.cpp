@@ -18,6 +18,7 @@
 #include <cstring>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 #include <unordered_map>
 #include <unordered_set>
@@ -52,6 +53,60 @@ std::map<std::string, OutOfSteps> out_of_steps(Database& db) {
   }
   return out;
 }
+
+// A job's parameters without its stall_time, as JSON text: jobs that differ in
+// it alone are the same run, watched for longer (the rule ends a job and
+// changes nothing of one it does not end: docs/model.md "Stopping").
+std::string without_stall_time(nlohmann::json params) {
+  params.erase("stall_time");
+  return params.dump();
+}
+
+// The jobs that stalled, with their final state (kept at the KE check that
+// ended them), by their parameters without stall_time; of several, the one
+// watched longest.
+struct StalledJob {
+  std::string job_id;
+  double stall_time = 0;
+  std::int64_t step = 0;
+};
+std::map<std::string, StalledJob> stalled_jobs(Database& db) {
+  std::map<std::string, StalledJob> out;
+  Stmt st = db.prepare(
+      "SELECT j.job_id, j.params_json, c.step FROM jobs j JOIN checkpoints c USING (job_id) "
+      "WHERE j.state = 'stalled' AND c.final = 1 AND c.step % j.ke_check_every = 0");
+  while (st.step()) {
+    const nlohmann::json params = stored_params(st.text(1), st.text(0));
+    const double watched = params.value("stall_time", 100.0);
+    auto [it, fresh] = out.try_emplace(without_stall_time(params));
+    if (fresh || watched > it->second.stall_time) it->second = {st.text(0), watched, st.int64(2)};
+  }
+  return out;
+}
+
+// The earlier job a new one goes on from, and the step: one that ran out of
+// steps (the new job differs in a larger max_steps alone) or one that stalled
+// (it differs in a longer stall_time alone, or 0: the rule off). The new job
+// resumes from that job's final state, with the bits of one uninterrupted run.
+struct Earlier {
+  std::string job_id;
+  std::int64_t step = 0;
+};
+struct EarlierJobs {
+  std::map<std::string, OutOfSteps> ran_out;
+  std::map<std::string, StalledJob> stalled;
+  explicit EarlierJobs(Database& db) : ran_out(out_of_steps(db)), stalled(stalled_jobs(db)) {}
+  std::optional<Earlier> for_job(const nlohmann::json& params, const SimParams& p) const {
+    if (const auto it = ran_out.find(without_budget(params)); it != ran_out.end() && it->second.max_steps < p.max_steps)
+      return Earlier{it->second.job_id, it->second.max_steps};
+    if (const auto it = stalled.find(without_stall_time(params)); it != stalled.end()) {
+      const StalledJob& e = it->second;
+      const bool longer = e.stall_time > 0 && (p.stall_time == 0 || p.stall_time > e.stall_time);
+      if (longer && e.step < p.max_steps) return Earlier{e.job_id, e.step};
+    }
+    return std::nullopt;
+  }
+};
 
 // The study's linked jobs in the order they run (claim_next takes them by
 // study_jobs' rowid), and whether that order, read over the jobs the file
@@ -113,10 +168,10 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
     Stmt ins = db.prepare(sql);
     Stmt link = db.prepare("INSERT OR IGNORE INTO study_jobs(study_id, job_id) VALUES (?1, ?2)");
     Stmt back = db.prepare("DELETE FROM study_jobs_left WHERE study_id = ?1 AND job_id = ?2");
-    // A new job that is an old one with a larger step budget goes on from
-    // where the old one ran out (its final state, at a KE check: the same
-    // bits as one run with the larger budget).
-    const auto ran_out = out_of_steps(db);
+    // A new job that is an old one with a larger step budget, or watched for
+    // longer before a stall, goes on from where the old one ended (its final
+    // state, at a KE check: the same bits as one run with the new budget).
+    const EarlierJobs earlier(db);
     Stmt carry = db.prepare(
         "INSERT INTO checkpoints(job_id, step, final, blob, saved_at) SELECT ?1, step, 0, blob, ?3 "
         "FROM checkpoints WHERE job_id = ?2 AND final = 1");
@@ -141,18 +196,16 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
         bind_json(ins, static_cast<int>(k + 4), params.at(std::string(table[k].name)));
       ins.run();
       const bool known = db.changes() == 0;
-      if (!known && !ran_out.empty()) {
-        const auto it = ran_out.find(without_budget(params));
-        if (it != ran_out.end() && it->second.max_steps < j.params.max_steps) {
+      if (!known)
+        if (const auto from = earlier.for_job(params, j.params)) {
           carry.reset();
-          carry.bind(1, j.job_id).bind(2, it->second.job_id).bind(3, now).run();
+          carry.bind(1, j.job_id).bind(2, from->job_id).bind(3, now).run();
           for (Stmt* s : {&carry_history, &carry_runs}) {
             s->reset();
-            s->bind(1, j.job_id).bind(2, it->second.job_id).run();
+            s->bind(1, j.job_id).bind(2, from->job_id).run();
           }
           ++ch.continued;
         }
-      }
       link.reset();
       link.bind(1, study_id).bind(2, j.job_id).run();
       if (db.changes() == 1) {
@@ -209,7 +262,7 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
 
 std::map<std::string, std::int64_t> continues_from(Database& db, const std::vector<JobRecord>& jobs) {
   std::map<std::string, std::int64_t> out;
-  const auto ran_out = out_of_steps(db);
+  const EarlierJobs earlier(db);
   Stmt in_db = db.prepare("SELECT state FROM jobs WHERE job_id = ?1");
   Stmt paused = db.prepare("SELECT max(step) FROM checkpoints WHERE job_id = ?1 AND final = 0");
   for (const auto& j : jobs) {
@@ -222,8 +275,7 @@ std::map<std::string, std::int64_t> continues_from(Database& db, const std::vect
       if (paused.step() && !paused.is_null(0) && paused.int64(0) > 0) out[j.job_id] = paused.int64(0);
       continue;
     }
-    const auto it = ran_out.find(without_budget(params_to_json(j.params)));
-    if (it != ran_out.end() && it->second.max_steps < j.params.max_steps) out[j.job_id] = it->second.max_steps;
+    if (const auto from = earlier.for_job(params_to_json(j.params), j.params)) out[j.job_id] = from->step;
   }
   return out;
 }

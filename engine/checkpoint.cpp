@@ -227,12 +227,14 @@ Payload checked_payload(std::string_view blob) {
 
 // The parameters a checkpoint was written for, read back through the
 // parameter table: a key added since it was written takes its default.
-// The step budget is not the state's: a job that ran out of steps continues
-// from its final state under a larger one (db/store.cpp, register_study).
-std::string stored_params_canonical(const std::string& stored, std::int64_t max_steps) {
+// The step budget and the stall watch's patience are not the state's: a job
+// that ran out of steps, or stalled, continues from its final state under a
+// larger max_steps or a longer stall_time (db/study_life.cpp, register_study).
+std::string stored_params_canonical(const std::string& stored, const SimParams& p) {
   try {
     SimParams q = params_from_json(nlohmann::json::parse(stored));
-    q.max_steps = max_steps;
+    q.max_steps = p.max_steps;
+    q.stall_time = p.stall_time;
     return params_to_json(q).dump();
   } catch (const std::exception&) {
     throw CheckpointError("checkpoint parameters are unreadable");
@@ -266,7 +268,7 @@ Simulation Simulation::restore(const SimParams& p, std::string_view blob) {
                           " (its continuation would not be the job's trajectory)");
   BlobReader r(blob.substr(head, len));
   const std::string stored = r.str();
-  if (stored_params_canonical(stored, p.max_steps) != params_to_json(p).dump())
+  if (stored_params_canonical(stored, p) != params_to_json(p).dump())
     throw CheckpointError("checkpoint was written for other parameters");
   Simulation sim(p, GrainState{}, false);
   CheckpointAccess::read(sim, r);  // (version 3: versions 1 and 2 are of revision 1, refused above)

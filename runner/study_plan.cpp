@@ -68,7 +68,7 @@ std::string describe_change(const std::string& study, const db::MembershipChange
          " already, as " + (c.back == 1 ? "it" : "they") + " ended)";
   if (c.continued > 0)
     s += " (" + std::to_string(c.continued) + " of them " + (c.continued == 1 ? "continues" : "continue") +
-         " an earlier job that ran out of steps, from its final state)";
+         " an earlier job that ran out of steps or stalled, from its final state)";
   if (c.reordered) s += "; the jobs run in the file's order";
   std::vector<nlohmann::json> all = c.left_params;
   all.insert(all.end(), c.joined_params.begin(), c.joined_params.end());
@@ -161,7 +161,8 @@ int report_end(const Context& cx, const db::StateCounts& c, int sig, std::size_t
   }
   if (c[JobState::stalled] > 0)
     std::fprintf(cx.opt.out, "stalled jobs ended without reaching ke_stop (their KE stopped falling): "
-                             "`granstudy status` says why; figures leave them out\n");
+                             "`granstudy status` says why; figures leave them out; one goes on from its final state "
+                             "when its study raises stall_time (a late rearrangement that recovers slowly)\n");
   if (c[JobState::did_not_arrest] > 0)
     std::fprintf(cx.opt.out, "jobs that did not arrest still flowed at their arrest angle when their KE stopped "
                              "falling: measured and kept (a finding, not an error); `granstudy status` says more\n");

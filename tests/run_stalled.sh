@@ -52,6 +52,23 @@ grep -q "stall: 2 jobs: 1 done, 1 stalled, 0 failed, 0 not finished" <<< "$retry
 after=$(q "SELECT r.steps, r.coordination_number, r.phi_final FROM results r JOIN jobs j USING (job_id) WHERE j.state = 'stalled'")
 [[ "$after" == "$before" ]] || fail "the retried job differs: $before against $after"
 [[ $(q "SELECT count(*) FROM final_grains WHERE job_id = '$job'") == 12 ]] || fail "final state after the retry"
+# Watched for longer (stall_time 4, a new job), the stalled job goes on from its final state, and ends
+# with the bits of one run at stall_time 4 from step 0, its earlier attempts among its runs.
+sed 's/"stall_time": 2/"stall_time": 4/; s/"name": "stall"/"name": "stall4"/' stall.json > stall4.json
+"$GS" run stall4.json --db s.db --dry-run > dry4.txt
+grep -qE "new +would continue from step $steps " dry4.txt || fail "the dry run does not say the job continues: $(cat dry4.txt)"
+"$GS" run stall4.json --db s.db > run4.txt 2>&1 || true
+grep -q "resuming at step $steps" run4.txt || fail "the longer-watched job did not continue from step $steps: $(cat run4.txt)"
+"$GS" run stall4.json --db fresh4.db --quiet > /dev/null 2>&1 || true
+fp() { "$GS" query --db "$1" "SELECT j.state, r.steps, r.ke_per_grain, r.contacts FROM results r JOIN jobs j USING (job_id)
+  JOIN study_jobs USING (job_id) JOIN studies s USING (study_id) WHERE s.name = 'stall4' AND j.gravity = 0" --format csv
+  "$GS" query --db "$1" "SELECT g.id, g.x, g.y, g.z, g.vx FROM final_grains g JOIN jobs j USING (job_id) JOIN study_jobs
+  USING (job_id) JOIN studies s USING (study_id) WHERE s.name = 'stall4' AND j.gravity = 0 ORDER BY g.id" --format csv; }
+[[ $(fp fresh4.db | sed -n 2p) == stalled,* ]] || fail "at stall_time 4 the weightless job does not stall: $(fp fresh4.db | head -2)"
+diff <(fp s.db) <(fp fresh4.db) > /dev/null || fail "the continued job differs from one run at stall_time 4: $(diff <(fp s.db) <(fp fresh4.db) | head -4)"
+[[ $(q "SELECT count(*) FROM runs r JOIN jobs j USING (job_id) JOIN study_jobs USING (job_id) JOIN studies s USING (study_id)
+  WHERE s.name = 'stall4' AND j.gravity = 0 AND r.status = 'stalled'") == 3 ]] ||
+  fail "the continued job does not carry its earlier attempts (the run and the retry above) beside its own"
 # The figures leave it out, and say so: figure 7's query over this study sees one job.
 fig=$("$GS" figure fig7 --db s.db --study stall --studies . --out figs 2>&1) || fail "figure: $fig"
 grep -q "1 stalled job left out" <<< "$fig" || fail "figure does not mention the stalled job: $fig"
