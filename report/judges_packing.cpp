@@ -44,7 +44,9 @@ Outcome two_contacts(const Data& d) {
   o.note = "the count grows with the bulk: the paper's piles have about four times our bulk grains";
   // The count a pile holds is the proxy; what compares across scales is the
   // share of the bulk (the finite-size line reads it, not the count).
-  const Point share = point_of(jobs, [](const Job& j) { return j.n_bulk > 0 ? 1e4 * grains_with_two_contacts(j) / j.n_bulk : 0.0; });
+  const Point share = point_of(jobs, [](const Job& j) {
+    return j.n_bulk > 0 ? 1e4 * grains_with_two_contacts(j) / j.n_bulk : 0.0;
+  });
   if (share.seeds() >= 2) {
     const SeedSample s = seed_sample(share.values);
     o.estimate = Estimate{s.mean, s.se, s.dof()};
