@@ -24,7 +24,8 @@ DIR=${GRANSTUDY_QUEUE_DIR:-/var/tmp/granstudy}
 WORKERS=${GRANSTUDY_QUEUE_WORKERS:-$(nproc)}
 # The list, in order (issue 51's data at 10 d, then issue 52's at 20 d, the fig 2 family first): DATABASE:STUDY.
 QUEUE=(rev2.db:rev2_flow_arrest rev2.db:rev2_fig7_fig9 rev2.db:rev2_accuracy
-       paper.db:paper_fig2 paper.db:paper_fig9 paper.db:paper_preparation paper.db:paper_flow_arrest)
+       paper.db:paper_stalled_continued paper.db:paper_fig2 paper.db:paper_fig9 paper.db:paper_preparation
+       paper.db:paper_flow_arrest)
 # The committed files a missing database starts from (rev2_fig7_fig9 reuses fig7b_tall's jobs).
 SEED_rev2=(studies/results/rev2.db studies/results/fig7b_tall.db)
 SEED_paper=(studies/results/paper.db)
