@@ -168,7 +168,7 @@ std::vector<std::string> missing_studies(const std::vector<Judged>& js) {
 const char* kScene =
     "N = 5000 grains in 10 d × 10 d (or the paper's N = 20 000 in 20 d × 20 d), φⁱ = 0.13 (figure 9: its five φⁱ), "
     "Hooke contacts (the Hertz claims: Hertz), poured from rest under gravity onto the rough bed (the flow-arrest "
-    "claims: onto the incline), dt_factor 0.05, the Verlet skin 0.1 d and a KE check every 1000 steps, the bulk "
+    "claims: onto the incline), dt_factor 0.05, the Verlet skin 0.1 d, a KE check every 1000 steps and the stall rule at 100 √(d/g) (Hertz: 300), the bulk "
     "4 d from the bed and from the surface; μ, ε, k_n and ke_stop as each test names them";
 
 // A database that holds none of the claims' scenes gets one line saying so
