@@ -16,6 +16,13 @@ would make) is costed by the first rule that applies:
   stiffer    no job at this k_n: the stiffest measured k_n of the same set, times
              sqrt(k_n / k_n measured) (steps grow as sqrt(k_n): docs/cluster.md), then
              scaled as above where the scale differs.
+A job of the study that has ended (done or stalled, in a results file with exactly its
+parameters) is costed as it ran. One not ended yet costs its point's done mean plus the
+stalls forecast for it: a pile stalls (docs/model.md "Stopping") with the rate r measured
+over the ended jobs of its friction class, scale, contact law, k_n and stall_time, and each stall
+costs the mean stalled job there and brings in the next seed (rule b), so a seed costs
+done + r / (1 - r) x stalled. A job continued from a stalled one (a study that raised
+stall_time) counts in neither the rates nor the means: it carries the stalled attempts.
 It prints a row per point (the study's varying keys, seed aside) and the total. A job's
 cost is the CPU seconds its attempts recorded (runs.cpu_s, schema 6: one engine is one
 thread), or, for a job from before them, its wall time, which is its CPU time only where
@@ -68,6 +75,15 @@ def study_jobs(granstudy, path):
                                          text=True).stdout)
     base = dict(defaults)
     base.update(spec.get("params", {}))
+    # The dry run names only the keys that vary between jobs; a key that every case or the grid
+    # sets to one value is the study's too (paper_stalled_continued's mu = 0).
+    cases = spec.get("cases") or []
+    for k in set.intersection(*(set(c) for c in cases)) if cases else ():
+        if all(c[k] == cases[0][k] for c in cases):
+            base[k] = cases[0][k]
+    for k, vs in spec.get("grid", {}).items():
+        if isinstance(vs, list) and len(vs) == 1:
+            base[k] = vs[0]
     out = subprocess.run([granstudy, "run", path, "--dry-run", "--db", ":memory:"], capture_output=True, text=True)
     if out.returncode != 0:
         sys.exit(f"estimate_cpu_hours: `granstudy run {path} --dry-run` failed: {out.stderr.strip()}")
@@ -130,6 +146,39 @@ def friction_class(p):
     return "frictionless" if p["mu"] == 0 else "frictional"
 
 
+def identical(p, q):
+    """The same job: every parameter equal (null: derived, as matches)."""
+    return all(same(p.get(k), q.get(k)) for k in set(p) | set(q)
+               if p.get(k) is not None and q.get(k) is not None)
+
+
+def without_continuations(ended, stalled):
+    """Ended jobs less those continued from a stalled one: the same job at a larger stall_time or
+    max_steps, whose attempts include the stalled one's (db/study_life.cpp)."""
+    def continues(q, s):
+        return (scale_of(q) == scale_of(s) and q["seed"] == s["seed"] and matches(q, s) and
+                (q["stall_time"] > s["stall_time"] or q["max_steps"] > s["max_steps"]))
+    return [(q, w) for q, w in ended if not any(continues(q, s) for s, _ in stalled)]
+
+
+def stall_group(p):
+    # eps pooled (too few stalls to split); k_n kept: a stiffer pile drains its KE otherwise.
+    return (friction_class(p), scale_of(p), p.get("contact"), float(p["kn"]), float(p["stall_time"]))
+
+
+def stall_rates(done, stalled):
+    """Per stall_group: (stalled, ended, mean CPU s of a stalled job)."""
+    out = {}
+    for jobs, is_stall in ((done, False), (stalled, True)):
+        for q, w in jobs:
+            g = out.setdefault(stall_group(q), [0, 0, 0.0])
+            g[1] += 1
+            if is_stall:
+                g[0] += 1
+                g[2] += w
+    return {g: (s, n, c / s if s else 0.0) for g, (s, n, c) in out.items()}
+
+
 def scale_ratios(done, stated):
     """(20 d mean) / (10 d mean) per friction class over the points done at both scales."""
     ratios = {"frictionless": [], "frictional": []}
@@ -161,13 +210,31 @@ def main():
     ap.add_argument("--check", action="store_true")
     a = ap.parse_args()
     spec, jobs, defaults = study_jobs(a.granstudy, a.study)
-    done = measured_jobs(a.db, defaults)
+    stalled = measured_jobs(a.db, defaults, "stalled")
+    done_all = measured_jobs(a.db, defaults)
+    done = without_continuations(done_all, stalled)
+    stalled_plain = without_continuations(stalled, stalled)
+    rates = stall_rates(done, stalled_plain)
     ratios = scale_ratios(done, {"frictional": a.ratio_frictional, "frictionless": a.ratio_frictionless})
     for cls, (r, how) in sorted(ratios.items()):
         print(f"scale ratio ({cls}, N = 20000 in 20 d x 20 d over N = 5000 in 10 d x 10 d): {r:.2f}, {how}")
-    rows, total, missing = {}, 0.0, []
+    rows, total, missing, forecast = {}, 0.0, [], 0.0
+    ran = {"done": 0, "stalled": 0}
     for p, varying in jobs:
         scale = scale_of(p)
+        label = " ".join(f"{k}={v}" for k, v in sorted(varying.items()) if k != "seed") or "(every job)"
+        # A job that has ended costs what it ran (its continuation's carried attempts included).
+        as_run = [(w, st) for st, pool in (("done", done_all), ("stalled", stalled))
+                  for q, w in pool if identical(p, q)]
+        if as_run:
+            w, st = as_run[0]
+            ran[st] += 1
+            row = rows.setdefault(label, [0, 0.0, "", 0])
+            row[0] += 1
+            row[1] += w
+            row[3] += 1
+            total += w
+            continue
         ratio = 1.0 if scale == SCALE_10D else ratios.get(friction_class(p), (None, ""))[0]
         s, n = mean_cost(done, p, scale)
         how = f"measured, {n} jobs"
@@ -186,34 +253,46 @@ def main():
                     how = f"k_n {kn:.3g} x sqrt({p['kn'] / kn:.3g})" + (f" x {ratio:.2f}" if ratio != 1.0 else "") + \
                           f", {n} jobs"
                     break
-        label = " ".join(f"{k}={v}" for k, v in sorted(varying.items()) if k != "seed") or "(every job)"
         if s is None:
             missing.append(label)
             continue
-        row = rows.setdefault(label, [0, 0.0, how])
+        # The stalls forecast for it: each stall (rate r) costs a stalled job and brings in the next seed.
+        n_stalled, n_ended, stalled_s = rates.get(stall_group(p), (0, 0, 0.0))
+        extra = 0.0
+        if n_stalled:
+            r = n_stalled / n_ended
+            extra = r / (1 - r) * stalled_s if r < 1 else math.inf
+            how += f"; + stalls {n_stalled} of {n_ended}: {extra:.0f} s"
+        row = rows.setdefault(label, [0, 0.0, how, 0])
+        row[2] = row[2] or how
         row[0] += 1
-        row[1] += s
-        total += s
-    print(f"study {spec['name']}: {len(jobs)} jobs, from {len(done)} done jobs of {len(a.db)} results files")
-    for label, (n, s, how) in rows.items():
+        row[1] += s + extra
+        total += s + extra
+        forecast += extra
+    print(f"study {spec['name']}: {len(jobs)} jobs ({ran['done']} done, {ran['stalled']} stalled: costed as they ran), "
+          f"from {len(done)} done jobs of {len(a.db)} results files")
+    for label, (n, s, how, k) in rows.items():
+        if n == k:
+            how = "all ended, as run"
+        elif k:
+            how = f"{k} ended, as run; the rest {how}"
         print(f"  {label:<58} {n:>3} jobs {s / 3600:7.2f} CPU h  ({s / n:7.0f} s a job: {how})")
+    for group, (n_stalled, n_ended, stalled_s) in sorted(rates.items()):
+        cls, scale, contact, kn, stall_time = group
+        if n_stalled and any(stall_group(p) == group for p, _ in jobs):
+            print(f"stall rate ({cls}, N = {scale[0]} in {scale[1]:g} d x {scale[2]:g} d, {contact}, k_n {kn:.3g}, stall_time "
+                  f"{stall_time:g}): {n_stalled} of {n_ended} ended jobs, a stalled one {stalled_s:.0f} s")
+    if math.isinf(forecast):
+        sys.exit("estimate_cpu_hours: every ended job of a group this study runs stalled: no finite estimate")
     if missing:
         print(f"no measured cost for {len(missing)} jobs (no done job of their set at either scale):")
         for label in sorted(set(missing)):
             print(f"  {label}")
         sys.exit(2)
-    # What stalls have cost so far: a stalled job of the study is costed above as its point's done ones,
-    # and its replacement by rule b joins the file only later, so a point whose piles stall costs more
-    # than this estimate says.
-    stalled = [w for q, w in measured_jobs(a.db, defaults, "stalled")
-               if any(scale_of(p) == scale_of(q) and p["seed"] == q["seed"] and matches(p, q) for p, _ in jobs)]
-    if stalled:
-        print(f"stalled so far at its jobs' parameters and seeds (stall_time aside): {len(stalled)} jobs, "
-              f"{sum(stalled) / 3600:.2f} CPU h as they ran (the estimate costs each as its point's done jobs; each "
-              "is replaced by the next seed, rule b, a job the file gains)")
     hours = total / 3600
     stated = spec.get("estimated_cpu_hours")
-    print(f"estimate: {hours:.1f} CPU h" + (f" (the study file states {stated})" if stated else ""))
+    print(f"estimate: {hours:.1f} CPU h, of which {forecast / 3600:.1f} the stalls forecast for the jobs not ended"
+          + (f" (the study file states {stated})" if stated else ""))
     if a.check:
         if not stated or abs(stated - hours) > 0.15 * hours:
             print(f"estimate_cpu_hours: {a.study}'s estimated_cpu_hours ({stated}) is not within 15 % of "

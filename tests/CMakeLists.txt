@@ -288,6 +288,11 @@ set_tests_properties(run.study_life_cycle PROPERTIES TIMEOUT 300)
 add_test(NAME scripts.estimates_current
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/estimates_current.sh ${GS} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/estimates)
 set_tests_properties(scripts.estimates_current PROPERTIES PASS_REGULAR_EXPRESSION "estimates current; a stale one refused")
+# The estimate's rules against a results file costed by hand: an ended job as it ran, the
+# stalls forecast (rate and cost of a stalled job), a continued job out of both.
+add_test(NAME scripts.estimate_by_hand
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/estimate_cpu_hours.py ${GS} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/estimate_by_hand)
+set_tests_properties(scripts.estimate_by_hand PROPERTIES PASS_REGULAR_EXPRESSION "estimates as by hand")
 # docs/reproduction.md's table of verdicts under revision 2 is the committed report's
 # (scripts/sync_reproduction_table.py writes it after each regeneration).
 add_test(NAME docs.reproduction_table_current
