@@ -256,25 +256,42 @@ std::vector<const Job*> select(const Data& data, const Where& where) {
   return select_readable(data, where);
 }
 
-Data at_scale(const Data& all, int n, double lx, double ly) {
+Data at_scale(const Data& all, int n, double lx, double ly, double stall_time) {
   const auto here = [&](const nlohmann::json& p) {
     return p.value("N", 0.0) == n && p.value("Lx", 0.0) == lx && p.value("Ly", 0.0) == ly;
   };
-  const auto as_today = [](nlohmann::json p) {
+  const auto stall_of = [](const nlohmann::json& p) { return p.value("stall_time", 100.0); };
+  // Under a shorter stall rule than the scale's (see data.hpp): done carries over, an end by the rule does not.
+  const auto shorter = [&](const nlohmann::json& p) { return stall_time > 0 && stall_of(p) > 0 && stall_of(p) < stall_time; };
+  const auto at_long = [&](const nlohmann::json& p) { return stall_time > 0 && stall_of(p) == stall_time; };
+  const auto without_stall = [](nlohmann::json p) {
+    p.erase("stall_time");
+    return p.dump();
+  };
+  std::set<std::string> ended_at_long;  // the jobs (stall_time aside) with an outcome at the scale's stall rule
+  for (const auto* list : {&all.jobs, &all.not_arrested})
+    for (const auto& j : *list)
+      if (here(j.params) && at_long(j.params)) ended_at_long.insert(without_stall(j.params));
+  for (const auto& s : all.stalled)
+    if (here(s.params) && at_long(s.params)) ended_at_long.insert(without_stall(s.params));
+  const auto as_today = [&](nlohmann::json p) {
     p["N"] = 5000;
     p["Lx"] = 10.0;
     p["Ly"] = 10.0;
+    if (stall_time > 0 && (at_long(p) || shorter(p))) p["stall_time"] = p.value("contact", "") == "hertz" ? 300.0 : 100.0;
     return p;
   };
   Data view;
   view.sources = all.sources;
   view.planned_seeds = all.planned_seeds;
   for (const auto& j : all.jobs)
-    if (here(j.params)) view.jobs.push_back(j), view.jobs.back().params = as_today(j.params);
+    if (here(j.params) && !(shorter(j.params) && ended_at_long.count(without_stall(j.params))))
+      view.jobs.push_back(j), view.jobs.back().params = as_today(j.params);
   for (const auto& j : all.not_arrested)
-    if (here(j.params)) view.not_arrested.push_back(j), view.not_arrested.back().params = as_today(j.params);
+    if (here(j.params) && !shorter(j.params))
+      view.not_arrested.push_back(j), view.not_arrested.back().params = as_today(j.params);
   for (const auto& s : all.stalled)
-    if (here(s.params)) view.stalled.push_back(s), view.stalled.back().params = as_today(s.params);
+    if (here(s.params) && !shorter(s.params)) view.stalled.push_back(s), view.stalled.back().params = as_today(s.params);
   for (const auto& u : all.unreadable)
     if (here(u.params)) view.unreadable.push_back(u), view.unreadable.back().params = as_today(u.params);
   for (auto& j : view.jobs) {  // a job's stalled neighbours, as load() marks them

@@ -109,7 +109,19 @@ Data with_planned_seeds(const Data& all, int planned);
 // so that every claim reads them as it reads today's; their results (n_mobile,
 // box_x, box_y) keep the truth, and each claim's scale states it. The paper's
 // scale is N = 20 000 in 20 d × 20 d (issue 52: the claims judged side by side).
-Data at_scale(const Data& all, int n, double lx, double ly);
+//
+// With `stall_time` > 0 the scale's stall rule waits that long (docs/reproduction.md
+// rule b: the paper's scale, kPaperScaleStallTime): a job that ended done under a
+// shorter stall_time is that job under the longer one (the rule only ends a run:
+// a pile that never held its KE for the shorter time never held it for the
+// longer, so the bits are the same); one that stalled (or did not arrest) under a
+// shorter one has no outcome here until its continuation at `stall_time` ends
+// (db/study_life.cpp continues it from where it stopped). A job at `stall_time`
+// then reads as the scene's stall rule (Hooke 100, Hertz 300, analysis.hpp `scene`).
+Data at_scale(const Data& all, int n, double lx, double ly, double stall_time = 0);
+// The paper's scale's stall rule, √(d/g): its frictionless piles of 20 d × 20 d
+// stalled at 100 five times in six at ε = 0.26 (docs/reproduction.md rule b).
+inline constexpr double kPaperScaleStallTime = 300;
 
 // The databases disagree on a job (done in two with different results), or
 // one holds parameters that cannot be read: no report from them.

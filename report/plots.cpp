@@ -33,7 +33,7 @@ std::optional<ReportFigure> friction_sweep(const Data& d) {
   for (std::size_t i = 0; i < mus.size(); ++i) p.xticks.emplace_back(static_cast<double>(i), fmt_g(mus[i]));
   p.xrange = std::array<double, 2>{-0.4, static_cast<double>(mus.size()) - 0.6};
   // The paper's scale (issue 52) where its jobs exist, today's beside it in a lighter style.
-  const Data paper = at_scale(d, 20000, 20.0, 20.0);
+  const Data paper = at_scale(d, 20000, 20.0, 20.0, kPaperScaleStallTime);
   const bool both = !paper.jobs.empty();
   bool any = false;
   std::vector<const Job*> drawn;

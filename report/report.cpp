@@ -168,7 +168,7 @@ std::vector<std::string> missing_studies(const std::vector<Judged>& js) {
 const char* kScene =
     "N = 5000 grains in 10 d × 10 d (or the paper's N = 20 000 in 20 d × 20 d), φⁱ = 0.13 (figure 9: its five φⁱ), "
     "Hooke contacts (the Hertz claims: Hertz), poured from rest under gravity onto the rough bed (the flow-arrest "
-    "claims: onto the incline), dt_factor 0.05, the Verlet skin 0.1 d, a KE check every 1000 steps and the stall rule at 100 √(d/g) (Hertz: 300), the bulk "
+    "claims: onto the incline), dt_factor 0.05, the Verlet skin 0.1 d, a KE check every 1000 steps and the stall rule at 100 √(d/g) (Hertz, and every job at the paper's scale: 300, a pile done under 100 the same job, rule b), the bulk "
     "4 d from the bed and from the surface; μ, ε, k_n and ke_stop as each test names them";
 
 // A database that holds none of the claims' scenes gets one line saying so
@@ -407,7 +407,7 @@ int write_report(const ReportOptions& opt) {
     std::fprintf(opt.out, "report: job %s of %s left out: %s\n", u.job_id.c_str(), u.source.c_str(), u.why.c_str());
   // Each claim at both scales (issue 52): today's N = 5000 in 10 d × 10 d,
   // and the paper's N = 20 000 in 20 d × 20 d read as today's scene.
-  const Data paper_scale = at_scale(d, 20000, 20.0, 20.0);
+  const Data paper_scale = at_scale(d, 20000, 20.0, 20.0, kPaperScaleStallTime);
   std::vector<Judged> js;
   std::map<int, Data> planned_today, planned_paper;  // the data as each plan reads it (rule b), once per seed count
   for (const Claim& c : claims()) {

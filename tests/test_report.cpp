@@ -3,6 +3,7 @@
 // answers (the end-to-end checks are tests/report_*.sh).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
@@ -10,6 +11,7 @@
 
 #include "report/accuracy.hpp"
 #include "report/analysis.hpp"
+#include "report/data.hpp"
 #include "report/stats.hpp"
 #include "report/svg.hpp"
 
@@ -264,3 +266,69 @@ TEST(ReportAccuracy, ACoarserTimeStepShortOfItsSeedsMakesTheVerdictSoFar) {
       << text;
 }
 
+
+// The paper's scale reads its piles under the stall rule of 300 √(d/g) (rule b,
+// data.hpp at_scale): a pile done under 100 is the same job; one stalled under
+// 100 counts only through its continuation at 300, and the point waits for that;
+// one stalled at 300 is replaced by the next seed. Today's scale is untouched.
+namespace {
+Job paper_pile(int seed, double stall_time, double z, const std::string& study) {
+  Job j;
+  j.job_id = "s" + std::to_string(seed) + "t" + std::to_string(static_cast<int>(stall_time));
+  j.studies = {study};
+  j.params = scene({{"mu", 0.0}, {"eps", 0.26}, {"kn", 2e5}, {"ke_stop", 1e-8}, {"seed", seed}});
+  j.params["N"] = 20000, j.params["Lx"] = 20.0, j.params["Ly"] = 20.0, j.params["stall_time"] = stall_time;
+  j.coordination_number = z;
+  j.n_mobile = 20000, j.box_x = 20, j.box_y = 20, j.surface_height = 41;
+  return j;
+}
+StalledJob stalled_pile(int seed, double stall_time) {
+  const Job j = paper_pile(seed, stall_time, 0, "paper_fig2");
+  return StalledJob{j.job_id, j.studies, j.params};
+}
+std::vector<int> counted_seeds(const Data& d) {
+  const Data planned = with_planned_seeds(d, 4);
+  std::vector<int> seeds;
+  for (const Job* j : select(planned, scene({{"mu", 0.0}, {"eps", 0.26}, {"kn", 2e5}, {"ke_stop", 1e-8}})))
+    seeds.push_back(j->seed());
+  std::sort(seeds.begin(), seeds.end());
+  return seeds;
+}
+}  // namespace
+
+TEST(ReportScales, ThePapersScaleReadsItsPilesUnderTheLongerStallRule) {
+  Data all;
+  all.jobs.push_back(paper_pile(1, 100, 6.141, "paper_fig2"));            // done under 100: the same job at 300
+  all.stalled.push_back(stalled_pile(2, 100));                             // stalled under 100 ...
+  all.jobs.push_back(paper_pile(2, 300, 6.1414, "paper_stalled_continued"));  // ... done at 300: seed 2 counts
+  all.stalled.push_back(stalled_pile(3, 100));
+  all.stalled.push_back(stalled_pile(3, 300));                             // stalled at 300 too: replaced
+  all.jobs.push_back(paper_pile(4, 100, 6.140, "paper_fig2"));
+  all.stalled.push_back(stalled_pile(5, 100));                             // no continuation yet
+  all.jobs.push_back(paper_pile(6, 100, 6.139, "paper_fig2"));
+  // Seed 5 has no outcome at 300 yet: the point waits for it (it would be the fourth).
+  {
+    const Data paper = at_scale(all, 20000, 20.0, 20.0, kPaperScaleStallTime);
+    EXPECT_EQ(paper.stalled.size(), 1u);  // seed 3 at 300; the stalls under 100 are no outcome here
+    EXPECT_THROW(counted_seeds(paper), IncompletePointSelected);
+  }
+  all.jobs.push_back(paper_pile(5, 300, 6.137, "paper_stalled_continued"));
+  const Data paper = at_scale(all, 20000, 20.0, 20.0, kPaperScaleStallTime);
+  EXPECT_EQ(counted_seeds(paper), (std::vector<int>{1, 2, 4, 5}));
+  for (const auto& j : paper.jobs) {
+    EXPECT_EQ(j.params.at("stall_time").get<double>(), 100.0);  // read as the claims' scene
+    EXPECT_EQ(j.params.at("N").get<int>(), 5000);
+  }
+  // Without the longer rule (as before it) the stalled seeds 2, 3 and 5 are replaced and the continuations
+  // are another point: seeds 1, 4 and 6 are done, and the point waits for seed 7.
+  const Data plain = at_scale(all, 20000, 20.0, 20.0);
+  EXPECT_EQ(plain.stalled.size(), 4u);
+  EXPECT_THROW(counted_seeds(plain), IncompletePointSelected);
+  all.jobs.push_back(paper_pile(7, 100, 6.138, "paper_fig2"));
+  EXPECT_EQ(counted_seeds(at_scale(all, 20000, 20.0, 20.0)), (std::vector<int>{1, 4, 6, 7}));
+  // Today's scale is not touched by the paper's rule: a 10 d pile at 300 stays at 300.
+  Job today = paper_pile(1, 300, 6.14, "rev2_fig2");
+  today.params["N"] = 5000, today.params["Lx"] = 10.0, today.params["Ly"] = 10.0;
+  all.jobs.push_back(today);
+  EXPECT_EQ(at_scale(all, 5000, 10.0, 10.0).jobs.front().params.at("stall_time").get<double>(), 300.0);
+}
