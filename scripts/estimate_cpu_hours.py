@@ -16,13 +16,18 @@ would make) is costed by the first rule that applies:
   stiffer    no job at this k_n: the stiffest measured k_n of the same set, times
              sqrt(k_n / k_n measured) (steps grow as sqrt(k_n): docs/cluster.md), then
              scaled as above where the scale differs.
-A job of the study that has ended (done or stalled, in a results file with exactly its
-parameters) is costed as it ran. One not ended yet costs its point's done mean plus the
-stalls forecast for it: a pile stalls (docs/model.md "Stopping") with the rate r measured
-over the ended jobs of its friction class, scale, contact law, k_n and stall_time, and each stall
-costs the mean stalled job there and brings in the next seed (rule b), so a seed costs
-done + r / (1 - r) x stalled. A job continued from a stalled one (a study that raised
-stall_time) counts in neither the rates nor the means: it carries the stalled attempts.
+Costs are read under the job's stall rule S (its stall_time): a job done under a shorter
+one is the same job under S (the rule only ends a run), a job continued at S from one that
+stalled under a shorter one costs all its attempts, carried ones included (what one run at
+S costs), and a stall counts only at S itself; done jobs under a longer rule than S are
+not S's (they might have stalled at S). A job of the study that has ended (done or
+stalled at S, or done under a shorter rule, its other parameters the same) is costed as
+it ran. One not ended yet costs its point's done mean plus the stalls forecast for it: a
+pile stalls (docs/model.md "Stopping") with the rate r measured over the ended jobs of its
+friction class, scale, contact law and k_n under S, and each stall costs the mean stalled
+job there and brings in the next seed (rule b), so a seed costs done + r / (1 - r) x
+stalled. (Under a longer S the piles that stalled under the shorter rule and have no
+continuation yet are in no pool: the means lean to the piles that settle sooner.)
 It prints a row per point (the study's varying keys, seed aside) and the total. A job's
 cost is the CPU seconds its attempts recorded (runs.cpu_s, schema 6: one engine is one
 thread), or, for a job from before them, its wall time, which is its CPU time only where
@@ -152,18 +157,19 @@ def identical(p, q):
                if p.get(k) is not None and q.get(k) is not None)
 
 
-def without_continuations(ended, stalled):
-    """Ended jobs less those continued from a stalled one: the same job at a larger stall_time or
-    max_steps, whose attempts include the stalled one's (db/study_life.cpp)."""
-    def continues(q, s):
-        return (scale_of(q) == scale_of(s) and q["seed"] == s["seed"] and matches(q, s) and
-                (q["stall_time"] > s["stall_time"] or q["max_steps"] > s["max_steps"]))
-    return [(q, w) for q, w in ended if not any(continues(q, s) for s, _ in stalled)]
+def stall_of(p):
+    return float(p.get("stall_time") or 0.0)
+
+
+def under_rule(done, stalled, rule):
+    """The done and stalled jobs as the stall rule `rule` reads them (0: never ends a run)."""
+    return ([(q, w) for q, w in done if rule == 0 or 0 < stall_of(q) <= rule],
+            [(q, w) for q, w in stalled if stall_of(q) == rule])
 
 
 def stall_group(p):
     # eps pooled (too few stalls to split); k_n kept: a stiffer pile drains its KE otherwise.
-    return (friction_class(p), scale_of(p), p.get("contact"), float(p["kn"]), float(p["stall_time"]))
+    return (friction_class(p), scale_of(p), p.get("contact"), float(p["kn"]))
 
 
 def stall_rates(done, stalled):
@@ -210,22 +216,26 @@ def main():
     ap.add_argument("--check", action="store_true")
     a = ap.parse_args()
     spec, jobs, defaults = study_jobs(a.granstudy, a.study)
-    stalled = measured_jobs(a.db, defaults, "stalled")
+    stalled_all = measured_jobs(a.db, defaults, "stalled")
     done_all = measured_jobs(a.db, defaults)
-    done = without_continuations(done_all, stalled)
-    stalled_plain = without_continuations(stalled, stalled)
-    rates = stall_rates(done, stalled_plain)
-    ratios = scale_ratios(done, {"frictional": a.ratio_frictional, "frictionless": a.ratio_frictionless})
-    for cls, (r, how) in sorted(ratios.items()):
-        print(f"scale ratio ({cls}, N = 20000 in 20 d x 20 d over N = 5000 in 10 d x 10 d): {r:.2f}, {how}")
+    rules = {}  # per stall rule of the study's jobs: (done, stalled, rates, ratios)
+    stated_ratios = {"frictional": a.ratio_frictional, "frictionless": a.ratio_frictionless}
+    for rule in sorted({stall_of(p) for p, _ in jobs}):
+        done, stalled = under_rule(done_all, stalled_all, rule)
+        rules[rule] = (done, stalled, stall_rates(done, stalled), scale_ratios(done, stated_ratios))
+        for cls, (r, how) in sorted(rules[rule][3].items()):
+            print(f"scale ratio ({cls}, N = 20000 in 20 d x 20 d over N = 5000 in 10 d x 10 d, stall_time {rule:g}): "
+                  f"{r:.2f}, {how}")
     rows, total, missing, forecast = {}, 0.0, [], 0.0
     ran = {"done": 0, "stalled": 0}
     for p, varying in jobs:
         scale = scale_of(p)
+        done, stalled, rates, ratios = rules[stall_of(p)]
         label = " ".join(f"{k}={v}" for k, v in sorted(varying.items()) if k != "seed") or "(every job)"
-        # A job that has ended costs what it ran (its continuation's carried attempts included).
-        as_run = [(w, st) for st, pool in (("done", done_all), ("stalled", stalled))
-                  for q, w in pool if identical(p, q)]
+        # A job that has ended costs what it ran (a continuation's carried attempts included; a job done
+        # under a shorter stall rule is this one).
+        as_run = [(w, st) for st, pool in (("done", done), ("stalled", stalled))
+                  for q, w in pool if identical(dict(p, stall_time=None), dict(q, stall_time=None))]
         if as_run:
             w, st = as_run[0]
             ran[st] += 1
@@ -270,18 +280,19 @@ def main():
         total += s + extra
         forecast += extra
     print(f"study {spec['name']}: {len(jobs)} jobs ({ran['done']} done, {ran['stalled']} stalled: costed as they ran), "
-          f"from {len(done)} done jobs of {len(a.db)} results files")
+          f"from {len(done_all)} done jobs of {len(a.db)} results files")
     for label, (n, s, how, k) in rows.items():
         if n == k:
             how = "all ended, as run"
         elif k:
             how = f"{k} ended, as run; the rest {how}"
         print(f"  {label:<58} {n:>3} jobs {s / 3600:7.2f} CPU h  ({s / n:7.0f} s a job: {how})")
-    for group, (n_stalled, n_ended, stalled_s) in sorted(rates.items()):
-        cls, scale, contact, kn, stall_time = group
-        if n_stalled and any(stall_group(p) == group for p, _ in jobs):
-            print(f"stall rate ({cls}, N = {scale[0]} in {scale[1]:g} d x {scale[2]:g} d, {contact}, k_n {kn:.3g}, stall_time "
-                  f"{stall_time:g}): {n_stalled} of {n_ended} ended jobs, a stalled one {stalled_s:.0f} s")
+    for rule, (_, _, rates, _) in rules.items():
+        for group, (n_stalled, n_ended, stalled_s) in sorted(rates.items()):
+            cls, scale, contact, kn = group
+            if n_stalled and any(stall_group(p) == group and stall_of(p) == rule for p, _ in jobs):
+                print(f"stall rate ({cls}, N = {scale[0]} in {scale[1]:g} d x {scale[2]:g} d, {contact}, k_n {kn:.3g}, "
+                      f"stall_time {rule:g}): {n_stalled} of {n_ended} ended jobs, a stalled one {stalled_s:.0f} s")
     if math.isinf(forecast):
         sys.exit("estimate_cpu_hours: every ended job of a group this study runs stalled: no finite estimate")
     if missing:

@@ -6,10 +6,13 @@
 A results file written here holds, at one point (mu = 0, N = 5000 in 10 d x 10 d):
 seed 1 done at 50 CPU s (a job of the study: costed as it ran), seeds 3 and 4 done at
 100 s, seed 5 stalled at 300 s, and seed 5 continued at stall_time 300, done at 500 s
-(it carries the stalled attempt: in neither the mean nor the rate). The study runs seeds
+(under 100 it is in neither the mean nor the rate: a done job under a longer rule might have stalled at 100). The study runs seeds
 1 and 2 with mu set in every case (not a varying key). By hand: the stall rate is 1 of 4
 ended jobs (seeds 1, 3, 4, 5); seed 2 costs the done mean, (50 + 100 + 100) / 3, plus
 the forecast (1/4) / (3/4) x 300 = 100; seed 1 costs 50: 50 + 83.3 + 100 = 233.3 s.
+The same study at stall_time 300 reads the file under that rule: seed 1 (done under 100)
+is the same job, 50 s; the done mean is (50 + 100 + 100 + 500) / 4 = 187.5 s (the
+continued seed 5 with its carried attempts: one run at 300), no stall at 300: 237.5 s.
 """
 import json
 import os
@@ -41,22 +44,35 @@ for job_id, params, state, attempts in rows:
         con.execute("INSERT INTO runs (job_id, cpu_s) VALUES (?, ?)", (job_id, cpu))
 con.commit()
 con.close()
-study = os.path.join(work, "study.json")
-json.dump({"name": "costed", "params": {"N": 5000, "Lx": 10, "Ly": 10, "eps": 0.88},
-           "cases": [{"mu": 0, "seed": 1}, {"mu": 0, "seed": 2}]}, open(study, "w"))
-out = subprocess.run([os.path.join(src, "scripts/estimate_cpu_hours.py"), study, "--db", db, "--granstudy", gs],
-                     capture_output=True, text=True)
-print(out.stdout, out.stderr)
-if out.returncode != 0:
-    sys.exit("the script failed")
-line = next((l for l in out.stdout.splitlines() if l.strip().startswith("(every job)")), None)
-if line is None:
-    sys.exit("no row for the study's one point")
-total_s = float(line.split("(")[2].split()[0]) * 2  # "(  117 s a job: ...": the mean over its 2 jobs
-if abs(total_s - 233.3) > 2:
-    sys.exit(f"the point costs {total_s:.1f} s, by hand 233.3 s")
-for want in ("1 done, 0 stalled: costed as they ran", "stall rate (frictionless, N = 5000 in 10 d x 10 d, hooke, "
-             "k_n 2e+05, stall_time 100): 1 of 4 ended jobs, a stalled one 300 s", "1 ended, as run"):
-    if want not in out.stdout:
-        sys.exit(f"not in its output: {want}")
-print("estimates as by hand: 233.3 s, the stall forecast and the continued job's carried attempts right")
+
+
+def point_cost(stall_time, wants):
+    study = os.path.join(work, f"study-{stall_time}.json")
+    params = {"N": 5000, "Lx": 10, "Ly": 10, "eps": 0.88}
+    if stall_time != 100:
+        params["stall_time"] = stall_time
+    json.dump({"name": "costed", "params": params, "cases": [{"mu": 0, "seed": 1}, {"mu": 0, "seed": 2}]},
+              open(study, "w"))
+    out = subprocess.run([os.path.join(src, "scripts/estimate_cpu_hours.py"), study, "--db", db, "--granstudy", gs],
+                         capture_output=True, text=True)
+    print(out.stdout, out.stderr)
+    if out.returncode != 0:
+        sys.exit("the script failed")
+    line = next((l for l in out.stdout.splitlines() if l.strip().startswith("(every job)")), None)
+    if line is None:
+        sys.exit("no row for the study's one point")
+    for want in wants:
+        if want not in out.stdout:
+            sys.exit(f"not in its output: {want}")
+    return float(line.split("(")[2].split()[0]) * 2  # "(  117 s a job: ...": the mean over its 2 jobs
+
+
+for stall_time, by_hand, wants in (
+        (100, 233.3, ("1 done, 0 stalled: costed as they ran", "1 ended, as run",
+                      "stall rate (frictionless, N = 5000 in 10 d x 10 d, hooke, k_n 2e+05, stall_time 100): "
+                      "1 of 4 ended jobs, a stalled one 300 s")),
+        (300, 237.5, ("1 done, 0 stalled: costed as they ran", "the rest measured, 4 jobs"))):
+    cost = point_cost(stall_time, wants)
+    if abs(cost - by_hand) > 2:
+        sys.exit(f"at stall_time {stall_time} the point costs {cost:.1f} s, by hand {by_hand} s")
+print("estimates as by hand: 233.3 s and 237.5 s, the stall forecast and the continued job's carried attempts right")

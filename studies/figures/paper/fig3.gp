@@ -8,7 +8,7 @@ set xrange [1.5e-4:20]
 set xtics add ('0' 0.0003)
 set arrow from first 6e-4, graph 0 to first 6e-4, graph 1 nohead lw 2 dt 3 lc 'gray40'
 set offsets 0, 0, graph 0.05, graph 0.05
-set title 'N = 20000 in 20 d × 20 d, 1–5 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13; lighter: N = 5000 in 10 d × 10 d, 4–8 seeds a point'
+set title 'N = 20000 in 20 d × 20 d, 4–7 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13; lighter: N = 5000 in 10 d × 10 d, 4–8 seeds a point'
 set xlabel '{/Symbol m} (0: left of the dotted break)'
 set ylabel '{/Symbol f}^f (bulk packing fraction)'
 set key outside bottom center vertical maxrows 5
@@ -19,7 +19,7 @@ $paper << EOD
 EOD
 plot 'fig3.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title '{/Symbol e} = 0.88', \
      'fig3.dat' index 1 using 1:2:3 with yerrorbars pt 7 ps 1.2 lc 1 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.88: 0.6399', \
-     'fig3.dat' index 2 using 1:2:3 with yerrorbars pt 5 ps 1.2 lc 2 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.26: 0.6399', \
+     'fig3.dat' index 2 using 1:2:3 with yerrorbars pt 5 ps 1.2 lc 2 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.26: 0.6396', \
      'fig3-beside.dat' index 0 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#D499ED' title 'N = 5000 in 10 d × 10 d: {/Symbol e} = 0.88', \
      'fig3-beside.dat' index 1 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#99D8C7' title 'N = 5000 in 10 d × 10 d: {/Symbol e} = 0.26', \
      'fig3-beside.dat' index 2 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#D499ED' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0, {/Symbol e} = 0.88: 0.6399', \
@@ -36,7 +36,7 @@ set xrange [1.5e-4:20]
 set xtics add ('0' 0.0003)
 set arrow from first 6e-4, graph 0 to first 6e-4, graph 1 nohead lw 2 dt 3 lc 'gray40'
 set offsets 0, 0, graph 0.05, graph 0.05
-set title 'N = 20000 in 20 d × 20 d, 1–5 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13; lighter: N = 5000 in 10 d × 10 d, 4–8 seeds a point'
+set title 'N = 20000 in 20 d × 20 d, 4–7 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13; lighter: N = 5000 in 10 d × 10 d, 4–8 seeds a point'
 set xlabel '{/Symbol m} (0: left of the dotted break)'
 set ylabel '{/Symbol f}^f (bulk packing fraction)'
 set key outside bottom center vertical maxrows 5
@@ -47,7 +47,7 @@ $paper << EOD
 EOD
 plot 'fig3.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title '{/Symbol e} = 0.88', \
      'fig3.dat' index 1 using 1:2:3 with yerrorbars pt 7 ps 1.2 lc 1 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.88: 0.6399', \
-     'fig3.dat' index 2 using 1:2:3 with yerrorbars pt 5 ps 1.2 lc 2 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.26: 0.6399', \
+     'fig3.dat' index 2 using 1:2:3 with yerrorbars pt 5 ps 1.2 lc 2 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.26: 0.6396', \
      'fig3-beside.dat' index 0 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#D499ED' title 'N = 5000 in 10 d × 10 d: {/Symbol e} = 0.88', \
      'fig3-beside.dat' index 1 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#99D8C7' title 'N = 5000 in 10 d × 10 d: {/Symbol e} = 0.26', \
      'fig3-beside.dat' index 2 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#D499ED' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0, {/Symbol e} = 0.88: 0.6399', \

@@ -10,7 +10,7 @@ set arrow from sqrt(3), graph 0 to sqrt(3), graph 1 nohead dt 3 lc 'gray'
 set arrow from 2, graph 0 to 2, graph 1 nohead dt 3 lc 'gray'
 set label '√3 d' at sqrt(3), graph 0.95 offset -4,0
 set label '2 d' at 2, graph 0.95 offset 0.5,0
-set title 'g(r) of bulk grains, N = 20000 in 20 d × 20 d, 4–5 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88; lighter: N = 5000 in 10 d × 10 d, 4–8 seeds a point'
+set title 'g(r) of bulk grains, N = 20000 in 20 d × 20 d, 4–7 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88; lighter: N = 5000 in 10 d × 10 d, 4–8 seeds a point'
 plot 'fig5.dat' index 0 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#000000' title '{/Symbol m} = 0', \
      'fig5.dat' index 1 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5 (+2)', \
      'fig5-beside.dat' index 0 using 1:2 with lines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#999999' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0', \
@@ -28,7 +28,7 @@ set arrow from sqrt(3), graph 0 to sqrt(3), graph 1 nohead dt 3 lc 'gray'
 set arrow from 2, graph 0 to 2, graph 1 nohead dt 3 lc 'gray'
 set label '√3 d' at sqrt(3), graph 0.95 offset -4,0
 set label '2 d' at 2, graph 0.95 offset 0.5,0
-set title 'g(r) of bulk grains, N = 20000 in 20 d × 20 d, 4–5 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88; lighter: N = 5000 in 10 d × 10 d, 4–8 seeds a point'
+set title 'g(r) of bulk grains, N = 20000 in 20 d × 20 d, 4–7 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88; lighter: N = 5000 in 10 d × 10 d, 4–8 seeds a point'
 plot 'fig5.dat' index 0 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#000000' title '{/Symbol m} = 0', \
      'fig5.dat' index 1 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5 (+2)', \
      'fig5-beside.dat' index 0 using 1:2 with lines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#999999' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0', \
