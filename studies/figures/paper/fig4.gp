@@ -11,6 +11,7 @@ set key top right
 set title 'P(z) of bulk grains, N = 20000 in 20 d × 20 d, 4–7 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88; lighter: N = 5000 in 10 d × 10 d, 4–8 seeds a point'
 plot 'fig4.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#000000' title '{/Symbol m} = 0', \
      'fig4.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
+     'fig4.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title '{/Symbol m} = 1', \
      'fig4-beside.dat' index 0 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#999999' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0', \
      'fig4-beside.dat' index 1 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#EBC9DC' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.001', \
      'fig4-beside.dat' index 2 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#CFA7BB' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.01', \
@@ -34,6 +35,7 @@ set key top right
 set title 'P(z) of bulk grains, N = 20000 in 20 d × 20 d, 4–7 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88; lighter: N = 5000 in 10 d × 10 d, 4–8 seeds a point'
 plot 'fig4.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#000000' title '{/Symbol m} = 0', \
      'fig4.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
+     'fig4.dat' index 2 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title '{/Symbol m} = 1', \
      'fig4-beside.dat' index 0 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#999999' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0', \
      'fig4-beside.dat' index 1 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#EBC9DC' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.001', \
      'fig4-beside.dat' index 2 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#CFA7BB' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.01', \

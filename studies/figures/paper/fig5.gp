@@ -13,8 +13,10 @@ set label '2 d' at 2, graph 0.95 offset 0.5,0
 set title 'g(r) of bulk grains, N = 20000 in 20 d × 20 d, 4–7 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88; lighter: N = 5000 in 10 d × 10 d, 4–8 seeds a point'
 plot 'fig5.dat' index 0 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#000000' title '{/Symbol m} = 0', \
      'fig5.dat' index 1 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5 (+2)', \
+     'fig5.dat' index 2 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title '{/Symbol m} = 1 (+4)', \
      'fig5-beside.dat' index 0 using 1:2 with lines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#999999' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0', \
-     'fig5-beside.dat' index 1 using 1:2 with lines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#99D8C7' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.5'
+     'fig5-beside.dat' index 1 using 1:2 with lines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#99D8C7' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.5', \
+     'fig5-beside.dat' index 2 using 1:2 with lines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#F5D999' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 1'
 unset output
 reset
 set encoding utf8
@@ -31,6 +33,8 @@ set label '2 d' at 2, graph 0.95 offset 0.5,0
 set title 'g(r) of bulk grains, N = 20000 in 20 d × 20 d, 4–7 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13, {/Symbol e} = 0.88; lighter: N = 5000 in 10 d × 10 d, 4–8 seeds a point'
 plot 'fig5.dat' index 0 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#000000' title '{/Symbol m} = 0', \
      'fig5.dat' index 1 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5 (+2)', \
+     'fig5.dat' index 2 using 1:2 with lines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title '{/Symbol m} = 1 (+4)', \
      'fig5-beside.dat' index 0 using 1:2 with lines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#999999' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0', \
-     'fig5-beside.dat' index 1 using 1:2 with lines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#99D8C7' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.5'
+     'fig5-beside.dat' index 1 using 1:2 with lines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#99D8C7' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.5', \
+     'fig5-beside.dat' index 2 using 1:2 with lines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#F5D999' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 1'
 unset output

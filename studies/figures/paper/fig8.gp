@@ -11,6 +11,7 @@ set ylabel 'P({/Symbol z}) / max'
 set xrange [0:1.02]
 set title 'P({/Symbol z}) of bulk contacts at each {/Symbol m} (seed means ± SE)'
 plot 'fig8.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
+     'fig8.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title '{/Symbol m} = 1', \
      'fig8-beside.dat' index 0 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#EBC9DC' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.001', \
      'fig8-beside.dat' index 1 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#CFA7BB' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.01', \
      'fig8-beside.dat' index 2 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#D6D6AD' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.03', \
@@ -26,6 +27,7 @@ set logscale y
 set format y '10^{%L}'
 set title 'P(F_t / F_n) of bulk contacts at each {/Symbol m} (log scale)'
 plot 'fig8_ratio.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
+     'fig8_ratio.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title '{/Symbol m} = 1', \
      'fig8_ratio-beside.dat' index 0 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#EBC9DC' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.001', \
      'fig8_ratio-beside.dat' index 1 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#CFA7BB' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.01', \
      'fig8_ratio-beside.dat' index 2 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#D6D6AD' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.03', \
@@ -49,6 +51,7 @@ set ylabel 'P({/Symbol z}) / max'
 set xrange [0:1.02]
 set title 'P({/Symbol z}) of bulk contacts at each {/Symbol m} (seed means ± SE)'
 plot 'fig8.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
+     'fig8.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title '{/Symbol m} = 1', \
      'fig8-beside.dat' index 0 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#EBC9DC' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.001', \
      'fig8-beside.dat' index 1 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#CFA7BB' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.01', \
      'fig8-beside.dat' index 2 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#D6D6AD' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.03', \
@@ -64,6 +67,7 @@ set logscale y
 set format y '10^{%L}'
 set title 'P(F_t / F_n) of bulk contacts at each {/Symbol m} (log scale)'
 plot 'fig8_ratio.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#009E73' title '{/Symbol m} = 0.5', \
+     'fig8_ratio.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 lc rgb '#E69F00' title '{/Symbol m} = 1', \
      'fig8_ratio-beside.dat' index 0 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#EBC9DC' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.001', \
      'fig8_ratio-beside.dat' index 1 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#CFA7BB' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.01', \
      'fig8_ratio-beside.dat' index 2 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#D6D6AD' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0.03', \
