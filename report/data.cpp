@@ -250,9 +250,20 @@ std::vector<const Job*> select(const Data& data, const Where& where) {
       throw UnreadableJobSelected("job " + u.job_id + " of " + u.source + ": " + u.why +
                                   ": no verdict is drawn from it (fix or forget the job)");
   for (const auto& p : data.incomplete)
-    if (matches(p.params, where))
+    if (matches(p.params, where)) {
+      // Seeds that stalled under a shorter stall rule than the scale's: their continuation decides them.
+      std::string waiting;
+      for (const auto& s : data.awaiting)
+        if (without_seed(s.params) == p.params)
+          waiting += (waiting.empty() ? "" : ", ") + std::to_string(static_cast<int>(s.params.value("seed", 0.0)));
+      if (!waiting.empty())
+        waiting = "; seed" + std::string(waiting.find(',') == std::string::npos ? " " : "s ") + waiting +
+                  " stalled under a shorter stall rule than the scale's and wait for a continuation at it "
+                  "(docs/reproduction.md rule b: studies/paper_stalled_continued.json)";
       throw IncompletePointSelected("the point of job " + p.job_id + " has " + std::to_string(p.counted) + " of its " +
-                                    std::to_string(p.planned) + " planned seeds done: no verdict until it has them");
+                                    std::to_string(p.planned) + " planned seeds done: no verdict until it has them" +
+                                    waiting);
+    }
   return select_readable(data, where);
 }
 
@@ -287,11 +298,29 @@ Data at_scale(const Data& all, int n, double lx, double ly, double stall_time) {
   for (const auto& j : all.jobs)
     if (here(j.params) && !(shorter(j.params) && ended_at_long.count(without_stall(j.params))))
       view.jobs.push_back(j), view.jobs.back().params = as_today(j.params);
-  for (const auto& j : all.not_arrested)
-    if (here(j.params) && !shorter(j.params))
-      view.not_arrested.push_back(j), view.not_arrested.back().params = as_today(j.params);
-  for (const auto& s : all.stalled)
-    if (here(s.params) && !shorter(s.params)) view.stalled.push_back(s), view.stalled.back().params = as_today(s.params);
+  const auto await_it = [&](const nlohmann::json& params, const std::string& id, const std::vector<std::string>& studies) {
+    if (ended_at_long.count(without_stall(params))) return;
+    view.awaiting.push_back(StalledJob{id, studies, params});
+    view.awaiting.back().params = as_today(params);
+  };
+  for (const auto& j : all.not_arrested) {
+    if (!here(j.params)) continue;
+    if (shorter(j.params)) {
+      await_it(j.params, j.job_id, j.studies);
+      continue;
+    }
+    view.not_arrested.push_back(j);
+    view.not_arrested.back().params = as_today(j.params);
+  }
+  for (const auto& s : all.stalled) {
+    if (!here(s.params)) continue;
+    if (shorter(s.params)) {
+      await_it(s.params, s.job_id, s.studies);
+      continue;
+    }
+    view.stalled.push_back(s);
+    view.stalled.back().params = as_today(s.params);
+  }
   for (const auto& u : all.unreadable)
     if (here(u.params)) view.unreadable.push_back(u), view.unreadable.back().params = as_today(u.params);
   for (auto& j : view.jobs) {  // a job's stalled neighbours, as load() marks them
@@ -308,6 +337,7 @@ Data with_planned_seeds(const Data& all, int planned) {
   view.sources = all.sources;
   view.stalled = all.stalled;
   view.unreadable = all.unreadable;
+  view.awaiting = all.awaiting;
   view.planned_seeds = planned;
   std::map<std::string, std::vector<const Job*>> points;
   for (const auto& j : all.jobs) points[without_seed(j.params).dump()].push_back(&j);

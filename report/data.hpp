@@ -84,6 +84,9 @@ struct Data {
   std::vector<UnreadableJob> unreadable;  // by job id; not in `jobs`
   int planned_seeds = 0;                  // 0: every done seed (as loaded); else with_planned_seeds's n
   std::vector<IncompletePoint> incomplete;  // with_planned_seeds: points short of n
+  // at_scale with a longer stall rule: jobs that stalled (or did not arrest) under a
+  // shorter one and have no outcome at it yet (their point waits for their continuation).
+  std::vector<StalledJob> awaiting;
 };
 
 // A claim selected a job whose results cannot be read, or a point short of

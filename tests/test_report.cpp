@@ -310,7 +310,13 @@ TEST(ReportScales, ThePapersScaleReadsItsPilesUnderTheLongerStallRule) {
   {
     const Data paper = at_scale(all, 20000, 20.0, 20.0, kPaperScaleStallTime);
     EXPECT_EQ(paper.stalled.size(), 1u);  // seed 3 at 300; the stalls under 100 are no outcome here
-    EXPECT_THROW(counted_seeds(paper), IncompletePointSelected);
+    ASSERT_EQ(paper.awaiting.size(), 1u);  // seed 5: seeds 2 and 3 have their outcome at 300
+    try {
+      counted_seeds(paper);
+      ADD_FAILURE() << "a point waiting for seed 5's continuation was judged";
+    } catch (const IncompletePointSelected& e) {
+      EXPECT_NE(std::string(e.what()).find("seed 5 stalled under a shorter stall rule"), std::string::npos) << e.what();
+    }
   }
   all.jobs.push_back(paper_pile(5, 300, 6.137, "paper_stalled_continued"));
   const Data paper = at_scale(all, 20000, 20.0, 20.0, kPaperScaleStallTime);
