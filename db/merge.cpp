@@ -265,6 +265,24 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
           "INSERT OR IGNORE INTO main.study_jobs(study_id, job_id) SELECT m.study_id, sj.job_id "
           "FROM src.study_jobs sj JOIN src.studies s ON s.study_id = sj.study_id "
           "JOIN main.studies m ON m.name = s.name");
+      // A job that left a study in the input (its file no longer holds it) leaves it here too, and one
+      // that came back is no longer listed as gone: a snapshot's membership is its source's.
+      Stmt src_has_left = out.prepare("SELECT count(*) FROM src.sqlite_master WHERE type = 'table' AND name = 'study_jobs_left'");
+      src_has_left.step();
+      if (src_has_left.int64(0) != 0) {
+        out.exec(
+            "DELETE FROM main.study_jobs_left WHERE EXISTS (SELECT 1 FROM src.study_jobs sj "
+            "JOIN src.studies s ON s.study_id = sj.study_id JOIN main.studies m ON m.name = s.name "
+            "WHERE m.study_id = main.study_jobs_left.study_id AND sj.job_id = main.study_jobs_left.job_id)");
+        out.exec(
+            "INSERT OR REPLACE INTO main.study_jobs_left(study_id, job_id, left_at) SELECT m.study_id, l.job_id, l.left_at "
+            "FROM src.study_jobs_left l JOIN src.studies s ON s.study_id = l.study_id "
+            "JOIN main.studies m ON m.name = s.name WHERE l.job_id IN (SELECT job_id FROM main.jobs) AND NOT EXISTS "
+            "(SELECT 1 FROM src.study_jobs sj WHERE sj.study_id = l.study_id AND sj.job_id = l.job_id)");
+        out.exec(
+            "DELETE FROM main.study_jobs WHERE EXISTS (SELECT 1 FROM main.study_jobs_left l "
+            "WHERE l.study_id = main.study_jobs.study_id AND l.job_id = main.study_jobs.job_id)");
+      }
       // Every attempt, once.
       Stmt runs = out.prepare(
           "INSERT INTO main.runs(job_id, status, reason, started_at, ended_at, start_step, steps, wall_s, "

@@ -111,4 +111,17 @@ out=$("$GS" merge D/shards/s0.db D/shards/s1.db --into part.db 2> /dev/null); rc
 set -e
 [[ $rc -eq 1 ]] || fail "a merge missing manifest jobs exited $rc, not 1"
 grep -q "4 of the 8 jobs in .*manifest.json ended (done or stalled) in no input" <<< "$out" || fail "missing jobs not reported: $out"
-echo "shards and merge: 8 jobs in 3 shards, merged = one-process run, idempotent, conflicts and bad inputs refused"
+# A job that left its study in the source leaves it in the merged file too (a snapshot's membership is its
+# source's), and one that comes back joins again.
+cp single.db edited.db && cp merged.db snap.db
+mkdir -p edit && sed 's/"seed": \[1, 2\]/"seed": [1]/' tiny.json > edit/tiny.json
+"$GS" run edit/tiny.json --db edited.db --quiet > /dev/null
+members() { sqlite3 "$1" "SELECT count(*) FROM study_jobs JOIN studies USING (study_id) WHERE name = 'tiny'"; }
+left() { sqlite3 "$1" "SELECT count(*) FROM study_jobs_left JOIN studies USING (study_id) WHERE name = 'tiny'"; }
+[[ $(members edited.db) == 4 && $(left edited.db) == 4 ]] || fail "the edit did not leave 4 jobs: $(members edited.db) $(left edited.db)"
+"$GS" merge edited.db --into snap.db --results-only > /dev/null 2>&1 || fail "merging the edited database failed"
+[[ $(members snap.db) == 4 && $(left snap.db) == 4 ]] || fail "the merged file kept the jobs that left: $(members snap.db) in, $(left snap.db) gone"
+"$GS" run tiny.json --db edited.db --quiet > /dev/null
+"$GS" merge edited.db --into snap.db --results-only > /dev/null 2>&1 || fail "merging the restored database failed"
+[[ $(members snap.db) == 8 && $(left snap.db) == 0 ]] || fail "the jobs that came back did not join again: $(members snap.db) $(left snap.db)"
+echo "shards and merge: 8 jobs in 3 shards, merged = one-process run, idempotent, conflicts and bad inputs refused, membership as the source's"

@@ -18,8 +18,9 @@ $paper << EOD
 0.5 4.9
 EOD
 plot 'fig2.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title '{/Symbol e} = 0.88', \
-     'fig2.dat' index 1 using 1:2:3 with yerrorbars pt 7 ps 1.2 lc 1 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.88: 6.1390', \
-     'fig2.dat' index 2 using 1:2:3 with yerrorbars pt 5 ps 1.2 lc 2 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.26: 6.1401', \
+     'fig2.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title '{/Symbol e} = 0.26', \
+     'fig2.dat' index 2 using 1:2:3 with yerrorbars pt 7 ps 1.2 lc 1 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.88: 6.1390', \
+     'fig2.dat' index 3 using 1:2:3 with yerrorbars pt 5 ps 1.2 lc 2 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.26: 6.1401', \
      'fig2-beside.dat' index 0 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#D499ED' title 'N = 5000 in 10 d × 10 d: {/Symbol e} = 0.88', \
      'fig2-beside.dat' index 1 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#99D8C7' title 'N = 5000 in 10 d × 10 d: {/Symbol e} = 0.26', \
      'fig2-beside.dat' index 2 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#D499ED' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0, {/Symbol e} = 0.88: 6.1398', \
@@ -46,8 +47,9 @@ $paper << EOD
 0.5 4.9
 EOD
 plot 'fig2.dat' index 0 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title '{/Symbol e} = 0.88', \
-     'fig2.dat' index 1 using 1:2:3 with yerrorbars pt 7 ps 1.2 lc 1 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.88: 6.1390', \
-     'fig2.dat' index 2 using 1:2:3 with yerrorbars pt 5 ps 1.2 lc 2 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.26: 6.1401', \
+     'fig2.dat' index 1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.8 title '{/Symbol e} = 0.26', \
+     'fig2.dat' index 2 using 1:2:3 with yerrorbars pt 7 ps 1.2 lc 1 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.88: 6.1390', \
+     'fig2.dat' index 3 using 1:2:3 with yerrorbars pt 5 ps 1.2 lc 2 title 'ours, {/Symbol m} = 0, {/Symbol e} = 0.26: 6.1401', \
      'fig2-beside.dat' index 0 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#D499ED' title 'N = 5000 in 10 d × 10 d: {/Symbol e} = 0.88', \
      'fig2-beside.dat' index 1 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#99D8C7' title 'N = 5000 in 10 d × 10 d: {/Symbol e} = 0.26', \
      'fig2-beside.dat' index 2 using 1:2:3 with yerrorlines lw 1 dt 2 pt 6 ps 0.8 lc rgb '#D499ED' title 'N = 5000 in 10 d × 10 d: {/Symbol m} = 0, {/Symbol e} = 0.88: 6.1398', \
