@@ -303,24 +303,20 @@ Data at_scale(const Data& all, int n, double lx, double ly, double stall_time) {
     view.awaiting.push_back(StalledJob{id, studies, params});
     view.awaiting.back().params = as_today(params);
   };
-  for (const auto& j : all.not_arrested) {
-    if (!here(j.params)) continue;
-    if (shorter(j.params)) {
-      await_it(j.params, j.job_id, j.studies);
-      continue;
+  // A job ended by the stall rule (or still flowing at its arrest angle) under a shorter rule waits.
+  const auto ended_by_rule = [&](const auto& from, auto& into) {
+    for (const auto& j : from) {
+      if (!here(j.params)) continue;
+      if (shorter(j.params)) {
+        await_it(j.params, j.job_id, j.studies);
+        continue;
+      }
+      into.push_back(j);
+      into.back().params = as_today(j.params);
     }
-    view.not_arrested.push_back(j);
-    view.not_arrested.back().params = as_today(j.params);
-  }
-  for (const auto& s : all.stalled) {
-    if (!here(s.params)) continue;
-    if (shorter(s.params)) {
-      await_it(s.params, s.job_id, s.studies);
-      continue;
-    }
-    view.stalled.push_back(s);
-    view.stalled.back().params = as_today(s.params);
-  }
+  };
+  ended_by_rule(all.not_arrested, view.not_arrested);
+  ended_by_rule(all.stalled, view.stalled);
   for (const auto& u : all.unreadable)
     if (here(u.params)) view.unreadable.push_back(u), view.unreadable.back().params = as_today(u.params);
   for (auto& j : view.jobs) {  // a job's stalled neighbours, as load() marks them
