@@ -23,6 +23,10 @@ std::vector<Claim> make_claims() {
                [](const Data& d) { return z_frictionless(d, 0.88); }});
   c.push_back({"fig2-z-frictionless-026", "fig 2", "the same at ε = 0.26", "6.144 ± 0.002", "fig2",
                "z at μ = 0, ε = 0.26: " + two_sigma, [](const Data& d) { return z_frictionless(d, 0.26); }});
+  c.back().history = "at the paper's scale decided under rule b as amended on 2026-12-25 (commit edf1eb7: the stall rule "
+                     "300 there), after five of the point's first six 20 d piles had stalled under 100 and the z of "
+                     "three of their continuations at 300 was known (seeds 2, 4, 5: 6.1414, 6.1408, 6.1374; seed 3's "
+                     "stalled again): seeds 1, 2, 4, 5 (under the old reading it had one seed done)";
   c.push_back({"fig2-z-frictional", "fig 2", "z = 4.90 for the packings of this study (μ = 0.5, ε = 0.88, k_n = 2·10⁵)",
                "4.90 ± 0.005 (its digits)", "fig2", "z at μ = 0.5, ε = 0.88: " + two_sigma,
                [](const Data& d) { return agree(z_at(d, fig2_scene(0.5, 0.88)), 4.90, 0.005, 3, "fig2, mu = 0.5"); }});
