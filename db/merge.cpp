@@ -1,4 +1,5 @@
 #include "db/merge.hpp"
+#include "db/store_internal.hpp"
 #include "db/stored_values.hpp"
 
 #include <algorithm>
@@ -267,9 +268,7 @@ MergeStats merge_database(Database& out, const std::string& input_path, const st
           "JOIN main.studies m ON m.name = s.name");
       // A job that left a study in the input (its file no longer holds it) leaves it here too, and one
       // that came back is no longer listed as gone: a snapshot's membership is its source's.
-      Stmt src_has_left = out.prepare("SELECT count(*) FROM src.sqlite_master WHERE type = 'table' AND name = 'study_jobs_left'");
-      src_has_left.step();
-      if (src_has_left.int64(0) != 0) {
+      if (has_table(out, "study_jobs_left", "src")) {
         out.exec(
             "DELETE FROM main.study_jobs_left WHERE EXISTS (SELECT 1 FROM src.study_jobs sj "
             "JOIN src.studies s ON s.study_id = sj.study_id JOIN main.studies m ON m.name = s.name "

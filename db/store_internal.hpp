@@ -16,9 +16,10 @@
 
 namespace granstudy::db {
 
-// A table of a newer schema is absent from an older database opened read-only.
-inline bool has_table(Database& db, const std::string& name) {
-  Stmt st = db.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?1");
+// A table of a newer schema is absent from an older database opened read-only
+// (`schema`: the attached database to look in, merge's "src"; our own names only).
+inline bool has_table(Database& db, const std::string& name, const std::string& schema = "main") {
+  Stmt st = db.prepare("SELECT count(*) FROM " + schema + ".sqlite_master WHERE type = 'table' AND name = ?1");
   st.bind(1, name);
   st.step();
   return st.int64(0) != 0;
