@@ -76,11 +76,14 @@ struct Finished {
 // runs nor draws a case it dropped.
 // How a study's job set changed when it was registered (or would change:
 // membership_change, for --dry-run). `continued`: new jobs that are an old
-// job with a larger max_steps, which ran out of steps: they resume from its
-// final state.
+// job with a larger max_steps that ran out of steps, or with a longer
+// stall_time that stalled, or one paused under another budget or a shorter
+// stall rule: they resume from its state. `carried`: new jobs that repeat a
+// done job (the same parameters but for a longer stall_time or a budget of
+// at least its steps: the same run, bit for bit): its record is theirs.
 struct MembershipChange {
   bool existed = false;  // the study was in the database before
-  std::size_t joined = 0, left = 0, continued = 0;
+  std::size_t joined = 0, left = 0, continued = 0, carried = 0;
   std::size_t back = 0;  // of `joined`, jobs the database held already (an edit undone): not new
   // The file orders its jobs otherwise than they ran: they now run in the
   // file's order (with `whole` only; the jobs that joined count in `joined`).
@@ -93,11 +96,13 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
                             bool whole = true, MembershipChange* change = nullptr);
 MembershipChange membership_change(Database& db, const std::string& study, const std::vector<JobRecord>& jobs);
 // The step each job would go on from when run now, by job id: a paused job's
-// checkpoint, or (for a job not yet in the database) the final state of an
-// earlier job that differs from it by a smaller max_steps alone and ran out
-// of steps (register_study carries that state over). Jobs starting at step 0
-// are not listed.
+// checkpoint, or (for a job not yet in the database) the state of an
+// earlier job it goes on from (MembershipChange::continued; register_study
+// carries that state over). Jobs starting at step 0 are not listed.
 std::map<std::string, std::int64_t> continues_from(Database& db, const std::vector<JobRecord>& jobs);
+// The jobs not yet in the database that would take a done job's record when
+// registered (MembershipChange::carried), with that job's id.
+std::map<std::string, std::string> carries_done(Database& db, const std::vector<JobRecord>& jobs);
 
 // Throws DbError "no study NAME in FILE (did you mean N?) (granstudy studies
 // lists them)" unless the database holds a study of that name: the one

@@ -84,29 +84,99 @@ std::map<std::string, StalledJob> stalled_jobs(Database& db) {
   return out;
 }
 
-// The earlier job a new one goes on from, and the step: one that ran out of
-// steps (the new job differs in a larger max_steps alone) or one that stalled
-// (it differs in a longer stall_time alone, or 0: the rule off). The new job
-// resumes from that job's final state, with the bits of one uninterrupted run.
+// A job's parameters without what only ends a run (its step budget and its
+// stall rule), as JSON text: a run under one of them is, up to where it
+// ended, the same run under any other (docs/model.md "Stopping").
+std::string without_endings(nlohmann::json params) {
+  params.erase("max_steps");
+  params.erase("stall_time");
+  return params.dump();
+}
+
+// Whether a stall rule of `later` watches for at least as long as one of
+// `earlier` (0: the rule off, which watches for ever).
+bool watches_at_least(double later, double earlier) { return later == 0 || (earlier > 0 && later >= earlier); }
+
+// An earlier job that a new one is up to a step: done (the same run, under a
+// longer stall rule or a budget it did not need; `steps` its last step) or
+// paused (a checkpoint at `steps` of a job still to finish).
+struct Twin {
+  std::string job_id;
+  double stall_time = 0;
+  std::int64_t steps = 0;
+};
+std::multimap<std::string, Twin> twins(Database& db, const char* sql) {
+  std::multimap<std::string, Twin> out;
+  Stmt st = db.prepare(sql);
+  while (st.step()) {
+    const nlohmann::json params = stored_params(st.text(1), st.text(0));
+    out.emplace(without_endings(params), Twin{st.text(0), params.value("stall_time", 100.0), st.int64(2)});
+  }
+  return out;
+}
+
+// The earlier job a new one takes from, and the step: one done that a new
+// job, watched at least as long and with a budget of at least its steps,
+// repeats bit for bit (`done`: its record is the new job's); or one it goes
+// on from: one that ran out of steps (the new job differs in a larger
+// max_steps alone), one that stalled (it differs in a longer stall_time
+// alone, or 0: the rule off), or one paused at a checkpoint under a shorter
+// rule or another budget (an edited study's jobs in flight). The new job
+// resumes from that job's state, with the bits of one uninterrupted run.
 struct Earlier {
   std::string job_id;
   std::int64_t step = 0;
+  bool done = false;
 };
 struct EarlierJobs {
   std::map<std::string, OutOfSteps> ran_out;
   std::map<std::string, StalledJob> stalled;
-  explicit EarlierJobs(Database& db) : ran_out(out_of_steps(db)), stalled(stalled_jobs(db)) {}
+  std::multimap<std::string, Twin> done, paused;
+  explicit EarlierJobs(Database& db)
+      : ran_out(out_of_steps(db)),
+        stalled(stalled_jobs(db)),
+        done(twins(db, "SELECT j.job_id, j.params_json, r.steps FROM jobs j JOIN results r USING (job_id) "
+                       "WHERE j.state = 'done' AND r.steps IS NOT NULL")),
+        paused(twins(db, "SELECT j.job_id, j.params_json, c.step FROM jobs j JOIN checkpoints c USING (job_id) "
+                         "WHERE j.state IN ('pending', 'running') AND c.final = 0 AND c.step > 0")) {}
   std::optional<Earlier> for_job(const nlohmann::json& params, const SimParams& p) const {
+    const std::string key = without_endings(params);
+    for (auto [it, end] = done.equal_range(key); it != end; ++it)
+      if (watches_at_least(p.stall_time, it->second.stall_time) && it->second.steps <= p.max_steps)
+        return Earlier{it->second.job_id, it->second.steps, true};
+    std::optional<Earlier> best;
+    const auto take = [&](const std::string& id, std::int64_t step) {
+      if (!best || step > best->step) best = Earlier{id, step, false};
+    };
     if (const auto it = ran_out.find(without_budget(params)); it != ran_out.end() && it->second.max_steps < p.max_steps)
-      return Earlier{it->second.job_id, it->second.max_steps};
+      take(it->second.job_id, it->second.max_steps);
     if (const auto it = stalled.find(without_stall_time(params)); it != stalled.end()) {
       const StalledJob& e = it->second;
       const bool longer = e.stall_time > 0 && (p.stall_time == 0 || p.stall_time > e.stall_time);
-      if (longer && e.step < p.max_steps) return Earlier{e.job_id, e.step};
+      if (longer && e.step < p.max_steps) take(e.job_id, e.step);
     }
-    return std::nullopt;
+    for (auto [it, end] = paused.equal_range(key); it != end; ++it)
+      if (watches_at_least(p.stall_time, it->second.stall_time) && it->second.steps < p.max_steps)
+        take(it->second.job_id, it->second.steps);
+    return best;
   }
 };
+
+// The columns of `table`, in schema order, as the copy of a job's row
+// names them: job_id becomes ?1 (the new job), a rowid alias (runs' run_id)
+// is left to SQLite.
+std::pair<std::string, std::string> copy_columns(Database& db, const std::string& table) {
+  std::string cols, values;
+  Stmt st = db.prepare("SELECT name, pk FROM pragma_table_info(?1)");
+  st.bind(1, table);
+  while (st.step()) {
+    const std::string c = st.text(0);
+    if (table == "runs" && c == "run_id") continue;
+    cols += (cols.empty() ? "" : ", ") + c;
+    values += (values.empty() ? "" : ", ") + (c == "job_id" ? std::string("?1") : c);
+  }
+  return {cols, values};
+}
 
 // The study's linked jobs in the order they run (claim_next takes them by
 // study_jobs' rowid), and whether that order, read over the jobs the file
@@ -169,25 +239,27 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
     Stmt link = db.prepare("INSERT OR IGNORE INTO study_jobs(study_id, job_id) VALUES (?1, ?2)");
     Stmt back = db.prepare("DELETE FROM study_jobs_left WHERE study_id = ?1 AND job_id = ?2");
     // A new job that is an old one with a larger step budget, or watched for
-    // longer before a stall, goes on from where the old one ended (its final
-    // state, at a KE check: the same bits as one run with the new budget).
+    // longer before a stall, goes on from where the old one ended or paused
+    // (its state at a KE check or a checkpoint: the same bits as one run with
+    // the new budget and rule); one that repeats a done job takes its record.
     const EarlierJobs earlier(db);
     Stmt carry = db.prepare(
         "INSERT INTO checkpoints(job_id, step, final, blob, saved_at) SELECT ?1, step, 0, blob, ?3 "
-        "FROM checkpoints WHERE job_id = ?2 AND final = 1");
+        "FROM checkpoints WHERE job_id = ?2");
     // With its start: the earlier job's history and attempts belong to the
     // continued one too (its plot shows the pour; gc of the earlier job,
     // now of no study, takes nothing the continued job needs).
-    Stmt carry_history = db.prepare(
-        "INSERT OR IGNORE INTO job_history(job_id, step, time, ke_per_grain, rotational_share, contacts_per_grain, "
-        "neighbor_builds) SELECT ?1, step, time, ke_per_grain, rotational_share, contacts_per_grain, neighbor_builds "
-        "FROM job_history WHERE job_id = ?2");
-    Stmt carry_runs = db.prepare(
-        "INSERT INTO runs(job_id, status, reason, started_at, ended_at, start_step, steps, wall_s, "
-        "particle_steps_per_s, host, granstudy_version, git_rev, compiler, build_type, arithmetic_revision, cpu_s) "
-        "SELECT ?1, status, reason, started_at, ended_at, start_step, steps, wall_s, particle_steps_per_s, host, "
-        "granstudy_version, git_rev, compiler, build_type, arithmetic_revision, cpu_s FROM runs WHERE job_id = ?2 "
-        "ORDER BY run_id");
+    const auto copy_of = [&](const std::string& t, const std::string& order = "") {
+      const auto [cols, values] = copy_columns(db, t);
+      return db.prepare("INSERT INTO " + t + "(" + cols + ") SELECT " + values + " FROM " + t + " WHERE job_id = ?2" +
+                        order);
+    };
+    Stmt carry_history = copy_of("job_history");
+    Stmt carry_runs = copy_of("runs", " ORDER BY run_id");
+    // A done job's whole record: what it measured, its final state, and its state.
+    Stmt carry_record[] = {copy_of("results"), copy_of("distributions"), copy_of("final_grains"), copy_of("checkpoints")};
+    Stmt carry_state = db.prepare(
+        "UPDATE jobs SET state = 'done', reason = (SELECT reason FROM jobs WHERE job_id = ?2) WHERE job_id = ?1");
     for (const auto& j : jobs) {
       const nlohmann::json params = params_to_json(j.params);
       ins.reset();
@@ -198,13 +270,20 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
       const bool known = db.changes() == 0;
       if (!known)
         if (const auto from = earlier.for_job(params, j.params)) {
-          carry.reset();
-          carry.bind(1, j.job_id).bind(2, from->job_id).bind(3, now).run();
-          for (Stmt* s : {&carry_history, &carry_runs}) {
+          std::vector<Stmt*> copies{&carry_history, &carry_runs};
+          if (from->done) {
+            for (Stmt& s : carry_record) copies.push_back(&s);
+            copies.push_back(&carry_state);
+            ++ch.carried;
+          } else {
+            carry.reset();
+            carry.bind(1, j.job_id).bind(2, from->job_id).bind(3, now).run();
+            ++ch.continued;
+          }
+          for (Stmt* s : copies) {
             s->reset();
             s->bind(1, j.job_id).bind(2, from->job_id).run();
           }
-          ++ch.continued;
         }
       link.reset();
       link.bind(1, study_id).bind(2, j.job_id).run();
@@ -275,7 +354,23 @@ std::map<std::string, std::int64_t> continues_from(Database& db, const std::vect
       if (paused.step() && !paused.is_null(0) && paused.int64(0) > 0) out[j.job_id] = paused.int64(0);
       continue;
     }
-    if (const auto from = earlier.for_job(params_to_json(j.params), j.params)) out[j.job_id] = from->step;
+    if (const auto from = earlier.for_job(params_to_json(j.params), j.params); from && !from->done)
+      out[j.job_id] = from->step;
+  }
+  return out;
+}
+
+std::map<std::string, std::string> carries_done(Database& db, const std::vector<JobRecord>& jobs) {
+  std::map<std::string, std::string> out;
+  const EarlierJobs earlier(db);
+  Stmt in_db = db.prepare("SELECT count(*) FROM jobs WHERE job_id = ?1");
+  for (const auto& j : jobs) {
+    in_db.reset();
+    in_db.bind(1, j.job_id);
+    in_db.step();
+    if (in_db.int64(0) != 0) continue;
+    if (const auto from = earlier.for_job(params_to_json(j.params), j.params); from && from->done)
+      out[j.job_id] = from->job_id;
   }
   return out;
 }

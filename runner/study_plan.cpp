@@ -55,7 +55,18 @@ std::string parameter_sets(const std::vector<nlohmann::json>& sets, const std::v
 }  // namespace
 
 std::string describe_change(const std::string& study, const db::MembershipChange& c) {
-  if (!c.existed || (c.joined == 0 && c.left == 0 && !c.reordered)) return "";
+  // New jobs that take from earlier ones: said whether or not the study is new.
+  std::string taken;
+  if (c.continued > 0)
+    taken = std::to_string(c.continued) + " of them " + (c.continued == 1 ? "continues" : "continue") +
+            " an earlier job that ran out of steps, stalled or was paused, from its state";
+  if (c.carried > 0)
+    taken += (taken.empty() ? "" : "; ") + std::to_string(c.carried) + " of them " +
+             (c.carried == 1 ? "repeats a done job" : "repeat done jobs") +
+             " under a longer stall rule or another budget, the same run: done, with " +
+             (c.carried == 1 ? "its" : "their") + " results";
+  if (!c.existed || (c.joined == 0 && c.left == 0 && !c.reordered))
+    return taken.empty() ? "" : "study " + study + ": " + common::count_of(c.joined, "new job") + ", " + taken;
   std::string s = "study " + study + " changed since its last run: ";
   if (c.joined == 0 && c.left == 0)
     return s + "the same jobs, in a new order: they run in the file's order (those done stay done)";
@@ -66,9 +77,7 @@ std::string describe_change(const std::string& study, const db::MembershipChange
   if (c.back > 0)
     s += common::count_of(c.back, "job") + " back in it (the database holds " + (c.back == 1 ? "it" : "them") +
          " already, as " + (c.back == 1 ? "it" : "they") + " ended)";
-  if (c.continued > 0)
-    s += " (" + std::to_string(c.continued) + " of them " + (c.continued == 1 ? "continues" : "continue") +
-         " an earlier job that ran out of steps or stalled, from its final state)";
+  if (!taken.empty()) s += " (" + taken + ")";
   if (c.reordered) s += "; the jobs run in the file's order";
   std::vector<nlohmann::json> all = c.left_params;
   all.insert(all.end(), c.joined_params.begin(), c.joined_params.end());
@@ -85,6 +94,7 @@ std::string shard_label(const RunOptions& opt) {
 int dry_run(const Study& study, const RunOptions& opt) {
   std::unordered_map<std::string, db::JobState> state;
   std::map<std::string, std::int64_t> from;  // jobs that go on from a step > 0
+  std::map<std::string, std::string> carried;  // new jobs that take a done job's record
   std::string changed;
   if (std::filesystem::exists(opt.db_path)) {
     db::Database d(opt.db_path, db::OpenMode::read_only);
@@ -93,6 +103,7 @@ int dry_run(const Study& study, const RunOptions& opt) {
     for (const auto& j : study.jobs) ids.push_back(j.id), records.push_back({j.id, j.params});
     for (auto& [id, s] : db::states_of(d, ids)) state[id] = s;
     from = db::continues_from(d, records);
+    carried = db::carries_done(d, records);
     if (!opt.shard) changed = describe_change(study.name, db::membership_change(d, study.name, records));
     if (const std::string other = db::describe_other_arithmetic(db::checkpoints_of_other_arithmetic(d, ids));
         !other.empty())
@@ -106,13 +117,15 @@ int dry_run(const Study& study, const RunOptions& opt) {
     const auto it = state.find(j.id);
     const bool known = it != state.end();
     const db::JobState s = known ? it->second : db::JobState::pending;
-    const bool runs = !db::has_ended(s) || (s == db::JobState::failed && opt.retry_failed) ||
-                      (s == db::JobState::stalled && opt.retry_stalled);
+    const auto done_as = carried.find(j.id);
+    const bool runs = done_as == carried.end() && (!db::has_ended(s) || (s == db::JobState::failed && opt.retry_failed) ||
+                                                   (s == db::JobState::stalled && opt.retry_stalled));
     would += runs;
     const auto on = from.find(j.id);
-    const std::string action = !runs                ? "skip"
-                               : on != from.end() ? "would continue from step " + std::to_string(on->second)
-                                                  : "would run";
+    const std::string action = done_as != carried.end() ? "done as job " + done_as->second + " (the same run)"
+                               : !runs                 ? "skip"
+                               : on != from.end()      ? "would continue from step " + std::to_string(on->second)
+                                                       : "would run";
     std::fprintf(opt.out, "  %s  %-11s %-9s %s\n", j.id.c_str(), known ? std::string(to_string(s)).c_str() : "new",
                  action.c_str(), describe(j.varying).c_str());
   }

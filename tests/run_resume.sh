@@ -69,6 +69,41 @@ results() { q "$1" "SELECT job_id, coordination_number, phi_final, n_bulk, steps
 cmp <(results straight.db) <(results continued.db) ||
   { echo "the sweep continued from the results-only file gives other results"; exit 1; }
 
+# The stopped sweep's study edited to watch for longer (stall_time 300): its
+# jobs are new jobs, but the same runs. Those done take their records (none
+# runs again), those paused go on from their checkpoints, those not started
+# start; all end with the bits of the uninterrupted run at the default rule.
+cp killed.db edited.db
+sed 's/"bulk_top": 1.5}/"bulk_top": 1.5, "stall_time": 300}/' tiny.json > tiny300.json
+grep -q '"stall_time": 300' tiny300.json || { echo "tiny300.json has no stall_time"; exit 1; }
+ended=$(q edited.db "SELECT count(*) FROM jobs WHERE state = 'done'" | tail -1)
+unstarted=$(q edited.db "SELECT count(*) FROM jobs j WHERE state = 'pending' AND NOT EXISTS (SELECT 1 FROM checkpoints c WHERE c.job_id = j.job_id)" | tail -1)
+"$GS" run tiny300.json --db edited.db --dry-run > dry300.txt
+[[ $(grep -c 'done as job [0-9a-f]* (the same run)' dry300.txt) == "$ended" ]] ||
+  { echo "the dry run does not carry the $ended done jobs:"; cat dry300.txt; exit 1; }
+[[ $(grep -c 'would continue from step [1-9]' dry300.txt) == "$in_flight" ]] ||
+  { echo "the dry run does not continue the $in_flight paused jobs:"; cat dry300.txt; exit 1; }
+[[ $(grep -cE '^  [0-9a-f]{16} +[a-z]+ +would run ' dry300.txt) == "$unstarted" ]] || { echo "the dry run runs more than the $unstarted jobs not started:"; cat dry300.txt; exit 1; }
+grep -q "$(( in_flight + unstarted )) of 4 jobs would run" dry300.txt || { cat dry300.txt; exit 1; }
+run300=$("$GS" run tiny300.json --db edited.db --jobs 2 2>&1)
+grep -q "repeat done jobs under a longer stall rule or another budget" <<< "$run300" ||
+  grep -q "repeats a done job under a longer stall rule" <<< "$run300" || { echo "the run does not say what it carried: $run300"; exit 1; }
+[[ $(grep -c "^start " <<< "$run300") == $(( in_flight + unstarted )) ]] || { echo "the edited study ran a done job again: $run300"; exit 1; }
+[[ $(grep -c "resuming at step" <<< "$run300") == "$in_flight" ]] || { echo "the paused jobs did not resume: $run300"; exit 1; }
+by_params() {
+  q "$1" "SELECT j.mu, j.seed, j.state, r.coordination_number, r.phi_final, r.n_bulk, r.steps, r.contacts, r.mean_overlap
+    FROM results r JOIN jobs j USING (job_id) JOIN study_jobs USING (job_id) JOIN studies s USING (study_id)
+    WHERE s.name = 'tiny' ORDER BY j.mu, j.seed"
+  q "$1" "SELECT j.mu, j.seed, g.id, g.x, g.z, g.vx FROM final_grains g JOIN jobs j USING (job_id) JOIN study_jobs
+    USING (job_id) JOIN studies s USING (study_id) WHERE s.name = 'tiny' ORDER BY j.mu, j.seed, g.id"
+  q "$1" "SELECT j.mu, j.seed, h.step, h.ke_per_grain FROM job_history h JOIN jobs j USING (job_id) JOIN study_jobs
+    USING (job_id) JOIN studies s USING (study_id) WHERE s.name = 'tiny' ORDER BY j.mu, j.seed, h.step"
+}
+cmp <(by_params straight.db) <(by_params edited.db) > /dev/null ||
+  { echo "the edited study's jobs differ from the uninterrupted run:"; diff <(by_params straight.db) <(by_params edited.db) | head; exit 1; }
+[[ $(q edited.db "SELECT count(*) FROM jobs j JOIN study_jobs USING (job_id) WHERE j.stall_time = 300 AND j.state = 'done'" | tail -1) == 4 ]] ||
+  { echo "the edited study's jobs are not all done at stall_time 300"; exit 1; }
+
 "$GS" run tiny.json --db killed.db --jobs 2 --quiet > /dev/null
 resumed=$(q killed.db "SELECT count(*) FROM runs WHERE start_step > 0" | tail -1)
 [[ "$resumed" -ge 1 ]] || { echo "no job was resumed from a checkpoint"; exit 1; }

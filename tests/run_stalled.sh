@@ -57,6 +57,16 @@ after=$(q "SELECT r.steps, r.coordination_number, r.phi_final FROM results r JOI
 sed 's/"stall_time": 2/"stall_time": 4/; s/"name": "stall"/"name": "stall4"/' stall.json > stall4.json
 "$GS" run stall4.json --db s.db --dry-run > dry4.txt
 grep -qE "new +would continue from step $steps " dry4.txt || fail "the dry run does not say the job continues: $(cat dry4.txt)"
+# The job that settled under stall_time 2 is the same run under 4: its record is the new job's, it does not run
+# again. Under a shorter rule (1), or a budget under its steps, it might have ended otherwise: it runs.
+done_job=$(q "SELECT job_id FROM jobs WHERE state = 'done'")
+grep -qE "new +done as job $done_job \(the same run\) seed=1" dry4.txt || fail "the settled job is not carried: $(cat dry4.txt)"
+settled_steps=$(q "SELECT steps FROM results WHERE job_id = '$done_job'")
+sed 's/"stall_time": 2/"stall_time": 1/; s/"name": "stall"/"name": "stall1"/' stall.json > stall1.json
+sed "s/\"max_steps\": 10000000/\"max_steps\": $(( settled_steps - 1000 ))/; s/\"name\": \"stall\"/\"name\": \"short\"/" stall.json > short.json
+for f in stall1.json short.json; do
+  "$GS" run $f --db s.db --dry-run | grep -qE "new +would run +seed=1" || fail "$f carries the settled job: $("$GS" run $f --db s.db --dry-run)"
+done
 "$GS" run stall4.json --db s.db > run4.txt 2>&1 || true
 grep -q "resuming at step $steps" run4.txt || fail "the longer-watched job did not continue from step $steps: $(cat run4.txt)"
 "$GS" run stall4.json --db fresh4.db --quiet > /dev/null 2>&1 || true
@@ -64,6 +74,14 @@ fp() { "$GS" query --db "$1" "SELECT j.state, r.steps, r.ke_per_grain, r.contact
   JOIN study_jobs USING (job_id) JOIN studies s USING (study_id) WHERE s.name = 'stall4' AND j.gravity = 0" --format csv
   "$GS" query --db "$1" "SELECT g.id, g.x, g.y, g.z, g.vx FROM final_grains g JOIN jobs j USING (job_id) JOIN study_jobs
   USING (job_id) JOIN studies s USING (study_id) WHERE s.name = 'stall4' AND j.gravity = 0 ORDER BY g.id" --format csv; }
+grep -q "1 of them repeats a done job under a longer stall rule or another budget" run4.txt ||
+  fail "the run does not say it carried the settled job: $(cat run4.txt)"
+grep -q "^start  $done_job\|seed=1 .*resuming\|^start .* seed=1" run4.txt && fail "the settled job ran again: $(cat run4.txt)"
+fps() { "$GS" query --db "$1" "SELECT j.state, r.steps, r.coordination_number, r.contacts, h.n FROM results r JOIN jobs j
+  USING (job_id) JOIN study_jobs USING (job_id) JOIN studies s USING (study_id) JOIN (SELECT job_id, count(*) AS n FROM
+  job_history GROUP BY job_id) h USING (job_id) WHERE s.name = 'stall4' AND j.gravity != 0" --format csv; }
+[[ $(fps s.db) == "$(fps fresh4.db)" && $(fps s.db | sed -n 2p) == done,* ]] ||
+  fail "the carried job differs from one run at stall_time 4: $(fps s.db) against $(fps fresh4.db)"
 [[ $(fp fresh4.db | sed -n 2p) == stalled,* ]] || fail "at stall_time 4 the weightless job does not stall: $(fp fresh4.db | head -2)"
 diff <(fp s.db) <(fp fresh4.db) > /dev/null || fail "the continued job differs from one run at stall_time 4: $(diff <(fp s.db) <(fp fresh4.db) | head -4)"
 [[ $(q "SELECT count(*) FROM runs r JOIN jobs j USING (job_id) JOIN study_jobs USING (job_id) JOIN studies s USING (study_id)
