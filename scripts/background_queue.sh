@@ -128,16 +128,17 @@ case $cmd in
       [[ -f $DIR/$db ]] || { echo "$DIR/$db: none yet"; continue; }
       echo "== $DIR/$db"
       "$GS" studies --db "$DIR/$db"
-      # The paper's scale reads its piles under stall_time 300 (docs/reproduction.md rule b): a pile stalled
-      # under a shorter rule has no outcome there until its continuation runs.
+      # The paper's scale reads its piles under stall_time 300 (docs/reproduction.md rule b): a study's pile
+      # stalled under a shorter rule has no outcome there until its continuation runs.
       waiting=$("$GS" query --db "$DIR/$db" --format tsv "SELECT j.mu, j.eps, j.seed, j.stall_time FROM jobs j
         WHERE j.N = 20000 AND j.Lx = 20 AND j.Ly = 20 AND j.state = 'stalled' AND j.stall_time > 0 AND j.stall_time < 300
+        AND EXISTS (SELECT 1 FROM study_jobs sj WHERE sj.job_id = j.job_id)
         AND NOT EXISTS (SELECT 1 FROM jobs k WHERE k.stall_time = 300
                         AND json_remove(k.params_json, '\$.stall_time') = json_remove(j.params_json, '\$.stall_time'))
         ORDER BY j.mu, j.eps, j.seed" | tail -n +2)
       if [[ -n $waiting ]]; then
         echo "stalled under stall_time < 300 at the paper's scale, no continuation yet (a point that needs one waits:"
-        echo "the report names it; continue it in studies/paper_stalled_continued.json):"
+        echo "the report names it; raise its study's stall_time to 300, and the run continues it and keeps its done jobs):"
         echo "$waiting" | awk -F'\t' '{printf "  mu=%s eps=%s seed=%s (stall_time %s)\n", $1, $2, $3, $4}'
       fi
     done
