@@ -100,8 +100,8 @@ Where scene(const Where& extra) {
              {"dt_factor", 0.05},  {"bulk_bottom", 4.0}, {"bulk_top", 4.0}, {"gravity", 1.0},   {"bed", true},
              // (the defaults the speed-against-error study varies: its other settings are not the claims' jobs)
              {"skin", 0.1},        {"ke_check_every", 1000},
-             // (and the stall rule's: a job watched longer, paper_stalled_continued's, is another identity of the
-             // same point; the Hertz claims name their 300)
+             // (and the stall rule's: a job watched longer, as the paper's scale's at 300, is another identity of
+             // the same point, which at_scale reads as this; the Hertz claims name their 300)
              {"stall_time", 100.0}};
   for (const auto& [k, v] : extra.items()) w[k] = v;
   return w;

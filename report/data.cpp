@@ -259,7 +259,8 @@ std::vector<const Job*> select(const Data& data, const Where& where) {
       if (!waiting.empty())
         waiting = "; seed" + std::string(waiting.find(',') == std::string::npos ? " " : "s ") + waiting +
                   " stalled under a shorter stall rule than the scale's and wait for a continuation at it "
-                  "(docs/reproduction.md rule b: studies/paper_stalled_continued.json)";
+                  "(docs/reproduction.md rule b: raise their study's stall_time to the scale's, and `granstudy run` continues them "
+                  "from where they stalled and keeps its done jobs)";
       throw IncompletePointSelected("the point of job " + p.job_id + " has " + std::to_string(p.counted) + " of its " +
                                     std::to_string(p.planned) + " planned seeds done: no verdict until it has them" +
                                     waiting);
