@@ -132,14 +132,20 @@ def measured_jobs(dbs, defaults, state="done"):
         for params_json, wall_s in rows:
             # A job written before a key existed ran at that key's default.
             done.append((dict(defaults, **json.loads(params_json)), wall_s))
-    # A job held by two files (a snapshot and the study it was merged from) counts once.
-    seen, unique = set(), []
+    # A job held by two files (a snapshot and the study it was merged from) counts once, and so
+    # does a run held by two jobs: a done job carried to the same job under a longer stall rule
+    # (`granstudy run` copies its record, attempts included: db/study_life.cpp) has its
+    # parameters but for stall_time and max_steps, and its cost to the bit. The one kept is the
+    # one under the shortest rule (0: none), which every longer rule reads as done too.
+    def rule_order(p):
+        return stall_of(p) if stall_of(p) > 0 else math.inf
+
+    runs = {}
     for p, w in done:
-        key = json.dumps(p, sort_keys=True)
-        if key not in seen:
-            seen.add(key)
-            unique.append((p, w))
-    return unique
+        key = (json.dumps({k: v for k, v in p.items() if k not in ("stall_time", "max_steps")}, sort_keys=True), w)
+        if key not in runs or rule_order(p) < rule_order(runs[key][0]):
+            runs[key] = (p, w)
+    return list(runs.values())
 
 
 def mean_cost(done, p, scale, drop=()):

@@ -13,6 +13,8 @@ the forecast (1/4) / (3/4) x 300 = 100; seed 1 costs 50: 50 + 83.3 + 100 = 233.3
 The same study at stall_time 300 reads the file under that rule: seed 1 (done under 100)
 is the same job, 50 s; the done mean is (50 + 100 + 100 + 500) / 4 = 187.5 s (the
 continued seed 5 with its carried attempts: one run at 300), no stall at 300: 237.5 s.
+Seed 4's record carried to the same job at stall_time 300 (k4: `granstudy run` copies a done
+job's record when its study raises stall_time) is the same run: it counts once, under either rule.
 """
 import json
 import os
@@ -36,7 +38,8 @@ rows = [("a1", dict(point, seed=1), "done", [50]),
         ("a3", dict(point, seed=3), "done", [60, 40]),
         ("a4", dict(point, seed=4), "done", [100]),
         ("a5", dict(point, seed=5), "stalled", [300]),
-        ("c5", dict(point, seed=5, stall_time=300.0), "done", [300, 200])]
+        ("c5", dict(point, seed=5, stall_time=300.0), "done", [300, 200]),
+        ("k4", dict(point, seed=4, stall_time=300.0), "done", [100])]
 for job_id, params, state, attempts in rows:
     con.execute("INSERT INTO jobs VALUES (?, ?, ?)", (job_id, json.dumps(params), state))
     con.execute("INSERT INTO results VALUES (?, ?)", (job_id, sum(attempts) * 2.0))
