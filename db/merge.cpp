@@ -395,12 +395,15 @@ MergeStats merge_files(const std::vector<std::string>& inputs, const std::string
         total.runs_added += s.runs_added;
       }
       if (opt.results_only) {
-        // A job not ended keeps its last checkpoint (a few MB at most, one per
-        // job in flight): a partial study's file resumes where it stopped.
+        // A job not ended that a study holds keeps its last checkpoint (a few
+        // MB at most, one per job in flight): a partial study's file resumes
+        // where it stopped. One of no study (it left an edited study, whose
+        // new job went on from it) runs in no sweep: the file is no place for it.
         out.transaction([&] {
           out.exec("DELETE FROM final_grains");
           out.exec("DELETE FROM checkpoints WHERE final = 1 OR job_id NOT IN "
-                   "(SELECT job_id FROM jobs WHERE state IN ('pending', 'running'))");
+                   "(SELECT job_id FROM jobs WHERE state IN ('pending', 'running')) OR job_id NOT IN "
+                   "(SELECT job_id FROM study_jobs)");
         });
         out.exec("VACUUM");
       }

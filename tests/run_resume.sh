@@ -103,6 +103,13 @@ cmp <(by_params straight.db) <(by_params edited.db) > /dev/null ||
   { echo "the edited study's jobs differ from the uninterrupted run:"; diff <(by_params straight.db) <(by_params edited.db) | head; exit 1; }
 [[ $(q edited.db "SELECT count(*) FROM jobs j JOIN study_jobs USING (job_id) WHERE j.stall_time = 300 AND j.state = 'done'" | tail -1) == 4 ]] ||
   { echo "the edited study's jobs are not all done at stall_time 300"; exit 1; }
+# The paused jobs the edit left behind (of no study now) keep their checkpoints in the database, but a
+# results-only file, which keeps the checkpoints a sweep can resume from, has no place for them.
+[[ $(q edited.db "SELECT count(*) FROM checkpoints c WHERE c.final = 0 AND c.job_id NOT IN (SELECT job_id FROM study_jobs)" | tail -1) == "$in_flight" ]] ||
+  { echo "the jobs the edit left behind lost their checkpoints"; exit 1; }
+"$GS" merge edited.db --into edited_slim.db --results-only > /dev/null 2>&1
+[[ $(q edited_slim.db "SELECT count(*) FROM checkpoints" | tail -1) == 0 ]] ||
+  { echo "the results-only file keeps the checkpoints of jobs of no study"; exit 1; }
 
 "$GS" run tiny.json --db killed.db --jobs 2 --quiet > /dev/null
 resumed=$(q killed.db "SELECT count(*) FROM runs WHERE start_step > 0" | tail -1)
