@@ -8,7 +8,7 @@ set xrange [1.5e-4:20]
 set xtics add ('0' 0.0003)
 set arrow from first 6e-4, graph 0 to first 6e-4, graph 1 nohead lw 2 dt 3 lc 'gray40'
 set offsets 0, 0, graph 0.05, graph 0.05
-set title 'N = 20000 in 20 d × 20 d, 2–8 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13; lighter: N = 5000 in 10 d × 10 d, 4–8 seeds a point'
+set title 'N = 20000 in 20 d × 20 d, 4–8 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13; lighter: N = 5000 in 10 d × 10 d, 4–8 seeds a point'
 set xlabel '{/Symbol m} (0: left of the dotted break)'
 set ylabel 'z (bulk coordination number)'
 set key outside bottom center vertical maxrows 5
@@ -37,7 +37,7 @@ set xrange [1.5e-4:20]
 set xtics add ('0' 0.0003)
 set arrow from first 6e-4, graph 0 to first 6e-4, graph 1 nohead lw 2 dt 3 lc 'gray40'
 set offsets 0, 0, graph 0.05, graph 0.05
-set title 'N = 20000 in 20 d × 20 d, 2–8 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13; lighter: N = 5000 in 10 d × 10 d, 4–8 seeds a point'
+set title 'N = 20000 in 20 d × 20 d, 4–8 seeds a point, k_n = 2·10^{5}, {/Symbol f}^i = 0.13; lighter: N = 5000 in 10 d × 10 d, 4–8 seeds a point'
 set xlabel '{/Symbol m} (0: left of the dotted break)'
 set ylabel 'z (bulk coordination number)'
 set key outside bottom center vertical maxrows 5
