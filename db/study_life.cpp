@@ -167,7 +167,7 @@ struct EarlierJobs {
 // is left to SQLite.
 std::pair<std::string, std::string> copy_columns(Database& db, const std::string& table) {
   std::string cols, values;
-  Stmt st = db.prepare("SELECT name, pk FROM pragma_table_info(?1)");
+  Stmt st = db.prepare("SELECT name FROM pragma_table_info(?1)");
   st.bind(1, table);
   while (st.step()) {
     const std::string c = st.text(0);
@@ -249,12 +249,12 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
     // With its start: the earlier job's history and attempts belong to the
     // continued one too (its plot shows the pour; gc of the earlier job,
     // now of no study, takes nothing the continued job needs).
-    const auto copy_of = [&](const std::string& t, const std::string& order = "") {
+    const auto copy_of = [&](const std::string& t, const std::string& order = "", const std::string& insert = "INSERT") {
       const auto [cols, values] = copy_columns(db, t);
-      return db.prepare("INSERT INTO " + t + "(" + cols + ") SELECT " + values + " FROM " + t + " WHERE job_id = ?2" +
+      return db.prepare(insert + " INTO " + t + "(" + cols + ") SELECT " + values + " FROM " + t + " WHERE job_id = ?2" +
                         order);
     };
-    Stmt carry_history = copy_of("job_history");
+    Stmt carry_history = copy_of("job_history", "", "INSERT OR IGNORE");
     Stmt carry_runs = copy_of("runs", " ORDER BY run_id");
     // A done job's whole record: what it measured, its final state, and its state.
     Stmt carry_record[] = {copy_of("results"), copy_of("distributions"), copy_of("final_grains"), copy_of("checkpoints")};
