@@ -95,14 +95,17 @@ struct MembershipChange {
 std::int64_t register_study(Database& db, const StudyRecord& study, const std::vector<JobRecord>& jobs,
                             bool whole = true, MembershipChange* change = nullptr);
 MembershipChange membership_change(Database& db, const std::string& study, const std::vector<JobRecord>& jobs);
-// The step each job would go on from when run now, by job id: a paused job's
+// Where each job would start when run now, by job id: a paused job's
 // checkpoint, or (for a job not yet in the database) the state of an
 // earlier job it goes on from (MembershipChange::continued; register_study
-// carries that state over). Jobs starting at step 0 are not listed.
-std::map<std::string, std::int64_t> continues_from(Database& db, const std::vector<JobRecord>& jobs);
-// The jobs not yet in the database that would take a done job's record when
-// registered (MembershipChange::carried), with that job's id.
-std::map<std::string, std::string> carries_done(Database& db, const std::vector<JobRecord>& jobs);
+// carries that state over), or a done job whose record it would take
+// (MembershipChange::carried: `done_as` that job's id, `step` its last).
+// Jobs starting at step 0 are not listed.
+struct EarlierStart {
+  std::int64_t step = 0;
+  std::string done_as;
+};
+std::map<std::string, EarlierStart> continues_from(Database& db, const std::vector<JobRecord>& jobs);
 
 // Throws DbError "no study NAME in FILE (did you mean N?) (granstudy studies
 // lists them)" unless the database holds a study of that name: the one

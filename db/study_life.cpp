@@ -339,8 +339,8 @@ std::int64_t register_study(Database& db, const StudyRecord& study, const std::v
   return study_id;
 }
 
-std::map<std::string, std::int64_t> continues_from(Database& db, const std::vector<JobRecord>& jobs) {
-  std::map<std::string, std::int64_t> out;
+std::map<std::string, EarlierStart> continues_from(Database& db, const std::vector<JobRecord>& jobs) {
+  std::map<std::string, EarlierStart> out;
   const EarlierJobs earlier(db);
   Stmt in_db = db.prepare("SELECT state FROM jobs WHERE job_id = ?1");
   Stmt paused = db.prepare("SELECT max(step) FROM checkpoints WHERE job_id = ?1 AND final = 0");
@@ -351,26 +351,11 @@ std::map<std::string, std::int64_t> continues_from(Database& db, const std::vect
       if (in_db.text(0) != "pending" && in_db.text(0) != "running") continue;
       paused.reset();
       paused.bind(1, j.job_id);
-      if (paused.step() && !paused.is_null(0) && paused.int64(0) > 0) out[j.job_id] = paused.int64(0);
+      if (paused.step() && !paused.is_null(0) && paused.int64(0) > 0) out[j.job_id] = {paused.int64(0), ""};
       continue;
     }
-    if (const auto from = earlier.for_job(params_to_json(j.params), j.params); from && !from->done)
-      out[j.job_id] = from->step;
-  }
-  return out;
-}
-
-std::map<std::string, std::string> carries_done(Database& db, const std::vector<JobRecord>& jobs) {
-  std::map<std::string, std::string> out;
-  const EarlierJobs earlier(db);
-  Stmt in_db = db.prepare("SELECT count(*) FROM jobs WHERE job_id = ?1");
-  for (const auto& j : jobs) {
-    in_db.reset();
-    in_db.bind(1, j.job_id);
-    in_db.step();
-    if (in_db.int64(0) != 0) continue;
-    if (const auto from = earlier.for_job(params_to_json(j.params), j.params); from && from->done)
-      out[j.job_id] = from->job_id;
+    if (const auto from = earlier.for_job(params_to_json(j.params), j.params))
+      out[j.job_id] = {from->step, from->done ? from->job_id : ""};
   }
   return out;
 }

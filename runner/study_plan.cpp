@@ -93,8 +93,7 @@ std::string shard_label(const RunOptions& opt) {
 
 int dry_run(const Study& study, const RunOptions& opt) {
   std::unordered_map<std::string, db::JobState> state;
-  std::map<std::string, std::int64_t> from;  // jobs that go on from a step > 0
-  std::map<std::string, std::string> carried;  // new jobs that take a done job's record
+  std::map<std::string, db::EarlierStart> from;  // jobs that go on from a step > 0 or take a done job's record
   std::string changed;
   if (std::filesystem::exists(opt.db_path)) {
     db::Database d(opt.db_path, db::OpenMode::read_only);
@@ -103,7 +102,6 @@ int dry_run(const Study& study, const RunOptions& opt) {
     for (const auto& j : study.jobs) ids.push_back(j.id), records.push_back({j.id, j.params});
     for (auto& [id, s] : db::states_of(d, ids)) state[id] = s;
     from = db::continues_from(d, records);
-    carried = db::carries_done(d, records);
     if (!opt.shard) changed = describe_change(study.name, db::membership_change(d, study.name, records));
     if (const std::string other = db::describe_other_arithmetic(db::checkpoints_of_other_arithmetic(d, ids));
         !other.empty())
@@ -117,15 +115,15 @@ int dry_run(const Study& study, const RunOptions& opt) {
     const auto it = state.find(j.id);
     const bool known = it != state.end();
     const db::JobState s = known ? it->second : db::JobState::pending;
-    const auto done_as = carried.find(j.id);
-    const bool runs = done_as == carried.end() && (!db::has_ended(s) || (s == db::JobState::failed && opt.retry_failed) ||
-                                                   (s == db::JobState::stalled && opt.retry_stalled));
-    would += runs;
     const auto on = from.find(j.id);
-    const std::string action = done_as != carried.end() ? "done as job " + done_as->second + " (the same run)"
-                               : !runs                 ? "skip"
-                               : on != from.end()      ? "would continue from step " + std::to_string(on->second)
-                                                       : "would run";
+    const bool carried = on != from.end() && !on->second.done_as.empty();
+    const bool runs = !carried && (!db::has_ended(s) || (s == db::JobState::failed && opt.retry_failed) ||
+                                   (s == db::JobState::stalled && opt.retry_stalled));
+    would += runs;
+    const std::string action = carried            ? "done as job " + on->second.done_as + " (the same run)"
+                               : !runs            ? "skip"
+                               : on != from.end() ? "would continue from step " + std::to_string(on->second.step)
+                                                  : "would run";
     std::fprintf(opt.out, "  %s  %-11s %-9s %s\n", j.id.c_str(), known ? std::string(to_string(s)).c_str() : "new",
                  action.c_str(), describe(j.varying).c_str());
   }
